@@ -1,0 +1,78 @@
+/* hoplite — shared TLM formulas of hydraulic Q components (header-only, no state).
+ *
+ * All pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3. The flow returned is q2,
+ * positive from port 1 through the restriction to port 2 (out of the Q component into the
+ * C component at P2, node.h); q1 = -q2.
+ */
+#ifndef HOPLITE_HYD_TLM_H
+#define HOPLITE_HYD_TLM_H
+
+#include <math.h>
+
+#include <hoplite/node.h>
+
+/* Laminar restriction q = Kc*(p1 - p2), solved against the lines p1 = c1 - Zc1*q2 and
+ * p2 = c2 + Zc2*q2 (Hopsan HydraulicLaminarOrifice):
+ *   q2 = Kc*(c1 - c2) / (1 + Kc*(Zc1 + Zc2)).
+ * kc in m^3/(s*Pa) (>= 0), zc_sum = Zc1 + Zc2. */
+static inline double hyd_laminar_flow(double kc, double c1, double c2, double zc_sum)
+{
+    return kc * (c1 - c2) / (1.0 + kc * zc_sum);
+}
+
+/* Turbulent restriction q = Ks*sqrt(|p1 - p2|)*sign(p1 - p2), solved exactly against the
+ * lines (TLM_NOTES "Common discretisations", Hopsan TurbulentFlowFunction): with
+ * K = Ks*(Zc1 + Zc2),
+ *   q2 =  Ks*(sqrt(c1 - c2 + K^2/4) - K/2)   when c1 > c2,
+ *   q2 = -Ks*(sqrt(c2 - c1 + K^2/4) - K/2)   otherwise.
+ * ks in m^3/(s*Pa^0.5) (>= 0), zc_sum = Zc1 + Zc2. */
+static inline double hyd_turbulent_flow(double ks, double c1, double c2, double zc_sum)
+{
+    double k = ks * zc_sum;
+    double k2 = 0.25 * k * k;
+    if (c1 > c2)
+        return ks * (sqrt(c1 - c2 + k2) - 0.5 * k);
+    return ks * (0.5 * k - sqrt(c2 - c1 + k2));
+}
+
+/* A flow law of a restriction: q2 from coefficient k, the wave variables and Zc1 + Zc2. */
+typedef double (*hyd_flow_law)(double k, double c1, double c2, double zc_sum);
+
+/* Solve a two-port restriction between hydraulic nodes n1 (P1) and n2 (P2) and write q and
+ * p at both: q2 = law(k, ...), q1 = -q2, p = c + Zc*q (node.h).
+ * Cavitation guard (Hopsan HydraulicLaminarOrifice / HydraulicTurbulentOrifice; TLM_NOTES
+ * "Common discretisations"): if either pressure comes out negative, that port's c and Zc
+ * are taken as zero (the port sees vacuum), the flow is solved again, and both pressures
+ * are clamped at >= 0. */
+static inline void hyd_restriction(hyd_flow_law law, double k, double *n1, double *n2)
+{
+    double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
+    double c2 = n2[HL_HYD_C], zc2 = n2[HL_HYD_ZC];
+    double q2 = law(k, c1, c2, zc1 + zc2);
+    double p1 = c1 - zc1 * q2;
+    double p2 = c2 + zc2 * q2;
+    if (p1 < 0.0 || p2 < 0.0) {
+        if (p1 < 0.0) {
+            c1 = 0.0;
+            zc1 = 0.0;
+        }
+        if (p2 < 0.0) {
+            c2 = 0.0;
+            zc2 = 0.0;
+        }
+        q2 = law(k, c1, c2, zc1 + zc2);
+        p1 = c1 - zc1 * q2;
+        p2 = c2 + zc2 * q2;
+        /* explicit tests, not fmax(): a NaN must reach the kernel's check, not become 0 */
+        if (p1 < 0.0)
+            p1 = 0.0;
+        if (p2 < 0.0)
+            p2 = 0.0;
+    }
+    n1[HL_HYD_Q] = -q2;
+    n1[HL_HYD_P] = p1;
+    n2[HL_HYD_Q] = q2;
+    n2[HL_HYD_P] = p2;
+}
+
+#endif

@@ -1,0 +1,14 @@
+# components/hydraulic: one file per type; hydraulic_lib.c lists them. hyd_tlm.h holds the
+# shared restriction formulas (header only).
+components_src += files(
+  'hydraulic_lib.c',
+  'volume.c',
+  'volume_multiport.c',
+  'laminar_orifice.c',
+  'turbulent_orifice.c',
+  'pressure_source.c',
+  'tank.c',
+  'flow_source.c',
+  'pressure_sensor.c',
+  'flow_sensor.c',
+)

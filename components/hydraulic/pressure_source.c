@@ -1,0 +1,53 @@
+/* hydraulic.pressure_source — an ideal pressure source (C component).
+ *
+ * Equations (Hopsan HydraulicPressureSourceC; TLM_NOTES "Components"):
+ *   c = p,  Zc = 0,
+ * so the Q component at the node sees p whatever flow it draws. p may follow a signal (the
+ * input port "p"). init() also writes the node pressure, so that the first sample holds p.
+ * Check: tests/components/test_hydraulic.c (laminar_dp, sensor_input).
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "hydraulic_types.h"
+
+enum { P1 };
+enum { PAR_P };
+
+static const hl_port_def ports[] = {
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet at pressure p"},
+};
+
+static const hl_param_def params[] = {
+    {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "set pressure (absolute)", NULL},
+};
+
+static hl_status psource_step(hl_comp *c, double t)
+{
+    (void)t;
+    double *n = hl_port(c, P1);
+    n[HL_HYD_C] = hl_pin(c, PAR_P);
+    n[HL_HYD_ZC] = 0.0;
+    return HL_OK;
+}
+
+static hl_status psource_init(hl_comp *c)
+{
+    hl_port(c, P1)[HL_HYD_P] = hl_pin(c, PAR_P);
+    return psource_step(c, 0.0);
+}
+
+const hl_type hl_type_hydraulic_pressure_source = {
+    .name = "hydraulic.pressure_source",
+    .kind = HL_KIND_C,
+    .summary = "ideal pressure source, c = p, Zc = 0",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = 0,
+    .init = psource_init,
+    .step = psource_step,
+    .equations = "c = p; Zc = 0  [Hopsan HydraulicPressureSourceC]",
+};

@@ -1,0 +1,53 @@
+/* hydraulic.tank — a reservoir at constant pressure (C component).
+ *
+ * Equations (Hopsan HydraulicTankC; TLM_NOTES "Components"):
+ *   c = p,  Zc = 0,
+ * with p a constant (default 1 bar absolute). init() also sets the node pressure to p, as
+ * Hopsan overrides the start value. step() rewrites c and Zc, which nothing else writes.
+ * Check: tests/components/test_hydraulic.c (sign_orifice, laminar_series).
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "hydraulic_types.h"
+
+enum { P1 };
+enum { PAR_P };
+
+static const hl_port_def ports[] = {
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "tank connection"},
+};
+
+static const hl_param_def params[] = {
+    {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, 0, "tank pressure (absolute)", NULL},
+};
+
+static hl_status tank_step(hl_comp *c, double t)
+{
+    (void)t;
+    double *n = hl_port(c, P1);
+    n[HL_HYD_C] = c->par[PAR_P];
+    n[HL_HYD_ZC] = 0.0;
+    return HL_OK;
+}
+
+static hl_status tank_init(hl_comp *c)
+{
+    hl_port(c, P1)[HL_HYD_P] = c->par[PAR_P];
+    return tank_step(c, 0.0);
+}
+
+const hl_type hl_type_hydraulic_tank = {
+    .name = "hydraulic.tank",
+    .kind = HL_KIND_C,
+    .summary = "tank (reservoir) at constant pressure p, c = p, Zc = 0",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = 0,
+    .init = tank_init,
+    .step = tank_step,
+    .equations = "c = p; Zc = 0 (p constant)  [Hopsan HydraulicTankC]",
+};

@@ -1,0 +1,156 @@
+/* mechanic.mass — a body of mass m with viscous friction B and a spring k to ground,
+ * moving between two ports (Q component).
+ *
+ * Model (Hopsan MechanicTranslationalMass; TLM_NOTES "Components"): the body's position x
+ * (= x2, positive towards P2, node.h) obeys
+ *   m*x'' + (B + Zc1 + Zc2)*x' + k*x = c1 - c2
+ * where the line impedances Zc1, Zc2 of the C components at both ports act as extra
+ * damping because F1 = c1 + Zc1*v1 = c1 - Zc1*v and F2 = c2 + Zc2*v. Discretised as
+ * Hopsan does, with two bilinear (Tustin) filters, s -> (2/dt)*(1 - z^-1)/(1 + z^-1):
+ *   x = G_x(s) (c1 - c2),          G_x = 1 / (m s^2 + (B + Zc1 + Zc2) s + k)
+ *   v = G_v(s) (c1 - c2 - k*x),    G_v = 1 / (m s + (B + Zc1 + Zc2))
+ * (SecondOrderTransferFunction / FirstOrderTransferFunction), the denominators refreshed
+ * every step with the current Zc. With b = B + Zc1 + Zc2, T = dt, u = c1 - c2:
+ *   x_n = (T^2 (u_n + 2 u_{n-1} + u_{n-2}) - (2kT^2 - 8m) x_{n-1}
+ *          - (kT^2 - 2bT + 4m) x_{n-2}) / (kT^2 + 2bT + 4m)
+ *   v_n = (T (w_n + w_{n-1}) - (bT - 2m) v_{n-1}) / (bT + 2m),   w = u - k*x
+ * Limits: when x leaves [x_min, x_max] it is clamped, v = 0, and the filters restart from
+ * rest there (x history = x_lim, u history = c1 - c2, v history = 0; Hopsan feeds the v
+ * filter's input history with c1 - c2 too, which we keep for identical results).
+ * Outputs: x2 = x, x1 = L - x, v2 = v, v1 = -v, F1 = c1 + Zc1*v1, F2 = c2 + Zc2*v2,
+ * me = m at both ports. L = x1_0 + x2_0 from the start values (Hopsan's body length, 0
+ * when the start positions agree, x1 = -x2, which is node.h's convention).
+ * Initialise: x history from the start position x2_0 and velocity v2_0 (x_{-1} = x2_0,
+ * x_{-2} = x2_0 - v2_0*dt; Hopsan intends this but reads its step before it is set),
+ * u history F1_0 - F2_0, v history v2_0. Start velocities must satisfy v1_0 = -v2_0.
+ * Check: tests/components/test_mechanic.c (oscillator, mass_accel, mass_limit, sign_force).
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "mechanic_types.h"
+
+enum { P1, P2 };
+enum { PAR_M, PAR_B, PAR_K, PAR_XMIN, PAR_XMAX };
+
+typedef struct {
+    double xu1, xu2; /* G_x input history u_{n-1}, u_{n-2}, N */
+    double xy1, xy2; /* G_x output history x_{n-1}, x_{n-2}, m */
+    double vu1;      /* G_v input history w_{n-1}, N */
+    double vy1;      /* G_v output history v_{n-1}, m/s */
+    double len;      /* L = x1 + x2 at start, m */
+} mass_state;
+
+static const hl_port_def ports[] = {
+    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 1 (x1 = -x, v1 = -v)"},
+    {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 2 (x2 = x, v2 = v)"},
+};
+
+static const hl_param_def params[] = {
+    {"m", "kg", 100.0, 1e-12, HUGE_VAL, 0, "mass", NULL},
+    {"B", "N*s/m", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction coefficient", NULL},
+    {"k", "N/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "spring coefficient pulling x towards 0",
+     NULL},
+    {"x_min", "m", -1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "minimum position of P2 (x)",
+     NULL},
+    {"x_max", "m", 1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "maximum position of P2 (x)",
+     NULL},
+};
+
+/* At an end stop: hold x at the limit, stop, and restart both filters from rest there. */
+static void mass_stop(mass_state *s, double xlim, double u, double *x, double *v)
+{
+    *x = xlim;
+    *v = 0.0;
+    s->xu1 = s->xu2 = u;
+    s->xy1 = s->xy2 = xlim;
+    s->vu1 = u;
+    s->vy1 = 0.0;
+}
+
+static hl_status mass_init(hl_comp *c)
+{
+    mass_state *s = c->state;
+    const double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2);
+    double f1 = n1[HL_MEC_F], f2 = n2[HL_MEC_F];
+    double x2 = n2[HL_MEC_X], v2 = n2[HL_MEC_V];
+    if (n1[HL_MEC_V] != -v2)
+        return hl_comp_fail(c, HL_ERR_INIT, "P1.v",
+                            "start velocities disagree: P1.v = %g m/s must be -P2.v = %g m/s",
+                            n1[HL_MEC_V], -v2);
+    s->len = n1[HL_MEC_X] + x2;
+    s->xu1 = s->xu2 = f1 - f2;
+    s->xy1 = x2;
+    s->xy2 = x2 - v2 * c->dt;
+    s->vu1 = f1 - f2 - hl_pin(c, PAR_K) * x2;
+    s->vy1 = v2;
+    double *w1 = hl_port(c, P1), *w2 = hl_port(c, P2);
+    w1[HL_MEC_ME] = c->par[PAR_M];
+    w2[HL_MEC_ME] = c->par[PAR_M];
+    return HL_OK;
+}
+
+static hl_status mass_step(hl_comp *c, double t)
+{
+    (void)t;
+    mass_state *s = c->state;
+    double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2);
+    const double m = c->par[PAR_M];
+    const double k = hl_pin(c, PAR_K);
+    const double T = c->dt;
+    const double c1 = n1[HL_MEC_C], zc1 = n1[HL_MEC_ZC];
+    const double c2 = n2[HL_MEC_C], zc2 = n2[HL_MEC_ZC];
+    const double b = hl_pin(c, PAR_B) + zc1 + zc2;
+    const double u = c1 - c2;
+
+    /* G_x = 1/(m s^2 + b s + k), bilinear */
+    double kt2 = k * T * T;
+    double x = (T * T * (u + 2.0 * s->xu1 + s->xu2) - (2.0 * kt2 - 8.0 * m) * s->xy1 -
+                (kt2 - 2.0 * b * T + 4.0 * m) * s->xy2) /
+               (kt2 + 2.0 * b * T + 4.0 * m);
+    s->xu2 = s->xu1;
+    s->xu1 = u;
+    s->xy2 = s->xy1;
+    s->xy1 = x;
+
+    /* G_v = 1/(m s + b), bilinear, input u - k*x with the new x */
+    double w = u - k * x;
+    double v = (T * (w + s->vu1) - (b * T - 2.0 * m) * s->vy1) / (b * T + 2.0 * m);
+    s->vu1 = w;
+    s->vy1 = v;
+
+    /* lower limit first, then upper (Hopsan's order: with x_min > x_max, x_max wins) */
+    const double xmin = hl_pin(c, PAR_XMIN), xmax = hl_pin(c, PAR_XMAX);
+    if (x < xmin)
+        mass_stop(s, xmin, u, &x, &v);
+    if (x > xmax)
+        mass_stop(s, xmax, u, &x, &v);
+
+    n1[HL_MEC_V] = -v;
+    n1[HL_MEC_X] = s->len - x;
+    n1[HL_MEC_F] = c1 - zc1 * v;
+    n1[HL_MEC_ME] = m;
+    n2[HL_MEC_V] = v;
+    n2[HL_MEC_X] = x;
+    n2[HL_MEC_F] = c2 + zc2 * v;
+    n2[HL_MEC_ME] = m;
+    return HL_OK;
+}
+
+const hl_type hl_type_mechanic_mass = {
+    .name = "mechanic.mass",
+    .kind = HL_KIND_Q,
+    .summary = "translational mass with viscous friction, spring to ground and end stops",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = sizeof(mass_state),
+    .init = mass_init,
+    .step = mass_step,
+    .equations = "m*x'' + (B + Zc1 + Zc2)*x' + k*x = c1 - c2, discretised as Tustin filters "
+                 "x = (c1-c2)/(m s^2 + (B+Zc1+Zc2) s + k), v = (c1-c2-k*x)/(m s + B+Zc1+Zc2); "
+                 "at x_min/x_max: clamp x, v = 0, restart the filters; x2 = x, x1 = L - x, "
+                 "v2 = v, v1 = -v, F = c + Zc*v, me = m  [Hopsan MechanicTranslationalMass]",
+};

@@ -1,0 +1,14 @@
+/* hoplite — the translational mechanic types of the built-in library (one file per type). */
+#include "library.h"
+#include "mechanic_types.h"
+
+const hl_type *const hl_mechanic_types[] = {
+    &hl_type_mechanic_mass,
+    &hl_type_mechanic_spring,
+    &hl_type_mechanic_force_source,
+    &hl_type_mechanic_fixed_position,
+    &hl_type_mechanic_position_sensor,
+    &hl_type_mechanic_velocity_sensor,
+    &hl_type_mechanic_force_sensor,
+    NULL,
+};

@@ -1,0 +1,10 @@
+# One source file per component type, grouped by domain. Each domain folder lists its
+# files in its own meson.build and its types in <domain>_lib.c (a NULL-terminated table).
+components_src = files('library.c')
+subdir('hydraulic')
+subdir('mechanic')
+subdir('signal')
+components_lib = static_library('hoplite_components', components_src,
+  dependencies : [core_dep])
+components_dep = declare_dependency(link_with : components_lib,
+  include_directories : include_directories('.'), dependencies : [core_dep])

@@ -1,0 +1,51 @@
+/* signal.constant — a constant signal (S component).
+ *
+ * Equation (Hopsan SignalConstant): out = y. Hopsan's block has no input variable; y is a
+ * plain parameter, evaluated once at initialise. The output is written at init (so sample 0
+ * holds y) and again every step, which costs nothing and keeps the node right should a
+ * start value have been set on it.
+ * Check: tests/signal/test_signal.c, test "sources".
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "signal_types.h"
+
+enum { OUT };
+enum { PAR_Y };
+
+static const hl_port_def ports[] = {
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the constant value y"},
+};
+
+static const hl_param_def params[] = {
+    {"y", "", 1.0, -HUGE_VAL, HUGE_VAL, 0, "constant value", NULL},
+};
+
+static hl_status constant_init(hl_comp *c)
+{
+    hl_out(c, OUT, c->par[PAR_Y]);
+    return HL_OK;
+}
+
+static hl_status constant_step(hl_comp *c, double t)
+{
+    (void)t;
+    hl_out(c, OUT, c->par[PAR_Y]);
+    return HL_OK;
+}
+
+const hl_type hl_type_signal_constant = {
+    .name = "signal.constant",
+    .kind = HL_KIND_S,
+    .summary = "constant signal y",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = 0,
+    .init = constant_init,
+    .step = constant_step,
+    .equations = "out = y  [Hopsan SignalConstant]",
+};

@@ -1,0 +1,55 @@
+/* signal.multiply — product of two signals (S component).
+ *
+ * Equation (Hopsan SignalMultiply):
+ *   out = in1 * in2
+ * The inputs may stay unconnected (HL_PORT_OPTIONAL); an unconnected input holds
+ * its start value, 1.0 by default (Hopsan's default for this block),
+ * or the value set as its start value in the netlist. Init computes the output from the
+ * inputs' initial values, as Hopsan does.
+ * Check: tests/signal/test_signal.c, test "arithmetic".
+ */
+#include <hoplite/component.h>
+
+#include "signal_types.h"
+
+enum { IN1, IN2, OUT };
+
+static const hl_port_def ports[] = {
+    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "first input"},
+    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "second input"},
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 * in2"},
+};
+
+static const hl_start_def starts[] = {
+    {"in1", "value", 1.0},
+    {"in2", "value", 1.0},
+};
+
+static hl_status multiply_step(hl_comp *c, double t)
+{
+    (void)t;
+    hl_out(c, OUT, hl_in(c, IN1) * hl_in(c, IN2));
+    return HL_OK;
+}
+
+static hl_status multiply_init(hl_comp *c)
+{
+    return multiply_step(c, 0.0);
+}
+
+const hl_type hl_type_signal_multiply = {
+    .name = "signal.multiply",
+    .kind = HL_KIND_S,
+    .summary = "product of two signals: out = in1 * in2",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = NULL,
+    .nparams = 0,
+    .starts = starts,
+    .nstarts = HL_COUNT(starts),
+    .state_size = 0,
+    .init = multiply_init,
+    .step = multiply_step,
+    .equations = "out = in1 * in2;"
+                 " unconnected inputs hold their start value (1.0)  [Hopsan SignalMultiply]",
+};

@@ -1,0 +1,67 @@
+/* signal.sine — a sine wave (S component).
+ *
+ * Equations (Hopsan SignalSineWave), t the time at the end of the step:
+ *   out = 0                                              t <  t_start
+ *   out = y_A * sin(2*pi*f * (t - t_start - y_offset))    t >= t_start
+ * Note Hopsan's meaning of y_offset: a phase offset given as a TIME (s), not a value
+ * offset; a value offset is an signal.add after the block. Init evaluates the same at the
+ * start time (signal_init_time.h), as Hopsan does. All parameters are input variables.
+ * Check: tests/signal/test_signal.c, test "sources".
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "signal_init_time.h"
+#include "signal_types.h"
+
+/* 2*pi; M_PI is not part of ISO C. */
+static const double two_pi = 6.283185307179586476925286766559;
+
+enum { OUT };
+enum { PAR_F, PAR_YA, PAR_YOFFSET, PAR_TSTART };
+
+static const hl_port_def ports[] = {
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "sine wave output"},
+};
+
+static const hl_param_def params[] = {
+    {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
+    {"y_A", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude", NULL},
+    {"y_offset", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+     "phase offset as a time (Hopsan's meaning): out = y_A*sin(2*pi*f*(t - t_start - y_offset))",
+     NULL},
+    {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+     "time the wave starts; out = 0 before", NULL},
+};
+
+static hl_status sine_step(hl_comp *c, double t)
+{
+    const double ts = hl_pin(c, PAR_TSTART);
+    double y = 0.0;
+    if (t >= ts)
+        y = hl_pin(c, PAR_YA) *
+            sin(two_pi * hl_pin(c, PAR_F) * (t - ts - hl_pin(c, PAR_YOFFSET)));
+    hl_out(c, OUT, y);
+    return HL_OK;
+}
+
+static hl_status sine_init(hl_comp *c)
+{
+    return sine_step(c, signal_init_time(c));
+}
+
+const hl_type hl_type_signal_sine = {
+    .name = "signal.sine",
+    .kind = HL_KIND_S,
+    .summary = "sine wave y_A*sin(2*pi*f*(t - t_start - y_offset)) from t_start",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = 0,
+    .init = sine_init,
+    .step = sine_step,
+    .equations = "out = 0 for t < t_start; out = y_A*sin(2*pi*f*(t - t_start - y_offset)) for "
+                 "t >= t_start (y_offset is a time)  [Hopsan SignalSineWave]",
+};

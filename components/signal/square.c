@@ -1,0 +1,70 @@
+/* signal.square — a square wave about y_0 (S component).
+ *
+ * Equations (Hopsan SignalSquareWave), t the time at the end of the step:
+ *   out = y_0                                   t < t_start
+ *   out = y_0 + y_A   if sin(2*pi*f*(t - t_start)) >= 0, else y_0 - y_A   t >= t_start
+ * so the wave starts high at t_start and has period 1/f, half of it high. The sign of the
+ * sine decides, as in Hopsan (at an exact half period sin() rounds to +1e-16 or so and the
+ * output stays high for that step). Init writes y_0, as Hopsan does. All parameters are
+ * input variables (HL_PAR_INPUT).
+ * Check: tests/signal/test_signal.c, test "sources".
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "signal_types.h"
+
+/* 2*pi; M_PI is not part of ISO C. */
+static const double two_pi = 6.283185307179586476925286766559;
+
+enum { OUT };
+enum { PAR_Y0, PAR_YA, PAR_F, PAR_TSTART };
+
+static const hl_port_def ports[] = {
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "square wave output"},
+};
+
+static const hl_param_def params[] = {
+    {"y_0", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    {"y_A", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude about the base value",
+     NULL},
+    {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
+    {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the wave starts", NULL},
+};
+
+static hl_status square_init(hl_comp *c)
+{
+    hl_out(c, OUT, hl_pin(c, PAR_Y0));
+    return HL_OK;
+}
+
+static hl_status square_step(hl_comp *c, double t)
+{
+    const double y0 = hl_pin(c, PAR_Y0), ya = hl_pin(c, PAR_YA);
+    const double ts = hl_pin(c, PAR_TSTART);
+    double y;
+    if (t < ts)
+        y = y0;
+    else if (sin(two_pi * hl_pin(c, PAR_F) * (t - ts)) >= 0.0)
+        y = y0 + ya;
+    else
+        y = y0 - ya;
+    hl_out(c, OUT, y);
+    return HL_OK;
+}
+
+const hl_type hl_type_signal_square = {
+    .name = "signal.square",
+    .kind = HL_KIND_S,
+    .summary = "square wave y_0 +/- y_A of frequency f from t_start",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = 0,
+    .init = square_init,
+    .step = square_step,
+    .equations = "out = y_0 for t < t_start; else y_0 + y_A if sin(2*pi*f*(t - t_start)) >= 0, "
+                 "y_0 - y_A otherwise; init writes y_0  [Hopsan SignalSquareWave]",
+};

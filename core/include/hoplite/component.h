@@ -1,0 +1,212 @@
+/* hoplite — the component contract.
+ *
+ * A component type is a `static const hl_type` table plus three functions. The same table
+ * drives the netlist checks, `hoplite components TYPE`, the docs and the conformance test.
+ * Built-in types and plug-in types use exactly this header and nothing else.
+ *
+ * Life of an instance (all owned by the kernel):
+ *   1. the kernel allocates the instance, zeroes `state` (type->state_size bytes), evaluates
+ *      the parameters into `par` (SI units), resolves every port to node pointers;
+ *   2. it writes start values into the nodes, then calls init() for S, then C, then Q
+ *      components (TLM_NOTES, "Initialise"); init may read start values with hl_start();
+ *   3. every step it calls step(c, t) in the group order S -> C -> Q, with t the time at the
+ *      end of the step (t = t_prev + dt);
+ *   4. finish(), if given, is called once after the run (or after a failed one).
+ * step() must not allocate, print, or touch anything outside its own ports and state:
+ * components of one group run in parallel on several threads.
+ */
+#ifndef HOPLITE_COMPONENT_H
+#define HOPLITE_COMPONENT_H
+
+#include <stddef.h>
+
+#include "node.h"
+#include "status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum hl_kind {
+    HL_KIND_S = 0, /* signal blocks and sensors: run first, in dependency order */
+    HL_KIND_C = 1, /* capacitive: write c and Zc at their power ports */
+    HL_KIND_Q = 2  /* resistive: read c, Zc, write flow and intensity at their power ports */
+} hl_kind;
+
+typedef enum hl_dir {
+    HL_DIR_POWER = 0, /* hydraulic, mechanic or rotational port */
+    HL_DIR_IN = 1,    /* signal input */
+    HL_DIR_OUT = 2    /* signal output (also a logged "output variable": comp.out) */
+} hl_dir;
+
+enum hl_port_flags {
+    /* A power port (or signal input) that may stay unconnected. An unconnected optional
+     * port gets a private node holding its start values; hl_port_n() returns 0 for it. */
+    HL_PORT_OPTIONAL = 1u << 0,
+    /* A power port that takes any number of connections; each gets its own sub-port and
+     * node (a multi-port volume). Needs at least one connection unless OPTIONAL. */
+    HL_PORT_MULTI = 1u << 1,
+    /* A power port that only reads its node (sensors). It does not count as the node's C
+     * or Q port and may join any node; S components' power ports must have this flag. */
+    HL_PORT_READ = 1u << 2,
+    /* A signal input whose value does not reach an output in the same step (unit delay):
+     * it adds no ordering edge, so it breaks an algebraic loop. The block runs before all
+     * other S blocks and therefore reads its input's value from the previous step. */
+    HL_PORT_NO_FEEDTHROUGH = 1u << 3
+};
+
+typedef struct hl_port_def {
+    const char *name;    /* "P1", "PA", "in", "out", ... */
+    hl_domain domain;
+    hl_dir dir;
+    unsigned flags;      /* hl_port_flags */
+    const char *unit;    /* signal ports: SI unit of the value, "" dimensionless; else NULL */
+    const char *summary; /* one line */
+} hl_port_def;
+
+enum hl_param_flags {
+    /* The parameter is also a signal input port of the same name: when that port is
+     * connected, *c->pin[i] follows the signal every step, else it is the parameter value
+     * (Hopsan's "input variable"). Read such parameters through pin[], not par[]. */
+    HL_PAR_INPUT = 1u << 0,
+    /* A text parameter (file name, column name): no unit, no expression; read it with
+     * hl_text(). par[i] is NaN. */
+    HL_PAR_TEXT = 1u << 1,
+    /* An integer-valued parameter (a count, a flag 0/1): must evaluate to a whole number. */
+    HL_PAR_INTEGER = 1u << 2
+};
+
+typedef struct hl_param_def {
+    const char *name;    /* "V", "beta_e", "x_pa" */
+    const char *unit;    /* SI unit in UDUNITS-2 syntax ("m^3", "Pa", "m^3/rev"); "" if none */
+    double def;          /* default, SI */
+    double min, max;     /* allowed range, inclusive, SI; use -HUGE_VAL / HUGE_VAL for none */
+    unsigned flags;      /* hl_param_flags */
+    const char *summary; /* one line */
+    const char *def_text; /* default of a HL_PAR_TEXT parameter, else NULL */
+} hl_param_def;
+
+/* A start value a type sets for one of its ports, replacing the domain default. */
+typedef struct hl_start_def {
+    const char *port;
+    const char *var;
+    double value; /* SI */
+} hl_start_def;
+
+typedef struct hl_comp hl_comp;
+
+typedef hl_status (*hl_init_fn)(hl_comp *c);
+typedef hl_status (*hl_step_fn)(hl_comp *c, double t);
+typedef void (*hl_finish_fn)(hl_comp *c);
+
+typedef struct hl_type {
+    const char *name;    /* "domain.snake_case", unique in a registry */
+    hl_kind kind;
+    const char *summary; /* one line */
+    const hl_port_def *ports;
+    int nports;
+    const hl_param_def *params;
+    int nparams;
+    const hl_start_def *starts; /* optional, nstarts rows */
+    int nstarts;
+    size_t state_size;   /* bytes of per-instance state, zeroed before init */
+    hl_init_fn init;     /* required */
+    hl_step_fn step;     /* required */
+    hl_finish_fn finish; /* optional */
+    const char *equations; /* optional: the equations and their source, for docs/components */
+} hl_type;
+
+/* Count of a static array, for the nports / nparams fields. */
+#define HL_COUNT(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+/* A component instance as the type's functions see it. The kernel owns every field;
+ * components read them and write only through node pointers, state and the helpers below.
+ * The fields are public so that the hot path needs no function calls. */
+struct hl_comp {
+    const hl_type *type;
+    const char *name;     /* full name, "load.cyl" */
+    double dt;            /* time step of the system this component runs in, s */
+    double *par;          /* [nparams] parameter values, SI, evaluated at initialise */
+    const double **pin;   /* [nparams] live value of each parameter: &par[i], or the
+                             connected signal node for HL_PAR_INPUT parameters */
+    double **node;        /* node pointers, one per (sub)port, see hl_port() */
+    const int *port_first; /* [nports + ninputs] index into node[] of the port's first node */
+    const int *port_count; /* [nports + ninputs] connections of the port (0 if unconnected) */
+    void *state;          /* type->state_size bytes */
+    const char *const *text; /* [nparams] values of HL_PAR_TEXT parameters, else NULL */
+    struct hl_comp_priv *priv; /* kernel-private: messages, start values, source location */
+};
+
+/* Node variables of port `port` (index into type->ports), first or only connection. */
+static inline double *hl_port(const hl_comp *c, int port)
+{
+    return c->node[c->port_first[port]];
+}
+/* Node variables of connection k (0-based) of a multi-port. */
+static inline double *hl_port_k(const hl_comp *c, int port, int k)
+{
+    return c->node[c->port_first[port] + k];
+}
+/* Number of connections of a port: 0 (unconnected optional), 1, or n for a multi-port. */
+static inline int hl_port_n(const hl_comp *c, int port)
+{
+    return c->port_count[port];
+}
+/* Current value of a signal input port, or of an unconnected one's start value. */
+static inline double hl_in(const hl_comp *c, int port)
+{
+    return c->node[c->port_first[port]][HL_SIG_VALUE];
+}
+/* Write a signal output port. */
+static inline void hl_out(hl_comp *c, int port, double v)
+{
+    c->node[c->port_first[port]][HL_SIG_VALUE] = v;
+}
+/* Live value of parameter i (follows its signal input when connected). */
+static inline double hl_pin(const hl_comp *c, int i)
+{
+    return *c->pin[i];
+}
+
+/* Whether port `port` is connected (signal inputs included). */
+static inline int hl_connected(const hl_comp *c, int port)
+{
+    return c->port_count[port] > 0;
+}
+
+/* Start value of variable `var` (HL_HYD_P, ...) of port `port`, connection k: the value
+ * set in the netlist, else the type's hl_start_def, else the domain default. SI. */
+double hl_start(const hl_comp *c, int port, int k, int var);
+
+/* Text value of a HL_PAR_TEXT parameter (never NULL; "" if unset). */
+const char *hl_text(const hl_comp *c, int param);
+
+/* The netlist file a relative path in a parameter is relative to (the file that defined
+ * the component), or NULL when built without a file. */
+const char *hl_comp_source_file(const hl_comp *c);
+
+/* Report a failure from init/step/finish: records a message naming the component, the
+ * variable (may be NULL) and the time, and returns s. Thread-safe; may allocate (the
+ * run stops after it, so the no-allocation rule of step() does not apply to it). */
+hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 4, 5)))
+#endif
+    ;
+
+/* Record a warning from init (not from step()). */
+void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+
+/* Index of a port / parameter by name in a type table, or -1. For init() code that wants
+ * names rather than enum indices, and for the kernel. */
+int hl_type_port_index(const hl_type *t, const char *name);
+int hl_type_param_index(const hl_type *t, const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,245 @@
+/* hoplite — models: definition, construction, initialise, run, results.
+ *
+ * A model has two layers:
+ *   - the DEFINITION: a tree of systems (the model, its subsystems) holding components,
+ *     parameters, start values, ports, connections and log requests as the netlist wrote
+ *     them (strings, with their file:line). Readers build it with the hl_def_* functions;
+ *     the netlist writer walks it; overrides (--set) patch it. It is plain data, readable
+ *     through the structs below.
+ *   - the COMPILED model: made by hl_model_init() from the definition. Parameters are
+ *     evaluated (units, expressions), nodes made and checked (one C and one Q port per power
+ *     node), signal blocks sorted, buffers sized. hl_model_run() then steps it.
+ * Ownership: hl_model_create() -> hl_model_destroy() frees everything, definition and
+ * compiled state; strings passed in are copied. The registry and the diag list must outlive
+ * the model.
+ */
+#ifndef HOPLITE_MODEL_H
+#define HOPLITE_MODEL_H
+
+#include <stddef.h>
+
+#include "component.h"
+#include "registry.h"
+#include "status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------- definition tree ---- */
+/* Every string in the tree is malloc'd and owned by the model (free()d by destroy); a
+ * reader may set the plain fields it documents (sub->source, sub->step) directly. */
+
+/* Source location of a definition item. file is the netlist that wrote it (owned). */
+typedef struct hl_loc {
+    char *file;
+    int line;
+} hl_loc;
+
+typedef struct hl_def_param {
+    char *name;  /* parameter name ("x_pa"), or a subsystem parameter's name */
+    char *value; /* as written: "-0.05 mm", "p_sys", "pi*d^2/4" */
+    hl_loc loc;
+} hl_def_param;
+
+typedef struct hl_def_start {
+    char *port;  /* "P1" */
+    char *var;   /* "p" */
+    char *value; /* as written, "1 bar" */
+    hl_loc loc;
+} hl_def_start;
+
+typedef struct hl_def_system hl_def_system;
+
+/* A component, or a subsystem (type == NULL, sub != NULL), in load order. */
+typedef struct hl_def_comp {
+    char *type;          /* "hydraulic.volume"; NULL for a subsystem */
+    char *name;          /* local name, unique within its system */
+    hl_def_param *params; /* <param> values set on this element */
+    size_t nparams;
+    hl_def_start *starts;
+    size_t nstarts;
+    int has_xy;
+    double x, y;         /* layout hints */
+    hl_def_system *sub;  /* the subsystem, when this item is one */
+    hl_loc loc;
+} hl_def_comp;
+
+typedef struct hl_def_connect {
+    char *from, *to; /* "comp.port" or, inside a subsystem, a bare boundary port name */
+    hl_loc loc;
+} hl_def_connect;
+
+typedef struct hl_def_port {
+    char *name; /* boundary port of a subsystem */
+    int has_xy;
+    double x, y;
+    hl_loc loc;
+} hl_def_port;
+
+struct hl_def_system {
+    char *name;            /* model name, or the subsystem's local name */
+    char *file_ref;        /* subsystem read from this file (as written), NULL when inline */
+    char *source;          /* file this system's content came from, NULL if built in code */
+    double step;           /* 0: inherit the parent's step; else must divide it */
+    hl_def_param *params;  /* <parameters>: name = value, evaluated in order of need */
+    size_t nparams;
+    hl_def_comp *comps;
+    size_t ncomps;
+    hl_def_connect *connects;
+    size_t nconnects;
+    hl_def_port *ports;
+    size_t nports;
+    hl_loc loc;
+};
+
+typedef struct hl_def_log {
+    char *var; /* full variable name */
+    hl_loc loc;
+} hl_def_log;
+
+typedef struct hl_def_plugin {
+    char *path; /* as written */
+    hl_loc loc;
+} hl_def_plugin;
+
+/* Simulation settings. samples = number of log points (first and last included). */
+typedef struct hl_sim_settings {
+    double start, stop, step; /* s */
+    long samples;
+    double log_start;         /* s; log from here (default: start) */
+    int has_log_start;
+} hl_sim_settings;
+
+typedef struct hl_model hl_model;
+
+/* Create an empty model named `name`; messages go to d (owned by the caller). */
+hl_model *hl_model_create(const hl_registry *reg, const char *name, hl_diag *d);
+void hl_model_destroy(hl_model *m);
+
+const hl_registry *hl_model_registry(const hl_model *m);
+hl_diag *hl_model_diag(const hl_model *m);
+const char *hl_model_name(const hl_model *m);
+/* The root system of the definition (the model itself). */
+hl_def_system *hl_model_root(hl_model *m);
+const hl_def_system *hl_model_root_c(const hl_model *m);
+
+/* Settings (definition level, also written back). Defaults: 0..1 s, step 1e-3, 1024. */
+hl_sim_settings *hl_model_settings(hl_model *m);
+/* Source file of the model (for messages and relative paths), may be NULL. */
+void hl_model_set_source(hl_model *m, const char *file);
+const char *hl_model_source(const hl_model *m);
+
+/* Building. Each call checks what it can at once (names, known types, duplicate names,
+ * known parameters and ports) and records a message with `loc` on failure. */
+hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, const char *value,
+                           hl_where loc);
+hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
+                               const char *name, hl_where loc, hl_def_comp **out);
+/* Adds a subsystem item (type NULL) with an empty system; *out is the item, (*out)->sub the
+ * system to fill (a reader sets sub->source, sub->step and fills it). */
+hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *name,
+                               const char *file_ref, hl_where loc, hl_def_comp **out);
+/* Set a parameter on a component (the name is checked against the type at once), or a
+ * parameter override on a subsystem item (checked at init, when the subsystem's parameters
+ * are known). Setting the same name twice replaces the value. */
+hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const char *value,
+                           hl_where loc);
+hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
+                           const char *value, hl_where loc);
+void hl_def_set_xy(hl_def_comp *c, double x, double y);
+hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
+                          hl_def_port **out);
+/* Connections and log requests are checked at init (names resolve then); their loc is what
+ * the messages point at. */
+hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, const char *to,
+                         hl_where loc);
+hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc);
+hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc);
+
+size_t hl_model_nlogdefs(const hl_model *m);
+const hl_def_log *hl_model_logdef(const hl_model *m, size_t i);
+size_t hl_model_nplugins(const hl_model *m);
+const hl_def_plugin *hl_model_plugin(const hl_model *m, size_t i);
+/* Replace the log list (the CLI's --log). */
+void hl_model_clear_logs(hl_model *m);
+
+/* The item of a system by local name, or NULL. */
+hl_def_comp *hl_def_find(const hl_def_system *s, const char *name);
+
+/* Override a parameter by full name: "valve.x_pa", "p_sys", "load.m_load",
+ * "load.cyl.A_1". `loc` says where the override came from ("--set", a batch plan).
+ * Unknown names are errors (with a suggestion). */
+hl_status hl_model_override(hl_model *m, const char *fullname, const char *value,
+                            hl_where loc);
+/* Parse "NAME=VALUE" and apply it with hl_model_override. */
+hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc);
+
+/* --------------------------------------------------------------- init and running ---- */
+
+typedef struct hl_run_opts {
+    int threads;       /* requested threads (1 = serial). The kernel may use fewer for a
+                          small model, and says so in a message; 0 = the number of cores */
+    int exact_threads; /* nonzero: use exactly `threads`, even for small models (tests) */
+    size_t max_log_bytes; /* results buffer limit; 0 = default (1 GiB) */
+    int check_every;   /* check node values for NaN/Inf every N steps (1 = every step,
+                          the default when 0) */
+} hl_run_opts;
+
+hl_run_opts hl_run_opts_default(void);
+
+/* Compile the definition: evaluate parameters, build and check nodes, sort, size the
+ * buffers, apply start values, and initialise S, C, Q. On failure every problem found is in
+ * the diag list and the model stays a definition (init may be called again after fixes). */
+hl_status hl_model_init(hl_model *m, const hl_run_opts *opts);
+
+/* Check only: everything hl_model_init checks, without keeping the compiled model. */
+hl_status hl_model_check(hl_model *m);
+
+/* Run from the current time to stop. Returns HL_OK, or the failure (the samples logged up to
+ * it are kept and hl_model_complete() is 0). */
+hl_status hl_model_run(hl_model *m);
+/* Run n steps (or fewer at stop); for tests and benchmarks. */
+hl_status hl_model_step(hl_model *m, long n);
+/* Call finish() of every component and stop worker threads (also done by destroy). */
+void hl_model_finish(hl_model *m);
+
+/* ------------------------------------------------------------------------ results ---- */
+
+long hl_model_steps_total(const hl_model *m);  /* steps of the whole run */
+long hl_model_steps_done(const hl_model *m);
+double hl_model_time(const hl_model *m);       /* current time, s */
+int hl_model_threads_used(const hl_model *m);
+int hl_model_complete(const hl_model *m);      /* 1 after a run to stop without failure */
+double hl_model_wall_seconds(const hl_model *m);
+size_t hl_model_ncomponents(const hl_model *m); /* compiled components, subsystems' included */
+
+size_t hl_results_nsamples(const hl_model *m);  /* samples logged so far */
+size_t hl_results_nslots(const hl_model *m);    /* samples the run will log */
+const double *hl_results_time(const hl_model *m);
+size_t hl_results_nvars(const hl_model *m);
+const char *hl_results_name(const hl_model *m, size_t i); /* full name "valve.PA.p" */
+const char *hl_results_unit(const hl_model *m, size_t i); /* SI unit, "" for none */
+const double *hl_results_values(const hl_model *m, size_t i); /* nsamples values */
+/* Index of a logged variable by full name, or -1. */
+long hl_results_find(const hl_model *m, const char *name);
+
+/* Evaluated parameters of the compiled model, by full name ("valve.x_pa"), SI. */
+size_t hl_model_nparams(const hl_model *m);
+const char *hl_model_param_name(const hl_model *m, size_t i);
+double hl_model_param_value(const hl_model *m, size_t i);
+const char *hl_model_param_unit(const hl_model *m, size_t i);
+const char *hl_model_param_text(const hl_model *m, size_t i); /* text params, else NULL */
+
+/* Every variable that can be logged, by full name (after init): for --log checks and docs. */
+size_t hl_model_nvariables(const hl_model *m);
+const char *hl_model_variable_name(const hl_model *m, size_t i);
+
+/* A hash of all logged results (FNV-1a over the bytes of time and values): for
+ * determinism checks. */
+unsigned long long hl_results_hash(const hl_model *m);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,86 @@
+/* hoplite — services the kernel offers to component functions (component.h). */
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+#include "internal.h"
+
+double hl_start(const hl_comp *c, int port, int k, int var)
+{
+    const struct hl_comp_priv *p = c->priv;
+    int slot = c->port_first[port] + k;
+    if (slot < 0 || slot >= p->nslots || var < 0 || var >= HL_MAX_VARS)
+        return NAN;
+    return p->start[(size_t)slot * HL_MAX_VARS + (size_t)var];
+}
+
+const char *hl_text(const hl_comp *c, int param)
+{
+    if (param < 0 || param >= c->type->nparams || !c->text || !c->text[param])
+        return "";
+    return c->text[param];
+}
+
+const char *hl_comp_source_file(const hl_comp *c)
+{
+    const hl_def_comp *d = c->priv->def;
+    return d ? d->loc.file : NULL;
+}
+
+static hl_where comp_where(const hl_comp *c, const char *variable)
+{
+    hl_where w = hl_where_none();
+    const hl_def_comp *d = c->priv->def;
+    if (d) {
+        w.file = d->loc.file;
+        w.line = d->loc.line;
+    }
+    w.component = c->name;
+    w.variable = variable;
+    const hl_model *m = c->priv->model;
+    w.time = m->stepping ? c->priv->sys->t : NAN;
+    return w;
+}
+
+hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char *fmt, ...)
+{
+    hl_model *m = c->priv->model;
+    va_list ap;
+    va_start(ap, fmt);
+    if (m->fail_lock_ok)
+        pthread_mutex_lock(&m->fail_lock);
+    hl_diag_addv_internal(m->diag, s, HL_LEVEL_ERROR, comp_where(c, variable), fmt, ap);
+    if (m->fail_lock_ok)
+        pthread_mutex_unlock(&m->fail_lock);
+    va_end(ap);
+    return s;
+}
+
+void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
+{
+    hl_model *m = c->priv->model;
+    va_list ap;
+    va_start(ap, fmt);
+    if (m->fail_lock_ok)
+        pthread_mutex_lock(&m->fail_lock);
+    hl_diag_addv_internal(m->diag, HL_OK, HL_LEVEL_WARNING, comp_where(c, variable), fmt, ap);
+    if (m->fail_lock_ok)
+        pthread_mutex_unlock(&m->fail_lock);
+    va_end(ap);
+}
+
+int hl_type_port_index(const hl_type *t, const char *name)
+{
+    for (int i = 0; i < t->nports; i++)
+        if (strcmp(t->ports[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+int hl_type_param_index(const hl_type *t, const char *name)
+{
+    for (int i = 0; i < t->nparams; i++)
+        if (strcmp(t->params[i].name, name) == 0)
+            return i;
+    return -1;
+}

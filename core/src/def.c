@@ -1,0 +1,577 @@
+/* hoplite — the model definition tree (model.h, "definition tree"). */
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+/* Grow an array held as (ptr, n) without a capacity field: capacity is the next power of
+ * two >= n (at least 4), so growth happens when n is 0 or a power of two. */
+static int grow_pow2(void *arrp, size_t n, size_t es)
+{
+    if (n >= 4 && (n & (n - 1)) != 0)
+        return 1;
+    void **arr = arrp;
+    size_t cap = n < 4 ? 4 : 2 * n;
+    if (n > 0 && n < 4)
+        return 1;
+    void *p = hl_realloc(*arr, cap * es);
+    if (!p)
+        return 0;
+    *arr = p;
+    return 1;
+}
+
+void hl_loc_set(hl_loc *l, hl_where w)
+{
+    l->file = w.file ? hl_strdup(w.file) : NULL;
+    l->line = w.line;
+}
+
+static hl_where loc_where(const hl_loc *l)
+{
+    return hl_where_file(l->file, l->line);
+}
+
+static int valid_name(const char *s)
+{
+    if (!s || !(isalpha((unsigned char)*s) || *s == '_'))
+        return 0;
+    for (const char *p = s; *p; p++)
+        if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-'))
+            return 0;
+    return 1;
+}
+
+static void param_free(hl_def_param *p)
+{
+    free(p->name);
+    free(p->value);
+    free(p->loc.file);
+}
+
+static void comp_free(hl_def_comp *c)
+{
+    free(c->type);
+    free(c->name);
+    for (size_t i = 0; i < c->nparams; i++)
+        param_free(&c->params[i]);
+    free(c->params);
+    for (size_t i = 0; i < c->nstarts; i++) {
+        free(c->starts[i].port);
+        free(c->starts[i].var);
+        free(c->starts[i].value);
+        free(c->starts[i].loc.file);
+    }
+    free(c->starts);
+    if (c->sub)
+        hl_def_system_free(c->sub);
+    free(c->loc.file);
+}
+
+void hl_def_system_free(hl_def_system *s)
+{
+    if (!s)
+        return;
+    free(s->name);
+    free(s->file_ref);
+    free(s->source);
+    for (size_t i = 0; i < s->nparams; i++)
+        param_free(&s->params[i]);
+    free(s->params);
+    for (size_t i = 0; i < s->ncomps; i++)
+        comp_free(&s->comps[i]);
+    free(s->comps);
+    for (size_t i = 0; i < s->nconnects; i++) {
+        free(s->connects[i].from);
+        free(s->connects[i].to);
+        free(s->connects[i].loc.file);
+    }
+    free(s->connects);
+    for (size_t i = 0; i < s->nports; i++) {
+        free(s->ports[i].name);
+        free(s->ports[i].loc.file);
+    }
+    free(s->ports);
+    free(s->loc.file);
+    free(s);
+}
+
+hl_model *hl_model_create(const hl_registry *reg, const char *name, hl_diag *d)
+{
+    hl_model *m = hl_calloc(1, sizeof *m);
+    if (!m)
+        return NULL;
+    m->reg = reg;
+    m->diag = d;
+    m->name = hl_strdup(name ? name : "model");
+    m->root = hl_calloc(1, sizeof *m->root);
+    if (!m->name || !m->root) {
+        hl_model_destroy(m);
+        return NULL;
+    }
+    m->root->name = hl_strdup(m->name);
+    m->set.start = 0.0;
+    m->set.stop = 1.0;
+    m->set.step = 1e-3;
+    m->set.samples = 1024;
+    m->set.log_start = 0.0;
+    m->fail_lock_ok = pthread_mutex_init(&m->fail_lock, NULL) == 0;
+    return m;
+}
+
+void hl_model_destroy(hl_model *m)
+{
+    if (!m)
+        return;
+    hl_model_finish(m);
+    hl_model_free_compiled(m);
+    free(m->name);
+    free(m->source);
+    hl_def_system_free(m->root);
+    for (size_t i = 0; i < m->nlogs; i++) {
+        free(m->logs[i].var);
+        free(m->logs[i].loc.file);
+    }
+    free(m->logs);
+    for (size_t i = 0; i < m->nplugins; i++) {
+        free(m->plugins[i].path);
+        free(m->plugins[i].loc.file);
+    }
+    free(m->plugins);
+    hl_map_free(&m->defnames);
+    if (m->fail_lock_ok)
+        pthread_mutex_destroy(&m->fail_lock);
+    free(m);
+}
+
+const hl_registry *hl_model_registry(const hl_model *m) { return m->reg; }
+hl_diag *hl_model_diag(const hl_model *m) { return m->diag; }
+const char *hl_model_name(const hl_model *m) { return m->name; }
+hl_def_system *hl_model_root(hl_model *m) { return m->root; }
+const hl_def_system *hl_model_root_c(const hl_model *m) { return m->root; }
+hl_sim_settings *hl_model_settings(hl_model *m) { return &m->set; }
+const char *hl_model_source(const hl_model *m) { return m->source; }
+
+void hl_model_set_source(hl_model *m, const char *file)
+{
+    free(m->source);
+    m->source = file ? hl_strdup(file) : NULL;
+    free(m->root->source);
+    m->root->source = file ? hl_strdup(file) : NULL;
+}
+
+static hl_status check_state(hl_model *m, hl_where loc)
+{
+    if (m->compiled)
+        return hl_diag_error(m->diag, HL_ERR_STATE, loc,
+                             "the model is already initialised; change the definition before "
+                             "hl_model_init");
+    return HL_OK;
+}
+
+hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, const char *value,
+                           hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (!valid_name(name) || strchr(name, '-'))
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc,
+                             "invalid parameter name '%s' (letters, digits and '_', not "
+                             "starting with a digit)",
+                             name ? name : "");
+    for (size_t i = 0; i < s->nparams; i++)
+        if (strcmp(s->params[i].name, name) == 0)
+            return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc,
+                                 "parameter '%s' is already defined at %s:%d", name,
+                                 s->params[i].loc.file ? s->params[i].loc.file : "?",
+                                 s->params[i].loc.line);
+    if (!grow_pow2(&s->params, s->nparams, sizeof *s->params))
+        return HL_ERR_NOMEM;
+    hl_def_param *p = &s->params[s->nparams];
+    memset(p, 0, sizeof *p);
+    p->name = hl_strdup(name);
+    p->value = hl_strdup(value ? value : "");
+    hl_loc_set(&p->loc, loc);
+    s->nparams++;
+    return p->name && p->value ? HL_OK : HL_ERR_NOMEM;
+}
+
+static hl_status add_item(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
+                          hl_def_comp **out)
+{
+    if (!valid_name(name))
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc,
+                             "invalid component name '%s' (letters, digits, '_' and '-', "
+                             "starting with a letter or '_')",
+                             name ? name : "");
+    char key[512];
+    snprintf(key, sizeof key, "%p/%s", (void *)s, name);
+    size_t prev;
+    if (hl_map_get(&m->defnames, key, &prev)) {
+        const hl_def_comp *o = &s->comps[prev];
+        return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc,
+                             "duplicate name '%s' (first defined at %s:%d)", name,
+                             o->loc.file ? o->loc.file : "?", o->loc.line);
+    }
+    if (!grow_pow2(&s->comps, s->ncomps, sizeof *s->comps))
+        return HL_ERR_NOMEM;
+    if (hl_map_put(&m->defnames, key, s->ncomps) < 0)
+        return HL_ERR_NOMEM;
+    hl_def_comp *c = &s->comps[s->ncomps++];
+    memset(c, 0, sizeof *c);
+    c->name = hl_strdup(name);
+    hl_loc_set(&c->loc, loc);
+    *out = c;
+    return c->name ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
+                               const char *name, hl_where loc, hl_def_comp **out)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (out)
+        *out = NULL;
+    const hl_type *t = type ? hl_registry_find(m->reg, type) : NULL;
+    if (!t) {
+        const char *sug = type ? hl_registry_suggest(m->reg, type) : NULL;
+        hl_where w = loc;
+        w.component = name;
+        return hl_diag_error(m->diag, HL_ERR_UNKNOWN_TYPE, w,
+                             "unknown component type '%s'%s%s%s (hoplite components lists "
+                             "the library)",
+                             type ? type : "", sug ? "; did you mean '" : "", sug ? sug : "",
+                             sug ? "'?" : "");
+    }
+    hl_def_comp *c;
+    st = add_item(m, s, name, loc, &c);
+    if (st != HL_OK)
+        return st;
+    c->type = hl_strdup(type);
+    if (out)
+        *out = c;
+    return c->type ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *name,
+                               const char *file_ref, hl_where loc, hl_def_comp **out)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (out)
+        *out = NULL;
+    hl_def_comp *c;
+    st = add_item(m, parent, name, loc, &c);
+    if (st != HL_OK)
+        return st;
+    c->sub = hl_calloc(1, sizeof *c->sub);
+    if (!c->sub)
+        return HL_ERR_NOMEM;
+    c->sub->name = hl_strdup(name);
+    c->sub->file_ref = file_ref ? hl_strdup(file_ref) : NULL;
+    hl_loc_set(&c->sub->loc, loc);
+    if (out)
+        *out = c;
+    return HL_OK;
+}
+
+hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const char *value,
+                           hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    hl_where w = loc;
+    w.component = c->name;
+    if (c->type) {
+        const hl_type *t = hl_registry_find(m->reg, c->type);
+        if (t && hl_type_param_index(t, name) < 0) {
+            char list[1024] = "";
+            size_t k = 0;
+            const char *names[256];
+            int nn = t->nparams < 256 ? t->nparams : 256;
+            for (int i = 0; i < t->nparams && k < sizeof list; i++) {
+                k += (size_t)snprintf(list + k, sizeof list - k, "%s%s", i ? ", " : "",
+                                      t->params[i].name);
+                if (i < nn)
+                    names[i] = t->params[i].name;
+            }
+            extern const char *hl_suggest_among(const char *, const char *const *, size_t);
+            const char *sug = hl_suggest_among(name, names, (size_t)nn);
+            w.variable = name;
+            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                 "%s has no parameter '%s'%s%s%s; its parameters are: %s",
+                                 c->type, name, sug ? " (did you mean '" : "", sug ? sug : "",
+                                 sug ? "'?)" : "", t->nparams ? list : "(none)");
+        }
+    }
+    for (size_t i = 0; i < c->nparams; i++) {
+        if (strcmp(c->params[i].name, name) == 0) {
+            char *v = hl_strdup(value ? value : "");
+            if (!v)
+                return HL_ERR_NOMEM;
+            free(c->params[i].value);
+            c->params[i].value = v;
+            free(c->params[i].loc.file);
+            hl_loc_set(&c->params[i].loc, loc);
+            return HL_OK;
+        }
+    }
+    if (!grow_pow2(&c->params, c->nparams, sizeof *c->params))
+        return HL_ERR_NOMEM;
+    hl_def_param *p = &c->params[c->nparams++];
+    memset(p, 0, sizeof *p);
+    p->name = hl_strdup(name);
+    p->value = hl_strdup(value ? value : "");
+    hl_loc_set(&p->loc, loc);
+    return p->name && p->value ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
+                           const char *value, hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    hl_where w = loc;
+    w.component = c->name;
+    if (!c->type)
+        return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                             "start values are set on components, not on subsystem '%s'",
+                             c->name);
+    const hl_type *t = hl_registry_find(m->reg, c->type);
+    int pi = t ? hl_type_port_index(t, port) : -1;
+    if (pi < 0)
+        return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w, "%s has no port '%s'", c->type,
+                             port);
+    if (hl_domain_var_index(t->ports[pi].domain, var) < 0) {
+        const hl_domain_info *di = hl_domain_get(t->ports[pi].domain);
+        char list[256] = "";
+        size_t k = 0;
+        for (int i = 0; i < di->nvars && k < sizeof list; i++)
+            k += (size_t)snprintf(list + k, sizeof list - k, "%s%s", i ? ", " : "",
+                                  di->vars[i].name);
+        return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                             "port '%s' (%s) has no variable '%s'; its variables are: %s",
+                             port, di->name, var, list);
+    }
+    for (size_t i = 0; i < c->nstarts; i++) {
+        if (strcmp(c->starts[i].port, port) == 0 && strcmp(c->starts[i].var, var) == 0) {
+            char *v = hl_strdup(value ? value : "");
+            if (!v)
+                return HL_ERR_NOMEM;
+            free(c->starts[i].value);
+            c->starts[i].value = v;
+            return HL_OK;
+        }
+    }
+    if (!grow_pow2(&c->starts, c->nstarts, sizeof *c->starts))
+        return HL_ERR_NOMEM;
+    hl_def_start *s = &c->starts[c->nstarts++];
+    memset(s, 0, sizeof *s);
+    s->port = hl_strdup(port);
+    s->var = hl_strdup(var);
+    s->value = hl_strdup(value ? value : "");
+    hl_loc_set(&s->loc, loc);
+    return s->port && s->var && s->value ? HL_OK : HL_ERR_NOMEM;
+}
+
+void hl_def_set_xy(hl_def_comp *c, double x, double y)
+{
+    c->has_xy = 1;
+    c->x = x;
+    c->y = y;
+}
+
+hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
+                          hl_def_port **out)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (out)
+        *out = NULL;
+    if (!valid_name(name) || strchr(name, '-'))
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "invalid port name '%s'",
+                             name ? name : "");
+    for (size_t i = 0; i < s->nports; i++)
+        if (strcmp(s->ports[i].name, name) == 0)
+            return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc, "duplicate port '%s'", name);
+    if (!grow_pow2(&s->ports, s->nports, sizeof *s->ports))
+        return HL_ERR_NOMEM;
+    hl_def_port *p = &s->ports[s->nports++];
+    memset(p, 0, sizeof *p);
+    p->name = hl_strdup(name);
+    hl_loc_set(&p->loc, loc);
+    if (out)
+        *out = p;
+    return p->name ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, const char *to,
+                         hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (!from || !to || !*from || !*to)
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "a connection needs 'from' and 'to'");
+    if (!grow_pow2(&s->connects, s->nconnects, sizeof *s->connects))
+        return HL_ERR_NOMEM;
+    hl_def_connect *c = &s->connects[s->nconnects++];
+    memset(c, 0, sizeof *c);
+    c->from = hl_strdup(from);
+    c->to = hl_strdup(to);
+    hl_loc_set(&c->loc, loc);
+    return c->from && c->to ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (!var || !*var)
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "empty log variable name");
+    if (!hl_grow(&m->logs, &m->caplogs, m->nlogs, sizeof *m->logs))
+        return HL_ERR_NOMEM;
+    hl_def_log *l = &m->logs[m->nlogs++];
+    l->var = hl_strdup(var);
+    hl_loc_set(&l->loc, loc);
+    return l->var ? HL_OK : HL_ERR_NOMEM;
+}
+
+hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc)
+{
+    if (!path || !*path)
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "empty plug-in path");
+    if (!hl_grow(&m->plugins, &m->capplugins, m->nplugins, sizeof *m->plugins))
+        return HL_ERR_NOMEM;
+    hl_def_plugin *p = &m->plugins[m->nplugins++];
+    p->path = hl_strdup(path);
+    hl_loc_set(&p->loc, loc);
+    return p->path ? HL_OK : HL_ERR_NOMEM;
+}
+
+size_t hl_model_nlogdefs(const hl_model *m) { return m->nlogs; }
+const hl_def_log *hl_model_logdef(const hl_model *m, size_t i)
+{
+    return i < m->nlogs ? &m->logs[i] : NULL;
+}
+size_t hl_model_nplugins(const hl_model *m) { return m->nplugins; }
+const hl_def_plugin *hl_model_plugin(const hl_model *m, size_t i)
+{
+    return i < m->nplugins ? &m->plugins[i] : NULL;
+}
+
+void hl_model_clear_logs(hl_model *m)
+{
+    for (size_t i = 0; i < m->nlogs; i++) {
+        free(m->logs[i].var);
+        free(m->logs[i].loc.file);
+    }
+    m->nlogs = 0;
+}
+
+hl_def_comp *hl_def_find(const hl_def_system *s, const char *name)
+{
+    for (size_t i = 0; i < s->ncomps; i++)
+        if (strcmp(s->comps[i].name, name) == 0)
+            return &s->comps[i];
+    return NULL;
+}
+
+hl_status hl_model_override(hl_model *m, const char *fullname, const char *value,
+                            hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    hl_where w = loc;
+    w.variable = fullname;
+    /* walk "a.b.c.param": a, b are subsystem items, c a component or subsystem, param last */
+    hl_def_system *s = m->root;
+    const char *p = fullname;
+    for (;;) {
+        const char *dot = strchr(p, '.');
+        if (!dot) {
+            /* p is a parameter of system s */
+            for (size_t i = 0; i < s->nparams; i++) {
+                if (strcmp(s->params[i].name, p) == 0) {
+                    char *v = hl_strdup(value);
+                    if (!v)
+                        return HL_ERR_NOMEM;
+                    free(s->params[i].value);
+                    s->params[i].value = v;
+                    return HL_OK;
+                }
+            }
+            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                 "no parameter '%s' in %s%s (give a model parameter, or "
+                                 "component.parameter)",
+                                 p, s == m->root ? "the model" : "subsystem ",
+                                 s == m->root ? "" : s->name);
+        }
+        char head[256];
+        size_t n = (size_t)(dot - p);
+        if (n >= sizeof head)
+            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w, "name too long");
+        memcpy(head, p, n);
+        head[n] = '\0';
+        hl_def_comp *c = hl_def_find(s, head);
+        if (!c)
+            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                 "no component or subsystem '%s'%s%s", head,
+                                 s == m->root ? "" : " in subsystem ",
+                                 s == m->root ? "" : s->name);
+        const char *rest = dot + 1;
+        if (c->sub && strchr(rest, '.')) {
+            s = c->sub;
+            p = rest;
+            continue;
+        }
+        if (c->sub) {
+            /* a subsystem parameter: an override on the item, checked at init */
+            int known = 0;
+            for (size_t i = 0; i < c->sub->nparams; i++)
+                known |= strcmp(c->sub->params[i].name, rest) == 0;
+            if (!known)
+                return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                     "subsystem '%s' has no parameter '%s'", c->name, rest);
+        }
+        return hl_def_set_param(m, c, rest, value, loc);
+    }
+}
+
+hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc)
+{
+    const char *eq = strchr(arg, '=');
+    if (!eq || eq == arg)
+        return hl_diag_error(m->diag, HL_ERR_USAGE, loc,
+                             "'%s' is not of the form NAME=VALUE", arg);
+    char name[512];
+    size_t n = (size_t)(eq - arg);
+    if (n >= sizeof name)
+        return hl_diag_error(m->diag, HL_ERR_USAGE, loc, "name too long in '%s'", arg);
+    memcpy(name, arg, n);
+    while (n && name[n - 1] == ' ')
+        n--;
+    name[n] = '\0';
+    const char *v = eq + 1;
+    while (*v == ' ')
+        v++;
+    return hl_model_override(m, name, v, loc);
+}
+
+/* used by compile.c for messages */
+hl_where hl_loc_where(const hl_loc *l);
+hl_where hl_loc_where(const hl_loc *l)
+{
+    return loc_where(l);
+}

@@ -1,0 +1,209 @@
+/* hoplite — kernel-private declarations. Nothing outside core/src includes this. */
+#ifndef HOPLITE_INTERNAL_H
+#define HOPLITE_INTERNAL_H
+
+#include <pthread.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include <hoplite/hoplite.h>
+
+#include "map.h"
+
+/* ------------------------------------------------------------------ memory ------------ */
+/* All kernel allocation goes through these (one place for a fault-injection hook). */
+void *hl_malloc(size_t n);
+void *hl_calloc(size_t n, size_t size);
+void *hl_realloc(void *p, size_t n);
+char *hl_strdup(const char *s);
+char *hl_strndup(const char *s, size_t n);
+char *hl_asprintf(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+char *hl_vasprintf(const char *fmt, va_list ap);
+
+/* Grow *arr (element size es) so that it holds at least n+1 elements; 0 on failure. */
+int hl_grow(void *arrp, size_t *cap, size_t n, size_t es);
+
+hl_status hl_diag_addv_internal(hl_diag *d, hl_status s, hl_level lvl, hl_where w,
+                                const char *fmt, va_list ap);
+
+/* ------------------------------------------------------------------ units ------------- */
+typedef struct hl_units hl_units;
+hl_units *hl_units_create(hl_diag *d);
+void hl_units_destroy(hl_units *u);
+const hl_units *hl_registry_units(const hl_registry *r);
+
+/* A dimension: an SI-coherent udunits unit, or "wildcard" (a plain number: takes the
+ * dimension its context wants). Owned by whoever holds it; free with hl_dim_free. */
+typedef struct hl_dim hl_dim;
+hl_dim *hl_dim_wild(void);
+hl_dim *hl_dim_copy(const hl_units *u, const hl_dim *a);
+void hl_dim_free(hl_dim *d);
+int hl_dim_is_wild(const hl_dim *d);
+/* Parse a unit string; *scale_to_si converts a value in it to its SI-coherent unit
+ * (offset units such as degC handled through value conversion: use hl_units_to_si). */
+hl_status hl_units_parse(const hl_units *u, const char *unit, hl_dim **dim);
+/* value in `unit` -> SI value and its dimension. */
+hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, double *si,
+                         hl_dim **dim);
+/* Convert an SI value of dimension `dim` to the unit `declared` ("" dimensionless). Fails
+ * (HL_ERR_UNIT) when the dimensions differ; a wildcard dim passes value unchanged. */
+hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
+                           const char *declared, double *out);
+/* Arithmetic on dimensions (results newly allocated; NULL on mismatch for add). */
+hl_dim *hl_dim_mul(const hl_units *u, const hl_dim *a, const hl_dim *b);
+hl_dim *hl_dim_div(const hl_units *u, const hl_dim *a, const hl_dim *b);
+hl_dim *hl_dim_pow(const hl_units *u, const hl_dim *a, int power);
+hl_dim *hl_dim_root(const hl_units *u, const hl_dim *a, int root);
+/* For + and -: the common dimension (wildcards adopt the other), NULL if incompatible. */
+hl_dim *hl_dim_add(const hl_units *u, const hl_dim *a, const hl_dim *b);
+/* Whether dimensionless (or wildcard). */
+int hl_dim_is_one(const hl_units *u, const hl_dim *a);
+/* Format a dimension for messages into buf. */
+void hl_dim_format(const hl_units *u, const hl_dim *a, char *buf, size_t n);
+int hl_units_valid(const hl_units *u, const char *unit);
+
+/* ------------------------------------------------------------------ expressions ------- */
+/* Name lookup for expressions: returns HL_OK and sets *v and *dim (owned by the callee's
+ * caller: the lookup returns a new dim), HL_ERR_UNKNOWN_NAME, or another error. */
+typedef hl_status (*hl_expr_lookup)(void *ctx, const char *name, double *v, hl_dim **dim);
+
+/* Evaluate "expr [unit]". *dim is a new dimension. The message (if any) goes to d at w. */
+hl_status hl_expr_eval(const hl_units *u, const char *text, hl_expr_lookup lookup, void *ctx,
+                       double *v, hl_dim **dim, hl_diag *d, hl_where w);
+
+/* ------------------------------------------------------------------ model ------------- */
+enum { HL_MAX_VARS = 6 };
+
+typedef struct hl_sys hl_sys;
+
+struct hl_comp_priv {
+    hl_model *model;
+    hl_sys *sys;          /* the system the component runs in */
+    hl_sys *sub;          /* for a subsystem item: the system it runs */
+    const hl_def_comp *def;
+    double *start;        /* [nslots * HL_MAX_VARS] start values, SI */
+    int nslots;
+    int nports_all;       /* type->nports + input parameters */
+    int *input_param;     /* [nports_all]: parameter index for a virtual input port, else -1 */
+    hl_kind group;        /* the group it is stepped in (subsystems: from their boundary) */
+    int sort_mark;
+    int inited;           /* init() was called (so finish() is due) */
+    size_t index;         /* position in model->comps */
+};
+
+/* A compiled system: the model or one subsystem instance. */
+struct hl_sys {
+    size_t index;          /* position in model->systems (root 0) */
+    hl_sys *parent;
+    char *path;            /* full name prefix: "" for the root, "load." for a subsystem */
+    const hl_def_system *def;
+    hl_comp *self;         /* the subsystem item in the parent, NULL for the root */
+    hl_comp **s, **c, **q; /* groups in run order */
+    size_t ns, nc, nq;
+    hl_comp **items;       /* all direct items in load order */
+    size_t nitems;
+    double dt;
+    long substeps;         /* steps per parent step (1 = same step) */
+    double t;              /* the system's own time */
+    /* signal latches: same-group signal edges read the previous step's value */
+    double **latch_src_c, **latch_dst_c;
+    size_t nlatch_c;
+    double **latch_src_q, **latch_dst_q;
+    size_t nlatch_q;
+    /* parameters */
+    struct hl_scope *scope;
+};
+
+typedef struct hl_var_entry {
+    char *name;        /* full name */
+    const char *unit;  /* SI unit string (static or owned by type tables) */
+    double *ptr;
+    int default_log;   /* logged when no <log> is given */
+    size_t writer;     /* index of the component that writes it, or SIZE_MAX */
+} hl_var_entry;
+
+typedef struct hl_param_entry {
+    char *name;
+    double value;
+    const char *unit;
+    char *unit_owned;
+    const char *text;
+} hl_param_entry;
+
+typedef struct hl_pool hl_pool;
+
+typedef struct hl_worker hl_worker;
+
+struct hl_model {
+    const hl_registry *reg;
+    hl_diag *diag;
+    char *name;
+    char *source;
+    hl_sim_settings set;
+    hl_def_system *root;
+    hl_def_log *logs;
+    size_t nlogs, caplogs;
+    hl_def_plugin *plugins;
+    size_t nplugins, capplugins;
+    hl_map defnames; /* "<system ptr>/<name>" of every definition item, for duplicates */
+
+    /* compiled */
+    int compiled;
+    hl_run_opts opts;
+    hl_comp **comps;       /* every component instance, subsystem items included */
+    size_t ncomps, capcomps;
+    hl_sys **systems;      /* every system, root first */
+    size_t nsystems, capsystems;
+    hl_sys *top;
+    double *nodes;         /* all node variables */
+    size_t nnodevals;
+    hl_var_entry *vars;
+    size_t nvars, capvars;
+    hl_param_entry *params;
+    size_t nparams, capparams;
+
+    /* logging */
+    size_t nlog;
+    double **log_ptr;
+    size_t *log_var;       /* index into vars */
+    double *log_time;
+    double *log_values;    /* [nlog * nslots], variable-major */
+    size_t nslots, nsampled;
+    long *sample_step;     /* step index at which sample k is taken */
+
+    /* running */
+    long nsteps, step_no;
+    double t;
+    int complete;
+    int failed;
+    double wall;
+    int threads;
+    hl_pool *pool;
+    pthread_mutex_t fail_lock;
+    int fail_lock_ok;
+    int finished;
+    int stepping; /* inside hl_model_step (messages carry the time) */
+};
+
+/* compile.c */
+void hl_model_free_compiled(hl_model *m);
+/* run.c */
+hl_status hl_sys_step(hl_comp *self, double t);
+hl_status hl_model_check_finite(hl_model *m);
+/* threads.c */
+hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out);
+void hl_pool_destroy(hl_pool *p);
+/* Run the C group then the Q group of the top system on the pool; returns the first
+ * failing status. */
+hl_status hl_pool_step(hl_pool *p, double t);
+/* def.c */
+void hl_def_system_free(hl_def_system *s);
+void hl_loc_set(hl_loc *l, hl_where w);
+/* units in a scope: see compile.c */
+
+#endif

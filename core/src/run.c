@@ -1,0 +1,286 @@
+/* hoplite — initialise and run (the S -> C -> Q step, TLM_NOTES "Step semantics").
+ *
+ * One step: t += dt (repeated addition); every S item in sorted order; signal latches; every
+ * C item; every Q item; the finite check; a log sample if this step is one. A subsystem item
+ * runs its own S -> C -> Q (substeps times) inside the group its boundary put it in.
+ * Stepping allocates nothing and calls no lookups: the lists and node pointers were
+ * resolved at initialise.
+ */
+#include <math.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "internal.h"
+
+hl_run_opts hl_run_opts_default(void)
+{
+    hl_run_opts o = {1, 0, 0, 1};
+    return o;
+}
+
+static inline hl_status run_list(hl_comp *const *list, size_t n, double t)
+{
+    for (size_t i = 0; i < n; i++) {
+        hl_comp *c = list[i];
+        hl_status s = c->type->step(c, t);
+        if (s != HL_OK)
+            return s;
+    }
+    return HL_OK;
+}
+
+static inline void run_latches(double *const *src, double *const *dst, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        *dst[i] = *src[i];
+}
+
+/* One step of a system's groups at time t (serial). */
+static hl_status sys_groups(hl_sys *s, double t)
+{
+    hl_status st = run_list(s->s, s->ns, t);
+    if (st != HL_OK)
+        return st;
+    run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
+    run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
+    st = run_list(s->c, s->nc, t);
+    if (st != HL_OK)
+        return st;
+    return run_list(s->q, s->nq, t);
+}
+
+hl_status hl_sys_step(hl_comp *self, double t)
+{
+    hl_sys *s = self->priv->sub;
+    if (s->substeps == 1) {
+        s->t = t;
+        return sys_groups(s, t);
+    }
+    for (long k = 0; k < s->substeps; k++) {
+        s->t += s->dt;
+        hl_status st = sys_groups(s, s->t);
+        if (st != HL_OK)
+            return st;
+    }
+    /* keep the subsystem's clock on the parent's at the end of the parent step */
+    s->t = t;
+    return HL_OK;
+}
+
+static void log_sample(hl_model *m)
+{
+    size_t k = m->nsampled;
+    m->log_time[k] = m->t;
+    double *col = m->log_values + k;
+    for (size_t i = 0; i < m->nlog; i++)
+        col[i * m->nslots] = *m->log_ptr[i];
+    m->nsampled = k + 1;
+}
+
+/* Whether every node value is finite: an OR over the exponent bits (all ones = Inf/NaN),
+ * integer work the compiler vectorises. */
+static int nodes_finite(const double *v, size_t n)
+{
+    const uint64_t expmask = 0x7ff0000000000000ull;
+    size_t i = 0;
+    /* blocks of 8 with a fixed inner trip count vectorise at -O2 */
+    uint64_t bad = 0;
+    for (; i + 8 <= n; i += 8) {
+        uint64_t blk[8];
+        memcpy(blk, v + i, sizeof blk);
+        for (int k = 0; k < 8; k++)
+            bad |= ~blk[k] & expmask ? 0u : 1u;
+    }
+    for (; i < n; i++) {
+        uint64_t b;
+        memcpy(&b, v + i, sizeof b);
+        bad |= ~b & expmask ? 0u : 1u;
+    }
+    return bad == 0;
+}
+
+hl_status hl_model_check_finite(hl_model *m)
+{
+    if (nodes_finite(m->nodes, m->nnodevals))
+        return HL_OK;
+    size_t bad = 0;
+    while (bad < m->nnodevals && isfinite(m->nodes[bad]))
+        bad++;
+    /* the variable entry of that value whose component writes it */
+    const hl_var_entry *best = NULL;
+    for (size_t i = 0; i < m->nvars; i++) {
+        const hl_var_entry *v = &m->vars[i];
+        if (v->ptr != &m->nodes[bad])
+            continue;
+        if (!best)
+            best = v;
+        if (v->writer == SIZE_MAX)
+            continue;
+        const hl_comp *c = m->comps[v->writer];
+        const char *dot = strrchr(v->name, '.');
+        int wave = dot && (strcmp(dot, ".c") == 0 || strcmp(dot, ".Zc") == 0);
+        if ((wave && c->type->kind == HL_KIND_C) || (!wave && c->type->kind != HL_KIND_C)) {
+            best = v;
+            break;
+        }
+    }
+    hl_where w = hl_where_none();
+    w.time = m->t;
+    const hl_comp *c = best && best->writer != SIZE_MAX ? m->comps[best->writer] : NULL;
+    w.component = c ? c->name : NULL;
+    w.variable = best ? best->name : NULL;
+    return hl_diag_error(m->diag, HL_ERR_NUMERIC, w,
+                         "the value became %s at step %ld; the run stopped (results up to "
+                         "here are kept; check the parameters of '%s' and its neighbours, or "
+                         "use a smaller step)",
+                         isnan(m->nodes[bad]) ? "NaN" : "infinite", m->step_no,
+                         c ? c->name : "?");
+}
+
+static int ncores(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : (int)n;
+}
+
+/* Fewest components per thread and group for threading to pay: a barrier costs about a
+ * microsecond on two cores, a component step a few nanoseconds. */
+enum { MIN_COMPONENTS_PER_THREAD = 256 };
+
+hl_status hl_model_init_compiled(hl_model *m, const hl_run_opts *opts);
+
+hl_status hl_model_init(hl_model *m, const hl_run_opts *opts)
+{
+    hl_status s = hl_model_init_compiled(m, opts);
+    if (s != HL_OK)
+        return s;
+    m->step_no = 0;
+    m->nsampled = 0;
+    m->complete = 0;
+    m->failed = 0;
+    m->wall = 0;
+    m->top->t = m->t;
+    s = hl_model_check_finite(m);
+    if (s != HL_OK) {
+        m->failed = 1;
+        return s;
+    }
+    if (m->sample_step[0] == 0)
+        log_sample(m);
+    int req = m->opts.threads <= 0 ? ncores() : m->opts.threads;
+    int eff = req;
+    if (!m->opts.exact_threads) {
+        size_t work = m->top->nc < m->top->nq ? m->top->nc : m->top->nq;
+        size_t maxt = work / MIN_COMPONENTS_PER_THREAD;
+        if (maxt < 1)
+            maxt = 1;
+        if ((size_t)eff > maxt)
+            eff = (int)maxt;
+        if (eff < req)
+            hl_diag_add(m->diag, HL_OK, HL_LEVEL_INFO, hl_where_none(),
+                        "using %d thread%s instead of %d: the model has too few components "
+                        "per group (%zu C, %zu Q) for more threads to pay",
+                        eff, eff == 1 ? "" : "s", req, m->top->nc, m->top->nq);
+    }
+    m->threads = eff;
+    if (eff > 1) {
+        s = hl_pool_create(m, eff, &m->pool);
+        if (s != HL_OK) {
+            hl_model_finish(m);
+            return hl_diag_error(m->diag, s, hl_where_none(), "cannot start %d threads", eff);
+        }
+    }
+    return HL_OK;
+}
+
+hl_status hl_model_check(hl_model *m)
+{
+    hl_run_opts o = hl_run_opts_default();
+    hl_status s = hl_model_init_compiled(m, &o);
+    if (s != HL_OK)
+        return s;
+    hl_model_finish(m);
+    hl_model_free_compiled(m);
+    return HL_OK;
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+hl_status hl_model_step(hl_model *m, long n)
+{
+    if (!m->compiled || m->failed || m->finished)
+        return hl_diag_error(m->diag, HL_ERR_STATE, hl_where_none(),
+                             m->failed ? "the run has failed" : "the model is not initialised");
+    double t0 = now_s();
+    hl_sys *top = m->top;
+    const double dt = top->dt;
+    const int every = m->opts.check_every > 0 ? m->opts.check_every : 1;
+    hl_status st = HL_OK;
+    long end = m->step_no + n;
+    if (end > m->nsteps)
+        end = m->nsteps;
+    int countdown = every;
+    m->stepping = 1;
+    while (m->step_no < end) {
+        m->t += dt;
+        top->t = m->t;
+        if (m->pool) {
+            st = run_list(top->s, top->ns, m->t);
+            if (st == HL_OK)
+                st = hl_pool_step(m->pool, m->t);
+        } else {
+            st = sys_groups(top, m->t);
+        }
+        m->step_no++;
+        int is_sample = m->step_no == m->sample_step[m->nsampled];
+        if (st == HL_OK && (--countdown == 0 || is_sample || m->step_no == end)) {
+            countdown = every;
+            st = hl_model_check_finite(m);
+        }
+        if (st != HL_OK)
+            break;
+        if (is_sample)
+            log_sample(m);
+    }
+    m->stepping = 0;
+    m->wall += now_s() - t0;
+    if (st != HL_OK) {
+        m->failed = 1;
+        return st;
+    }
+    if (m->step_no >= m->nsteps)
+        m->complete = 1;
+    return HL_OK;
+}
+
+hl_status hl_model_run(hl_model *m)
+{
+    if (!m->compiled)
+        return hl_diag_error(m->diag, HL_ERR_STATE, hl_where_none(),
+                             "the model is not initialised");
+    hl_status s = hl_model_step(m, m->nsteps - m->step_no);
+    hl_model_finish(m);
+    return s;
+}
+
+void hl_model_finish(hl_model *m)
+{
+    if (!m->compiled || m->finished)
+        return;
+    m->finished = 1;
+    if (m->pool) {
+        hl_pool_destroy(m->pool);
+        m->pool = NULL;
+    }
+    for (size_t i = 0; i < m->ncomps; i++) {
+        hl_comp *c = m->comps[i];
+        if (c->type->finish && c->priv->inited)
+            c->type->finish(c);
+    }
+}

@@ -1,0 +1,62 @@
+/* hoplite — the XML netlist (ARCHITECTURE §3, docs/netlist.md).
+ *
+ * Reading is safe: no network, no DTD loading, no external entities, no entity expansion,
+ * bounded file size, nesting depth and attribute length; every unknown element or attribute
+ * is an error with file and line. Subsystem files are read relative to the file naming them.
+ */
+#ifndef HOPLITE_NETLIST_H
+#define HOPLITE_NETLIST_H
+
+#include <hoplite/model.h>
+
+/* Limits; hl_netlist_limits_default() gives the defaults. A field left 0 takes its default
+ * (so a struct zero-filled, or filled before a field was added, stays valid). Exceeding one
+ * is HL_ERR_LIMIT with file:line. */
+typedef struct hl_netlist_limits {
+    size_t max_file_bytes;  /* one file (model or subsystem), default 64 MiB */
+    int max_depth;          /* XML element nesting, default 64 */
+    size_t max_attr_bytes;  /* one attribute value, default 64 KiB */
+    int max_subsystem_depth; /* nested subsystem files, default 32 */
+    size_t max_components;  /* components and subsystem items, whole model, default 1,000,000 */
+    size_t max_elements;    /* XML elements of one file, default 4,000,000 (bounds the memory
+                               of libxml2's tree: about 120 bytes an element) */
+} hl_netlist_limits;
+
+hl_netlist_limits hl_netlist_limits_default(void);
+
+/* Read a netlist file into a new model. On failure *out is NULL, d holds every problem
+ * found (each with file:line) and the status is that of the first. limits may be NULL
+ * (defaults). d may be NULL (messages dropped). The model's messages go to d as well, so d
+ * must outlive the model.
+ * Paths: a <subsystem file> or <plugin path> is relative to the folder of the file naming
+ * it. The model stores plug-in paths resolved (relative to the current directory, or
+ * absolute, lexically cleaned); file_ref stays as written and sub->source holds the resolved
+ * file. Thread-safety: one read per thread at a time is safe once libxml2 is initialised
+ * (xmlInitParser(), which the reader calls; call it once from the main thread first when
+ * several threads read). */
+hl_status hl_netlist_read(const hl_registry *reg, const char *path,
+                          const hl_netlist_limits *limits, hl_diag *d, hl_model **out);
+/* Read from memory; `name` (NULL: "<memory>") is used as the file name in messages and
+ * for the default model name, relative paths are relative to the current directory, and
+ * the model gets no source file. */
+hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t len,
+                                 const char *name, const hl_netlist_limits *limits,
+                                 hl_diag *d, hl_model **out);
+
+/* Write the model's definition as a netlist. Subsystems read from files are written as
+ * references to those files (with their overrides); inline ones inline. The file is written
+ * to "<path>.tmp.<pid>" in the same folder, fsync'd and renamed into place, so `path` holds
+ * either the old or the complete new text. File references and plug-in paths are rewritten
+ * relative to the new file's folder when the written form would not reach the same file
+ * from there (docs/netlist.md, "Writing"). Values are written as stored; the numbers of
+ * <simulation>, step and x/y as the shortest decimal that reads back to the same double.
+ * Fails with HL_ERR_RANGE (nothing written) for a value XML cannot carry (control
+ * characters, invalid UTF-8, a non-finite number), HL_ERR_IO when the file cannot be
+ * written. */
+hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d);
+/* Write to a malloc'd NUL-terminated string (*out, caller frees; *len its length, len may
+ * be NULL). Paths are written relative to the current directory (the way
+ * hl_netlist_read_memory reads them). */
+hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl_diag *d);
+
+#endif

@@ -1,0 +1,1464 @@
+/* hoplite netlist — the XML reader (ARCHITECTURE §3, docs/netlist.md).
+ *
+ * Two passes per file:
+ *   1. libxml2 builds a tree. The parser context is hardened: no network, no DTD loading,
+ *      no entity substitution; SAX hooks refuse any entity declaration or reference and any
+ *      external DTD, and bound the element depth, the element count and every attribute's
+ *      length while parsing, before the tree can grow. libxml2's own messages go through
+ *      the context's structured error handler into the hl_diag list (with file:line), so
+ *      nothing is ever printed.
+ *   2. the tree is walked and the model built with the hl_def_* calls of model.h. Every
+ *      element and attribute is checked; all problems of a file are reported in one pass
+ *      (an item that failed is still checked for syntax, without being built), then the
+ *      read fails with the status of the first problem.
+ * Subsystem files are read recursively from the <subsystem file="..."> that names them,
+ * relative to that file's folder, with a stack of the files being read (device and inode)
+ * to detect a file that includes itself.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <locale.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <libxml/parser.h>
+#include <libxml/SAX2.h>
+#include <libxml/tree.h>
+#include <libxml/xmlerror.h>
+
+#include "netlist.h"
+#include "paths.h"
+
+/* libxml2 2.12 made the structured error argument const. */
+#if LIBXML_VERSION >= 21200
+typedef const xmlError nl_xml_error;
+#else
+typedef xmlError nl_xml_error;
+#endif
+
+/* libxml2 messages kept per file: the parser stops at the first fatal error, so more than
+ * a few are only warnings or consequences. */
+#define MAX_XML_MESSAGES 20
+
+/* Problems listed per read. Past this the walk stops with one last message: a hostile file
+ * of a million unknown elements must not become a million messages. */
+#define MAX_PROBLEMS 1000
+
+hl_netlist_limits hl_netlist_limits_default(void)
+{
+    hl_netlist_limits l;
+    l.max_file_bytes = (size_t)64 << 20;
+    l.max_depth = 64;
+    l.max_attr_bytes = (size_t)64 << 10;
+    l.max_subsystem_depth = 32;
+    l.max_components = 1000000;
+    l.max_elements = 4000000;
+    return l;
+}
+
+/* A zero (or negative) field of the caller's limits takes the default, so that a struct
+ * filled before a field was added keeps working. */
+static hl_netlist_limits effective_limits(const hl_netlist_limits *in)
+{
+    hl_netlist_limits l = hl_netlist_limits_default();
+    if (!in)
+        return l;
+    if (in->max_file_bytes > 0)
+        l.max_file_bytes = in->max_file_bytes;
+    if (in->max_depth > 0)
+        l.max_depth = in->max_depth;
+    if (in->max_attr_bytes > 0)
+        l.max_attr_bytes = in->max_attr_bytes;
+    if (in->max_subsystem_depth > 0)
+        l.max_subsystem_depth = in->max_subsystem_depth;
+    if (in->max_components > 0)
+        l.max_components = in->max_components;
+    if (in->max_elements > 0)
+        l.max_elements = in->max_elements;
+    return l;
+}
+
+/* ------------------------------------------------------------------ reader state ---- */
+
+/* One file on the stack of files being read (innermost last). */
+typedef struct file_frame {
+    const char *path;  /* as in messages: the resolved path, or the memory buffer's name */
+    int has_id;        /* dev/ino valid (0 for a memory buffer) */
+    dev_t dev;
+    ino_t ino;
+    int depth;         /* 0: the model file; n: a subsystem file n levels down */
+    const struct file_frame *parent;
+} file_frame;
+
+typedef struct reader {
+    const hl_registry *reg;
+    hl_diag *d;
+    hl_netlist_limits lim;
+    hl_model *m;
+    locale_t c_locale;  /* "C" numeric locale for x/y, whatever the process locale is */
+    hl_status first;    /* status of the first problem, HL_OK while there is none */
+    size_t nerrors;
+    size_t nitems;      /* components and subsystem items so far (limit max_components) */
+    int items_reported; /* the item limit was reported once */
+    int stopped;        /* MAX_PROBLEMS reached and said so */
+} reader;
+
+/* Where in which file the walk is. */
+typedef struct walk {
+    reader *r;
+    const char *file;  /* file name in messages and in every item's hl_loc */
+    const char *base;  /* relative paths are relative to this file's folder; NULL = cwd */
+    const file_frame *frame;
+} walk;
+
+typedef enum sys_kind {
+    SYS_ROOT,   /* the <model> of the file being read as the model */
+    SYS_FILE,   /* the <model> of a subsystem file */
+    SYS_INLINE  /* an inline <subsystem> */
+} sys_kind;
+
+static void note(reader *r, hl_status s)
+{
+    if (s == HL_OK)
+        return;
+    if (r->first == HL_OK)
+        r->first = s;
+    r->nerrors++;
+}
+
+/* Record an error at file:line (variable may be NULL) and note its status. */
+static void rd_errv(reader *r, hl_status s, const char *file, int line, const char *variable,
+                    const char *fmt, va_list ap)
+{
+    if (r->nerrors >= MAX_PROBLEMS) {
+        note(r, s);
+        return;
+    }
+    char small[512];
+    va_list ap2;
+    va_copy(ap2, ap);
+    int n = vsnprintf(small, sizeof small, fmt, ap);
+    char *text = small;
+    char *big = NULL;
+    if (n >= (int)sizeof small) {
+        big = malloc((size_t)n + 1);
+        if (big) {
+            vsnprintf(big, (size_t)n + 1, fmt, ap2);
+            text = big;
+        }
+    }
+    va_end(ap2);
+    hl_where w = hl_where_file(file, line);
+    w.variable = variable;
+    hl_diag_error(r->d, s, w, "%s", text);
+    free(big);
+    note(r, s);
+}
+
+static void rd_err(reader *r, hl_status s, const char *file, int line, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 5, 6)))
+#endif
+    ;
+static void rd_err(reader *r, hl_status s, const char *file, int line, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    rd_errv(r, s, file, line, NULL, fmt, ap);
+    va_end(ap);
+}
+
+static void rd_err_var(reader *r, hl_status s, const char *file, int line, const char *var,
+                       const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 6, 7)))
+#endif
+    ;
+static void rd_err_var(reader *r, hl_status s, const char *file, int line, const char *var,
+                       const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    rd_errv(r, s, file, line, var, fmt, ap);
+    va_end(ap);
+}
+
+static int line_of(const xmlNode *n)
+{
+    long l = xmlGetLineNo(n);
+    if (l < 0)
+        return 0;
+    return l > INT_MAX ? INT_MAX : (int)l;
+}
+
+static const char *nm(const xmlNode *n)
+{
+    return (const char *)n->name;
+}
+
+static hl_where where_of(const walk *w, const xmlNode *n)
+{
+    return hl_where_file(w->file, line_of(n));
+}
+
+/* ---------------------------------------------------------------- suggestions ---- */
+
+/* Levenshtein distance, capped: names here are short, `a` may be long (hostile input), so
+ * one row over the candidate b suffices. */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t nb = strlen(b);
+    if (nb > 63)
+        return (size_t)-1;
+    size_t row[64];
+    for (size_t j = 0; j <= nb; j++)
+        row[j] = j;
+    size_t i = 0;
+    for (const char *p = a; *p; p++) {
+        i++;
+        if (i > 256)
+            return (size_t)-1;
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= nb; j++) {
+            size_t up = row[j];
+            size_t best = diag + (*p == b[j - 1] ? 0 : 1);
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[nb];
+}
+
+/* The candidate closest to name within 2 edits (and less than half its length), or NULL. */
+static const char *closest(const char *name, const char *const *cands)
+{
+    const char *best = NULL;
+    size_t bestd = 3;
+    for (size_t i = 0; cands[i]; i++) {
+        size_t dist = edit_distance(name, cands[i]);
+        if (dist < bestd && dist * 2 < strlen(cands[i])) {
+            bestd = dist;
+            best = cands[i];
+        }
+    }
+    return best;
+}
+
+/* "a, b, c" of a NULL-terminated list, into buf. */
+static const char *list_of(const char *const *names, char *buf, size_t n)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t i = 0; names[i]; i++) {
+        int k = snprintf(buf + used, n - used, "%s%s", i ? ", " : "", names[i]);
+        if (k < 0 || (size_t)k >= n - used)
+            break;
+        used += (size_t)k;
+    }
+    return buf;
+}
+
+/* ------------------------------------------------------------- libxml2 parsing ---- */
+
+/* Per-parse state reached from the libxml2 callbacks through ctxt->_private. */
+typedef struct parse_state {
+    reader *r;
+    const char *file;
+    int messages;        /* libxml2 messages recorded */
+    int xml_errors;      /* of which errors */
+    int entity_line;     /* first entity declaration or reference (line), 0: none */
+    int external_dtd;    /* line of a DOCTYPE naming an external DTD, 0: none */
+    int depth_line;      /* first element beyond max_depth, 0: none */
+    int attr_line;       /* first attribute longer than max_attr_bytes, 0: none */
+    size_t attr_len;
+    char attr_name[64];
+    int count_line;      /* element beyond max_elements, 0: none */
+    int depth;
+    size_t elements;
+} parse_state;
+
+static parse_state *state_of(void *ctx)
+{
+    xmlParserCtxtPtr c = ctx;
+    return c->_private;
+}
+
+static void on_xml_error(void *ctx, nl_xml_error *e)
+{
+    parse_state *ps = state_of(ctx);
+    if (!ps || !e)
+        return;
+    if (ps->messages >= MAX_XML_MESSAGES)
+        return;
+    ps->messages++;
+    char text[512];
+    snprintf(text, sizeof text, "%s", e->message ? e->message : "unknown XML error");
+    size_t k = strlen(text);
+    while (k > 0 && (text[k - 1] == '\n' || text[k - 1] == '\r' || text[k - 1] == ' '))
+        text[--k] = '\0';
+    if (e->level == XML_ERR_WARNING) {
+        hl_diag_add(ps->r->d, HL_ERR_PARSE, HL_LEVEL_WARNING, hl_where_file(ps->file, e->line),
+                    "XML warning: %s", text);
+        return;
+    }
+    ps->xml_errors++;
+    rd_err(ps->r, HL_ERR_PARSE, ps->file, e->line, "malformed XML: %s", text);
+}
+
+static int sax_line(void *ctx)
+{
+    int l = xmlSAX2GetLineNumber(ctx);
+    return l > 0 ? l : 1;
+}
+
+static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
+                           const xmlChar *system_id, xmlChar *content)
+{
+    (void)name;
+    (void)type;
+    (void)public_id;
+    (void)system_id;
+    (void)content;
+    parse_state *ps = state_of(ctx);
+    if (ps && !ps->entity_line)
+        ps->entity_line = sax_line(ctx);
+    xmlStopParser(ctx);
+}
+
+static void on_unparsed_entity_decl(void *ctx, const xmlChar *name, const xmlChar *public_id,
+                                    const xmlChar *system_id, const xmlChar *notation)
+{
+    (void)notation;
+    on_entity_decl(ctx, name, 0, public_id, system_id, NULL);
+}
+
+static void on_reference(void *ctx, const xmlChar *name)
+{
+    on_entity_decl(ctx, name, 0, NULL, NULL, NULL);
+}
+
+static void on_internal_subset(void *ctx, const xmlChar *name, const xmlChar *external_id,
+                               const xmlChar *system_id)
+{
+    if (external_id || system_id) {
+        parse_state *ps = state_of(ctx);
+        if (ps && !ps->external_dtd)
+            ps->external_dtd = sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    xmlSAX2InternalSubset(ctx, name, external_id, system_id);
+}
+
+static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                             const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
+                             int nb_attributes, int nb_defaulted, const xmlChar **attributes)
+{
+    parse_state *ps = state_of(ctx);
+    ps->depth++;
+    ps->elements++;
+    if (ps->depth > ps->r->lim.max_depth) {
+        ps->depth_line = sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    if (ps->elements > ps->r->lim.max_elements) {
+        ps->count_line = sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    /* attributes: nb_attributes 5-tuples (localname, prefix, URI, value, end). */
+    for (int i = 0; i < nb_attributes; i++) {
+        const xmlChar *const *a = attributes + 5 * i;
+        size_t len = (size_t)(a[4] - a[3]);
+        if (len > ps->r->lim.max_attr_bytes) {
+            ps->attr_line = sax_line(ctx);
+            ps->attr_len = len;
+            snprintf(ps->attr_name, sizeof ps->attr_name, "%s", (const char *)a[0]);
+            xmlStopParser(ctx);
+            return;
+        }
+    }
+    xmlSAX2StartElementNs(ctx, localname, prefix, uri, nb_namespaces, namespaces, nb_attributes,
+                          nb_defaulted, attributes);
+}
+
+static void on_end_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                           const xmlChar *uri)
+{
+    parse_state *ps = state_of(ctx);
+    ps->depth--;
+    xmlSAX2EndElementNs(ctx, localname, prefix, uri);
+}
+
+/* Any entity reference node left in the tree (belt and braces: the SAX hooks stop the
+ * parser before one can be made). Returns its line, or 0. */
+static int find_entity_ref(const xmlNode *n)
+{
+    for (; n; n = n->next) {
+        if (n->type == XML_ENTITY_REF_NODE || n->type == XML_ENTITY_NODE)
+            return line_of(n) > 0 ? line_of(n) : 1;
+        if (n->type == XML_ELEMENT_NODE) {
+            for (const xmlAttr *a = n->properties; a; a = a->next)
+                for (const xmlNode *c = a->children; c; c = c->next)
+                    if (c->type == XML_ENTITY_REF_NODE)
+                        return line_of(n) > 0 ? line_of(n) : 1;
+            int l = find_entity_ref(n->children);
+            if (l)
+                return l;
+        }
+    }
+    return 0;
+}
+
+/* Parse one document; NULL (problems reported) on failure. */
+static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *file)
+{
+    if (len == 0) {
+        rd_err(r, HL_ERR_PARSE, file, 1, "the file is empty; a netlist is a <model> element");
+        return NULL;
+    }
+    if (len > r->lim.max_file_bytes || len > (size_t)INT_MAX) {
+        rd_err(r, HL_ERR_LIMIT, file, 1,
+               "the netlist is %zu bytes, more than the limit of %zu bytes (max_file_bytes)",
+               len, r->lim.max_file_bytes);
+        return NULL;
+    }
+    xmlInitParser();
+    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    if (!ctxt) {
+        rd_err(r, HL_ERR_NOMEM, file, 0, "out of memory creating the XML parser");
+        return NULL;
+    }
+    parse_state ps;
+    memset(&ps, 0, sizeof ps);
+    ps.r = r;
+    ps.file = file;
+    ctxt->_private = &ps;
+    ctxt->sax->serror = on_xml_error;
+    ctxt->sax->entityDecl = on_entity_decl;
+    ctxt->sax->unparsedEntityDecl = on_unparsed_entity_decl;
+    ctxt->sax->reference = on_reference;
+    ctxt->sax->internalSubset = on_internal_subset;
+    ctxt->sax->startElementNs = on_start_element;
+    ctxt->sax->endElementNs = on_end_element;
+    /* NONET: never fetch anything. No NOENT (entities are not substituted), no DTDLOAD or
+     * DTDATTR (no external DTD, no defaulted attributes), no HUGE (libxml2 keeps its own
+     * hard limits as a second fence), no XINCLUDE. BIG_LINES: true line numbers past
+     * 65535. */
+    int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES;
+    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL, options);
+    int well_formed = ctxt->wellFormed;
+    ctxt->_private = NULL;
+    xmlFreeParserCtxt(ctxt);
+
+    int bad = 0;
+    if (ps.entity_line) {
+        rd_err(r, HL_ERR_PARSE, file, ps.entity_line,
+               "entities are not allowed: a netlist may not declare or use entities "
+               "(<!ENTITY ...>, &name;); write the text itself or a character reference");
+        bad = 1;
+    }
+    if (ps.external_dtd) {
+        rd_err(r, HL_ERR_PARSE, file, ps.external_dtd,
+               "external DTDs are not allowed: remove the SYSTEM/PUBLIC part of <!DOCTYPE>");
+        bad = 1;
+    }
+    if (ps.depth_line) {
+        rd_err(r, HL_ERR_LIMIT, file, ps.depth_line,
+               "elements are nested deeper than the limit of %d levels (max_depth)",
+               r->lim.max_depth);
+        bad = 1;
+    }
+    if (ps.count_line) {
+        rd_err(r, HL_ERR_LIMIT, file, ps.count_line,
+               "the file has more than the limit of %zu elements (max_elements)",
+               r->lim.max_elements);
+        bad = 1;
+    }
+    if (ps.attr_line) {
+        rd_err_var(r, HL_ERR_LIMIT, file, ps.attr_line, ps.attr_name,
+                   "attribute '%s' is %zu bytes long, more than the limit of %zu bytes "
+                   "(max_attr_bytes)",
+                   ps.attr_name, ps.attr_len, r->lim.max_attr_bytes);
+        bad = 1;
+    }
+    if (!bad && (!doc || !well_formed || ps.xml_errors > 0)) {
+        if (ps.xml_errors == 0)
+            rd_err(r, HL_ERR_PARSE, file, 1, "malformed XML");
+        bad = 1;
+    }
+    if (!bad) {
+        int l = find_entity_ref(doc->children);
+        if (l) {
+            rd_err(r, HL_ERR_PARSE, file, l, "entities are not allowed (entity reference)");
+            bad = 1;
+        }
+    }
+    if (bad) {
+        if (doc)
+            xmlFreeDoc(doc);
+        return NULL;
+    }
+    return doc;
+}
+
+/* Read a whole regular file into a malloc'd NUL-terminated buffer. Problems are reported
+ * at (file, line): the file itself for the model, the naming <subsystem> for a subsystem. */
+static int load_file(reader *r, const char *path, const char *file, int line, const char *what,
+                     char **out, size_t *len, struct stat *st_out)
+{
+    *out = NULL;
+    *len = 0;
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0) {
+        rd_err(r, HL_ERR_IO, file, line, "cannot open %s '%s': %s", what, path,
+               strerror(errno));
+        return 0;
+    }
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': %s", what, path,
+               strerror(errno));
+        close(fd);
+        return 0;
+    }
+    if (!S_ISREG(st.st_mode)) {
+        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': not a regular file", what, path);
+        close(fd);
+        return 0;
+    }
+    if ((unsigned long long)st.st_size > (unsigned long long)r->lim.max_file_bytes) {
+        rd_err(r, HL_ERR_LIMIT, file, line,
+               "%s '%s' is %lld bytes, more than the limit of %zu bytes (max_file_bytes)", what,
+               path, (long long)st.st_size, r->lim.max_file_bytes);
+        close(fd);
+        return 0;
+    }
+    /* Read up to one byte past the limit: a file that grows while being read is caught. */
+    size_t cap = (size_t)st.st_size + 1, n = 0;
+    char *buf = malloc(cap + 1);
+    if (!buf) {
+        rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what, path);
+        close(fd);
+        return 0;
+    }
+    for (;;) {
+        if (n == cap) {
+            if (cap > r->lim.max_file_bytes) {
+                rd_err(r, HL_ERR_LIMIT, file, line,
+                       "%s '%s' is more than the limit of %zu bytes (max_file_bytes)", what,
+                       path, r->lim.max_file_bytes);
+                free(buf);
+                close(fd);
+                return 0;
+            }
+            size_t ncap = cap * 2 > r->lim.max_file_bytes + 1 ? r->lim.max_file_bytes + 1
+                                                              : cap * 2;
+            char *nb = realloc(buf, ncap + 1);
+            if (!nb) {
+                rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what,
+                       path);
+                free(buf);
+                close(fd);
+                return 0;
+            }
+            buf = nb;
+            cap = ncap;
+        }
+        ssize_t k = read(fd, buf + n, cap - n);
+        if (k < 0) {
+            if (errno == EINTR)
+                continue;
+            rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': %s", what, path,
+                   strerror(errno));
+            free(buf);
+            close(fd);
+            return 0;
+        }
+        if (k == 0)
+            break;
+        n += (size_t)k;
+    }
+    close(fd);
+    if (n > r->lim.max_file_bytes) {
+        rd_err(r, HL_ERR_LIMIT, file, line,
+               "%s '%s' is more than the limit of %zu bytes (max_file_bytes)", what, path,
+               r->lim.max_file_bytes);
+        free(buf);
+        return 0;
+    }
+    buf[n] = '\0';
+    *out = buf;
+    *len = n;
+    if (st_out)
+        *st_out = st;
+    return 1;
+}
+
+/* ---------------------------------------------------------------- attributes ---- */
+
+typedef struct attr_def {
+    const char *name;
+    int required;
+} attr_def;
+
+#define MAX_ATTRS 6
+
+/* Attribute values of one element, in the order of its attr_def table (NULL if absent). */
+typedef struct attrs {
+    char *v[MAX_ATTRS];
+} attrs;
+
+static void attrs_free(attrs *a)
+{
+    for (int i = 0; i < MAX_ATTRS; i++) {
+        if (a->v[i])
+            xmlFree(a->v[i]);
+        a->v[i] = NULL;
+    }
+}
+
+/* Fetch the attributes of el named in defs (NULL-name terminated); report unknown,
+ * namespaced, missing or empty required ones. Returns 1 when every required attribute is
+ * there (an unknown attribute is reported but does not stop the element from being built,
+ * so that the checks that depend on it still run). */
+static int get_attrs(const walk *w, const xmlNode *el, const attr_def *defs, attrs *out)
+{
+    memset(out, 0, sizeof *out);
+    int ok = 1;
+    const char *names[MAX_ATTRS + 1];
+    size_t nd = 0;
+    for (; defs[nd].name; nd++)
+        names[nd] = defs[nd].name;
+    names[nd] = NULL;
+    for (const xmlAttr *a = el->properties; a; a = a->next) {
+        const char *an = (const char *)a->name;
+        size_t i = 0;
+        while (i < nd && strcmp(an, defs[i].name) != 0)
+            i++;
+        if (a->ns || i == nd) {
+            char allowed[256];
+            const char *sug = a->ns ? NULL : closest(an, names);
+            char hint[96] = "";
+            if (sug)
+                snprintf(hint, sizeof hint, "did you mean '%s'? ", sug);
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), an,
+                       "unknown attribute '%s%s%.60s' on <%s>; %sallowed: %s",
+                       a->ns && a->ns->prefix ? (const char *)a->ns->prefix : "",
+                       a->ns && a->ns->prefix ? ":" : "", an, nm(el), hint,
+                       nd ? list_of(names, allowed, sizeof allowed) : "none");
+            continue;
+        }
+        xmlChar *v = xmlNodeListGetString(el->doc, a->children, 1);
+        if (!v)
+            v = xmlStrdup((const xmlChar *)"");
+        if (!v) {
+            rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+            ok = 0;
+            continue;
+        }
+        out->v[i] = (char *)v;
+    }
+    for (size_t i = 0; i < nd; i++) {
+        if (!defs[i].required)
+            continue;
+        if (!out->v[i]) {
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), defs[i].name,
+                       "<%s> needs a '%s' attribute", nm(el), defs[i].name);
+            ok = 0;
+        } else if (out->v[i][0] == '\0') {
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), defs[i].name,
+                       "attribute '%s' of <%s> is empty", defs[i].name, nm(el));
+            ok = 0;
+        }
+    }
+    return ok;
+}
+
+/* Whether a text or CDATA node holds only XML white space. */
+static int blank(const xmlNode *n)
+{
+    for (const xmlChar *p = n->content; p && *p; p++)
+        if (*p != ' ' && *p != '\t' && *p != '\n' && *p != '\r')
+            return 0;
+    return 1;
+}
+
+/* Report non-blank text directly inside el. Comments and processing instructions are
+ * ignored. Returns 1 when n is not an element to look at (text, comment, ...). */
+static int skip_non_element(const walk *w, const xmlNode *el, const xmlNode *n)
+{
+    if (n->type == XML_ELEMENT_NODE)
+        return 0;
+    if ((n->type == XML_TEXT_NODE || n->type == XML_CDATA_SECTION_NODE) && !blank(n)) {
+        /* libxml2 stamps a text node with the line where the parser delivered it, its
+         * last line; count back to the line of its first word. */
+        const xmlChar *p = n->content;
+        int total = 0, lead = 0;
+        for (const xmlChar *q = p; *q; q++)
+            total += *q == '\n';
+        while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') {
+            lead += *p == '\n';
+            p++;
+        }
+        int line = line_of(n) ? line_of(n) - total + lead : line_of(el);
+        if (line < line_of(el))
+            line = line_of(el);
+        char shown[40];
+        size_t k = 0;
+        while (k + 1 < sizeof shown && p[k] && p[k] != '\n' && p[k] != '\r') {
+            shown[k] = (char)p[k];
+            k++;
+        }
+        while (k > 0 && (shown[k - 1] == ' ' || shown[k - 1] == '\t'))
+            k--;
+        shown[k] = '\0';
+        rd_err(w->r, HL_ERR_PARSE, w->file, line,
+               "unexpected text '%s' in <%s>; values go in attributes", shown, nm(el));
+    }
+    return 1;
+}
+
+/* An element that takes no children: report any. */
+static void no_children(const walk *w, const xmlNode *el)
+{
+    for (const xmlNode *n = el->children; n; n = n->next) {
+        if (skip_non_element(w, el, n))
+            continue;
+        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n), "<%s> takes no child elements, found <%.60s>",
+               nm(el), nm(n));
+    }
+}
+
+/* Every element name of the format, for "did you mean". */
+static const char *const all_elements[] = {"model",     "simulation", "parameters", "parameter",
+                                           "plugin",    "component",  "param",      "start",
+                                           "subsystem", "port",       "connect",    "log",
+                                           NULL};
+
+static int is_known_element(const char *name)
+{
+    for (size_t i = 0; all_elements[i]; i++)
+        if (strcmp(all_elements[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+/* An element not allowed in `parent`: unknown, or known but misplaced. */
+static void bad_child(const walk *w, const xmlNode *parent, const xmlNode *n,
+                      const char *const *allowed, const char *why)
+{
+    char list[256];
+    const char *name = nm(n);
+    if (n->ns) {
+        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n),
+               "unknown element <%s%s%.60s> in <%s>: netlist elements have no namespace",
+               n->ns->prefix ? (const char *)n->ns->prefix : "", n->ns->prefix ? ":" : "",
+               name, nm(parent));
+    } else if (!is_known_element(name)) {
+        const char *sug = closest(name, allowed);
+        char hint[96] = "";
+        if (sug)
+            snprintf(hint, sizeof hint, "did you mean <%s>? ", sug);
+        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n),
+               "unknown element <%.60s> in <%s>; %sallowed here: %s", name, nm(parent), hint,
+               list_of(allowed, list, sizeof list));
+    } else {
+        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n), "<%s> is not allowed in <%s>%s%s; allowed here: %s",
+               name, nm(parent), why ? ": " : "", why ? why : "",
+               list_of(allowed, list, sizeof list));
+    }
+}
+
+/* ------------------------------------------------------------------- numbers ---- */
+
+/* A plain number (layout coordinates): strtod in the C locale, whole string, finite. */
+static int plain_number(const walk *w, const xmlNode *el, const char *attr, const char *text,
+                        double *out)
+{
+    /* Overflow gives inf (refused); underflow gives a subnormal or 0, which is kept: the
+     * writer may well have written the smallest subnormal. */
+    char *end = NULL;
+    double v = strtod_l(text, &end, w->r->c_locale);
+    while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r'))
+        end++;
+    if (end == text || !end || *end != '\0' || !isfinite(v)) {
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), attr,
+                   "attribute '%s' of <%s> must be a number, got '%.60s'", attr, nm(el), text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* x and y together: 1 given, 0 neither, -1 wrong (reported). */
+static int layout_xy(const walk *w, const xmlNode *el, const char *xs, const char *ys,
+                     double *x, double *y)
+{
+    if (!xs && !ys)
+        return 0;
+    if (!xs || !ys) {
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), xs ? "y" : "x",
+                   "<%s> has '%s' without '%s'; give both layout coordinates or neither",
+                   nm(el), xs ? "x" : "y", xs ? "y" : "x");
+        return -1;
+    }
+    int okx = plain_number(w, el, "x", xs, x);
+    int oky = plain_number(w, el, "y", ys, y);
+    return okx && oky ? 1 : -1;
+}
+
+/* A time: number with optional unit, converted to s by the registry's unit system. */
+static int time_value(const walk *w, const xmlNode *el, const char *attr, const char *text,
+                      double *out)
+{
+    hl_where wh = where_of(w, el);
+    wh.variable = attr;
+    hl_status s = hl_registry_quantity(w->r->reg, text, "s", out, w->r->d, wh);
+    if (s != HL_OK) {
+        note(w->r, s);
+        return 0;
+    }
+    if (!isfinite(*out)) {
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), attr,
+                   "attribute '%s' of <%s> must be finite, got '%.60s'", attr, nm(el), text);
+        return 0;
+    }
+    return 1;
+}
+
+static int whole_number(const walk *w, const xmlNode *el, const char *attr, const char *text,
+                        long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r'))
+        end++;
+    if (end == text || !end || *end != '\0' || errno == ERANGE) {
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), attr,
+                   "attribute '%s' of <%s> must be a whole number, got '%.60s'", attr, nm(el),
+                   text);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+/* ------------------------------------------------------------------ elements ---- */
+
+static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_kind kind,
+                        hl_sim_settings *sim);
+
+/* Count one component or subsystem item against max_components. */
+static int count_item(const walk *w, const xmlNode *el)
+{
+    reader *r = w->r;
+    r->nitems++;
+    if (r->nitems <= r->lim.max_components)
+        return 1;
+    if (!r->items_reported) {
+        r->items_reported = 1;
+        rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
+               "the model has more than the limit of %zu components and subsystems "
+               "(max_components)",
+               r->lim.max_components);
+    }
+    return 0;
+}
+
+static const attr_def A_SIMULATION[] = {{"start", 0},   {"stop", 0},      {"step", 0},
+                                        {"samples", 0}, {"log_start", 0}, {NULL, 0}};
+
+/* <simulation>: into sim (which may be a scratch copy for a subsystem file). */
+static void read_simulation(const walk *w, const xmlNode *el, hl_sim_settings *sim)
+{
+    attrs a;
+    get_attrs(w, el, A_SIMULATION, &a);
+    no_children(w, el);
+    int ok_start = 1, ok_stop = 1, ok_step = 1;
+    double v;
+    long n;
+    if (a.v[0]) {
+        if ((ok_start = time_value(w, el, "start", a.v[0], &v)) != 0)
+            sim->start = v;
+    }
+    if (a.v[1]) {
+        if ((ok_stop = time_value(w, el, "stop", a.v[1], &v)) != 0)
+            sim->stop = v;
+    }
+    if (a.v[2]) {
+        if ((ok_step = time_value(w, el, "step", a.v[2], &v)) != 0)
+            sim->step = v;
+    }
+    if (a.v[3] && whole_number(w, el, "samples", a.v[3], &n)) {
+        if (n < 2)
+            rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "samples",
+                       "samples must be at least 2 (the first and the last point), got %ld", n);
+        else
+            sim->samples = n;
+    }
+    int ok_log = 1;
+    if (a.v[4]) {
+        if ((ok_log = time_value(w, el, "log_start", a.v[4], &v)) != 0) {
+            sim->log_start = v;
+            sim->has_log_start = 1;
+        }
+    }
+    if (ok_step && !(sim->step > 0.0))
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "step",
+                   "the time step must be positive, got %g s", sim->step);
+    if (ok_start && ok_stop && !(sim->stop > sim->start))
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "stop",
+                   "stop (%g s) must be after start (%g s)", sim->stop, sim->start);
+    if (ok_start && ok_stop && ok_log && sim->has_log_start &&
+        !(sim->log_start >= sim->start && sim->log_start <= sim->stop))
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "log_start",
+                   "log_start (%g s) must lie between start (%g s) and stop (%g s)",
+                   sim->log_start, sim->start, sim->stop);
+    attrs_free(&a);
+}
+
+static const attr_def A_PARAMETER[] = {{"name", 1}, {"value", 1}, {NULL, 0}};
+
+/* <parameters>: <parameter name value/> children. s NULL: check only. */
+static void read_parameters(const walk *w, hl_def_system *s, const xmlNode *el)
+{
+    static const char *const allowed[] = {"parameter", NULL};
+    attrs none;
+    static const attr_def no_attrs[] = {{NULL, 0}};
+    get_attrs(w, el, no_attrs, &none);
+    for (const xmlNode *n = el->children; n; n = n->next) {
+        if (skip_non_element(w, el, n))
+            continue;
+        if (n->ns || strcmp(nm(n), "parameter") != 0) {
+            bad_child(w, el, n, allowed, NULL);
+            continue;
+        }
+        attrs a;
+        int ok = get_attrs(w, n, A_PARAMETER, &a);
+        no_children(w, n);
+        if (ok && s)
+            note(w->r, hl_def_add_param(w->r->m, s, a.v[0], a.v[1], where_of(w, n)));
+        attrs_free(&a);
+    }
+}
+
+static const attr_def A_PARAM[] = {{"name", 1}, {"value", 1}, {NULL, 0}};
+static const attr_def A_START[] = {{"port", 1}, {"var", 1}, {"value", 1}, {NULL, 0}};
+
+/* A <param> child of a component or file subsystem item. c NULL: check only. */
+static void read_param(const walk *w, hl_def_comp *c, const xmlNode *n)
+{
+    attrs a;
+    int ok = get_attrs(w, n, A_PARAM, &a);
+    no_children(w, n);
+    if (ok && c) {
+        /* hl_def_set_param replaces a value set twice; in a file that is a slip. */
+        const hl_def_param *prev = NULL;
+        for (size_t i = 0; i < c->nparams && !prev; i++)
+            if (strcmp(c->params[i].name, a.v[0]) == 0)
+                prev = &c->params[i];
+        if (prev) {
+            hl_where wh = where_of(w, n);
+            wh.component = c->name;
+            wh.variable = a.v[0];
+            note(w->r, hl_diag_error(w->r->d, HL_ERR_DUPLICATE, wh,
+                                     "parameter '%.60s' of '%.60s' is set twice (first at line "
+                                     "%d)",
+                                     a.v[0], c->name, prev->loc.line));
+        } else {
+            note(w->r, hl_def_set_param(w->r->m, c, a.v[0], a.v[1], where_of(w, n)));
+        }
+    }
+    attrs_free(&a);
+}
+
+static const attr_def A_COMPONENT[] = {
+    {"type", 1}, {"name", 1}, {"x", 0}, {"y", 0}, {NULL, 0}};
+
+static void read_component(const walk *w, hl_def_system *s, const xmlNode *el)
+{
+    static const char *const allowed[] = {"param", "start", NULL};
+    reader *r = w->r;
+    attrs a;
+    int ok = get_attrs(w, el, A_COMPONENT, &a);
+    double x = 0.0, y = 0.0;
+    int xy = layout_xy(w, el, a.v[2], a.v[3], &x, &y);
+    hl_def_comp *c = NULL;
+    /* hl_def_add_component checks the type (with a "did you mean" from
+     * hl_registry_suggest) and the name's uniqueness. */
+    if (ok && s && count_item(w, el)) {
+        hl_status st = hl_def_add_component(r->m, s, a.v[0], a.v[1], where_of(w, el), &c);
+        if (st != HL_OK) {
+            note(r, st);
+            c = NULL;
+        }
+    }
+    if (c && xy == 1)
+        hl_def_set_xy(c, x, y);
+    for (const xmlNode *n = el->children; n; n = n->next) {
+        if (skip_non_element(w, el, n))
+            continue;
+        if (!n->ns && strcmp(nm(n), "param") == 0) {
+            read_param(w, c, n);
+        } else if (!n->ns && strcmp(nm(n), "start") == 0) {
+            attrs sa;
+            int sok = get_attrs(w, n, A_START, &sa);
+            no_children(w, n);
+            const hl_def_start *prev = NULL;
+            for (size_t i = 0; sok && c && i < c->nstarts && !prev; i++)
+                if (strcmp(c->starts[i].port, sa.v[0]) == 0 &&
+                    strcmp(c->starts[i].var, sa.v[1]) == 0)
+                    prev = &c->starts[i];
+            if (prev) {
+                hl_where wh = where_of(w, n);
+                wh.component = c->name;
+                wh.variable = sa.v[1];
+                note(r, hl_diag_error(r->d, HL_ERR_DUPLICATE, wh,
+                                      "start value %.60s.%.60s of '%.60s' is set twice (first "
+                                      "at line %d)",
+                                      sa.v[0], sa.v[1], c->name, prev->loc.line));
+            } else if (sok && c) {
+                note(r, hl_def_set_start(r->m, c, sa.v[0], sa.v[1], sa.v[2], where_of(w, n)));
+            }
+            attrs_free(&sa);
+        } else {
+            bad_child(w, el, n, allowed, NULL);
+        }
+    }
+    attrs_free(&a);
+}
+
+/* The chain "a.xml -> b.xml -> a.xml" from the frame that matches to `again`. */
+static void report_cycle(const walk *w, const xmlNode *el, const file_frame *match,
+                         const char *again)
+{
+    const file_frame *stack[256];
+    size_t n = 0;
+    for (const file_frame *f = w->frame; f && n < 256; f = f->parent) {
+        stack[n++] = f;
+        if (f == match)
+            break;
+    }
+    size_t len = strlen(again) + 1;
+    for (size_t i = 0; i < n; i++)
+        len += strlen(stack[i]->path) + 4;
+    char *chain = malloc(len);
+    if (chain) {
+        chain[0] = '\0';
+        for (size_t i = n; i-- > 0;) {
+            strcat(chain, stack[i]->path);
+            strcat(chain, " -> ");
+        }
+        strcat(chain, again);
+    }
+    rd_err(w->r, HL_ERR_PARSE, w->file, line_of(el),
+           "subsystem file '%s' includes itself: %s", again, chain ? chain : again);
+    free(chain);
+}
+
+static const attr_def A_MODEL[] = {{"name", 0}, {"version", 0}, {NULL, 0}};
+
+/* Check <model>'s version; 1 when acceptable. */
+static int check_version(const walk *w, const xmlNode *el, const char *version)
+{
+    if (!version || strcmp(version, "1") == 0)
+        return 1;
+    rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), "version",
+               "unsupported netlist version '%.20s': this hoplite reads version 1", version);
+    return 0;
+}
+
+/* Read the file of a <subsystem file="..."> into item->sub. */
+static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *file_ref,
+                                const xmlNode *el)
+{
+    reader *r = w->r;
+    char *path = nl_path_resolve(w->base, file_ref);
+    if (!path) {
+        rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+        return;
+    }
+    if (w->frame->depth + 1 > r->lim.max_subsystem_depth) {
+        rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
+               "subsystem files are nested deeper than the limit of %d (max_subsystem_depth) "
+               "at '%s'",
+               r->lim.max_subsystem_depth, path);
+        free(path);
+        return;
+    }
+    struct stat st;
+    if (stat(path, &st) != 0) {
+        int e = errno;
+        if (strcmp(path, file_ref) == 0)
+            rd_err(r, HL_ERR_IO, w->file, line_of(el), "cannot read subsystem file '%s': %s",
+                   file_ref, strerror(e));
+        else
+            rd_err(r, HL_ERR_IO, w->file, line_of(el),
+                   "cannot read subsystem file '%s' (looked for '%s'): %s", file_ref, path,
+                   strerror(e));
+        free(path);
+        return;
+    }
+    for (const file_frame *f = w->frame; f; f = f->parent) {
+        if (f->has_id && f->dev == st.st_dev && f->ino == st.st_ino) {
+            report_cycle(w, el, f, path);
+            free(path);
+            return;
+        }
+    }
+    char *buf = NULL;
+    size_t len = 0;
+    if (!load_file(r, path, w->file, line_of(el), "subsystem file", &buf, &len, &st)) {
+        free(path);
+        return;
+    }
+    xmlDocPtr doc = parse_doc(r, buf, len, path);
+    free(buf);
+    if (!doc) {
+        free(path);
+        return;
+    }
+    free(item->sub->source);
+    item->sub->source = strdup(path);
+    file_frame frame = {path, 1, st.st_dev, st.st_ino, w->frame->depth + 1, w->frame};
+    walk sub = {r, path, path, &frame};
+    const xmlNode *root = xmlDocGetRootElement(doc);
+    if (!root || root->ns || strcmp(nm(root), "model") != 0) {
+        rd_err(r, HL_ERR_PARSE, path, root ? line_of(root) : 1,
+               "a subsystem file has a <model> root element, found <%.60s>",
+               root ? nm(root) : "nothing");
+    } else {
+        attrs a;
+        get_attrs(&sub, root, A_MODEL, &a);
+        check_version(&sub, root, a.v[1]);
+        if (a.v[0] && a.v[0][0] == '\0')
+            rd_err_var(r, HL_ERR_PARSE, path, line_of(root), "name",
+                       "attribute 'name' of <model> is empty");
+        attrs_free(&a);
+        read_system(&sub, item->sub, root, SYS_FILE, NULL);
+    }
+    xmlFreeDoc(doc);
+    free(path);
+}
+
+static const attr_def A_SUBSYSTEM[] = {{"name", 1}, {"file", 0}, {"x", 0},
+                                       {"y", 0},    {"step", 0}, {NULL, 0}};
+
+static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
+{
+    reader *r = w->r;
+    attrs a;
+    int ok = get_attrs(w, el, A_SUBSYSTEM, &a);
+    const char *file_ref = a.v[1];
+    if (file_ref && file_ref[0] == '\0') {
+        rd_err_var(r, HL_ERR_PARSE, w->file, line_of(el), "file",
+                   "attribute 'file' of <subsystem> is empty; leave it out for an inline "
+                   "subsystem");
+        ok = 0;
+    }
+    double x = 0.0, y = 0.0, step = 0.0;
+    int xy = layout_xy(w, el, a.v[2], a.v[3], &x, &y);
+    if (a.v[4] && time_value(w, el, "step", a.v[4], &step) && !(step > 0.0)) {
+        rd_err_var(r, HL_ERR_RANGE, w->file, line_of(el), "step",
+                   "the subsystem's time step must be positive, got %g s", step);
+        step = 0.0;
+    }
+    hl_def_comp *item = NULL;
+    if (ok && s && count_item(w, el)) {
+        hl_status st = hl_def_add_subsystem(r->m, s, a.v[0], file_ref, where_of(w, el), &item);
+        if (st != HL_OK || !item || !item->sub) {
+            note(r, st != HL_OK ? st : HL_ERR_INTERNAL);
+            item = NULL;
+        }
+    }
+    if (item) {
+        if (xy == 1)
+            hl_def_set_xy(item, x, y);
+        item->sub->step = step;
+    }
+    if (file_ref) {
+        static const char *const allowed[] = {"param", NULL};
+        for (const xmlNode *n = el->children; n; n = n->next) {
+            if (skip_non_element(w, el, n))
+                continue;
+            if (!n->ns && strcmp(nm(n), "param") == 0)
+                read_param(w, item, n);
+            else
+                bad_child(w, el, n, allowed,
+                          "a subsystem read from a file takes only <param> overrides");
+        }
+        if (item && ok)
+            read_subsystem_file(w, item, file_ref, el);
+    } else {
+        if (item && w->base) {
+            free(item->sub->source);
+            item->sub->source = strdup(w->base);
+        }
+        read_system(w, item ? item->sub : NULL, el, SYS_INLINE, NULL);
+    }
+    attrs_free(&a);
+}
+
+static const attr_def A_PORT[] = {{"name", 1}, {"x", 0}, {"y", 0}, {NULL, 0}};
+static const attr_def A_CONNECT[] = {{"from", 1}, {"to", 1}, {NULL, 0}};
+static const attr_def A_LOG[] = {{"var", 1}, {NULL, 0}};
+static const attr_def A_PLUGIN[] = {{"path", 1}, {NULL, 0}};
+
+static void read_port(const walk *w, hl_def_system *s, const xmlNode *el)
+{
+    attrs a;
+    int ok = get_attrs(w, el, A_PORT, &a);
+    no_children(w, el);
+    double x = 0.0, y = 0.0;
+    int xy = layout_xy(w, el, a.v[1], a.v[2], &x, &y);
+    if (ok && s) {
+        hl_def_port *p = NULL;
+        hl_status st = hl_def_add_port(w->r->m, s, a.v[0], where_of(w, el), &p);
+        note(w->r, st);
+        if (st == HL_OK && p && xy == 1) {
+            p->has_xy = 1;
+            p->x = x;
+            p->y = y;
+        }
+    }
+    attrs_free(&a);
+}
+
+/* <plugin path>: resolved against the naming file's folder; a plug-in named twice (by the
+ * model and a subsystem file, say) is listed once. */
+static void read_plugin(const walk *w, const xmlNode *el, int apply)
+{
+    reader *r = w->r;
+    attrs a;
+    int ok = get_attrs(w, el, A_PLUGIN, &a);
+    no_children(w, el);
+    if (ok && apply) {
+        char *path = nl_path_resolve(w->base, a.v[0]);
+        if (!path) {
+            rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+        } else {
+            int dup = 0;
+            for (size_t i = 0; i < hl_model_nplugins(r->m) && !dup; i++)
+                dup = strcmp(hl_model_plugin(r->m, i)->path, path) == 0;
+            if (!dup)
+                note(r, hl_def_add_plugin(r->m, path, where_of(w, el)));
+            free(path);
+        }
+    }
+    attrs_free(&a);
+}
+
+/* The children of a system element: <model> (root or subsystem file) or inline
+ * <subsystem>. s NULL: check only (the item could not be made). sim: the model's settings
+ * for SYS_ROOT, NULL otherwise. */
+static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_kind kind,
+                        hl_sim_settings *sim)
+{
+    static const char *const model_allowed[] = {"simulation", "parameters", "plugin",
+                                                "port",       "component",  "subsystem",
+                                                "connect",    "log",        NULL};
+    static const char *const inline_allowed[] = {"parameters", "port",    "component",
+                                                 "subsystem",  "connect", NULL};
+    const char *const *allowed = kind == SYS_INLINE ? inline_allowed : model_allowed;
+    reader *r = w->r;
+    int nsim = 0;
+    hl_sim_settings scratch;
+    if (sim)
+        scratch = *sim;
+    else
+        scratch = (hl_sim_settings){0.0, 1.0, 1e-3, 1024, 0.0, 0};
+    for (const xmlNode *n = el->children; n; n = n->next) {
+        if (r->nerrors >= MAX_PROBLEMS) {
+            if (!r->stopped) {
+                r->stopped = 1;
+                hl_diag_error(r->d, r->first, hl_where_file(w->file, line_of(n)),
+                              "stopped reading after %d problems", MAX_PROBLEMS);
+            }
+            return;
+        }
+        if (skip_non_element(w, el, n))
+            continue;
+        const char *name = nm(n);
+        if (n->ns) {
+            bad_child(w, el, n, allowed, NULL);
+        } else if (strcmp(name, "component") == 0) {
+            read_component(w, s, n);
+        } else if (strcmp(name, "subsystem") == 0) {
+            read_subsystem(w, s, n);
+        } else if (strcmp(name, "parameters") == 0) {
+            read_parameters(w, s, n);
+        } else if (strcmp(name, "port") == 0) {
+            read_port(w, s, n);
+        } else if (strcmp(name, "connect") == 0) {
+            attrs a;
+            int ok = get_attrs(w, n, A_CONNECT, &a);
+            no_children(w, n);
+            if (ok && s)
+                note(r, hl_def_add_connect(r->m, s, a.v[0], a.v[1], where_of(w, n)));
+            attrs_free(&a);
+        } else if (kind != SYS_INLINE && strcmp(name, "simulation") == 0) {
+            if (++nsim > 1)
+                rd_err(r, HL_ERR_DUPLICATE, w->file, line_of(n),
+                       "a second <simulation> element; a model has at most one");
+            /* A subsystem file's settings are checked but not used (docs/netlist.md). */
+            read_simulation(w, n, (kind == SYS_ROOT && s && sim) ? sim : &scratch);
+        } else if (kind != SYS_INLINE && strcmp(name, "log") == 0) {
+            attrs a;
+            int ok = get_attrs(w, n, A_LOG, &a);
+            no_children(w, n);
+            /* A subsystem file's log requests are ignored: the model decides what to log. */
+            if (ok && kind == SYS_ROOT && s)
+                note(r, hl_def_add_log(r->m, a.v[0], where_of(w, n)));
+            attrs_free(&a);
+        } else if (kind != SYS_INLINE && strcmp(name, "plugin") == 0) {
+            read_plugin(w, n, s != NULL);
+        } else {
+            const char *why = NULL;
+            if (kind == SYS_INLINE && (strcmp(name, "simulation") == 0 ||
+                                       strcmp(name, "log") == 0 || strcmp(name, "plugin") == 0))
+                why = "it belongs to the top <model> (or a subsystem file's <model>)";
+            else if (strcmp(name, "param") == 0)
+                why = kind == SYS_INLINE ? "an inline subsystem's parameters go in <parameters>"
+                                         : "<param> sets a value on a <component> or a file "
+                                           "<subsystem>; model parameters go in <parameters>";
+            bad_child(w, el, n, allowed, why);
+        }
+    }
+}
+
+/* ------------------------------------------------------------------- entry points ---- */
+
+static hl_status read_root(reader *r, const char *buf, size_t len, const char *file,
+                           const char *base, const file_frame *frame, hl_model **out)
+{
+    xmlDocPtr doc = parse_doc(r, buf, len, file);
+    if (!doc)
+        return r->first != HL_OK ? r->first : HL_ERR_PARSE;
+    walk w = {r, file, base, frame};
+    const xmlNode *root = xmlDocGetRootElement(doc);
+    if (!root || root->ns || strcmp(nm(root), "model") != 0) {
+        rd_err(r, HL_ERR_PARSE, file, root ? line_of(root) : 1,
+               "the root element of a netlist is <model>, found <%.60s>",
+               root ? nm(root) : "nothing");
+        xmlFreeDoc(doc);
+        return r->first;
+    }
+    attrs a;
+    get_attrs(&w, root, A_MODEL, &a);
+    check_version(&w, root, a.v[1]);
+    char *stem = NULL;
+    const char *name = a.v[0];
+    if (name && name[0] == '\0') {
+        rd_err_var(r, HL_ERR_PARSE, file, line_of(root), "name",
+                   "attribute 'name' of <model> is empty; leave it out to use the file name");
+        name = NULL;
+    }
+    if (!name) {
+        stem = nl_path_stem(file);
+        name = stem && stem[0] ? stem : "model";
+    }
+    r->m = hl_model_create(r->reg, name, r->d);
+    free(stem);
+    attrs_free(&a);
+    if (!r->m) {
+        rd_err(r, HL_ERR_NOMEM, file, line_of(root), "cannot create the model");
+        xmlFreeDoc(doc);
+        return r->first;
+    }
+    hl_def_system *rs = hl_model_root(r->m);
+    if (base) {
+        hl_model_set_source(r->m, base);
+        if (rs && !rs->source)
+            rs->source = strdup(base);
+    }
+    read_system(&w, rs, root, SYS_ROOT, hl_model_settings(r->m));
+    xmlFreeDoc(doc);
+    if (r->nerrors > 0) {
+        hl_model_destroy(r->m);
+        r->m = NULL;
+        return r->first;
+    }
+    *out = r->m;
+    return HL_OK;
+}
+
+static int reader_init(reader *r, const hl_registry *reg, const hl_netlist_limits *limits,
+                       hl_diag *d)
+{
+    memset(r, 0, sizeof *r);
+    r->reg = reg;
+    r->d = d;
+    r->lim = effective_limits(limits);
+    r->first = HL_OK;
+    r->c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    return r->c_locale != (locale_t)0;
+}
+
+static void reader_done(reader *r)
+{
+    if (r->c_locale)
+        freelocale(r->c_locale);
+}
+
+hl_status hl_netlist_read(const hl_registry *reg, const char *path,
+                          const hl_netlist_limits *limits, hl_diag *d, hl_model **out)
+{
+    if (out)
+        *out = NULL;
+    if (!reg || !path || !out)
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                             "hl_netlist_read needs a registry, a path and an output pointer");
+    reader r;
+    if (!reader_init(&r, reg, limits, d))
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0),
+                             "cannot create a C numeric locale");
+    char *buf = NULL;
+    size_t len = 0;
+    struct stat st;
+    hl_status s;
+    if (!load_file(&r, path, path, 0, "netlist", &buf, &len, &st)) {
+        s = r.first;
+    } else {
+        file_frame frame = {path, 1, st.st_dev, st.st_ino, 0, NULL};
+        s = read_root(&r, buf, len, path, path, &frame, out);
+        free(buf);
+    }
+    reader_done(&r);
+    return s;
+}
+
+hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t len,
+                                 const char *name, const hl_netlist_limits *limits, hl_diag *d,
+                                 hl_model **out)
+{
+    if (out)
+        *out = NULL;
+    if (!reg || (!buf && len > 0) || !out)
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                             "hl_netlist_read_memory needs a registry, a buffer and an output "
+                             "pointer");
+    if (!name)
+        name = "<memory>";
+    reader r;
+    if (!reader_init(&r, reg, limits, d))
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0),
+                             "cannot create a C numeric locale");
+    file_frame frame = {name, 0, 0, 0, 0, NULL};
+    hl_status s = read_root(&r, buf ? buf : "", len, name, NULL, &frame, out);
+    reader_done(&r);
+    return s;
+}

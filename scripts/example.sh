@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job: install what is needed, build, and run the example model
+# examples/step-response/ — writes its results (JSON and CSV) into out/step-response/ and
+# prints a summary and the comparison with the analytic response.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+bash scripts/build.sh >/dev/null
+mkdir -p out/step-response
+./build/tools/hoplite run examples/step-response/model.xml \
+  -o out/step-response/results.json --csv out/step-response/results.csv
+./build/tools/hoplite run examples/step-response/model.xml
+python3 examples/step-response/check.py out/step-response/results.json
+echo "results: out/step-response/results.json, out/step-response/results.csv"

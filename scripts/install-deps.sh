@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Install the Debian packages hoplite needs to build and test. Safe to run again: packages
+# already installed are not fetched again. Needs root (or sudo).
+set -euo pipefail
+pkgs=(meson ninja-build pkg-config gcc cmake
+      libxml2-dev libcjson-dev libudunits2-dev udunits-bin libsundials-dev
+      libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core python3)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "installing: ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -1,0 +1,67 @@
+# tests/cli — the `hoplite` program, run as a user would (test_cli.c, models/).
+# Each case is its own meson test; the driver finds the executable and the test netlists
+# through the environment.
+test_cli = executable('test_cli', 'test_cli.c',
+  include_directories : testkit_inc,
+  dependencies : [components_dep, cjson_dep])
+
+cli_env = environment()
+cli_env.set('HOPLITE_EXE', hoplite_exe.full_path())
+cli_env.set('HOPLITE_CLI_MODELS', meson.current_source_dir() / 'models')
+
+cli_tests = [
+  'help_main',
+  'help_run',
+  'help_check',
+  'help_components',
+  'usage_unknown_command',
+  'usage_unknown_option',
+  'usage_missing_argument',
+  'usage_bad_number',
+  'usage_set_malformed',
+  'usage_output_conflicts',
+  'components_list',
+  'components_describe',
+  'components_unknown',
+  'components_json',
+  'run_json',
+  'run_csv',
+  'run_stdout_json',
+  'run_summary',
+  'run_set',
+  'run_stop_samples',
+  'run_log',
+  'run_log_unknown',
+  'run_deterministic',
+  'run_threads',
+  'atomic_untouched_on_load_failure',
+  'output_unwritable',
+  'run_nan_midway',
+  'check_ok',
+  'bad_unknown_type',
+  'bad_unknown_port',
+  'bad_unconnected',
+  'bad_c_to_c',
+  'bad_q_to_q',
+  'bad_duplicate',
+  'bad_unit',
+  'bad_undefined_param',
+  'bad_param_cycle',
+  'bad_missing_subsystem',
+  'bad_malformed_xml',
+  'bad_missing_model',
+  'bad_set',
+]
+foreach t : cli_tests
+  test('cli_' + t, test_cli, args : [t], env : cli_env, depends : hoplite_exe, suite : 'cli',
+    timeout : 60)
+endforeach
+
+# The result helpers on their own (tools/results.h).
+test_results = executable('test_results', 'test_results.c',
+  include_directories : testkit_inc,
+  dependencies : [hoplite_results_dep])
+foreach t : ['json_number_roundtrip', 'json_number_nonfinite', 'stats', 'out_commit',
+             'out_abort_keeps_old', 'out_unwritable']
+  test('cli_results_' + t, test_results, args : [t], suite : 'cli')
+endforeach

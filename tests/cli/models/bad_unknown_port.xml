@@ -1,0 +1,10 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- Error on line 9: the laminar orifice has no port P9. -->
+<model name="bad_unknown_port" version="1">
+  <simulation start="0" stop="0.01" step="1e-4" samples="11"/>
+  <component type="hydraulic.pressure_source" name="supply"/>
+  <component type="hydraulic.laminar_orifice" name="orifice"/>
+  <component type="hydraulic.tank" name="tank"/>
+  <connect from="supply.P1" to="orifice.P1"/>
+  <connect from="orifice.P9" to="tank.P1"/>
+</model>

@@ -1,0 +1,5 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<model version="1">
+  <component type="hydraulic.tank" name="tank"/>
+  <subsystem name="a" file="../cycle_a.xml"/>
+</model>

@@ -1,0 +1,4 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<model version="1">
+  <component type="hydraulic.tank" name="tank"/>
+  <component type="hydraulic.vol

@@ -1,0 +1,9 @@
+kernel_tests = ['units', 'determinism', 'auto_threads', 'time_and_samples', 'expressions',
+  'expression_errors', 'override', 'start_values', 'subsystem', 'subsystem_errors',
+  'nan_stops_run', 'connection_errors', 'conformance', 'registry_checks']
+test_kernel = executable('test_kernel', 'test_kernel.c',
+  include_directories : [testkit_inc, include_directories('../components')],
+  dependencies : [components_dep])
+foreach t : kernel_tests
+  test('kernel/' + t, test_kernel, args : [t], suite : 'kernel', timeout : 120)
+endforeach

@@ -1,0 +1,135 @@
+/* hoplite CLI — helpers shared by the subcommands. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "library.h"
+
+void hl_cli_exit_codes_help(FILE *f)
+{
+    fputs("Exit codes:\n"
+          "  0  success\n"
+          "  1  the simulation or check failed (numerical failure, component failure)\n"
+          "  2  wrong usage (unknown option, missing argument, bad number)\n"
+          "  3  unreadable or invalid input (missing file, malformed netlist, model error)\n",
+          f);
+}
+
+void hl_cli_print_msg(const hl_msg *msg, FILE *f)
+{
+    /* hl_msg_format already writes "file:line: component 'c': 'v': t=... s: level: text". */
+    char small[1024];
+    int want = hl_msg_format(msg, small, sizeof small);
+    if (want < 0) {
+        fprintf(f, "%s\n", msg->text ? msg->text : "");
+        return;
+    }
+    if ((size_t)want < sizeof small) {
+        fprintf(f, "%s\n", small);
+        return;
+    }
+    size_t n = (size_t)want + 1;
+    char *big = malloc(n);
+    if (!big) {
+        /* Out of memory: the truncated line still says what failed. */
+        fprintf(f, "%s\n", small);
+        return;
+    }
+    hl_msg_format(msg, big, n);
+    fprintf(f, "%s\n", big);
+    free(big);
+}
+
+void hl_cli_print_diag(const hl_diag *d, FILE *f)
+{
+    if (!d)
+        return;
+    for (size_t i = 0; i < hl_diag_count(d); i++)
+        hl_cli_print_msg(hl_diag_get(d, i), f);
+}
+
+int hl_cli_usage_error(const char *cmd, const char *fmt, ...)
+{
+    char text[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    if (cmd)
+        fprintf(stderr, "hoplite %s: %s (see 'hoplite %s --help')\n", cmd, text, cmd);
+    else
+        fprintf(stderr, "hoplite: %s (see 'hoplite --help')\n", text);
+    return HL_EXIT_USAGE;
+}
+
+int hl_cli_is_help(const char *arg)
+{
+    return strcmp(arg, "-h") == 0 || strcmp(arg, "--help") == 0;
+}
+
+int hl_cli_opt_value(int argc, char **argv, int *i, const char *name, const char **value)
+{
+    const char *a = argv[*i];
+    size_t n = strlen(name);
+    if (strncmp(a, name, n) != 0)
+        return 0;
+    if (a[n] == '=' && name[1] == '-') {
+        /* "--name=VALUE"; short options take their value as the next argument only. */
+        *value = a + n + 1;
+        return 1;
+    }
+    if (a[n] != '\0')
+        return 0;
+    if (*i + 1 >= argc)
+        return -1;
+    *i += 1;
+    *value = argv[*i];
+    return 1;
+}
+
+int hl_cli_parse_double(const char *s, double *out)
+{
+    if (!s || !*s || strchr(" \t\n\r\f\v", s[0]))
+        return 0;
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+int hl_cli_parse_long(const char *s, long *out)
+{
+    if (!s || !*s || strchr(" \t\n\r\f\v", s[0]))
+        return 0;
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+hl_status hl_cli_registry(hl_registry **out, hl_diag *d)
+{
+    *out = NULL;
+    hl_registry *r = hl_registry_create(d);
+    if (!r) {
+        /* hl_registry_create has said why (the unit system failed to load). */
+        return HL_ERR_INTERNAL;
+    }
+    hl_status s = hl_library_register(r, d);
+    if (s != HL_OK) {
+        hl_registry_destroy(r);
+        return s;
+    }
+    *out = r;
+    return HL_OK;
+}

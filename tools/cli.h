@@ -1,0 +1,63 @@
+/* hoplite CLI — subcommands and the helpers they share (tools/cli.c).
+ *
+ * Each subcommand is one file (cmd_<name>.c) with an entry point taking the arguments after
+ * the subcommand name (argv[0] is the subcommand name) and returning the process exit code
+ * (ARCHITECTURE §4): 0 success, 1 the simulation or check failed, 2 wrong usage, 3
+ * unreadable or invalid input. Human messages go to stderr, one per line; machine output
+ * goes to files, or to stdout when asked.
+ */
+#ifndef HOPLITE_TOOLS_CLI_H
+#define HOPLITE_TOOLS_CLI_H
+
+#include <stdio.h>
+
+#include <hoplite/hoplite.h>
+
+enum {
+    HL_EXIT_OK = 0,
+    HL_EXIT_FAILED = 1, /* the simulation or check failed */
+    HL_EXIT_USAGE = 2,  /* wrong usage: unknown option, missing argument, bad number */
+    HL_EXIT_INPUT = 3   /* unreadable or invalid input */
+};
+
+/* Subcommands. */
+int hl_cmd_run(int argc, char **argv);
+int hl_cmd_check(int argc, char **argv);
+int hl_cmd_components(int argc, char **argv);
+void hl_cmd_run_help(FILE *f);
+void hl_cmd_check_help(FILE *f);
+void hl_cmd_components_help(FILE *f);
+
+/* The exit-code paragraph every --help ends with. */
+void hl_cli_exit_codes_help(FILE *f);
+
+/* Print one message to f as one line, formatted by hl_msg_format. */
+void hl_cli_print_msg(const hl_msg *msg, FILE *f);
+/* Print every message of d (all levels), in order. */
+void hl_cli_print_diag(const hl_diag *d, FILE *f);
+
+/* Print "hoplite CMD: <text>" and a pointer to --help on stderr; returns HL_EXIT_USAGE. */
+int hl_cli_usage_error(const char *cmd, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+
+/* "-h" or "--help". */
+int hl_cli_is_help(const char *arg);
+
+/* Match option `name` ("--stop", "-o") at argv[*i], as "NAME VALUE" or "--NAME=VALUE".
+ * Returns 1 and sets *value (advancing *i past a separate value) when it matches, 0 when
+ * argv[*i] is another option, -1 when it matches but the value is missing. */
+int hl_cli_opt_value(int argc, char **argv, int *i, const char *name, const char **value);
+
+/* Strict numbers: the whole string must be the number (leading/trailing blanks refused).
+ * parse_double refuses NaN and Inf. Return 1 on success, 0 otherwise. */
+int hl_cli_parse_double(const char *s, double *out);
+int hl_cli_parse_long(const char *s, long *out);
+
+/* Create a registry with the built-in library registered into *out. On failure *out is
+ * NULL and the messages are in d. */
+hl_status hl_cli_registry(hl_registry **out, hl_diag *d);
+
+#endif

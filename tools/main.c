@@ -1,0 +1,87 @@
+/* hoplite — the command line program: dispatch to one subcommand (ARCHITECTURE §4).
+ * The CLI never calls setlocale(): numbers are read and written in the "C" locale. */
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct subcommand {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    void (*help)(FILE *f);
+    const char *summary;
+} subcommand;
+
+static const subcommand commands[] = {
+    {"run", hl_cmd_run, hl_cmd_run_help, "run a netlist and write its results"},
+    {"check", hl_cmd_check, hl_cmd_check_help, "load and check a netlist, run nothing"},
+    {"components", hl_cmd_components, hl_cmd_components_help,
+     "list the component library or describe one type"},
+};
+
+static const subcommand *find_command(const char *name)
+{
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (strcmp(commands[i].name, name) == 0)
+            return &commands[i];
+    return NULL;
+}
+
+static void main_help(FILE *f)
+{
+    fputs("Usage: hoplite COMMAND [ARGS...]\n"
+          "       hoplite --version | --help | help [COMMAND]\n"
+          "\n"
+          "hoplite simulates fluid-power and mechatronic systems described by XML\n"
+          "netlists, with transmission line modelling (TLM).\n"
+          "\n"
+          "Commands:\n",
+          f);
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    fputs("  help         show this help, or 'help COMMAND' for one command\n"
+          "\n"
+          "Options:\n"
+          "  --version    print the version and exit\n"
+          "  -h, --help   show this help\n"
+          "\n"
+          "'hoplite COMMAND --help' describes each command and its options.\n"
+          "\n",
+          f);
+    hl_cli_exit_codes_help(f);
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        main_help(stderr);
+        return HL_EXIT_USAGE;
+    }
+    const char *name = argv[1];
+    if (hl_cli_is_help(name)) {
+        main_help(stdout);
+        return HL_EXIT_OK;
+    }
+    if (strcmp(name, "--version") == 0) {
+        printf("hoplite %s\n", hl_version());
+        return HL_EXIT_OK;
+    }
+    if (strcmp(name, "help") == 0) {
+        if (argc < 3) {
+            main_help(stdout);
+            return HL_EXIT_OK;
+        }
+        if (argc > 3)
+            return hl_cli_usage_error("help", "expected at most one COMMAND");
+        const subcommand *c = find_command(argv[2]);
+        if (!c)
+            return hl_cli_usage_error(NULL, "unknown command '%s'", argv[2]);
+        c->help(stdout);
+        return HL_EXIT_OK;
+    }
+    if (name[0] == '-')
+        return hl_cli_usage_error(NULL, "unknown option '%s'", name);
+    const subcommand *c = find_command(name);
+    if (!c)
+        return hl_cli_usage_error(NULL, "unknown command '%s'", name);
+    return c->run(argc - 1, argv + 1);
+}
