@@ -25,15 +25,17 @@ typedef struct hl_netlist_limits {
 hl_netlist_limits hl_netlist_limits_default(void);
 
 /* Read a netlist file into a new model. On failure *out is NULL, d holds every problem
- * found (each with file:line) and the status is that of the first. limits may be NULL
+ * found (each with file:line, at most 1000) and the status is that of the first (the
+ * statuses of each problem: docs/netlist.md, "Errors"). libxml2 never prints; its messages
+ * are in d. limits may be NULL
  * (defaults). d may be NULL (messages dropped). The model's messages go to d as well, so d
  * must outlive the model.
  * Paths: a <subsystem file> or <plugin path> is relative to the folder of the file naming
  * it. The model stores plug-in paths resolved (relative to the current directory, or
  * absolute, lexically cleaned); file_ref stays as written and sub->source holds the resolved
- * file. Thread-safety: one read per thread at a time is safe once libxml2 is initialised
- * (xmlInitParser(), which the reader calls; call it once from the main thread first when
- * several threads read). */
+ * file. Thread-safety: the reader keeps no global state and sets no libxml2 global; reads
+ * on several threads at once are safe once libxml2 is initialised, which the first read
+ * does (xmlInitParser): let one read (or xmlInitParser()) happen on one thread first. */
 hl_status hl_netlist_read(const hl_registry *reg, const char *path,
                           const hl_netlist_limits *limits, hl_diag *d, hl_model **out);
 /* Read from memory; `name` (NULL: "<memory>") is used as the file name in messages and

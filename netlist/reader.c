@@ -299,6 +299,9 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     parse_state *ps = state_of(ctx);
     if (!ps || !e)
         return;
+    int warning = e->level == XML_ERR_WARNING;
+    if (!warning)
+        ps->xml_errors++;
     if (ps->messages >= MAX_XML_MESSAGES)
         return;
     ps->messages++;
@@ -307,12 +310,11 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     size_t k = strlen(text);
     while (k > 0 && (text[k - 1] == '\n' || text[k - 1] == '\r' || text[k - 1] == ' '))
         text[--k] = '\0';
-    if (e->level == XML_ERR_WARNING) {
+    if (warning) {
         hl_diag_add(ps->r->d, HL_ERR_PARSE, HL_LEVEL_WARNING, hl_where_file(ps->file, e->line),
                     "XML warning: %s", text);
         return;
     }
-    ps->xml_errors++;
     rd_err(ps->r, HL_ERR_PARSE, ps->file, e->line, "malformed XML: %s", text);
 }
 

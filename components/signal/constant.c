@@ -20,7 +20,7 @@ static const hl_port_def ports[] = {
 };
 
 static const hl_param_def params[] = {
-    {"y", "", 1.0, -HUGE_VAL, HUGE_VAL, 0, "constant value", NULL},
+    {"y", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "constant value", NULL},
 };
 
 static hl_status constant_init(hl_comp *c)

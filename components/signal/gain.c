@@ -20,7 +20,7 @@ static const hl_port_def ports[] = {
 };
 
 static const hl_param_def params[] = {
-    {"k", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "gain factor", NULL},
+    {"k", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "gain factor", NULL},
 };
 
 static hl_status gain_step(hl_comp *c, double t)

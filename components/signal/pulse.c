@@ -23,8 +23,8 @@ static const hl_port_def ports[] = {
 };
 
 static const hl_param_def params[] = {
-    {"y_0", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude of the pulse", NULL},
+    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude of the pulse", NULL},
     {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse starts", NULL},
     {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse ends", NULL},
 };

@@ -23,8 +23,8 @@ static const hl_port_def ports[] = {
 };
 
 static const hl_param_def params[] = {
-    {"y_0", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude (change over the ramp)",
+    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude (change over the ramp)",
      NULL},
     {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the ramp starts", NULL},
     {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the ramp ends", NULL},

@@ -27,7 +27,7 @@ static const hl_port_def ports[] = {
 
 static const hl_param_def params[] = {
     {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
-    {"y_A", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude", NULL},
+    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude", NULL},
     {"y_offset", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
      "phase offset as a time (Hopsan's meaning): out = y_A*sin(2*pi*f*(t - t_start - y_offset))",
      NULL},

@@ -6,7 +6,7 @@
  * fed by a time source (TLM_NOTES "Signals"), in one block.
  *
  * File format (read once, at initialise; everything kept in one buffer freed in finish):
- *   - cells separated by ',' (or ';' or a tab, whichever the first line uses first);
+ *   - cells separated by ',' (or ';' or a tab, whichever the first content line uses first);
  *     blank lines and lines starting with '#' are skipped; "\r\n" line ends are accepted;
  *     cells may be wrapped in double quotes and padded with blanks;
  *   - an optional header row of column names: the first line, when any of its cells is not
@@ -294,16 +294,26 @@ static hl_status table_init(hl_comp *c)
         return st;
     }
 
-    /* The separator: the first of ',', ';', tab on the first line; ',' if none. */
+    /* The separator: the first of ',', ';', tab on the first line that is neither blank
+     * nor a comment; ',' if none. */
     char sep = ',';
     {
-        size_t eol = strcspn(r.buf, "\n");
-        const char *cands = ",;\t";
+        const char *ln = r.buf;
+        for (;;) {
+            const char *q = ln + strspn(ln, " \t\r");
+            if (*q != '\n' && *q != '#')
+                break;
+            const char *nx = strchr(ln, '\n');
+            if (!nx)
+                break;
+            ln = nx + 1;
+        }
+        size_t eol = strcspn(ln, "\n");
         size_t best = eol;
-        for (const char *q = cands; *q; q++) {
-            const char *hit = memchr(r.buf, *q, eol);
-            if (hit && (size_t)(hit - r.buf) < best) {
-                best = (size_t)(hit - r.buf);
+        for (const char *q = ",;\t"; *q; q++) {
+            const char *hit = memchr(ln, *q, eol);
+            if (hit && (size_t)(hit - ln) < best) {
+                best = (size_t)(hit - ln);
                 sep = *q;
             }
         }

@@ -14,6 +14,11 @@ double hl_start(const hl_comp *c, int port, int k, int var)
     return p->start[(size_t)slot * HL_MAX_VARS + (size_t)var];
 }
 
+double hl_time(const hl_comp *c)
+{
+    return c->priv->sys->t;
+}
+
 const char *hl_text(const hl_comp *c, int param)
 {
     if (param < 0 || param >= c->type->nparams || !c->text || !c->text[param])

@@ -1,12 +1,14 @@
 /* hoplite — parameter expressions with units.
  *
  * Grammar (whitespace ignored between tokens):
- *   value   := expr [unit]          a trailing unit applies to a plain-number expression
+ *   value   := expr
  *   expr    := term (("+" | "-") term)*
  *   term    := unary (("*" | "/") unary)*
  *   unary   := ("-" | "+") unary | power
  *   power   := primary ["^" unary]  right-associative
- *   primary := number | name | name "(" expr ("," expr)* ")" | "(" expr ")"
+ *   primary := number [unit] | name | name "(" expr ("," expr)* ")" | "(" expr ")"
+ * A unit follows a number directly ("20 L/min", "p_sys - 1 bar") and runs to the next blank,
+ * ')', ',' or '+'; the number is converted to SI at once.
  * Names are model parameters (looked up through the caller's scope chain), then the
  * constant `pi`. Functions: sqrt abs exp log log10 sin cos tan asin acos atan atan2 min max
  * floor ceil. Dimensions travel with values (units.c): + and - need equal dimensions,
@@ -149,8 +151,34 @@ static int parse_primary(parser *ps, val *out)
         memcpy(buf, p, n);
         buf[n] = '\0';
         out->v = strtod(buf, NULL);
-        out->dim = hl_dim_wild();
         ps->p = q;
+        /* a unit right after a number: "20 L/min", "p_sys - 1 bar". The unit runs to the
+         * next blank, ')', ',' or '+'. */
+        const char *u = q;
+        while (*u == ' ' || *u == '\t')
+            u++;
+        if (isalpha((unsigned char)*u) || *u == '%' || (unsigned char)*u >= 0x80) {
+            const char *e = u;
+            while (*e && *e != ' ' && *e != '\t' && *e != ')' && *e != ',' && *e != '+')
+                e++;
+            char unit[128];
+            size_t ul = (size_t)(e - u);
+            if (ul >= sizeof unit)
+                return fail(ps, HL_ERR_UNIT, "unit too long");
+            memcpy(unit, u, ul);
+            unit[ul] = '\0';
+            double si;
+            if (hl_units_to_si(ps->u, unit, out->v, &si, &out->dim) != HL_OK) {
+                char msg[200];
+                snprintf(msg, sizeof msg, "unknown unit '%s'", unit);
+                ps->p = u;
+                return fail(ps, HL_ERR_UNIT, msg);
+            }
+            out->v = si;
+            ps->p = e;
+            return 1;
+        }
+        out->dim = hl_dim_wild();
         return out->dim != NULL;
     }
     if (isalpha((unsigned char)*p) || *p == '_') {
@@ -378,32 +406,9 @@ hl_status hl_expr_eval(const hl_units *u, const char *text, hl_expr_lookup looku
     }
     skip(&ps);
     if (*ps.p != '\0') {
-        /* the rest is a unit for a plain-number expression */
-        if (!hl_dim_is_wild(r.dim)) {
-            hl_dim_free(r.dim);
-            fail(&ps, HL_ERR_UNIT,
-                 "a unit can only follow a plain number (write the unit on the parameter "
-                 "the expression refers to)");
-            return ps.err;
-        }
-        hl_dim *ud = NULL;
-        double si;
-        if (!isalpha((unsigned char)*ps.p) && *ps.p != '%' && (unsigned char)*ps.p < 0x80 &&
-            *ps.p != '(') {
-            hl_dim_free(r.dim);
-            fail(&ps, HL_ERR_EXPR, "unexpected character");
-            return ps.err;
-        }
-        if (hl_units_to_si(u, ps.p, r.v, &si, &ud) != HL_OK) {
-            hl_dim_free(r.dim);
-            char msg[300];
-            snprintf(msg, sizeof msg, "unknown unit '%.200s'", ps.p);
-            fail(&ps, HL_ERR_UNIT, msg);
-            return ps.err;
-        }
         hl_dim_free(r.dim);
-        r.v = si;
-        r.dim = ud;
+        fail(&ps, HL_ERR_EXPR, "unexpected text after the expression");
+        return ps.err;
     }
     if (!isfinite(r.v)) {
         hl_dim_free(r.dim);

@@ -70,6 +70,27 @@ void hl_units_destroy(hl_units *u)
     free(u);
 }
 
+/* Same dimension. ut_are_convertible() also accepts reciprocal units (it would convert s
+ * to Hz by inverting the value), which a parameter must never do. */
+static int same_dim(const hl_units *u, const ut_unit *a, const ut_unit *b)
+{
+    if (!ut_are_convertible(a, b))
+        return 0;
+    ut_unit *q = ut_divide(a, b);
+    int ok = q && ut_are_convertible(q, u->one);
+    if (q)
+        ut_free(q);
+    if (ok) {
+        /* both dimensionless-convertible and reciprocal at once: a rad-like unit */
+        ut_unit *p = ut_multiply(a, b);
+        int recip = p && ut_are_convertible(p, u->one) && !ut_are_convertible(a, u->one);
+        if (p)
+            ut_free(p);
+        ok = !recip;
+    }
+    return ok;
+}
+
 static hl_dim *dim_new(ut_unit *unit)
 {
     hl_dim *d = hl_calloc(1, sizeof *d);
@@ -161,6 +182,8 @@ static ut_unit *parse_unit(const hl_units *u, const char *unit)
 
 int hl_units_valid(const hl_units *u, const char *unit)
 {
+    if (strcmp(unit, HL_UNIT_ANY) == 0)
+        return 1;
     ut_unit *r = parse_unit(u, unit);
     if (!r)
         return 0;
@@ -181,6 +204,21 @@ hl_status hl_units_parse(const hl_units *u, const char *unit, hl_dim **dim)
     return *dim ? HL_OK : HL_ERR_NOMEM;
 }
 
+/* UDUNITS computes scale factors with rounding error ("1 L" comes out as
+ * 0.0010000000000000002 m^3, since L = dm^3 = 0.1^3 m^3). A converted value within two ulps
+ * of a 15-significant-digit decimal is snapped to it, so that values written in decimal stay
+ * the decimals a user expects; a genuine 16th or 17th digit is never touched. */
+static double snap_decimal(double v)
+{
+    if (v == 0.0 || !isfinite(v))
+        return v;
+    char buf[32];
+    snprintf(buf, sizeof buf, "%.15g", v);
+    double r = strtod(buf, NULL);
+    double ulp = nextafter(fabs(v), HUGE_VAL) - fabs(v);
+    return fabs(r - v) <= 2.0 * ulp ? r : v;
+}
+
 hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, double *si,
                          hl_dim **dim)
 {
@@ -198,7 +236,7 @@ hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, doub
         ut_free(s);
         return HL_ERR_UNIT;
     }
-    *si = cv_convert_double(cv, value);
+    *si = snap_decimal(cv_convert_double(cv, value));
     cv_free(cv);
     *dim = dim_new(s);
     return *dim ? HL_OK : HL_ERR_NOMEM;
@@ -207,14 +245,14 @@ hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, doub
 hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
                            const char *declared, double *out)
 {
-    if (dim->wild) {
+    if (dim->wild || (declared && strcmp(declared, HL_UNIT_ANY) == 0)) {
         *out = si;
         return HL_OK;
     }
     ut_unit *decl = parse_unit(u, declared ? declared : "");
     if (!decl)
         return HL_ERR_UNIT;
-    if (!ut_are_convertible(dim->u, decl)) {
+    if (!same_dim(u, dim->u, decl)) {
         ut_free(decl);
         return HL_ERR_UNIT;
     }
@@ -222,7 +260,7 @@ hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
     ut_free(decl);
     if (!cv)
         return HL_ERR_UNIT;
-    *out = cv_convert_double(cv, si);
+    *out = snap_decimal(cv_convert_double(cv, si));
     cv_free(cv);
     return HL_OK;
 }
@@ -274,7 +312,7 @@ hl_dim *hl_dim_add(const hl_units *u, const hl_dim *a, const hl_dim *b)
         return hl_dim_copy(u, b);
     if (b->wild)
         return hl_dim_copy(u, a);
-    if (!ut_are_convertible(a->u, b->u))
+    if (!same_dim(u, a->u, b->u))
         return NULL;
     return hl_dim_copy(u, a);
 }

@@ -6,7 +6,7 @@ hydraulic_tests = [
   'start_values', 'sensors', 'sensor_input', 'sensor_unconnected', 'cavitation',
 ]
 mechanic_tests = [
-  'types', 'oscillator', 'spring_static', 'spring_preload', 'mass_accel', 'sign_force',
+  'types', 'oscillator', 'two_masses', 'mass_newton', 'spring_static', 'spring_preload', 'mass_accel', 'sign_force',
   'mass_limit', 'mass_rebound', 'sensors', 'start_velocity',
 ]
 

@@ -318,20 +318,22 @@ static int test_multiport_conserve(void)
 
 /* ------------------------------------------------------------- sign conventions ---- */
 
-/* node.h: a laminar orifice with p1 > p2 writes q2 = +Q (out of the orifice into the C
- * component at P2) and q1 = -Q; with p1 < p2 both signs flip. The C side's view of the same
- * node is the same number: positive into the tank, negative "into" the source. */
-static int run_sign_orifice(const char *p_at_1, const char *p_at_2, double *q1, double *q2,
+/* node.h: an orifice with p1 > p2 writes q2 = +Q (out of the orifice into the C component
+ * at P2) and q1 = -Q; with p1 < p2 both signs flip, with the same magnitude. The C side's
+ * view of the same node is the same number: positive into the sink, negative "into" the
+ * source. Checked for the laminar and the turbulent orifice. */
+static int run_sign_orifice(const char *type, const char *par, const char *k,
+                            const char *p_at_1, const char *p_at_2, double *q1, double *q2,
                             double *q_src1, double *q_src2)
 {
     fx f;
     ENSURE(fx_open(&f, "sign_orifice") == 0);
     const char *s1 = fx_addn(&f, "hydraulic.pressure_source", "s1");
     const char *s2 = fx_addn(&f, "hydraulic.pressure_source", "s2");
-    const char *o = fx_addn(&f, "hydraulic.laminar_orifice", "orif");
+    const char *o = fx_addn(&f, type, "orif");
     fx_setn(&f, s1, "p", p_at_1);
     fx_setn(&f, s2, "p", p_at_2);
-    fx_setn(&f, o, "Kc", "1e-11");
+    fx_setn(&f, o, par, k);
     fx_con(&f, "s1.P1", "orif.P1");
     fx_con(&f, "orif.P2", "s2.P1");
     fx_sim(&f, 0.0, 0.001, 1e-4, 2);
@@ -349,15 +351,23 @@ static int run_sign_orifice(const char *p_at_1, const char *p_at_2, double *q1, 
 
 static int test_sign_orifice(void)
 {
-    double q1, q2, qs1, qs2;
-    ENSURE(run_sign_orifice("100 bar", "10 bar", &q1, &q2, &qs1, &qs2) == 0);
-    fprintf(stderr, "figure: p1 > p2: q1 = %.6g, q2 = %.6g, at s1 %.6g, at s2 %.6g m^3/s\n", q1,
-            q2, qs1, qs2);
-    ENSURE(q2 > 0.0 && q1 < 0.0);
-    ENSURE(qs1 == q1 && qs2 == q2); /* one node, one value */
-    ENSURE(run_sign_orifice("10 bar", "100 bar", &q1, &q2, &qs1, &qs2) == 0);
-    fprintf(stderr, "figure: p1 < p2: q1 = %.6g, q2 = %.6g m^3/s\n", q1, q2);
-    ENSURE(q2 < 0.0 && q1 > 0.0);
+    static const char *const cases[2][3] = {{"hydraulic.laminar_orifice", "Kc", "1e-11"},
+                                            {"hydraulic.turbulent_orifice", "A", "1e-6"}};
+    for (int i = 0; i < 2; i++) {
+        double q1, q2, qs1, qs2, r1, r2, rs1, rs2;
+        ENSURE(run_sign_orifice(cases[i][0], cases[i][1], cases[i][2], "100 bar", "10 bar", &q1,
+                                &q2, &qs1, &qs2) == 0);
+        ENSURE(run_sign_orifice(cases[i][0], cases[i][1], cases[i][2], "10 bar", "100 bar", &r1,
+                                &r2, &rs1, &rs2) == 0);
+        fprintf(stderr,
+                "figure: %s p1 > p2: q1 = %.6g, q2 = %.6g (at s1 %.6g, at s2 %.6g); "
+                "p1 < p2: q1 = %.6g, q2 = %.6g m^3/s\n",
+                cases[i][0], q1, q2, qs1, qs2, r1, r2);
+        ENSURE(q2 > 0.0 && q1 < 0.0);
+        ENSURE(qs1 == q1 && qs2 == q2); /* one node, one value */
+        ENSURE(r2 < 0.0 && r1 > 0.0);
+        ENSURE_REL(r2, -q2, 1e-12);
+    }
     return 0;
 }
 
@@ -474,6 +484,12 @@ static int test_sensors(void)
     fx_con(&f, "orif.P2", "tank.P1");
     fx_con(&f, "ps.P1", "vol.P1");
     fx_con(&f, "qs.P1", "orif.P2");
+    /* c and Zc are not in the default log: name every variable used */
+    static const char *const logs[] = {"vol.P1.p", "ps.out", "qs.out", "orif.P1.p", "orif.P1.c",
+                                       "orif.P1.Zc", "orif.P1.q", "orif.P2.p", "orif.P2.c",
+                                       "orif.P2.Zc", "orif.P2.q"};
+    for (size_t i = 0; i < sizeof logs / sizeof logs[0]; i++)
+        fx_log(&f, logs[i]);
     fx_sim(&f, 0.0, 0.01, 1e-4, 101);
     ENSURE_OK(fx_run(&f), f.d);
     const double *p = fx_var(&f, "vol.P1.p"), *q = fx_var(&f, "orif.P2.q");

@@ -127,6 +127,112 @@ static int test_oscillator(void)
     return 0;
 }
 
+/* force_source(F) -> mass a -> spring -> mass b -> force_source(0): both spring ends move,
+ * mass a sees the spring's impedance at P2, mass b at P1. */
+static void build_two_masses(fx *f, const char *B)
+{
+    fx_addn(f, "mechanic.force_source", "push");
+    fx_addn(f, "mechanic.mass", "ma");
+    fx_addn(f, "mechanic.spring", "spring");
+    fx_addn(f, "mechanic.mass", "mb");
+    fx_addn(f, "mechanic.force_source", "free");
+    fx_setn(f, "push", "F", "100");
+    fx_setn(f, "free", "F", "0");
+    fx_setn(f, "spring", "k", "1e4");
+    static const char *const masses[2] = {"ma", "mb"};
+    for (int i = 0; i < 2; i++) {
+        fx_setn(f, masses[i], "m", "1");
+        fx_setn(f, masses[i], "B", B);
+    }
+    fx_con(f, "push.P1", "ma.P1");
+    fx_con(f, "ma.P2", "spring.P1");
+    fx_con(f, "spring.P2", "mb.P1");
+    fx_con(f, "mb.P2", "free.P1");
+}
+
+/* Two 1 kg masses joined by a 1e4 N/m spring, pushed at one end by F = 100 N:
+ * the spring's compression d = x_a - x_b swings as (F/2k)(1 - cos(w t)) with
+ * w = sqrt(2k/m), and the centre of mass moves as F t^2/(4m). Both spring ends move. */
+static int test_two_masses(void)
+{
+    fx f;
+    ENSURE(fx_open(&f, "two_masses") == 0);
+    build_two_masses(&f, "0");
+    fx_sim(&f, 0.0, 0.2, 1e-5, 2001);
+    ENSURE_OK(fx_run(&f), f.d);
+    const double *xa = fx_var(&f, "ma.P2.x"), *xb = fx_var(&f, "mb.P2.x");
+    const double *t = fx_time(&f);
+    ENSURE(xa && xb);
+    size_t n = fx_n(&f);
+    double deq = 100.0 / (2.0 * 1e4), first = -1.0, last = -1.0;
+    int crossings = 0;
+    for (size_t i = 1; i < n; i++) {
+        double a = xa[i - 1] - xb[i - 1] - deq, b = xa[i] - xb[i] - deq;
+        if ((a < 0.0) != (b < 0.0)) {
+            double tc = t[i - 1] + (t[i] - t[i - 1]) * a / (a - b);
+            if (crossings == 0)
+                first = tc;
+            last = tc;
+            crossings++;
+        }
+    }
+    ENSURE(crossings >= 6);
+    double period = 2.0 * (last - first) / (double)(crossings - 1);
+    double want = 2.0 * PI / sqrt(2.0 * 1e4 / 1.0);
+    double tend = t[n - 1], cm = 0.5 * (xa[n - 1] + xb[n - 1]);
+    double cm_want = 100.0 * tend * tend / 4.0;
+    fprintf(stderr,
+            "figure: two masses: %d crossings, period %.9g s = %.6f x 2*pi/sqrt(2k/m); "
+            "centre of mass %.9g m = %.6f x F t^2/(4m)\n",
+            crossings, period, period / want, cm, cm / cm_want);
+    ENSURE_REL(period, want, 0.01);
+    ENSURE_REL(cm, cm_want, 0.01);
+    fx_close(&f);
+    return 0;
+}
+
+/* Each mass obeys Newton's law with the forces it reports at its nodes, in the trapezoidal
+ * form of its discretisation: with v = v2, F1 and F2 the node forces,
+ *   2m (v_n - v_{n-1}) = dt [(F1 - F2 - B v)_n + (F1 - F2 - B v)_{n-1}]
+ * at every step. This holds only if the line impedances Zc1, Zc2 enter the mass's filters
+ * exactly as they enter F = c + Zc*v (so both masses of the two-mass chain are checked: one
+ * has the spring at P2, the other at P1). Every step is logged. */
+static int test_mass_newton(void)
+{
+    fx f;
+    ENSURE(fx_open(&f, "mass_newton") == 0);
+    build_two_masses(&f, "5");
+    fx_sim(&f, 0.0, 0.02, 1e-4, 201);
+    ENSURE_OK(fx_run(&f), f.d);
+    size_t n = fx_n(&f);
+    ENSURE(n == 201);
+    static const char *const masses[2] = {"ma", "mb"};
+    for (int k = 0; k < 2; k++) {
+        char vn[32], f1n[32], f2n[32];
+        snprintf(vn, sizeof vn, "%s.P2.v", masses[k]);
+        snprintf(f1n, sizeof f1n, "%s.P1.F", masses[k]);
+        snprintf(f2n, sizeof f2n, "%s.P2.F", masses[k]);
+        const double *v = fx_var(&f, vn), *F1 = fx_var(&f, f1n), *F2 = fx_var(&f, f2n);
+        ENSURE(v && F1 && F2);
+        const double m = 1.0, B = 5.0, T = 1e-4;
+        double worst = 0.0, scale = 0.0;
+        for (size_t i = 1; i < n; i++) {
+            double lhs = 2.0 * m * (v[i] - v[i - 1]);
+            double rhs =
+                T * ((F1[i] - F2[i] - B * v[i]) + (F1[i - 1] - F2[i - 1] - B * v[i - 1]));
+            worst = fmax(worst, fabs(lhs - rhs));
+            scale = fmax(scale, fabs(lhs));
+        }
+        fprintf(stderr, "figure: momentum balance of %s: max residual %.3g of max 2m*dv %.3g "
+                        "(relative %.3g)\n",
+                masses[k], worst, scale, worst / scale);
+        ENSURE(scale > 0.0);
+        ENSURE(worst <= 1e-9 * scale);
+    }
+    fx_close(&f);
+    return 0;
+}
+
 /* The same, damped (zeta = 0.5): it settles at x = F/k, and the wall and both spring ends
  * carry F. The mass's filters start as if F had always acted (see mass_accel), which leaves
  * a start-up offset of F*dt/(2*B) in x: 5e-4 relative here, inside the 1e-3 tolerance. */
@@ -305,6 +411,11 @@ static int test_sensors(void)
     fx f;
     ENSURE(fx_open(&f, "sensors") == 0);
     build_oscillator(&f, "100", "1", "0", "1e4", 1);
+    /* c and Zc are not in the default log: name every variable used */
+    static const char *const logs[] = {"mass.P2.x", "mass.P2.v", "mass.P2.F", "mass.P2.c",
+                                       "mass.P2.Zc", "xs.out", "vs.out", "fs.out"};
+    for (size_t i = 0; i < sizeof logs / sizeof logs[0]; i++)
+        fx_log(&f, logs[i]);
     fx_sim(&f, 0.0, 0.01, 1e-4, 101);
     ENSURE_OK(fx_run(&f), f.d);
     const double *x = fx_var(&f, "mass.P2.x"), *v = fx_var(&f, "mass.P2.v");
@@ -360,6 +471,8 @@ static int test_start_velocity(void)
 static const tk_test tests[] = {
     {"types", test_types},
     {"oscillator", test_oscillator},
+    {"two_masses", test_two_masses},
+    {"mass_newton", test_mass_newton},
     {"spring_static", test_spring_static},
     {"spring_preload", test_spring_preload},
     {"mass_accel", test_mass_accel},

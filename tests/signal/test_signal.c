@@ -123,7 +123,7 @@ static int test_step_integrator(void)
     int ok = fx_open(&f, 0.5);
     const double A = 3.0, tstep = 200.5 * DT;
     hl_def_comp *st = ok ? add(&f, "signal.step", "src") : NULL;
-    ok = ok && st && set(&f, st, "y_A", "3") && set(&f, st, "t_step", "200.5/1024 s");
+    ok = ok && st && set(&f, st, "y_A", "3") && set(&f, st, "t_step", "200.5 s/1024");
     ok = ok && add(&f, "signal.integrator", "integ");
     hl_def_comp *i2 = ok ? add(&f, "signal.integrator", "integ2") : NULL;
     ok = ok && i2 && hl_def_set_start(f.m, i2, "out", "value", "2", hl_where_none()) == HL_OK;
@@ -559,11 +559,13 @@ static int test_table_interp(void)
     snprintf(trace, sizeof trace, "%s/trace.csv", td.dir);
     snprintf(fine, sizeof fine, "%s/fine.csv", td.dir);
     ENSURE(write_text(trace, trace_csv));
-    /* a fine trace without a header: t_i = 0.0005*i + 0.013, y_i = sin(7 t_i)*100 */
+    /* a fine trace without a header, after a comment line holding ',' (the separator comes
+     * from the first content line): t_i = 0.0005*i + 0.013, y_i = 100*sin(7 t_i) */
     static double ft[NFINE], fy[NFINE];
     {
         FILE *fp = fopen(fine, "w");
         ENSURE(fp);
+        fputs("# 1000 rows, ';'-separated, no header, t [s]; 100*sin(7 t), a, b\n", fp);
         for (int i = 0; i < NFINE; i++) {
             ft[i] = 0.0005 * i + 0.013;
             fprintf(fp, "%.17g;%.17g\n", ft[i], 100.0 * sin(7.0 * ft[i]));
@@ -572,6 +574,7 @@ static int test_table_interp(void)
         /* the reference reads back exactly what the file holds */
         fp = fopen(fine, "r");
         ENSURE(fp);
+        ENSURE(fscanf(fp, "%*[^\n]\n") == 0);
         for (int i = 0; i < NFINE; i++)
             ENSURE(fscanf(fp, "%lf;%lf", &ft[i], &fy[i]) == 2);
         fclose(fp);

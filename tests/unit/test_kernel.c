@@ -25,7 +25,11 @@ static int test_units(void)
     ENSURE(quantity(f.r, "20 L/min", "m^3/s", &v));
     ENSURE_REL(v, 20e-3 / 60.0, 1e-12);
     ENSURE(quantity(f.r, "1.4 L", "m^3", &v));
-    ENSURE_REL(v, 1.4e-3, 1e-12);
+    ENSURE(v == 1.4e-3); /* decimal values stay decimal (no 1.4000000000000002e-3) */
+    ENSURE(quantity(f.r, "1 L", "m^3", &v));
+    ENSURE(v == 1e-3);
+    ENSURE(quantity(f.r, "6 L/min", "m^3/s", &v));
+    ENSURE(v == 1e-4);
     ENSURE(quantity(f.r, "45 mm", "m", &v));
     ENSURE_REL(v, 0.045, 1e-12);
     ENSURE(quantity(f.r, "-0.05 mm", "m", &v));
@@ -49,6 +53,14 @@ static int test_units(void)
     ENSURE(hl_registry_quantity(f.r, "3 bar", "m^3", &v, f.d, hl_where_file("x.xml", 7)) ==
            HL_ERR_UNIT);
     ENSURE(tk_diag_has(f.d, "x.xml:7"));
+    /* UDUNITS would convert a reciprocal unit by inverting the value: refused */
+    ENSURE(hl_registry_quantity(f.r, "2 Hz", "s", &v, f.d, hl_where_none()) == HL_ERR_UNIT);
+    ENSURE(hl_registry_quantity(f.r, "1/(4 s)", "s", &v, f.d, hl_where_none()) == HL_ERR_UNIT);
+    ENSURE(quantity(f.r, "1/(4 s)", "Hz", &v));
+    ENSURE_REL(v, 0.25, 1e-15);
+    ENSURE(quantity(f.r, "p_unused_number * 0 + 3 s", "s", &v) == 0); /* unknown name */
+    ENSURE(quantity(f.r, "200.5 s/1024", "s", &v));
+    ENSURE_REL(v, 200.5 / 1024, 1e-15);
     ENSURE(hl_registry_quantity(f.r, "5 furlongz", "m", &v, f.d, hl_where_none()) ==
            HL_ERR_UNIT);
     ENSURE(hl_registry_quantity(f.r, "nan", "m", &v, f.d, hl_where_none()) != HL_OK);

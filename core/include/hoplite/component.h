@@ -76,9 +76,14 @@ enum hl_param_flags {
     HL_PAR_INTEGER = 1u << 2
 };
 
+/* The unit of a parameter that takes any dimension ("100 bar" -> 1e7, "20 mm" -> 0.02). */
+#define HL_UNIT_ANY "*"
+
 typedef struct hl_param_def {
     const char *name;    /* "V", "beta_e", "x_pa" */
-    const char *unit;    /* SI unit in UDUNITS-2 syntax ("m^3", "Pa", "m^3/rev"); "" if none */
+    const char *unit;    /* SI unit in UDUNITS-2 syntax ("m^3", "Pa", "m^3/rev"); "" if none;
+                            HL_UNIT_ANY for a value of any dimension (a signal level), which
+                            is converted to SI whatever unit it is given in */
     double def;          /* default, SI */
     double min, max;     /* allowed range, inclusive, SI; use -HUGE_VAL / HUGE_VAL for none */
     unsigned flags;      /* hl_param_flags */
@@ -177,6 +182,10 @@ static inline int hl_connected(const hl_comp *c, int port)
 /* Start value of variable `var` (HL_HYD_P, ...) of port `port`, connection k: the value
  * set in the netlist, else the type's hl_start_def, else the domain default. SI. */
 double hl_start(const hl_comp *c, int port, int k, int var);
+
+/* Time of the component's system: the start time during init(), the time of the step being
+ * computed during step() (the same t that step() receives). s. */
+double hl_time(const hl_comp *c);
 
 /* Text value of a HL_PAR_TEXT parameter (never NULL; "" if unset). */
 const char *hl_text(const hl_comp *c, int param);
