@@ -321,7 +321,7 @@ static void write_system_body(writer *w, const hl_def_system *s, int level)
         puts_(w, "/>\n");
     }
     for (size_t i = 0; i < s->ncomps; i++)
-        write_item(w, &s->comps[i], level);
+        write_item(w, s->comps[i], level);
     for (size_t i = 0; i < s->nconnects; i++) {
         indent(w, level);
         puts_(w, "<connect");
@@ -340,7 +340,7 @@ static void write_model(writer *w, const hl_model *m)
     puts_(w, ">\n");
 
     /* hl_model_settings has no const form; the settings are only read here. */
-    const hl_sim_settings *set = hl_model_settings((hl_model *)(uintptr_t)m);
+    const hl_sim_settings *set = hl_model_settings_c(m);
     indent(w, 1);
     puts_(w, "<simulation");
     num_attr(w, "start", set->start, NULL);

@@ -181,7 +181,7 @@ static hl_status instantiate(compile_ctx *cc, hl_sys *sys)
     if (!sys->items)
         return HL_ERR_NOMEM;
     for (size_t i = 0; i < def->ncomps; i++) {
-        const hl_def_comp *dc = &def->comps[i];
+        const hl_def_comp *dc = def->comps[i];
         const hl_type *t = dc->sub ? &subsystem_type : hl_registry_find(m->reg, dc->type);
         if (!t) {
             hl_where w = hl_loc_where(&dc->loc);

@@ -81,8 +81,10 @@ void hl_def_system_free(hl_def_system *s)
     for (size_t i = 0; i < s->nparams; i++)
         param_free(&s->params[i]);
     free(s->params);
-    for (size_t i = 0; i < s->ncomps; i++)
-        comp_free(&s->comps[i]);
+    for (size_t i = 0; i < s->ncomps; i++) {
+        comp_free(s->comps[i]);
+        free(s->comps[i]);
+    }
     free(s->comps);
     for (size_t i = 0; i < s->nconnects; i++) {
         free(s->connects[i].from);
@@ -153,6 +155,7 @@ const char *hl_model_name(const hl_model *m) { return m->name; }
 hl_def_system *hl_model_root(hl_model *m) { return m->root; }
 const hl_def_system *hl_model_root_c(const hl_model *m) { return m->root; }
 hl_sim_settings *hl_model_settings(hl_model *m) { return &m->set; }
+const hl_sim_settings *hl_model_settings_c(const hl_model *m) { return &m->set; }
 const char *hl_model_source(const hl_model *m) { return m->source; }
 
 void hl_model_set_source(hl_model *m, const char *file)
@@ -212,17 +215,21 @@ static hl_status add_item(hl_model *m, hl_def_system *s, const char *name, hl_wh
     snprintf(key, sizeof key, "%p/%s", (void *)s, name);
     size_t prev;
     if (hl_map_get(&m->defnames, key, &prev)) {
-        const hl_def_comp *o = &s->comps[prev];
+        const hl_def_comp *o = s->comps[prev];
         return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc,
                              "duplicate name '%s' (first defined at %s:%d)", name,
                              o->loc.file ? o->loc.file : "?", o->loc.line);
     }
     if (!grow_pow2(&s->comps, s->ncomps, sizeof *s->comps))
         return HL_ERR_NOMEM;
-    if (hl_map_put(&m->defnames, key, s->ncomps) < 0)
+    hl_def_comp *c = hl_calloc(1, sizeof *c);
+    if (!c)
         return HL_ERR_NOMEM;
-    hl_def_comp *c = &s->comps[s->ncomps++];
-    memset(c, 0, sizeof *c);
+    if (hl_map_put(&m->defnames, key, s->ncomps) < 0) {
+        free(c);
+        return HL_ERR_NOMEM;
+    }
+    s->comps[s->ncomps++] = c;
     c->name = hl_strdup(name);
     hl_loc_set(&c->loc, loc);
     *out = c;
@@ -482,8 +489,8 @@ void hl_model_clear_logs(hl_model *m)
 hl_def_comp *hl_def_find(const hl_def_system *s, const char *name)
 {
     for (size_t i = 0; i < s->ncomps; i++)
-        if (strcmp(s->comps[i].name, name) == 0)
-            return &s->comps[i];
+        if (strcmp(s->comps[i]->name, name) == 0)
+            return s->comps[i];
     return NULL;
 }
 

@@ -63,9 +63,7 @@ static inline void fx_note(fx *f, hl_status s)
         f->st = s;
 }
 
-/* Adds a component. The pointer stays valid only until the next fx_add() in the same system
- * (the definition's array grows and may move): set its parameters at once, or use the
- * name-based fx_addn() / fx_setn() / fx_startn() below. NULL on failure. */
+/* Adds a component; the pointer stays valid for the model's life. NULL on failure. */
 static inline hl_def_comp *fx_add(fx *f, const char *type, const char *name)
 {
     hl_def_comp *c = NULL;

@@ -83,7 +83,7 @@ static int test_read_basic(void)
     ENSURE(hl_model_plugin(m, 0)->loc.line == 10);
 
     ENSURE(root->ncomps == 4);
-    const hl_def_comp *sup = &root->comps[0];
+    const hl_def_comp *sup = root->comps[0];
     ENSURE_STR(sup->type, "hydraulic.pressure_source");
     ENSURE_STR(sup->name, "supply");
     ENSURE(sup->sub == NULL);
@@ -95,12 +95,12 @@ static int test_read_basic(void)
     ENSURE_STR(sup->params[0].value, "p_sys");
     ENSURE(sup->params[0].loc.line == 12);
 
-    const hl_def_comp *orf = &root->comps[1];
+    const hl_def_comp *orf = root->comps[1];
     ENSURE_STR(orf->name, "orifice");
     ENSURE(!orf->has_xy);
     ENSURE(orf->loc.line == 14);
 
-    const hl_def_comp *vol = &root->comps[2];
+    const hl_def_comp *vol = root->comps[2];
     ENSURE_STR(vol->type, "hydraulic.volume");
     ENSURE(vol->has_xy && vol->x == -3.0 && vol->y == 400.0);
     ENSURE(vol->nparams == 2);
@@ -112,8 +112,8 @@ static int test_read_basic(void)
     ENSURE_STR(vol->starts[1].value, "2 bar");
     ENSURE(vol->starts[1].loc.line == 21);
 
-    ENSURE_STR(root->comps[3].name, "tank");
-    ENSURE(root->comps[3].nparams == 0);
+    ENSURE_STR(root->comps[3]->name, "tank");
+    ENSURE(root->comps[3]->nparams == 0);
 
     ENSURE(root->nconnects == 3);
     ENSURE_STR(root->connects[0].from, "supply.P1");
@@ -163,7 +163,7 @@ static int test_read_subsystems(void)
 
     const hl_def_system *root = hl_model_root_c(m);
     ENSURE(root->ncomps == 3);
-    const hl_def_comp *li = &root->comps[1];
+    const hl_def_comp *li = root->comps[1];
     ENSURE_STR(li->name, "load");
     ENSURE(li->type == NULL && li->sub != NULL);
     ENSURE(li->has_xy && li->x == 100.0 && li->y == 50.0);
@@ -185,25 +185,25 @@ static int test_read_subsystems(void)
     ENSURE_STR(ls->ports[1].name, "P2");
     ENSURE(!ls->ports[1].has_xy);
     ENSURE(ls->ncomps == 2);
-    ENSURE_STR(ls->comps[0].loc.file, load);
-    ENSURE(ls->comps[0].loc.line == 14);
+    ENSURE_STR(ls->comps[0]->loc.file, load);
+    ENSURE(ls->comps[0]->loc.line == 14);
     ENSURE(ls->nconnects == 3);
     ENSURE_STR(ls->connects[0].from, "P1");
     ENSURE_STR(ls->connects[2].to, "P2");
 
     /* a file subsystem inside a file subsystem: relative to sub/ */
-    const hl_def_comp *vi = &ls->comps[1];
+    const hl_def_comp *vi = ls->comps[1];
     ENSURE(vi->sub != NULL);
     ENSURE_STR(vi->sub->file_ref, "deeper.xml");
     ENSURE_STR(vi->sub->source, MODELS_DIR "/sub/deeper.xml");
     ENSURE(vi->sub->step == 0.0);
     ENSURE(vi->sub->ncomps == 1);
-    ENSURE_STR(vi->sub->comps[0].type, "hydraulic.volume");
-    ENSURE_STR(vi->sub->comps[0].loc.file, MODELS_DIR "/sub/deeper.xml");
-    ENSURE(vi->sub->comps[0].loc.line == 6);
+    ENSURE_STR(vi->sub->comps[0]->type, "hydraulic.volume");
+    ENSURE_STR(vi->sub->comps[0]->loc.file, MODELS_DIR "/sub/deeper.xml");
+    ENSURE(vi->sub->comps[0]->loc.line == 6);
 
     /* the inline subsystem */
-    const hl_def_comp *di = &root->comps[2];
+    const hl_def_comp *di = root->comps[2];
     ENSURE_STR(di->name, "drain");
     ENSURE(di->sub && di->sub->file_ref == NULL);
     ENSURE_STR(di->sub->source, path);
@@ -246,7 +246,7 @@ static int test_read_memory(void)
     ENSURE(hl_model_source(m) == NULL);
     /* relative to the current directory, not to the name's folder */
     ENSURE_STR(hl_model_plugin(m, 0)->path, "lib/x.so");
-    const hl_def_comp *g = &hl_model_root_c(m)->comps[0];
+    const hl_def_comp *g = hl_model_root_c(m)->comps[0];
     ENSURE_STR(g->loc.file, "dir/mem.xml");
     ENSURE(g->loc.line == 3);
     /* predefined entities and character references are plain text, not entities */

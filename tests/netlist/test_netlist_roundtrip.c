@@ -131,8 +131,8 @@ static int compare_systems(const char *path, const hl_def_system *a, const hl_de
     CMP_N(path, "ncomps", a->ncomps, b->ncomps);
     for (size_t i = 0; i < a->ncomps; i++) {
         char p[512];
-        subpath(p, sizeof p, "%s/%s", path, a->comps[i].name ? a->comps[i].name : "?");
-        if (compare_comp(p, &a->comps[i], &b->comps[i]))
+        subpath(p, sizeof p, "%s/%s", path, a->comps[i]->name ? a->comps[i]->name : "?");
+        if (compare_comp(p, a->comps[i], b->comps[i]))
             return 1;
     }
     CMP_N(path, "nconnects", a->nconnects, b->nconnects);
@@ -444,7 +444,7 @@ static int test_write_numbers(void)
     ENSURE_OK(hl_netlist_read_memory(reg, text, len, "numbers.xml", NULL, d, &m2), d);
     ENSURE(compare_models(m, m2) == 0);
     /* -0 keeps its sign */
-    ENSURE(signbit(hl_model_root_c(m2)->comps[0].x));
+    ENSURE(signbit(hl_model_root_c(m2)->comps[0]->x));
     free(text);
     hl_model_destroy(m);
     hl_model_destroy(m2);

@@ -84,7 +84,8 @@ struct hl_def_system {
     double step;           /* 0: inherit the parent's step; else must divide it */
     hl_def_param *params;  /* <parameters>: name = value, evaluated in order of need */
     size_t nparams;
-    hl_def_comp *comps;
+    hl_def_comp **comps;   /* items in load order; each separately allocated, so a pointer
+                              returned by hl_def_add_* stays valid for the model's life */
     size_t ncomps;
     hl_def_connect *connects;
     size_t nconnects;
@@ -99,7 +100,8 @@ typedef struct hl_def_log {
 } hl_def_log;
 
 typedef struct hl_def_plugin {
-    char *path; /* as written */
+    char *path; /* resolved by the reader: relative to the current directory, or absolute;
+                   open it as it is */
     hl_loc loc;
 } hl_def_plugin;
 
@@ -126,6 +128,7 @@ const hl_def_system *hl_model_root_c(const hl_model *m);
 
 /* Settings (definition level, also written back). Defaults: 0..1 s, step 1e-3, 1024. */
 hl_sim_settings *hl_model_settings(hl_model *m);
+const hl_sim_settings *hl_model_settings_c(const hl_model *m);
 /* Source file of the model (for messages and relative paths), may be NULL. */
 void hl_model_set_source(hl_model *m, const char *file);
 const char *hl_model_source(const hl_model *m);
