@@ -1666,24 +1666,30 @@ void hl_model_free_compiled(hl_model *m)
                 if (p && !(p >= m->nodes && p < m->nodes + m->nnodevals))
                     free(p);
             }
-            if (c->type->state_size)
-                free(c->state);
         }
-        free(c->par);
-        free((void *)c->pin);
+        if (!m->arena) {
+            /* not yet compacted (a failed init): the pieces are separate allocations */
+            if (!c->priv->sub)
+                free(c->state);
+            free(c->par);
+            free((void *)c->pin);
+            free(c->node);
+            free((void *)c->port_first);
+            free((void *)c->port_count);
+        }
         free((void *)c->text);
-        free(c->node);
-        free((void *)c->port_first);
-        free((void *)c->port_count);
         free(c->priv->start);
         free(c->priv->input_param);
         free(c->priv);
         free((char *)c->name);
-        free(c);
+        if (!m->arena)
+            free(c);
     }
     free(m->comps);
     m->comps = NULL;
     m->ncomps = m->capcomps = 0;
+    free(m->arena);
+    m->arena = NULL;
     for (size_t i = 0; i < m->nsystems; i++) {
         hl_sys *s = m->systems[i];
         free(s->path);
@@ -1732,6 +1738,135 @@ void hl_model_free_compiled(hl_model *m)
     m->failed = 0;
     m->step_no = 0;
     m->finished = 0;
+}
+
+/* Memory layout for stepping: every component's hot data (the hl_comp itself, its node
+ * pointers, parameter values and pointers, port tables and state) is copied into one arena,
+ * block after block in the order the groups run (S, C, Q, subsystems' insides after their
+ * item), each block cache-line aligned. Stepping then walks memory forward instead of
+ * chasing a dozen small allocations per component. */
+enum { ARENA_ALIGN = 64 };
+
+static size_t align_up(size_t n)
+{
+    return (n + ARENA_ALIGN - 1) & ~(size_t)(ARENA_ALIGN - 1);
+}
+
+static size_t block_size(const hl_comp *c)
+{
+    if (c->priv->sub)
+        return align_up(sizeof(hl_comp));
+    size_t np = (size_t)c->priv->nports_all, npar = (size_t)c->type->nparams;
+    size_t n = sizeof(hl_comp);
+    n += (size_t)c->priv->nslots * sizeof(double *);
+    n += npar * (sizeof(double *) + sizeof(double));
+    n += 2 * np * sizeof(int);
+    n = (n + 15) & ~(size_t)15;
+    n += c->type->state_size;
+    return align_up(n);
+}
+
+static void order_sys(hl_sys *s, hl_comp **out, size_t *k)
+{
+    hl_comp **lists[3] = {s->s, s->c, s->q};
+    size_t ns[3] = {s->ns, s->nc, s->nq};
+    for (int g = 0; g < 3; g++)
+        for (size_t i = 0; i < ns[g]; i++) {
+            out[(*k)++] = lists[g][i];
+            if (lists[g][i]->priv->sub)
+                order_sys(lists[g][i]->priv->sub, out, k);
+        }
+}
+
+static hl_status compact(hl_model *m)
+{
+    size_t n = m->ncomps;
+    hl_comp **order = hl_calloc(n ? n : 1, sizeof *order);
+    hl_comp **moved = hl_calloc(n ? n : 1, sizeof *moved);
+    if (!order || !moved) {
+        free(order);
+        free(moved);
+        return HL_ERR_NOMEM;
+    }
+    size_t k = 0;
+    order_sys(m->top, order, &k);
+    size_t total = 0;
+    for (size_t i = 0; i < k; i++)
+        total += block_size(order[i]);
+    char *arena = aligned_alloc(ARENA_ALIGN, total ? total : ARENA_ALIGN);
+    if (!arena) {
+        free(order);
+        free(moved);
+        return HL_ERR_NOMEM;
+    }
+    memset(arena, 0, total ? total : ARENA_ALIGN);
+    char *p = arena;
+    for (size_t i = 0; i < k; i++) {
+        hl_comp *c = order[i];
+        size_t bs = block_size(c);
+        hl_comp *nc = (hl_comp *)(void *)p;
+        *nc = *c;
+        char *q = p + sizeof(hl_comp);
+        if (!c->priv->sub) {
+            size_t np = (size_t)c->priv->nports_all, npar = (size_t)c->type->nparams;
+            size_t nsl = (size_t)c->priv->nslots;
+            double **node = (double **)(void *)q;
+            memcpy(node, c->node, nsl * sizeof *node);
+            q += nsl * sizeof(double *);
+            const double **pin = (const double **)(void *)q;
+            q += npar * sizeof(double *);
+            double *par = (double *)(void *)q;
+            memcpy(par, c->par, npar * sizeof *par);
+            q += npar * sizeof(double);
+            for (size_t j = 0; j < npar; j++)
+                pin[j] = c->pin[j] == &c->par[j] ? &par[j] : c->pin[j];
+            int *first = (int *)(void *)q;
+            memcpy(first, c->port_first, np * sizeof *first);
+            q += np * sizeof(int);
+            int *count = (int *)(void *)q;
+            memcpy(count, c->port_count, np * sizeof *count);
+            q += np * sizeof(int);
+            q = arena + (((size_t)(q - arena) + 15) & ~(size_t)15);
+            void *state = NULL;
+            if (c->type->state_size) {
+                state = q;
+                memcpy(state, c->state, c->type->state_size);
+            }
+            free(c->node);
+            free((void *)c->pin);
+            free(c->par);
+            free((void *)c->port_first);
+            free((void *)c->port_count);
+            free(c->state);
+            nc->node = node;
+            nc->pin = pin;
+            nc->par = par;
+            nc->port_first = first;
+            nc->port_count = count;
+            nc->state = state;
+        }
+        moved[c->priv->index] = nc;
+        p += bs;
+    }
+    for (size_t i = 0; i < n; i++)
+        m->comps[i] = moved[i];
+    /* the old structs share priv with the new ones; read them before freeing */
+    for (size_t si = 0; si < m->nsystems; si++) {
+        hl_sys *s = m->systems[si];
+        hl_comp **lists[4] = {s->items, s->s, s->c, s->q};
+        size_t ns[4] = {s->nitems, s->ns, s->nc, s->nq};
+        for (int g = 0; g < 4; g++)
+            for (size_t i = 0; i < ns[g]; i++)
+                lists[g][i] = moved[lists[g][i]->priv->index];
+        if (s->self)
+            s->self = moved[s->self->priv->index];
+    }
+    for (size_t i = 0; i < k; i++)
+        free(order[i]);
+    m->arena = arena;
+    free(order);
+    free(moved);
+    return HL_OK;
 }
 
 /* Ports of each component: the declared ones, then one virtual signal input per input
@@ -1830,6 +1965,8 @@ static hl_status compile(hl_model *m, compile_ctx *cc, conn_ctx *x)
         return s;
     if (cc->first != HL_OK)
         return cc->first;
+    if ((s = compact(m)) != HL_OK)
+        return s;
     /* initialise S, C, Q of the top system (subsystems initialise inside their slot) */
     m->t = m->set.start;
     if ((s = sys_init(top)) != HL_OK)

@@ -156,6 +156,7 @@ struct hl_model {
     int compiled;
     hl_run_opts opts;
     hl_comp **comps;       /* every component instance, subsystem items included */
+    char *arena;           /* the compacted instances (compile.c, compact()), or NULL */
     size_t ncomps, capcomps;
     hl_sys **systems;      /* every system, root first */
     size_t nsystems, capsystems;
@@ -199,8 +200,11 @@ hl_status hl_model_check_finite(hl_model *m);
 hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out);
 void hl_pool_destroy(hl_pool *p);
 /* Run the C group then the Q group of the top system on the pool; returns the first
- * failing status. */
-hl_status hl_pool_step(hl_pool *p, double t);
+ * failing status. With check set, each thread also checks its share of the node values
+ * and *nonfinite says whether any was NaN or infinite. */
+hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite);
+/* Whether n node values are all finite (run.c). */
+int hl_nodes_finite(const double *v, size_t n);
 /* def.c */
 void hl_def_system_free(hl_def_system *s);
 void hl_loc_set(hl_loc *l, hl_where w);

@@ -12,6 +12,7 @@
 #include <linux/futex.h>
 #include <stdatomic.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/syscall.h>
 #include <unistd.h>
 
@@ -19,10 +20,12 @@
 
 enum { SPIN_ITERATIONS = 4000 };
 
+/* Each field that threads write sits on its own cache line, so that spinning on `gen`
+ * does not bounce with the arrivals' writes to `count`. */
 typedef struct barrier {
-    atomic_int count;
-    atomic_int gen;      /* generation: bumps when everyone has arrived */
-    atomic_int sleepers; /* threads in (or about to enter) futex_wait */
+    _Alignas(64) atomic_int count;
+    _Alignas(64) atomic_int gen; /* generation: bumps when everyone has arrived */
+    _Alignas(64) atomic_int sleepers; /* threads in (or about to enter) futex_wait */
     int n;
 } barrier;
 
@@ -66,9 +69,11 @@ static void barrier_wait(barrier *b)
 }
 
 typedef struct worker {
-    hl_pool *pool;
+    _Alignas(64) hl_pool *pool; /* one cache line per worker: status is written each step */
     int id;
     size_t c_lo, c_hi, q_lo, q_hi;
+    size_t n_lo, n_hi; /* the share of the node array this thread checks for NaN/Inf */
+    int nonfinite;
     hl_status status;
     pthread_t th;
     int started;
@@ -78,9 +83,10 @@ struct hl_pool {
     hl_model *m;
     int n;
     worker *w;
-    barrier bar;
     double t;
     int quit;
+    int check; /* check node values this step */
+    barrier bar;
 };
 
 static hl_status run_range(hl_comp *const *list, size_t lo, size_t hi, double t)
@@ -103,12 +109,18 @@ static void do_share(worker *w)
     hl_status s2 = run_range(top->q, w->q_lo, w->q_hi, p->t);
     if (w->status == HL_OK)
         w->status = s != HL_OK ? s : s2;
+    /* each thread checks its share of the nodes, which are mostly those its own
+     * components wrote: a check by one thread of everything would pull every node across
+     * to its core each step (that halved the speed of two threads) */
+    if (p->check)
+        w->nonfinite = !hl_nodes_finite(p->m->nodes + w->n_lo, w->n_hi - w->n_lo);
 }
 
 static void *worker_main(void *arg)
 {
     worker *w = arg;
     hl_pool *p = w->pool;
+
     for (;;) {
         barrier_wait(&p->bar); /* start of a step */
         if (p->quit)
@@ -127,16 +139,19 @@ static void split(size_t n, int parts, int k, size_t *lo, size_t *hi)
 
 hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out)
 {
-    hl_pool *p = hl_calloc(1, sizeof *p);
+    hl_pool *p = aligned_alloc(64, (sizeof *p + 63) & ~(size_t)63);
     if (!p)
         return HL_ERR_NOMEM;
+    memset(p, 0, sizeof *p);
     p->m = m;
     p->n = nthreads;
-    p->w = hl_calloc((size_t)nthreads, sizeof *p->w);
+    size_t wbytes = ((size_t)nthreads * sizeof *p->w + 63) & ~(size_t)63;
+    p->w = aligned_alloc(64, wbytes);
     if (!p->w) {
         free(p);
         return HL_ERR_NOMEM;
     }
+    memset(p->w, 0, wbytes);
     atomic_init(&p->bar.count, 0);
     atomic_init(&p->bar.gen, 0);
     atomic_init(&p->bar.sleepers, 0);
@@ -147,6 +162,7 @@ hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out)
         w->id = k;
         split(m->top->nc, nthreads, k, &w->c_lo, &w->c_hi);
         split(m->top->nq, nthreads, k, &w->q_lo, &w->q_hi);
+        split(m->nnodevals, nthreads, k, &w->n_lo, &w->n_hi);
     }
     for (int k = 1; k < nthreads; k++) {
         if (pthread_create(&p->w[k].th, NULL, worker_main, &p->w[k]) != 0) {
@@ -181,7 +197,7 @@ void hl_pool_destroy(hl_pool *p)
     free(p);
 }
 
-hl_status hl_pool_step(hl_pool *p, double t)
+hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite)
 {
     hl_sys *top = p->m->top;
     /* latches of both groups read values no component of this step has written yet */
@@ -190,9 +206,13 @@ hl_status hl_pool_step(hl_pool *p, double t)
     for (size_t i = 0; i < top->nlatch_q; i++)
         *top->latch_dst_q[i] = *top->latch_src_q[i];
     p->t = t;
+    p->check = check;
     barrier_wait(&p->bar); /* release the workers */
     do_share(&p->w[0]);
     barrier_wait(&p->bar); /* all done */
+    *nonfinite = 0;
+    for (int k = 0; k < p->n; k++)
+        *nonfinite |= check && p->w[k].nonfinite;
     for (int k = 0; k < p->n; k++)
         if (p->w[k].status != HL_OK)
             return p->w[k].status;
