@@ -10,6 +10,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "netlist.h"
@@ -33,6 +35,42 @@ typedef struct run_args {
     long samples;
     long threads;
 } run_args;
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Run to stop. On a terminal, a run that lasts longer than a second shows a progress line
+ * on stderr (percent, simulated time, steps per second, time left), cleared at the end.
+ * Stepping in chunks of 1/200 of the run changes nothing in the results. */
+static hl_status run_with_progress(hl_model *m)
+{
+    if (!isatty(STDERR_FILENO))
+        return hl_model_run(m);
+    long total = hl_model_steps_total(m);
+    long chunk = total / 200 > 0 ? total / 200 : 1;
+    double t0 = now_s(), shown = 0.0;
+    hl_status s = HL_OK;
+    while (s == HL_OK && hl_model_steps_done(m) < total) {
+        s = hl_model_step(m, chunk);
+        double el = now_s() - t0;
+        if (el > 1.0 && el - shown > 0.25) {
+            long done = hl_model_steps_done(m);
+            double rate = (double)done / el;
+            fprintf(stderr, "\r  %5.1f %%  t = %-10.6g s  %.3g steps/s  %.0f s left   ",
+                    100.0 * (double)done / (double)total, hl_model_time(m), rate,
+                    rate > 0 ? (double)(total - done) / rate : 0.0);
+            shown = el;
+        }
+    }
+    if (shown > 0.0)
+        fprintf(stderr, "\r%70s\r", "");
+    hl_model_finish(m);
+    return s;
+}
 
 void hl_cmd_run_help(FILE *f)
 {
@@ -380,7 +418,7 @@ int hl_cmd_run(int argc, char **argv)
     if (s != HL_OK)
         goto fail;
 
-    hl_status srun = hl_model_run(m);
+    hl_status srun = run_with_progress(m);
 
     hl_results_meta meta;
     meta.settings = *hl_model_settings(m);

@@ -638,32 +638,29 @@ static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl
                                       "cannot connect %s (%s) to %s (%s)", na,
                                       hl_domain_get((hl_domain)ta->domain)->name, nb,
                                       hl_domain_get((hl_domain)tb->domain)->name));
-    if (ta->nc + tb->nc > 1) {
+    /* at most one C port, one Q port and one signal writer per node */
+    static const char *const clash[3] = {
+        "C-C connection: %s and %s are both C (capacitive) ports; a node joins one C and one "
+        "Q port (put a Q component such as an orifice between them)",
+        "Q-Q connection: %s and %s are both Q (resistive) ports; a node joins one C and one "
+        "Q port (put a C component such as a volume between them)",
+        "two signal outputs joined: %s and %s"};
+    const size_t ea[3] = {ta->c_el, ta->q_el, ta->out_el}, eb[3] = {tb->c_el, tb->q_el, tb->out_el};
+    const int na_[3] = {ta->nc, ta->nq, ta->nout}, nb_[3] = {tb->nc, tb->nq, tb->nout};
+    for (int k = 0; k < 3; k++) {
+        if (na_[k] + nb_[k] <= 1)
+            continue;
         char c1[300], c2[300];
-        el_name(&x->el[ta->c_el], c1, sizeof c1);
-        el_name(&x->el[tb->c_el], c2, sizeof c2);
-        return note(cc, hl_diag_error(m->diag, HL_ERR_CONNECT, w,
-                                      "C-C connection: %s and %s are both C (capacitive) "
-                                      "ports; a node joins one C and one Q port (put a Q "
-                                      "component such as an orifice between them)",
-                                      c1, c2));
-    }
-    if (ta->nq + tb->nq > 1) {
-        char c1[300], c2[300];
-        el_name(&x->el[ta->q_el], c1, sizeof c1);
-        el_name(&x->el[tb->q_el], c2, sizeof c2);
-        return note(cc, hl_diag_error(m->diag, HL_ERR_CONNECT, w,
-                                      "Q-Q connection: %s and %s are both Q (resistive) "
-                                      "ports; a node joins one C and one Q port (put a C "
-                                      "component such as a volume between them)",
-                                      c1, c2));
-    }
-    if (ta->nout + tb->nout > 1) {
-        char c1[300], c2[300];
-        el_name(&x->el[ta->out_el], c1, sizeof c1);
-        el_name(&x->el[tb->out_el], c2, sizeof c2);
-        return note(cc, hl_diag_error(m->diag, HL_ERR_CONNECT, w,
-                                      "two signal outputs joined: %s and %s", c1, c2));
+        el_name(&x->el[ea[k]], c1, sizeof c1);
+        el_name(&x->el[eb[k]], c2, sizeof c2);
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+#endif
+        return note(cc, hl_diag_error(m->diag, HL_ERR_CONNECT, w, clash[k], c1, c2));
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
     }
     /* merge b into a */
     x->el[rb].parent = ra;
