@@ -1,5 +1,6 @@
 # Each folder registers its own tests. Test programs take the test name as argv[1].
 testkit_inc = include_directories('support')
+fixture_inc = include_directories('components')
 subdir('unit')
 subdir('components')
 subdir('signal')
@@ -7,3 +8,4 @@ subdir('netlist')
 subdir('cli')
 subdir('bench')
 subdir('examples')
+subdir('lib')

@@ -12,3 +12,8 @@ components_src += files(
   'pressure_sensor.c',
   'flow_sensor.c',
 )
+# families, each in its own folder with its own <family>_lib.c table
+subdir('pumps')
+subdir('valves')
+subdir('directional')
+subdir('actuators')

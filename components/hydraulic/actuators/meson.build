@@ -1,0 +1,1 @@
+components_src += files('actuators_lib.c')

@@ -1,0 +1,1 @@
+components_src += files('directional_lib.c')

@@ -1,0 +1,1 @@
+components_src += files('pumps_lib.c')

@@ -1,0 +1,1 @@
+components_src += files('valves_lib.c')
