@@ -7,3 +7,9 @@ test_kernel = executable('test_kernel', 'test_kernel.c',
 foreach t : kernel_tests
   test('kernel/' + t, test_kernel, args : [t], suite : 'kernel', timeout : 120)
 endforeach
+
+# docs/components pages agree with the type tables
+test_docs = executable('test_docs', 'test_docs.c',
+  include_directories : [testkit_inc], dependencies : [components_dep])
+test('docs/pages', test_docs, args : ['pages'], suite : 'kernel',
+  env : {'HOPLITE_DOCS_DIR' : meson.project_source_root() / 'docs' / 'components'})
