@@ -1,13 +1,30 @@
 #!/usr/bin/env bash
 # Install what is needed, build, run every test; ends with the line "N passed, N failed".
-# Extra arguments go to `meson test` (e.g. --suite kernel).
+#   bash scripts/test.sh               the normal build (./build, warnings are errors)
+#   bash scripts/test.sh --sanitize    a separate build (./build-asan) with AddressSanitizer,
+#                                      UndefinedBehaviorSanitizer and LeakSanitizer; any
+#                                      report fails its test
+# Other arguments go to `meson test` (e.g. --suite kernel).
 set -uo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh || exit 1
-bash scripts/build.sh >/dev/null || { echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
-meson test -C build --num-processes 2 --print-errorlogs "$@"
+dir=build
+opts=(-Dwerror=true)
+if [ "${1:-}" = "--sanitize" ]; then
+  shift
+  dir=build-asan
+  opts=(-Dwerror=true -Db_sanitize=address,undefined -Db_lundef=false -Dbuildtype=debug)
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+  export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+  export LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp
+fi
+bash scripts/install-deps.sh || { echo "0 passed, 1 failed"; exit 1; }
+if [ ! -f "$dir/build.ninja" ]; then
+  meson setup "$dir" "${opts[@]}" >/dev/null || { echo "configure failed"; echo "0 passed, 1 failed"; exit 1; }
+fi
+ninja -C "$dir" >/dev/null || { ninja -C "$dir" | tail -40; echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
+meson test -C "$dir" --num-processes 2 --print-errorlogs "$@"
 rc=$?
-python3 - build/meson-logs/testlog.json <<'PY'
+python3 - "$dir/meson-logs/testlog.json" <<'PY'
 import json, sys
 ok = bad = skip = 0
 for line in open(sys.argv[1]):
