@@ -13,3 +13,9 @@ test_docs = executable('test_docs', 'test_docs.c',
   include_directories : [testkit_inc], dependencies : [components_dep])
 test('docs/pages', test_docs, args : ['pages'], suite : 'kernel',
   env : {'HOPLITE_DOCS_DIR' : meson.project_source_root() / 'docs' / 'components'})
+
+# stepping never allocates: every allocation of hoplite's (static) code is counted
+test_noalloc = executable('test_noalloc', 'test_noalloc.c',
+  include_directories : [testkit_inc, fixture_inc], dependencies : [components_dep],
+  link_args : ['-Wl,--wrap=malloc,--wrap=calloc,--wrap=realloc'])
+test('kernel/no_allocation', test_noalloc, args : ['no_allocation'], suite : 'kernel')
