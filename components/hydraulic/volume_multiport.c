@@ -10,16 +10,26 @@
  * Initialise (Hopsan): p0 = (1/N) sum_k (p_k0 + Zc*q_k0) from the start values, then
  * c_k = 2*p0 - p_k0 - Zc*q_k0.
  * V, beta_e and alpha may follow signals, as in Hopsan; Zc is recomputed every step.
- * Check: tests/components/test_hydraulic.c (multiport_fill, multiport_conserve).
+ * + Bulk modulus over pressure (hoplite; actuators/bulk_modulus.h): with use_beta_p = 1,
+ * beta_e is replaced by beta(p) of the table p_beta_lo/beta_e_lo .. p_beta_hi/beta_e_hi at
+ * the mean port pressure of the previous step (the start pressures at init).
+ * use_beta_p = 0 (default) is Hopsan's model.
+ * Check: tests/components/test_hydraulic.c (multiport_fill, multiport_conserve),
+ * tests/lib/actuators/test_actuators.c (bulk_fill).
  */
 #include <math.h>
 
 #include <hoplite/component.h>
 
+#include "actuators/bulk_modulus.h"
 #include "hydraulic_types.h"
 
 enum { P1 };
-enum { PAR_V, PAR_BETA, PAR_ALPHA };
+enum { PAR_V, PAR_BETA, PAR_ALPHA, PAR_BULK };
+
+typedef struct {
+    hl_bulk bulk;
+} vmp_state;
 
 static const hl_port_def ports[] = {
     {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
@@ -31,15 +41,23 @@ static const hl_param_def params[] = {
     {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "effective bulk modulus", NULL},
     {"alpha", "", 0.1, 0.0, 0.99, HL_PAR_INPUT, "low-pass coefficient of the wave variables",
      NULL},
+    HL_BULK_PARAM_ROWS,
 };
 
 /* Zc from the live parameters; fails (returns a negative value) when they are unusable,
  * which only a signal input can cause, the parameter ranges exclude it. */
 static double vmp_zc(const hl_comp *c, int n)
 {
+    const vmp_state *s = c->state;
     double v = hl_pin(c, PAR_V), beta = hl_pin(c, PAR_BETA), alpha = hl_pin(c, PAR_ALPHA);
     if (!(v > 0.0) || !(beta > 0.0) || !(alpha >= 0.0 && alpha < 1.0))
         return -1.0;
+    if (s->bulk.on) {
+        double p = 0.0;
+        for (int k = 0; k < n; k++)
+            p += hl_port_k(c, P1, k)[HL_HYD_P];
+        beta = hl_bulk_beta(&s->bulk, beta, p / (double)n);
+    }
     return (double)n * beta * c->dt / (2.0 * v * (1.0 - alpha));
 }
 
@@ -56,6 +74,11 @@ static hl_status vmp_init(hl_comp *c)
     int n = hl_port_n(c, P1);
     if (n < 1)
         return hl_comp_fail(c, HL_ERR_UNCONNECTED, "P1", "P1 needs at least one connection");
+    vmp_state *s = c->state;
+    hl_bulk_read(&s->bulk, c, PAR_BULK);
+    hl_status st = hl_bulk_check(c, &s->bulk);
+    if (st != HL_OK)
+        return st;
     double zc = vmp_zc(c, n);
     if (zc < 0.0)
         return vmp_bad(c);
@@ -107,11 +130,13 @@ const hl_type hl_type_hydraulic_volume_multiport = {
     .nports = HL_COUNT(ports),
     .params = params,
     .nparams = HL_COUNT(params),
-    .state_size = 0,
+    .state_size = sizeof(vmp_state),
     .init = vmp_init,
     .step = vmp_step,
     .equations = "Zc = N*beta_e*dt/(2*V*(1-alpha)); p_avg = mean_k(c_k + 2*Zc*q_k); "
                  "c_k' = alpha*c_k + (1-alpha)*(2*p_avg - c_k - 2*Zc*q_k); "
                  "init: p0 = mean_k(p_k0 + Zc*q_k0), c_k = 2*p0 - p_k0 - Zc*q_k0  "
-                 "[Hopsan HydraulicVolumeMultiPort]",
+                 "[Hopsan HydraulicVolumeMultiPort]; + use_beta_p = 1: beta_e -> beta(p) "
+                 "linear between (p_beta_lo, beta_e_lo) and (p_beta_hi, beta_e_hi), held "
+                 "outside, at the mean port pressure of the previous step",
 };

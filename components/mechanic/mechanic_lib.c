@@ -10,5 +10,9 @@ const hl_type *const hl_mechanic_types[] = {
     &hl_type_mechanic_position_sensor,
     &hl_type_mechanic_velocity_sensor,
     &hl_type_mechanic_force_sensor,
+    &hl_type_mechanic_mass_friction,
+    &hl_type_mechanic_free_length_wall,
+    &hl_type_mechanic_lever,
+    &hl_type_mechanic_velocity_transformer,
     NULL,
 };

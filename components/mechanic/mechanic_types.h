@@ -13,5 +13,9 @@ extern const hl_type hl_type_mechanic_fixed_position;
 extern const hl_type hl_type_mechanic_position_sensor;
 extern const hl_type hl_type_mechanic_velocity_sensor;
 extern const hl_type hl_type_mechanic_force_sensor;
+extern const hl_type hl_type_mechanic_mass_friction;
+extern const hl_type hl_type_mechanic_free_length_wall;
+extern const hl_type hl_type_mechanic_lever;
+extern const hl_type hl_type_mechanic_velocity_transformer;
 
 #endif

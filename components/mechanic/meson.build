@@ -8,4 +8,8 @@ components_src += files(
   'position_sensor.c',
   'velocity_sensor.c',
   'force_sensor.c',
+  'mass_friction.c',
+  'free_length_wall.c',
+  'lever.c',
+  'velocity_transformer.c',
 )

@@ -21,5 +21,23 @@ extern const hl_type hl_type_signal_integrator;
 extern const hl_type hl_type_signal_unit_delay;
 extern const hl_type hl_type_signal_time;
 extern const hl_type hl_type_signal_table;
+extern const hl_type hl_type_signal_saturation;
+extern const hl_type hl_type_signal_dead_zone;
+extern const hl_type hl_type_signal_rate_limiter;
+extern const hl_type hl_type_signal_low_pass;
+extern const hl_type hl_type_signal_low_pass_2;
+extern const hl_type hl_type_signal_high_pass;
+extern const hl_type hl_type_signal_transfer_function;
+extern const hl_type hl_type_signal_hysteresis;
+extern const hl_type hl_type_signal_pid;
+extern const hl_type hl_type_signal_compare;
+extern const hl_type hl_type_signal_switch;
+extern const hl_type hl_type_signal_lookup;
+extern const hl_type hl_type_signal_min;
+extern const hl_type hl_type_signal_max;
+extern const hl_type hl_type_signal_abs;
+extern const hl_type hl_type_signal_soft_step;
+extern const hl_type hl_type_signal_pulse_wave;
+extern const hl_type hl_type_signal_triple_route;
 
 #endif

@@ -7,8 +7,9 @@
  *   unary   := ("-" | "+") unary | power
  *   power   := primary ["^" unary]  right-associative
  *   primary := number [unit] | name | name "(" expr ("," expr)* ")" | "(" expr ")"
- * A unit follows a number directly ("20 L/min", "p_sys - 1 bar") and runs to the next blank,
- * ')', ',' or '+'; the number is converted to SI at once.
+ * A unit follows a number directly ("20 L/min", "p_sys - 1 bar", "0.00035 (L/min)/bar") and
+ * runs to the next blank, ',' or '+' outside parentheses (or an unmatched ')'); the number
+ * is converted to SI at once.
  * Names are model parameters (looked up through the caller's scope chain), then the
  * constant `pi`. Functions: sqrt abs exp log log10 sin cos tan asin acos atan atan2 min max
  * floor ceil. Dimensions travel with values (units.c): + and - need equal dimensions,
@@ -152,15 +153,26 @@ static int parse_primary(parser *ps, val *out)
         buf[n] = '\0';
         out->v = strtod(buf, NULL);
         ps->p = q;
-        /* a unit right after a number: "20 L/min", "p_sys - 1 bar". The unit runs to the
-         * next blank, ')', ',' or '+'. */
+        /* a unit right after a number: "20 L/min", "p_sys - 1 bar", "0.00035 (L/min)/bar",
+         * "2 L/(min*bar)". The unit runs to the next blank, ',' or '+' outside parentheses,
+         * or to a ')' that closes a parenthesis opened before the number. */
         const char *u = q;
         while (*u == ' ' || *u == '\t')
             u++;
-        if (isalpha((unsigned char)*u) || *u == '%' || (unsigned char)*u >= 0x80) {
+        if (isalpha((unsigned char)*u) || *u == '%' || *u == '(' || (unsigned char)*u >= 0x80) {
             const char *e = u;
-            while (*e && *e != ' ' && *e != '\t' && *e != ')' && *e != ',' && *e != '+')
-                e++;
+            int depth = 0;
+            for (; *e; e++) {
+                if (*e == '(') {
+                    depth++;
+                } else if (*e == ')') {
+                    if (depth == 0)
+                        break;
+                    depth--;
+                } else if (depth == 0 && (*e == ' ' || *e == '\t' || *e == ',' || *e == '+')) {
+                    break;
+                }
+            }
             char unit[128];
             size_t ul = (size_t)(e - u);
             if (ul >= sizeof unit)

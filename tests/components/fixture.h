@@ -223,7 +223,10 @@ static inline int fx_check_type(const hl_registry *r, const char *name, hl_kind 
         if (!p->unit || !p->summary || !*p->summary) {
             fprintf(stderr, "%s.%s: unit or summary missing\n", name, p->name);
             bad = 1;
-        } else if (*p->unit && hl_registry_units_compatible(r, p->unit, p->unit) != 1) {
+        } else if (p->flags & HL_PAR_TEXT) {
+            continue; /* no unit, no numeric default */
+        } else if (*p->unit && strcmp(p->unit, HL_UNIT_ANY) != 0 &&
+                   hl_registry_units_compatible(r, p->unit, p->unit) != 1) {
             fprintf(stderr, "%s.%s: unit '%s' unknown\n", name, p->name, p->unit);
             bad = 1;
         }

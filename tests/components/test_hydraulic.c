@@ -34,8 +34,8 @@ static int test_types(void)
     ENSURE(fx_open(&f, "types") == 0);
     const hl_registry *r = f.r;
     int bad = 0;
-    bad |= fx_check_type(r, "hydraulic.volume", HL_KIND_C, "P1,P2", "V,beta_e,alpha");
-    bad |= fx_check_type(r, "hydraulic.volume_multiport", HL_KIND_C, "P1", "V,beta_e,alpha");
+    bad |= fx_check_type(r, "hydraulic.volume", HL_KIND_C, "P1,P2", "V,beta_e,alpha,use_beta_p,p_beta_lo,beta_e_lo,p_beta_hi,beta_e_hi");
+    bad |= fx_check_type(r, "hydraulic.volume_multiport", HL_KIND_C, "P1", "V,beta_e,alpha,use_beta_p,p_beta_lo,beta_e_lo,p_beta_hi,beta_e_hi");
     bad |= fx_check_type(r, "hydraulic.laminar_orifice", HL_KIND_Q, "P1,P2", "Kc");
     bad |= fx_check_type(r, "hydraulic.turbulent_orifice", HL_KIND_Q, "P1,P2", "A,Cq,rho");
     bad |= fx_check_type(r, "hydraulic.pressure_source", HL_KIND_C, "P1", "p");

@@ -792,7 +792,16 @@ static int test_types(void)
         for (int p = 0; p < (*t)->nparams; p++)
             ENSURE((*t)->params[p].unit && (*t)->params[p].summary);
     }
-    ENSURE(n == 15);
+    /* the 15 blocks of the kernel issue are among them (later issues add more) */
+    static const char *const first[] = {"constant", "step", "ramp", "sine", "square", "pulse",
+                                        "gain", "add", "subtract", "multiply", "divide",
+                                        "integrator", "unit_delay", "time", "table"};
+    for (size_t i = 0; i < sizeof first / sizeof first[0]; i++) {
+        char nm[64];
+        snprintf(nm, sizeof nm, "signal.%s", first[i]);
+        ENSURE(hl_registry_find(r, nm) != NULL);
+    }
+    ENSURE(n >= 15);
     const hl_type *ud = hl_registry_find(r, "signal.unit_delay");
     ENSURE(ud && (ud->ports[hl_type_port_index(ud, "in")].flags & HL_PORT_NO_FEEDTHROUGH));
     fprintf(stderr, "types: %zu signal types registered\n", n);

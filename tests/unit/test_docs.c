@@ -110,17 +110,20 @@ static int check_type(const hl_registry *r, const hl_type *t)
                         p->name, c[1]);
                 bad = 1;
             }
-        } else if (strcmp(p->unit, HL_UNIT_ANY) == 0) {
-            if (strncmp(c[1], "any", 3) != 0) {
-                fprintf(stderr, "%s: %s takes any unit, page says '%s'\n", path, p->name, c[1]);
-                bad = 1;
-            }
         } else {
-            const char *pu = *p->unit ? p->unit : "1";
-            if (hl_registry_units_compatible(r, c[1], pu) != 1) {
-                fprintf(stderr, "%s: %s unit '%s' does not match the table's '%s'\n", path,
-                        p->name, c[1], pu);
-                bad = 1;
+            if (strcmp(p->unit, HL_UNIT_ANY) == 0) {
+                if (strncmp(c[1], "any", 3) != 0) {
+                    fprintf(stderr, "%s: %s takes any unit, page says '%s'\n", path, p->name,
+                            c[1]);
+                    bad = 1;
+                }
+            } else {
+                const char *pu = *p->unit ? p->unit : "1";
+                if (hl_registry_units_compatible(r, c[1], pu) != 1) {
+                    fprintf(stderr, "%s: %s unit '%s' does not match the table's '%s'\n",
+                            path, p->name, c[1], pu);
+                    bad = 1;
+                }
             }
             int ok;
             double dv = parse_default(c[2], &ok);

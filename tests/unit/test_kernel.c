@@ -59,6 +59,13 @@ static int test_units(void)
     ENSURE(quantity(f.r, "1/(4 s)", "Hz", &v));
     ENSURE_REL(v, 0.25, 1e-15);
     ENSURE(quantity(f.r, "p_unused_number * 0 + 3 s", "s", &v) == 0); /* unknown name */
+    /* datasheet leakage units */
+    ENSURE(quantity(f.r, "0.00035 (L/min)/bar", "m^3/(s*Pa)", &v));
+    ENSURE_REL(v, 0.00035e-3 / 60 / 1e5, 1e-12);
+    ENSURE(quantity(f.r, "0.00035 L/(min*bar)", "m^3/(s*Pa)", &v));
+    ENSURE_REL(v, 0.00035e-3 / 60 / 1e5, 1e-12);
+    ENSURE(quantity(f.r, "2*(3 bar)", "Pa", &v));
+    ENSURE_REL(v, 6e5, 1e-12);
     ENSURE(quantity(f.r, "200.5 s/1024", "s", &v));
     ENSURE_REL(v, 200.5 / 1024, 1e-15);
     ENSURE(hl_registry_quantity(f.r, "5 furlongz", "m", &v, f.d, hl_where_none()) ==

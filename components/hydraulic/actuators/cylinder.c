@@ -1,0 +1,210 @@
+/* hydraulic.cylinder — double-acting cylinder with C-type chambers (C component).
+ *
+ * Model (Hopsan HydraulicCylinderC, Krus 1990; TLM_NOTES "Double-acting cylinder"):
+ * geometry: the rod port P3 has position x3 in [-s_l, 0]; x3 = 0 is fully retracted and
+ * x3 = -s_l fully extended (the mass at P3 with P3 on its P1 side moves +x when extending,
+ * node.h). Chamber volumes and their floor (mWfak = 0.1):
+ *   V1 = V_1 - A_1*x3,   V2 = V_2 + A_2*(s_l + x3),   Vi >= beta*dt^2*A_i^2/(0.1*me)
+ * Each chamber is a multi-port volume (cyl_chamber.h) with the external connections of its
+ * multi-port (P1 or P2) plus the piston port and the leakage port:
+ *   Zc_i = (N_i + 2)/2 * beta_i*dt / (V_i*(1 - 0.1))
+ *   piston flows into the chambers  qi1 = A_1*v3,  qi2 = -A_2*v3
+ *   internal leakage 1 -> 2, laminar against both chambers' lines (hyd_tlm.h):
+ *     q_leak = c_leak*(cl1 - cl2) / (1 + c_leak*(Zc1 + Zc2))   (Zc of the previous step)
+ * Rod port (TLM towards the Q component at P3, F3 = c3 + Zx3*v3):
+ *   c3  = A_1*ci1 - A_2*ci2 + c_lim,   Zx3 = A_1^2*Zc1 + A_2^2*Zc2 + B_p + Z_lim
+ * with the end stops c_lim, Z_lim of cyl_end_stop() when use_sl = 1. If a chamber's port
+ * reports p == 0 (cavitation) its ci enters c3 as max(ci, 0) and its Zc as 0 (Hopsan).
+ * Initialise (Hopsan): Zc from the start volumes with me = 1 kg in the floor, ci = p + Zc*qi,
+ * cl1 = p1 - Zc1*q_leak0, cl2 = p2 + Zc2*q_leak0 (q_leak0 = c_leak*(p1 - p2)), node
+ * c = p + Zc*q; p1, p2 from the first connection of each chamber.
+ * The equivalent mass me must come from the Q component at P3 (a mass writes it at init).
+ * Bulk modulus: Beta_e, or beta(p) of bulk_modulus.h at each chamber's port pressure of the
+ * previous step when use_beta_p = 1 (off by default: Hopsan's model).
+ * Check: tests/lib/actuators/test_actuators.c (cyl_velocity, cyl_force, cyl_end_stops,
+ * cyl_leakage, bulk_cylinder).
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "actuators_types.h"
+#include "bulk_modulus.h"
+#include "cyl_chamber.h"
+#include "hydraulic/hyd_tlm.h"
+
+enum { P1, P2, P3, Q_LEAK };
+enum { PAR_A1, PAR_A2, PAR_SL, PAR_V1, PAR_V2, PAR_BP, PAR_BETA, PAR_CLEAK, PAR_USE_SL,
+       PAR_BULK };
+
+typedef struct {
+    double ci1, cl1, ci2, cl2; /* internal wave variables of the piston and leak ports, Pa */
+    double clim;               /* filtered end-stop wave, N */
+    long steps;                /* steps taken (the me check skips the first) */
+    hl_bulk bulk;
+} cyl_state;
+
+static const hl_port_def ports[] = {
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+     "chamber 1 (piston side; pressure extends, x3 -> -s_l)"},
+    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+     "chamber 2 (rod side; pressure retracts, x3 -> 0)"},
+    {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+     "rod (x3 in [-s_l, 0], F3 = c3 + Zx3*v3; needs me from the load)"},
+    {"q_leak", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3/s", "internal leakage flow 1 -> 2"},
+};
+
+static const hl_param_def params[] = {
+    {"A_1", "m^2", 0.001, 1e-12, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
+    {"A_2", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2 (annulus)", NULL},
+    {"s_l", "m", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke", NULL},
+    {"V_1", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 1", NULL},
+    {"V_2", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 2", NULL},
+    {"B_p", "N*s/m", 1000.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction", NULL},
+    {"Beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "bulk modulus (use_beta_p = 0)", NULL},
+    {"c_leak", "m^3/(s*Pa)", 1.0e-11, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "internal leakage coefficient, q_leak = c_leak*(p1 - p2)", NULL},
+    {"use_sl", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER, "1: end stops at x3 = 0 and x3 = -s_l", NULL},
+    HL_BULK_PARAM_ROWS,
+};
+
+/* Chamber volumes at rod position x3 with the floor for equivalent mass me, m^3. */
+static void cyl_volumes(const hl_comp *c, double x3, double me, double beta1, double beta2,
+                        double *v1, double *v2)
+{
+    double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), dt = c->dt;
+    *v1 = hl_pin(c, PAR_V1) - a1 * x3;
+    *v2 = hl_pin(c, PAR_V2) + a2 * (hl_pin(c, PAR_SL) + x3);
+    double v1min = beta1 * dt * dt * a1 * a1 / (CYL_WFAK * me);
+    double v2min = beta2 * dt * dt * a2 * a2 / (CYL_WFAK * me);
+    if (*v1 < v1min)
+        *v1 = v1min;
+    if (*v2 < v2min)
+        *v2 = v2min;
+}
+
+static hl_status cyl_bad(hl_comp *c, const char *what, double v)
+{
+    return hl_comp_fail(c, HL_ERR_COMPONENT, NULL, "%s (%g)", what, v);
+}
+
+static hl_status cyl_init(hl_comp *c)
+{
+    cyl_state *s = c->state;
+    hl_bulk_read(&s->bulk, c, PAR_BULK);
+    hl_status st = hl_bulk_check(c, &s->bulk);
+    if (st != HL_OK)
+        return st;
+    int n1 = hl_port_n(c, P1), n2 = hl_port_n(c, P2);
+    if (n1 < 1 || n2 < 1)
+        return hl_comp_fail(c, HL_ERR_UNCONNECTED, n1 < 1 ? "P1" : "P2",
+                            "each chamber needs at least one connection");
+    double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), cleak = hl_pin(c, PAR_CLEAK);
+    const double *m3 = hl_port(c, P3);
+    double x3 = m3[HL_MEC_X], v3 = m3[HL_MEC_V];
+    double p1 = hl_port_k(c, P1, 0)[HL_HYD_P], p2 = hl_port_k(c, P2, 0)[HL_HYD_P];
+    double beta_c = hl_pin(c, PAR_BETA);
+    double beta1 = hl_bulk_beta(&s->bulk, beta_c, p1), beta2 = hl_bulk_beta(&s->bulk, beta_c, p2);
+    double v1, v2;
+    cyl_volumes(c, x3, 1.0, beta1, beta2, &v1, &v2); /* me is not in the node yet (Hopsan) */
+    double zc1 = cyl_zc(n1, beta1, v1, c->dt), zc2 = cyl_zc(n2, beta2, v2, c->dt);
+    s->ci1 = p1 + zc1 * a1 * v3;
+    s->ci2 = p2 - zc2 * a2 * v3;
+    double qleak = cleak * (p1 - p2);
+    s->cl1 = p1 - zc1 * qleak;
+    s->cl2 = p2 + zc2 * qleak;
+    for (int k = 0; k < n1; k++) {
+        double *nd = hl_port_k(c, P1, k);
+        nd[HL_HYD_C] = p1 + zc1 * nd[HL_HYD_Q];
+        nd[HL_HYD_ZC] = zc1;
+    }
+    for (int k = 0; k < n2; k++) {
+        double *nd = hl_port_k(c, P2, k);
+        nd[HL_HYD_C] = p2 + zc2 * nd[HL_HYD_Q];
+        nd[HL_HYD_ZC] = zc2;
+    }
+    double *w3 = hl_port(c, P3);
+    w3[HL_MEC_C] = a1 * s->ci1 - a2 * s->ci2;
+    w3[HL_MEC_ZC] = a1 * a1 * zc1 + a2 * a2 * zc2 + hl_pin(c, PAR_BP);
+    hl_out(c, Q_LEAK, qleak);
+    return HL_OK;
+}
+
+static hl_status cyl_step(hl_comp *c, double t)
+{
+    (void)t;
+    cyl_state *s = c->state;
+    const double dt = c->dt;
+    double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), sl = hl_pin(c, PAR_SL);
+    double cleak = hl_pin(c, PAR_CLEAK), beta_c = hl_pin(c, PAR_BETA);
+    if (!(a1 > 0.0) || !(a2 >= 0.0) || !(sl >= 0.0) || !(cleak >= 0.0) || !(beta_c > 0.0))
+        return cyl_bad(c, "needs A_1 > 0, A_2 >= 0, s_l >= 0, c_leak >= 0, Beta_e > 0; A_1",
+                       a1);
+    double *m3 = hl_port(c, P3);
+    double x3 = m3[HL_MEC_X], v3 = m3[HL_MEC_V], me = m3[HL_MEC_ME];
+    if (!(me > 0.0)) {
+        /* the first step may precede the load writing me (Hopsan allows it, me = 1) */
+        if (s->steps > 0)
+            return hl_comp_fail(c, HL_ERR_COMPONENT, "P3.me",
+                                "the equivalent mass at P3 must be > 0 (me = %g kg): "
+                                "connect a mass",
+                                me);
+        me = 1.0;
+    }
+    s->steps++;
+
+    /* leakage with the impedances of the previous step (still in the nodes) */
+    double zc1o = hl_port_k(c, P1, 0)[HL_HYD_ZC], zc2o = hl_port_k(c, P2, 0)[HL_HYD_ZC];
+    double qleak = hyd_laminar_flow(cleak, s->cl1, s->cl2, zc1o + zc2o);
+    double qi1 = v3 * a1, qi2 = -v3 * a2;
+
+    double beta1 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P1));
+    double beta2 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P2));
+    double v1, v2;
+    cyl_volumes(c, x3, me, beta1, beta2, &v1, &v2);
+    double zc1 = cyl_zc(hl_port_n(c, P1), beta1, v1, dt);
+    double zc2 = cyl_zc(hl_port_n(c, P2), beta2, v2, dt);
+    int cav1 = 0, cav2 = 0;
+    cyl_chamber_step(c, P1, zc1, &s->ci1, qi1, &s->cl1, -qleak, &cav1);
+    cyl_chamber_step(c, P2, zc2, &s->ci2, qi2, &s->cl2, qleak, &cav2);
+
+    double zlim = 0.0;
+    if (c->par[PAR_USE_SL] != 0.0)
+        zlim = cyl_end_stop(&s->clim, x3, v3, me, sl, dt);
+    else
+        s->clim = 0.0;
+
+    double ci1m = s->ci1, ci2m = s->ci2, zc1m = zc1, zc2m = zc2;
+    if (cav1) {
+        ci1m = s->ci1 > 0.0 ? s->ci1 : 0.0;
+        zc1m = 0.0;
+    }
+    if (cav2) {
+        ci2m = s->ci2 > 0.0 ? s->ci2 : 0.0;
+        zc2m = 0.0;
+    }
+    m3[HL_MEC_C] = a1 * ci1m - a2 * ci2m + s->clim;
+    m3[HL_MEC_ZC] = a1 * a1 * zc1m + a2 * a2 * zc2m + hl_pin(c, PAR_BP) + zlim;
+    hl_out(c, Q_LEAK, qleak);
+    return HL_OK;
+}
+
+const hl_type hl_type_hydraulic_cylinder = {
+    .name = "hydraulic.cylinder",
+    .kind = HL_KIND_C,
+    .summary = "double-acting cylinder, C-type chambers, end stops, friction, internal leakage",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .state_size = sizeof(cyl_state),
+    .init = cyl_init,
+    .step = cyl_step,
+    .equations =
+        "V1 = V_1 - A_1*x3, V2 = V_2 + A_2*(s_l + x3) (x3 in [-s_l, 0]); chambers as "
+        "multi-port volumes with N+2 ports, Zc = (N+2)/2*beta*dt/(V*(1-0.1)); piston flows "
+        "qi1 = A_1*v3, qi2 = -A_2*v3; q_leak = c_leak*(cl1-cl2)/(1+c_leak*(Zc1+Zc2)); "
+        "c3 = A_1*ci1 - A_2*ci2 + c_lim, Zx3 = A_1^2*Zc1 + A_2^2*Zc2 + B_p + Z_lim; end stops "
+        "k = 0.1*me/dt^2; beta = Beta_e or beta(p) of the previous step  "
+        "[Hopsan HydraulicCylinderC]",
+};

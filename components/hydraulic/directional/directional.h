@@ -1,0 +1,162 @@
+/* hoplite — shared formulas of the directional valves (header-only, no global state).
+ *
+ * Units: positions in m, pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3.
+ * The flow laws themselves come from ../hyd_tlm.h (hyd_turbulent_flow); this header adds
+ * what the spool valves share: Hopsan's second-order spool filter, the rate-limited spool,
+ * the multi-path solve with its cavitation guard, and the steady-state flow force.
+ */
+#ifndef HOPLITE_DIRECTIONAL_H
+#define HOPLITE_DIRECTIONAL_H
+
+#include <math.h>
+
+#include <hoplite/node.h>
+
+#include "../hyd_tlm.h"
+
+/* pi; M_PI is not part of ISO C. */
+#define DV_PI 3.14159265358979323846
+
+/* sqrt(2/rho)*pi*d*f*Cq: the coefficient that, times the opening (m), gives Ks of a spool
+ * edge, q = Ks*sqrt(dp) [m^3/(s*Pa^0.5)] (Hopsan Hydraulic43Valve: Kc = Cq*f*pi*d*x*sqrt(2/rho)). */
+static inline double dv_edge_ks(double cq, double f, double d, double rho, double x_open)
+{
+    return cq * f * DV_PI * d * x_open * sqrt(2.0 / rho);
+}
+
+static inline double dv_clamp(double x, double lo, double hi)
+{
+    if (x > hi)
+        return hi;
+    if (x < lo)
+        return lo;
+    return x;
+}
+
+/* Second-order low-pass G(s) = 1 / (1 + 2*delta/omega*s + s^2/omega^2) with Hopsan's
+ * bilinear (Tustin) discretisation and output clamp (Hopsan SecondOrderTransferFunction):
+ *   a0 = dt^2,  a1 = 2*dt^2,  a2 = dt^2
+ *   b0 = dt^2 + 4*delta*dt/omega + 4/omega^2,  b1 = 2*dt^2 - 8/omega^2,
+ *   b2 = dt^2 - 4*delta*dt/omega + 4/omega^2
+ *   y  = (a0*u + a1*u[-1] + a2*u[-2] - b1*y[-1] - b2*y[-2]) / b0, clamped to [min, max];
+ * the delayed outputs hold the clamped value, the delayed inputs the unclamped input. Hopsan
+ * starts it with u[-1] = u[-2] = y0 and y[-1] = y[-2] = clamp(y0). */
+typedef struct dv_tf2 {
+    double a0, a1, a2, b0, b1, b2;
+    double u1, u2, y1, y2;
+    double value;
+    double lo, hi;
+} dv_tf2;
+
+static inline void dv_tf2_init(dv_tf2 *f, double dt, double omega, double delta, double y0,
+                               double lo, double hi)
+{
+    double dt2 = dt * dt, w2 = omega * omega;
+    f->a0 = dt2;
+    f->a1 = 2.0 * dt2;
+    f->a2 = dt2;
+    f->b0 = dt2 + 4.0 * delta * dt / omega + 4.0 / w2;
+    f->b1 = 2.0 * dt2 - 8.0 / w2;
+    f->b2 = dt2 - 4.0 * delta * dt / omega + 4.0 / w2;
+    f->lo = lo;
+    f->hi = hi;
+    f->u1 = y0;
+    f->u2 = y0;
+    f->value = y0;
+    f->y1 = dv_clamp(y0, lo, hi);
+    f->y2 = f->y1;
+}
+
+static inline double dv_tf2_update(dv_tf2 *f, double u)
+{
+    double y = (f->a0 * u + f->a1 * f->u1 + f->a2 * f->u2 - f->b1 * f->y1 - f->b2 * f->y2) / f->b0;
+    y = dv_clamp(y, f->lo, f->hi);
+    f->u2 = f->u1;
+    f->u1 = u;
+    f->y2 = f->y1;
+    f->y1 = y;
+    f->value = y;
+    return y;
+}
+
+/* Rate-limited spool (hoplite extension, the forklift thesis section 5.1.2): the spool
+ * follows its command at most at r_rise (m/s) while it moves away from the centre
+ * (|x| grows) and at most at r_fall (m/s) while it moves back towards the centre. A move
+ * that crosses the centre in one step is limited at r_fall. Clamped to [lo, hi]. */
+static inline double dv_rate_limit(double x, double cmd, double r_rise, double r_fall,
+                                   double dt, double lo, double hi)
+{
+    double dx = cmd - x;
+    int away = (x >= 0.0 && dx > 0.0) || (x <= 0.0 && dx < 0.0);
+    double rmax = (away ? r_rise : r_fall) * dt;
+    if (dx > rmax)
+        dx = rmax;
+    else if (dx < -rmax)
+        dx = -rmax;
+    return dv_clamp(x + dx, lo, hi);
+}
+
+/* One restriction of a multi-path valve: flow from port `from` to port `to`,
+ * q = ks*sqrt(p_from - p_to) (mirrored for reverse flow). */
+typedef struct dv_path {
+    int from, to;
+    double ks;
+} dv_path;
+
+enum { DV_MAXPORTS = 4 };
+
+/* Solve npaths turbulent restrictions between nports hydraulic nodes n[] (Hopsan
+ * Hydraulic43Valve, Hydraulic32DirectionalValve, Hydraulic42DirectionalValve):
+ *   q_path = hyd_turbulent_flow(ks, c_from, c_to, Zc_from + Zc_to)  (exact TLM solution)
+ *   q_port = sum(q_path into the port) - sum(q_path out of the port)   (out of the valve > 0)
+ *   p_port = c_port + Zc_port*q_port
+ * Cavitation guard as Hopsan's valves: if any port pressure comes out negative, that port's
+ * c and Zc are taken as zero and all paths are solved again; pressures still negative after
+ * that are clamped at 0 (as hyd_restriction() in hyd_tlm.h). Writes q and p of every port. */
+static inline void dv_solve(double *const *n, int nports, const dv_path *paths, int npaths)
+{
+    double c[DV_MAXPORTS], zc[DV_MAXPORTS], q[DV_MAXPORTS], p[DV_MAXPORTS];
+    for (int i = 0; i < nports; i++) {
+        c[i] = n[i][HL_HYD_C];
+        zc[i] = n[i][HL_HYD_ZC];
+    }
+    for (int pass = 0; pass < 2; pass++) {
+        for (int i = 0; i < nports; i++)
+            q[i] = 0.0;
+        for (int k = 0; k < npaths; k++) {
+            int a = paths[k].from, b = paths[k].to;
+            double qk = hyd_turbulent_flow(paths[k].ks, c[a], c[b], zc[a] + zc[b]);
+            q[a] -= qk;
+            q[b] += qk;
+        }
+        int cav = 0;
+        for (int i = 0; i < nports; i++) {
+            p[i] = c[i] + zc[i] * q[i];
+            if (pass == 0 && p[i] < 0.0) {
+                c[i] = 0.0;
+                zc[i] = 0.0;
+                cav = 1;
+            }
+        }
+        if (!cav)
+            break;
+    }
+    for (int i = 0; i < nports; i++) {
+        /* explicit test, not fmax(): a NaN must reach the kernel's check, not become 0 */
+        if (p[i] < 0.0)
+            p[i] = 0.0;
+        n[i][HL_HYD_Q] = q[i];
+        n[i][HL_HYD_P] = p[i];
+    }
+}
+
+/* Steady-state flow force of one metering edge (Merritt, Hydraulic Control Systems, 1967,
+ * section 5.6): F = 2*Cq*Cv*A*|dp|*cos(theta) with Cv = 1 and A = f*pi*d*x_open; it always
+ * acts to close the edge. N. */
+static inline double dv_edge_force(double cq, double f, double d, double x_open, double dp,
+                                   double cos_theta)
+{
+    return 2.0 * cq * f * DV_PI * d * x_open * fabs(dp) * cos_theta;
+}
+
+#endif

@@ -1,0 +1,257 @@
+/* hydraulic.ls_pump — a pressure-controlled variable pump with a load-sensing port
+ * (Q component).
+ *
+ * Model (Hopsan HydraulicPressureControlledPump, by Petter Krus; TLM_NOTES "Pressure-
+ * controlled (load-sensing) pump"). P1 suction, P2 delivery (q2 > 0 delivered), PREF the
+ * load-sensing port (read only: q = 0, p = its c). The displacement regulator holds
+ *   p2 = p_set - r_p*qp,   p_set = p_dif + c_ref       (margin, "differential" limiter)
+ * in steady state, where qp is the pump flow before leakage and r_p its static droop.
+ * hoplite's absolute limiter (off by default): p_set = min(p_dif + c_ref, p_max), the
+ * pressure cut-off of a real LS pump. With PREF unconnected, c_ref is its start pressure
+ * (1 bar) and the pump is a plain pressure-controlled pump at p_dif + 1 bar.
+ * Per step, with movement ratio m = omega_p/125 (Hopsan's nominal 125 rad/s), pnom = 7 MPa:
+ *   qmaxl = q_max*m, qminl = q_min*m
+ *   l_pe  = l_p*sqrt(pnom/p2_o)*125/(omega_p + 0.001)     (p2_o >= 1 Pa, previous step)
+ *   gamma = 1/(C_lp*(Zc1 + Zc2) + 1)
+ *   c1e   = ((C_lp*Zc2 + 1)*c1 + C_lp*Zc1*c2)*gamma,  c2e = ((C_lp*Zc1 + 1)*c2 + C_lp*Zc2*c1)*gamma
+ *   den   = l_pe + r_p*tao_v + Zc2*gamma/omega_p1
+ *   u     = p_set - c2e
+ *   y     = F(u): (1 + s/omega_p1) / (g1*s^2 + s + g2), g1 = l_pe*tao_v/den,
+ *           g2 = (r_p + Zc2*gamma)/den, bilinear (Tustin) transform; the rate of y limited to
+ *           [vmin, vmax] = qmaxl*den*sqrt(|p2_o - 1e5|/pnom)*[-1/sqrt(t_m), 1/sqrt(t_p)],
+ *           y limited to [qminl*den, qmaxl*den] (Hopsan's fltppu)
+ *   qp    = y/den,  p1 = c1e - Zc1*gamma*qp,  p2 = c2e + Zc2*gamma*qp
+ *   q2    = qp - C_lp*(p2 - p1), q1 = -q2; p1 < 0 -> p1 = 0, q2 <= 0; p2 <= 0 -> p2 = 0, q2 >= 0
+ *   eps   = q2/qmaxl,  a' = a + omega_p*dt
+ * Initialise (Hopsan): q2 = q_max*eps_0*m with eps_0 the start value of eps (default 1),
+ * the filter starts at rest at y0 = q2*den, u0 = the control error of the start values.
+ * Units: l_p is a regulator inductance [Pa*s^2/m^3], r_p a static droop [Pa*s/m^3].
+ * Check: tests/lib/pumps/test_pumps.c (ls_margin, ls_absolute, ls_droop).
+ */
+#include <math.h>
+
+#include <hoplite/component.h>
+
+#include "pumps_types.h"
+
+enum { P1, P2, PREF, OUT_EPS, OUT_A };
+enum {
+    PAR_PDIF,
+    PAR_OMEGA,
+    PAR_QMAX,
+    PAR_LP,
+    PAR_RP,
+    PAR_OMEGA1,
+    PAR_CLP,
+    PAR_TAOV,
+    PAR_TP,
+    PAR_TM,
+    PAR_QMIN,
+    PAR_PMAX
+};
+
+#define LS_PNOM 7.0e6       /* Pa, Hopsan's nominal pressure of l_p */
+#define LS_MOVEMENTNOM 125.0 /* rad/s, Hopsan's nominal speed of q_max */
+
+typedef struct {
+    double y1, y2, u1, u2, yd, ud; /* regulator filter memory (Hopsan's fltppu) */
+    double a;                      /* shaft angle, rad */
+} ls_state;
+
+static const hl_port_def ports[] = {
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
+    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
+    {"PREF", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_OPTIONAL, NULL,
+     "load-sensing (reference) pressure; takes no flow"},
+    {"eps", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "displacement setting q2/qmaxl"},
+    {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of omega_p"},
+};
+
+static const hl_start_def starts[] = {
+    {"eps", "value", 1.0},
+};
+
+static const hl_param_def params[] = {
+    {"p_dif", "Pa", 1.0e6, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+     "pressure margin over PREF (reference pressure difference)", NULL},
+    {"omega_p", "rad/s", 125.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
+    {"q_max", "m^3/s", 0.00125, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "maximum flow at 125 rad/s (full displacement)", NULL},
+    {"l_p", "Pa*s^2/m^3", 7.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "regulator inductance at nominal pressure 7 MPa", NULL},
+    {"r_p", "Pa*s/m^3", 1.0e9, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "regulator static characteristic (pressure droop per flow)", NULL},
+    {"omega_p1", "rad/s", 200.0, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+     "lead frequency of the regulator", NULL},
+    {"C_lp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "leakage coefficient, q_leak = C_lp*(p2 - p1)", NULL},
+    {"tao_v", "s", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "time constant of the control valve",
+     NULL},
+    {"t_p", "s", 0.15, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+     "time from minimum to full displacement (at 7 MPa)", NULL},
+    {"t_m", "s", 0.12, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+     "time from full to minimum displacement (at 7 MPa)", NULL},
+    {"q_min", "m^3/s", 0.0, -HUGE_VAL, HUGE_VAL, 0, "minimum flow at 125 rad/s", NULL},
+    {"p_max", "Pa", 1e300, 0.0, HUGE_VAL, HL_PAR_INPUT,
+     "absolute pressure limit (cut-off) of the set pressure; 1e300 = off", NULL},
+};
+
+/* Control error u: the set pressure p_dif + c_ref, capped by p_max, minus c2e. The
+ * uncapped form keeps Hopsan's order of operations. */
+static double ls_error(double pdif, double c2e, double cref, double pmax)
+{
+    if (pdif + cref > pmax)
+        return pmax - c2e;
+    return pdif - c2e + cref;
+}
+
+/* Hopsan's fltppu: (1 + s/w01)/(k1*s^2 + s + k2), Tustin, with rate and value limits. */
+static double ls_filter(ls_state *s, double dt, double u, double w01, double k1, double k2,
+                        double ymin, double ymax, double vmin, double vmax)
+{
+    s->y2 = s->y1;
+    s->y1 = s->yd;
+    s->u2 = s->u1;
+    s->u1 = s->ud;
+    double ws = 1.0 / dt;
+    double alf2 = k1 * 4.0 * ws * ws;
+    double alf1 = 2.0 / (w01 * dt);
+    double g = k2 + alf2 + ws * 2.0;
+    double a1 = (k2 - alf2) * 2.0 / g;
+    double a2 = (k2 + alf2 - ws * 2.0) / g;
+    double b1 = (alf1 + 1.0) / g;
+    double b2 = 2.0 / g;
+    double b3 = (1.0 - alf1) / g;
+    double y = -a1 * s->y1 - a2 * s->y2 + b1 * u + b2 * s->u1 + b3 * s->u2;
+    double v = (y - s->y1) / dt;
+    if (v > vmax)
+        y = s->y1 + vmax * dt;
+    else if (v <= vmin)
+        y = s->y1 + vmin * dt;
+    if (y > ymax)
+        y = ymax;
+    else if (y < ymin)
+        y = ymin;
+    s->ud = u;
+    s->yd = y;
+    return y;
+}
+
+static hl_status ls_init(hl_comp *c)
+{
+    ls_state *s = c->state;
+    double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2), *n3 = hl_port(c, PREF);
+    double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
+    double c2 = n2[HL_HYD_C], zc2 = n2[HL_HYD_ZC];
+    double p2 = n2[HL_HYD_P];
+    double movement = hl_pin(c, PAR_OMEGA);
+    double clp = hl_pin(c, PAR_CLP);
+    double eps0 = hl_start(c, OUT_EPS, 0, HL_SIG_VALUE);
+
+    double q2 = hl_pin(c, PAR_QMAX) * eps0 * (movement / LS_MOVEMENTNOM);
+    double gamma = 1.0 / (clp * (zc1 + zc2) + 1.0);
+    if (p2 < 1.0)
+        p2 = 1.0;
+    double lpe = hl_pin(c, PAR_LP) * sqrt(LS_PNOM / p2) * (LS_MOVEMENTNOM / (movement + 0.001));
+    double y0 = q2 * (lpe + hl_pin(c, PAR_RP) * hl_pin(c, PAR_TAOV) +
+                      zc2 * gamma / hl_pin(c, PAR_OMEGA1));
+    n2[HL_HYD_P] = p2;
+    double c2e = (clp * zc1 + 1.0) * gamma * c2 + clp * zc2 * gamma * c1;
+    double u = ls_error(hl_pin(c, PAR_PDIF), c2e, n3[HL_HYD_C], hl_pin(c, PAR_PMAX));
+    s->yd = y0;
+    s->ud = u;
+    s->y1 = y0;
+    s->u1 = u;
+    s->y2 = y0;
+    s->u2 = u;
+    s->a = hl_start(c, OUT_A, 0, HL_SIG_VALUE);
+    n2[HL_HYD_Q] = q2;
+    hl_out(c, OUT_EPS, eps0);
+    hl_out(c, OUT_A, s->a);
+    return HL_OK;
+}
+
+static hl_status ls_step(hl_comp *c, double t)
+{
+    (void)t;
+    ls_state *s = c->state;
+    double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2), *n3 = hl_port(c, PREF);
+    double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
+    double c2 = n2[HL_HYD_C], zc2 = n2[HL_HYD_ZC];
+    double p2 = n2[HL_HYD_P];
+    double c3 = n3[HL_HYD_C];
+
+    double movement = hl_pin(c, PAR_OMEGA);
+    double qmax = hl_pin(c, PAR_QMAX);
+    double rp = hl_pin(c, PAR_RP);
+    double wp1 = hl_pin(c, PAR_OMEGA1);
+    double clp = hl_pin(c, PAR_CLP);
+    double taov = hl_pin(c, PAR_TAOV);
+    double tp = hl_pin(c, PAR_TP);
+    double tm = hl_pin(c, PAR_TM);
+
+    double qmaxl = qmax * (movement / LS_MOVEMENTNOM);
+    double qminl = c->par[PAR_QMIN] * (movement / LS_MOVEMENTNOM);
+    if (p2 < 1.0)
+        p2 = 1.0;
+    double lpe = hl_pin(c, PAR_LP) * sqrt(LS_PNOM / p2) * (LS_MOVEMENTNOM / (movement + 0.001));
+    if (c3 < 0.0)
+        c3 = 0.0;
+    double gamma = 1.0 / (clp * (zc1 + zc2) + 1.0);
+    double c1e = (clp * zc2 + 1.0) * gamma * c1 + clp * zc1 * gamma * c2;
+    double c2e = (clp * zc1 + 1.0) * gamma * c2 + clp * zc2 * gamma * c1;
+
+    double den = lpe + rp * taov + zc2 * gamma / wp1;
+    double k1 = lpe * taov / den;
+    double k2 = (rp + zc2 * gamma) / den;
+    double u = ls_error(hl_pin(c, PAR_PDIF), c2e, c3, hl_pin(c, PAR_PMAX));
+    double ymax = qmaxl * den;
+    double ymin = qminl * den;
+    double vmax = qmaxl * den * sqrt(fabs(p2 - 1e5) / (LS_PNOM * tp));
+    double vmin = -qmaxl * den * sqrt(fabs(p2 - 1e5) / (LS_PNOM * tm));
+    double qp = ls_filter(s, c->dt, u, wp1, k1, k2, ymin, ymax, vmin, vmax) / den;
+
+    double p1 = c1e - zc1 * gamma * qp;
+    p2 = c2e + zc2 * gamma * qp;
+    double q2 = qp - clp * (p2 - p1);
+    if (p1 < 0.0) {
+        p1 = 0.0;
+        if (q2 > 0.0)
+            q2 = 0.0;
+    }
+    if (p2 <= 0.0) {
+        p2 = 0.0;
+        if (q2 < 0.0)
+            q2 = 0.0;
+    }
+    n1[HL_HYD_P] = p1;
+    n1[HL_HYD_Q] = -q2;
+    n2[HL_HYD_P] = p2;
+    n2[HL_HYD_Q] = q2;
+    n3[HL_HYD_P] = c3;
+    n3[HL_HYD_Q] = 0.0;
+    s->a += movement * c->dt;
+    hl_out(c, OUT_EPS, q2 / qmaxl);
+    hl_out(c, OUT_A, s->a);
+    return HL_OK;
+}
+
+const hl_type hl_type_hydraulic_ls_pump = {
+    .name = "hydraulic.ls_pump",
+    .kind = HL_KIND_Q,
+    .summary = "load-sensing pressure-controlled pump: p2 -> min(p(PREF) + p_dif, p_max)",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = params,
+    .nparams = HL_COUNT(params),
+    .starts = starts,
+    .nstarts = HL_COUNT(starts),
+    .state_size = sizeof(ls_state),
+    .init = ls_init,
+    .step = ls_step,
+    .equations = "u = min(p_dif + c_ref, p_max) - c2e; qp = F(u)/den with F = (1 + "
+                 "s/omega_p1)/(g1*s^2 + s + g2) (Tustin, rate and value limits from t_p, t_m, "
+                 "q_min, q_max); p1 = c1e - Zc1*gamma*qp; p2 = c2e + Zc2*gamma*qp; q2 = qp - "
+                 "C_lp*(p2 - p1); eps = q2/qmaxl; steady state p2 = p_set - r_p*qp  "
+                 "[Hopsan HydraulicPressureControlledPump]",
+};

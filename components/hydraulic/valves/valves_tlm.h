@@ -1,0 +1,173 @@
+/* hoplite — shared formulas of the pressure and check valves (header-only, no state of its
+ * own: the caller keeps the filter state in its instance state).
+ *
+ * Pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3. Flow coefficients x (Hopsan's
+ * "equivalent spool position" of its pressure valves) are turbulent coefficients Ks of
+ * q = Ks*sqrt(dp), in (m^3/s)/Pa^0.5. The restriction laws themselves and the cavitation
+ * guard are those of ../hyd_tlm.h.
+ */
+#ifndef HOPLITE_VALVES_TLM_H
+#define HOPLITE_VALVES_TLM_H
+
+#include <math.h>
+
+#include <hoplite/node.h>
+
+#include "../hyd_tlm.h"
+
+/* Hopsan's nominal pressure drop of its pressure valves (HydraulicPressureReliefValve,
+ * HydraulicPressureCompensatingValve: mPnom = 7e6; HydraulicOverCenterValve: p_nom). */
+#define VLV_P_NOM_DEFAULT 7.0e6
+
+/* State of a first-order low-pass 1/(1 + s/wc): the previous input and (clamped) output. */
+typedef struct vlv_lowpass {
+    double u, y;
+} vlv_lowpass;
+
+/* One step of 1/(1 + s/wc) by the bilinear (Tustin) transform, output clamped to [lo, hi];
+ * the clamped output and the unclamped input are stored (Hopsan FirstOrderTransferFunction
+ * with num = {1, 0}, den = {1, 1/wc}, its update()):
+ *   y = (dt*(u + u_prev) - (dt - 2/wc)*y_prev) / (dt + 2/wc).
+ * wc in rad/s, dt in s. wc may change from step to step (Hopsan's setNumDen). */
+static inline double vlv_lowpass_step(vlv_lowpass *f, double u, double dt, double wc,
+                                      double lo, double hi)
+{
+    double a = 2.0 / wc;
+    double y = (dt * (u + f->u) - (dt - a) * f->y) / (dt + a);
+    if (y >= hi)
+        y = hi;
+    else if (y <= lo)
+        y = lo;
+    f->y = y;
+    f->u = u;
+    return y;
+}
+
+/* Backlash hysteresis of width xh around xs, from the previous output xd (Hopsan
+ * ValveHysteresis::getValue): xd is moved just enough to lie in [xs - xh/2, xs + xh/2]. */
+static inline double vlv_hysteresis(double xs, double xh, double xd)
+{
+    if (xd < xs - 0.5 * xh)
+        return xs - 0.5 * xh;
+    if (xd > xs + 0.5 * xh)
+        return xs + 0.5 * xh;
+    return xd;
+}
+
+/* A check valve's law: turbulent flow P1 -> P2 when c1 > c2, none otherwise (Hopsan
+ * HydraulicCheckValve). Evaluated again by hyd_restriction()'s cavitation guard with the
+ * vacuum-side c = 0, as Hopsan does. */
+static inline double vlv_check_law(double ks, double c1, double c2, double zc_sum)
+{
+    return c1 > c2 ? hyd_turbulent_flow(ks, c1, c2, zc_sum) : 0.0;
+}
+
+/* A closed restriction: no flow; used through hyd_restriction() so that p = c with the
+ * cavitation clamp at p >= 0. */
+static inline double vlv_closed_law(double ks, double c1, double c2, double zc_sum)
+{
+    (void)ks;
+    (void)c1;
+    (void)c2;
+    (void)zc_sum;
+    return 0.0;
+}
+
+/* A pilot (signal-like) hydraulic port of a Q component: no flow, p = c clamped at >= 0
+ * (Hopsan's P_OPEN, P_CLOSE, P_CONTROL, P_PILOT ports). Explicit test, not fmax(), so a NaN
+ * reaches the kernel's check. */
+static inline void vlv_pilot_port(double *n)
+{
+    double p = n[HL_HYD_C];
+    if (p < 0.0)
+        p = 0.0;
+    n[HL_HYD_P] = p;
+    n[HL_HYD_Q] = 0.0;
+}
+
+/* Smooth laminar-turbulent orifice law (hoplite's own, for the counterbalance valve):
+ *   q = Ks*dp / (dp^2 + p_tr^2)^(1/4),
+ * laminar q = Ks*dp/sqrt(p_tr) for |dp| << p_tr, turbulent q = Ks*sqrt(dp) for
+ * |dp| >> p_tr; odd in dp, strictly increasing, smooth. p_tr > 0 in Pa. */
+static inline double vlv_smooth_q(double ks, double p_tr, double dp)
+{
+    return ks * dp / sqrt(sqrt(dp * dp + p_tr * p_tr));
+}
+
+/* dq/d(dp) of vlv_smooth_q: Ks*(dp^2/2 + p_tr^2) / (dp^2 + p_tr^2)^(5/4) (> 0). */
+static inline double vlv_smooth_dq(double ks, double p_tr, double dp)
+{
+    double s = dp * dp + p_tr * p_tr;
+    return ks * (0.5 * dp * dp + p_tr * p_tr) / (s * sqrt(sqrt(s)));
+}
+
+/* q2 of the smooth law solved against the TLM lines p1 = c1 - Zc1*q2, p2 = c2 + Zc2*q2:
+ * the root of g(q) = q - f(c1 - c2 - Zs*q), Zs = Zc1 + Zc2, which is unique because g is
+ * strictly increasing. Bracketed Newton on [0, f(c1 - c2)] (mirrored for c1 < c2); at most
+ * 60 iterations, relative tolerance 1e-13. With p_tr = 0 it is the exact turbulent
+ * solution of hyd_tlm.h. */
+static inline double vlv_smooth_flow(double ks, double p_tr, double c1, double c2,
+                                     double zc_sum)
+{
+    if (!(p_tr > 0.0))
+        return hyd_turbulent_flow(ks, c1, c2, zc_sum);
+    double dc = c1 - c2;
+    double sign = 1.0;
+    if (dc < 0.0) {
+        dc = -dc;
+        sign = -1.0;
+    }
+    double hi = vlv_smooth_q(ks, p_tr, dc), lo = 0.0;
+    if (!(hi > 0.0) || !(zc_sum > 0.0))
+        return sign * hi;
+    double q = hi;
+    for (int it = 0; it < 60; it++) {
+        double dp = dc - zc_sum * q;
+        double g = q - vlv_smooth_q(ks, p_tr, dp);
+        if (fabs(g) <= 1e-13 * hi)
+            break;
+        if (g > 0.0)
+            hi = q;
+        else
+            lo = q;
+        double qn = q - g / (1.0 + zc_sum * vlv_smooth_dq(ks, p_tr, dp));
+        q = (qn > lo && qn < hi) ? qn : 0.5 * (lo + hi);
+    }
+    return sign * q;
+}
+
+/* The smooth-law restriction between n1 (P1) and n2 (P2) with the cavitation guard of
+ * hyd_restriction() (a port whose pressure comes out negative is solved again with c = Zc
+ * = 0 there, then p is clamped at >= 0). Writes q and p at both nodes, q2 > 0 for P1 -> P2.
+ * (hyd_restriction() takes a one-coefficient law; this law has two, Ks and p_tr.) */
+static inline void vlv_smooth_restriction(double ks, double p_tr, double *n1, double *n2)
+{
+    double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
+    double c2 = n2[HL_HYD_C], zc2 = n2[HL_HYD_ZC];
+    double q2 = vlv_smooth_flow(ks, p_tr, c1, c2, zc1 + zc2);
+    double p1 = c1 - zc1 * q2;
+    double p2 = c2 + zc2 * q2;
+    if (p1 < 0.0 || p2 < 0.0) {
+        if (p1 < 0.0) {
+            c1 = 0.0;
+            zc1 = 0.0;
+        }
+        if (p2 < 0.0) {
+            c2 = 0.0;
+            zc2 = 0.0;
+        }
+        q2 = vlv_smooth_flow(ks, p_tr, c1, c2, zc1 + zc2);
+        p1 = c1 - zc1 * q2;
+        p2 = c2 + zc2 * q2;
+        if (p1 < 0.0)
+            p1 = 0.0;
+        if (p2 < 0.0)
+            p2 = 0.0;
+    }
+    n1[HL_HYD_Q] = -q2;
+    n1[HL_HYD_P] = p1;
+    n2[HL_HYD_Q] = q2;
+    n2[HL_HYD_P] = p2;
+}
+
+#endif

@@ -1,0 +1,46 @@
+/* signal.min — the smaller of two inputs (S component).
+ *
+ * Equation (Hopsan SignalMin): out = min(in1, in2). Hopsan's SignalMin takes a multi-port "in" with
+ * any number of connections; hoplite's signal inputs take one connection each, so the
+ * block has two inputs and more are chained (an importer maps Hopsan's first two
+ * connections to in1 and in2). Init computes the output from the inputs' initial values.
+ * Check: tests/lib/signal/test_signal_blocks.c, test "min_max_abs".
+ */
+#include <hoplite/component.h>
+
+#include "signal_types.h"
+
+enum { IN1, IN2, OUT };
+
+static const hl_port_def ports[] = {
+    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "first input"},
+    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "second input"},
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "min(in1, in2)"},
+};
+
+static hl_status min_step(hl_comp *c, double t)
+{
+    (void)t;
+    const double a = hl_in(c, IN1), b = hl_in(c, IN2);
+    hl_out(c, OUT, b < a ? b : a);
+    return HL_OK;
+}
+
+static hl_status min_init(hl_comp *c)
+{
+    return min_step(c, 0.0);
+}
+
+const hl_type hl_type_signal_min = {
+    .name = "signal.min",
+    .kind = HL_KIND_S,
+    .summary = "the smaller of two inputs: out = min(in1, in2)",
+    .ports = ports,
+    .nports = HL_COUNT(ports),
+    .params = NULL,
+    .nparams = 0,
+    .state_size = 0,
+    .init = min_init,
+    .step = min_step,
+    .equations = "out = min(in1, in2)  [Hopsan SignalMin, two inputs]",
+};
