@@ -27,6 +27,10 @@ int hl_cmd_components(int argc, char **argv);
 void hl_cmd_run_help(FILE *f);
 void hl_cmd_check_help(FILE *f);
 void hl_cmd_components_help(FILE *f);
+int hl_cmd_import(int argc, char **argv);   /* cmd_import.c */
+int hl_cmd_validate(int argc, char **argv); /* cmd_validate.c */
+void hl_cmd_import_help(FILE *f);
+void hl_cmd_validate_help(FILE *f);
 
 /* The exit-code paragraph every --help ends with. */
 void hl_cli_exit_codes_help(FILE *f);

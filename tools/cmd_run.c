@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "hmf.h"
 #include "netlist.h"
 #include "results.h"
 
@@ -77,6 +78,7 @@ void hl_cmd_run_help(FILE *f)
     fputs("Usage: hoplite run MODEL [options]\n"
           "\n"
           "Load the netlist MODEL, run it from start to stop and write the results.\n"
+          "A MODEL ending in .hmf is a Hopsan model, imported first (docs/import.md).\n"
           "Without -o or --csv a short summary (final, min and max of each logged\n"
           "variable) is printed to standard output.\n"
           "\n"
@@ -374,7 +376,8 @@ int hl_cmd_run(int argc, char **argv)
 
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
-        s = hl_netlist_read(reg, a.model, NULL, d, &m);
+        s = hl_hmf_is_hmf_path(a.model) ? hl_hmf_read(reg, a.model, d, &m, NULL)
+                                         : hl_netlist_read(reg, a.model, NULL, d, &m);
     if (s != HL_OK)
         goto fail;
 

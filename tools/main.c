@@ -16,6 +16,9 @@ static const subcommand commands[] = {
     {"check", hl_cmd_check, hl_cmd_check_help, "load and check a netlist, run nothing"},
     {"components", hl_cmd_components, hl_cmd_components_help,
      "list the component library or describe one type"},
+    {"import", hl_cmd_import, hl_cmd_import_help, "convert a Hopsan model (.hmf) to a netlist"},
+    {"validate", hl_cmd_validate, hl_cmd_validate_help,
+     "run a Hopsan validation case (.hvc) and compare with its reference"},
 };
 
 static const subcommand *find_command(const char *name)

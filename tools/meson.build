@@ -14,6 +14,8 @@ hoplite_exe = executable('hoplite',
     'cmd_run.c',
     'cmd_check.c',
     'cmd_components.c',
+    'cmd_import.c',
+    'cmd_validate.c',
   ),
   dependencies : [netlist_dep, components_dep, cjson_dep, hoplite_results_dep],
   install : true)

@@ -1,0 +1,29 @@
+# tests/import — the Hopsan importer and `hoplite import` / `hoplite validate`
+# (docs/import.md). Each test function is its own meson test. models/ holds a hand-written
+# Hopsan model with analytic reference data; the shared Hopsan validation cases are read
+# from ../shared/hopsan-validation next to the repository.
+test_import_exe = executable('test_import', 'test_import.c',
+  include_directories : testkit_inc,
+  dependencies : [netlist_dep, components_dep, xml_dep])
+
+import_env = environment()
+import_env.set('HOPLITE_EXE', hoplite_exe.full_path())
+import_env.set('HOPLITE_IMPORT_MODELS', meson.current_source_dir() / 'models')
+import_env.set('HOPLITE_VALIDATION_DIR',
+  meson.project_source_root() / '..' / 'shared' / 'hopsan-validation')
+
+foreach t : ['mangle', 'import_model', 'resolve', 'netlist_runs_same', 'nested_subsystem',
+             'spread_ports', 'external_subsystem',
+             'bad_unknown_type', 'bad_missing_port', 'bad_missing_component', 'bad_number',
+             'bad_number_name', 'bad_unknown_sysparam', 'bad_unknown_param',
+             'bad_malformed_xml', 'bad_not_hopsan', 'bad_entity', 'bad_missing_file',
+             'map_table', 'settings',
+             'shared_import', 'shared_netlist_same', 'shared_validate', 'shared_run',
+             'validate_tank_fill', 'validate_scaled_fails', 'validate_nan', 'validate_bad',
+             'cli_import_and_run']
+  # The validation runs use exactly 2 threads; run alone, they are not starved by other
+  # tests on a small machine.
+  test('import_' + t, test_import_exe, args : [t], env : import_env, depends : hoplite_exe,
+    suite : 'import', timeout : 300,
+    is_parallel : not (t.startswith('validate') or t.startswith('shared')))
+endforeach

@@ -1,0 +1,1285 @@
+/* tests/import — the Hopsan importer (netlist/hmf.c, hmf_map.c) and `hoplite import` /
+ * `hoplite validate` (tools/cmd_import.c, cmd_validate.c); docs/import.md.
+ *
+ * models/tank_fill.hmf is a hand-written Hopsan model (a flow source filling a volume that
+ * drains through a laminar orifice to a tank, a pressure sensor, a SignalSink, an embedded
+ * subsystem with system ports, system parameters with an expression, names that need
+ * mangling, an alias). Its reference data (tank_fill.hvd, .csv) is the ANALYTIC solution
+ * p(t) = 1e5 + (q/Kc)(1 - exp(-t/tau)), tau = V/(Beta_e*Kc) = 0.1 s, not a hoplite run.
+ * The shared Hopsan validation cases are read from HOPLITE_VALIDATION_DIR.
+ */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+
+#include "hmf.h"
+#include "library.h"
+#include "netlist.h"
+#include "testkit.h"
+
+/* ------------------------------------------------------------------ helpers ---- */
+
+static const char *env_or(const char *name, const char *def)
+{
+    const char *v = getenv(name);
+    return v && *v ? v : def;
+}
+
+static const char *models_dir(void)
+{
+    return env_or("HOPLITE_IMPORT_MODELS", "tests/import/models");
+}
+
+static const char *cases_dir(void)
+{
+    return env_or("HOPLITE_VALIDATION_DIR", "../shared/hopsan-validation");
+}
+
+static void model_path(char *buf, size_t n, const char *file)
+{
+    snprintf(buf, n, "%s/%s", models_dir(), file);
+}
+
+static char *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 4096, n = 0;
+    char *b = malloc(cap);
+    while (b) {
+        size_t k = fread(b + n, 1, cap - n - 1, f);
+        n += k;
+        if (n + 1 < cap)
+            break;
+        cap *= 2;
+        char *nb = realloc(b, cap);
+        if (!nb) {
+            free(b);
+            b = NULL;
+        }
+        b = nb;
+    }
+    fclose(f);
+    if (b)
+        b[n] = '\0';
+    if (len)
+        *len = n;
+    return b;
+}
+
+static int spit(const char *path, const char *text)
+{
+    FILE *f = fopen(path, "wb");
+    if (!f)
+        return 0;
+    int ok = fputs(text, f) >= 0;
+    return fclose(f) == 0 && ok;
+}
+
+/* Copy of s with the first `from` replaced by `to` (NULL when `from` is absent). */
+static char *replace1(const char *s, const char *from, const char *to)
+{
+    const char *p = strstr(s, from);
+    if (!p)
+        return NULL;
+    size_t a = (size_t)(p - s), fl = strlen(from), tl = strlen(to), rest = strlen(p + fl);
+    char *r = malloc(a + tl + rest + 1);
+    if (!r)
+        return NULL;
+    memcpy(r, s, a);
+    memcpy(r + a, to, tl);
+    memcpy(r + a + tl, p + fl, rest + 1);
+    return r;
+}
+
+typedef struct tmpdir {
+    char path[PATH_MAX];
+} tmpdir;
+
+static int tmp_make(tmpdir *t)
+{
+    snprintf(t->path, sizeof t->path, "%s/hoplite-import-XXXXXX", env_or("TMPDIR", "/tmp"));
+    return mkdtemp(t->path) != NULL;
+}
+
+static void tmp_remove(const tmpdir *t)
+{
+    DIR *d = opendir(t->path);
+    if (d) {
+        struct dirent *e;
+        while ((e = readdir(d)) != NULL) {
+            if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
+                continue;
+            char p[PATH_MAX + 256];
+            snprintf(p, sizeof p, "%s/%s", t->path, e->d_name);
+            unlink(p);
+        }
+        closedir(d);
+    }
+    rmdir(t->path);
+}
+
+static void tmp_file(const tmpdir *t, const char *name, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/%s", t->path, name);
+}
+
+typedef struct proc {
+    int code;
+    char *out, *err;
+} proc;
+
+static void proc_free(proc *p)
+{
+    free(p->out);
+    free(p->err);
+    p->out = p->err = NULL;
+}
+
+/* Run the hoplite program with NULL-terminated args, capturing stdout and stderr. */
+static int run_hoplite(proc *p, const char *const *args)
+{
+    const char *exe = getenv("HOPLITE_EXE");
+    if (!exe)
+        return 0;
+    tmpdir t;
+    if (!tmp_make(&t))
+        return 0;
+    char outp[PATH_MAX + 16], errp[PATH_MAX + 16];
+    tmp_file(&t, "stdout", outp, sizeof outp);
+    tmp_file(&t, "stderr", errp, sizeof errp);
+    const char *argv[32];
+    size_t n = 0;
+    argv[n++] = exe;
+    for (size_t i = 0; args[i] && n < 31; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
+    memset(p, 0, sizeof *p);
+    pid_t pid = fork();
+    if (pid < 0)
+        return 0;
+    if (pid == 0) {
+        int fo = open(outp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = open(errp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (fo < 0 || fe < 0 || dup2(fo, 1) < 0 || dup2(fe, 2) < 0)
+            _exit(126);
+        execv(exe, (char *const *)argv);
+        _exit(127);
+    }
+    int st = 0;
+    while (waitpid(pid, &st, 0) < 0)
+        if (errno != EINTR)
+            return 0;
+    p->code = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+    p->out = slurp(outp, NULL);
+    p->err = slurp(errp, NULL);
+    tmp_remove(&t);
+    return p->out && p->err;
+}
+
+static void show(const proc *p)
+{
+    fprintf(stderr, "--- exit %d\n--- stdout:\n%s--- stderr:\n%s---\n", p->code,
+            p->out ? p->out : "", p->err ? p->err : "");
+}
+
+#define RUN_OK(p, code_, ...)                                                              \
+    do {                                                                                   \
+        const char *const run_args_[] = {__VA_ARGS__, NULL};                               \
+        ENSURE(run_hoplite(&(p), run_args_));                                              \
+        if ((p).code != (code_)) {                                                         \
+            show(&(p));                                                                    \
+            ENSURE((p).code == (code_));                                                   \
+        }                                                                                  \
+    } while (0)
+
+static hl_registry *make_registry(hl_diag *d)
+{
+    hl_registry *r = hl_registry_create(d);
+    if (r && hl_library_register(r, d) != HL_OK) {
+        hl_registry_destroy(r);
+        return NULL;
+    }
+    return r;
+}
+
+static const hl_def_param *param_of(const hl_def_comp *c, const char *name)
+{
+    for (size_t i = 0; i < c->nparams; i++)
+        if (strcmp(c->params[i].name, name) == 0)
+            return &c->params[i];
+    return NULL;
+}
+
+/* ---------------------------------------------------------------- the names ---- */
+
+static int test_mangle(void)
+{
+    static const char *const cases[][2] = {
+        {"Hydraulic_Volume", "Hydraulic_Volume"}, {"4_3_Servo_Valve", "_4_3_Servo_Valve"},
+        {"Flow Source", "Flow-20Source"},         {"_4x", "__4x"},
+        {"a-b", "a-2db"},                         {"_abc", "_abc"},
+        {" x", "_-20x"},
+        {"Position / Velocity", "Position-20-2f-20Velocity"},
+    };
+    for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        char *m = hl_hmf_mangle(cases[i][0]);
+        ENSURE(m && strcmp(m, cases[i][1]) == 0);
+        char *u = hl_hmf_unmangle(m);
+        ENSURE(u && strcmp(u, cases[i][0]) == 0);
+        free(m);
+        free(u);
+    }
+    /* '-' is always an escape in a mangled name. */
+    ENSURE(hl_hmf_unmangle("a-zz") == NULL);
+    ENSURE(hl_hmf_is_hmf_path("a/b.HMF") && !hl_hmf_is_hmf_path("a.xml"));
+    return 0;
+}
+
+/* -------------------------------------------------------------- the importer ---- */
+
+static int test_import_model(void)
+{
+    char path[PATH_MAX];
+    model_path(path, sizeof path, "tank_fill.hmf");
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    ENSURE(reg);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, path, d, &m, &info), d);
+    ENSURE(strcmp(hl_model_name(m), "Tank Fill") == 0);
+    const hl_sim_settings *st = hl_model_settings_c(m);
+    ENSURE(st->start == 0.0 && st->stop == 0.5 && st->step == 1e-4 && st->samples == 251);
+    const hl_def_system *root = hl_model_root_c(m);
+    /* Six Hopsan components: five imported, the SignalSink dropped; one subsystem. */
+    ENSURE(root->ncomps == 6);
+    ENSURE(hl_hmf_info_ndropped(info) == 1);
+    ENSURE(strcmp(hl_hmf_info_dropped(info, 0), "Scope") == 0);
+    const hl_def_comp *vol = hl_def_find(root, "Hydraulic_Volume");
+    ENSURE(vol && strcmp(vol->type, "hydraulic.volume") == 0);
+    ENSURE(strcmp(param_of(vol, "V")->value, "V_sys") == 0);
+    ENSURE(strcmp(param_of(vol, "beta_e")->value, "1e+09") == 0);
+    ENSURE(param_of(vol, "P_high") == NULL);
+    /* P1::Flow (old spelling), P1#Pressure, P2#Pressure; not Temperature, WaveVariable. */
+    ENSURE(vol->nstarts == 3);
+    const hl_def_comp *orif = hl_def_find(root, "_2_Orifice");
+    ENSURE(orif && strcmp(param_of(orif, "Kc")->value, "Kc_o") == 0);
+    ENSURE(hl_def_find(root, "Flow-20Source") != NULL);
+    ENSURE(root->nparams == 4 && strcmp(root->params[3].value, "2*V_half") == 0);
+    ENSURE(strcmp(root->params[2].value, "0.005") == 0); /* ".005" rewritten */
+    const hl_def_comp *meter = hl_def_find(root, "Meter");
+    ENSURE(meter && meter->sub && meter->sub->nports == 2 && meter->sub->ncomps == 1);
+    ENSURE(strcmp(meter->sub->ports[0].name, "In") == 0);
+    /* The connection to the sink is gone; six remain (one through the subsystem). */
+    ENSURE(root->nconnects == 5);
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    ENSURE_OK(hl_model_run(m), d);
+    long k = hl_results_find(m, "Hydraulic_Volume.P2.p");
+    ENSURE(k >= 0);
+    /* The analytic solution at t = 0.5 s = 5 tau: p_t + (q/Kc)(1 - exp(-5)). */
+    double p_end = hl_results_values(m, (size_t)k)[hl_results_nsamples(m) - 1];
+    ENSURE_REL(p_end, 1e6 + 1e6 * (1.0 - exp(-5.0)), 1e-3);
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+static int test_resolve(void)
+{
+    char path[PATH_MAX];
+    model_path(path, sizeof path, "tank_fill.hmf");
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, path, d, &m, &info), d);
+    static const char *const ok[][2] = {
+        {"Hydraulic_Volume#P1#Pressure", "Hydraulic_Volume.P1.p"},
+        {"Hydraulic_Volume#P2#Flow", "Hydraulic_Volume.P2.q"},
+        {"Hydraulic_Volume#P1#WaveVariable", "Hydraulic_Volume.P1.c"},
+        {"Hydraulic_Volume#P1#CharImpedance", "Hydraulic_Volume.P1.Zc"},
+        {"Tank Fill$Hydraulic_Volume#P1#Pressure", "Hydraulic_Volume.P1.p"},
+        {"Pressure_Sensor#out#Value", "Pressure_Sensor.out"},
+        {"Meter$Gain#out#Value", "Meter.Gain.out"},
+        {"Meter$Gain#in#Value", "Meter.Gain.in"},
+        {"Flow Source#P1#Pressure", "Flow-20Source.P1.p"},
+        {"2_Orifice#Kc#Value", "_2_Orifice.Kc"},
+        {"p_vol", "Hydraulic_Volume.P1.p"},
+    };
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+        char *out = NULL;
+        ENSURE_OK(hl_hmf_resolve(info, ok[i][0], &out, d), d);
+        if (strcmp(out, ok[i][1]) != 0)
+            fprintf(stderr, "%s -> %s, expected %s\n", ok[i][0], out, ok[i][1]);
+        ENSURE(strcmp(out, ok[i][1]) == 0);
+        free(out);
+    }
+    static const char *const bad[] = {"Nosuch#P1#Pressure",
+                                      "Hydraulic_Volume#P9#Pressure",
+                                      "Hydraulic_Volume#P1#Nonsense",
+                                      "Meter$Nosuch$Gain#out#Value",
+                                      "no_alias",
+                                      "Scope#in#Value",
+                                      "a#b"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char *out = NULL;
+        hl_diag_clear(d);
+        ENSURE(hl_hmf_resolve(info, bad[i], &out, d) == HL_ERR_UNKNOWN_NAME && !out);
+        ENSURE(tk_diag_has(d, bad[i]));
+    }
+    /* Every resolved name is a variable the compiled model can log (but the orifice's
+     * Kc input, which is not connected and so is no variable). */
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+        if (strcmp(ok[i][1], "_2_Orifice.Kc") == 0)
+            continue;
+        int found = 0;
+        for (size_t k = 0; k < hl_model_nvariables(m); k++)
+            found |= strcmp(hl_model_variable_name(m, k), ok[i][1]) == 0;
+        ENSURE(found);
+    }
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* The imported definition, written as a netlist and read back, runs to the same bytes. */
+static int test_netlist_runs_same(void)
+{
+    char path[PATH_MAX];
+    model_path(path, sizeof path, "tank_fill.hmf");
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *a = NULL, *b = NULL;
+    ENSURE_OK(hl_hmf_read(reg, path, d, &a, NULL), d);
+    char *text = NULL;
+    size_t len = 0;
+    ENSURE_OK(hl_netlist_write_memory(a, &text, &len, d), d);
+    ENSURE_OK(hl_netlist_read_memory(reg, text, len, "imported.xml", NULL, d, &b), d);
+    ENSURE_OK(hl_model_init(a, NULL), d);
+    ENSURE_OK(hl_model_init(b, NULL), d);
+    ENSURE_OK(hl_model_run(a), d);
+    ENSURE_OK(hl_model_run(b), d);
+    ENSURE(hl_results_nvars(a) == hl_results_nvars(b) && hl_results_nvars(a) > 10);
+    ENSURE(hl_results_hash(a) == hl_results_hash(b));
+    free(text);
+    hl_model_destroy(a);
+    hl_model_destroy(b);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* A subsystem inside a subsystem, with a space in its name and a parameter expression over
+ * its parent's parameter: resolution walks both levels, the result is the same signal. */
+static int test_nested_subsystem(void)
+{
+    char path[PATH_MAX];
+    model_path(path, sizeof path, "nested.hmf");
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, path, d, &m, &info), d);
+    const hl_def_comp *meter = hl_def_find(hl_model_root_c(m), "Meter");
+    ENSURE(meter && meter->sub);
+    const hl_def_comp *inner = hl_def_find(meter->sub, "Inner-20Stage");
+    ENSURE(inner && inner->sub && inner->sub->nports == 2 && inner->sub->ncomps == 2);
+    char *out = NULL;
+    ENSURE_OK(hl_hmf_resolve(info, "Meter$Inner Stage$Half#out#Value", &out, d), d);
+    ENSURE(strcmp(out, "Meter.Inner-20Stage.Half.out") == 0);
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    ENSURE_OK(hl_model_run(m), d);
+    long kh = hl_results_find(m, out), kp = hl_results_find(m, "Pressure_Sensor.out");
+    ENSURE(kh >= 0 && kp >= 0);
+    size_t last = hl_results_nsamples(m) - 1;
+    ENSURE_REL(hl_results_values(m, (size_t)kh)[last],
+               1e-5 * hl_results_values(m, (size_t)kp)[last], 1e-12);
+    free(out);
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* Hopsan's SignalMax/SignalMin multi-port "in": the first connection goes to in1, the
+ * second to in2; a third is an error naming the component. */
+static int test_spread_ports(void)
+{
+    static const char head[] =
+        "<?xml version=\"1.0\"?>\n<hopsanmodelfile hmfversion=\"0.4\">\n"
+        " <system typename=\"Subsystem\" name=\"MaxMin\">\n"
+        "  <simulationtime stop=\"0.01\" start=\"0\" timestep=\"0.001\"/>\n"
+        "  <objects>\n"
+        "   <component typename=\"SignalConstant\" name=\"Three\"><parameters>\n"
+        "    <parameter value=\"3\" name=\"y#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalConstant\" name=\"Five\"><parameters>\n"
+        "    <parameter value=\"5\" name=\"y#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalMax\" name=\"Max\"/>\n"
+        "   <component typename=\"SignalMin\" name=\"Min\"/>\n"
+        "  </objects>\n  <connections>\n"
+        "   <connect startcomponent=\"Three\" startport=\"out\" endcomponent=\"Max\" "
+        "endport=\"in\"/>\n"
+        "   <connect startcomponent=\"Five\" startport=\"out\" endcomponent=\"Max\" "
+        "endport=\"in\"/>\n"
+        "   <connect startcomponent=\"Min\" startport=\"in\" endcomponent=\"Five\" "
+        "endport=\"out\"/>\n"
+        "   <connect startcomponent=\"Three\" startport=\"out\" endcomponent=\"Min\" "
+        "endport=\"in\"/>\n";
+    static const char third[] =
+        "   <connect startcomponent=\"Five\" startport=\"out\" endcomponent=\"Max\" "
+        "endport=\"in\"/>\n";
+    static const char tail[] = "  </connections>\n </system>\n</hopsanmodelfile>\n";
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char p[PATH_MAX + 32], text[4096];
+    tmp_file(&t, "maxmin.hmf", p, sizeof p);
+    snprintf(text, sizeof text, "%s%s", head, tail);
+    ENSURE(spit(p, text));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, p, d, &m, &info), d);
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    ENSURE_OK(hl_model_run(m), d);
+    long kx = hl_results_find(m, "Max.out"), kn = hl_results_find(m, "Min.out");
+    ENSURE(kx >= 0 && kn >= 0);
+    size_t last = hl_results_nsamples(m) - 1;
+    ENSURE(hl_results_values(m, (size_t)kx)[last] == 5.0);
+    ENSURE(hl_results_values(m, (size_t)kn)[last] == 3.0);
+    char *out = NULL;
+    ENSURE_OK(hl_hmf_resolve(info, "Max#in#Value", &out, d), d);
+    ENSURE(strcmp(out, "Max.in1") == 0);
+    free(out);
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    snprintf(text, sizeof text, "%s%s%s", head, third, tail);
+    ENSURE(spit(p, text));
+    hl_diag_clear(d);
+    ENSURE(hl_hmf_read(reg, p, d, &m, NULL) == HL_ERR_CONNECT && !m);
+    ENSURE(tk_diag_has(d, "connection 3 to 'Max.in'") && tk_diag_has(d, "maxmin.hmf"));
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    tmp_remove(&t);
+    return 0;
+}
+
+/* An external subsystem (external_path) with a parameter override. */
+static int test_external_subsystem(void)
+{
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char path[PATH_MAX], main_p[PATH_MAX + 32], sub_p[PATH_MAX + 32];
+    model_path(path, sizeof path, "tank_fill.hmf");
+    char *orig = slurp(path, NULL);
+    ENSURE(orig);
+    /* The subsystem file: a model whose top system holds the gain and two system ports. */
+    static const char sub[] =
+        "<?xml version=\"1.0\"?>\n<hopsanmodelfile hmfversion=\"0.4\">\n"
+        " <system typename=\"Subsystem\" name=\"MeterFile\">\n"
+        "  <simulationtime stop=\"1\" start=\"0\" timestep=\"1e-5\"\n"
+        "   inherit_timestep=\"true\"/>\n"
+        "  <parameters><parameter type=\"double\" value=\"1\" name=\"to_bar\"/></parameters>\n"
+        "  <objects>\n"
+        "   <component typename=\"SignalGain\" name=\"Gain\"><parameters>\n"
+        "    <parameter value=\"to_bar\" name=\"k#Value\"/></parameters></component>\n"
+        "   <systemport typename=\"HopsanGUIContainerPort\" name=\"In\"/>\n"
+        "   <systemport typename=\"HopsanGUIContainerPort\" name=\"Out\"/>\n"
+        "  </objects>\n"
+        "  <connections>\n"
+        "   <connect startcomponent=\"In\" startport=\"In\"\n"
+        "    endcomponent=\"Gain\" endport=\"in\"/>\n"
+        "   <connect startcomponent=\"Gain\" startport=\"out\"\n"
+        "    endcomponent=\"Out\" endport=\"Out\"/>\n"
+        "  </connections>\n </system>\n</hopsanmodelfile>\n";
+    tmp_file(&t, "meter.hmf", sub_p, sizeof sub_p);
+    ENSURE(spit(sub_p, sub));
+    char *m1 = replace1(orig, "cqstype=\"S\" name=\"Meter\" locked=\"false\">",
+                        "cqstype=\"S\" name=\"Meter\" external_path=\"meter.hmf\">");
+    ENSURE(m1);
+    /* The override in the referencing file: to_bar = 1e-5 (the file says 1). */
+    tmp_file(&t, "main.hmf", main_p, sizeof main_p);
+    ENSURE(spit(main_p, m1));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, main_p, d, &m, &info), d);
+    const hl_def_comp *meter = hl_def_find(hl_model_root_c(m), "Meter");
+    ENSURE(meter && meter->sub && meter->sub->source);
+    ENSURE(strstr(meter->sub->source, "meter.hmf"));
+    ENSURE(hl_def_find(meter->sub, "Gain") != NULL);
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    ENSURE_OK(hl_model_run(m), d);
+    long kb = hl_results_find(m, "Meter.Gain.out");
+    long kp = hl_results_find(m, "Pressure_Sensor.out");
+    ENSURE(kb >= 0 && kp >= 0);
+    size_t last = hl_results_nsamples(m) - 1;
+    ENSURE_REL(hl_results_values(m, (size_t)kb)[last],
+               1e-5 * hl_results_values(m, (size_t)kp)[last], 1e-12);
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    /* The same file without its subsystem file: an error naming both. */
+    unlink(sub_p);
+    hl_diag_clear(d);
+    ENSURE(hl_hmf_read(reg, main_p, d, &m, NULL) == HL_ERR_IO && !m);
+    ENSURE(tk_diag_has(d, "meter.hmf") && tk_diag_has(d, "main.hmf"));
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    free(orig);
+    free(m1);
+    tmp_remove(&t);
+    return 0;
+}
+
+/* One bad variant of tank_fill.hmf: the import fails with `status`, a message naming the
+ * file and containing `needle`. */
+static int bad_variant(const char *from, const char *to, hl_status status, const char *needle)
+{
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char path[PATH_MAX], bad[PATH_MAX + 32];
+    model_path(path, sizeof path, "tank_fill.hmf");
+    char *orig = slurp(path, NULL);
+    ENSURE(orig);
+    char *text = from ? replace1(orig, from, to) : strdup(to);
+    ENSURE(text);
+    tmp_file(&t, "bad.hmf", bad, sizeof bad);
+    ENSURE(spit(bad, text));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_status s = hl_hmf_read(reg, bad, d, &m, NULL);
+    if (s != status || m || !tk_diag_has(d, "bad.hmf") || !tk_diag_has(d, needle)) {
+        fprintf(stderr, "status %s, expected %s; messages:\n", hl_status_name(s),
+                hl_status_name(status));
+        tk_print_diag(d);
+    }
+    ENSURE(s == status && !m);
+    ENSURE(tk_diag_has(d, "bad.hmf") && tk_diag_has(d, needle));
+    /* The command line says the same, exit 3. */
+    if (getenv("HOPLITE_EXE")) {
+        char outp[PATH_MAX + 32];
+        tmp_file(&t, "out.xml", outp, sizeof outp);
+        proc p;
+        RUN_OK(p, 3, "import", bad, "-o", outp);
+        ENSURE(strstr(p.err, "bad.hmf") && strstr(p.err, needle));
+        ENSURE(access(outp, F_OK) != 0);
+        proc_free(&p);
+    }
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    free(orig);
+    free(text);
+    tmp_remove(&t);
+    return 0;
+}
+
+static int test_bad_unknown_type(void)
+{
+    return bad_variant("typename=\"HydraulicTankC\"", "typename=\"HydraulicNoSuchTank\"",
+                       HL_ERR_UNKNOWN_TYPE, "HydraulicNoSuchTank");
+}
+
+static int test_bad_missing_port(void)
+{
+    return bad_variant("startport=\"P2\" startcomponent=\"2_Orifice\"",
+                       "startport=\"P7\" startcomponent=\"2_Orifice\"", HL_ERR_CONNECT, "P7");
+}
+
+static int test_bad_missing_component(void)
+{
+    return bad_variant("startcomponent=\"2_Orifice\"", "startcomponent=\"3_Orifice\"",
+                       HL_ERR_CONNECT, "3_Orifice");
+}
+
+static int test_bad_number(void)
+{
+    return bad_variant("value=\"1e+009\"", "value=\"1e+0x9\"", HL_ERR_PARSE, "1e+0x9");
+}
+
+/* "5 V_half" is no Hopsan syntax, even though V_half exists (hoplite would take a name
+ * after a number for a unit). */
+static int test_bad_number_name(void)
+{
+    return bad_variant("value=\"2*V_half\"", "value=\"5 V_half\"", HL_ERR_PARSE,
+                       "malformed number");
+}
+
+static int test_bad_unknown_sysparam(void)
+{
+    return bad_variant("value=\"2*V_half\"", "value=\"2*V_hlaf\"", HL_ERR_EXPR, "V_hlaf");
+}
+
+static int test_bad_unknown_param(void)
+{
+    return bad_variant("name=\"P_high\"", "name=\"P_higher\"", HL_ERR_UNKNOWN_NAME, "P_higher");
+}
+
+static int test_bad_malformed_xml(void)
+{
+    return bad_variant("</objects>", "</objectz>", HL_ERR_PARSE, "malformed XML");
+}
+
+static int test_bad_not_hopsan(void)
+{
+    return bad_variant(NULL, "<?xml version=\"1.0\"?>\n<model name=\"x\"/>\n", HL_ERR_PARSE,
+                       "hopsanmodelfile");
+}
+
+static int test_bad_entity(void)
+{
+    return bad_variant("<hopsanmodelfile ",
+                       "<!DOCTYPE hopsanmodelfile [<!ENTITY a \"aaaaaaaa\">\n"
+                       "<!ENTITY b \"&a;&a;\">]>\n<hopsanmodelfile ",
+                       HL_ERR_PARSE, "entities are not allowed");
+}
+
+static int test_bad_missing_file(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    ENSURE(hl_hmf_read(reg, "no/such/model.hmf", d, &m, NULL) == HL_ERR_IO && !m);
+    ENSURE(tk_diag_has(d, "no/such/model.hmf"));
+    proc p;
+    RUN_OK(p, 3, "import", "no/such/model.hmf", "-o", "never.xml");
+    ENSURE(strstr(p.err, "no/such/model.hmf"));
+    proc_free(&p);
+    RUN_OK(p, 3, "run", "no/such/model.hmf");
+    ENSURE(strstr(p.err, "no/such/model.hmf"));
+    proc_free(&p);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* The mapping table stays consistent with the library: every hoplite type exists, every
+ * renamed port and parameter and every fixed parameter exists in it, no Hopsan type twice. */
+static int test_map_table(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    ENSURE(reg);
+    int rows = 0;
+    for (const hl_hmf_type *r = hl_hmf_types; r->hopsan; r++, rows++) {
+        ENSURE(hl_hmf_type_find(r->hopsan) == r);
+        if (!r->hoplite)
+            continue;
+        const hl_type *t = hl_registry_find(reg, r->hoplite);
+        if (!t)
+            fprintf(stderr, "%s -> %s: not in the library\n", r->hopsan, r->hoplite);
+        ENSURE(t);
+        for (const hl_hmf_rename *p = r->ports; p && p->hopsan; p++)
+            ENSURE(hl_type_port_index(t, p->hoplite) >= 0);
+        for (const hl_hmf_rename *p = r->params; p && p->hopsan; p++)
+            ENSURE(hl_type_param_index(t, p->hoplite) >= 0);
+        for (const char *const *sp = r->spread ? r->spread + 1 : NULL; sp && *sp; sp++)
+            ENSURE(hl_type_port_index(t, *sp) >= 0);
+        for (const char *const *f = r->set; f && *f; f++) {
+            char name[64];
+            const char *eq = strchr(*f, '=');
+            ENSURE(eq && (size_t)(eq - *f) < sizeof name);
+            memcpy(name, *f, (size_t)(eq - *f));
+            name[eq - *f] = '\0';
+            ENSURE(hl_type_param_index(t, name) >= 0);
+        }
+    }
+    ENSURE(rows > 30);
+    ENSURE(strcmp(hl_hmf_var_name("hydraulic", "Pressure"), "p") == 0);
+    ENSURE(strcmp(hl_hmf_var_name("mechanic", "Position"), "x") == 0);
+    ENSURE(hl_hmf_var_name("hydraulic", "Position") == NULL);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* Settings of the shared models: a start before 0 with logging from 0, and the very old
+ * `logsamples` attribute on <system>. */
+static int test_settings(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    char p[PATH_MAX];
+    hl_model *m = NULL;
+    snprintf(p, sizeof p, "%s/hydraulic-fixed-displacement-pump-test/model.hmf", cases_dir());
+    ENSURE_OK(hl_hmf_read(reg, p, d, &m, NULL), d);
+    const hl_sim_settings *st = hl_model_settings_c(m);
+    ENSURE(st->start == -5.0 && st->stop == 10.0 && st->step == 0.001 && st->samples == 2048);
+    ENSURE(st->has_log_start && st->log_start == 0.0);
+    hl_model_destroy(m);
+    snprintf(p, sizeof p, "%s/variable-pump-with-pressure-control/model.hmf", cases_dir());
+    ENSURE_OK(hl_hmf_read(reg, p, d, &m, NULL), d);
+    st = hl_model_settings_c(m);
+    ENSURE(st->samples == 2048 && st->stop == 3.0 && !st->has_log_start);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* ---------------------------------------------------- the shared Hopsan cases ---- */
+
+typedef struct case_list {
+    char names[64][128];
+    int n;
+} case_list;
+
+static int list_cases(case_list *cl)
+{
+    cl->n = 0;
+    DIR *d = opendir(cases_dir());
+    if (!d)
+        return 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL && cl->n < 64) {
+        if (e->d_name[0] == '.')
+            continue;
+        char p[PATH_MAX];
+        snprintf(p, sizeof p, "%s/%s/model.hmf", cases_dir(), e->d_name);
+        if (access(p, R_OK) == 0)
+            snprintf(cl->names[cl->n++], sizeof cl->names[0], "%.127s", e->d_name);
+    }
+    closedir(d);
+    /* sorted, for a stable report */
+    for (int i = 1; i < cl->n; i++)
+        for (int j = i; j > 0 && strcmp(cl->names[j - 1], cl->names[j]) > 0; j--) {
+            char tmp[128];
+            memcpy(tmp, cl->names[j], sizeof tmp);
+            memcpy(cl->names[j], cl->names[j - 1], sizeof tmp);
+            memcpy(cl->names[j - 1], tmp, sizeof tmp);
+        }
+    return cl->n > 0;
+}
+
+/* Collect the component typenames of an hmf file (all systems) that have no hoplite
+ * counterpart in `reg`, into buf (space-separated); returns their count. */
+static int missing_types(const char *hmf, const hl_registry *reg, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    xmlDocPtr doc = xmlReadFile(hmf, NULL, XML_PARSE_NONET | XML_PARSE_NOERROR);
+    if (!doc)
+        return -1;
+    int count = 0;
+    const xmlNode *stack[256];
+    int sp = 0;
+    stack[sp++] = xmlDocGetRootElement(doc);
+    while (sp > 0) {
+        const xmlNode *x = stack[--sp];
+        for (const xmlNode *c = x->children; c; c = c->next) {
+            if (c->type != XML_ELEMENT_NODE || strcmp((const char *)c->name, "hopsangui") == 0)
+                continue;
+            if (strcmp((const char *)c->name, "component") == 0) {
+                xmlChar *tn = xmlGetProp(c, (const xmlChar *)"typename");
+                const hl_hmf_type *map = tn ? hl_hmf_type_find((const char *)tn) : NULL;
+                int ok = map && (!map->hoplite || hl_registry_find(reg, map->hoplite));
+                if (!ok && tn && !strstr(buf, (const char *)tn)) {
+                    size_t k = strlen(buf);
+                    snprintf(buf + k, n - k, "%s%s", k ? " " : "", (const char *)tn);
+                    count++;
+                }
+                xmlFree(tn);
+                continue;
+            }
+            if (sp < 256)
+                stack[sp++] = c;
+        }
+    }
+    xmlFreeDoc(doc);
+    return count;
+}
+
+/* Every shared model imports, or the import fails naming each of its unmapped types and
+ * the file, and nothing else. */
+static int test_shared_import(void)
+{
+    case_list cl;
+    ENSURE(list_cases(&cl));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    int imported = 0;
+    for (int i = 0; i < cl.n; i++) {
+        char hmf[PATH_MAX], miss[2048];
+        snprintf(hmf, sizeof hmf, "%s/%s/model.hmf", cases_dir(), cl.names[i]);
+        int nm = missing_types(hmf, reg, miss, sizeof miss);
+        ENSURE(nm >= 0);
+        hl_diag_clear(d);
+        hl_model *m = NULL;
+        hl_status s = hl_hmf_read(reg, hmf, d, &m, NULL);
+        if (nm == 0) {
+            if (s != HL_OK)
+                tk_print_diag(d);
+            ENSURE(s == HL_OK && m);
+            imported++;
+            printf("imports: %s\n", cl.names[i]);
+            hl_model_destroy(m);
+            continue;
+        }
+        ENSURE(s == HL_ERR_UNKNOWN_TYPE && !m);
+        /* every message is an unknown-type message naming the file */
+        for (size_t k = 0; k < hl_diag_count(d); k++) {
+            const hl_msg *msg = hl_diag_get(d, k);
+            if (msg->status != HL_ERR_UNKNOWN_TYPE || !msg->file || strcmp(msg->file, hmf))
+                tk_print_diag(d);
+            ENSURE(msg->status == HL_ERR_UNKNOWN_TYPE && msg->file && !strcmp(msg->file, hmf));
+        }
+        char *save = miss, *tok;
+        while ((tok = strtok_r(save, " ", &save)) != NULL) {
+            char needle[2100];
+            snprintf(needle, sizeof needle, "'%s'", tok);
+            ENSURE(tk_diag_has(d, needle));
+        }
+        printf("needs:   %s: %s\n", cl.names[i], miss);
+    }
+    printf("%d of %d shared models import\n", imported, cl.n);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* Shared cases whose types all map but whose results do not yet match Hopsan's (the
+ * components, not the import: see docs/import.md, "Validation status"). They are asserted
+ * to FAIL, so that a fix shows up here and the list is updated. */
+static const char *const KNOWN_FAIL[] = {"bouncing-ball", "load-sensing-system", NULL};
+
+static int known_fail(const char *name)
+{
+    for (int i = 0; KNOWN_FAIL[i]; i++)
+        if (strcmp(KNOWN_FAIL[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+/* Every shared model that imports, written as a netlist and read back, runs to the same
+ * bytes as the imported model itself. */
+static int test_shared_netlist_same(void)
+{
+    case_list cl;
+    ENSURE(list_cases(&cl));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    int n = 0;
+    for (int i = 0; i < cl.n; i++) {
+        char hmf[PATH_MAX], miss[2048];
+        snprintf(hmf, sizeof hmf, "%s/%s/model.hmf", cases_dir(), cl.names[i]);
+        if (missing_types(hmf, reg, miss, sizeof miss) != 0)
+            continue;
+        hl_model *a = NULL, *b = NULL;
+        ENSURE_OK(hl_hmf_read(reg, hmf, d, &a, NULL), d);
+        char *text = NULL;
+        size_t len = 0;
+        ENSURE_OK(hl_netlist_write_memory(a, &text, &len, d), d);
+        ENSURE_OK(hl_netlist_read_memory(reg, text, len, "imported.xml", NULL, d, &b), d);
+        ENSURE_OK(hl_model_init(a, NULL), d);
+        ENSURE_OK(hl_model_init(b, NULL), d);
+        ENSURE_OK(hl_model_run(a), d);
+        ENSURE_OK(hl_model_run(b), d);
+        ENSURE(hl_results_nvars(a) == hl_results_nvars(b) && hl_results_nsamples(a) > 100);
+        ENSURE(hl_results_hash(a) == hl_results_hash(b));
+        free(text);
+        hl_model_destroy(a);
+        hl_model_destroy(b);
+        n++;
+    }
+    printf("%d shared models run the same from the written netlist\n", n);
+    ENSURE(n > 0);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* Every shared case with a case.hvc: `hoplite validate` passes when all its types map
+ * (exit 1 for the KNOWN_FAIL cases), else exits 3 naming a missing type and the model
+ * (so the .hvc itself was read). */
+static int test_shared_validate(void)
+{
+    case_list cl;
+    ENSURE(list_cases(&cl));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    int passed = 0, cases = 0;
+    for (int i = 0; i < cl.n; i++) {
+        char hvc[PATH_MAX], hmf[PATH_MAX], miss[2048];
+        snprintf(hvc, sizeof hvc, "%s/%s/case.hvc", cases_dir(), cl.names[i]);
+        snprintf(hmf, sizeof hmf, "%s/%s/model.hmf", cases_dir(), cl.names[i]);
+        if (access(hvc, R_OK) != 0)
+            continue;
+        cases++;
+        int nm = missing_types(hmf, reg, miss, sizeof miss);
+        proc p;
+        if (nm == 0 && known_fail(cl.names[i])) {
+            RUN_OK(p, 1, "validate", hvc);
+            ENSURE(strstr(p.out, "FAIL  "));
+            printf("KNOWN FAIL %s\n%s", cl.names[i], p.out);
+        } else if (nm == 0) {
+            RUN_OK(p, 0, "validate", hvc);
+            passed++;
+            printf("PASS %s\n%s", cl.names[i], p.out);
+        } else {
+            RUN_OK(p, 3, "validate", hvc);
+            ENSURE(strstr(p.err, "model.hmf") && strstr(p.err, "has no hoplite counterpart"));
+            printf("not run (missing types): %s\n", cl.names[i]);
+        }
+        proc_free(&p);
+    }
+    printf("%d of %d shared validation cases pass\n", passed, cases);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* The shared models without reference data import and run to completion. */
+static int test_shared_run(void)
+{
+    static const char *const models[] = {"position-servo", "dynamic-pressure-feedback", NULL};
+    for (int i = 0; models[i]; i++) {
+        char hmf[PATH_MAX];
+        snprintf(hmf, sizeof hmf, "%s/%s/model.hmf", cases_dir(), models[i]);
+        proc p;
+        RUN_OK(p, 0, "run", hmf);
+        ENSURE(strstr(p.out, "steps    30000\n"));
+        ENSURE(!strstr(p.out, "INCOMPLETE"));
+        proc_free(&p);
+    }
+    return 0;
+}
+
+/* -------------------------------------------------------------- the validator ---- */
+
+static int test_validate_tank_fill(void)
+{
+    char hvc[PATH_MAX];
+    model_path(hvc, sizeof hvc, "tank_fill.hvc");
+    proc p;
+    RUN_OK(p, 0, "validate", hvc);
+    ENSURE(strstr(p.out, "PASS  Meter$Gain#out#Value (Meter.Gain.out)"));
+    ENSURE(strstr(p.out, "PASS  p_vol (Hydraulic_Volume.P1.p)"));
+    ENSURE(strstr(p.out, "identical results"));
+    ENSURE(!strstr(p.out, "FAIL"));
+    proc_free(&p);
+    model_path(hvc, sizeof hvc, "tank_fill_v01.hvc");
+    RUN_OK(p, 0, "validate", "--json", hvc);
+    ENSURE(strstr(p.out, "\"format\":\"hoplite-validation\""));
+    ENSURE(strstr(p.out, "\"hvcversion\":\"0.1\""));
+    ENSURE(strstr(p.out, "\"pass\":true"));
+    ENSURE(strstr(p.out, "\"hoplite\":\"Hydraulic_Volume.P2.p\""));
+    ENSURE(strstr(p.out, "\"consistent\":true"));
+    ENSURE(strstr(p.out, "\"rel_error\":"));
+    proc_free(&p);
+    return 0;
+}
+
+/* Copy a case (model, hvc, reference files) into t with every value column (not column
+ * 0, the time) of its reference scaled by `scale`. */
+static int copy_case_scaled(const char *dir, const char *hvc_name, const char *const *refs,
+                            const char *const *others, double scale, const tmpdir *t)
+{
+    char src[PATH_MAX + 64], dst[PATH_MAX + 64];
+    for (int i = 0; others[i]; i++) {
+        snprintf(src, sizeof src, "%s/%s", dir, others[i]);
+        tmp_file(t, others[i], dst, sizeof dst);
+        char *text = slurp(src, NULL);
+        ENSURE(text && spit(dst, text));
+        free(text);
+    }
+    (void)hvc_name;
+    for (int i = 0; refs[i]; i++) {
+        snprintf(src, sizeof src, "%s/%s", dir, refs[i]);
+        tmp_file(t, refs[i], dst, sizeof dst);
+        FILE *in = fopen(src, "r"), *out = fopen(dst, "w");
+        ENSURE(in && out);
+        char line[65536];
+        while (fgets(line, sizeof line, in)) {
+            char *p = line;
+            int col = 0;
+            while (*p && *p != '\n') {
+                char *end;
+                double v = strtod(p, &end);
+                if (end == p)
+                    break;
+                fprintf(out, "%s%.17g", col ? "," : "", col ? v * scale : v);
+                col++;
+                p = end;
+                while (*p == ' ' || *p == ',')
+                    p++;
+            }
+            fputc('\n', out);
+        }
+        fclose(in);
+        fclose(out);
+    }
+    return 0;
+}
+
+static int test_validate_scaled_fails(void)
+{
+    /* The analytic tank-fill case. */
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    static const char *const refs[] = {"tank_fill.hvd", "tank_fill.csv", NULL};
+    static const char *const others[] = {"tank_fill.hmf", "tank_fill.hvc", "tank_fill_v01.hvc",
+                                         NULL};
+    ENSURE(copy_case_scaled(models_dir(), NULL, refs, others, 1.03, &t) == 0);
+    char hvc[PATH_MAX + 32];
+    proc p;
+    tmp_file(&t, "tank_fill.hvc", hvc, sizeof hvc);
+    RUN_OK(p, 1, "validate", hvc);
+    ENSURE(strstr(p.out, "FAIL  Meter$Gain#out#Value") && !strstr(p.out, "PASS"));
+    proc_free(&p);
+    tmp_file(&t, "tank_fill_v01.hvc", hvc, sizeof hvc);
+    RUN_OK(p, 1, "validate", "--json", hvc);
+    ENSURE(strstr(p.out, "\"pass\":false"));
+    proc_free(&p);
+    /* Unscaled copies still pass: the copy itself changes nothing. */
+    tmp_remove(&t);
+    ENSURE(tmp_make(&t));
+    ENSURE(copy_case_scaled(models_dir(), NULL, refs, others, 1.0, &t) == 0);
+    tmp_file(&t, "tank_fill.hvc", hvc, sizeof hvc);
+    RUN_OK(p, 0, "validate", hvc);
+    proc_free(&p);
+    tmp_remove(&t);
+
+    /* Every shared case that passes must fail with its reference scaled by 1.03. */
+    case_list cl;
+    ENSURE(list_cases(&cl));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    for (int i = 0; i < cl.n; i++) {
+        char dir[PATH_MAX], hmf[PATH_MAX + 16], miss[2048], hvcp[PATH_MAX + 16];
+        snprintf(dir, sizeof dir, "%s/%s", cases_dir(), cl.names[i]);
+        snprintf(hmf, sizeof hmf, "%s/model.hmf", dir);
+        snprintf(hvcp, sizeof hvcp, "%s/case.hvc", dir);
+        if (access(hvcp, R_OK) != 0 || missing_types(hmf, reg, miss, sizeof miss) != 0 ||
+            known_fail(cl.names[i]))
+            continue;
+        snprintf(hvcp, sizeof hvcp, "%s/case.hvd", dir);
+        static const char *const hvd[] = {"case.hvd", NULL}, *const csv[] = {"case.csv", NULL};
+        static const char *const files[] = {"model.hmf", "case.hvc", NULL};
+        ENSURE(tmp_make(&t));
+        ENSURE(copy_case_scaled(dir, NULL, access(hvcp, R_OK) == 0 ? hvd : csv, files, 1.03,
+                                &t) == 0);
+        tmp_file(&t, "case.hvc", hvc, sizeof hvc);
+        RUN_OK(p, 1, "validate", hvc);
+        printf("scaled by 1.03 fails: %s\n", cl.names[i]);
+        proc_free(&p);
+        tmp_remove(&t);
+    }
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* A run that fails midway (a division by zero stops hoplite's run, as a NaN or Inf would)
+ * fails the case, exit 1, with the reason. */
+static int test_validate_nan(void)
+{
+    static const char hmf_text[] =
+        "<?xml version=\"1.0\"?>\n<hopsanmodelfile hmfversion=\"0.4\">\n"
+        " <system typename=\"Subsystem\" name=\"DivZero\">\n"
+        "  <simulationtime stop=\"1\" start=\"0\" timestep=\"0.001\"/>\n"
+        "  <simulationlogsettings numsamples=\"11\" starttime=\"0\"/>\n"
+        "  <objects>\n"
+        "   <component typename=\"SignalConstant\" name=\"One\"><parameters>\n"
+        "    <parameter value=\"1\" name=\"y#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalStep\" name=\"Drop\"><parameters>\n"
+        "    <parameter value=\"1\" name=\"y_0#Value\"/>\n"
+        "    <parameter value=\"-1\" name=\"y_A#Value\"/>\n"
+        "    <parameter value=\"0.5\" name=\"t_step#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalDivide\" name=\"Div\"/>\n"
+        "  </objects>\n"
+        "  <connections>\n"
+        "   <connect startcomponent=\"One\" startport=\"out\"\n"
+        "    endcomponent=\"Div\" endport=\"in1\"/>\n"
+        "   <connect startcomponent=\"Drop\" startport=\"out\"\n"
+        "    endcomponent=\"Div\" endport=\"in2\"/>\n"
+        "  </connections>\n </system>\n</hopsanmodelfile>\n";
+    static const char hvc_text[] =
+        "<?xml version=\"1.0\"?>\n<hopsanvalidationconfiguration hvcversion=\"0.2\">\n"
+        " <validation><modelfile>div.hmf</modelfile><hvdfile>div.hvd</hvdfile>\n"
+        "  <variable name=\"Div#out#Value\"><column>1</column></variable>\n"
+        " </validation>\n</hopsanvalidationconfiguration>\n";
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char p1[PATH_MAX + 32], p2[PATH_MAX + 32], p3[PATH_MAX + 32];
+    tmp_file(&t, "div.hmf", p1, sizeof p1);
+    tmp_file(&t, "div.hvc", p2, sizeof p2);
+    tmp_file(&t, "div.hvd", p3, sizeof p3);
+    ENSURE(spit(p1, hmf_text) && spit(p2, hvc_text) && spit(p3, "0, 1\n1, 1\n"));
+    proc p;
+    RUN_OK(p, 1, "validate", p2);
+    ENSURE(strstr(p.err, "stopped before the stop time") && strstr(p.err, "division by zero"));
+    ENSURE(strstr(p.out, "INCOMPLETE: the run stopped at t = 0.5"));
+    ENSURE(strstr(p.out, "FAIL  Div"));
+    proc_free(&p);
+    RUN_OK(p, 1, "validate", "--json", p2);
+    ENSURE(strstr(p.out, "\"complete\":false") && strstr(p.out, "\"pass\":false"));
+    proc_free(&p);
+    tmp_remove(&t);
+    return 0;
+}
+
+/* Bad validation inputs: each exits 3 with a message naming the file. */
+static int test_validate_bad(void)
+{
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    static const char *const refs[] = {"tank_fill.hvd", NULL};
+    static const char *const others[] = {"tank_fill.hmf", "tank_fill.hvc", NULL};
+    ENSURE(copy_case_scaled(models_dir(), NULL, refs, others, 1.0, &t) == 0);
+    char hvc[PATH_MAX + 32], hmf[PATH_MAX + 32], hvd[PATH_MAX + 32];
+    tmp_file(&t, "tank_fill.hvc", hvc, sizeof hvc);
+    tmp_file(&t, "tank_fill.hmf", hmf, sizeof hmf);
+    tmp_file(&t, "tank_fill.hvd", hvd, sizeof hvd);
+    char *good = slurp(hvc, NULL), *model = slurp(hmf, NULL);
+    ENSURE(good && model);
+    proc p;
+
+    RUN_OK(p, 3, "validate", "no/such/case.hvc");
+    ENSURE(strstr(p.err, "no/such/case.hvc"));
+    proc_free(&p);
+
+    static const char *const edits[][3] = {
+        /* from, to, expected text in the message */
+        {"hvcversion=\"0.2\"", "hvcversion=\"0.9\"", "0.9"},
+        {"</validation>", "</validatio>", "malformed XML"},
+        {"<column>2</column>", "<column>two</column>", "two"},
+        {"<column>2</column>", "<column>7</column>", "column 7"},
+        {"<hvdfile>tank_fill.hvd</hvdfile>", "<hvdfile>nosuch.hvd</hvdfile>", "nosuch.hvd"},
+        {"<modelfile>tank_fill.hmf</modelfile>", "<modelfile>nosuch.hmf</modelfile>",
+         "nosuch.hmf"},
+        {"name=\"p_vol\"", "name=\"Nosuch#P1#Pressure\"", "Nosuch#P1#Pressure"},
+    };
+    for (size_t i = 0; i < sizeof edits / sizeof edits[0]; i++) {
+        char *text = replace1(good, edits[i][0], edits[i][1]);
+        ENSURE(text && spit(hvc, text));
+        free(text);
+        RUN_OK(p, 3, "validate", hvc);
+        if (!strstr(p.err, edits[i][2]) || (!strstr(p.err, "tank_fill.hvc") &&
+                                             !strstr(p.err, "nosuch")))
+            show(&p);
+        ENSURE(strstr(p.err, edits[i][2]));
+        ENSURE(strstr(p.err, "tank_fill.hvc") || strstr(p.err, "nosuch"));
+        proc_free(&p);
+    }
+    /* A malformed reference file names that file and its line. */
+    ENSURE(spit(hvc, good));
+    ENSURE(spit(hvd, "0, 1, 2\n0.1, x, 3\n"));
+    RUN_OK(p, 3, "validate", hvc);
+    ENSURE(strstr(p.err, "tank_fill.hvd:2"));
+    proc_free(&p);
+    char orig_hvd[PATH_MAX];
+    model_path(orig_hvd, sizeof orig_hvd, "tank_fill.hvd");
+    char *hvd_text = slurp(orig_hvd, NULL);
+    ENSURE(hvd_text && spit(hvd, hvd_text));
+    free(hvd_text);
+    /* An unknown Hopsan type in the model: exit 3 naming the type and the model. */
+    char *bad = replace1(model, "typename=\"HydraulicTankC\"", "typename=\"HydraulicFooC\"");
+    ENSURE(bad && spit(hmf, bad));
+    RUN_OK(p, 3, "validate", hvc);
+    ENSURE(strstr(p.err, "HydraulicFooC") && strstr(p.err, "tank_fill.hmf"));
+    proc_free(&p);
+    free(bad);
+    free(good);
+    free(model);
+    tmp_remove(&t);
+    return 0;
+}
+
+/* ---------------------------------------------------------- the command line ---- */
+
+static int test_cli_import_and_run(void)
+{
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char hmf[PATH_MAX], xml[PATH_MAX + 32], j1[PATH_MAX + 32], j2[PATH_MAX + 32];
+    model_path(hmf, sizeof hmf, "tank_fill.hmf");
+    tmp_file(&t, "tank.xml", xml, sizeof xml);
+    tmp_file(&t, "a.csv", j1, sizeof j1);
+    tmp_file(&t, "b.csv", j2, sizeof j2);
+    proc p;
+    RUN_OK(p, 0, "import", hmf, "-o", xml);
+    ENSURE(strstr(p.err, "'Scope'")); /* the dropped sink is named */
+    proc_free(&p);
+    char *x = slurp(xml, NULL);
+    ENSURE(x && strstr(x, "<model name=\"Tank Fill\"") && strstr(x, "name=\"_2_Orifice\""));
+    free(x);
+    RUN_OK(p, 0, "run", xml, "--csv", j1);
+    proc_free(&p);
+    RUN_OK(p, 0, "run", hmf, "--csv", j2);
+    proc_free(&p);
+    char *a = slurp(j1, NULL), *b = slurp(j2, NULL);
+    ENSURE(a && b && strlen(a) > 1000 && strcmp(a, b) == 0);
+    /* what the dropped sink plotted is logged: both signals that fed it */
+    ENSURE(strstr(a, "Meter.Gain.out") && strstr(a, "Pressure_Sensor.out"));
+    ENSURE(!strstr(a, "Scope"));
+    free(a);
+    free(b);
+    RUN_OK(p, 0, "import", "--help");
+    ENSURE(strstr(p.out, "Usage: hoplite import"));
+    proc_free(&p);
+    RUN_OK(p, 0, "validate", "--help");
+    ENSURE(strstr(p.out, "Usage: hoplite validate"));
+    proc_free(&p);
+    RUN_OK(p, 2, "import", hmf);
+    ENSURE(strstr(p.err, "-o"));
+    proc_free(&p);
+    RUN_OK(p, 2, "validate");
+    proc_free(&p);
+    tmp_remove(&t);
+    return 0;
+}
+
+static const tk_test tests[] = {
+    {"mangle", test_mangle},
+    {"import_model", test_import_model},
+    {"resolve", test_resolve},
+    {"netlist_runs_same", test_netlist_runs_same},
+    {"nested_subsystem", test_nested_subsystem},
+    {"spread_ports", test_spread_ports},
+    {"external_subsystem", test_external_subsystem},
+    {"bad_unknown_type", test_bad_unknown_type},
+    {"bad_missing_port", test_bad_missing_port},
+    {"bad_missing_component", test_bad_missing_component},
+    {"bad_number", test_bad_number},
+    {"bad_number_name", test_bad_number_name},
+    {"bad_unknown_sysparam", test_bad_unknown_sysparam},
+    {"bad_unknown_param", test_bad_unknown_param},
+    {"bad_malformed_xml", test_bad_malformed_xml},
+    {"bad_not_hopsan", test_bad_not_hopsan},
+    {"bad_entity", test_bad_entity},
+    {"bad_missing_file", test_bad_missing_file},
+    {"map_table", test_map_table},
+    {"settings", test_settings},
+    {"shared_import", test_shared_import},
+    {"shared_netlist_same", test_shared_netlist_same},
+    {"shared_validate", test_shared_validate},
+    {"shared_run", test_shared_run},
+    {"validate_tank_fill", test_validate_tank_fill},
+    {"validate_scaled_fails", test_validate_scaled_fails},
+    {"validate_nan", test_validate_nan},
+    {"validate_bad", test_validate_bad},
+    {"cli_import_and_run", test_cli_import_and_run},
+    {NULL, NULL},
+};
+
+int main(int argc, char **argv)
+{
+    return tk_main(argc, argv, tests);
+}
