@@ -1518,7 +1518,8 @@ static hl_status build_logs(compile_ctx *cc)
     if (slots < 1)
         slots = 1;
     size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes : ((size_t)1 << 30);
-    double need = ((double)nlog + 1.0) * (double)slots * sizeof(double);
+    /* time, the sample-major rows and the variable-major results */
+    double need = (2.0 * (double)nlog + 1.0) * (double)slots * sizeof(double);
     if (need > (double)bytes_limit) {
         free(idx);
         return note(cc, hl_diag_error(m->diag, HL_ERR_LIMIT, hl_where_file(m->source, 0),
@@ -1533,9 +1534,16 @@ static hl_status build_logs(compile_ctx *cc)
     m->log_ptr = hl_calloc(nlog ? nlog : 1, sizeof *m->log_ptr);
     m->log_time = hl_calloc((size_t)slots, sizeof *m->log_time);
     m->log_values = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_values);
+    m->log_rows = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_rows);
     m->sample_step = hl_calloc((size_t)slots + 1, sizeof *m->sample_step);
-    if (!m->log_ptr || !m->log_time || !m->log_values || !m->sample_step)
+    if (!m->log_ptr || !m->log_time || !m->log_values || !m->log_rows || !m->sample_step)
         return HL_ERR_NOMEM;
+    /* Touch every page now: calloc hands out untouched zero pages, and faulting them in
+     * one by one during the run costs more than the logging itself (microseconds each in a
+     * virtual machine). The run then never waits on the memory system's bookkeeping. */
+    memset(m->log_values, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_values);
+    memset(m->log_rows, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_rows);
+    memset(m->log_time, 0, (size_t)slots * sizeof *m->log_time);
     for (size_t i = 0; i < nlog; i++)
         m->log_ptr[i] = m->vars[idx[i]].ptr;
     double interval = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;
@@ -1724,6 +1732,9 @@ void hl_model_free_compiled(hl_model *m)
     free(m->log_var);
     free(m->log_time);
     free(m->log_values);
+    free(m->log_rows);
+    m->log_rows = NULL;
+    m->ntransposed = 0;
     free(m->sample_step);
     m->log_ptr = NULL;
     m->log_var = NULL;

@@ -173,8 +173,11 @@ struct hl_model {
     double **log_ptr;
     size_t *log_var;       /* index into vars */
     double *log_time;
-    double *log_values;    /* [nlog * nslots], variable-major */
+    double *log_values;    /* [nlog * nslots], variable-major: what the results API returns */
+    double *log_rows;      /* [nslots * nlog], sample-major: what a log sample writes (one
+                              contiguous row, not nlog scattered cache lines) */
     size_t nslots, nsampled;
+    size_t ntransposed;    /* rows already copied into log_values */
     long *sample_step;     /* step index at which sample k is taken */
 
     /* running */

@@ -1,0 +1,112 @@
+/* hoplite benchmark: Hopsan's own example models, imported from their .hmf files, stepped
+ * as Hopsan's command-line simulator would run them (the model's own time step, log
+ * samples and log variables). Prints microseconds per step and nanoseconds per
+ * component-step, the best of R repetitions of the whole run (init excluded).
+ *
+ *   bench_models [--reps R] [--stop T] MODEL.hmf...
+ *
+ * Reference on this kind of machine (the project brief): Hopsan's CLI runs the Load Sensing
+ * System example (53 components) at about 0.67 us per step and the Position Servo
+ * (20 components) at about 0.21 us per step.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <hoplite/hoplite.h>
+
+#include "hmf.h"
+#include "library.h"
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void print_diag(const hl_diag *d)
+{
+    for (size_t i = 0; i < hl_diag_count(d); i++) {
+        char buf[1024];
+        hl_msg_format(hl_diag_get(d, i), buf, sizeof buf);
+        fprintf(stderr, "%s\n", buf);
+    }
+}
+
+int main(int argc, char **argv)
+{
+    int reps = 5;
+    double stop = 0;
+    hl_diag *d = hl_diag_create();
+    hl_registry *r = hl_registry_create(d);
+    if (!r || hl_library_register(r, d) != HL_OK) {
+        print_diag(d);
+        return 1;
+    }
+    printf("%-28s %6s %9s %8s %12s %16s\n", "model", "comps", "steps", "logged", "us/step",
+           "ns/comp-step");
+    int fail = 0;
+    for (int i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "--reps") == 0 && i + 1 < argc) {
+            reps = atoi(argv[++i]);
+            continue;
+        }
+        if (strcmp(argv[i], "--stop") == 0 && i + 1 < argc) {
+            stop = atof(argv[++i]);
+            continue;
+        }
+        double best = 1e300;
+        long steps = 0;
+        size_t ncomp = 0, nlog = 0;
+        for (int k = 0; k < reps; k++) {
+            hl_model *m = NULL;
+            hl_diag_clear(d);
+            if (hl_hmf_read(r, argv[i], d, &m, NULL) != HL_OK) {
+                print_diag(d);
+                fail = 1;
+                break;
+            }
+            if (stop > 0)
+                hl_model_settings(m)->stop = stop;
+            hl_run_opts o = hl_run_opts_default();
+            if (hl_model_init(m, &o) != HL_OK) {
+                print_diag(d);
+                hl_model_destroy(m);
+                fail = 1;
+                break;
+            }
+            double t0 = now_s();
+            hl_status s = hl_model_run(m);
+            double t = now_s() - t0;
+            if (s != HL_OK) {
+                print_diag(d);
+                fail = 1;
+            }
+            steps = hl_model_steps_done(m);
+            ncomp = hl_model_ncomponents(m);
+            nlog = hl_results_nvars(m);
+            if (t < best)
+                best = t;
+            hl_model_destroy(m);
+        }
+        if (steps > 0) {
+            /* the case folder's name: .../load-sensing-system/model.hmf */
+            char name[64];
+            const char *end = strrchr(argv[i], '/');
+            const char *beg = end;
+            while (beg && beg > argv[i] && beg[-1] != '/')
+                beg--;
+            if (end && beg < end)
+                snprintf(name, sizeof name, "%.*s", (int)(end - beg), beg);
+            else
+                snprintf(name, sizeof name, "%s", argv[i]);
+            printf("%-28s %6zu %9ld %8zu %12.3f %16.2f\n", name, ncomp, steps, nlog,
+                   best * 1e6 / (double)steps, best * 1e9 / ((double)steps * (double)ncomp));
+        }
+    }
+    hl_registry_destroy(r);
+    hl_diag_destroy(d);
+    return fail;
+}
