@@ -1,5 +1,7 @@
 /* hoplite CLI — helpers shared by the subcommands. */
 #include "cli.h"
+#include "hmf.h"
+#include "netlist.h"
 
 #include <errno.h>
 #include <math.h>
@@ -132,4 +134,11 @@ hl_status hl_cli_registry(hl_registry **out, hl_diag *d)
     }
     *out = r;
     return HL_OK;
+}
+
+hl_status hl_cli_load_model(const hl_registry *reg, const char *path, hl_diag *d,
+                            hl_model **out)
+{
+    return hl_hmf_is_hmf_path(path) ? hl_hmf_read(reg, path, d, out, NULL)
+                                    : hl_netlist_read(reg, path, NULL, d, out);
 }

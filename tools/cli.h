@@ -63,5 +63,8 @@ int hl_cli_parse_long(const char *s, long *out);
 /* Create a registry with the built-in library registered into *out. On failure *out is
  * NULL and the messages are in d. */
 hl_status hl_cli_registry(hl_registry **out, hl_diag *d);
+/* Load a model file: a Hopsan model (.hmf, imported) or a hoplite netlist. */
+hl_status hl_cli_load_model(const hl_registry *reg, const char *path, hl_diag *d,
+                            hl_model **out);
 
 #endif

@@ -13,6 +13,7 @@
 void hl_cmd_check_help(FILE *f)
 {
     fputs("Usage: hoplite check MODEL\n"
+          "(a MODEL ending in .hmf is a Hopsan model, imported first)\n"
           "\n"
           "Load the netlist MODEL and check it as 'hoplite run' would before running:\n"
           "the XML, component types, ports and connections (one C and one Q port per\n"
@@ -62,7 +63,7 @@ int hl_cmd_check(int argc, char **argv)
     hl_model *m = NULL;
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
-        s = hl_netlist_read(reg, model, NULL, d, &m);
+        s = hl_cli_load_model(reg, model, d, &m);
     if (s == HL_OK)
         s = hl_model_check(m);
     if (s == HL_OK) {

@@ -14,7 +14,6 @@
 #include <unistd.h>
 
 #include "cli.h"
-#include "hmf.h"
 #include "netlist.h"
 #include "results.h"
 
@@ -376,8 +375,7 @@ int hl_cmd_run(int argc, char **argv)
 
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
-        s = hl_hmf_is_hmf_path(a.model) ? hl_hmf_read(reg, a.model, d, &m, NULL)
-                                         : hl_netlist_read(reg, a.model, NULL, d, &m);
+        s = hl_cli_load_model(reg, a.model, d, &m);
     if (s != HL_OK)
         goto fail;
 

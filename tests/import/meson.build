@@ -27,3 +27,9 @@ foreach t : ['mangle', 'import_model', 'resolve', 'netlist_runs_same', 'nested_s
     suite : 'import', timeout : 300,
     is_parallel : not (t.startswith('validate') or t.startswith('shared')))
 endforeach
+
+# hoplite check takes a Hopsan model too (it is imported first)
+test('import_check_hmf', hoplite_exe,
+  args : ['check', meson.project_source_root() / '..' / 'shared' / 'hopsan-validation' /
+          'position-servo' / 'model.hmf'],
+  suite : 'import')
