@@ -85,6 +85,7 @@ const hl_hmf_type hl_hmf_types[] = {
     /* hydraulic: cylinders and lines */
     ROW("HydraulicCylinderC", "hydraulic.cylinder"),
     ROW("HydraulicCylinderQ", "hydraulic.cylinder_q"),
+    ROW("HydraulicPistonMload", "hydraulic.piston_mload"),
     ROW("HydraulicHose", "hydraulic.hose"),
     ROW("HydraulicTLMlossless", "hydraulic.line"),
     /* mechanic */

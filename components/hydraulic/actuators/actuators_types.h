@@ -9,6 +9,7 @@
 extern const hl_type hl_type_hydraulic_cylinder;
 extern const hl_type hl_type_hydraulic_cylinder_single;
 extern const hl_type hl_type_hydraulic_cylinder_q;
+extern const hl_type hl_type_hydraulic_piston_mload;
 extern const hl_type hl_type_hydraulic_line;
 extern const hl_type hl_type_hydraulic_hose;
 extern const hl_type hl_type_hydraulic_multi_pressure_source;

@@ -6,6 +6,7 @@ components_src += files(
   'cylinder.c',
   'cylinder_single.c',
   'cylinder_q.c',
+  'piston_mload.c',
   'line.c',
   'hose.c',
   'multi_pressure_source.c',
