@@ -8,18 +8,20 @@
  * force balance F1 = -B*v1 with F1 = c1 + Zc1*v1 gives
  *   v1 = -c1/(B + Zc1),   x1 = -c1/((B + Zc1) s),
  * each a bilinear (Tustin) filter of u = -c1 as Hopsan's FirstOrderTransferFunction, its
- * denominator refreshed every step with b = B + Zc1 (T = dt):
- *   x_n = x_{n-1} + T/(2 b_n) (u_n + u_{n-1})
- *   v_n = (u_n + u_{n-1})/b_n - v_{n-1}
+ * denominator refreshed every step with b = B + Zc1 (T = dt), in Hopsan's order of
+ * floating-point operations (den {0, b} for x, {b, 0} for v):
+ *   x_n = (1/(2 b_n)) (T u_n + T u_{n-1} + 2 b_n x_{n-1})
+ *   v_n = (1/(b_n T)) (T u_n + T u_{n-1} - b_n T v_{n-1})
  * (the second is the static gain 1/b in the trapezoidal form; it equals u_n/b exactly once
  * its history is consistent, and alternates about it after a restart, as in Hopsan).
- * At the stop: if x_n < stop_pos then x = stop_pos, v = 0 and both filters restart there
- * (input history -c1, output history stop_pos and 0).
- * Then F1 = c1 + Zc1*v1, me = m_e.
+ * At the stop: if x_n <= stop_pos then x = stop_pos, v = 0, both filters restart there
+ * (input history -c1, output history stop_pos and 0) and F1 = c1 + Zc1*v1 (= c1).
+ * Free (x_n > stop_pos): F1 = 0, the point is in free space (Hopsan). me = m_e.
  * Sign convention (node.h): v1 > 0 moves the point out of the wall into the C component at
  * Pm1 (away from the stop, x grows); a positive c1 (the spring pushing) drives it towards
  * the stop.
- * Initialise: filters from the start values of Pm1: u history -F1_0, outputs x1_0 and v1_0.
+ * Initialise (Hopsan): u history -c1 (the wave variable the C component at Pm1 set at its
+ * initialisation), outputs from the start values x1_0 and v1_0.
  * B + Zc1 must be positive (a wall on a force source needs B > 0).
  * Check: tests/lib/mechanic/test_mechanic_lib.c (wall_stop, wall_bouncing_ball).
  */
@@ -54,7 +56,7 @@ static hl_status wall_init(hl_comp *c)
 {
     wall_state *s = c->state;
     double *n = hl_port(c, PM1);
-    s->u1 = -n[HL_MEC_F];
+    s->u1 = -n[HL_MEC_C];
     s->x1 = n[HL_MEC_X];
     s->v1 = n[HL_MEC_V];
     n[HL_MEC_ME] = c->par[PAR_ME];
@@ -73,18 +75,31 @@ static hl_status wall_step(hl_comp *c, double t)
                             "B + Zc = %g N*s/m: the free point needs B + Zc > 0 (set B > 0 "
                             "when Pm1 meets a force source)",
                             b);
+    /* Both filters in Hopsan's order (FirstOrderTransferFunction::setDen and ::update with
+     * den = {0, b} for x and {b, 0} for v): the x filter works on positions of the size of
+     * the travel, and its rounding decides where a free point meets the stop after many
+     * steps. */
     const double u = -c1;
-    double x = s->x1 + 0.5 * c->dt / b * (u + s->u1);
-    double v = (u + s->u1) / b - s->v1;
+    const double T = c->dt;
+    const double dx0 = 0.0 * T - 2.0 * b, dx1 = 0.0 * T + 2.0 * b;
+    const double dv = b * T;
+    double x = 1.0 / dx1 * (T * u + T * s->u1 - dx0 * s->x1);
+    double v = 1.0 / dv * (T * u + T * s->u1 - dv * s->v1);
     const double stop = c->par[PAR_STOP];
-    if (x < stop) {
+    double f;
+    if (x <= stop) {
+        /* at the stop: held there, the filters restart from rest (Hopsan) */
         x = stop;
         v = 0.0;
+        f = c1 + zc1 * v;
+    } else {
+        /* free: the point is in free space and carries no force (Hopsan writes F = 0) */
+        f = 0.0;
     }
     s->u1 = u;
     s->x1 = x;
     s->v1 = v;
-    n[HL_MEC_F] = c1 + zc1 * v;
+    n[HL_MEC_F] = f;
     n[HL_MEC_X] = x;
     n[HL_MEC_V] = v;
     n[HL_MEC_ME] = c->par[PAR_ME];
@@ -104,7 +119,8 @@ const hl_type hl_type_mechanic_free_length_wall = {
     .init = wall_init,
     .step = wall_step,
     .equations = "free: v = -c/(B+Zc), x = -c/((B+Zc) s), Tustin with b = B+Zc each step: "
-                 "x_n = x_{n-1} + dt/(2b) (u_n + u_{n-1}), v_n = (u_n + u_{n-1})/b - v_{n-1}, "
-                 "u = -c; x < stop_pos: x = stop_pos, v = 0, filters restart; F = c + Zc*v, "
+                 "x_n = (T u_n + T u_{n-1} + 2b x_{n-1})/(2b), "
+                 "v_n = (T u_n + T u_{n-1} - bT v_{n-1})/(bT), u = -c, F = 0; "
+                 "x <= stop_pos: x = stop_pos, v = 0, filters restart, F = c + Zc*v; "
                  "me = m_e  [Hopsan MechanicFreeLengthWall]",
 };

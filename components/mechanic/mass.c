@@ -14,6 +14,12 @@
  *   x_n = (T^2 (u_n + 2 u_{n-1} + u_{n-2}) - (2kT^2 - 8m) x_{n-1}
  *          - (kT^2 - 2bT + 4m) x_{n-2}) / (kT^2 + 2bT + 4m)
  *   v_n = (T (w_n + w_{n-1}) - (bT - 2m) v_{n-1}) / (bT + 2m),   w = u - k*x
+ * evaluated in Hopsan's order of floating-point operations (coefficients as setDen forms
+ * them, x_n = (1/cy0)*(cu0 u_n + cu1 u_{n-1} + cu2 u_{n-2} - cy1 x_{n-1} - cy2 x_{n-2}) summed
+ * left to right, likewise v_n). The x recursion is a double integrator damped by b/m, so a
+ * rounding error e of x_n stays as an offset of about e*m/(b*T); with x near 10 m and
+ * b*T/m = 1e-4 a systematically different rounding drifts by ~3e-7 m/s, which fails the
+ * bouncing-ball validation case at the bottom of its late bounces (micrometres).
  * Limits: when x leaves [x_min, x_max] it is clamped, v = 0, and the filters restart from
  * rest there (x history = x_lim, u history = c1 - c2, v history = 0; Hopsan feeds the v
  * filter's input history with c1 - c2 too, which we keep for identical results).
@@ -104,19 +110,27 @@ static hl_status mass_step(hl_comp *c, double t)
     const double b = hl_pin(c, PAR_B) + zc1 + zc2;
     const double u = c1 - c2;
 
-    /* G_x = 1/(m s^2 + b s + k), bilinear */
-    double kt2 = k * T * T;
-    double x = (T * T * (u + 2.0 * s->xu1 + s->xu2) - (2.0 * kt2 - 8.0 * m) * s->xy1 -
-                (kt2 - 2.0 * b * T + 4.0 * m) * s->xy2) /
-               (kt2 + 2.0 * b * T + 4.0 * m);
+    /* G_x = 1/(m s^2 + b s + k), bilinear. The coefficients and the sum are formed in
+     * Hopsan's order (SecondOrderTransferFunction::setDen and ::update): the recursion is
+     * a lightly damped double integrator, so each rounding error of x becomes a lasting
+     * offset of about 1/(b*T/m) times itself; over 10^6 steps a different order drifts by
+     * micrometres (the bouncing-ball validation case). */
+    const double cu0 = T * T, cu1 = 2.0 * T * T, cu2 = T * T;
+    const double cy0 = k * T * T + 2.0 * b * T + 4.0 * m;
+    const double cy1 = 2.0 * k * T * T - 8.0 * m;
+    const double cy2 = k * T * T - 2.0 * b * T + 4.0 * m;
+    double x = 1.0 / cy0 *
+               (cu0 * u + cu1 * s->xu1 + cu2 * s->xu2 - cy1 * s->xy1 - cy2 * s->xy2);
     s->xu2 = s->xu1;
     s->xu1 = u;
     s->xy2 = s->xy1;
     s->xy1 = x;
 
-    /* G_v = 1/(m s + b), bilinear, input u - k*x with the new x */
+    /* G_v = 1/(m s + b), bilinear, input u - k*x with the new x; Hopsan's order
+     * (FirstOrderTransferFunction::setDen and ::update) */
     double w = u - k * x;
-    double v = (T * (w + s->vu1) - (b * T - 2.0 * m) * s->vy1) / (b * T + 2.0 * m);
+    const double dv0 = b * T - 2.0 * m, dv1 = b * T + 2.0 * m;
+    double v = 1.0 / dv1 * (T * w + T * s->vu1 - dv0 * s->vy1);
     s->vu1 = w;
     s->vy1 = v;
 

@@ -857,7 +857,7 @@ static int test_shared_import(void)
 /* Shared cases whose types all map but whose results do not yet match Hopsan's (the
  * components, not the import: see docs/import.md, "Validation status"). They are asserted
  * to FAIL, so that a fix shows up here and the list is updated. */
-static const char *const KNOWN_FAIL[] = {"bouncing-ball", "load-sensing-system", NULL};
+static const char *const KNOWN_FAIL[] = {NULL};
 
 static int known_fail(const char *name)
 {

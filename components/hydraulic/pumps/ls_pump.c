@@ -20,11 +20,19 @@
  *           g2 = (r_p + Zc2*gamma)/den, bilinear (Tustin) transform; the rate of y limited to
  *           [vmin, vmax] = qmaxl*den*sqrt(|p2_o - 1e5|/pnom)*[-1/sqrt(t_m), 1/sqrt(t_p)],
  *           y limited to [qminl*den, qmaxl*den] (Hopsan's fltppu)
- *   qp    = y/den,  p1 = c1e - Zc1*gamma*qp,  p2 = c2e + Zc2*gamma*qp
- *   q2    = qp - C_lp*(p2 - p1), q1 = -q2; p1 < 0 -> p1 = 0, q2 <= 0; p2 <= 0 -> p2 = 0, q2 >= 0
+ *   qp    = y/den, then limited to [-c2/Zc2, c1/Zc1] (lower bound first; a port with
+ *           Zc = 0 sets no bound): Hopsan's cavitation guard, which keeps p1, p2 >= 0
+ *           through the flow instead of clamping the pressures
+ *   p1    = c1e - Zc1*gamma*qp,  p2 = c2e + Zc2*gamma*qp
+ *   q2    = qp - C_lp*(p2 - p1), q1 = -q2
  *   eps   = q2/qmaxl,  a' = a + omega_p*dt
  * Initialise (Hopsan): q2 = q_max*eps_0*m with eps_0 the start value of eps (default 1),
  * the filter starts at rest at y0 = q2*den, u0 = the control error of the start values.
+ * The flow limit is that of Hopsan 2.x (the source with the comment "Limit flow to
+ * indirectly limit pressures"); an older HydraulicPressureControlledPump clamped p1, p2 at 0
+ * and q2 to one sign instead. The validation case load-sensing-system (Hopsan 2.20), whose
+ * pump line cavitates when four cylinders retract at once (t = 2.447 s), follows the flow
+ * limit to 3e-7 and departs by 10 % with the clamps.
  * Units: l_p is a regulator inductance [Pa*s^2/m^3], r_p a static droop [Pa*s/m^3].
  * Check: tests/lib/pumps/test_pumps.c (ls_margin, ls_absolute, ls_droop).
  */
@@ -137,6 +145,20 @@ static double ls_filter(ls_state *s, double dt, double u, double w01, double k1,
     return y;
 }
 
+/* Hopsan's cavitation guard ("limit flow to indirectly limit pressures"): the pump flow
+ * is kept in [-c2/Zc2, c1/Zc1], the flows at which p2 = c2 + Zc2*qp or p1 = c1 - Zc1*qp
+ * would reach 0 (leakage neglected), lower bound first. A port with Zc = 0 (a tank or an
+ * ideal source) sets no bound: Hopsan's c/0 is +-inf there, or NaN, which fmin/fmax
+ * ignore; only c < 0 behind Zc = 0 would differ, and that Hopsan run has no meaning. */
+static double ls_flow_limit(double qp, double c1, double zc1, double c2, double zc2)
+{
+    if (zc2 > 0.0 && qp < -c2 / zc2)
+        qp = -c2 / zc2;
+    if (zc1 > 0.0 && qp > c1 / zc1)
+        qp = c1 / zc1;
+    return qp;
+}
+
 static hl_status ls_init(hl_comp *c)
 {
     ls_state *s = c->state;
@@ -211,19 +233,10 @@ static hl_status ls_step(hl_comp *c, double t)
     double vmin = -qmaxl * den * sqrt(fabs(p2 - 1e5) / (LS_PNOM * tm));
     double qp = ls_filter(s, c->dt, u, wp1, k1, k2, ymin, ymax, vmin, vmax) / den;
 
+    qp = ls_flow_limit(qp, c1, zc1, c2, zc2);
     double p1 = c1e - zc1 * gamma * qp;
     p2 = c2e + zc2 * gamma * qp;
     double q2 = qp - clp * (p2 - p1);
-    if (p1 < 0.0) {
-        p1 = 0.0;
-        if (q2 > 0.0)
-            q2 = 0.0;
-    }
-    if (p2 <= 0.0) {
-        p2 = 0.0;
-        if (q2 < 0.0)
-            q2 = 0.0;
-    }
     n1[HL_HYD_P] = p1;
     n1[HL_HYD_Q] = -q2;
     n2[HL_HYD_P] = p2;
@@ -251,7 +264,8 @@ const hl_type hl_type_hydraulic_ls_pump = {
     .step = ls_step,
     .equations = "u = min(p_dif + c_ref, p_max) - c2e; qp = F(u)/den with F = (1 + "
                  "s/omega_p1)/(g1*s^2 + s + g2) (Tustin, rate and value limits from t_p, t_m, "
-                 "q_min, q_max); p1 = c1e - Zc1*gamma*qp; p2 = c2e + Zc2*gamma*qp; q2 = qp - "
+                 "q_min, q_max), limited to [-c2/Zc2, c1/Zc1]; p1 = c1e - Zc1*gamma*qp; "
+                 "p2 = c2e + Zc2*gamma*qp; q2 = qp - "
                  "C_lp*(p2 - p1); eps = q2/qmaxl; steady state p2 = p_set - r_p*qp  "
                  "[Hopsan HydraulicPressureControlledPump]",
 };

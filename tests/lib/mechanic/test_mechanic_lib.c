@@ -496,8 +496,12 @@ static int test_wall_stop(void)
  * data from Hopsan's own validation, case.hvd): force_source 9.81 N -> mass (1 kg,
  * B = 0.4) -> spring (1e6 N/m) -> free_length_wall (B = 0, m_e = 1, stop_pos = 0), started 10 m
  * apart; the position of the mass's P1 over 20 s, dt = 1e-5, 2048 samples. Every 64th
- * reference sample (and the sample nearest the first bounce) must agree within Hopsan's
- * validation tolerance of 1 %, those of the first 3 s within 1e-4. */
+ * reference sample, the sample nearest the first bounce and the bottom of a late bounce
+ * (k = 1962, -8.5 um after 1.9 million steps) must agree within Hopsan's validation tolerance
+ * of 1 %, and all of them within 1e-5: the reference is printed to 7 digits (5e-7), and
+ * only Hopsan's own order of floating-point operations in the mass and the wall reproduces
+ * it that closely (a different order drifts by about 3e-7 m/s, 0.76 at k = 1962; see
+ * components/mechanic/mass.c). */
 static int test_wall_bouncing_ball(void)
 {
     static const struct {
@@ -520,7 +524,7 @@ static int test_wall_bouncing_ball(void)
         {1600, 1.563263e+01, 1.572655e-01}, {1664, 1.625794e+01, 1.174957e-01},
         {1728, 1.688324e+01, 9.152617e-02}, {1792, 1.750855e+01, 9.225122e-02},
         {1856, 1.813385e+01, 6.457782e-02}, {1920, 1.875916e+01, 4.751223e-02},
-        {1984, 1.938447e+01, 8.326527e-03},
+        {1962, 1.916952e+01, -8.486813e-06}, {1984, 1.938447e+01, 8.326527e-03},
     };
     fx f;
     ENSURE(fx_open(&f, "bouncing_ball") == 0);
@@ -570,6 +574,7 @@ static int test_wall_bouncing_ball(void)
             "the first 3 s; first bounce sample %.7g m (Hopsan %.7g m); wall min x %g m\n",
             worst, worst_early, y[162], 2.127729e-02, xw_min);
     ENSURE(worst_early <= 1e-4);
+    ENSURE(worst <= 1e-5);
     ENSURE(xw_min >= 0.0);
     fx_close(&f);
     return 0;
