@@ -359,27 +359,43 @@ static int test_resolve(void)
 }
 
 /* The imported definition, written as a netlist and read back, runs to the same bytes. */
+/* Import `hmf`, write it as a netlist, read that back, run both: 0 when both runs log the
+ * same variables (at least min_vars, and at least min_samples samples) with identical
+ * results (hl_results_hash), else 1 with the reason printed. */
+static int runs_same_as_netlist(const hl_registry *reg, const char *hmf, hl_diag *d,
+                                size_t min_vars, size_t min_samples)
+{
+    hl_model *a = NULL, *b = NULL;
+    char *text = NULL;
+    size_t len = 0;
+    int bad = 1;
+    if (hl_hmf_read(reg, hmf, d, &a, NULL) == HL_OK &&
+        hl_netlist_write_memory(a, &text, &len, d) == HL_OK &&
+        hl_netlist_read_memory(reg, text, len, "imported.xml", NULL, d, &b) == HL_OK &&
+        hl_model_init(a, NULL) == HL_OK && hl_model_init(b, NULL) == HL_OK &&
+        hl_model_run(a) == HL_OK && hl_model_run(b) == HL_OK) {
+        bad = !(hl_results_nvars(a) == hl_results_nvars(b) && hl_results_nvars(a) >= min_vars &&
+                hl_results_nsamples(a) >= min_samples &&
+                hl_results_hash(a) == hl_results_hash(b));
+        if (bad)
+            fprintf(stderr, "%s: the written netlist does not run the same\n", hmf);
+    } else {
+        fprintf(stderr, "%s: import, write, read or run failed\n", hmf);
+        tk_print_diag(d);
+    }
+    free(text);
+    hl_model_destroy(a);
+    hl_model_destroy(b);
+    return bad;
+}
+
 static int test_netlist_runs_same(void)
 {
     char path[PATH_MAX];
     model_path(path, sizeof path, "tank_fill.hmf");
     hl_diag *d = hl_diag_create();
     hl_registry *reg = make_registry(d);
-    hl_model *a = NULL, *b = NULL;
-    ENSURE_OK(hl_hmf_read(reg, path, d, &a, NULL), d);
-    char *text = NULL;
-    size_t len = 0;
-    ENSURE_OK(hl_netlist_write_memory(a, &text, &len, d), d);
-    ENSURE_OK(hl_netlist_read_memory(reg, text, len, "imported.xml", NULL, d, &b), d);
-    ENSURE_OK(hl_model_init(a, NULL), d);
-    ENSURE_OK(hl_model_init(b, NULL), d);
-    ENSURE_OK(hl_model_run(a), d);
-    ENSURE_OK(hl_model_run(b), d);
-    ENSURE(hl_results_nvars(a) == hl_results_nvars(b) && hl_results_nvars(a) > 10);
-    ENSURE(hl_results_hash(a) == hl_results_hash(b));
-    free(text);
-    hl_model_destroy(a);
-    hl_model_destroy(b);
+    ENSURE(runs_same_as_netlist(reg, path, d, 11, 2) == 0);
     hl_registry_destroy(reg);
     hl_diag_destroy(d);
     return 0;
@@ -881,21 +897,7 @@ static int test_shared_netlist_same(void)
         snprintf(hmf, sizeof hmf, "%s/%s/model.hmf", cases_dir(), cl.names[i]);
         if (missing_types(hmf, reg, miss, sizeof miss) != 0)
             continue;
-        hl_model *a = NULL, *b = NULL;
-        ENSURE_OK(hl_hmf_read(reg, hmf, d, &a, NULL), d);
-        char *text = NULL;
-        size_t len = 0;
-        ENSURE_OK(hl_netlist_write_memory(a, &text, &len, d), d);
-        ENSURE_OK(hl_netlist_read_memory(reg, text, len, "imported.xml", NULL, d, &b), d);
-        ENSURE_OK(hl_model_init(a, NULL), d);
-        ENSURE_OK(hl_model_init(b, NULL), d);
-        ENSURE_OK(hl_model_run(a), d);
-        ENSURE_OK(hl_model_run(b), d);
-        ENSURE(hl_results_nvars(a) == hl_results_nvars(b) && hl_results_nsamples(a) > 100);
-        ENSURE(hl_results_hash(a) == hl_results_hash(b));
-        free(text);
-        hl_model_destroy(a);
-        hl_model_destroy(b);
+        ENSURE(runs_same_as_netlist(reg, hmf, d, 1, 101) == 0);
         n++;
     }
     printf("%d shared models run the same from the written netlist\n", n);
