@@ -11,6 +11,13 @@
 
 #include <hoplite/node.h>
 
+/* max(x, 0) as fmax(x, 0.0) computes it (a NaN gives 0), but inline: fmax() is a library
+ * call under IEEE semantics, which made it a large part of a spool valve's step. */
+static inline double hyd_pos(double x)
+{
+    return x > 0.0 ? x : 0.0;
+}
+
 /* Laminar restriction q = Kc*(p1 - p2), solved against the lines p1 = c1 - Zc1*q2 and
  * p2 = c2 + Zc2*q2 (Hopsan HydraulicLaminarOrifice):
  *   q2 = Kc*(c1 - c2) / (1 + Kc*(Zc1 + Zc2)).

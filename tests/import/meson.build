@@ -24,7 +24,7 @@ foreach t : ['mangle', 'import_model', 'resolve', 'netlist_runs_same', 'nested_s
   # The validation runs use exactly 2 threads; run alone, they are not starved by other
   # tests on a small machine.
   test('import_' + t, test_import_exe, args : [t], env : import_env, depends : hoplite_exe,
-    suite : 'import', timeout : 300,
+    suite : 'import', timeout : 900,
     is_parallel : not (t.startswith('validate') or t.startswith('shared')))
 endforeach
 

@@ -42,6 +42,10 @@ typedef struct {
     double clim;               /* filtered end-stop wave, N */
     long steps;                /* steps taken (the me check skips the first) */
     hl_bulk bulk;
+    int live;                  /* a geometry/fluid parameter follows a signal */
+    /* the chamber volume floors and the (me, beta1, beta2) they were computed for: me and
+     * beta rarely change, so the two divisions are redone only when they do */
+    double vmin_key[3], v1min, v2min;
 } cyl_state;
 
 static const hl_port_def ports[] = {
@@ -69,18 +73,24 @@ static const hl_param_def params[] = {
 };
 
 /* Chamber volumes at rod position x3 with the floor for equivalent mass me, m^3. */
-static void cyl_volumes(const hl_comp *c, double x3, double me, double beta1, double beta2,
-                        double *v1, double *v2)
+static void cyl_volumes(const hl_comp *c, cyl_state *s, double x3, double me, double beta1,
+                        double beta2, double *v1, double *v2)
 {
     double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), dt = c->dt;
     *v1 = hl_pin(c, PAR_V1) - a1 * x3;
     *v2 = hl_pin(c, PAR_V2) + a2 * (hl_pin(c, PAR_SL) + x3);
-    double v1min = beta1 * dt * dt * a1 * a1 / (CYL_WFAK * me);
-    double v2min = beta2 * dt * dt * a2 * a2 / (CYL_WFAK * me);
-    if (*v1 < v1min)
-        *v1 = v1min;
-    if (*v2 < v2min)
-        *v2 = v2min;
+    if (s->live || me != s->vmin_key[0] || beta1 != s->vmin_key[1] ||
+        beta2 != s->vmin_key[2]) {
+        s->v1min = beta1 * dt * dt * a1 * a1 / (CYL_WFAK * me);
+        s->v2min = beta2 * dt * dt * a2 * a2 / (CYL_WFAK * me);
+        s->vmin_key[0] = me;
+        s->vmin_key[1] = beta1;
+        s->vmin_key[2] = beta2;
+    }
+    if (*v1 < s->v1min)
+        *v1 = s->v1min;
+    if (*v2 < s->v2min)
+        *v2 = s->v2min;
 }
 
 static hl_status cyl_bad(hl_comp *c, const char *what, double v)
@@ -95,6 +105,10 @@ static hl_status cyl_init(hl_comp *c)
     hl_status st = hl_bulk_check(c, &s->bulk);
     if (st != HL_OK)
         return st;
+    static const int geo[] = {PAR_A1, PAR_A2, PAR_SL, PAR_V1, PAR_V2, PAR_BETA, PAR_CLEAK};
+    for (size_t i = 0; i < sizeof geo / sizeof geo[0]; i++)
+        s->live |= hl_pin_live(c, geo[i]);
+    s->vmin_key[0] = NAN; /* no floor computed yet */
     int n1 = hl_port_n(c, P1), n2 = hl_port_n(c, P2);
     if (n1 < 1 || n2 < 1)
         return hl_comp_fail(c, HL_ERR_UNCONNECTED, n1 < 1 ? "P1" : "P2",
@@ -106,7 +120,7 @@ static hl_status cyl_init(hl_comp *c)
     double beta_c = hl_pin(c, PAR_BETA);
     double beta1 = hl_bulk_beta(&s->bulk, beta_c, p1), beta2 = hl_bulk_beta(&s->bulk, beta_c, p2);
     double v1, v2;
-    cyl_volumes(c, x3, 1.0, beta1, beta2, &v1, &v2); /* me is not in the node yet (Hopsan) */
+    cyl_volumes(c, s, x3, 1.0, beta1, beta2, &v1, &v2); /* me is not in the node yet (Hopsan) */
     double zc1 = cyl_zc(n1, beta1, v1, c->dt), zc2 = cyl_zc(n2, beta2, v2, c->dt);
     s->ci1 = p1 + zc1 * a1 * v3;
     s->ci2 = p2 - zc2 * a2 * v3;
@@ -137,7 +151,9 @@ static hl_status cyl_step(hl_comp *c, double t)
     const double dt = c->dt;
     double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), sl = hl_pin(c, PAR_SL);
     double cleak = hl_pin(c, PAR_CLEAK), beta_c = hl_pin(c, PAR_BETA);
-    if (!(a1 > 0.0) || !(a2 >= 0.0) || !(sl >= 0.0) || !(cleak >= 0.0) || !(beta_c > 0.0))
+    /* constant parameters were range-checked when the model was built */
+    if (s->live &&
+        (!(a1 > 0.0) || !(a2 >= 0.0) || !(sl >= 0.0) || !(cleak >= 0.0) || !(beta_c > 0.0)))
         return cyl_bad(c, "needs A_1 > 0, A_2 >= 0, s_l >= 0, c_leak >= 0, Beta_e > 0; A_1",
                        a1);
     double *m3 = hl_port(c, P3);
@@ -158,10 +174,13 @@ static hl_status cyl_step(hl_comp *c, double t)
     double qleak = hyd_laminar_flow(cleak, s->cl1, s->cl2, zc1o + zc2o);
     double qi1 = v3 * a1, qi2 = -v3 * a2;
 
-    double beta1 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P1));
-    double beta2 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P2));
+    double beta1 = beta_c, beta2 = beta_c;
+    if (s->bulk.on) {
+        beta1 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P1));
+        beta2 = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P2));
+    }
     double v1, v2;
-    cyl_volumes(c, x3, me, beta1, beta2, &v1, &v2);
+    cyl_volumes(c, s, x3, me, beta1, beta2, &v1, &v2);
     double zc1 = cyl_zc(hl_port_n(c, P1), beta1, v1, dt);
     double zc2 = cyl_zc(hl_port_n(c, P2), beta2, v2, dt);
     int cav1 = 0, cav2 = 0;

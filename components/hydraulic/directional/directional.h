@@ -124,6 +124,10 @@ static inline void dv_solve(double *const *n, int nports, const dv_path *paths, 
         for (int i = 0; i < nports; i++)
             q[i] = 0.0;
         for (int k = 0; k < npaths; k++) {
+            /* a closed edge carries no flow (the law gives +-0); skipping it saves a sqrt
+             * for half the edges of a closed-centre spool */
+            if (paths[k].ks == 0.0)
+                continue;
             int a = paths[k].from, b = paths[k].to;
             double qk = hyd_turbulent_flow(paths[k].ks, c[a], c[b], zc[a] + zc[b]);
             q[a] -= qk;
@@ -142,6 +146,54 @@ static inline void dv_solve(double *const *n, int nports, const dv_path *paths, 
             break;
     }
     for (int i = 0; i < nports; i++) {
+        /* explicit test, not fmax(): a NaN must reach the kernel's check, not become 0 */
+        if (p[i] < 0.0)
+            p[i] = 0.0;
+        n[i][HL_HYD_Q] = q[i];
+        n[i][HL_HYD_P] = p[i];
+    }
+}
+
+/* dv_solve() for the 4/3 valve's four edges P->A, P->B, A->T, B->T on nodes n[0..3] =
+ * P, T, A, B with edge coefficients ks[4], written out for the hot path: the same flows,
+ * sums (in the same order), cavitation guard and clamp as dv_solve() with those four
+ * paths, so the results are bit-identical. */
+static inline void dv_flows4(const double *ks, const double *c, const double *zc, double *q)
+{
+    enum { P, T, A, B };
+    double qpa = ks[0] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[0], c[P], c[A], zc[P] + zc[A]);
+    double qpb = ks[1] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[1], c[P], c[B], zc[P] + zc[B]);
+    double qat = ks[2] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[2], c[A], c[T], zc[A] + zc[T]);
+    double qbt = ks[3] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[3], c[B], c[T], zc[B] + zc[T]);
+    q[P] = -qpa - qpb;
+    q[A] = qpa - qat;
+    q[B] = qpb - qbt;
+    q[T] = qat + qbt;
+}
+
+static inline void dv_solve4(double *const *n, const double *ks)
+{
+    double c[4], zc[4], q[4], p[4];
+    for (int i = 0; i < 4; i++) {
+        c[i] = n[i][HL_HYD_C];
+        zc[i] = n[i][HL_HYD_ZC];
+    }
+    dv_flows4(ks, c, zc, q);
+    int cav = 0;
+    for (int i = 0; i < 4; i++) {
+        p[i] = c[i] + zc[i] * q[i];
+        if (p[i] < 0.0) {
+            c[i] = 0.0;
+            zc[i] = 0.0;
+            cav = 1;
+        }
+    }
+    if (cav) {
+        dv_flows4(ks, c, zc, q);
+        for (int i = 0; i < 4; i++)
+            p[i] = c[i] + zc[i] * q[i];
+    }
+    for (int i = 0; i < 4; i++) {
         /* explicit test, not fmax(): a NaN must reach the kernel's check, not become 0 */
         if (p[i] < 0.0)
             p[i] = 0.0;

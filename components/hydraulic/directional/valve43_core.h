@@ -67,7 +67,25 @@ typedef struct v43_state {
     dv_tf2 tf;     /* low-pass spool, limits fixed at init as Hopsan */
     double xv;     /* spool position of the last step, m */
     double cos_th; /* cos(theta_jet) */
+    /* Per edge PA, PB, AT, BT: kq = C_q*f*pi*d (m) and kf = 2*C_q*f*pi*d (m), and
+     * sq = sqrt(2/rho); then Ks = kq*x*sq and F = kf*x*|dp|*cos(theta), the same products
+     * in the same order as dv_edge_ks() and dv_edge_force(), so bit-identical. Computed at
+     * init, and again every step when one of C_q, rho, d, f_* follows a signal (live). */
+    double kq[4], kf[4], sq;
+    int live;
 } v43_state;
+
+static inline void v43_coefs(const hl_comp *c, v43_state *s)
+{
+    static const int fpar[4] = {V43_FPA, V43_FPB, V43_FAT, V43_FBT};
+    double cq = hl_pin(c, V43_CQ), d = hl_pin(c, V43_D);
+    for (int e = 0; e < 4; e++) {
+        double f = hl_pin(c, fpar[e]);
+        s->kq[e] = cq * f * DV_PI * d;
+        s->kf[e] = 2.0 * cq * f * DV_PI * d;
+    }
+    s->sq = sqrt(2.0 / hl_pin(c, V43_RHO));
+}
 
 /* Initial spool position: the start value of the xv output, clamped (Hopsan initialize()). */
 static inline void v43_init(hl_comp *c, v43_state *s, int port_xv, int port_fs)
@@ -79,6 +97,11 @@ static inline void v43_init(hl_comp *c, v43_state *s, int port_xv, int port_fs)
     dv_tf2_init(&s->tf, c->dt, c->par[V43_OMEGA], c->par[V43_DELTA], xv0, -xvmax, xvmax);
     s->xv = xv0;
     s->cos_th = cos(c->par[V43_THETA]);
+    static const int coef_par[] = {V43_CQ, V43_RHO, V43_D, V43_FPA, V43_FPB, V43_FAT, V43_FBT};
+    s->live = 0;
+    for (size_t i = 0; i < sizeof coef_par / sizeof coef_par[0]; i++)
+        s->live |= hl_pin_live(c, coef_par[i]);
+    v43_coefs(c, s);
     hl_out(c, port_xv, xv0);
     hl_out(c, port_fs, 0.0);
 }
@@ -87,22 +110,22 @@ static inline void v43_init(hl_comp *c, v43_state *s, int port_xv, int port_fs)
 static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int port_xv,
                               int port_fs)
 {
-    double cq = hl_pin(c, V43_CQ), rho = hl_pin(c, V43_RHO), d = hl_pin(c, V43_D);
-    double f_pa = hl_pin(c, V43_FPA), f_pb = hl_pin(c, V43_FPB);
-    double f_at = hl_pin(c, V43_FAT), f_bt = hl_pin(c, V43_FBT);
+    if (s->live)
+        v43_coefs(c, s);
     double x_pa = hl_pin(c, V43_XPA), x_pb = hl_pin(c, V43_XPB);
     double x_at = hl_pin(c, V43_XAT), x_bt = hl_pin(c, V43_XBT);
     double xvmax = hl_pin(c, V43_XVMAX);
+    const double *kq = s->kq, *kf = s->kf;
 
     /* Flow force of the last step's openings and port pressures (explicit), positive
-     * towards +xv: each edge pushes to close itself. */
+     * towards +xv: each edge pushes to close itself (dv_edge_force). */
     double x0 = s->xv;
     double pp = n[V43_NP][HL_HYD_P], pt = n[V43_NT][HL_HYD_P];
     double pa = n[V43_NA][HL_HYD_P], pb = n[V43_NB][HL_HYD_P];
-    double fs = -dv_edge_force(cq, f_pa, d, fmax(x0 - x_pa, 0.0), pp - pa, s->cos_th)
-                + dv_edge_force(cq, f_pb, d, fmax(-x0 - x_pb, 0.0), pp - pb, s->cos_th)
-                + dv_edge_force(cq, f_at, d, fmax(-x0 - x_at, 0.0), pa - pt, s->cos_th)
-                - dv_edge_force(cq, f_bt, d, fmax(x0 - x_bt, 0.0), pb - pt, s->cos_th);
+    double fs = -kf[0] * hyd_pos(x0 - x_pa) * fabs(pp - pa) * s->cos_th
+                + kf[1] * hyd_pos(-x0 - x_pb) * fabs(pp - pb) * s->cos_th
+                + kf[2] * hyd_pos(-x0 - x_at) * fabs(pa - pt) * s->cos_th
+                - kf[3] * hyd_pos(x0 - x_bt) * fabs(pb - pt) * s->cos_th;
 
     double xin = dv_clamp(hl_pin(c, V43_IN), -xvmax, xvmax);
     if (c->par[V43_FF] != 0.0)
@@ -116,13 +139,10 @@ static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int 
         xv = dv_tf2_update(&s->tf, xin);
     s->xv = xv;
 
-    dv_path paths[4] = {
-        {V43_NP, V43_NA, dv_edge_ks(cq, f_pa, d, rho, fmax(xv - x_pa, 0.0))},
-        {V43_NP, V43_NB, dv_edge_ks(cq, f_pb, d, rho, fmax(-xv - x_pb, 0.0))},
-        {V43_NA, V43_NT, dv_edge_ks(cq, f_at, d, rho, fmax(-xv - x_at, 0.0))},
-        {V43_NB, V43_NT, dv_edge_ks(cq, f_bt, d, rho, fmax(xv - x_bt, 0.0))},
-    };
-    dv_solve(n, 4, paths, 4);
+    const double sq = s->sq;
+    const double ks[4] = {kq[0] * hyd_pos(xv - x_pa) * sq, kq[1] * hyd_pos(-xv - x_pb) * sq,
+                          kq[2] * hyd_pos(-xv - x_at) * sq, kq[3] * hyd_pos(xv - x_bt) * sq};
+    dv_solve4(n, ks);
     hl_out(c, port_xv, xv);
     hl_out(c, port_fs, fs);
     return xv;

@@ -62,7 +62,7 @@ static hl_status valve22_step(hl_comp *c, double t)
         u = in > 0.5 ? xvmax : 0.0;
     double xv = dv_tf2_update(&s->tf, u);
     double ks = dv_edge_ks(hl_pin(c, PAR_CQ), hl_pin(c, PAR_F), hl_pin(c, PAR_D),
-                           hl_pin(c, PAR_RHO), fmax(xv, 0.0));
+                           hl_pin(c, PAR_RHO), hyd_pos(xv));
     hyd_restriction(hyd_turbulent_flow, ks, hl_port(c, PP), hl_port(c, PA));
     hl_out(c, XV, xv);
     return HL_OK;

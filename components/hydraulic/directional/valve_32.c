@@ -77,8 +77,8 @@ static hl_status valve32_step(hl_comp *c, double t)
     /* node order of the solve: 0 = P, 1 = T, 2 = A */
     double *const n[3] = {hl_port(c, PP), hl_port(c, PT), hl_port(c, PA)};
     dv_path paths[2] = {
-        {0, 2, dv_edge_ks(cq, f, d, rho, fmax(xv, 0.0))},
-        {2, 1, dv_edge_ks(cq, f, d, rho, fmax(xvmax - xv, 0.0))},
+        {0, 2, dv_edge_ks(cq, f, d, rho, hyd_pos(xv))},
+        {2, 1, dv_edge_ks(cq, f, d, rho, hyd_pos(xvmax - xv))},
     };
     dv_solve(n, 3, paths, 2);
     hl_out(c, XV, xv);

@@ -87,7 +87,7 @@ static hl_status valve42_step(hl_comp *c, double t)
         u = in > 0.5 ? xvmax : 0.0;
     double xv = dv_tf2_update(&s->tf, u);
     double cq = hl_pin(c, PAR_CQ), d = hl_pin(c, PAR_D), rho = hl_pin(c, PAR_RHO);
-    double x_on = fmax(xv, 0.0), x_off = fmax(xvmax - xv, 0.0);
+    double x_on = hyd_pos(xv), x_off = hyd_pos(xvmax - xv);
     /* node order of the solve: 0 = P, 1 = T, 2 = A, 3 = B */
     double *const n[4] = {hl_port(c, PP), hl_port(c, PT), hl_port(c, PA), hl_port(c, PB)};
     dv_path paths[4] = {

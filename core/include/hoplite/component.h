@@ -173,6 +173,14 @@ static inline double hl_pin(const hl_comp *c, int i)
     return *c->pin[i];
 }
 
+/* Whether parameter i follows a connected signal (an HL_PAR_INPUT parameter whose input
+ * port is connected), i.e. may change from step to step. A step function may cache what it
+ * derives from parameters that are not live (computed once in init). */
+static inline int hl_pin_live(const hl_comp *c, int i)
+{
+    return c->pin[i] != &c->par[i];
+}
+
 /* Whether port `port` is connected (signal inputs included). */
 static inline int hl_connected(const hl_comp *c, int port)
 {
