@@ -12,10 +12,11 @@
  *     port X, "P#Var" a start value of power port P, a plain "X" a constant (Hopsan also
  *     reads a plain X as X#Value when the type has no constant X). Old files write "::"
  *     for "#"; Hopsan renames those the same way.
- * Ignored: <hopsangui> anywhere, <textboxwidget> and <boxwidget> (GUI only), <info>,
- * <requirements>, the <ports> list of a component (it repeats the type's ports), start
- * values of read-only (sensor) ports, and start values of Temperature, HeatFlow and of the
- * TLM internals (WaveVariable, CharImpedance, EquivalentMass): Hopsan 2.x ignores those
+ * Ignored: <hopsangui> (but its <pose>: the x/y layout hint), <textboxwidget> and
+ * <boxwidget> (GUI only), <info>, <requirements>, the <ports> list of a component (it
+ * repeats the type's ports), start values of read-only (sensor) ports, and start values
+ * of Temperature, HeatFlow and of the TLM internals (WaveVariable, CharImpedance,
+ * EquivalentMass): Hopsan 2.x ignores those
  * with a "Failed to set parameter" warning, and the reference results were made that way.
  * Everything else unknown is an error with the file and line.
  */
@@ -35,6 +36,7 @@
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
+#include <hoplite/alloc.h>
 
 #include "hmf.h"
 #include "paths.h"
@@ -77,7 +79,7 @@ static int grow(void **p, size_t *cap, size_t n, size_t elem)
     if (n < *cap)
         return 1;
     size_t nc = *cap ? *cap * 2 : 16;
-    void *q = realloc(*p, nc * elem);
+    void *q = hl_realloc(*p, nc * elem);
     if (!q)
         return 0;
     *p = q;
@@ -88,7 +90,7 @@ static int grow(void **p, size_t *cap, size_t n, size_t elem)
 static char *xstrdup(const char *s)
 {
     size_t n = strlen(s) + 1;
-    char *r = malloc(n);
+    char *r = hl_malloc(n);
     if (r)
         memcpy(r, s, n);
     return r;
@@ -106,7 +108,7 @@ static char *xasprintf(const char *fmt, ...)
     va_copy(ap2, ap);
     int n = vsnprintf(NULL, 0, fmt, ap);
     va_end(ap);
-    char *r = n >= 0 ? malloc((size_t)n + 1) : NULL;
+    char *r = n >= 0 ? hl_malloc((size_t)n + 1) : NULL;
     if (r)
         vsnprintf(r, (size_t)n + 1, fmt, ap2);
     va_end(ap2);
@@ -181,7 +183,7 @@ static int needs_prefix(const char *s)
 char *hl_hmf_mangle(const char *hopsan_name)
 {
     size_t n = strlen(hopsan_name);
-    char *body = malloc(3 * n + 1);
+    char *body = hl_malloc(3 * n + 1);
     if (!body)
         return NULL;
     size_t k = 0;
@@ -198,7 +200,7 @@ char *hl_hmf_mangle(const char *hopsan_name)
     body[k] = '\0';
     if (!needs_prefix(body))
         return body;
-    char *r = malloc(k + 2);
+    char *r = hl_malloc(k + 2);
     if (r) {
         r[0] = '_';
         memcpy(r + 1, body, k + 1);
@@ -221,7 +223,7 @@ char *hl_hmf_unmangle(const char *name)
     const char *s = name;
     if (s[0] == '_' && needs_prefix(s))
         s++;
-    char *r = malloc(strlen(s) + 1);
+    char *r = hl_malloc(strlen(s) + 1);
     if (!r)
         return NULL;
     size_t k = 0;
@@ -326,23 +328,32 @@ static const xmlNode *child(const xmlNode *n, const char *name)
     return NULL;
 }
 
-/* Attribute value, malloc'd (free()), NULL when absent. */
-static char *attr(const xmlNode *n, const char *name)
+/* Out of memory while reading an element's text: reported at the element, and noted so
+ * that the import fails (an absent attribute and a failed copy both read as NULL). */
+static void lost_text(imp *im, const xmlNode *n, const char *name)
+{
+    err(im, HL_ERR_NOMEM, n->doc ? (const char *)n->doc->URL : NULL, line_of(n), NULL, name,
+        "out of memory");
+}
+
+/* Attribute value, malloc'd (free()), NULL when absent (or out of memory: reported). */
+static char *attr(imp *im, const xmlNode *n, const char *name)
 {
     xmlChar *v = xmlGetNoNsProp(n, (const xmlChar *)name);
-    if (!v)
-        return NULL;
-    char *r = xstrdup((const char *)v);
+    char *r = v ? xstrdup((const char *)v) : NULL;
+    if (!r && (v || xmlHasNsProp(n, (const xmlChar *)name, NULL)))
+        lost_text(im, n, name);
     xmlFree(v);
     return r;
 }
 
-static char *text_of(const xmlNode *n)
+/* Text content, malloc'd; NULL only when out of memory (reported). */
+static char *text_of(imp *im, const xmlNode *n)
 {
     xmlChar *v = xmlNodeGetContent(n);
-    if (!v)
-        return NULL;
-    char *r = xstrdup((const char *)v);
+    char *r = v ? xstrdup((const char *)v) : NULL;
+    if (!r)
+        lost_text(im, n, NULL);
     xmlFree(v);
     return r;
 }
@@ -395,7 +406,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
             pname);
         return 0;
     }
-    char *t = malloc(len + 1);
+    char *t = hl_malloc(len + 1);
     if (!t) {
         note(im, HL_ERR_NOMEM);
         return 0;
@@ -410,7 +421,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
     }
     /* Rebuild token by token. Each number grows to at most 24 characters. */
     size_t cap = 32 * len + 64, k = 0;
-    char *o = malloc(cap);
+    char *o = hl_malloc(cap);
     if (!o) {
         free(t);
         note(im, HL_ERR_NOMEM);
@@ -511,7 +522,25 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
 
 typedef struct parse_flags {
     int entity;
+    int nomem; /* libxml2 reported XML_ERR_NO_MEMORY (later errors may hide it) */
 } parse_flags;
+
+/* libxml2 2.12 made the structured error argument const. */
+#if LIBXML_VERSION >= 21200
+typedef const xmlError hmf_xml_error;
+#else
+typedef xmlError hmf_xml_error;
+#endif
+
+/* Structured errors: only out of memory is kept; the message reported is the context's
+ * last error (XML_PARSE_NOERROR keeps libxml2 from printing). */
+static void on_xml_error(void *ctx, hmf_xml_error *e)
+{
+    xmlParserCtxtPtr c = ctx;
+    parse_flags *pf = c ? c->_private : NULL;
+    if (pf && e && e->code == XML_ERR_NO_MEMORY)
+        pf->nomem = 1;
+}
 
 static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
                            const xmlChar *system_id, xmlChar *content)
@@ -557,7 +586,7 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
         return NULL;
     }
     size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = malloc(cap);
+    char *buf = hl_malloc(cap);
     if (!buf) {
         close(fd);
         note(im, HL_ERR_NOMEM);
@@ -602,12 +631,15 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     ctxt->_private = &pf;
     ctxt->sax->entityDecl = on_entity_decl;
     ctxt->sax->reference = on_reference;
+    ctxt->sax->serror = on_xml_error;
     /* NONET: never fetch anything; no NOENT, DTDLOAD or XINCLUDE. The parser's own error
      * output is silenced and its last error taken from the context. */
     const int options =
         XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_BIG_LINES;
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, options);
     int wf = ctxt->wellFormed;
+    int nomem = pf.nomem || ctxt->errNo == XML_ERR_NO_MEMORY ||
+                ctxt->lastError.code == XML_ERR_NO_MEMORY;
     char msg[300] = "";
     int eline = 1;
     if (ctxt->lastError.message) {
@@ -628,8 +660,13 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
         return NULL;
     }
     if (!doc || !wf) {
-        err(im, HL_ERR_PARSE, path, eline, NULL, NULL, "malformed XML: %s",
-            msg[0] ? msg : "not well-formed");
+        /* libxml2 reports a failed allocation as XML_ERR_NO_MEMORY, or (setting up its
+         * input) to no context at all: no document and no message */
+        if (nomem || (!doc && !msg[0]))
+            err(im, HL_ERR_NOMEM, path, eline, NULL, NULL, "out of memory parsing the XML");
+        else
+            err(im, HL_ERR_PARSE, path, eline, NULL, NULL, "malformed XML: %s",
+                msg[0] ? msg : "not well-formed");
         if (doc)
             xmlFreeDoc(doc);
         return NULL;
@@ -679,8 +716,8 @@ static void read_comp_param(sysctx *sc, const xmlNode *pe, hl_def_comp *c,
                             const hl_hmf_type *map, const hl_type *t, const char *cname)
 {
     imp *im = sc->im;
-    char *name = attr(pe, "name");
-    char *value = attr(pe, "value");
+    char *name = attr(im, pe, "name");
+    char *value = attr(im, pe, "value");
     if (!name || !value) {
         err(im, HL_ERR_PARSE, sc->file, line_of(pe), cname, NULL,
             "<parameter> needs a name and a value");
@@ -783,11 +820,29 @@ static void record_comp(imp *im, const char *full, const hl_hmf_type *map, const
     in->ncomps++;
 }
 
+/* Hopsan's GUI position of a component or subsystem (<hopsangui><pose x= y=>: the
+ * centre of its symbol in scene pixels, y down) becomes the item's layout hint for
+ * `hoplite render`. A pose that is missing or not two finite numbers is left out. */
+static void read_pose(imp *im, const xmlNode *el, hl_def_comp *c)
+{
+    const xmlNode *gui = child(el, "hopsangui");
+    const xmlNode *pose = gui ? child(gui, "pose") : NULL;
+    if (!pose)
+        return;
+    char *xs = attr(im, pose, "x"), *ys = attr(im, pose, "y");
+    char *ex = NULL, *ey = NULL;
+    double x = xs ? strtod(xs, &ex) : NAN, y = ys ? strtod(ys, &ey) : NAN;
+    if (xs && ys && ex != xs && ey != ys && !*ex && !*ey && isfinite(x) && isfinite(y))
+        hl_def_set_xy(c, x, y);
+    free(xs);
+    free(ys);
+}
+
 static void read_component(sysctx *sc, const xmlNode *el)
 {
     imp *im = sc->im;
-    char *type = attr(el, "typename");
-    char *name = attr(el, "name");
+    char *type = attr(im, el, "typename");
+    char *name = attr(im, el, "name");
     char *mname = NULL, *full = NULL;
     if (!type || !name || !*name) {
         err(im, HL_ERR_PARSE, sc->file, line_of(el), NULL, NULL,
@@ -807,17 +862,26 @@ static void read_component(sysctx *sc, const xmlNode *el)
             "docs/import.md lists the types that import",
             type, name);
         /* Connections to it are not reported again. */
-        if (grow((void **)&sc->dropped, &sc->capdropped, sc->ndropped, sizeof *sc->dropped))
-            sc->dropped[sc->ndropped++] = xstrdup(mname);
+        char *dm = xstrdup(mname);
+        if (dm && grow((void **)&sc->dropped, &sc->capdropped, sc->ndropped, sizeof *sc->dropped))
+            sc->dropped[sc->ndropped++] = dm;
+        else
+            free(dm); /* an error is already reported; only its follow-up messages repeat */
         goto done;
     }
     if (!map->hoplite) {
-        if (grow((void **)&sc->dropped, &sc->capdropped, sc->ndropped, sizeof *sc->dropped) &&
+        /* both lists hold only complete entries: a failed copy is out of memory, never a
+         * NULL name that a later lookup would compare */
+        char *dm = xstrdup(mname), *df = xstrdup(full);
+        if (dm && df &&
+            grow((void **)&sc->dropped, &sc->capdropped, sc->ndropped, sizeof *sc->dropped) &&
             grow((void **)&im->info->dropped, &im->info->capdropped, im->info->ndropped,
                  sizeof *im->info->dropped)) {
-            sc->dropped[sc->ndropped++] = xstrdup(mname);
-            im->info->dropped[im->info->ndropped++] = xstrdup(full);
+            sc->dropped[sc->ndropped++] = dm;
+            im->info->dropped[im->info->ndropped++] = df;
         } else {
+            free(dm);
+            free(df);
             note(im, HL_ERR_NOMEM);
         }
         goto done;
@@ -835,6 +899,7 @@ static void read_component(sysctx *sc, const xmlNode *el)
     if (s != HL_OK || !c)
         goto done;
     record_comp(im, full, map, t);
+    read_pose(im, el, c);
     for (const char *const *fx = map->set; fx && *fx; fx++) {
         const char *eq = strchr(*fx, '=');
         char pn[64];
@@ -867,7 +932,7 @@ static void read_sys_params(sysctx *sc, const xmlNode *sysel)
     for (const xmlNode *p = ps ? ps->children : NULL; p; p = p->next) {
         if (!is_el(p, "parameter"))
             continue;
-        char *name = attr(p, "name"), *value = attr(p, "value");
+        char *name = attr(im, p, "name"), *value = attr(im, p, "value");
         if (!name || !value || !*name) {
             err(im, HL_ERR_PARSE, sc->file, line_of(p), NULL, NULL,
                 "system <parameter> needs a name and a value");
@@ -897,9 +962,9 @@ static void add_sub_record(imp *im, const char *full)
 static void read_subsystem(sysctx *sc, const xmlNode *el)
 {
     imp *im = sc->im;
-    char *name = attr(el, "name");
-    char *ext = attr(el, "external_path");
-    char *type = attr(el, "typename");
+    char *name = attr(im, el, "name");
+    char *ext = attr(im, el, "external_path");
+    char *type = attr(im, el, "typename");
     char *mname = NULL, *full = NULL, *path = NULL, *clean = NULL;
     xmlDocPtr doc = NULL;
     if (!name || !*name) {
@@ -953,12 +1018,13 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
     if (s != HL_OK || !item)
         goto done;
     add_sub_record(im, full);
+    read_pose(im, el, item);
     hl_def_system *sub = item->sub;
     if (ext)
         sub->source = xstrdup(path);
     const xmlNode *st = child(body, "simulationtime");
-    char *inherit = st ? attr(st, "inherit_timestep") : NULL;
-    char *ts = st ? attr(st, "timestep") : NULL;
+    char *inherit = st ? attr(im, st, "inherit_timestep") : NULL;
+    char *ts = st ? attr(im, st, "timestep") : NULL;
     if (inherit && strcmp(inherit, "false") == 0 && ts) {
         char *end = NULL;
         double v = strtod_l(ts, &end, im->c_locale);
@@ -992,7 +1058,7 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         for (const xmlNode *p = ps ? ps->children : NULL; p; p = p->next) {
             if (!is_el(p, "parameter"))
                 continue;
-            char *pn = attr(p, "name"), *pv = attr(p, "value");
+            char *pn = attr(im, p, "name"), *pv = attr(im, p, "value");
             if (pn && pv) {
                 char *v = NULL;
                 if (convert_value(sc, p, full, pn, pv, 1.0, &v))
@@ -1022,7 +1088,7 @@ done:
 static void read_systemport(sysctx *sc, const xmlNode *el)
 {
     imp *im = sc->im;
-    char *name = attr(el, "name");
+    char *name = attr(im, el, "name");
     if (!name || !*name) {
         err(im, HL_ERR_PARSE, sc->file, line_of(el), NULL, NULL, "<systemport> needs a name");
     } else {
@@ -1061,7 +1127,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
     for (size_t i = 0; i < sc->sys->nports; i++)
         if (strcmp(sc->sys->ports[i].name, mc) == 0) {
             *out = xstrdup(mc);
-            r = *out ? 1 : -1;
+            r = 1;
             goto done;
         }
     if (is_dropped(sc, mc)) {
@@ -1079,7 +1145,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
         for (size_t i = 0; i < item->sub->nports; i++)
             if (strcmp(item->sub->ports[i].name, mp) == 0) {
                 *out = xasprintf("%s.%s", mc, mp);
-                r = *out ? 1 : -1;
+                r = 1;
                 goto done;
             }
         err(im, HL_ERR_CONNECT, sc->file, line_of(el), NULL, NULL,
@@ -1118,8 +1184,12 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
         goto done;
     }
     *out = xasprintf("%s.%s", mc, hp);
-    r = *out ? 1 : -1;
+    r = 1;
 done:
+    if (r > 0 && !*out) {
+        note(im, HL_ERR_NOMEM); /* a lost name must fail the import, not drop the wire */
+        r = -1;
+    }
     free(mc);
     free(mp);
     return r;
@@ -1132,8 +1202,8 @@ static void read_connections(sysctx *sc, const xmlNode *sysel)
     for (const xmlNode *c = cs ? cs->children : NULL; c; c = c->next) {
         if (!is_el(c, "connect"))
             continue;
-        char *a = attr(c, "startcomponent"), *ap = attr(c, "startport");
-        char *b = attr(c, "endcomponent"), *bp = attr(c, "endport");
+        char *a = attr(im, c, "startcomponent"), *ap = attr(im, c, "startport");
+        char *b = attr(im, c, "endcomponent"), *bp = attr(im, c, "endport");
         if (!a || !ap || !b || !bp) {
             err(im, HL_ERR_PARSE, sc->file, line_of(c), NULL, NULL,
                 "<connect> needs startcomponent, startport, endcomponent and endport");
@@ -1160,9 +1230,9 @@ static void read_aliases(sysctx *sc, const xmlNode *sysel)
     for (const xmlNode *a = as ? as->children : NULL; a; a = a->next) {
         if (!is_el(a, "alias"))
             continue;
-        char *type = attr(a, "type"), *name = attr(a, "name");
+        char *type = attr(im, a, "type"), *name = attr(im, a, "name");
         const xmlNode *fn = child(a, "fullname");
-        char *target = fn ? text_of(fn) : NULL;
+        char *target = fn ? text_of(im, fn) : NULL;
         if (!name || !target) {
             err(im, HL_ERR_PARSE, sc->file, line_of(a), NULL, NULL,
                 "<alias> needs a name and a <fullname>");
@@ -1213,7 +1283,7 @@ static int num_attr(imp *im, const char *file, const xmlNode *el, const char *na
 {
     if (has)
         *has = 0;
-    char *v = el ? attr(el, name) : NULL;
+    char *v = el ? attr(im, el, name) : NULL;
     if (!v)
         return 1;
     char *end = NULL;
@@ -1280,7 +1350,7 @@ hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_m
     im.reg = reg;
     im.d = d;
     im.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
-    im.info = calloc(1, sizeof *im.info);
+    im.info = hl_calloc(1, sizeof *im.info);
     if (!im.c_locale || !im.info) {
         if (im.c_locale)
             freelocale(im.c_locale);
@@ -1293,7 +1363,7 @@ hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_m
     if (doc && !sysel)
         err(&im, HL_ERR_PARSE, path, 1, NULL, NULL, "the Hopsan model has no <system>");
     if (sysel && clean) {
-        char *sname = attr(sysel, "name");
+        char *sname = attr(&im, sysel, "name");
         /* The model keeps the top-level system's name as Hopsan wrote it. */
         im.m = hl_model_create(reg, sname && *sname ? sname : "model", d);
         free(sname);
@@ -1366,8 +1436,8 @@ static hl_status resolve_local(const hl_hmf_info *info, const char *prefix, cons
     if (!h2 || strchr(h2 + 1, '#'))
         return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w,
                              "'%s': expected Comp#Port#Variable", whole);
-    char *comp = strndup(rest, (size_t)(h1 - rest));
-    char *port = strndup(h1 + 1, (size_t)(h2 - h1 - 1));
+    char *comp = hl_strndup(rest, (size_t)(h1 - rest));
+    char *port = hl_strndup(h1 + 1, (size_t)(h2 - h1 - 1));
     const char *var = h2 + 1;
     char *mc = comp ? hl_hmf_mangle(comp) : NULL;
     char *full = mc ? xasprintf("%s%s", prefix, mc) : NULL;
@@ -1452,7 +1522,7 @@ hl_status hl_hmf_resolve(const hl_hmf_info *info, const char *hopsan_name, char 
     int first = 1;
     hl_status s = HL_OK;
     for (const char *dollar; (dollar = strchr(p, '$')) != NULL; p = dollar + 1, first = 0) {
-        char *field = strndup(p, (size_t)(dollar - p));
+        char *field = hl_strndup(p, (size_t)(dollar - p));
         char *mf = field ? hl_hmf_mangle(field) : NULL;
         char *cand = mf ? xasprintf("%s%s", prefix, mf) : NULL;
         free(field);

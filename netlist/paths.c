@@ -6,6 +6,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include <hoplite/alloc.h>
+
 #ifndef PATH_MAX
 #define PATH_MAX 4096
 #endif
@@ -32,8 +34,8 @@ static void split_free(split_path *s)
 static int split_clean(const char *p, split_path *out)
 {
     size_t len = strlen(p);
-    out->buf = malloc(len + 1);
-    out->comp = malloc((len / 2 + 2) * sizeof *out->comp);
+    out->buf = hl_malloc(len + 1);
+    out->comp = hl_malloc((len / 2 + 2) * sizeof *out->comp);
     out->n = 0;
     out->absolute = p[0] == '/';
     if (!out->buf || !out->comp) {
@@ -64,7 +66,7 @@ static char *join_parts(int absolute, const char *const *comp, size_t n)
     size_t len = 2;
     for (size_t i = 0; i < n; i++)
         len += strlen(comp[i]) + 1;
-    char *r = malloc(len);
+    char *r = hl_malloc(len);
     if (!r)
         return NULL;
     char *w = r;
@@ -116,7 +118,7 @@ char *nl_path_resolve(const char *from_file, const char *rel)
     if (!dir)
         return NULL;
     size_t a = strlen(dir), b = strlen(rel);
-    char *joined = malloc(a + b + 2);
+    char *joined = hl_malloc(a + b + 2);
     if (!joined) {
         free(dir);
         return NULL;
@@ -139,7 +141,7 @@ static char *absolute_of(const char *p)
     if (!getcwd(cwd, sizeof cwd))
         return NULL;
     size_t a = strlen(cwd), b = strlen(p);
-    char *joined = malloc(a + b + 2);
+    char *joined = hl_malloc(a + b + 2);
     if (!joined)
         return NULL;
     memcpy(joined, cwd, a);
@@ -186,7 +188,7 @@ char *nl_path_relative(const char *target, const char *base_dir)
         r = join_parts(1, (const char *const *)t.comp, t.n);
     } else {
         size_t up = b.n - common, rest = t.n - common;
-        const char **parts = malloc((up + rest + 1) * sizeof *parts);
+        const char **parts = hl_malloc((up + rest + 1) * sizeof *parts);
         r = NULL;
         if (parts) {
             for (size_t i = 0; i < up; i++)
@@ -208,7 +210,7 @@ char *nl_path_stem(const char *p)
     base = base ? base + 1 : p;
     const char *dot = strrchr(base, '.');
     size_t n = (dot && dot != base) ? (size_t)(dot - base) : strlen(base);
-    char *r = malloc(n + 1);
+    char *r = hl_malloc(n + 1);
     if (!r)
         return NULL;
     memcpy(r, base, n);

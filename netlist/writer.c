@@ -19,6 +19,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <hoplite/alloc.h>
+
 #include "netlist.h"
 #include "paths.h"
 
@@ -47,7 +49,7 @@ static void put(writer *w, const char *s, size_t n)
         size_t cap = w->cap ? w->cap : 4096;
         while (cap < w->len + n + 1)
             cap *= 2;
-        char *p = realloc(w->buf, cap);
+        char *p = hl_realloc(w->buf, cap);
         if (!p) {
             w->oom = 1;
             return;
@@ -190,7 +192,7 @@ static void num_attr(writer *w, const char *name, double v, const hl_loc *loc)
 static char *path_for_output(writer *w, const char *stored, const char *as_written)
 {
     if (as_written && (as_written[0] == '/' || !stored))
-        return strdup(as_written);
+        return hl_strdup(as_written);
     char *clean = nl_path_clean(stored);
     if (!clean)
         return NULL;
@@ -200,7 +202,7 @@ static char *path_for_output(writer *w, const char *stored, const char *as_writt
         free(again);
         if (same) {
             free(clean);
-            return strdup(as_written);
+            return hl_strdup(as_written);
         }
     }
     if (!w->out_dir)
@@ -451,7 +453,7 @@ hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d)
         return s;
     }
     size_t tlen = strlen(path) + 32;
-    char *tmp = malloc(tlen);
+    char *tmp = hl_malloc(tlen);
     if (!tmp) {
         free(w.buf);
         free(w.out_dir);

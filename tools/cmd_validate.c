@@ -12,11 +12,14 @@
  */
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <locale.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cjson/cJSON.h>
 #include <libxml/parser.h>
@@ -396,10 +399,27 @@ done:
 /* Read one reference file: rows of comma-separated numbers (", " also), no header. */
 static hl_status read_ref(vctx *c, ref_data *r)
 {
-    FILE *f = fopen(r->path, "r");
-    if (!f)
+    /* A regular file only: a device (/dev/zero) would be read forever, a FIFO waited on. */
+    int fd = open(r->path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    struct stat st;
+    if (fd >= 0 && (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode))) {
+        close(fd);
         return hl_diag_error(c->d, HL_ERR_IO, hl_where_file(r->path, 0),
-                             "cannot open the reference data: %s", strerror(errno));
+                             "cannot read the reference data: not a regular file");
+    }
+    if (fd >= 0 && (unsigned long long)st.st_size > (unsigned long long)MAX_REF_BYTES) {
+        close(fd);
+        return hl_diag_error(c->d, HL_ERR_LIMIT, hl_where_file(r->path, 0),
+                             "reference data larger than %zu bytes", MAX_REF_BYTES);
+    }
+    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (!f) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        return hl_diag_error(c->d, HL_ERR_IO, hl_where_file(r->path, 0),
+                             "cannot open the reference data: %s", strerror(e));
+    }
     size_t cap = 0;
     char *line = NULL;
     size_t lcap = 0, total = 0;

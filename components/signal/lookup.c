@@ -28,6 +28,7 @@
 #include <string.h>
 
 #include <hoplite/component.h>
+#include <hoplite/alloc.h>
 
 #include "signal_csv.h"
 #include "signal_types.h"
@@ -130,10 +131,10 @@ static hl_status parse_points(hl_comp *c, char *text, sig_csv_xy *t)
         }
         if (t->n == cap) {
             cap = cap ? 2 * cap : 16;
-            double *nxy = realloc(t->xy, 2 * cap * sizeof *nxy);
+            double *nxy = hl_realloc(t->xy, 2 * cap * sizeof *nxy);
             if (nxy)
                 t->xy = nxy;
-            int *nl = nxy ? realloc(t->line, cap * sizeof *nl) : NULL;
+            int *nl = nxy ? hl_realloc(t->line, cap * sizeof *nl) : NULL;
             if (nl)
                 t->line = nl;
             if (!nxy || !nl) {
@@ -175,7 +176,7 @@ static hl_status sort_rows(hl_comp *c, sig_csv_xy *t, const char *param, const c
         sorted = t->xy[2 * k] > t->xy[2 * (k - 1)];
     if (sorted)
         return HL_OK;
-    point *pt = malloc(t->n * sizeof *pt);
+    point *pt = hl_malloc(t->n * sizeof *pt);
     if (!pt)
         return hl_comp_fail(c, HL_ERR_NOMEM, param, "out of memory");
     for (size_t k = 0; k < t->n; k++)
@@ -222,7 +223,7 @@ static hl_status lookup_init(hl_comp *c)
     if (text[0] != '\0') {
         if (file[0] != '\0')
             hl_comp_warn(c, "filename", "both text and filename are set; text is used");
-        char *buf = malloc(strlen(text) + 1);
+        char *buf = hl_malloc(strlen(text) + 1);
         if (!buf)
             return hl_comp_fail(c, HL_ERR_NOMEM, "text", "out of memory");
         strcpy(buf, text);

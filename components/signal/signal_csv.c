@@ -4,10 +4,15 @@
 #include "signal_csv.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <hoplite/alloc.h>
 
 /* A parsed line: its cells, pointing into the (modified) buffer. */
 typedef struct {
@@ -19,7 +24,7 @@ static int cells_push(cells *cs, char *p)
 {
     if (cs->n == cs->cap) {
         size_t cap = cs->cap ? 2 * cs->cap : 16;
-        char **nc = realloc(cs->cell, cap * sizeof *nc);
+        char **nc = hl_realloc(cs->cell, cap * sizeof *nc);
         if (!nc)
             return 0;
         cs->cell = nc;
@@ -94,18 +99,42 @@ static int none_numbers(const cells *cs)
 
 char *sig_csv_read_file(const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below. */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (fd < 0)
         return NULL;
+    struct stat st;
+    int e = 0;
+    if (fstat(fd, &st) != 0)
+        e = errno;
+    else if (!S_ISREG(st.st_mode))
+        e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+    else if ((unsigned long long)st.st_size > SIG_CSV_MAX_BYTES)
+        e = EFBIG;
+    if (e) {
+        close(fd);
+        errno = e;
+        return NULL;
+    }
+    FILE *f = fdopen(fd, "rb");
+    if (!f) {
+        e = errno;
+        close(fd);
+        errno = e;
+        return NULL;
+    }
     size_t cap = 65536, n = 0;
-    char *buf = malloc(cap);
+    char *buf = hl_malloc(cap);
+    if (!buf)
+        errno = ENOMEM;
     while (buf) {
         if (n + 1 >= cap) {
-            char *nb = realloc(buf, 2 * cap);
+            /* a file that grows past the limit while being read */
+            char *nb = cap > SIG_CSV_MAX_BYTES ? NULL : hl_realloc(buf, 2 * cap);
             if (!nb) {
                 free(buf);
                 buf = NULL;
-                errno = ENOMEM;
+                errno = cap > SIG_CSV_MAX_BYTES ? EFBIG : ENOMEM;
                 break;
             }
             buf = nb;
@@ -115,7 +144,7 @@ char *sig_csv_read_file(const char *path)
         n += got;
         if (got == 0) {
             if (ferror(f)) {
-                int e = errno ? errno : EIO;
+                e = errno ? errno : EIO;
                 free(buf);
                 buf = NULL;
                 errno = e;
@@ -134,7 +163,7 @@ char *sig_csv_resolve_path(const char *file, const char *source)
     const char *slash = source ? strrchr(source, '/') : NULL;
     size_t dirlen = (file[0] == '/' || !slash) ? 0 : (size_t)(slash - source) + 1;
     size_t flen = strlen(file);
-    char *p = malloc(dirlen + flen + 1);
+    char *p = hl_malloc(dirlen + flen + 1);
     if (!p)
         return NULL;
     memcpy(p, source ? source : "", dirlen);
@@ -271,7 +300,7 @@ hl_status sig_csv_parse(hl_comp *c, char *buf, const sig_csv_opts *o, const sig_
             if (!all_numbers(&cs)) {
                 has_header = 1;
                 nnames = cs.n;
-                names = malloc(nnames * sizeof *names);
+                names = hl_malloc(nnames * sizeof *names);
                 if (!names) {
                     st = hl_comp_fail(c, HL_ERR_NOMEM, fp, "out of memory");
                     break;
@@ -325,10 +354,10 @@ hl_status sig_csv_parse(hl_comp *c, char *buf, const sig_csv_opts *o, const sig_
         }
         if (nrows == caprows) {
             size_t cap = caprows ? 2 * caprows : 256;
-            double *nxy = realloc(xy, 2 * cap * sizeof *nxy);
+            double *nxy = hl_realloc(xy, 2 * cap * sizeof *nxy);
             if (nxy)
                 xy = nxy;
-            int *nli = nxy ? realloc(lines, cap * sizeof *nli) : NULL;
+            int *nli = nxy ? hl_realloc(lines, cap * sizeof *nli) : NULL;
             if (nli)
                 lines = nli;
             if (!nxy || !nli) {
@@ -352,8 +381,8 @@ hl_status sig_csv_parse(hl_comp *c, char *buf, const sig_csv_opts *o, const sig_
         return st;
     }
     /* Keep only what is used; shrinking cannot fail in a way that matters. */
-    double *sxy = realloc(xy, 2 * nrows * sizeof *sxy);
-    int *sli = realloc(lines, nrows * sizeof *sli);
+    double *sxy = hl_realloc(xy, 2 * nrows * sizeof *sxy);
+    int *sli = hl_realloc(lines, nrows * sizeof *sli);
     out->xy = sxy ? sxy : xy;
     out->line = sli ? sli : lines;
     out->n = nrows;

@@ -46,7 +46,10 @@ typedef struct sig_csv_opts {
     const char *x_name;
 } sig_csv_opts;
 
-/* Read a whole file into a NUL-terminated malloc'd buffer. NULL with errno set. */
+/* Read a whole regular file, at most SIG_CSV_MAX_BYTES, into a NUL-terminated malloc'd
+ * buffer. NULL with errno set: EISDIR for a folder, EINVAL for anything else that is not a
+ * regular file (a device, a FIFO: never waited on), EFBIG for a file over the limit. */
+#define SIG_CSV_MAX_BYTES ((size_t)256 << 20)
 char *sig_csv_read_file(const char *path);
 
 /* The path to open: `file` as given when absolute or when there is no source file, else

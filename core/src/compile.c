@@ -1192,12 +1192,23 @@ static hl_status sort_s(compile_ctx *cc, edge_ctx *ec, hl_sys *s)
         return HL_ERR_NOMEM;
     }
     hl_comp *tmp[MAX_DEPS];
+    int lost = 0;
     for (size_t i = 0; i < n; i++) {
         in[i]->priv->sort_mark = 0;
         ndep[i] = item_deps(m, ec, in[i], s, tmp, MAX_DEPS);
         dep[i] = hl_calloc((size_t)(ndep[i] ? ndep[i] : 1), sizeof **dep);
         if (dep[i])
             memcpy(dep[i], tmp, (size_t)ndep[i] * sizeof *tmp);
+        else
+            lost = 1;
+    }
+    if (lost) {
+        for (size_t i = 0; i < n; i++)
+            free(dep[i]);
+        free(dep);
+        free(ndep);
+        free(out);
+        return HL_ERR_NOMEM;
     }
     size_t placed = 0;
     /* blocks without feedthrough (unit delays) first: they read last step's inputs */

@@ -24,10 +24,11 @@ static int grow_pow2(void *arrp, size_t n, size_t es)
     return 1;
 }
 
-void hl_loc_set(hl_loc *l, hl_where w)
+int hl_loc_set(hl_loc *l, hl_where w)
 {
     l->file = w.file ? hl_strdup(w.file) : NULL;
     l->line = w.line;
+    return !w.file || l->file;
 }
 
 static hl_where loc_where(const hl_loc *l)
@@ -198,12 +199,18 @@ hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, cons
     memset(p, 0, sizeof *p);
     p->name = hl_strdup(name);
     p->value = hl_strdup(value ? value : "");
-    hl_loc_set(&p->loc, loc);
+    int loc_ok = hl_loc_set(&p->loc, loc);
+    if (!p->name || !p->value || !loc_ok) {
+        param_free(p); /* never counted: the list holds only whole entries */
+        return HL_ERR_NOMEM;
+    }
     s->nparams++;
-    return p->name && p->value ? HL_OK : HL_ERR_NOMEM;
+    return HL_OK;
 }
 
-static hl_status add_item(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
+/* A new item named `name` for s (name checked, room made in s->comps), not yet listed:
+ * see list_item. *out is the item (NULL when it could not be allocated). */
+static hl_status new_item(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
                           hl_def_comp **out)
 {
     if (!valid_name(name))
@@ -225,15 +232,28 @@ static hl_status add_item(hl_model *m, hl_def_system *s, const char *name, hl_wh
     hl_def_comp *c = hl_calloc(1, sizeof *c);
     if (!c)
         return HL_ERR_NOMEM;
-    if (hl_map_put(&m->defnames, key, s->ncomps) < 0) {
+    c->name = hl_strdup(name);
+    int loc_ok = hl_loc_set(&c->loc, loc);
+    *out = c;
+    return c->name && loc_ok ? HL_OK : HL_ERR_NOMEM;
+}
+
+/* List an item made by new_item (and completed by the caller) in s; on failure the item
+ * is freed. Items enter the tree whole, so that a failed allocation never leaves a
+ * component without a type or a subsystem without its system. */
+static hl_status list_item(hl_model *m, hl_def_system *s, hl_def_comp *c, hl_status st)
+{
+    char key[512];
+    snprintf(key, sizeof key, "%p/%s", (void *)s, c->name ? c->name : "");
+    if (st == HL_OK && hl_map_put(&m->defnames, key, s->ncomps) < 0)
+        st = HL_ERR_NOMEM;
+    if (st != HL_OK) {
+        comp_free(c);
         free(c);
-        return HL_ERR_NOMEM;
+        return st;
     }
     s->comps[s->ncomps++] = c;
-    c->name = hl_strdup(name);
-    hl_loc_set(&c->loc, loc);
-    *out = c;
-    return c->name ? HL_OK : HL_ERR_NOMEM;
+    return HL_OK;
 }
 
 hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
@@ -255,14 +275,17 @@ hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
                              type ? type : "", sug ? "; did you mean '" : "", sug ? sug : "",
                              sug ? "'?" : "");
     }
-    hl_def_comp *c;
-    st = add_item(m, s, name, loc, &c);
-    if (st != HL_OK)
+    hl_def_comp *c = NULL;
+    st = new_item(m, s, name, loc, &c);
+    if (!c)
         return st;
     c->type = hl_strdup(type);
-    if (out)
+    if (st == HL_OK && !c->type)
+        st = HL_ERR_NOMEM;
+    st = list_item(m, s, c, st);
+    if (out && st == HL_OK)
         *out = c;
-    return c->type ? HL_OK : HL_ERR_NOMEM;
+    return st;
 }
 
 hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *name,
@@ -273,19 +296,24 @@ hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *n
         return st;
     if (out)
         *out = NULL;
-    hl_def_comp *c;
-    st = add_item(m, parent, name, loc, &c);
-    if (st != HL_OK)
+    hl_def_comp *c = NULL;
+    st = new_item(m, parent, name, loc, &c);
+    if (!c)
         return st;
     c->sub = hl_calloc(1, sizeof *c->sub);
-    if (!c->sub)
-        return HL_ERR_NOMEM;
-    c->sub->name = hl_strdup(name);
-    c->sub->file_ref = file_ref ? hl_strdup(file_ref) : NULL;
-    hl_loc_set(&c->sub->loc, loc);
-    if (out)
+    if (c->sub) {
+        c->sub->name = hl_strdup(name);
+        c->sub->file_ref = file_ref ? hl_strdup(file_ref) : NULL;
+        int loc_ok = hl_loc_set(&c->sub->loc, loc);
+        if (!c->sub->name || !loc_ok || (file_ref && !c->sub->file_ref))
+            st = HL_ERR_NOMEM;
+    } else {
+        st = HL_ERR_NOMEM;
+    }
+    st = list_item(m, parent, c, st);
+    if (out && st == HL_OK)
         *out = c;
-    return HL_OK;
+    return st;
 }
 
 hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const char *value,
@@ -326,18 +354,23 @@ hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const 
             free(c->params[i].value);
             c->params[i].value = v;
             free(c->params[i].loc.file);
-            hl_loc_set(&c->params[i].loc, loc);
-            return HL_OK;
+            /* a lost file name leaves the entry whole, only without its file */
+            return hl_loc_set(&c->params[i].loc, loc) ? HL_OK : HL_ERR_NOMEM;
         }
     }
     if (!grow_pow2(&c->params, c->nparams, sizeof *c->params))
         return HL_ERR_NOMEM;
-    hl_def_param *p = &c->params[c->nparams++];
+    hl_def_param *p = &c->params[c->nparams];
     memset(p, 0, sizeof *p);
     p->name = hl_strdup(name);
     p->value = hl_strdup(value ? value : "");
-    hl_loc_set(&p->loc, loc);
-    return p->name && p->value ? HL_OK : HL_ERR_NOMEM;
+    int loc_ok = hl_loc_set(&p->loc, loc);
+    if (!p->name || !p->value || !loc_ok) {
+        param_free(p);
+        return HL_ERR_NOMEM;
+    }
+    c->nparams++;
+    return HL_OK;
 }
 
 hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
@@ -380,13 +413,21 @@ hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const 
     }
     if (!grow_pow2(&c->starts, c->nstarts, sizeof *c->starts))
         return HL_ERR_NOMEM;
-    hl_def_start *s = &c->starts[c->nstarts++];
+    hl_def_start *s = &c->starts[c->nstarts];
     memset(s, 0, sizeof *s);
     s->port = hl_strdup(port);
     s->var = hl_strdup(var);
     s->value = hl_strdup(value ? value : "");
-    hl_loc_set(&s->loc, loc);
-    return s->port && s->var && s->value ? HL_OK : HL_ERR_NOMEM;
+    int loc_ok = hl_loc_set(&s->loc, loc);
+    if (!s->port || !s->var || !s->value || !loc_ok) {
+        free(s->port);
+        free(s->var);
+        free(s->value);
+        free(s->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    c->nstarts++;
+    return HL_OK;
 }
 
 void hl_def_set_xy(hl_def_comp *c, double x, double y)
@@ -412,13 +453,19 @@ hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_wh
             return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc, "duplicate port '%s'", name);
     if (!grow_pow2(&s->ports, s->nports, sizeof *s->ports))
         return HL_ERR_NOMEM;
-    hl_def_port *p = &s->ports[s->nports++];
+    hl_def_port *p = &s->ports[s->nports];
     memset(p, 0, sizeof *p);
     p->name = hl_strdup(name);
-    hl_loc_set(&p->loc, loc);
+    int loc_ok = hl_loc_set(&p->loc, loc);
+    if (!p->name || !loc_ok) {
+        free(p->name);
+        free(p->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    s->nports++;
     if (out)
         *out = p;
-    return p->name ? HL_OK : HL_ERR_NOMEM;
+    return HL_OK;
 }
 
 hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, const char *to,
@@ -431,12 +478,19 @@ hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, co
         return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "a connection needs 'from' and 'to'");
     if (!grow_pow2(&s->connects, s->nconnects, sizeof *s->connects))
         return HL_ERR_NOMEM;
-    hl_def_connect *c = &s->connects[s->nconnects++];
+    hl_def_connect *c = &s->connects[s->nconnects];
     memset(c, 0, sizeof *c);
     c->from = hl_strdup(from);
     c->to = hl_strdup(to);
-    hl_loc_set(&c->loc, loc);
-    return c->from && c->to ? HL_OK : HL_ERR_NOMEM;
+    int loc_ok = hl_loc_set(&c->loc, loc);
+    if (!c->from || !c->to || !loc_ok) {
+        free(c->from);
+        free(c->to);
+        free(c->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    s->nconnects++;
+    return HL_OK;
 }
 
 hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc)
@@ -448,10 +502,16 @@ hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc)
         return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "empty log variable name");
     if (!hl_grow(&m->logs, &m->caplogs, m->nlogs, sizeof *m->logs))
         return HL_ERR_NOMEM;
-    hl_def_log *l = &m->logs[m->nlogs++];
+    hl_def_log *l = &m->logs[m->nlogs];
     l->var = hl_strdup(var);
-    hl_loc_set(&l->loc, loc);
-    return l->var ? HL_OK : HL_ERR_NOMEM;
+    int loc_ok = hl_loc_set(&l->loc, loc);
+    if (!l->var || !loc_ok) {
+        free(l->var);
+        free(l->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    m->nlogs++;
+    return HL_OK;
 }
 
 hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc)
@@ -460,10 +520,16 @@ hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc)
         return hl_diag_error(m->diag, HL_ERR_PARSE, loc, "empty plug-in path");
     if (!hl_grow(&m->plugins, &m->capplugins, m->nplugins, sizeof *m->plugins))
         return HL_ERR_NOMEM;
-    hl_def_plugin *p = &m->plugins[m->nplugins++];
+    hl_def_plugin *p = &m->plugins[m->nplugins];
     p->path = hl_strdup(path);
-    hl_loc_set(&p->loc, loc);
-    return p->path ? HL_OK : HL_ERR_NOMEM;
+    int loc_ok = hl_loc_set(&p->loc, loc);
+    if (!p->path || !loc_ok) {
+        free(p->path);
+        free(p->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    m->nplugins++;
+    return HL_OK;
 }
 
 size_t hl_model_nlogdefs(const hl_model *m) { return m->nlogs; }

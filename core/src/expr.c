@@ -414,7 +414,11 @@ hl_status hl_expr_eval(const hl_units *u, const char *text, hl_expr_lookup looku
     }
     if (!parse_expr(&ps, &r)) {
         hl_dim_free(r.dim);
-        return ps.err != HL_OK ? ps.err : HL_ERR_EXPR;
+        /* Every syntax, unit and lookup failure records its error; a parse that failed
+         * without one lost an allocation (a dimension could not be made). */
+        if (ps.err == HL_OK)
+            fail(&ps, HL_ERR_NOMEM, "out of memory evaluating the expression");
+        return ps.err;
     }
     skip(&ps);
     if (*ps.p != '\0') {

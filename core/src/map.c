@@ -2,6 +2,7 @@
  * time. Keys are copied. Not used while stepping. */
 #include <stdlib.h>
 #include <string.h>
+#include <hoplite/alloc.h>
 
 #include "map.h"
 
@@ -26,8 +27,8 @@ void hl_map_free(hl_map *m)
 
 static int rehash(hl_map *m, size_t cap)
 {
-    char **keys = calloc(cap, sizeof *keys);
-    size_t *vals = calloc(cap, sizeof *vals);
+    char **keys = hl_calloc(cap, sizeof *keys);
+    size_t *vals = hl_calloc(cap, sizeof *vals);
     if (!keys || !vals) {
         free(keys);
         free(vals);
@@ -79,7 +80,7 @@ int hl_map_put(hl_map *m, const char *key, size_t val)
         j = (j + 1) & (m->cap - 1);
     }
     size_t n = strlen(key);
-    char *k = malloc(n + 1);
+    char *k = hl_malloc(n + 1);
     if (!k)
         return -1;
     memcpy(k, key, n + 1);

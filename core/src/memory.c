@@ -1,5 +1,5 @@
-/* hoplite — allocation and string helpers. Every kernel allocation passes through here,
- * the one place a fault-injection hook goes (issue: robustness). */
+/* hoplite — allocation and string helpers (hoplite/alloc.h). Every kernel, reader and
+ * component allocation passes through here, the one place the fault-injection hook sits. */
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -7,19 +7,52 @@
 
 #include "internal.h"
 
+/* Fault injection state, per thread (hoplite/alloc.h): fail_at = 0 is off; else the
+ * allocation numbered fail_at (1-based, counted since hl_alloc_fail_at) fails, and with
+ * sticky every later one. Thread-local so that a test on one thread never disturbs
+ * another thread's allocations; no other code reads or writes it. */
+static _Thread_local long fault_fail_at;
+static _Thread_local int fault_sticky;
+static _Thread_local long fault_count;
+static _Thread_local long fault_failed;
+
+void hl_alloc_fail_at(long n, int sticky)
+{
+    fault_fail_at = n > 0 ? n : 0;
+    fault_sticky = sticky != 0;
+    fault_count = 0;
+    fault_failed = 0;
+}
+
+long hl_alloc_count(void) { return fault_count; }
+long hl_alloc_failed(void) { return fault_failed; }
+
+/* 1 when this allocation is to fail. */
+static int fault_now(void)
+{
+    if (fault_fail_at == 0)
+        return 0;
+    long k = ++fault_count;
+    if (k == fault_fail_at || (fault_sticky && k > fault_fail_at)) {
+        fault_failed++;
+        return 1;
+    }
+    return 0;
+}
+
 void *hl_malloc(size_t n)
 {
-    return malloc(n ? n : 1);
+    return fault_now() ? NULL : malloc(n ? n : 1);
 }
 
 void *hl_calloc(size_t n, size_t size)
 {
-    return calloc(n ? n : 1, size ? size : 1);
+    return fault_now() ? NULL : calloc(n ? n : 1, size ? size : 1);
 }
 
 void *hl_realloc(void *p, size_t n)
 {
-    return realloc(p, n ? n : 1);
+    return fault_now() ? NULL : realloc(p, n ? n : 1);
 }
 
 char *hl_strdup(const char *s)

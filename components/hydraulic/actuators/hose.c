@@ -30,6 +30,7 @@
 #include <stdlib.h>
 
 #include <hoplite/component.h>
+#include <hoplite/alloc.h>
 
 #include "actuators_types.h"
 
@@ -112,8 +113,8 @@ static hl_status hose_init(hl_comp *c)
     if (!(s->nt < 1e8))
         return hl_comp_fail(c, HL_ERR_INIT, "l", "the hose needs %g delay steps", s->nt);
     s->ntmax = (int)(s->nt + 1.0);
-    s->c1i = malloc((size_t)(s->ntmax + 1) * sizeof(double));
-    s->c2i = malloc((size_t)(s->ntmax + 1) * sizeof(double));
+    s->c1i = hl_malloc((size_t)(s->ntmax + 1) * sizeof(double));
+    s->c2i = hl_malloc((size_t)(s->ntmax + 1) * sizeof(double));
     if (!s->c1i || !s->c2i)
         return hl_comp_fail(c, HL_ERR_INIT, "l", "out of memory for %d delay steps", s->ntmax);
     s->tn = s->nt * dt;

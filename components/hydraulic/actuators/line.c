@@ -18,6 +18,7 @@
 #include <stdlib.h>
 
 #include <hoplite/component.h>
+#include <hoplite/alloc.h>
 
 #include "actuators_types.h"
 
@@ -58,7 +59,7 @@ static hl_status line_init(hl_comp *c)
     int n = (int)steps;
     if (n < 1)
         n = 1;
-    s->buf = malloc(2 * (size_t)n * sizeof(double));
+    s->buf = hl_malloc(2 * (size_t)n * sizeof(double));
     if (!s->buf)
         return hl_comp_fail(c, HL_ERR_INIT, "deltat", "out of memory for %d delay steps", n);
     s->n = n;

@@ -1,0 +1,29 @@
+# tests/robust: fault injection, kill-safe output, numerical faults and resource limits
+# (docs/robustness.md). Each test function is its own meson test, suite 'robust'.
+robust_args = [
+  '-DMODELS_DIR="@0@"'.format(meson.current_source_dir() / 'models'),
+  '-DEXAMPLES_DIR="@0@"'.format(meson.project_source_root() / 'examples'),
+  '-DIMPORT_DIR="@0@"'.format(meson.project_source_root() / 'tests/import/models'),
+]
+test_fault_exe = executable('test_fault', 'test_fault.c',
+  include_directories : testkit_inc, dependencies : [netlist_dep, components_dep, xml_dep],
+  c_args : robust_args)
+foreach t : ['fault_hook', 'fault_registry', 'fault_faults', 'fault_faults_sticky',
+             'fault_step_response', 'fault_hmf']
+  test(t, test_fault_exe, args : [t], suite : 'robust', timeout : 300)
+endforeach
+
+test_limits_exe = executable('test_limits', 'test_limits.c',
+  include_directories : testkit_inc, dependencies : [components_dep])
+foreach t : ['results_limit_default', 'results_limit_configured', 'table_not_regular']
+  test(t, test_limits_exe, args : [t], suite : 'robust')
+endforeach
+
+# Kill-safe output: 50 random SIGKILLs of `hoplite run` (and 20 of `hoplite import`), every
+# output absent, old or complete (kill_run.py).
+robust_py = find_program('python3')
+test('kill_run', robust_py,
+  args : [meson.current_source_dir() / 'kill_run.py', hoplite_exe.full_path(),
+          meson.current_source_dir() / 'models',
+          meson.project_source_root() / 'tests/import/models', '50'],
+  depends : hoplite_exe, suite : 'robust', timeout : 300)
