@@ -8,6 +8,11 @@ cc = meson.get_compiler('c')
 add_project_arguments(cc.get_supported_arguments([
   '-Wshadow', '-Wconversion', '-Wmissing-prototypes', '-Wstrict-prototypes',
   '-Wno-sign-conversion', '-D_GNU_SOURCE']), language : 'c')
+# Math functions need not set errno: nothing in hoplite reads errno after sqrt(), pow() and
+# the like (failures are found by the kernel's NaN/Inf check), and without the errno path
+# GCC emits sqrt() as one instruction instead of a call on every negative-argument check.
+# Results are bit-identical (IEEE 754 sqrt is correctly rounded either way).
+add_project_arguments(cc.get_supported_arguments(['-fno-math-errno']), language : 'c')
 
 m_dep = cc.find_library('m', required : true)
 thread_dep = dependency('threads')
@@ -20,9 +25,23 @@ if not udunits_dep.found()
   # library and header directly.
   udunits_dep = declare_dependency(dependencies : cc.find_library('udunits2', required : true))
 endif
+# SUNDIALS (libsundials-dev) ships CMake config files only: the kernel's continuous-state
+# service (core/src/ode.c) uses CVODE with the serial vector and dense linear solver.
+sundials_dep = dependency('SUNDIALS', method : 'cmake',
+  modules : ['SUNDIALS::cvode', 'SUNDIALS::nvecserial'])
+
+# Fuzz build (tests/fuzz/run.sh): every library gets libFuzzer's coverage instrumentation;
+# only the fuzz targets link libFuzzer itself (tests/fuzz/meson.build).
+if get_option('fuzz')
+  if cc.get_id() != 'clang'
+    error('-Dfuzz=true needs clang: CC=clang meson setup build-fuzz -Dfuzz=true ...')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
+endif
 
 subdir('core')
 subdir('components')
 subdir('netlist')
 subdir('tools')
+subdir('examples/plugins')
 subdir('tests')

@@ -14,9 +14,22 @@ core_src = files(
   'src/threads.c',
   'src/comp_api.c',
   'src/version.c',
+  'src/ode.c',
 )
+# The plug-in loader (dlopen; docs/plugins.md).
+core_src += files('src/plugin.c')
 core_lib = static_library('hoplite_core', core_src,
   include_directories : core_inc,
-  dependencies : [m_dep, thread_dep, udunits_dep])
+  dependencies : [m_dep, thread_dep, udunits_dep, sundials_dep, dl_dep])
 core_dep = declare_dependency(link_with : core_lib, include_directories : core_inc,
-  dependencies : [m_dep, thread_dep, udunits_dep])
+  dependencies : [m_dep, thread_dep, udunits_dep, sundials_dep, dl_dep])
+
+# What a plug-in built outside this tree needs (docs/plugins.md): the public headers, and
+# hoplite.pc whose Cflags point at them. No library: a plug-in resolves the kernel's
+# functions from the program that loads it (tools/meson.build exports them), so Libs is
+# empty and a plug-in must not be linked with -Wl,--no-undefined.
+install_subdir('include/hoplite', install_dir : get_option('includedir'))
+import('pkgconfig').generate(
+  name : 'hoplite',
+  description : 'hoplite TLM simulator: headers for component plug-ins',
+  version : meson.project_version())

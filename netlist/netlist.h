@@ -38,6 +38,14 @@ hl_netlist_limits hl_netlist_limits_default(void);
  * does (xmlInitParser): let one read (or xmlInitParser()) happen on one thread first. */
 hl_status hl_netlist_read(const hl_registry *reg, const char *path,
                           const hl_netlist_limits *limits, hl_diag *d, hl_model **out);
+/* As hl_netlist_read, and load the plug-ins the netlist names into reg while reading
+ * (hl_plugin_load, plugin.h): each file's <plugin> elements are loaded before any of its
+ * components is read, wherever they stand in the file, so that their types resolve. A
+ * plug-in that fails to load is a problem of the read, at the <plugin> element's file:line.
+ * Loaded plug-ins stay in reg (also when the read fails) until hl_registry_destroy. */
+hl_status hl_netlist_read_with_plugins(hl_registry *reg, const char *path,
+                                       const hl_netlist_limits *limits, hl_diag *d,
+                                       hl_model **out);
 /* Read from memory; `name` (NULL: "<memory>") is used as the file name in messages and
  * for the default model name, relative paths are relative to the current directory, and
  * the model gets no source file. */

@@ -31,6 +31,9 @@
 #include <libxml/SAX2.h>
 #include <libxml/tree.h>
 #include <libxml/xmlerror.h>
+#include <hoplite/alloc.h>
+
+#include <hoplite/plugin.h>
 
 #include "netlist.h"
 #include "paths.h"
@@ -98,6 +101,8 @@ typedef struct file_frame {
 
 typedef struct reader {
     const hl_registry *reg;
+    hl_registry *load; /* hl_netlist_read_with_plugins: load each <plugin> into it (the same
+                          object as reg) as it is read; NULL: only record the paths */
     hl_diag *d;
     hl_netlist_limits lim;
     hl_model *m;
@@ -147,7 +152,7 @@ static void rd_errv(reader *r, hl_status s, const char *file, int line, const ch
     char *text = small;
     char *big = NULL;
     if (n >= (int)sizeof small) {
-        big = malloc((size_t)n + 1);
+        big = hl_malloc((size_t)n + 1);
         if (big) {
             vsnprintf(big, (size_t)n + 1, fmt, ap2);
             text = big;
@@ -302,6 +307,10 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     int warning = e->level == XML_ERR_WARNING;
     if (!warning)
         ps->xml_errors++;
+    if (e->code == XML_ERR_NO_MEMORY) {
+        rd_err(ps->r, HL_ERR_NOMEM, ps->file, e->line, "out of memory parsing the XML");
+        return;
+    }
     if (ps->messages >= MAX_XML_MESSAGES)
         return;
     ps->messages++;
@@ -497,7 +506,11 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
         bad = 1;
     }
     if (!bad && (!doc || !well_formed || ps.xml_errors > 0)) {
-        if (ps.xml_errors == 0)
+        /* No document and no error reported: libxml2 could not even set up its input (it
+         * reports that to no context), which only running out of memory does. */
+        if (ps.xml_errors == 0 && !doc)
+            rd_err(r, HL_ERR_NOMEM, file, 0, "out of memory: the XML parser could not start");
+        else if (ps.xml_errors == 0)
             rd_err(r, HL_ERR_PARSE, file, 1, "malformed XML");
         bad = 1;
     }
@@ -550,7 +563,7 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
     }
     /* Read up to one byte past the limit: a file that grows while being read is caught. */
     size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = malloc(cap + 1);
+    char *buf = hl_malloc(cap + 1);
     if (!buf) {
         rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what, path);
         close(fd);
@@ -568,7 +581,7 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
             }
             size_t ncap = cap * 2 > r->lim.max_file_bytes + 1 ? r->lim.max_file_bytes + 1
                                                               : cap * 2;
-            char *nb = realloc(buf, ncap + 1);
+            char *nb = hl_realloc(buf, ncap + 1);
             if (!nb) {
                 rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what,
                        path);
@@ -663,8 +676,9 @@ static int get_attrs(const walk *w, const xmlNode *el, const attr_def *defs, att
                        nd ? list_of(names, allowed, sizeof allowed) : "none");
             continue;
         }
+        /* NULL from a value with text is out of memory; an empty value has no children */
         xmlChar *v = xmlNodeListGetString(el->doc, a->children, 1);
-        if (!v)
+        if (!v && !a->children)
             v = xmlStrdup((const xmlChar *)"");
         if (!v) {
             rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
@@ -1058,7 +1072,7 @@ static void report_cycle(const walk *w, const xmlNode *el, const file_frame *mat
     size_t len = strlen(again) + 1;
     for (size_t i = 0; i < n; i++)
         len += strlen(stack[i]->path) + 4;
-    char *chain = malloc(len);
+    char *chain = hl_malloc(len);
     if (chain) {
         chain[0] = '\0';
         for (size_t i = n; i-- > 0;) {
@@ -1135,7 +1149,9 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
         return;
     }
     free(item->sub->source);
-    item->sub->source = strdup(path);
+    item->sub->source = hl_strdup(path);
+    if (!item->sub->source)
+        rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
     file_frame frame = {path, 1, st.st_dev, st.st_ino, w->frame->depth + 1, w->frame};
     walk sub = {r, path, path, &frame};
     const xmlNode *root = xmlDocGetRootElement(doc);
@@ -1208,7 +1224,9 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
     } else {
         if (item && w->base) {
             free(item->sub->source);
-            item->sub->source = strdup(w->base);
+            item->sub->source = hl_strdup(w->base);
+            if (!item->sub->source)
+                rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
         }
         read_system(w, item ? item->sub : NULL, el, SYS_INLINE, NULL);
     }
@@ -1258,6 +1276,8 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
                 dup = strcmp(hl_model_plugin(r->m, i)->path, path) == 0;
             if (!dup)
                 note(r, hl_def_add_plugin(r->m, path, where_of(w, el)));
+            if (!dup && r->load)
+                note(r, hl_plugin_load(r->load, path, where_of(w, el), r->d));
             free(path);
         }
     }
@@ -1283,6 +1303,12 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
         scratch = *sim;
     else
         scratch = (hl_sim_settings){0.0, 1.0, 1e-3, 1024, 0.0, 0};
+    /* A file's <plugin> elements first, wherever they stand: the types they register must
+     * be known before any <component> of the file names them. */
+    if (kind != SYS_INLINE)
+        for (const xmlNode *n = el->children; n; n = n->next)
+            if (n->type == XML_ELEMENT_NODE && !n->ns && strcmp(nm(n), "plugin") == 0)
+                read_plugin(w, n, s != NULL);
     for (const xmlNode *n = el->children; n; n = n->next) {
         if (r->nerrors >= MAX_PROBLEMS) {
             if (!r->stopped) {
@@ -1327,7 +1353,7 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
                 note(r, hl_def_add_log(r->m, a.v[0], where_of(w, n)));
             attrs_free(&a);
         } else if (kind != SYS_INLINE && strcmp(name, "plugin") == 0) {
-            read_plugin(w, n, s != NULL);
+            continue; /* read before the loop */
         } else {
             const char *why = NULL;
             if (kind == SYS_INLINE && (strcmp(name, "simulation") == 0 ||
@@ -1385,7 +1411,9 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
     if (base) {
         hl_model_set_source(r->m, base);
         if (rs && !rs->source)
-            rs->source = strdup(base);
+            rs->source = hl_strdup(base);
+        if (!hl_model_source(r->m) || !rs || !rs->source)
+            rd_err(r, HL_ERR_NOMEM, base, 0, "out of memory");
     }
     read_system(&w, rs, root, SYS_ROOT, hl_model_settings(r->m));
     xmlFreeDoc(doc);
@@ -1416,31 +1444,52 @@ static void reader_done(reader *r)
         freelocale(r->c_locale);
 }
 
-hl_status hl_netlist_read(const hl_registry *reg, const char *path,
-                          const hl_netlist_limits *limits, hl_diag *d, hl_model **out)
+/* Read the model file `path` with an initialised reader. */
+static hl_status read_file_root(reader *r, const char *path, hl_model **out)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    struct stat st;
+    if (!load_file(r, path, path, 0, "netlist", &buf, &len, &st))
+        return r->first;
+    file_frame frame = {path, 1, st.st_dev, st.st_ino, 0, NULL};
+    hl_status s = read_root(r, buf, len, path, path, &frame, out);
+    free(buf);
+    return s;
+}
+
+/* hl_netlist_read and hl_netlist_read_with_plugins (load: the registry to load the
+ * netlist's plug-ins into, or NULL); fn names the entry point in usage messages. */
+static hl_status read_path(const hl_registry *reg, hl_registry *load, const char *path,
+                           const hl_netlist_limits *limits, hl_diag *d, hl_model **out,
+                           const char *fn)
 {
     if (out)
         *out = NULL;
     if (!reg || !path || !out)
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
-                             "hl_netlist_read needs a registry, a path and an output pointer");
+                             "%s needs a registry, a path and an output pointer", fn);
     reader r;
     if (!reader_init(&r, reg, limits, d))
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0),
                              "cannot create a C numeric locale");
-    char *buf = NULL;
-    size_t len = 0;
-    struct stat st;
-    hl_status s;
-    if (!load_file(&r, path, path, 0, "netlist", &buf, &len, &st)) {
-        s = r.first;
-    } else {
-        file_frame frame = {path, 1, st.st_dev, st.st_ino, 0, NULL};
-        s = read_root(&r, buf, len, path, path, &frame, out);
-        free(buf);
-    }
+    r.load = load;
+    hl_status s = read_file_root(&r, path, out);
     reader_done(&r);
     return s;
+}
+
+hl_status hl_netlist_read(const hl_registry *reg, const char *path,
+                          const hl_netlist_limits *limits, hl_diag *d, hl_model **out)
+{
+    return read_path(reg, NULL, path, limits, d, out, "hl_netlist_read");
+}
+
+hl_status hl_netlist_read_with_plugins(hl_registry *reg, const char *path,
+                                       const hl_netlist_limits *limits, hl_diag *d,
+                                       hl_model **out)
+{
+    return read_path(reg, reg, path, limits, d, out, "hl_netlist_read_with_plugins");
 }
 
 hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t len,

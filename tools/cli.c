@@ -11,8 +11,68 @@
 
 #include "library.h"
 
+/* The --plugin paths of this process. main() sets them once, before any subcommand runs,
+ * and nothing changes them afterwards: the CLI's one process-wide setting, kept here so
+ * that every subcommand (present and future) loads the same plug-ins through
+ * hl_cli_registry() without parsing the option itself. The strings are argv's. */
+static struct {
+    const char **paths;
+    size_t n;
+} cli_plugins;
+
+size_t hl_cli_nplugins(void)
+{
+    return cli_plugins.n;
+}
+
+const char *hl_cli_plugin(size_t i)
+{
+    return i < cli_plugins.n ? cli_plugins.paths[i] : NULL;
+}
+
+int hl_cli_take_common(int *argc, char **argv, int *exit_code)
+{
+    int k = 1;
+    int done = 0;
+    for (int i = 1; i < *argc; i++) {
+        const char *v = NULL;
+        int r = done ? 0 : hl_cli_opt_value(*argc, argv, &i, "--plugin", &v);
+        if (!done && strcmp(argv[i], "--") == 0)
+            done = 1;
+        if (r == 0) {
+            argv[k++] = argv[i];
+            continue;
+        }
+        if (r < 0 || !*v) {
+            *exit_code = hl_cli_usage_error(NULL, "--plugin needs a PATH (a plug-in's .so file)");
+            return 0;
+        }
+        const char **grown = realloc(cli_plugins.paths, (cli_plugins.n + 1) * sizeof *grown);
+        if (!grown) {
+            fputs("hoplite: out of memory\n", stderr);
+            *exit_code = HL_EXIT_FAILED;
+            return 0;
+        }
+        cli_plugins.paths = grown;
+        cli_plugins.paths[cli_plugins.n++] = v;
+    }
+    argv[k] = NULL;
+    *argc = k;
+    return 1;
+}
+
+void hl_cli_common_help(FILE *f)
+{
+    fputs("Options of every command:\n"
+          "  --plugin PATH  load the component plug-in PATH (a shared library) before\n"
+          "                 anything else; may be repeated (docs/plugins.md)\n"
+          "\n",
+          f);
+}
+
 void hl_cli_exit_codes_help(FILE *f)
 {
+    hl_cli_common_help(f);
     fputs("Exit codes:\n"
           "  0  success\n"
           "  1  the simulation or check failed (numerical failure, component failure)\n"
@@ -128,6 +188,8 @@ hl_status hl_cli_registry(hl_registry **out, hl_diag *d)
         return HL_ERR_INTERNAL;
     }
     hl_status s = hl_library_register(r, d);
+    for (size_t i = 0; s == HL_OK && i < cli_plugins.n; i++)
+        s = hl_plugin_load(r, cli_plugins.paths[i], hl_where_none(), d);
     if (s != HL_OK) {
         hl_registry_destroy(r);
         return s;
@@ -141,4 +203,11 @@ hl_status hl_cli_load_model(const hl_registry *reg, const char *path, hl_diag *d
 {
     return hl_hmf_is_hmf_path(path) ? hl_hmf_read(reg, path, d, out, NULL)
                                     : hl_netlist_read(reg, path, NULL, d, out);
+}
+
+hl_status hl_cli_load_model_plugins(hl_registry *reg, const char *path, hl_diag *d,
+                                    hl_model **out)
+{
+    return hl_hmf_is_hmf_path(path) ? hl_hmf_read(reg, path, d, out, NULL)
+                                    : hl_netlist_read_with_plugins(reg, path, NULL, d, out);
 }

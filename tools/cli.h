@@ -31,6 +31,16 @@ int hl_cmd_import(int argc, char **argv);   /* cmd_import.c */
 int hl_cmd_validate(int argc, char **argv); /* cmd_validate.c */
 void hl_cmd_import_help(FILE *f);
 void hl_cmd_validate_help(FILE *f);
+int hl_cmd_plot(int argc, char **argv);   /* cmd_plot.c */
+int hl_cmd_render(int argc, char **argv); /* cmd_render.c */
+void hl_cmd_plot_help(FILE *f);
+void hl_cmd_render_help(FILE *f);
+int hl_cmd_batch(int argc, char **argv); /* cmd_batch.c */
+void hl_cmd_batch_help(FILE *f);
+int hl_cmd_diagnose(int argc, char **argv); /* cmd_diagnose.c */
+int hl_cmd_synth(int argc, char **argv);    /* cmd_synth.c */
+void hl_cmd_diagnose_help(FILE *f);
+void hl_cmd_synth_help(FILE *f);
 
 /* The exit-code paragraph every --help ends with. */
 void hl_cli_exit_codes_help(FILE *f);
@@ -60,11 +70,33 @@ int hl_cli_opt_value(int argc, char **argv, int *i, const char *name, const char
 int hl_cli_parse_double(const char *s, double *out);
 int hl_cli_parse_long(const char *s, long *out);
 
-/* Create a registry with the built-in library registered into *out. On failure *out is
+/* Create a registry with the built-in library registered into *out, then every
+ * --plugin of the command line (hl_cli_take_common) loaded into it. On failure *out is
  * NULL and the messages are in d. */
 hl_status hl_cli_registry(hl_registry **out, hl_diag *d);
-/* Load a model file: a Hopsan model (.hmf, imported) or a hoplite netlist. */
+/* Load a model file: a Hopsan model (.hmf, imported) or a hoplite netlist. The plug-ins
+ * a netlist names must already be in reg (loaded by hl_cli_load_model_plugins, or by
+ * --plugin): reg is only read, so several threads may load models from one registry. */
 hl_status hl_cli_load_model(const hl_registry *reg, const char *path, hl_diag *d,
                             hl_model **out);
+/* The same, loading the netlist's <plugin> elements into reg as they are read
+ * (hl_netlist_read_with_plugins). A subcommand's first load of the model its command line
+ * names goes through this one (later loads of the same model may use hl_cli_load_model).
+ * Changes reg: not while another thread uses it. Plug-ins stay loaded until
+ * hl_registry_destroy(reg), which comes after the model's destroy. */
+hl_status hl_cli_load_model_plugins(hl_registry *reg, const char *path, hl_diag *d,
+                                    hl_model **out);
+
+/* Options of every subcommand (docs/cli.md, "Options of every command"): --plugin PATH
+ * (repeatable; also --plugin=PATH). main() takes them out of argv before dispatching, up to
+ * a "--", so no subcommand's parser sees them, and hl_cli_registry() loads them. Returns
+ * 1 to go on, or 0 with *exit_code set (a usage error, already reported). */
+int hl_cli_take_common(int *argc, char **argv, int *exit_code);
+/* The --plugin paths taken from the command line, in order (for a subcommand that starts
+ * other hoplite processes and passes them on). */
+size_t hl_cli_nplugins(void);
+const char *hl_cli_plugin(size_t i);
+/* The "Options of every command" paragraph of --help (hl_cli_exit_codes_help prints it). */
+void hl_cli_common_help(FILE *f);
 
 #endif

@@ -63,7 +63,7 @@ int hl_cmd_check(int argc, char **argv)
     hl_model *m = NULL;
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
-        s = hl_cli_load_model(reg, model, d, &m);
+        s = hl_cli_load_model_plugins(reg, model, d, &m);
     if (s == HL_OK)
         s = hl_model_check(m);
     if (s == HL_OK) {

@@ -375,7 +375,7 @@ int hl_cmd_run(int argc, char **argv)
 
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
-        s = hl_cli_load_model(reg, a.model, d, &m);
+        s = hl_cli_load_model_plugins(reg, a.model, d, &m);
     if (s != HL_OK)
         goto fail;
 

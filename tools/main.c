@@ -19,6 +19,14 @@ static const subcommand commands[] = {
     {"import", hl_cmd_import, hl_cmd_import_help, "convert a Hopsan model (.hmf) to a netlist"},
     {"validate", hl_cmd_validate, hl_cmd_validate_help,
      "run a Hopsan validation case (.hvc) and compare with its reference"},
+    {"plot", hl_cmd_plot, hl_cmd_plot_help, "plot results (and measured data) as PNG or SVG"},
+    {"render", hl_cmd_render, hl_cmd_render_help, "draw the block diagram of a netlist"},
+    {"batch", hl_cmd_batch, hl_cmd_batch_help,
+     "run many variants and sweeps of a model in parallel, resumable"},
+    {"diagnose", hl_cmd_diagnose, hl_cmd_diagnose_help,
+     "find the effect a model misses against measured data, add it, show the gap shrink"},
+    {"synth", hl_cmd_synth, hl_cmd_synth_help,
+     "make test data from a model with a hidden effect, noise, offsets and delay"},
 };
 
 static const subcommand *find_command(const char *name)
@@ -55,6 +63,10 @@ static void main_help(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* --plugin PATH is an option of every command, wherever it stands (cli.h). */
+    int common_exit = HL_EXIT_OK;
+    if (!hl_cli_take_common(&argc, argv, &common_exit))
+        return common_exit;
     if (argc < 2) {
         main_help(stderr);
         return HL_EXIT_USAGE;

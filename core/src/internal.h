@@ -7,17 +7,14 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include <hoplite/alloc.h>
 #include <hoplite/hoplite.h>
 
 #include "map.h"
 
 /* ------------------------------------------------------------------ memory ------------ */
-/* All kernel allocation goes through these (one place for a fault-injection hook). */
-void *hl_malloc(size_t n);
-void *hl_calloc(size_t n, size_t size);
-void *hl_realloc(void *p, size_t n);
-char *hl_strdup(const char *s);
-char *hl_strndup(const char *s, size_t n);
+/* All kernel allocation goes through hoplite/alloc.h (hl_malloc ..., the fault-injection
+ * hook); these two format into a new allocation the same way. */
 char *hl_asprintf(const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 1, 2)))
@@ -66,6 +63,23 @@ int hl_dim_is_one(const hl_units *u, const hl_dim *a);
 /* Format a dimension for messages into buf. */
 void hl_dim_format(const hl_units *u, const hl_dim *a, char *buf, size_t n);
 int hl_units_valid(const hl_units *u, const char *unit);
+
+/* ------------------------------------------------------------------ plug-ins ---------- */
+/* The registry's side of the plug-in loader (plugin.c). Every entry carries the sequence
+ * number of its registration, so that the loader can undo (rollback) or relabel (claim)
+ * exactly what one plug-in's registration function added, whatever origin it passed. */
+unsigned long hl_registry_mark(const hl_registry *r);
+/* Remove every type registered since `mark`. */
+void hl_registry_rollback(hl_registry *r, unsigned long mark);
+/* Set the origin of every type registered since `mark` to `origin`. */
+hl_status hl_registry_claim(hl_registry *r, unsigned long mark, const char *origin);
+/* Keep an opened plug-in library (dlopen handle) until hl_registry_destroy, which closes it
+ * after dropping the type tables; `path` is copied. */
+hl_status hl_registry_keep_plugin(hl_registry *r, void *handle, const char *path);
+/* Whether r already holds this dlopen handle (the same file, by whatever path). */
+int hl_registry_has_plugin(const hl_registry *r, const void *handle);
+/* dlclose() for registry.c (keeps <dlfcn.h> in plugin.c). */
+void hl_plugin_close_handle(void *handle);
 
 /* ------------------------------------------------------------------ expressions ------- */
 /* Name lookup for expressions: returns HL_OK and sets *v and *dim (owned by the callee's
@@ -210,7 +224,8 @@ hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite);
 int hl_nodes_finite(const double *v, size_t n);
 /* def.c */
 void hl_def_system_free(hl_def_system *s);
-void hl_loc_set(hl_loc *l, hl_where w);
+/* Copy w.file and w.line into l; 0 when the file name could not be copied. */
+int hl_loc_set(hl_loc *l, hl_where w);
 /* units in a scope: see compile.c */
 
 #endif

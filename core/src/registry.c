@@ -9,11 +9,21 @@
 typedef struct {
     const hl_type *type;
     char *origin;
+    unsigned long seq; /* registration order (hl_registry_mark) */
 } reg_entry;
+
+/* A plug-in library kept open for the registry's life (plugin.c). */
+typedef struct {
+    void *handle;
+    char *path;
+} reg_plugin;
 
 struct hl_registry {
     reg_entry *e; /* sorted by name */
     size_t n, cap;
+    unsigned long next_seq;
+    reg_plugin *libs; /* in load order */
+    size_t nlibs, caplibs;
     hl_units *units;
 };
 
@@ -37,8 +47,77 @@ void hl_registry_destroy(hl_registry *r)
     for (size_t i = 0; i < r->n; i++)
         free(r->e[i].origin);
     free(r->e);
+    /* The type tables live in the libraries: close them only after dropping the tables,
+     * last loaded first. */
+    for (size_t i = r->nlibs; i-- > 0;) {
+        hl_plugin_close_handle(r->libs[i].handle);
+        free(r->libs[i].path);
+    }
+    free(r->libs);
     hl_units_destroy(r->units);
     free(r);
+}
+
+unsigned long hl_registry_mark(const hl_registry *r)
+{
+    return r->next_seq;
+}
+
+void hl_registry_rollback(hl_registry *r, unsigned long mark)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < r->n; i++) {
+        if (r->e[i].seq >= mark)
+            free(r->e[i].origin);
+        else
+            r->e[k++] = r->e[i];
+    }
+    r->n = k;
+}
+
+hl_status hl_registry_claim(hl_registry *r, unsigned long mark, const char *origin)
+{
+    for (size_t i = 0; i < r->n; i++) {
+        if (r->e[i].seq < mark || strcmp(r->e[i].origin, origin) == 0)
+            continue;
+        char *o = hl_strdup(origin);
+        if (!o)
+            return HL_ERR_NOMEM;
+        free(r->e[i].origin);
+        r->e[i].origin = o;
+    }
+    return HL_OK;
+}
+
+hl_status hl_registry_keep_plugin(hl_registry *r, void *handle, const char *path)
+{
+    if (!hl_grow(&r->libs, &r->caplibs, r->nlibs, sizeof *r->libs))
+        return HL_ERR_NOMEM;
+    char *p = hl_strdup(path);
+    if (!p)
+        return HL_ERR_NOMEM;
+    r->libs[r->nlibs].handle = handle;
+    r->libs[r->nlibs].path = p;
+    r->nlibs++;
+    return HL_OK;
+}
+
+int hl_registry_has_plugin(const hl_registry *r, const void *handle)
+{
+    for (size_t i = 0; i < r->nlibs; i++)
+        if (r->libs[i].handle == handle)
+            return 1;
+    return 0;
+}
+
+size_t hl_registry_nplugins(const hl_registry *r)
+{
+    return r->nlibs;
+}
+
+const char *hl_registry_plugin_path(const hl_registry *r, size_t i)
+{
+    return i < r->nlibs ? r->libs[i].path : NULL;
 }
 
 const hl_units *hl_registry_units(const hl_registry *r)
@@ -195,6 +274,7 @@ hl_status hl_registry_add(hl_registry *r, const hl_type *t, const char *origin, 
     memmove(&r->e[pos + 1], &r->e[pos], (r->n - (size_t)pos) * sizeof *r->e);
     r->e[pos].type = t;
     r->e[pos].origin = o;
+    r->e[pos].seq = r->next_seq++;
     r->n++;
     return HL_OK;
 }

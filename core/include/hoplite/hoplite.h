@@ -5,6 +5,7 @@
 #include "component.h"
 #include "model.h"
 #include "node.h"
+#include "plugin.h"
 #include "registry.h"
 #include "status.h"
 #include "version.h"

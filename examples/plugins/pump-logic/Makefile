@@ -1,0 +1,30 @@
+# Build the pump-logic plug-in against an installed hoplite, found with pkg-config:
+#     make                      (PKG_CONFIG_PATH=<prefix>/lib/x86_64-linux-gnu/pkgconfig make
+#                                for a hoplite installed under <prefix>)
+#     hoplite run demo.xml
+# The plug-in links nothing of hoplite: the kernel functions it calls are resolved from
+# the hoplite program when it loads the plug-in. Everything but the entry point is hidden.
+PKG_CONFIG ?= pkg-config
+HOPLITE_CFLAGS := $(shell $(PKG_CONFIG) --cflags hoplite)
+ifneq ($(MAKECMDGOALS),clean)
+ifeq ($(shell $(PKG_CONFIG) --exists hoplite && echo yes),)
+$(error pkg-config cannot find hoplite: install it (meson install) and set PKG_CONFIG_PATH)
+endif
+endif
+
+CC ?= cc
+CFLAGS ?= -O2 -g
+WARN := -std=c17 -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wmissing-prototypes \
+        -Wstrict-prototypes
+PLUGIN := libpump_logic.so
+
+all: $(PLUGIN)
+
+$(PLUGIN): pump_logic.c
+	$(CC) $(WARN) $(CFLAGS) $(HOPLITE_CFLAGS) -fPIC -fvisibility=hidden -shared \
+	    -o $@ $< $(LDFLAGS)
+
+clean:
+	rm -f $(PLUGIN)
+
+.PHONY: all clean

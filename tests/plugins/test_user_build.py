@@ -1,0 +1,149 @@
+#!/usr/bin/env python3
+"""The pump-logic plug-in built the way a user would (issue 5, "What it must show").
+
+1. `meson install` the project's build into a temporary staging folder (DESTDIR);
+2. check that the installed headers are the source's public headers and that
+   `pkg-config hoplite` (PKG_CONFIG_PATH + PKG_CONFIG_SYSROOT_DIR at the staged prefix)
+   gives their include path and the program's version;
+3. copy examples/plugins/pump-logic/ to a user folder and build the plug-in there with its
+   own Makefile, and again with its own meson.build;
+4. run demo.xml with the INSTALLED hoplite, which loads the Makefile-built plug-in from
+   the netlist's <plugin path="libpump_logic.so"/>, and check the switching criteria
+   (examples/plugins/pump-logic/check.py): on within 1 bar of p_low on every falling
+   crossing, off within 1 bar of p_high on every rising one, >= 3 full cycles, never on
+   while falling between the thresholds;
+5. the same with --set logic.p_low=150 bar --set logic.p_high=200 bar: the switching
+   points move to the new thresholds;
+6. the meson-built plug-in (--plugin, standing in for the netlist's) gives the same
+   results.
+
+Environment: HOPLITE_BUILD_ROOT, HOPLITE_SOURCE_ROOT (tests/plugins/meson.build).
+"""
+import filecmp
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+from plugtest import Fail, ensure, run_in_tmp  # noqa: E402  (tests/plugins/plugtest.py)
+
+SRC = os.environ["HOPLITE_SOURCE_ROOT"]
+BUILD = os.environ["HOPLITE_BUILD_ROOT"]
+EXAMPLE = os.path.join(SRC, "examples", "plugins", "pump-logic")
+BAR = 1e5
+
+sys.path.insert(0, EXAMPLE)
+import check  # noqa: E402  (examples/plugins/pump-logic/check.py)
+
+
+def sh(args, env=None, cwd=None):
+    p = subprocess.run(args, env=env, cwd=cwd, capture_output=True, text=True, timeout=170)
+    if p.returncode != 0:
+        raise Fail(f"{' '.join(args)}: exit {p.returncode}\n{p.stdout}\n{p.stderr}")
+    return p
+
+
+def switch_pressures(res, rising):
+    p = res["variables"]["acc.P1.p"]["values"]
+    u = res["variables"]["logic.out"]["values"]
+    a, b = (1, 0) if rising else (0, 1)
+    return [p[i] for i in range(1, len(u)) if u[i - 1] == a and u[i] == b]
+
+
+def run_demo(hoplite, user, extra, out):
+    p = sh([hoplite, "run", os.path.join(user, "demo.xml"), "-o", out, *extra])
+    with open(out) as f:
+        return json.load(f), p.stderr
+
+
+def main_checks(tmp):
+    stage = os.path.join(tmp, "stage")
+    sh(["meson", "install", "-C", BUILD, "--no-rebuild", "--quiet", "--destdir", stage])
+    pcs = glob.glob(os.path.join(stage, "**", "pkgconfig", "hoplite.pc"), recursive=True)
+    ensure(len(pcs) == 1, f"installed hoplite.pc: {pcs}")
+    exes = glob.glob(os.path.join(stage, "**", "bin", "hoplite"), recursive=True)
+    ensure(len(exes) == 1, f"installed hoplite: {exes}")
+    hoplite = exes[0]
+    env = dict(os.environ, PKG_CONFIG_PATH=os.path.dirname(pcs[0]),
+               PKG_CONFIG_SYSROOT_DIR=stage)
+    env.pop("PKG_CONFIG_LIBDIR", None)
+
+    # 2. headers and pkg-config
+    cflags = sh(["pkg-config", "--cflags", "hoplite"], env=env).stdout.split()
+    incs = [f[2:] for f in cflags if f.startswith("-I")]
+    ensure(len(incs) == 1 and incs[0].startswith(stage), f"pkg-config --cflags: {cflags}")
+    src_inc = os.path.join(SRC, "core", "include", "hoplite")
+    want = sorted(os.listdir(src_inc))
+    have = sorted(os.listdir(os.path.join(incs[0], "hoplite")))
+    ensure(want == have, f"installed headers {have}, source {want}")
+    _, mismatch, errors = filecmp.cmpfiles(src_inc, os.path.join(incs[0], "hoplite"), want,
+                                           shallow=False)
+    ensure(not mismatch and not errors, f"headers differ: {mismatch} {errors}")
+    version = sh(["pkg-config", "--modversion", "hoplite"], env=env).stdout.strip()
+    shown = sh([hoplite, "--version"]).stdout.strip()
+    ensure(shown == f"hoplite {version}", f"pkg-config {version}, program '{shown}'")
+    libs = sh(["pkg-config", "--libs", "hoplite"], env=env).stdout.strip()
+    ensure(libs == "", f"pkg-config --libs should be empty (kernel comes from the program): "
+                       f"{libs!r}")
+    print(f"installed: {len(have)} headers, hoplite.pc {version}, Cflags {' '.join(cflags)}")
+
+    # 3. the user's copy, built with make and with meson
+    user = os.path.join(tmp, "user", "pump-logic")
+    shutil.copytree(EXAMPLE, user, ignore=shutil.ignore_patterns("*.so", "build*",
+                                                                 "__pycache__"))
+    sh(["make"], env=env, cwd=user)
+    so = os.path.join(user, "libpump_logic.so")
+    ensure(os.path.exists(so), "make built no libpump_logic.so")
+    sh(["meson", "setup", "build"], env=env, cwd=user)
+    sh(["ninja", "-C", "build"], env=env, cwd=user)
+    so_meson = os.path.join(user, "build", "libpump_logic.so")
+    ensure(os.path.exists(so_meson), "meson built no libpump_logic.so")
+    nm = sh(["nm", "-D", "--defined-only", so]).stdout.split()
+    ensure("hoplite_plugin_entry" in nm, "the entry point is not exported")
+    ensure(not [s for s in nm if s.startswith("pump_logic")],
+           "internal symbols are exported (build with -fvisibility=hidden)")
+    print("built:", so, "and", so_meson)
+
+    # 4. demo.xml with the installed program and the Makefile-built plug-in
+    desc = sh([hoplite, "--plugin", so, "components", "forklift.pump_logic"]).stdout
+    ensure(f"origin: {so}" in desc, desc)
+    res, err = run_demo(hoplite, user, [], os.path.join(tmp, "default.json"))
+    ensure("loaded before under the same file name" not in err, err)
+    fails = check.check(res)
+    ensure(not fails, "; ".join(fails))
+    on_default = switch_pressures(res, rising=False)
+
+    # 5. overridden thresholds move the switching points
+    res2, _ = run_demo(hoplite, user, ["--set", "logic.p_low=150 bar",
+                                       "--set", "logic.p_high=200 bar"],
+                       os.path.join(tmp, "set.json"))
+    par = {k: v.get("value") for k, v in res2["parameters"].items()}
+    ensure(par["logic.p_low"] == 150 * BAR and par["logic.p_high"] == 200 * BAR,
+           f"overrides not applied: {par['logic.p_low']}, {par['logic.p_high']}")
+    fails = check.check(res2)
+    ensure(not fails, "; ".join(fails))
+    on_set, off_set = switch_pressures(res2, False), switch_pressures(res2, True)
+    ensure(all(abs(p - 150 * BAR) <= BAR for p in on_set) and
+           all(abs(p - 200 * BAR) <= BAR for p in off_set), "switching did not move")
+    ensure(all(abs(p - 130 * BAR) <= BAR for p in on_default), "default switch-ons moved")
+    print(f"--set: switch-on at {min(on_set) / BAR:.2f}..{max(on_set) / BAR:.2f} bar "
+          f"(default {min(on_default) / BAR:.2f}..{max(on_default) / BAR:.2f} bar), "
+          f"switch-off at {min(off_set) / BAR:.2f}..{max(off_set) / BAR:.2f} bar")
+
+    # 6. the meson-built plug-in stands in for the netlist's and computes the same
+    res3, err3 = run_demo(hoplite, user, ["--plugin", so_meson],
+                          os.path.join(tmp, "meson.json"))
+    ensure("loaded before under the same file name" in err3, err3)
+    ensure(res3["variables"] == res["variables"], "the meson build computes other results")
+    print("meson-built plug-in: identical results")
+
+
+def main():
+    return run_in_tmp(main_checks, "hoplite-userbuild-")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
