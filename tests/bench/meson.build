@@ -11,3 +11,11 @@ shared_dir = meson.project_source_root() / '..' / 'shared' / 'hopsan-validation'
 test('bench/models_smoke', bench_models,
   args : ['--reps', '1', '--stop', '0.05', shared_dir / 'position-servo' / 'model.hmf'],
   suite : 'bench')
+#   build/tests/bench/bench_batch build/tools/hoplite tests/batch/models/charge.xml [--runs 200]
+#   `hoplite batch` throughput: 200 runs of a small model with --jobs 1 and --jobs 2
+bench_batch = executable('bench_batch', 'bench_batch.c')
+test('bench/batch_smoke', bench_batch,
+  args : [hoplite_exe.full_path(),
+          meson.project_source_root() / 'tests' / 'batch' / 'models' / 'charge.xml',
+          '--runs', '6'],
+  depends : hoplite_exe, suite : 'bench')

@@ -1,0 +1,27 @@
+# tests/batch — `hoplite batch` (docs/batch.md): the plan reader, sweeps, metrics and run
+# keys on their own (test_plan.c), and the command run as a user would (test_batch.c,
+# models/). Each case is its own meson test.
+test_batch_plan = executable('test_batch_plan', 'test_plan.c',
+  include_directories : testkit_inc,
+  dependencies : [hoplite_batch_dep])
+foreach t : ['grid_order_and_names', 'lhs_strata', 'sampling_deterministic', 'bad_plans',
+             'metrics', 'keys']
+  test('batch_plan_' + t, test_batch_plan, args : [t], suite : 'batch')
+endforeach
+
+test_batch = executable('test_batch', 'test_batch.c',
+  include_directories : testkit_inc,
+  dependencies : [core_dep, cjson_dep])
+batch_env = environment()
+batch_env.set('HOPLITE_EXE', hoplite_exe.full_path())
+batch_env.set('HOPLITE_BATCH_MODELS', meson.current_source_dir() / 'models')
+batch_env.set('HOPLITE_PUMP_LOGIC', pump_logic_plugin.full_path())
+foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'diverging_run',
+             'timeout', 'plugin', 'bad_unknown_parameter', 'bad_unknown_component_parameter',
+             'bad_value', 'bad_empty_sweep', 'bad_json', 'bad_missing_model',
+             'bad_metric_variable', 'bad_threshold_unit', 'bad_output_unwritable',
+             'bad_overwrite', 'locked_output', 'list', 'usage']
+  test('batch_' + t, test_batch, args : [t], env : batch_env,
+    depends : [hoplite_exe, pump_logic_plugin],
+    suite : 'batch', timeout : 120)
+endforeach

@@ -1,0 +1,102 @@
+/* hoplite batch — the plan (docs/batch.md): reading it, expanding sweeps into runs, and the
+ * summary metrics of one run.
+ *
+ * hl_plan_read() turns a plan file into a flat, ordered list of runs: the explicit variants
+ * first, in plan order, then each sweep's runs in plan order. Every run carries the full,
+ * ordered list of overrides it applies to the base model (the plan's common "set", then the
+ * sweep's own "set", then the variant's or sample's values), as NAME and VALUE text exactly
+ * as hl_model_override() takes them. Sampled sweeps (Latin hypercube, uniform random) draw
+ * from a generator seeded by the plan, so the same plan gives the same runs, names and
+ * values on every machine.
+ *
+ * Nothing here loads a model: names are checked against the model by the command
+ * (cmd_batch.c). Problems go to the hl_diag list with the plan file's path; nothing prints.
+ */
+#ifndef HOPLITE_TOOLS_BATCH_PLAN_H
+#define HOPLITE_TOOLS_BATCH_PLAN_H
+
+#include <stdint.h>
+
+#include <hoplite/hoplite.h>
+
+/* Most runs one plan may expand to (a typo in a grid should not fill the disk). */
+#define HL_PLAN_MAX_RUNS 1000000L
+
+typedef struct hl_plan_set {
+    char *name;  /* full parameter name, "orifice.Kc", "p_sys" */
+    char *value; /* as a netlist writes it: "2e-11", "1.5 L", "p_sys/2" */
+} hl_plan_set;
+
+typedef struct hl_plan_run {
+    char *name;        /* unique within the plan: a variant's name, or "<sweep>-<k>" */
+    char *group;       /* "variants", or the sweep's name */
+    hl_plan_set *sets; /* applied in this order; a later one replaces an earlier */
+    size_t nsets;
+} hl_plan_run;
+
+typedef enum hl_metric_stat {
+    HL_METRIC_MIN,
+    HL_METRIC_MAX,
+    HL_METRIC_FINAL,
+    HL_METRIC_MEAN,
+    HL_METRIC_TIME_TO,     /* first time the variable crosses "threshold" */
+    HL_METRIC_TIME_OF_MAX, /* time of the first sample at the maximum */
+    HL_METRIC_TIME_OF_MIN
+} hl_metric_stat;
+
+typedef struct hl_plan_metric {
+    char *name;            /* key in summary.json; default "<stat>(<var>)" */
+    char *var;             /* logged variable, full name */
+    hl_metric_stat stat;
+    char *threshold_text;  /* time_to: the threshold as written ("63.2 bar", "0.5") */
+    double threshold;      /* time_to: SI value, set by the command once the unit is known */
+    int falling;           /* time_to: 1 = downward crossing, 0 = upward (the default) */
+} hl_plan_metric;
+
+typedef struct hl_plan {
+    char *path;       /* the plan file as given */
+    char *model;      /* base model: resolved against the plan's folder */
+    int has_stop, has_step, has_samples;
+    double stop, step; /* s */
+    long samples;
+    char **logs;      /* settings.log: replaces the model's <log> list when nlogs > 0 */
+    size_t nlogs;
+    hl_plan_run *runs;
+    size_t nruns;
+    hl_plan_metric *metrics;
+    size_t nmetrics;
+} hl_plan;
+
+/* Read and expand a plan file. On failure *p is freed and zeroed and every problem found
+ * is in d, each naming the file (and the line, for malformed JSON). */
+hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d);
+/* The same from text already in memory; `path` names it in messages and resolves "model". */
+hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
+                        hl_diag *d);
+void hl_plan_free(hl_plan *p);
+
+/* A whole file (at most `max` bytes) in a malloc'd buffer with a terminating NUL after its
+ * *len bytes; NULL with errno set when it cannot be read (EFBIG: larger than max). */
+char *hl_plan_read_file(const char *path, size_t max, size_t *len);
+
+const char *hl_metric_stat_name(hl_metric_stat s);
+
+/* The metric of one logged series: t and v hold n samples (t in s, v in the variable's SI
+ * unit). NaN when it is undefined: no samples, no finite sample, a threshold never crossed.
+ * time_to interpolates linearly between the two samples around the first crossing: rising
+ * is the first pair of consecutive finite samples a, b with a < threshold <= b, falling the
+ * first with a > threshold >= b; a series that starts beyond the threshold has not crossed
+ * it until it comes back and crosses. */
+double hl_metric_compute(const hl_plan_metric *m, const double *t, const double *v, size_t n);
+
+/* The deterministic generator of sampled sweeps (SplitMix64, Steele, Lea & Flood,
+ * "Fast splittable pseudorandom number generators", OOPSLA 2014): exposed for tests. */
+typedef struct hl_plan_rng {
+    uint64_t state;
+} hl_plan_rng;
+void hl_plan_rng_seed(hl_plan_rng *r, uint64_t seed);
+uint64_t hl_plan_rng_next(hl_plan_rng *r);
+/* Uniform in [0, 1), 53 random bits. */
+double hl_plan_rng_uniform(hl_plan_rng *r);
+
+#endif
