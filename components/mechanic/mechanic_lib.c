@@ -14,5 +14,6 @@ const hl_type *const hl_mechanic_types[] = {
     &hl_type_mechanic_free_length_wall,
     &hl_type_mechanic_lever,
     &hl_type_mechanic_velocity_transformer,
+    &hl_type_mechanic_planar_mechanism,
     NULL,
 };

@@ -17,5 +17,6 @@ extern const hl_type hl_type_mechanic_mass_friction;
 extern const hl_type hl_type_mechanic_free_length_wall;
 extern const hl_type hl_type_mechanic_lever;
 extern const hl_type hl_type_mechanic_velocity_transformer;
+extern const hl_type hl_type_mechanic_planar_mechanism;
 
 #endif

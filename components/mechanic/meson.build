@@ -12,4 +12,5 @@ components_src += files(
   'free_length_wall.c',
   'lever.c',
   'velocity_transformer.c',
+  'planar_mechanism.c',
 )
