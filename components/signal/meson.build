@@ -35,4 +35,5 @@ components_src += files(
   'soft_step.c',
   'pulse_wave.c',
   'triple_route.c',
+  'articulation.c',
 )

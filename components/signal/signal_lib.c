@@ -26,5 +26,6 @@ const hl_type *const hl_signal_types[] = {
     &hl_type_signal_soft_step,
     &hl_type_signal_pulse_wave,
     &hl_type_signal_triple_route,
+    &hl_type_signal_articulation,
     NULL,
 };

@@ -39,5 +39,7 @@ extern const hl_type hl_type_signal_abs;
 extern const hl_type hl_type_signal_soft_step;
 extern const hl_type hl_type_signal_pulse_wave;
 extern const hl_type hl_type_signal_triple_route;
+/* forklift example (issue 7): articulated-frame geometry */
+extern const hl_type hl_type_signal_articulation;
 
 #endif

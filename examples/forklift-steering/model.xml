@@ -1,0 +1,420 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- The hydraulic steering of an articulated very-narrow-aisle forklift (forklift thesis,
+     shared/seeds/000_f7aa6aeb4914e9d8.txt). Every value is cited (section) or listed as an
+     assumption in README.md. Variants are parameter sets (run.sh):
+       single valve (default)   u_split = 0
+       double valves (7.2.3)    u_split = 0.25
+       valve leakage (5.1.3)    ov_p = -2 um
+       wider cylinders (7.2.1)  r_cyl = 0.25 m
+       weak/no compensator      p_comp = 1000 bar (never throttles)
+     Scenarios are input traces (scenarios/*.csv, written by scenarios/make_scenarios.py);
+     every table in_* reads the same file, set per run by run.sh. -->
+<model name="forklift-steering" version="1">
+  <simulation start="0" stop="30" step="1e-4" samples="3001"/>
+  <!-- built by "make -C examples/plugins/pump-logic"; the project build has a copy in
+       <build>/examples/plugins/, which run.sh and the tests give hoplite on its command line -->
+  <plugin path="../plugins/pump-logic/libpump_logic.so"/>
+  <parameters>
+    <!-- pump and DC motor: 1560 rpm when charging (4.2.3), 12.3 L/min without losses (7.2.4),
+         1870 rpm at initial lift (4.2.3) -->
+    <parameter name="n_charge" value="1560*2*pi/60"/>
+    <parameter name="n_lift" value="1870*2*pi/60"/>
+    <!-- displacement, m^3/rev: 12.3 L/min at 1560 rpm (plain SI numbers: rad/s carry no unit) -->
+    <parameter name="D_pump" value="12.3e-3/1560"/>
+    <parameter name="C_leak_pump" value="1.25e-12"/>
+    <parameter name="w_motor" value="1/(0.05 s)"/>
+    <parameter name="p_relief" value="250 bar"/>
+    <!-- accumulator (2.5, 7.2.4): 1.4 L, precharge 67 bar, polytropic exponent 1.5 -->
+    <parameter name="V_acc" value="1.4 L"/>
+    <parameter name="p0_acc" value="67 bar"/>
+    <parameter name="kappa_acc" value="1.5"/>
+    <parameter name="p_acc0" value="200 bar"/>
+    <!-- start: piston sides at the counterbalance setting; cylinder 1 extended by ext0 -->
+    <parameter name="p_cyl0" value="p_cbv"/>
+    <parameter name="ext0" value="0 mm"/>
+    <!-- pump logic (3.1, Appendix 1): charge below 130 bar, stop at 230 bar -->
+    <parameter name="p_low" value="130 bar"/>
+    <parameter name="p_high" value="230 bar"/>
+    <!-- constant-flow valve (7.2.4): 20 L/min at 12 bar; compensator upstream (1.2.2, 2.2) -->
+    <parameter name="q_valve" value="20 L/min"/>
+    <parameter name="dp_valve" value="12 bar"/>
+    <!-- compensator spring: the model regulates p_ref plus (x_max - x)*b1, about 3 bar with
+         these stiffnesses (docs/components/hydraulic.pressure_compensator.md); the spring is set
+         so that the drop over the valve is the thesis' 12 bar -->
+    <parameter name="p_comp" value="dp_valve - 3 bar"/>
+    <parameter name="rho" value="870 kg/m^3"/>
+    <parameter name="Cq" value="0.67"/>
+    <parameter name="d_spool" value="8 mm"/>
+    <parameter name="f_spool" value="0.1"/>
+    <parameter name="x_vmax" value="q_valve/(Cq*f_spool*pi*d_spool*sqrt(2*dp_valve/rho))"/>
+    <!-- overlaps: zero lap; ov_p < 0 is the P-A/P-B leakage of 5.1.3 -->
+    <parameter name="ov_p" value="0 mm"/>
+    <parameter name="ov_t" value="0 mm"/>
+    <!-- signal path (5.1): Y3 - Y4 (normalised coil currents) through a dead band; the
+         maximum signal opens the spool to k_max of its travel (7.2.4: 60 % of the capacity) -->
+    <parameter name="db" value="0.1"/>
+    <parameter name="k_max" value="12.13/20"/>
+    <!-- spool as a rate limiter, rise slower than fall (5.1.2) -->
+    <parameter name="t_rise" value="0.3 s"/>
+    <parameter name="t_fall" value="0.1 s"/>
+    <!-- double valves (7.2.3): the small valve takes |command| up to u_split of the travel
+         (saturation), the large one the rest (dead zone); 0 = the single-valve circuit.
+         The small valve has a spool 1/k_res as wide moving k_res times as far. -->
+    <parameter name="u_split" value="0"/>
+    <parameter name="k_res" value="4"/>
+    <parameter name="x_split" value="u_split*x_vmax"/>
+    <!-- counterbalance valve on the return (5.2) -->
+    <parameter name="p_cbv" value="20 bar"/>
+    <!-- cylinders (assumed bore 50 mm, rod 30 mm) and geometry (3.2, 7.2.1) -->
+    <parameter name="d_bore" value="50 mm"/>
+    <parameter name="d_rod" value="30 mm"/>
+    <parameter name="A_1" value="pi*d_bore^2/4"/>
+    <parameter name="A_2" value="pi*(d_bore^2 - d_rod^2)/4"/>
+    <parameter name="r_cyl" value="200 mm"/>
+    <parameter name="l_cyl" value="500 mm"/>
+    <parameter name="th_max" value="45*pi/180"/>
+    <parameter name="s_l" value="2*(sqrt(l_cyl^2 + 2*r_cyl^2*(1 - cos(th_max)) + 2*l_cyl*r_cyl*sin(th_max)) - l_cyl)"/>
+    <!-- articulation mechanics (3.1.1, 5.3): equivalent mass at the cylinder, friction, frame spring -->
+    <parameter name="m_art" value="4000 kg"/>
+    <parameter name="f_k_art" value="4 kN"/>
+    <parameter name="f_s_art" value="5 kN"/>
+    <parameter name="b_art" value="50000 N*s/m"/>
+    <parameter name="k_frame" value="5e6 N/m"/>
+  </parameters>
+
+  <!-- ===== supply: DC motor, gear pump, pump logic, check and relief valves, accumulator, Y7 ===== -->
+  <component type="hydraulic.multi_tank" name="tank" x="400" y="560"/>
+  <component type="hydraulic.fixed_pump" name="pump" x="60" y="480">
+    <param name="D_p" value="D_pump"/>
+    <param name="C_lp" value="C_leak_pump"/>
+  </component>
+  <component type="hydraulic.volume_multiport" name="v_pump" x="60" y="400">
+    <param name="V" value="0.1 L"/>
+  </component>
+  <component type="hydraulic.relief_valve" name="relief" x="0" y="440">
+    <param name="p_max" value="p_relief"/>
+    <param name="q_nom" value="1e-3"/>
+  </component>
+  <component type="hydraulic.check_valve" name="check" x="60" y="340"/>
+  <component type="hydraulic.volume_multiport" name="v_acc" x="60" y="280">
+    <param name="V" value="0.05 L"/>
+    <start port="P1" var="p" value="p_acc0"/>
+  </component>
+  <component type="hydraulic.accumulator" name="acc" x="0" y="280">
+    <param name="V0" value="V_acc"/>
+    <param name="p0" value="p0_acc"/>
+    <param name="kappa" value="kappa_acc"/>
+    <param name="Kca" value="1e-8"/>
+    <start port="xmp" var="value" value="1 - (p0_acc/p_acc0)^(1/kappa_acc)"/>
+  </component>
+  <component type="hydraulic.pressure_sensor" name="acc_gauge" x="0" y="220"/>
+  <!-- the pump logic of thesis 3.1 / Appendix 1 as the plug-in of examples/plugins/pump-logic -->
+  <component type="forklift.pump_logic" name="logic" x="0" y="160">
+    <param name="p_low" value="p_low"/>
+    <param name="p_high" value="p_high"/>
+  </component>
+  <component type="signal.gain" name="charge_speed" x="60" y="160">
+    <param name="k" value="n_charge"/>
+  </component>
+  <component type="signal.gain" name="lift_speed" x="120" y="160">
+    <param name="k" value="n_lift"/>
+  </component>
+  <component type="signal.max" name="speed_cmd" x="120" y="220"/>
+  <component type="signal.low_pass" name="motor" x="120" y="480">
+    <param name="omega" value="w_motor"/>
+  </component>
+  <component type="hydraulic.valve_22" name="y7" x="120" y="280">
+    <param name="proportional" value="0"/>
+    <param name="d" value="6 mm"/>
+    <param name="x_vmax" value="1 mm"/>
+    <param name="rho" value="rho"/>
+    <param name="omega_h" value="200"/>
+  </component>
+  <!-- initial-lift disturbance (3.1): the lift circuit as a pressure source behind its valve -->
+  <component type="hydraulic.valve_22" name="lift_valve" x="0" y="520">
+    <param name="proportional" value="0"/>
+    <param name="d" value="6 mm"/>
+    <param name="x_vmax" value="1 mm"/>
+    <param name="rho" value="rho"/>
+    <param name="omega_h" value="200"/>
+  </component>
+  <component type="hydraulic.pressure_source" name="lift_load" x="0" y="600"/>
+
+  <!-- ===== constant-flow valve: compensator + 4/3 proportional valve(s) ===== -->
+  <component type="hydraulic.volume_multiport" name="v_sup" x="180" y="280">
+    <param name="V" value="0.05 L"/>
+    <start port="P1" var="p" value="p_acc0"/>
+  </component>
+  <component type="hydraulic.pressure_compensator" name="comp" x="240" y="280">
+    <param name="p_ref" value="p_comp"/>
+    <param name="p_h" value="0"/>
+    <param name="q_nom" value="2.8e-3"/>
+    <param name="tao" value="0.03 s"/>
+    <param name="k_cf" value="1e-7"/>
+  </component>
+  <component type="hydraulic.volume_multiport" name="v_valve" x="300" y="280">
+    <param name="V" value="0.05 L"/>
+  </component>
+  <component type="hydraulic.volume" name="v_ls" x="300" y="220">
+    <param name="V" value="0.01 L"/>
+  </component>
+  <component type="hydraulic.valve_43_ls" name="valve" x="360" y="280">
+    <param name="C_q" value="Cq"/>
+    <param name="rho" value="rho"/>
+    <param name="d" value="d_spool"/>
+    <param name="f_pa" value="f_spool"/>
+    <param name="f_pb" value="f_spool"/>
+    <param name="f_at" value="f_spool"/>
+    <param name="f_bt" value="f_spool"/>
+    <param name="x_pa" value="ov_p"/>
+    <param name="x_pb" value="ov_p"/>
+    <param name="x_at" value="ov_t"/>
+    <param name="x_bt" value="ov_t"/>
+    <param name="x_vmax" value="x_vmax"/>
+    <param name="spool_model" value="1"/>
+    <param name="r_rise" value="x_vmax/t_rise"/>
+    <param name="r_fall" value="x_vmax/t_fall"/>
+    <param name="ls_select" value="1"/>
+  </component>
+  <component type="hydraulic.valve_43" name="valve_s" x="360" y="200">
+    <param name="C_q" value="Cq"/>
+    <param name="rho" value="rho"/>
+    <param name="d" value="d_spool/k_res"/>
+    <param name="f_pa" value="f_spool"/>
+    <param name="f_pb" value="f_spool"/>
+    <param name="f_at" value="f_spool"/>
+    <param name="f_bt" value="f_spool"/>
+    <param name="x_pa" value="0 mm"/>
+    <param name="x_pb" value="0 mm"/>
+    <param name="x_at" value="0 mm"/>
+    <param name="x_bt" value="0 mm"/>
+    <param name="x_vmax" value="k_res*x_split + 1 nm"/>
+    <param name="spool_model" value="1"/>
+    <param name="r_rise" value="k_res*x_vmax/t_rise"/>
+    <param name="r_fall" value="k_res*x_vmax/t_fall"/>
+  </component>
+  <component type="hydraulic.volume_multiport" name="v_ret" x="420" y="340">
+    <param name="V" value="0.05 L"/>
+  </component>
+  <component type="hydraulic.counterbalance_valve" name="cbv" x="420" y="440">
+    <param name="p_ref" value="p_cbv"/>
+    <param name="k_ff" value="7.5e-3"/>
+    <param name="rho" value="rho"/>
+  </component>
+
+  <!-- ===== cylinders (1 right, 2 left), return-side on/off valve Y31 ===== -->
+  <component type="hydraulic.cylinder" name="cyl1" x="480" y="200">
+    <param name="A_1" value="A_1"/>
+    <param name="A_2" value="A_2"/>
+    <param name="s_l" value="s_l"/>
+    <param name="V_1" value="0.1 L"/>
+    <param name="V_2" value="0.1 L"/>
+    <param name="c_leak" value="0"/>
+    <start port="P3" var="x" value="-s_l/2 - ext0"/>
+    <start port="P1" var="p" value="p_cyl0"/>
+  </component>
+  <component type="hydraulic.cylinder" name="cyl2" x="480" y="360">
+    <param name="A_1" value="A_1"/>
+    <param name="A_2" value="A_2"/>
+    <param name="s_l" value="s_l"/>
+    <param name="V_1" value="0.1 L"/>
+    <param name="V_2" value="0.1 L"/>
+    <param name="c_leak" value="0"/>
+    <start port="P3" var="x" value="-s_l/2 + ext0"/>
+    <start port="P1" var="p" value="p_cyl0"/>
+  </component>
+  <component type="hydraulic.laminar_orifice" name="rod1_line" x="540" y="160">
+    <param name="Kc" value="1e-9"/>
+  </component>
+  <component type="hydraulic.laminar_orifice" name="rod2_line" x="540" y="400">
+    <param name="Kc" value="1e-9"/>
+  </component>
+  <component type="hydraulic.volume_multiport" name="v_rod" x="600" y="280">
+    <param name="V" value="0.05 L"/>
+  </component>
+  <component type="hydraulic.valve_22" name="y31" x="600" y="440">
+    <param name="proportional" value="0"/>
+    <param name="d" value="6 mm"/>
+    <param name="x_vmax" value="1 mm"/>
+    <param name="rho" value="rho"/>
+    <param name="omega_h" value="200"/>
+  </component>
+
+  <!-- ===== articulation mechanics (3.1.1 figure 13, 5.3 figure 31) ===== -->
+  <component type="mechanic.mass" name="rod1" x="540" y="220">
+    <param name="m" value="10 kg"/>
+    <param name="B" value="0"/>
+    <start port="P2" var="x" value="0"/>
+  </component>
+  <component type="mechanic.spring" name="frame" x="600" y="220">
+    <param name="k" value="k_frame"/>
+  </component>
+  <component type="mechanic.mass_friction" name="artic" x="600" y="340">
+    <param name="m" value="m_art"/>
+    <param name="b" value="b_art"/>
+    <param name="f_s" value="f_s_art"/>
+    <param name="f_k" value="f_k_art"/>
+    <param name="x_min" value="-s_l"/>
+    <param name="x_max" value="0"/>
+    <start port="P1" var="x" value="0"/>
+  </component>
+  <component type="mechanic.position_sensor" name="x1_gauge" x="660" y="160"/>
+  <component type="signal.constant" name="half_stroke" x="720" y="220">
+    <param name="y" value="-s_l/2"/>
+  </component>
+  <component type="signal.add" name="ext1" x="720" y="160"/>
+  <component type="signal.gain" name="ext1_sign" x="720" y="100">
+    <param name="k" value="-1"/>
+  </component>
+  <component type="signal.articulation" name="geom" x="780" y="160">
+    <param name="r" value="r_cyl"/>
+    <param name="l" value="l_cyl"/>
+  </component>
+  <component type="signal.abs" name="abs_theta" x="780" y="220"/>
+  <component type="signal.lookup" name="f_end" x="780" y="280">
+    <!-- friction factor over |steering angle| in rad: 1 up to 30 deg, 1.6 at 45 deg (5.3) -->
+    <param name="text" value="0:1, 0.5236:1, 0.7854:1.6"/>
+  </component>
+  <component type="signal.multiply" name="f_total" x="720" y="340"/>
+
+  <!-- ===== signals: scenario traces, Y3 - Y4, dead band, valve split ===== -->
+  <component type="signal.table" name="in_y3" x="0" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="y3"/>
+  </component>
+  <component type="signal.table" name="in_y4" x="60" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="y4"/>
+  </component>
+  <component type="signal.table" name="in_y7" x="120" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="y7"/>
+  </component>
+  <component type="signal.table" name="in_y31" x="180" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="y31"/>
+  </component>
+  <component type="signal.table" name="in_lift" x="240" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="lift"/>
+  </component>
+  <component type="signal.table" name="in_p_lift" x="300" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="p_lift"/>
+  </component>
+  <component type="signal.table" name="in_fric" x="360" y="0">
+    <param name="file" value="scenarios/test1.csv"/><param name="column" value="fric"/>
+  </component>
+  <component type="signal.subtract" name="y3_y4" x="60" y="60"/>
+  <component type="signal.dead_zone" name="deadband" x="120" y="60">
+    <param name="u_dstart" value="-db"/>
+    <param name="u_dend" value="db"/>
+  </component>
+  <component type="signal.gain" name="spool_cmd" x="180" y="60">
+    <param name="k" value="k_max*x_vmax/(1 - db)"/>
+  </component>
+  <component type="signal.saturation" name="split_small" x="240" y="100">
+    <param name="y_upper" value="x_split"/>
+    <param name="y_lower" value="-x_split"/>
+  </component>
+  <component type="signal.gain" name="small_cmd" x="300" y="100">
+    <param name="k" value="k_res"/>
+  </component>
+  <component type="signal.dead_zone" name="split_large" x="240" y="60">
+    <param name="u_dstart" value="-x_split"/>
+    <param name="u_dend" value="x_split"/>
+  </component>
+
+  <!-- supply connections -->
+  <connect from="pump.P1" to="tank.MP"/>
+  <connect from="pump.P2" to="v_pump.P1"/>
+  <connect from="relief.P1" to="v_pump.P1"/>
+  <connect from="relief.P2" to="tank.MP"/>
+  <connect from="check.P1" to="v_pump.P1"/>
+  <connect from="check.P2" to="v_acc.P1"/>
+  <connect from="acc.P1" to="v_acc.P1"/>
+  <connect from="acc_gauge.P1" to="acc.P1"/>
+  <connect from="acc_gauge.out" to="logic.in"/>
+  <connect from="logic.out" to="charge_speed.in"/>
+  <connect from="in_lift.out" to="lift_speed.in"/>
+  <connect from="charge_speed.out" to="speed_cmd.in1"/>
+  <connect from="lift_speed.out" to="speed_cmd.in2"/>
+  <connect from="speed_cmd.out" to="motor.in"/>
+  <connect from="motor.out" to="pump.n_p"/>
+  <connect from="lift_valve.PP" to="v_pump.P1"/>
+  <connect from="lift_valve.PA" to="lift_load.P1"/>
+  <connect from="in_lift.out" to="lift_valve.in"/>
+  <connect from="in_p_lift.out" to="lift_load.p"/>
+  <connect from="y7.PP" to="v_acc.P1"/>
+  <connect from="y7.PA" to="v_sup.P1"/>
+  <connect from="in_y7.out" to="y7.in"/>
+  <!-- constant-flow valve -->
+  <connect from="comp.P1" to="v_sup.P1"/>
+  <connect from="comp.P2" to="v_valve.P1"/>
+  <connect from="comp.P_OPEN" to="v_valve.P1"/>
+  <connect from="comp.P_CLOSE" to="v_ls.P1"/>
+  <connect from="valve.PL" to="v_ls.P2"/>
+  <connect from="valve.PP" to="v_valve.P1"/>
+  <connect from="valve.PT" to="v_ret.P1"/>
+  <connect from="valve.PA" to="cyl2.P1"/>
+  <connect from="valve.PB" to="cyl1.P1"/>
+  <connect from="valve_s.PP" to="v_valve.P1"/>
+  <connect from="valve_s.PT" to="v_ret.P1"/>
+  <connect from="valve_s.PA" to="cyl2.P1"/>
+  <connect from="valve_s.PB" to="cyl1.P1"/>
+  <connect from="cbv.P1" to="v_ret.P1"/>
+  <connect from="cbv.P2" to="tank.MP"/>
+  <!-- return side -->
+  <connect from="rod1_line.P1" to="cyl1.P2"/>
+  <connect from="rod1_line.P2" to="v_rod.P1"/>
+  <connect from="rod2_line.P1" to="cyl2.P2"/>
+  <connect from="rod2_line.P2" to="v_rod.P1"/>
+  <connect from="y31.PP" to="v_rod.P1"/>
+  <connect from="y31.PA" to="tank.MP"/>
+  <connect from="in_y31.out" to="y31.in"/>
+  <!-- mechanics -->
+  <connect from="cyl1.P3" to="rod1.P1"/>
+  <connect from="rod1.P2" to="frame.P1"/>
+  <connect from="frame.P2" to="artic.P1"/>
+  <connect from="artic.P2" to="cyl2.P3"/>
+  <connect from="x1_gauge.P1" to="rod1.P1"/>
+  <connect from="x1_gauge.out" to="ext1_sign.in"/>
+  <connect from="ext1_sign.out" to="ext1.in1"/>
+  <connect from="half_stroke.out" to="ext1.in2"/>
+  <connect from="ext1.out" to="geom.x"/>
+  <connect from="geom.theta" to="abs_theta.in"/>
+  <connect from="abs_theta.out" to="f_end.in"/>
+  <connect from="f_end.out" to="f_total.in1"/>
+  <connect from="in_fric.out" to="f_total.in2"/>
+  <connect from="f_total.out" to="artic.f_scale"/>
+  <!-- valve command -->
+  <connect from="in_y3.out" to="y3_y4.in1"/>
+  <connect from="in_y4.out" to="y3_y4.in2"/>
+  <connect from="y3_y4.out" to="deadband.in"/>
+  <connect from="deadband.out" to="spool_cmd.in"/>
+  <connect from="spool_cmd.out" to="split_small.in"/>
+  <connect from="split_small.out" to="small_cmd.in"/>
+  <connect from="small_cmd.out" to="valve_s.in"/>
+  <connect from="spool_cmd.out" to="split_large.in"/>
+  <connect from="split_large.out" to="valve.in"/>
+
+  <log var="acc.P1.p"/>
+  <log var="pump.P2.p"/>
+  <log var="logic.out"/>
+  <log var="pump.P2.q"/>
+  <log var="acc.V_oil"/>
+  <log var="motor.out"/>
+  <log var="valve.PA.p"/>
+  <log var="valve.PB.p"/>
+  <log var="rod1_line.P1.p"/>
+  <log var="valve.PA.q"/>
+  <log var="valve.PB.q"/>
+  <log var="valve_s.PA.q"/>
+  <log var="valve_s.PB.q"/>
+  <log var="comp.P1.q"/>
+  <log var="comp.P_OPEN.p"/>
+  <log var="comp.P_CLOSE.p"/>
+  <log var="valve.xv"/>
+  <log var="valve_s.xv"/>
+  <log var="spool_cmd.out"/>
+  <log var="artic.P2.x"/>
+  <log var="artic.P2.v"/>
+  <log var="geom.theta"/>
+  <log var="geom.L1"/>
+  <log var="in_y3.out"/>
+  <log var="in_y4.out"/>
+</model>
