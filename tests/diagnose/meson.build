@@ -1,0 +1,29 @@
+# tests/diagnose — `hoplite diagnose` and `hoplite synth` (issue 9): the measured-data
+# reader and the effects catalogue in C (test_measured.c), the command run as a user would
+# (test_diagnose.py, models/). The larger accuracy / false-alarm matrix runs with the meson
+# option long_tests.
+test_measured = executable('test_measured', 'test_measured.c',
+  include_directories : testkit_inc,
+  c_args : ['-DDIAG_MODELS="' + meson.current_source_dir() / 'models' + '"',
+            '-DDIAG_DOCS="' + meson.project_source_root() / 'docs' + '"'],
+  dependencies : [hoplite_diagnose_dep, netlist_dep, components_dep])
+foreach t : ['parse_rates_gaps_units', 'bad_rows', 'map', 'bind', 'channel_at_gap',
+             'catalogue']
+  test('diagnose_' + t, test_measured, args : [t], suite : 'diagnose')
+endforeach
+
+diag_env = environment()
+diag_env.set('HOPLITE_EXE', hoplite_exe.full_path())
+diag_env.set('DIAG_MODELS', meson.current_source_dir() / 'models')
+diag_py = find_program('python3')
+diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
+              'matrix_accumulator_pump', 'negative_control', 'unexplained_residual', 'report',
+              'deterministic', 'synth_rates_gaps_map', 'bad_input']
+foreach t : diag_cases
+  test('diagnose_' + t, diag_py, args : [files('test_diagnose.py'), t], env : diag_env,
+       depends : hoplite_exe, suite : 'diagnose', timeout : 300)
+endforeach
+if get_option('long_tests')
+  test('diagnose_matrix_long', diag_py, args : [files('test_diagnose.py'), 'matrix_long'],
+       env : diag_env, depends : hoplite_exe, suite : 'diagnose_long', timeout : 3600)
+endif

@@ -1,0 +1,571 @@
+/* hoplite diagnose — measured-data reader (measured.h). */
+#include "measured.h"
+
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ CSV records ---- */
+
+/* A record (row) of fields, each a copy of its unquoted text. */
+typedef struct csv_row {
+    char **f;
+    size_t n, cap;
+    int line; /* 1-based line where the record starts */
+} csv_row;
+
+typedef struct csv_in {
+    const char *p, *end;
+    int line;
+    const char *name;
+    hl_diag *d;
+} csv_in;
+
+static void row_clear(csv_row *r)
+{
+    for (size_t i = 0; i < r->n; i++)
+        free(r->f[i]);
+    r->n = 0;
+}
+
+static void row_free(csv_row *r)
+{
+    row_clear(r);
+    free(r->f);
+    r->f = NULL;
+    r->cap = 0;
+}
+
+static hl_status row_push(csv_row *r, const char *s, size_t n)
+{
+    if (r->n == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 16;
+        char **f = realloc(r->f, cap * sizeof *f);
+        if (!f)
+            return HL_ERR_NOMEM;
+        r->f = f;
+        r->cap = cap;
+    }
+    char *c = malloc(n + 1);
+    if (!c)
+        return HL_ERR_NOMEM;
+    memcpy(c, s, n);
+    c[n] = '\0';
+    r->f[r->n++] = c;
+    return HL_OK;
+}
+
+/* Read the next record; returns HL_OK with r->n == 0 at the end of input. Blank lines are
+ * skipped. Fields are trimmed of blanks outside quotes. */
+static hl_status csv_next(csv_in *in, csv_row *r)
+{
+    row_clear(r);
+    while (in->p < in->end && (*in->p == '\n' || *in->p == '\r')) {
+        if (*in->p == '\n')
+            in->line++;
+        in->p++;
+    }
+    if (in->p >= in->end)
+        return HL_OK;
+    r->line = in->line;
+    char buf[HL_MEAS_MAX_FIELD];
+    for (;;) {
+        size_t n = 0;
+        while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
+            in->p++;
+        int quoted = in->p < in->end && *in->p == '"';
+        if (quoted) {
+            in->p++;
+            for (;;) {
+                if (in->p >= in->end)
+                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                                         "unterminated quoted field");
+                char ch = *in->p++;
+                if (ch == '"') {
+                    if (in->p < in->end && *in->p == '"') {
+                        in->p++;
+                    } else {
+                        break;
+                    }
+                }
+                if (ch == '\n')
+                    in->line++;
+                if (ch == '\0')
+                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
+                                         "NUL byte in the data");
+                if (n + 1 >= sizeof buf)
+                    return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
+                                         "a field is longer than %d bytes", HL_MEAS_MAX_FIELD);
+                buf[n++] = ch;
+            }
+            while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
+                in->p++;
+        } else {
+            while (in->p < in->end && *in->p != ',' && *in->p != '\n' && *in->p != '\r') {
+                if (*in->p == '\0')
+                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
+                                         "NUL byte in the data");
+                if (*in->p == '"')
+                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
+                                         "a quote inside an unquoted field");
+                if (n + 1 >= sizeof buf)
+                    return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
+                                         "a field is longer than %d bytes", HL_MEAS_MAX_FIELD);
+                buf[n++] = *in->p++;
+            }
+            while (n > 0 && (buf[n - 1] == ' ' || buf[n - 1] == '\t'))
+                n--;
+        }
+        if (r->n >= HL_MEAS_MAX_COLUMNS)
+            return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
+                                 "more than %d columns", HL_MEAS_MAX_COLUMNS);
+        if (row_push(r, buf, n) != HL_OK)
+            return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, r->line),
+                                 "out of memory");
+        if (in->p >= in->end)
+            return HL_OK;
+        char ch = *in->p;
+        if (ch == ',') {
+            in->p++;
+            continue;
+        }
+        if (ch == '\r' || ch == '\n') {
+            if (ch == '\r')
+                in->p++;
+            if (in->p < in->end && *in->p == '\n')
+                in->p++;
+            in->line++;
+            return HL_OK;
+        }
+        return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                             "text after a closing quote");
+    }
+}
+
+static char *dup_str(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *c = malloc(n);
+    if (c)
+        memcpy(c, s, n);
+    return c;
+}
+
+/* --------------------------------------------------------------------- parsing ---- */
+
+void hl_measured_free(hl_measured *m)
+{
+    if (!m)
+        return;
+    for (size_t i = 0; i < m->nch; i++) {
+        hl_channel *c = &m->ch[i];
+        free(c->column);
+        free(c->var);
+        free(c->unit);
+        free(c->si_unit);
+        free(c->t);
+        free(c->v);
+    }
+    free(m->ch);
+    free(m->file);
+    free(m->time_unit);
+    free(m);
+}
+
+static hl_status ch_push(hl_channel *c, size_t *cap, double t, double v)
+{
+    if (c->n == *cap) {
+        size_t nc = *cap ? 2 * *cap : 256;
+        double *nt = realloc(c->t, nc * sizeof *nt);
+        if (!nt)
+            return HL_ERR_NOMEM;
+        c->t = nt;
+        double *nv = realloc(c->v, nc * sizeof *nv);
+        if (!nv)
+            return HL_ERR_NOMEM;
+        c->v = nv;
+        *cap = nc;
+    }
+    c->t[c->n] = t;
+    c->v[c->n] = v;
+    c->n++;
+    return HL_OK;
+}
+
+static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
+{
+    hl_status s = csv_next(in, r);
+    if (s != HL_OK)
+        return s;
+    if (r->n == 0)
+        return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, 1),
+                             "empty file: expected a header row 'time,VARIABLE,...'");
+    if (r->n < 2)
+        return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                             "the header names no channel: expected 'time,VARIABLE,...'");
+    m->nch = r->n - 1;
+    m->ch = calloc(m->nch, sizeof *m->ch);
+    size_t *cap = calloc(m->nch, sizeof *cap);
+    if (!m->ch || !cap) {
+        free(cap);
+        return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, 0), "out of memory");
+    }
+    for (size_t i = 0; i < m->nch; i++) {
+        const char *nm = r->f[i + 1];
+        if (!*nm) {
+            free(cap);
+            return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                                 "column %zu has no name", i + 2);
+        }
+        for (size_t j = 0; j < i; j++)
+            if (strcmp(m->ch[j].column, nm) == 0) {
+                free(cap);
+                return hl_diag_error(in->d, HL_ERR_DUPLICATE, hl_where_file(in->name, r->line),
+                                     "column '%s' appears twice", nm);
+            }
+        m->ch[i].column = dup_str(nm);
+        m->ch[i].var = dup_str(nm);
+        m->ch[i].unit = dup_str("");
+        if (!m->ch[i].column || !m->ch[i].var || !m->ch[i].unit) {
+            free(cap);
+            return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, 0),
+                                 "out of memory");
+        }
+    }
+    size_t ncols = r->n;
+    int first = 1;
+    double tprev = 0;
+    int prev_line = 0;
+    for (;;) {
+        if ((s = csv_next(in, r)) != HL_OK)
+            break;
+        if (r->n == 0)
+            break;
+        if (r->n != ncols) {
+            s = hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                              "%zu fields, the header has %zu", r->n, ncols);
+            break;
+        }
+        double t;
+        if (!hl_cli_parse_double(r->f[0], &t)) {
+            if (first && m->nrows == 0) {
+                /* the units row */
+                first = 0;
+                free(m->time_unit);
+                m->time_unit = dup_str(r->f[0]);
+                for (size_t i = 0; i < m->nch; i++) {
+                    free(m->ch[i].unit);
+                    m->ch[i].unit = dup_str(r->f[i + 1]);
+                    if (!m->ch[i].unit)
+                        s = HL_ERR_NOMEM;
+                }
+                if (!m->time_unit || s != HL_OK) {
+                    s = hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, 0),
+                                      "out of memory");
+                    break;
+                }
+                continue;
+            }
+            s = hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
+                              "time '%s' is not a number", r->f[0]);
+            break;
+        }
+        first = 0;
+        if (m->nrows > 0 && !(t > tprev)) {
+            s = hl_diag_error(in->d, HL_ERR_RANGE, hl_where_file(in->name, r->line),
+                              "time %.17g is not after the previous row's %.17g (line %d): "
+                              "time must increase strictly",
+                              t, tprev, prev_line);
+            break;
+        }
+        tprev = t;
+        prev_line = r->line;
+        m->nrows++;
+        for (size_t i = 0; i < m->nch && s == HL_OK; i++) {
+            const char *f = r->f[i + 1];
+            if (!*f)
+                continue; /* no sample of this channel at this time */
+            double v;
+            if (!hl_cli_parse_double(f, &v)) {
+                s = hl_diag_error(in->d, HL_ERR_PARSE,
+                                  (hl_where){in->name, r->line, NULL, m->ch[i].column, NAN},
+                                  "'%s' is not a number (column '%s')", f, m->ch[i].column);
+                break;
+            }
+            if (ch_push(&m->ch[i], &cap[i], t, v) != HL_OK)
+                s = hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, 0),
+                                  "out of memory");
+        }
+        if (s != HL_OK)
+            break;
+    }
+    free(cap);
+    if (s == HL_OK && m->nrows == 0)
+        s = hl_diag_error(in->d, HL_ERR_RANGE, hl_where_file(in->name, r->line),
+                          "no data rows: too few samples");
+    return s;
+}
+
+hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_diag *d,
+                            hl_measured **out)
+{
+    *out = NULL;
+    if (!name)
+        name = "<memory>";
+    hl_measured *m = calloc(1, sizeof *m);
+    if (!m)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0), "out of memory");
+    m->file = dup_str(name);
+    m->time_unit = dup_str("");
+    if (!m->file || !m->time_unit) {
+        hl_measured_free(m);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0), "out of memory");
+    }
+    csv_in in = {buf, buf + len, 1, name, d};
+    /* a UTF-8 byte order mark */
+    if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB &&
+        (unsigned char)buf[2] == 0xBF)
+        in.p += 3;
+    csv_row r = {0};
+    hl_status s = parse_body(&in, &r, m);
+    row_free(&r);
+    if (s != HL_OK) {
+        hl_measured_free(m);
+        return s;
+    }
+    *out = m;
+    return HL_OK;
+}
+
+hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf,
+                            size_t *len)
+{
+    *buf = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
+                             strerror(errno));
+    size_t cap = 65536, n = 0;
+    char *b = malloc(cap);
+    while (b) {
+        size_t got = fread(b + n, 1, cap - n, f);
+        n += got;
+        if (n < cap)
+            break;
+        if (cap >= max) {
+            fclose(f);
+            free(b);
+            return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
+                                 "file larger than %zu bytes", max);
+        }
+        char *nb = realloc(b, cap * 2);
+        if (!nb) {
+            free(b);
+            b = NULL;
+            break;
+        }
+        b = nb;
+        cap *= 2;
+    }
+    int err = ferror(f);
+    fclose(f);
+    if (!b)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    if (err) {
+        free(b);
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "read error");
+    }
+    *buf = b;
+    *len = n;
+    return HL_OK;
+}
+
+hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out)
+{
+    char *buf;
+    size_t len;
+    *out = NULL;
+    hl_status s = hl_measured_slurp(path, (size_t)256 << 20, d, &buf, &len);
+    if (s != HL_OK)
+        return s;
+    s = hl_measured_parse(buf, len, path, d, out);
+    free(buf);
+    return s;
+}
+
+/* ------------------------------------------------------------------------- map ---- */
+
+hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, const char *name,
+                                hl_diag *d)
+{
+    csv_in in = {buf, buf + len, 1, name ? name : "<map>", d};
+    csv_row r = {0};
+    hl_status s;
+    while ((s = csv_next(&in, &r)) == HL_OK && r.n > 0) {
+        if (r.f[0][0] == '#')
+            continue;
+        if (r.n < 2 || r.n > 3) {
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(in.name, r.line),
+                              "expected 'column,variable[,unit]', got %zu fields", r.n);
+            break;
+        }
+        if (strcmp(r.f[0], "column") == 0 && strcmp(r.f[1], "variable") == 0)
+            continue; /* a header row */
+        int found = 0;
+        if (m->nch > 0 && (strcmp(r.f[0], "time") == 0) && r.n == 3 &&
+            strcmp(r.f[1], "time") == 0) {
+            free(m->time_unit);
+            m->time_unit = dup_str(r.f[2]);
+            found = 1;
+        }
+        for (size_t i = 0; i < m->nch && !found; i++) {
+            hl_channel *c = &m->ch[i];
+            if (strcmp(c->column, r.f[0]) != 0)
+                continue;
+            found = 1;
+            char *v = dup_str(r.f[1]);
+            char *u = r.n == 3 ? dup_str(r.f[2]) : NULL;
+            if (!v || (r.n == 3 && !u)) {
+                free(v);
+                free(u);
+                s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(in.name, 0), "out of memory");
+                break;
+            }
+            free(c->var);
+            c->var = v;
+            if (u) {
+                free(c->unit);
+                c->unit = u;
+            }
+        }
+        if (s != HL_OK)
+            break;
+        if (!found) {
+            s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(in.name, r.line),
+                              "the map names column '%s', which %s does not have", r.f[0],
+                              m->file);
+            break;
+        }
+    }
+    row_free(&r);
+    return s;
+}
+
+/* ------------------------------------------------------------------------ bind ---- */
+
+/* SI value = a*v + b for a unit (affine: degC). */
+static hl_status unit_affine(const hl_registry *reg, const char *from, const char *to,
+                             double *a, double *b)
+{
+    double y0, y1;
+    if (hl_registry_convert(reg, 0.0, from, to, &y0) != HL_OK ||
+        hl_registry_convert(reg, 1.0, from, to, &y1) != HL_OK)
+        return HL_ERR_UNIT;
+    *a = y1 - y0;
+    *b = y0;
+    return HL_OK;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+hl_status hl_measured_bind(hl_measured *m, const hl_registry *reg, hl_unit_of_fn unit_of,
+                           void *ctx, hl_diag *d)
+{
+    hl_status first = HL_OK;
+    /* time unit */
+    double ta = 1, tb = 0;
+    if (m->time_unit[0]) {
+        if (hl_registry_units_compatible(reg, m->time_unit, "s") != 1 ||
+            unit_affine(reg, m->time_unit, "s", &ta, &tb) != HL_OK)
+            return hl_diag_error(d, HL_ERR_UNIT, hl_where_file(m->file, 2),
+                                 "the time column's unit '%s' is not a time", m->time_unit);
+    }
+    for (size_t i = 0; i < m->nch; i++) {
+        hl_channel *c = &m->ch[i];
+        hl_where w = {m->file, 1, NULL, c->column, NAN};
+        const char *si = unit_of(ctx, c->var);
+        if (!si) {
+            hl_status s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w,
+                                        "column '%s' names no variable of the model ('%s'); "
+                                        "use full names such as 'cyl.P1.p' or a --map file",
+                                        c->column, c->var);
+            if (first == HL_OK)
+                first = s;
+            continue;
+        }
+        free(c->si_unit);
+        c->si_unit = dup_str(si);
+        double a = 1, b = 0;
+        if (c->unit[0] && strcmp(c->unit, si) != 0) {
+            int ok = hl_registry_units_compatible(reg, c->unit, si[0] ? si : "1");
+            if (ok != 1 || unit_affine(reg, c->unit, si[0] ? si : "1", &a, &b) != HL_OK) {
+                w.line = 2;
+                hl_status s = hl_diag_error(d, HL_ERR_UNIT, w,
+                                            ok < 0 ? "unknown unit '%s' for '%s' (SI unit %s)"
+                                                   : "unit '%s' of '%s' has another dimension "
+                                                     "than the variable's SI unit '%s'",
+                                            c->unit, c->column, si[0] ? si : "1");
+                if (first == HL_OK)
+                    first = s;
+                continue;
+            }
+        }
+        if (c->n < HL_MEAS_MIN_SAMPLES) {
+            hl_status s = hl_diag_error(d, HL_ERR_RANGE, w,
+                                        "column '%s' has %zu samples, at least %d are needed",
+                                        c->column, c->n, HL_MEAS_MIN_SAMPLES);
+            if (first == HL_OK)
+                first = s;
+            continue;
+        }
+        for (size_t k = 0; k < c->n; k++) {
+            c->v[k] = a * c->v[k] + b;
+            c->t[k] = ta * c->t[k] + tb;
+        }
+        /* A gap: neighbours further apart than 5 times the median spacing. */
+        double *dt = malloc((c->n - 1) * sizeof *dt);
+        if (!dt)
+            return hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+        for (size_t k = 0; k + 1 < c->n; k++)
+            dt[k] = c->t[k + 1] - c->t[k];
+        qsort(dt, c->n - 1, sizeof *dt, cmp_double);
+        c->gap = 5.0 * dt[(c->n - 1) / 2];
+        free(dt);
+    }
+    if (first == HL_OK)
+        m->bound = 1;
+    return first;
+}
+
+int hl_channel_at(const hl_channel *c, double t, double *v)
+{
+    if (c->n == 0 || t < c->t[0] || t > c->t[c->n - 1])
+        return 0;
+    size_t lo = 0, hi = c->n - 1;
+    while (hi - lo > 1) {
+        size_t mid = (lo + hi) / 2;
+        if (c->t[mid] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    if (lo == hi) {
+        *v = c->v[lo];
+        return 1;
+    }
+    double span = c->t[hi] - c->t[lo];
+    if (c->gap > 0 && span > c->gap)
+        return 0;
+    double w = (t - c->t[lo]) / span;
+    *v = c->v[lo] + w * (c->v[hi] - c->v[lo]);
+    return 1;
+}
