@@ -460,6 +460,10 @@ static hl_status synth(const hl_registry *reg, sy_opts *o, hl_diag *d)
     if (nlogs == 0)
         for (size_t i = 0; i < hl_model_nlogdefs(m) && nlogs < SY_MAXCH; i++)
             logs[nlogs++] = hl_model_logdef(m, i)->var;
+    /* copied before the model goes: the <log> names live in it */
+    char logcopy[SY_MAXCH][256];
+    for (size_t i = 0; i < nlogs; i++)
+        snprintf(logcopy[i], sizeof logcopy[i], "%s", logs[i]);
     hl_model_destroy(m);
     m = NULL;
     if (nlogs == 0)
@@ -469,9 +473,6 @@ static hl_status synth(const hl_registry *reg, sy_opts *o, hl_diag *d)
     /* the "true" run, on a finer step */
     s = hl_dx_load(reg, o->model, allsets, nall, o->effect ? &ed : NULL, o->effect ? 1 : 0, d,
                    &m);
-    char logcopy[SY_MAXCH][256];
-    for (size_t i = 0; i < nlogs; i++)
-        snprintf(logcopy[i], sizeof logcopy[i], "%s", logs[i]);
     if (s == HL_OK) {
         hl_model_clear_logs(m);
         hl_where w = {"--log", 0, NULL, NULL, NAN};

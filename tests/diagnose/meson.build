@@ -18,7 +18,7 @@ diag_env.set('DIAG_MODELS', meson.current_source_dir() / 'models')
 diag_py = find_program('python3')
 diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
               'matrix_accumulator_pump', 'negative_control', 'unexplained_residual', 'report',
-              'deterministic', 'synth_rates_gaps_map', 'bad_input']
+              'deterministic', 'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']
 foreach t : diag_cases
   test('diagnose_' + t, diag_py, args : [files('test_diagnose.py'), t], env : diag_env,
        depends : hoplite_exe, suite : 'diagnose', timeout : 300)

@@ -197,6 +197,20 @@ def case_synth_rates_gaps_map(work):
     return ok and rep["verdict"] == "nothing significant"
 
 
+def case_synth_model_logs(work):
+    """Without --log, synth measures the model's own <log> list (a regression: the names
+    were read from a model already destroyed)."""
+    data = os.path.join(work, "logs.csv")
+    run(["synth", os.path.join(MODELS, "vcm.xml"), "-o", data, "--seed", "4"])
+    with open(data) as f:
+        header = f.readline().strip().split(",")
+    want = ["pA.out", "pB.out", "pos.out", "valve.xv"]
+    if header[1:] != want:
+        sys.stderr.write("synth columns %s, expected time + %s\n" % (header, want))
+        return False
+    return True
+
+
 def case_bad_input(work):
     model = os.path.join(MODELS, "vcm.xml")
     good = ["time,pA.out,pos.out", "s,bar,mm"] + ["%g,%g,%g" % (i * 0.01, 1 + i, i)
@@ -278,6 +292,7 @@ CASES = {
     "deterministic": case_deterministic,
     "synth_rates_gaps_map": case_synth_rates_gaps_map,
     "bad_input": case_bad_input,
+    "synth_model_logs": case_synth_model_logs,
     "matrix_long": case_matrix_long,
 }
 
