@@ -19,6 +19,13 @@ diag_py = find_program('python3')
 diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
               'matrix_accumulator_pump', 'negative_control', 'unexplained_residual', 'report',
               'deterministic', 'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']
+# Under the sanitizers a diagnosis runs ~10x slower; the matrix, negative-control and
+# determinism cases repeat the code paths of the cases kept here, so the sanitizer build
+# runs these (about 3 minutes instead of 10) and the normal build runs them all.
+if get_option('b_sanitize') != 'none'
+  diag_cases = ['matrix_accumulator_pump', 'unexplained_residual', 'report',
+                'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']
+endif
 foreach t : diag_cases
   test('diagnose_' + t, diag_py, args : [files('test_diagnose.py'), t], env : diag_env,
        depends : hoplite_exe, suite : 'diagnose', timeout : 300)
@@ -27,3 +34,14 @@ if get_option('long_tests')
   test('diagnose_matrix_long', diag_py, args : [files('test_diagnose.py'), 'matrix_long'],
        env : diag_env, depends : hoplite_exe, suite : 'diagnose_long', timeout : 3600)
 endif
+
+# The forklift example (examples/forklift-steering/diagnose/run.sh): wire-guidance data with
+# the valve leakage hidden; checks the named effect, the fitted overlap (within 20 % when
+# identifiable) and that the cylinder-pressure gap shrinks (fkdiag.py check).
+fk_diag_env = environment()
+fk_diag_env.set('PUMP_LOGIC', pump_logic_plugin.full_path())
+test('diagnose_forklift', find_program('bash'),
+     args : [meson.project_source_root() / 'examples' / 'forklift-steering' / 'diagnose' /
+             'run.sh', hoplite_exe.full_path(), meson.current_build_dir() / 'forklift'],
+     env : fk_diag_env, depends : [hoplite_exe, pump_logic_plugin], suite : 'diagnose',
+     timeout : 300)
