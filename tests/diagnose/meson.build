@@ -37,11 +37,16 @@ endif
 
 # The forklift example (examples/forklift-steering/diagnose/run.sh): wire-guidance data with
 # the valve leakage hidden; checks the named effect, the fitted overlap (within 20 % when
-# identifiable) and that the cylinder-pressure gap shrinks (fkdiag.py check).
+# identifiable) and that the cylinder-pressure gap shrinks (fkdiag.py check). The first 3 s
+# of the scenario (two corrections; README.md shows 6 s): 15-35 s. Not in the sanitizer
+# build (4 minutes there, and the diagnose cases kept above cover its code paths).
+if get_option('b_sanitize') == 'none'
 fk_diag_env = environment()
 fk_diag_env.set('PUMP_LOGIC', pump_logic_plugin.full_path())
+fk_diag_env.set('STOP', '3')
 test('diagnose_forklift', find_program('bash'),
      args : [meson.project_source_root() / 'examples' / 'forklift-steering' / 'diagnose' /
              'run.sh', hoplite_exe.full_path(), meson.current_build_dir() / 'forklift'],
      env : fk_diag_env, depends : [hoplite_exe, pump_logic_plugin], suite : 'diagnose',
-     timeout : 300)
+     timeout : 600)
+endif
