@@ -22,8 +22,16 @@ fuzz_targets = {
                   'seeds' : [meson.current_source_dir() / 'seeds/signal_csv']},
   'expr' : {'deps' : [components_dep], 'extra' : [],
             'seeds' : [meson.current_source_dir() / 'seeds/expr']},
+  'batch_plan' : {'deps' : [hoplite_batch_dep, components_dep], 'extra' : [],
+                  'seeds' : [meson.project_source_root() / 'examples/step-response',
+                             meson.current_source_dir() / 'seeds/batch_plan']},
+  'measured' : {'deps' : [netlist_dep, components_dep, cjson_dep, hoplite_results_dep],
+                'extra' : files('../../tools/diagnose/measured.c', '../../tools/cli.c'),
+                'seeds' : [meson.current_source_dir() / 'seeds/measured',
+                           meson.current_source_dir() / 'seeds/signal_csv',
+                           meson.project_source_root() / 'examples/forklift-steering/scenarios']},
 }
-fuzz_inc = include_directories('.', '../../tools')
+fuzz_inc = include_directories('.', '../../tools', '../../tools/diagnose')
 
 foreach name, t : fuzz_targets
   replay = executable('fuzz_replay_' + name,

@@ -1,21 +1,23 @@
 #!/usr/bin/env bash
 # Build the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in
 # ./build-fuzz and run each for SECONDS (default 60), one after the other.
-#   bash tests/fuzz/run.sh [SECONDS] [TARGET...]      targets: netlist hmf hvc signal_csv expr
+#   bash tests/fuzz/run.sh [SECONDS] [TARGET...]
+#   targets: netlist hmf hvc signal_csv expr batch_plan measured
 # Per target it prints the executions and the crashes found (inputs kept under
 # build-fuzz/artifacts/<target>/; copy one into tests/fuzz/regressions/<target>/ to make it
 # a regression test), and ends with "N passed, N failed" (a target that crashed, or did not
 # build or run, is one failure). The corpus grows in build-fuzz/corpus/<target>/ and is
 # reused by the next run. FUZZ_JOBS=N runs N processes per target (libFuzzer -fork), and
-# FUZZ_NICE (default 19) is the nice level. docs/robustness.md, "Fuzzing".
+# FUZZ_NICE (default 19) is the nice level; FUZZ_BUILD_DIR=DIR builds and runs in DIR
+# instead of build-fuzz. docs/robustness.md, "Fuzzing".
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
 secs=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(netlist hmf hvc signal_csv expr)
-dir=build-fuzz
+[ ${#targets[@]} -gt 0 ] || targets=(netlist hmf hvc signal_csv expr batch_plan measured)
+dir=${FUZZ_BUILD_DIR:-build-fuzz}
 shared=/work/shared/hopsan-validation
 
 # Seed folders of each target: the repository's own models, tests and examples, and the
@@ -26,6 +28,9 @@ seeds() {
     hmf|hvc) echo tests/import/models; [ -d "$shared" ] && echo "$shared" ;;
     signal_csv) echo tests/fuzz/seeds/signal_csv ;;
     expr) echo tests/fuzz/seeds/expr ;;
+    batch_plan) echo examples/step-response tests/fuzz/seeds/batch_plan ;;
+    measured) echo tests/fuzz/seeds/measured tests/fuzz/seeds/signal_csv \
+      examples/forklift-steering/scenarios ;;
   esac
   echo "tests/fuzz/regressions/$1"
 }
