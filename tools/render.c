@@ -59,7 +59,7 @@ typedef struct layout {
 
 static const hl_color INK = {30, 30, 30, 255};
 static const hl_color WHITE = {255, 255, 255, 255};
-static const double STUB = 14.0;     /* wire leaves a port straight for this long, px */
+static const double PORT_LEAD = 14.0; /* wire leaves a port straight for this long, px */
 static const double PORT_FONT = 8.5; /* port names, px */
 
 static hl_color domain_color(hl_domain d)
@@ -815,7 +815,7 @@ static void draw_block(const layout *L, const block *b)
     hl_draw_set_class(L->c, NULL);
 }
 
-static void stub_dir(side sd, double *dx, double *dy)
+static void lead_dir(side sd, double *dx, double *dy)
 {
     *dx = sd == S_LEFT ? -1.0 : sd == S_RIGHT ? 1.0 : 0.0;
     *dy = sd == S_TOP ? -1.0 : sd == S_BOTTOM ? 1.0 : 0.0;
@@ -844,7 +844,7 @@ static int route_hits(const layout *L, const double *p, size_t n)
     return 0;
 }
 
-/* An orthogonal route from port a to port b: straight out of each port for STUB, then one
+/* An orthogonal route from port a to port b: straight out of each port for PORT_LEAD, then one
  * or two bends. Of the candidate routes the first that crosses no block is taken. */
 static void draw_wire(const layout *L, const block *ba, const rport *pa, const block *bb,
                       const rport *pb)
@@ -852,10 +852,10 @@ static void draw_wire(const layout *L, const block *ba, const rport *pa, const b
     double ax = ba->cx + pa->dx, ay = ba->cy + pa->dy, bx = bb->cx + pb->dx,
            by = bb->cy + pb->dy;
     double adx, ady, bdx, bdy;
-    stub_dir(pa->sd, &adx, &ady);
-    stub_dir(pb->sd, &bdx, &bdy);
-    double a1x = ax + STUB * adx, a1y = ay + STUB * ady, b1x = bx + STUB * bdx,
-           b1y = by + STUB * bdy;
+    lead_dir(pa->sd, &adx, &ady);
+    lead_dir(pb->sd, &bdx, &bdy);
+    double a1x = ax + PORT_LEAD * adx, a1y = ay + PORT_LEAD * ady, b1x = bx + PORT_LEAD * bdx,
+           b1y = by + PORT_LEAD * bdy;
     double mx = 0.5 * (a1x + b1x), my = 0.5 * (a1y + b1y);
     /* Middle points of the candidates (layout px): vertical-middle Z, horizontal-middle Z,
      * and the two L shapes. */
@@ -881,7 +881,7 @@ static void draw_wire(const layout *L, const block *ba, const rport *pa, const b
         double r[12] = {ax, ay, a1x, a1y, c[0], c[1], c[2], c[3], b1x, b1y, bx, by};
         memcpy(route, r, sizeof r);
         n = 6;
-        /* Only the stubs may touch the two blocks themselves. */
+        /* Only the port leads may touch the two blocks themselves. */
         if (!route_hits(L, route + 2, 4))
             break;
         if (k == 3) {
@@ -1020,9 +1020,9 @@ hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **o
     for (size_t i = 0; i < L.n; i++) {
         const block *b = &L.b[i];
         double nw = fmax(b->w, hl_draw_text_width(meas, b->name, 12.0));
-        x0 = fmin(x0, b->cx - nw / 2 - STUB);
-        x1 = fmax(x1, b->cx + nw / 2 + STUB);
-        y0 = fmin(y0, b->cy - b->h / 2 - STUB);
+        x0 = fmin(x0, b->cx - nw / 2 - PORT_LEAD);
+        x1 = fmax(x1, b->cx + nw / 2 + PORT_LEAD);
+        y0 = fmin(y0, b->cy - b->h / 2 - PORT_LEAD);
         y1 = fmax(y1, b->cy + b->h / 2 + 22.0);
     }
     const double margin = 24.0, title_h = 34.0, legend_h = 30.0;
