@@ -21,6 +21,7 @@ P_MAX = 350 * BAR          # table 2's p_max, the paper's reference
 P_APL = 210 * BAR          # model.xml p_apl
 P_TANK = 1 * BAR           # absolute pressures: gauge = p - 1 bar
 DEG = 180.0 / math.pi
+TBA_STROKE = 1.079256      # model.xml stroke_1: the boom from -2 deg to 68 deg
 failed = []
 
 
@@ -99,14 +100,14 @@ def case_idle_lift_apl(hoplite):
     p_end = tr.at("pump.P2.p", 12.5)
     figure("at 12.5 s: TBA x = %.4f m, delivery %.2f bar, LS %.2f bar"
            % (x_end, p_end / BAR, tr.at("pump.PREF.p", 12.5) / BAR))
-    check(x_end < -1.04, "the TBA has completed its outward travel")
+    check(x_end < -(TBA_STROKE - 0.005), "the TBA has completed its outward travel")
     check(abs(p_end - P_APL) < 0.02 * P_APL, "at the end of stroke the APL holds the delivery")
     check(tr.at("pump.eps", 12.5) < 0.2, "... with the pump off-stroked")
 
 
 def case_lowering_apl(hoplite):
     """5.2: lowering is overrunning, yet the OVC4 back pressure in the TBA's bore drives the
-    pump into APL regulation at partial displacement."""
+    pump into APL regulation at partial displacement; the boom lowers at about 0.16 m/s."""
     tr = Trace(run(hoplite, "boom"))
     # the bore pressure that lifted the boom through the same angle (lift: 3..10 s)
     lift = [(a, p) for t, a, p in zip(tr.t, tr.v["mech.phi_1"], tr.v["ovc4.P1.p"])
@@ -129,6 +130,7 @@ def case_lowering_apl(hoplite):
            "%.1f bar, delivery - LS %.1f bar (%.3f p_max), displacement %.3f, speed %.3f m/s"
            % (bore / BAR, hold / BAR, deliv / BAR, margin / BAR, margin / P_MAX, eps, speed))
     check(speed > 0.05, "the boom lowers (TBA retracts)")
+    check(abs(speed - 0.16) < 0.02, "... at about 0.16 m/s (5.2)")
     check(tr.at("mech.A1.F", 18.0) > 0.0, "the load pushes the TBA in: overrunning")
     check(len(excess) > 100 and min(excess) > 50 * BAR,
           "OVC4's back pressure: bore pressure lowering > lifting at the same angle + 50 bar")
@@ -138,30 +140,43 @@ def case_lowering_apl(hoplite):
 
 
 def case_kinematics(hoplite):
-    """2.3, fig. 7: forks lever ratio between about 4.6 and 5.1 over the boom's travel with
-    the forks level; levelling error at most about 1.4 deg over the full travel."""
+    """2.3, fig. 7: over the boom's full travel (about 70 deg, 2.1) with the forks kept
+    level by the FLA, the forks lever ratio lies between about 4.6 and 5.1 and the levelling
+    error is at most about 1.4 deg."""
     tr = Trace(run(hoplite, "boom"))
     phi1 = tr.v["mech.phi_1"]
     lo, hi = min(phi1), max(phi1)
     figure("boom travel %.2f .. %.2f deg" % (lo * DEG, hi * DEG))
-    check(hi - lo > 50.0 / DEG, "the boom travels over 50 deg")
-    ratio = tr.window("mech.ratio_3", 1.0, 24.0)
-    figure("forks lever ratio over the cycle %.3f .. %.3f" % (min(ratio), max(ratio)))
-    check(min(ratio) > 4.4 and max(ratio) < 5.3, "forks lever ratio within about 4.6 .. 5.1")
+    check(lo < -1.9 / DEG and hi > 67.9 / DEG, "the boom travels its full -2 .. 68 deg")
+    # while the boom travels: the TBA off its end stops by more than 5 mm (the impacts at
+    # the stops swing the forks, reported apart)
+    x = tr.v["mech.A1.x"]
+    moving = [-(TBA_STROKE - 0.005) < xx < -0.005 for xx in x]
+    ang = [a for a, m in zip(phi1, moving) if m]
+    ratio = [r for r, m in zip(tr.v["mech.ratio_3"], moving) if m]
+    figure("forks lever ratio %.3f .. %.3f while the boom travels %.2f .. %.2f deg (%d "
+           "samples)" % (min(ratio), max(ratio), min(ang) * DEG, max(ang) * DEG, len(ratio)))
+    check(len(ratio) > 1000 and max(ang) - min(ang) > 69.0 / DEG,
+          "the boom travels for most of the cycle, over (nearly) all of its range")
+    check(min(ratio) > 4.55 and max(ratio) < 5.15,
+          "forks lever ratio within about 4.6 .. 5.1 (+-0.05) over the full travel")
     check(max(ratio) - min(ratio) > 0.3, "... and it varies with the boom angle")
-    # levelling error gamma(alpha) (eq. 8) while the boom travels: the TBA off its end
-    # stops (s_l = 1.045 m) by more than 5 mm; the impacts at the stops swing the forks
-    phi2, x = tr.v["mech.phi_2"], tr.v["mech.A1.x"]
-    travel = [abs(p - phi2[0]) for p, xx in zip(phi2, x) if -1.040 < xx < -0.005]
-    err = max(travel) * DEG
-    err_all = max(abs(p - phi2[0]) for p in phi2) * DEG
+    # levelling error gamma(alpha) (eq. 8): the forks' absolute angle from its start
+    phi3 = tr.v["mech.phi_3"]
+    err = max(abs(p - phi3[0]) for p, m in zip(phi3, moving) if m) * DEG
+    err_all = max(abs(p - phi3[0]) for p in phi3) * DEG
     fa = tr.v["mech.L_3"]
-    figure("levelling error max %.3f deg over the travel (%d samples), %.3f deg including "
-           "the end-stop impacts; FA length %.4f .. %.4f m"
-           % (err, len(travel), err_all, min(fa), max(fa)))
-    check(len(travel) > 1000, "the boom travels for most of the cycle")
+    figure("levelling error max %.3f deg over the travel, %.3f deg including the end-stop "
+           "impacts; FA length %.4f .. %.4f m" % (err, err_all, min(fa), max(fa)))
     check(err <= 1.4, "levelling error at most 1.4 deg over the full travel")
     check(max(fa) - min(fa) > 0.1, "the FA is moved by the FLA (automatic levelling)")
+    # the forks four-bar: its coupler FH carries the forks' weight and load while the boom
+    # travels (at the bottom impact the load's inertia reverses it for a moment)
+    fc = [f for f, m in zip(tr.v["mech.F_c1"], moving) if m]
+    fc_all = tr.v["mech.F_c1"]
+    figure("forks coupler FH force %.0f .. %.0f N while the boom travels (%.0f .. %.0f N "
+           "including the end-stop impacts)" % (min(fc), max(fc), min(fc_all), max(fc_all)))
+    check(min(fc) > 1e4, "the coupler FH carries the load in compression while the boom travels")
 
 
 def case_forks_disturb(hoplite):
@@ -176,12 +191,13 @@ def case_forks_disturb(hoplite):
     idle_a = span("mech.phi_1", 0.5, 0.95, DEG)
     feed_a = span("mech.phi_1", 1.0, 3.0, DEG)
     fla = max(tr.window("ovc2.P1.p", 10.0, 12.5)) / BAR
-    phi2 = tr.window("mech.phi_2", 0.0, 19.0)
+    phi2 = tr.window("mech.phi_3", 0.0, 19.0)
     figure("TBA bore pressure span: idle %.3f bar, forks fed %.2f bar; boom angle span: "
            "idle %.4f deg, forks fed %.4f deg; FLA bore max %.1f bar while closing; forks "
            "%.1f .. %.1f deg" % (idle_p, feed_p, idle_a, feed_a, fla, min(phi2) * DEG,
                                  max(phi2) * DEG))
-    check(max(phi2) - min(phi2) > 90.0 / DEG, "the forks open and close (over 90 deg)")
+    check(abs(max(phi2) - min(phi2) - 140.0 / DEG) < 10.0 / DEG,
+          "the forks open and close, swinging about 140 deg (2.1)")
     check(fla > 50.0, "feeding the FA bore pressurises the FLA bore (line C2a)")
     check(feed_p > 10.0 * max(idle_p, 0.1), "the boom's bore pressure is disturbed")
     check(feed_a > 5.0 * max(idle_a, 1e-3), "the disturbance is visible in the boom angle")

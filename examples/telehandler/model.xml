@@ -35,10 +35,10 @@
     <parameter name="B_fla" value="20e3"/>
     <!-- actuators (assumed bores; FLA areas = k_lev * FA areas, equal area ratios, 2.3) -->
     <parameter name="A1_tba" value="pi*(125 mm)^2/4"/>
-    <parameter name="A2_tba" value="A1_tba - pi*(70 mm)^2/4"/>
+    <parameter name="A2_tba" value="A1_tba - pi*(80 mm)^2/4"/>
     <parameter name="A1_fa" value="pi*(100 mm)^2/4"/>
     <parameter name="A2_fa" value="A1_fa - pi*(50 mm)^2/4"/>
-    <parameter name="k_lev" value="0.408"/>
+    <parameter name="k_lev" value="0.4471"/>
     <parameter name="A1_fla" value="k_lev*A1_fa"/>
     <parameter name="A2_fla" value="k_lev*A2_fa"/>
     <!-- directional valves PDCV1 (closed centre) and PDCV2 (float centre), post-compensated
@@ -65,15 +65,18 @@
     <parameter name="t2b_on" value="9.5 s"/>
     <parameter name="t2b_off" value="17 s"/>
     <!-- start: boom at -2 deg (TBA retracted), forks level; forks actuator holding
-         pressure (assumed start values, near the static balance) -->
+         pressure (assumed start values, near the static balance). The rocker's start
+         angle is solved by the mechanism to close the forks four-bar (solve_1); this is
+         its first guess, which picks the assembly branch (linkage.py prints it) -->
     <parameter name="phi_boom0" value="-2 deg"/>
+    <parameter name="phi_rocker0" value="1.425880 rad"/>
     <parameter name="p_fa0" value="70 bar"/>
     <parameter name="p_tba0" value="1 bar"/>
     <!-- the actuators' start strokes that the start angles give (the mechanism warns when
          they disagree): x = -(L - L0) -->
     <parameter name="x0_tba" value="0 m"/>
-    <parameter name="x0_fla" value="-0.0548716 m"/>
-    <parameter name="x0_fa" value="-0.174359 m"/>
+    <parameter name="x0_fla" value="-0.03 m"/>
+    <parameter name="x0_fa" value="-0.205424 m"/>
     <parameter name="p_fla0" value="5 bar"/>
     <parameter name="p_rod0" value="5 bar"/>
     <parameter name="exchange" value="1"/>
@@ -140,7 +143,7 @@
   <component type="hydraulic.valve_43_ls" name="pdcv1" x="600" y="360">
     <param name="rho" value="rho"/><param name="d" value="d_spool"/><param name="x_vmax" value="x_vmax"/>
     <param name="f_pa" value="0.18"/><param name="f_pb" value="0.18"/>
-    <param name="f_at" value="0.06"/><param name="f_bt" value="0.3"/>
+    <param name="f_at" value="0.085"/><param name="f_bt" value="0.3"/>
     <param name="x_pa" value="0.1 mm"/><param name="x_pb" value="0.1 mm"/>
     <param name="x_at" value="-0.1 mm"/><param name="x_bt" value="-0.1 mm"/>
     <param name="omega_h" value="w_spool"/><param name="delta_h" value="0.9"/>
@@ -155,7 +158,7 @@
   </component>
   <component type="hydraulic.check_valve" name="nr_ovc4" x="740" y="360"><param name="K_s" value="2e-6"/></component>
   <component type="hydraulic.cylinder" name="tba" x="820" y="340">
-    <param name="A_1" value="A1_tba"/><param name="A_2" value="A2_tba"/><param name="s_l" value="1.045 m"/>
+    <param name="A_1" value="A1_tba"/><param name="A_2" value="A2_tba"/><param name="s_l" value="1.08 m"/>
     <param name="V_1" value="0.5 L"/><param name="V_2" value="0.5 L"/><param name="B_p" value="B_tba"/>
     <param name="c_leak" value="c_leak"/><param name="Beta_e" value="beta_lo"/><param name="use_beta_p" value="1"/>
     <param name="use_sl" value="0"/>
@@ -209,7 +212,7 @@
   </component>
   <component type="hydraulic.laminar_orifice" name="rod_link" x="880" y="270"><param name="Kc" value="1e-9"/></component>
   <component type="hydraulic.cylinder" name="fa" x="960" y="220">
-    <param name="A_1" value="A1_fa"/><param name="A_2" value="A2_fa"/><param name="s_l" value="0.235 m"/>
+    <param name="A_1" value="A1_fa"/><param name="A_2" value="A2_fa"/><param name="s_l" value="0.2924 m"/>
     <param name="V_1" value="0.3 L"/><param name="V_2" value="0.3 L"/><param name="B_p" value="B_fa"/>
     <param name="c_leak" value="c_leak"/><param name="Beta_e" value="beta_lo"/><param name="use_beta_p" value="1"/>
     <param name="use_sl" value="0"/>
@@ -218,33 +221,44 @@
     <start port="P2" var="p" value="p_rod0"/>
   </component>
 
-  <!-- ===== the boom and forks linkage (2.3), coupled through the kernel's CVODE service ===== -->
+  <!-- ===== the boom and forks linkage (2.3, figs. 4-5), coupled through the kernel's CVODE
+       service. Geometry from the kinematic search examples/telehandler/linkage.py ===== -->
   <component type="mechanic.planar_mechanism" name="mech" x="1060" y="260">
-    <param name="n_bodies" value="2"/>
+    <param name="n_bodies" value="3"/>
     <!-- body 1: boom on hinge B at the chassis origin -->
     <param name="parent_1" value="0"/><param name="hx_1" value="0 m"/><param name="hy_1" value="0 m"/>
     <param name="phi0_1" value="phi_boom0"/>
     <param name="m_1" value="1800 kg"/><param name="J_1" value="3000 kg*m^2"/>
     <param name="gx_1" value="2.2 m"/><param name="gy_1" value="0 m"/>
-    <!-- body 2: forks carriage on hinge G at the boom tip, level at the start -->
-    <param name="parent_2" value="1"/><param name="hx_2" value="4.5 m"/><param name="hy_2" value="0 m"/>
-    <param name="phi0_2" value="0 rad"/>
-    <param name="m_2" value="300 kg"/><param name="J_2" value="30 kg*m^2"/>
-    <param name="gx_2" value="0.3 m"/><param name="gy_2" value="-0.2 m"/>
+    <!-- body 2: the rocker DEF on hinge D of the boom; E (FA) on its x axis, F (coupler) -->
+    <param name="parent_2" value="1"/><param name="hx_2" value="3.4136 m"/><param name="hy_2" value="-0.5009 m"/>
+    <param name="phi0_2" value="phi_rocker0"/>
+    <param name="m_2" value="40 kg"/><param name="J_2" value="1.5 kg*m^2"/>
+    <param name="gx_2" value="0.2888 m"/><param name="gy_2" value="-0.1055 m"/>
+    <!-- body 3: forks carriage on hinge G at the boom tip, level at the start -->
+    <param name="parent_3" value="1"/><param name="hx_3" value="4.5 m"/><param name="hy_3" value="0 m"/>
+    <param name="phi0_3" value="0 rad"/>
+    <param name="m_3" value="300 kg"/><param name="J_3" value="30 kg*m^2"/>
+    <param name="gx_3" value="0.3 m"/><param name="gy_3" value="-0.2 m"/>
+    <!-- coupler FH: a rigid link from F on the rocker to H on the carriage, closing the
+         four-bar D-F-H-G whose frame is the boom; the rocker's start angle is solved -->
+    <param name="cp_body_1" value="2"/><param name="cpx_1" value="0.404414 m"/><param name="cpy_1" value="-0.316598 m"/>
+    <param name="cq_body_1" value="3"/><param name="cqx_1" value="0.091538 m"/><param name="cqy_1" value="-0.153126 m"/>
+    <param name="l_1" value="0.8243 m"/><param name="solve_1" value="2"/>
     <!-- actuator 1: TBA, chassis to boom -->
-    <param name="a_body_1" value="0"/><param name="ax_1" value="0.6 m"/><param name="ay_1" value="-1.2 m"/>
-    <param name="b_body_1" value="1"/><param name="bx_1" value="1.6 m"/><param name="by_1" value="-0.2 m"/>
-    <param name="L0_1" value="1.3696072 m"/><param name="stroke_1" value="1.045 m"/>
+    <param name="a_body_1" value="0"/><param name="ax_1" value="0.5 m"/><param name="ay_1" value="-0.9 m"/>
+    <param name="b_body_1" value="1"/><param name="bx_1" value="1.8 m"/><param name="by_1" value="-0.2 m"/>
+    <param name="L0_1" value="1.440563 m"/><param name="stroke_1" value="1.079256 m"/>
     <!-- actuator 2: FLA, chassis to boom near hinge B -->
-    <param name="a_body_2" value="0"/><param name="ax_2" value="0.221 m"/><param name="ay_2" value="-0.239 m"/>
-    <param name="b_body_2" value="1"/><param name="bx_2" value="1.374 m"/><param name="by_2" value="0.033 m"/>
-    <param name="L0_2" value="1.12 m"/><param name="stroke_2" value="0.40 m"/>
-    <!-- actuator 3: FA, boom to forks carriage -->
-    <param name="a_body_3" value="1"/><param name="ax_3" value="3.51 m"/><param name="ay_3" value="-0.14 m"/>
-    <param name="b_body_3" value="2"/><param name="bx_3" value="0.06 m"/><param name="by_3" value="-0.118 m"/>
-    <param name="L0_3" value="0.88 m"/><param name="stroke_3" value="0.235 m"/>
+    <param name="a_body_2" value="0"/><param name="ax_2" value="0.2205 m"/><param name="ay_2" value="-0.1991 m"/>
+    <param name="b_body_2" value="1"/><param name="bx_2" value="1.7913 m"/><param name="by_2" value="0.2046 m"/>
+    <param name="L0_2" value="1.583312 m"/><param name="stroke_2" value="0.40 m"/>
+    <!-- actuator 3: FA, from C on the boom to E on the rocker -->
+    <param name="a_body_3" value="1"/><param name="ax_3" value="2.8784 m"/><param name="ay_3" value="-0.5906 m"/>
+    <param name="b_body_3" value="2"/><param name="bx_3" value="0.4619 m"/><param name="by_3" value="0 m"/>
+    <param name="L0_3" value="0.597372 m"/><param name="stroke_3" value="0.292353 m"/>
     <!-- the load on the forks, GK'' = 600 mm (2.3) -->
-    <param name="load_body" value="2"/><param name="load_x" value="0.6 m"/><param name="load_y" value="-0.3 m"/>
+    <param name="load_body" value="3"/><param name="load_x" value="0.6 m"/><param name="load_y" value="-0.3 m"/>
     <param name="m_load" value="1000 kg"/>
     <!-- the actuators' end stops live in the mechanism (as in the paper's multibody model,
          4.2), not in the cylinders (use_sl = 0): a stiff contact integrated with the
@@ -338,6 +352,8 @@
   <log var="pdcv2.xv"/>
   <log var="mech.phi_1"/>
   <log var="mech.phi_2"/>
+  <log var="mech.phi_3"/>
+  <log var="mech.F_c1"/>
   <log var="mech.L_1"/>
   <log var="mech.L_2"/>
   <log var="mech.L_3"/>

@@ -76,7 +76,7 @@ def main():
             interval = "NA" if k == 1 else "%g" % (k * STEP * 1e3)
             rows.append((kind, interval, cpu,
                          max_dev(ref, res, "mech.phi_1", 57.29577951308232),
-                         max_dev(ref, res, "mech.phi_2", 57.29577951308232),
+                         max_dev(ref, res, "mech.phi_3", 57.29577951308232),
                          max_dev(ref, res, "ovc4.P1.p", 1e-5),
                          max_dev(ref, res, "pump.P2.p", 1e-5), failure(res)))
     lines = ["| type | communication interval [ms] | CPU time [s] | max dev. boom angle [deg] "

@@ -1,7 +1,8 @@
 # tests/telehandler: the continuous-state service (core/src/ode.c), the planar mechanism
 # (components/mechanic/planar_mechanism.c) and the telehandler example (examples/telehandler).
 mechanism_tests = ['ode_decay', 'ode_failure', 'ode_threads', 'mech_static', 'mech_frequency',
-  'mech_cosim', 'mech_end_stop']
+  'mech_cosim', 'mech_end_stop', 'mech_fourbar_static', 'mech_fourbar_swing',
+  'mech_loop_assembly']
 test_mechanism_exe = executable('test_mechanism', 'test_mechanism.c',
   include_directories : [testkit_inc, fixture_inc], dependencies : [components_dep, m_dep])
 foreach t : mechanism_tests

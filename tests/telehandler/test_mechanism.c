@@ -41,6 +41,37 @@ static double rig_len(double phi, double *arm)
     return L;
 }
 
+/* The rig's cylinder "cyl" with both chambers blocked (flow sources blk1, blk2 of 0 m^3/s),
+ * its rod port joined to mech.A1: start stroke x0 (m), chamber start pressures p1, p2 (Pa),
+ * friction bp (N s/m). */
+static void rig_cylinder(fx *f, double x0, double p1, double p2, double bp)
+{
+    char buf[64];
+    hl_def_comp *cy = fx_add(f, "hydraulic.cylinder", "cyl");
+    fx_set(f, cy, "A_1", "2e-3 m^2");
+    fx_set(f, cy, "A_2", "1e-3 m^2");
+    fx_set(f, cy, "s_l", "0.8 m");
+    fx_set(f, cy, "V_1", "1e-4 m^3");
+    fx_set(f, cy, "V_2", "1e-4 m^3");
+    snprintf(buf, sizeof buf, "%.17g N*s/m", bp);
+    fx_set(f, cy, "B_p", buf);
+    fx_set(f, cy, "Beta_e", "1e9 Pa");
+    fx_set(f, cy, "c_leak", "0 m^3/(s*Pa)");
+    snprintf(buf, sizeof buf, "%.17g m", x0);
+    fx_start(f, cy, "P3", "x", buf);
+    snprintf(buf, sizeof buf, "%.17g Pa", p1);
+    fx_start(f, cy, "P1", "p", buf);
+    snprintf(buf, sizeof buf, "%.17g Pa", p2);
+    fx_start(f, cy, "P2", "p", buf);
+    hl_def_comp *q1 = fx_add(f, "hydraulic.flow_source", "blk1");
+    fx_set(f, q1, "q", "0 m^3/s");
+    hl_def_comp *q2 = fx_add(f, "hydraulic.flow_source", "blk2");
+    fx_set(f, q2, "q", "0 m^3/s");
+    fx_con(f, "cyl.P1", "blk1.P1");
+    fx_con(f, "cyl.P2", "blk2.P1");
+    fx_con(f, "cyl.P3", "mech.A1");
+}
+
 /* Build the rig; p1, p2: chamber start pressures (Pa); B_p: cylinder friction (N s/m);
  * k: exchange_steps. */
 static int rig_build(fx *f, const char *name, double p1, double p2, double bp, int k)
@@ -64,29 +95,7 @@ static int rig_build(fx *f, const char *name, double p1, double p2, double bp, i
         fx_set(f, m, mech_pars[i][0], mech_pars[i][1]);
     snprintf(buf, sizeof buf, "%d", k);
     fx_set(f, m, "exchange_steps", buf);
-    hl_def_comp *cy = fx_add(f, "hydraulic.cylinder", "cyl");
-    fx_set(f, cy, "A_1", "2e-3 m^2");
-    fx_set(f, cy, "A_2", "1e-3 m^2");
-    fx_set(f, cy, "s_l", "0.8 m");
-    fx_set(f, cy, "V_1", "1e-4 m^3");
-    fx_set(f, cy, "V_2", "1e-4 m^3");
-    snprintf(buf, sizeof buf, "%.17g N*s/m", bp);
-    fx_set(f, cy, "B_p", buf);
-    fx_set(f, cy, "Beta_e", "1e9 Pa");
-    fx_set(f, cy, "c_leak", "0 m^3/(s*Pa)");
-    snprintf(buf, sizeof buf, "%.17g m", -(rig_len(0.0, NULL) - L0));
-    fx_start(f, cy, "P3", "x", buf);
-    snprintf(buf, sizeof buf, "%.17g Pa", p1);
-    fx_start(f, cy, "P1", "p", buf);
-    snprintf(buf, sizeof buf, "%.17g Pa", p2);
-    fx_start(f, cy, "P2", "p", buf);
-    hl_def_comp *q1 = fx_add(f, "hydraulic.flow_source", "blk1");
-    fx_set(f, q1, "q", "0 m^3/s");
-    hl_def_comp *q2 = fx_add(f, "hydraulic.flow_source", "blk2");
-    fx_set(f, q2, "q", "0 m^3/s");
-    fx_con(f, "cyl.P1", "blk1.P1");
-    fx_con(f, "cyl.P2", "blk2.P1");
-    fx_con(f, "cyl.P3", "mech.A1");
+    rig_cylinder(f, -(rig_len(0.0, NULL) - L0), p1, p2, bp);
     fx_log(f, "mech.phi_1");
     fx_log(f, "mech.L_1");
     fx_log(f, "mech.ratio_1");
@@ -296,6 +305,236 @@ static int test_mech_cosim(void)
     return 0;
 }
 
+/* ---- closed loops: a four-bar on the ground ---------------------------------------------
+ * Crank (body 1) hinged to ground at O1 = (0, 0), its centre of mass 0.5 m out, m = 50 kg,
+ * J = 5 kg m^2; rocker (body FB_R: 2, or 4 in the assembly test) hinged to ground at
+ * O2 = (2, 0), centre 0.6 m out, m = 80 kg, J = 8 kg m^2, the load 200 kg at 1.5 m along it.
+ * Coupler 1: a massless rigid link of l = 1.8 m from the crank's point (1, 0) (A) to the
+ * rocker's point (1.2, 0) (B). The rocker angle follows from the crank's by the law of
+ * cosines in the triangle O2-A-B (the branch with the rocker hanging below the ground line,
+ * about 223 deg at the crank's 60 deg):
+ *   e = |A - O2|, theta = atan2(A - O2), phi_r = theta + acos((e^2 + b^2 - l^2)/(2 e b)).
+ * The actuator (statics test) joins ground (0.5, -1) to the crank's point (0.6, 0),
+ * L0 = 1.2 m, on the blocked cylinder of the single-boom rig. */
+static const double FB_A = 1.0, FB_B = 1.2, FB_L = 1.8, FB_O2 = 2.0;
+static const double FB_M1 = 50.0, FB_G1 = 0.5, FB_M2 = 80.0, FB_G2 = 0.6, FB_ML = 200.0,
+                    FB_LL = 1.5;
+static const double FB_AX = 0.5, FB_AY = -1.0, FB_BX = 0.6, FB_L0 = 1.2;
+
+static double fb_rocker(double phi1)
+{
+    double ax = FB_A * cos(phi1) - FB_O2, ay = FB_A * sin(phi1);
+    double e = sqrt(ax * ax + ay * ay);
+    return atan2(ay, ax) + acos((e * e + FB_B * FB_B - FB_L * FB_L) / (2.0 * e * FB_B));
+}
+
+/* Potential energy g * sum m y at the angles (J), the rocker at its own angle phi2. */
+static double fb_pe(double phi1, double phi2)
+{
+    return G * (FB_M1 * FB_G1 * sin(phi1) + (FB_M2 * FB_G2 + FB_ML * FB_LL) * sin(phi2));
+}
+
+/* Coupler residual |B - A| - l at the angles, m. */
+static double fb_residual(double phi1, double phi2)
+{
+    double dx = FB_O2 + FB_B * cos(phi2) - FB_A * cos(phi1);
+    double dy = FB_B * sin(phi2) - FB_A * sin(phi1);
+    return sqrt(dx * dx + dy * dy) - FB_L;
+}
+
+static double fb_act_len(double phi1)
+{
+    double dx = FB_BX * cos(phi1) - FB_AX, dy = FB_BX * sin(phi1) - FB_AY;
+    return sqrt(dx * dx + dy * dy);
+}
+
+/* The mechanism of the four-bar; rocker = the rocker's body number (2 or 4), phi1 the
+ * crank's start angle, phi_r0 the rocker's start angle given, solve: solve_1. */
+static hl_def_comp *fb_mech(fx *f, int rocker, double phi1, double phi_r0, int solve)
+{
+    char buf[64], name[32];
+    hl_def_comp *m = fx_add(f, "mechanic.planar_mechanism", "mech");
+    static const char *const pars[][2] = {
+        {"parent_1", "0"},      {"hx_1", "0 m"},     {"hy_1", "0 m"},    {"m_1", "50 kg"},
+        {"J_1", "5 kg*m^2"},    {"gx_1", "0.5 m"},   {"gy_1", "0 m"},    {"cp_body_1", "1"},
+        {"cpx_1", "1 m"},       {"cpy_1", "0 m"},    {"cqx_1", "1.2 m"}, {"cqy_1", "0 m"},
+        {"l_1", "1.8 m"},       {"load_x", "1.5 m"}, {"load_y", "0 m"},  {"m_load", "200 kg"},
+        {"rtol", "1e-9"},       {"atol", "1e-11"},
+    };
+    for (size_t i = 0; i < sizeof pars / sizeof pars[0]; i++)
+        fx_set(f, m, pars[i][0], pars[i][1]);
+    snprintf(buf, sizeof buf, "%d", rocker);
+    fx_set(f, m, "n_bodies", buf);
+    fx_set(f, m, "cq_body_1", buf);
+    fx_set(f, m, "load_body", buf);
+    snprintf(buf, sizeof buf, "%d", solve);
+    fx_set(f, m, "solve_1", buf);
+    snprintf(buf, sizeof buf, "%.17g rad", phi1);
+    fx_set(f, m, "phi0_1", buf);
+    static const char *const rp[][2] = {{"parent", "0"}, {"hx", "2 m"}, {"hy", "0 m"},
+                                        {"m", "80 kg"},  {"J", "8 kg*m^2"}, {"gx", "0.6 m"},
+                                        {"gy", "0 m"}};
+    for (size_t i = 0; i < sizeof rp / sizeof rp[0]; i++) {
+        snprintf(name, sizeof name, "%s_%d", rp[i][0], rocker);
+        fx_set(f, m, name, rp[i][1]);
+    }
+    snprintf(name, sizeof name, "phi0_%d", rocker);
+    snprintf(buf, sizeof buf, "%.17g rad", phi_r0);
+    fx_set(f, m, name, buf);
+    return m;
+}
+
+/* Released at rest at 60 deg, undamped and unactuated, the four-bar swings under gravity:
+ * (ii) the coupler's residual, computed here from the logged angles, stays below 1e-9 m;
+ * (iii) energy is conserved: the potential energy never exceeds its start value and at
+ * every turning point of the crank (all bodies at rest together: one degree of freedom)
+ * it comes back to it. */
+static int test_mech_fourbar_swing(void)
+{
+    fx f;
+    ENSURE(fx_open(&f, "mech_fourbar_swing") == 0);
+    double phi1 = 60.0 * PI / 180.0;
+    (void)fb_mech(&f, 2, phi1, fb_rocker(phi1), 0);
+    fx_log(&f, "mech.phi_1");
+    fx_log(&f, "mech.phi_2");
+    fx_log(&f, "mech.F_c1");
+    fx_sim(&f, 0.0, 6.0, 1e-4, 60001);
+    ENSURE_OK(fx_run(&f), f.d);
+    size_t n = fx_n(&f);
+    const double *p1 = fx_var(&f, "mech.phi_1"), *p2 = fx_var(&f, "mech.phi_2");
+    ENSURE(p1 && p2);
+    double pe0 = fb_pe(p1[0], p2[0]), res = 0.0, gain = -HUGE_VAL, lo = HUGE_VAL, swing = 0.0;
+    double worst_turn = 0.0;
+    int turns = 0;
+    for (size_t i = 0; i < n; i++) {
+        res = fmax(res, fabs(fb_residual(p1[i], p2[i])));
+        double pe = fb_pe(p1[i], p2[i]);
+        gain = fmax(gain, pe - pe0);
+        swing = fmax(swing, pe0 - pe);
+        lo = fmin(lo, p1[i]);
+        if (i > 0 && i + 1 < n && (p1[i] - p1[i - 1]) * (p1[i + 1] - p1[i]) <= 0.0 &&
+            p1[i] != p1[i - 1]) {
+            turns++;
+            worst_turn = fmax(worst_turn, fabs(pe - pe0));
+        }
+    }
+    fprintf(stderr, "figure: four-bar swing 6 s: crank %.2f .. %.2f deg, %d turning points, "
+                    "max |coupler residual| %.3g m; PE swing %.2f J, max PE gain %.3g J, "
+                    "max |PE - PE0| at the turning points %.3g J\n",
+            lo * 180.0 / PI, phi1 * 180.0 / PI, turns, res, swing, gain, worst_turn);
+    ENSURE(turns >= 3);             /* it swings back and forth */
+    ENSURE(swing > 100.0);          /* by a good part of its potential energy */
+    ENSURE(res < 1e-9);
+    ENSURE(gain < 1e-6 * swing);
+    ENSURE(worst_turn < 1e-5 * swing);
+    fx_close(&f);
+    return 0;
+}
+
+/* (i) statics: the actuator holds the four-bar and the load, started 20 bar below the
+ * balance and damped. At the settled angle the actuator force matches the virtual work
+ * F = sum_b W_b (dy_b/dphi1) / (dL/dphi1) (y_b through the four-bar's closed-form rocker
+ * angle, derivatives by central differences) within 0.5 %; the lever ratio is
+ * (dy_load/dphi1)/(dL/dphi1); the coupler force balances the rocker about O2:
+ * f = sum_{rocker, load} W (dy/dphi2) / (dr/dphi2) at the crank angle held. */
+static int test_mech_fourbar_static(void)
+{
+    fx f;
+    ENSURE(fx_open(&f, "mech_fourbar_static") == 0);
+    double phi1 = 60.0 * PI / 180.0, h = 1e-6;
+    /* the virtual-work force at the start, for the start pressures */
+    double y0 = fb_pe(phi1 + h, fb_rocker(phi1 + h)) - fb_pe(phi1 - h, fb_rocker(phi1 - h));
+    double F0 = y0 / (fb_act_len(phi1 + h) - fb_act_len(phi1 - h));
+    hl_def_comp *m = fb_mech(&f, 2, phi1, fb_rocker(phi1) + 0.05, 2);
+    static const char *const act[][2] = {{"a_body_1", "0"}, {"ax_1", "0.5 m"},
+                                         {"ay_1", "-1 m"},  {"b_body_1", "1"},
+                                         {"bx_1", "0.6 m"}, {"by_1", "0 m"},
+                                         {"L0_1", "1.2 m"}};
+    for (size_t i = 0; i < sizeof act / sizeof act[0]; i++)
+        fx_set(&f, m, act[i][0], act[i][1]);
+    double p2 = 10e5, p1 = (F0 + p2 * A2) / A1 - 20e5;
+    rig_cylinder(&f, -(fb_act_len(phi1) - FB_L0), p1, p2, 1e5);
+    fx_log(&f, "mech.phi_1");
+    fx_log(&f, "mech.phi_2");
+    fx_log(&f, "mech.A1.F");
+    fx_log(&f, "mech.F_c1");
+    fx_log(&f, "mech.ratio_1");
+    fx_log(&f, "blk1.P1.p");
+    fx_log(&f, "blk2.P1.p");
+    fx_sim(&f, 0.0, 3.0, 1e-4, 301);
+    ENSURE_OK(fx_run(&f), f.d);
+    size_t n = fx_n(&f);
+    const double *ph1 = fx_var(&f, "mech.phi_1"), *ph2 = fx_var(&f, "mech.phi_2");
+    const double *F = fx_var(&f, "mech.A1.F"), *fc = fx_var(&f, "mech.F_c1");
+    const double *ratio = fx_var(&f, "mech.ratio_1");
+    const double *pp1 = fx_var(&f, "blk1.P1.p"), *pp2 = fx_var(&f, "blk2.P1.p");
+    ENSURE(ph1 && ph2 && F && fc && ratio && pp1 && pp2);
+    double a = ph1[n - 1], r = fb_rocker(a);
+    double dL = fb_act_len(a + h) - fb_act_len(a - h);
+    double Fexp = (fb_pe(a + h, fb_rocker(a + h)) - fb_pe(a - h, fb_rocker(a - h))) / dL;
+    double Fhyd = pp1[n - 1] * A1 - pp2[n - 1] * A2;
+    double ry = FB_LL * (sin(fb_rocker(a + h)) - sin(fb_rocker(a - h)));
+    /* coupler: rocker's weights about O2 against the link, crank held at a */
+    double dpe2 = G * (FB_M2 * FB_G2 + FB_ML * FB_LL) * (sin(r + h) - sin(r - h));
+    double dr = fb_residual(a, r + h) - fb_residual(a, r - h);
+    double fexp = dpe2 / dr;
+    fprintf(stderr, "figure: four-bar settled at crank %.4f deg (rocker %.4f deg, hand %.4f "
+                    "deg): F_port = %.2f N, F_chambers = %.2f N, virtual work %.2f N (%.4f "
+                    "%%, %.4f %%); coupler force %.2f N, hand %.2f N (%.4f %%); lever ratio "
+                    "%.6f, hand %.6f\n",
+            a * 180.0 / PI, ph2[n - 1] * 180.0 / PI, r * 180.0 / PI, F[n - 1], Fhyd, Fexp,
+            100.0 * (F[n - 1] / Fexp - 1.0), 100.0 * (Fhyd / Fexp - 1.0), fc[n - 1], fexp,
+            100.0 * (fc[n - 1] / fexp - 1.0), ratio[n - 1], ry / dL);
+    ENSURE(fabs(ph1[n - 1] - ph1[n - 11]) < 1e-7); /* settled */
+    ENSURE(a < phi1 && a > phi1 - 0.05);           /* it sank a little */
+    ENSURE_NEAR(ph2[n - 1], r, 1e-8);              /* assembled and kept closed */
+    ENSURE_REL(F[n - 1], Fexp, 0.005);
+    ENSURE_REL(Fhyd, Fexp, 0.005);
+    ENSURE_REL(fc[n - 1], fexp, 0.005);
+    ENSURE_REL(ratio[n - 1], ry / dL, 1e-6);
+    fx_close(&f);
+    return 0;
+}
+
+/* Assembly at t0, the rocker as body 4 (bodies 2 and 3: a chain on the crank, not in the
+ * loop): solve_1 = 4 turns it from a guess 0.3 rad off onto the closed-form angle; with
+ * solve_1 = 0 the same guess fails init with a message naming the component and the
+ * coupler; a coupler with both ends on one body is refused. */
+static int test_mech_loop_assembly(void)
+{
+    double phi1 = 60.0 * PI / 180.0, r = fb_rocker(phi1);
+    fx f;
+    ENSURE(fx_open(&f, "mech_loop_assembly") == 0);
+    (void)fb_mech(&f, 4, phi1, r - 0.3, 4);
+    fx_log(&f, "mech.phi_4");
+    fx_sim(&f, 0.0, 1e-3, 1e-4, 2);
+    ENSURE_OK(fx_run(&f), f.d);
+    const double *p4 = fx_var(&f, "mech.phi_4");
+    ENSURE(p4);
+    fprintf(stderr, "figure: assembled rocker %.12f rad, closed form %.12f rad\n", p4[0], r);
+    ENSURE_NEAR(p4[0], r, 1e-10);
+    fx_close(&f);
+
+    ENSURE(fx_open(&f, "mech_loop_open") == 0);
+    (void)fb_mech(&f, 4, phi1, r - 0.3, 0);
+    fx_sim(&f, 0.0, 1e-3, 1e-4, 2);
+    ENSURE(fx_run(&f) != HL_OK);
+    tk_print_diag(f.d);
+    ENSURE(tk_diag_has(f.d, "mech"));
+    ENSURE(tk_diag_has(f.d, "coupler 1 is not closed"));
+    fx_close(&f);
+
+    ENSURE(fx_open(&f, "mech_loop_rigid") == 0);
+    hl_def_comp *m = fb_mech(&f, 4, phi1, r, 0);
+    fx_set(&f, m, "cq_body_1", "1");
+    fx_sim(&f, 0.0, 1e-3, 1e-4, 2);
+    ENSURE(fx_run(&f) != HL_OK);
+    tk_print_diag(f.d);
+    ENSURE(tk_diag_has(f.d, "both ends on body 1"));
+    fx_close(&f);
+    return 0;
+}
+
 /* ---- the continuous-state service on its own, through two test-only component types --- */
 
 typedef struct {
@@ -459,6 +698,9 @@ static const tk_test tests[] = {
     {"mech_frequency", test_mech_frequency},
     {"mech_cosim", test_mech_cosim},
     {"mech_end_stop", test_mech_end_stop},
+    {"mech_fourbar_static", test_mech_fourbar_static},
+    {"mech_fourbar_swing", test_mech_fourbar_swing},
+    {"mech_loop_assembly", test_mech_loop_assembly},
     {NULL, NULL},
 };
 
