@@ -16,6 +16,8 @@ core_src = files(
   'src/version.c',
   'src/ode.c',
 )
+# The limits record and its names (hoplite/limits.h, docs/robustness.md "Limits").
+core_src += files('src/limits.c')
 # The plug-in loader (dlopen; docs/plugins.md).
 core_src += files('src/plugin.c')
 core_lib = static_library('hoplite_core', core_src,

@@ -41,10 +41,10 @@
 #include "hmf.h"
 #include "paths.h"
 
-/* One Hopsan file at most this big (as the netlist reader's default). */
-#define HMF_MAX_FILE_BYTES ((size_t)64 << 20)
-/* External subsystem files within external subsystem files. */
-#define HMF_MAX_DEPTH 32
+/* The size of one file and the nesting of external subsystem files are the netlist
+ * reader's limits (hl_netlist_limits: max_file_bytes, max_subsystem_depth); the stack of
+ * files being read holds the model and up to the largest settable depth. */
+#define HMF_STACK (HL_LIMIT_SUBSYSTEM_DEPTH_MAX + 1)
 /* Problems listed per import before the rest are only counted. */
 #define HMF_MAX_PROBLEMS 200
 
@@ -260,7 +260,8 @@ typedef struct imp {
     locale_t c_locale;
     hl_status first;
     size_t nerrors;
-    const char *stack[HMF_MAX_DEPTH + 1]; /* cleaned paths of the files being read */
+    hl_netlist_limits lim; /* in effect (hl_limits_effective) */
+    const char *stack[HMF_STACK]; /* cleaned paths of the files being read */
     int depth;
 } imp;
 
@@ -579,9 +580,13 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
         close(fd);
         return NULL;
     }
-    if ((unsigned long long)st.st_size > (unsigned long long)HMF_MAX_FILE_BYTES) {
+    if ((unsigned long long)st.st_size > (unsigned long long)im->lim.max_file_bytes) {
+        char lt[HL_LIMIT_TEXT];
         err(im, HL_ERR_LIMIT, mfile, from_line, NULL, NULL,
-            "Hopsan model '%s' is larger than %zu bytes", path, HMF_MAX_FILE_BYTES);
+            "Hopsan model '%s' is %lld bytes, more than the limit of %s (max_file_bytes); %s",
+            path, (long long)st.st_size,
+            hl_limit_format(HL_LIMIT_FILE_SIZE, im->lim.max_file_bytes, lt, sizeof lt),
+            hl_limit_hint(HL_LIMIT_FILE_SIZE));
         close(fd);
         return NULL;
     }
@@ -997,9 +1002,12 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
                     "external subsystem '%s' includes itself", ext);
                 goto done;
             }
-        if (im->depth >= HMF_MAX_DEPTH) {
+        /* im->depth - 1 external files are open; this one would be level im->depth */
+        if (im->depth > im->lim.max_subsystem_depth || im->depth >= HMF_STACK) {
             err(im, HL_ERR_LIMIT, sc->file, line_of(el), full, NULL,
-                "external subsystems nested deeper than %d files", HMF_MAX_DEPTH);
+                "external subsystem files are nested deeper than the limit of %d "
+                "(max_subsystem_depth) at '%s'; %s",
+                im->lim.max_subsystem_depth, ext, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
             goto done;
         }
         doc = load_doc(im, path, sc->file, line_of(el));
@@ -1342,6 +1350,13 @@ static void read_settings(imp *im, const char *file, const xmlNode *sysel)
 hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_model **out,
                       hl_hmf_info **info_out)
 {
+    return hl_hmf_read_with_limits(reg, path, NULL, d, out, info_out);
+}
+
+hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
+                                  const hl_netlist_limits *limits, hl_diag *d, hl_model **out,
+                                  hl_hmf_info **info_out)
+{
     *out = NULL;
     if (info_out)
         *info_out = NULL;
@@ -1349,6 +1364,11 @@ hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_m
     memset(&im, 0, sizeof im);
     im.reg = reg;
     im.d = d;
+    hl_limits lim;
+    memset(&lim, 0, sizeof lim);
+    if (limits)
+        lim.netlist = *limits;
+    im.lim = hl_limits_effective(&lim).netlist;
     im.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     im.info = hl_calloc(1, sizeof *im.info);
     if (!im.c_locale || !im.info) {

@@ -20,6 +20,7 @@
 #ifndef HOPLITE_NETLIST_HMF_H
 #define HOPLITE_NETLIST_HMF_H
 
+#include <hoplite/limits.h>
 #include <hoplite/model.h>
 
 /* One row of the mapping table (netlist/hmf_map.c). */
@@ -79,6 +80,12 @@ const char *hl_hmf_info_dropped(const hl_hmf_info *info, size_t i); /* hoplite f
  * expression naming an unknown system parameter). */
 hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_model **out,
                       hl_hmf_info **info);
+/* The same with limits (NULL: the defaults): the importer honours max_file_bytes (each
+ * file) and max_subsystem_depth (external subsystem files within each other); exceeding one
+ * is HL_ERR_LIMIT naming the option that raises it. */
+hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
+                                  const hl_netlist_limits *limits, hl_diag *d, hl_model **out,
+                                  hl_hmf_info **info);
 
 /* Resolve a Hopsan variable name to a hoplite full variable name (malloc'd in *out):
  * "Volume#P1#Pressure" -> "Volume.P1.p", "Servo1$Gain#out#Value" -> "Servo1.Gain.out",

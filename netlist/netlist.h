@@ -7,20 +7,13 @@
 #ifndef HOPLITE_NETLIST_H
 #define HOPLITE_NETLIST_H
 
+#include <hoplite/limits.h>
 #include <hoplite/model.h>
 
-/* Limits; hl_netlist_limits_default() gives the defaults. A field left 0 takes its default
- * (so a struct zero-filled, or filled before a field was added, stays valid). Exceeding one
- * is HL_ERR_LIMIT with file:line. */
-typedef struct hl_netlist_limits {
-    size_t max_file_bytes;  /* one file (model or subsystem), default 64 MiB */
-    int max_depth;          /* XML element nesting, default 64 */
-    size_t max_attr_bytes;  /* one attribute value, default 64 KiB */
-    int max_subsystem_depth; /* nested subsystem files, default 32 */
-    size_t max_components;  /* components and subsystem items, whole model, default 1,000,000 */
-    size_t max_elements;    /* XML elements of one file, default 4,000,000 (bounds the memory
-                               of libxml2's tree: about 120 bytes an element) */
-} hl_netlist_limits;
+/* Limits: hl_netlist_limits (in <hoplite/limits.h>, part of the one record of every
+ * limit, hl_limits); hl_netlist_limits_default() gives the defaults. A field left 0 takes
+ * its default (so a struct zero-filled, or filled before a field was added, stays valid).
+ * Exceeding one is HL_ERR_LIMIT with file:line and the --limit option that raises it. */
 
 hl_netlist_limits hl_netlist_limits_default(void);
 

@@ -55,36 +55,18 @@ typedef xmlError nl_xml_error;
 
 hl_netlist_limits hl_netlist_limits_default(void)
 {
-    hl_netlist_limits l;
-    l.max_file_bytes = (size_t)64 << 20;
-    l.max_depth = 64;
-    l.max_attr_bytes = (size_t)64 << 10;
-    l.max_subsystem_depth = 32;
-    l.max_components = 1000000;
-    l.max_elements = 4000000;
-    return l;
+    return hl_limits_default().netlist;
 }
 
 /* A zero (or negative) field of the caller's limits takes the default, so that a struct
  * filled before a field was added keeps working. */
 static hl_netlist_limits effective_limits(const hl_netlist_limits *in)
 {
-    hl_netlist_limits l = hl_netlist_limits_default();
-    if (!in)
-        return l;
-    if (in->max_file_bytes > 0)
-        l.max_file_bytes = in->max_file_bytes;
-    if (in->max_depth > 0)
-        l.max_depth = in->max_depth;
-    if (in->max_attr_bytes > 0)
-        l.max_attr_bytes = in->max_attr_bytes;
-    if (in->max_subsystem_depth > 0)
-        l.max_subsystem_depth = in->max_subsystem_depth;
-    if (in->max_components > 0)
-        l.max_components = in->max_components;
-    if (in->max_elements > 0)
-        l.max_elements = in->max_elements;
-    return l;
+    hl_limits l;
+    memset(&l, 0, sizeof l);
+    if (in)
+        l.netlist = *in;
+    return hl_limits_effective(&l).netlist;
 }
 
 /* ------------------------------------------------------------------ reader state ---- */
@@ -113,6 +95,15 @@ typedef struct reader {
     int items_reported; /* the item limit was reported once */
     int stopped;        /* MAX_PROBLEMS reached and said so */
 } reader;
+
+/* The value of limit id in r's limits as text ("64 MiB"), into buf. */
+static const char *lim_text(const reader *r, hl_limit_id id, char *buf, size_t n)
+{
+    hl_limits l;
+    memset(&l, 0, sizeof l);
+    l.netlist = r->lim;
+    return hl_limit_format(id, hl_limit_get(&l, id), buf, n);
+}
 
 /* Where in which file the walk is. */
 typedef struct walk {
@@ -441,9 +432,10 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
         return NULL;
     }
     if (len > r->lim.max_file_bytes || len > (size_t)INT_MAX) {
+        char lt[HL_LIMIT_TEXT];
         rd_err(r, HL_ERR_LIMIT, file, 1,
-               "the netlist is %zu bytes, more than the limit of %zu bytes (max_file_bytes)",
-               len, r->lim.max_file_bytes);
+               "the netlist is %zu bytes, more than the limit of %s (max_file_bytes); %s", len,
+               lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt), hl_limit_hint(HL_LIMIT_FILE_SIZE));
         return NULL;
     }
     xmlInitParser();
@@ -488,21 +480,23 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
     }
     if (ps.depth_line) {
         rd_err(r, HL_ERR_LIMIT, file, ps.depth_line,
-               "elements are nested deeper than the limit of %d levels (max_depth)",
-               r->lim.max_depth);
+               "elements are nested deeper than the limit of %d levels (max_depth); %s",
+               r->lim.max_depth, hl_limit_hint(HL_LIMIT_XML_DEPTH));
         bad = 1;
     }
     if (ps.count_line) {
         rd_err(r, HL_ERR_LIMIT, file, ps.count_line,
-               "the file has more than the limit of %zu elements (max_elements)",
-               r->lim.max_elements);
+               "the file has more than the limit of %zu elements (max_elements); %s",
+               r->lim.max_elements, hl_limit_hint(HL_LIMIT_ELEMENTS));
         bad = 1;
     }
     if (ps.attr_line) {
+        char lt[HL_LIMIT_TEXT];
         rd_err_var(r, HL_ERR_LIMIT, file, ps.attr_line, ps.attr_name,
-                   "attribute '%s' is %zu bytes long, more than the limit of %zu bytes "
-                   "(max_attr_bytes)",
-                   ps.attr_name, ps.attr_len, r->lim.max_attr_bytes);
+                   "attribute '%s' is %zu bytes long, more than the limit of %s "
+                   "(max_attr_bytes); %s",
+                   ps.attr_name, ps.attr_len, lim_text(r, HL_LIMIT_ATTR_SIZE, lt, sizeof lt),
+                   hl_limit_hint(HL_LIMIT_ATTR_SIZE));
         bad = 1;
     }
     if (!bad && (!doc || !well_formed || ps.xml_errors > 0)) {
@@ -554,10 +548,12 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
         close(fd);
         return 0;
     }
+    char lt[HL_LIMIT_TEXT];
     if ((unsigned long long)st.st_size > (unsigned long long)r->lim.max_file_bytes) {
         rd_err(r, HL_ERR_LIMIT, file, line,
-               "%s '%s' is %lld bytes, more than the limit of %zu bytes (max_file_bytes)", what,
-               path, (long long)st.st_size, r->lim.max_file_bytes);
+               "%s '%s' is %lld bytes, more than the limit of %s (max_file_bytes); %s", what,
+               path, (long long)st.st_size, lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt),
+               hl_limit_hint(HL_LIMIT_FILE_SIZE));
         close(fd);
         return 0;
     }
@@ -573,8 +569,9 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
         if (n == cap) {
             if (cap > r->lim.max_file_bytes) {
                 rd_err(r, HL_ERR_LIMIT, file, line,
-                       "%s '%s' is more than the limit of %zu bytes (max_file_bytes)", what,
-                       path, r->lim.max_file_bytes);
+                       "%s '%s' is more than the limit of %s (max_file_bytes); %s", what,
+                       path, lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt),
+                       hl_limit_hint(HL_LIMIT_FILE_SIZE));
                 free(buf);
                 close(fd);
                 return 0;
@@ -609,8 +606,8 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
     close(fd);
     if (n > r->lim.max_file_bytes) {
         rd_err(r, HL_ERR_LIMIT, file, line,
-               "%s '%s' is more than the limit of %zu bytes (max_file_bytes)", what, path,
-               r->lim.max_file_bytes);
+               "%s '%s' is more than the limit of %s (max_file_bytes); %s", what, path,
+               lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt), hl_limit_hint(HL_LIMIT_FILE_SIZE));
         free(buf);
         return 0;
     }
@@ -889,8 +886,8 @@ static int count_item(const walk *w, const xmlNode *el)
         r->items_reported = 1;
         rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
                "the model has more than the limit of %zu components and subsystems "
-               "(max_components)",
-               r->lim.max_components);
+               "(max_components); %s",
+               r->lim.max_components, hl_limit_hint(HL_LIMIT_COMPONENTS));
     }
     return 0;
 }
@@ -1111,8 +1108,8 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     if (w->frame->depth + 1 > r->lim.max_subsystem_depth) {
         rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
                "subsystem files are nested deeper than the limit of %d (max_subsystem_depth) "
-               "at '%s'",
-               r->lim.max_subsystem_depth, path);
+               "at '%s'; %s",
+               r->lim.max_subsystem_depth, path, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
         free(path);
         return;
     }

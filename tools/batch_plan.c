@@ -10,8 +10,9 @@
 
 #include "results.h"
 
-/* Largest plan file read (a plan is a few kB; this only stops a wrong file being slurped). */
-#define PLAN_MAX_BYTES ((size_t)64 * 1024 * 1024)
+/* The largest plan file read and the most runs are limits of the one record (hl_limits:
+ * max_plan_bytes, default 64 MiB: a plan is a few kB, this only stops a wrong file being
+ * slurped; max_plan_runs, default HL_PLAN_MAX_RUNS). */
 /* Longest run or sweep name: it becomes a file name. */
 #define PLAN_MAX_NAME 100
 /* Largest "seed": every integer up to 2^53 is exact in a JSON number read as a double. */
@@ -118,7 +119,16 @@ typedef struct pctx {
     hl_status status; /* first failure */
     hl_plan *p;
     size_t caplogs, capruns;
+    size_t max_runs; /* hl_limits.max_plan_runs in effect */
 } pctx;
+
+/* "the limit of 1000000 runs (max_plan_runs); raise it with --limit plan-runs=N" */
+static const char *runs_limit_text(const pctx *c, char *buf, size_t n)
+{
+    snprintf(buf, n, "the limit of %zu runs; %s", c->max_runs,
+             hl_limit_hint(HL_LIMIT_PLAN_RUNS));
+    return buf;
+}
 
 static void perr(pctx *c, hl_status s, const char *fmt, ...)
 #if defined(__GNUC__)
@@ -415,6 +425,13 @@ static void read_variants(pctx *c, const cJSON *arr, const setlist *common)
         return;
     }
     static const char *const allowed[] = {"name", "set", NULL};
+    size_t nvar = (size_t)cJSON_GetArraySize(arr);
+    if (nvar > c->max_runs) {
+        char lt[128];
+        perr(c, HL_ERR_LIMIT, "variants: %zu runs, more than %s", nvar,
+             runs_limit_text(c, lt, sizeof lt));
+        return;
+    }
     size_t k = 0;
     for (const cJSON *v = arr->child; v; v = v->next, k++) {
         char where[64];
@@ -690,8 +707,14 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
         }
         char w[96];
         snprintf(w, sizeof w, "%s.samples", where);
-        if (!whole_number(c, samples, w, 1, (double)HL_PLAN_MAX_RUNS, &nsamp))
+        if (!whole_number(c, samples, w, 1, PLAN_MAX_SEED, &nsamp))
             return;
+        if (nsamp > (double)c->max_runs) {
+            char lt[128];
+            perr(c, HL_ERR_LIMIT, "%s: %.17g runs, more than %s", w, nsamp,
+                 runs_limit_text(c, lt, sizeof lt));
+            return;
+        }
         snprintf(w, sizeof w, "%s.seed", where);
         if (!whole_number(c, seed, w, 0, PLAN_MAX_SEED, &seedv))
             return;
@@ -730,9 +753,10 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
                 ok = 0;
                 continue;
             }
-            if (total > (size_t)HL_PLAN_MAX_RUNS / ax[j].nvalues) {
-                perr(c, HL_ERR_LIMIT, "%s: the grid has more than %ld runs", where,
-                     HL_PLAN_MAX_RUNS);
+            if (total > c->max_runs / ax[j].nvalues) {
+                char lt[128];
+                perr(c, HL_ERR_LIMIT, "%s: the grid has more runs than %s", where,
+                     runs_limit_text(c, lt, sizeof lt));
                 ok = 0;
                 break;
             }
@@ -744,10 +768,12 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
     if (ok) {
         size_t n = kind == 0 ? total : (size_t)nsamp;
         double *u = NULL;
-        if (kind != 0 && !(u = sample_cube(n, (size_t)nax, kind == 1, (uint64_t)seedv)))
+        char lt[128];
+        if (c->p->nruns + n > c->max_runs)
+            perr(c, HL_ERR_LIMIT, "the plan has more runs than %s",
+                 runs_limit_text(c, lt, sizeof lt));
+        else if (kind != 0 && !(u = sample_cube(n, (size_t)nax, kind == 1, (uint64_t)seedv)))
             nomem(c);
-        else if (c->p->nruns + n > (size_t)HL_PLAN_MAX_RUNS)
-            perr(c, HL_ERR_LIMIT, "the plan has more than %ld runs", HL_PLAN_MAX_RUNS);
         else
             emit_runs(c, sname, &base, ax, (size_t)nax, kind, n, u);
         free(u);
@@ -896,8 +922,14 @@ static void error_at(pctx *c, const char *text, size_t len, const char *pos)
 hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
                         hl_diag *d)
 {
+    return hl_plan_parse_with_limits(text, len, path, NULL, p, d);
+}
+
+hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *path,
+                                    const hl_limits *lim, hl_plan *p, hl_diag *d)
+{
     memset(p, 0, sizeof *p);
-    pctx c = {path, d, HL_OK, p, 0, 0};
+    pctx c = {path, d, HL_OK, p, 0, 0, hl_limit_get(lim, HL_LIMIT_PLAN_RUNS)};
     p->path = strdup(path);
     if (!p->path)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
@@ -998,15 +1030,28 @@ char *hl_plan_read_file(const char *path, size_t max, size_t *len)
 
 hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d)
 {
+    return hl_plan_read_with_limits(path, NULL, p, d);
+}
+
+hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_plan *p,
+                                   hl_diag *d)
+{
     memset(p, 0, sizeof *p);
     size_t n = 0;
-    char *buf = hl_plan_read_file(path, PLAN_MAX_BYTES, &n);
+    size_t max = hl_limit_get(lim, HL_LIMIT_PLAN_SIZE);
+    char *buf = hl_plan_read_file(path, max, &n);
+    if (!buf && errno == EFBIG) {
+        char lt[HL_LIMIT_TEXT];
+        return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
+                             "cannot read the plan: larger than the limit of %s; is it a "
+                             "plan? %s",
+                             hl_limit_format(HL_LIMIT_PLAN_SIZE, max, lt, sizeof lt),
+                             hl_limit_hint(HL_LIMIT_PLAN_SIZE));
+    }
     if (!buf)
-        return hl_diag_error(d, errno == EFBIG ? HL_ERR_LIMIT : HL_ERR_IO,
-                             hl_where_file(path, 0), "cannot read the plan: %s",
-                             errno == EFBIG ? "larger than 64 MiB; is it a plan?"
-                                            : strerror(errno));
-    hl_status s = hl_plan_parse(buf, n, path, p, d);
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot read the plan: %s",
+                             strerror(errno));
+    hl_status s = hl_plan_parse_with_limits(buf, n, path, lim, p, d);
     free(buf);
     return s;
 }

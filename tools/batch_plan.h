@@ -19,7 +19,8 @@
 
 #include <hoplite/hoplite.h>
 
-/* Most runs one plan may expand to (a typo in a grid should not fill the disk). */
+/* Most runs one plan may expand to by default (a typo in a grid should not fill the disk);
+ * hl_limits.max_plan_runs (--limit plan-runs=N) sets another. */
 #define HL_PLAN_MAX_RUNS 1000000L
 
 typedef struct hl_plan_set {
@@ -73,6 +74,12 @@ hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d);
 /* The same from text already in memory; `path` names it in messages and resolves "model". */
 hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
                         hl_diag *d);
+/* The same with limits (NULL: the defaults): max_plan_bytes bounds the file, max_plan_runs
+ * the runs it expands to; exceeding one is HL_ERR_LIMIT naming the option that raises it. */
+hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_plan *p,
+                                   hl_diag *d);
+hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *path,
+                                    const hl_limits *lim, hl_plan *p, hl_diag *d);
 void hl_plan_free(hl_plan *p);
 
 /* A whole file (at most `max` bytes) in a malloc'd buffer with a terminating NUL after its

@@ -30,13 +30,90 @@ const char *hl_cli_plugin(size_t i)
     return i < cli_plugins.n ? cli_plugins.paths[i] : NULL;
 }
 
+/* The --limit and --max-memory values of this process, set by hl_cli_take_common the way
+ * cli_plugins is (once, before any subcommand runs). A field left 0 is the default. */
+static hl_limits cli_limits;
+
+const hl_limits *hl_cli_limits(void)
+{
+    return &cli_limits;
+}
+
+hl_run_opts hl_cli_run_opts(void)
+{
+    hl_run_opts o = hl_run_opts_default();
+    o.max_log_bytes = hl_limit_get(&cli_limits, HL_LIMIT_MEMORY);
+    return o;
+}
+
+/* The value of --limit (arg "NAME=VALUE") or of --max-memory (arg "SIZE"; opt says which):
+ * set it in cli_limits. Returns 1, or 0 after reporting a usage error (exit 2). */
+static int take_limit(const char *opt, const char *arg)
+{
+    char names[512];
+    hl_limit_names(names, sizeof names);
+    const char *eq = strchr(arg, '=');
+    int id = HL_LIMIT_MEMORY;
+    if (strcmp(opt, "--limit") == 0) {
+        char name[64];
+        size_t len = eq ? (size_t)(eq - arg) : 0;
+        if (!eq || len == 0) {
+            hl_cli_usage_error(NULL, "--limit '%s': expected NAME=VALUE, NAME one of: %s", arg,
+                               names);
+            return 0;
+        }
+        snprintf(name, sizeof name, "%.*s", (int)(len < sizeof name ? len : sizeof name - 1),
+                 arg);
+        id = len < sizeof name ? hl_limit_find(name) : -1;
+        if (id < 0) {
+            const char *sug = hl_limit_suggest(name);
+            hl_cli_usage_error(NULL,
+                               "--limit '%s': unknown limit '%s'%s%s%s; the limits are: %s", arg,
+                               name, sug ? " (did you mean '" : "", sug ? sug : "",
+                               sug ? "'?)" : "", names);
+            return 0;
+        }
+        arg = eq + 1;
+    }
+    size_t v = 0;
+    char why[256];
+    if (!hl_limit_parse((hl_limit_id)id, arg, &v, why, sizeof why)) {
+        if (strcmp(opt, "--limit") == 0)
+            hl_cli_usage_error(NULL, "--limit %s: %s", hl_limit_name((hl_limit_id)id), why);
+        else
+            hl_cli_usage_error(NULL, "%s: %s", opt, why);
+        return 0;
+    }
+    hl_limit_set(&cli_limits, (hl_limit_id)id, v);
+    return 1;
+}
+
 int hl_cli_take_common(int *argc, char **argv, int *exit_code)
 {
+    static const char *const limit_opts[] = {"--limit", "--max-memory"};
     int k = 1;
     int done = 0;
     for (int i = 1; i < *argc; i++) {
         const char *v = NULL;
         int r = done ? 0 : hl_cli_opt_value(*argc, argv, &i, "--plugin", &v);
+        for (size_t o = 0; !done && r == 0 && o < 2; o++) {
+            r = hl_cli_opt_value(*argc, argv, &i, limit_opts[o], &v);
+            if (r < 0 || (r > 0 && !*v)) {
+                *exit_code = hl_cli_usage_error(NULL, "%s needs %s", limit_opts[o],
+                                                o == 0 ? "NAME=VALUE (hoplite --help lists "
+                                                         "the limits)"
+                                                       : "a SIZE (bytes, KiB, MiB, GiB)");
+                return 0;
+            }
+            if (r > 0 && !take_limit(limit_opts[o], v)) {
+                *exit_code = HL_EXIT_USAGE;
+                return 0;
+            }
+            if (r > 0)
+                r = 2; /* taken */
+        }
+        if (r == 2)
+            continue;
         if (!done && strcmp(argv[i], "--") == 0)
             done = 1;
         if (r == 0) {
@@ -66,6 +143,18 @@ void hl_cli_common_help(FILE *f)
     fputs("Options of every command:\n"
           "  --plugin PATH  load the component plug-in PATH (a shared library) before\n"
           "                 anything else; may be repeated (docs/plugins.md)\n"
+          "  --limit NAME=VALUE  set a resource limit; may be repeated. VALUE: bytes, with\n"
+          "                 an optional suffix KiB, MiB, GiB, TiB; or a count\n"
+          "                 (docs/robustness.md, \"Limits\"). NAME, default, what:\n",
+          f);
+    for (int i = 0; i < HL_LIMIT_COUNT; i++) {
+        char v[HL_LIMIT_TEXT];
+        fprintf(f, "    %-17s %-9s %s\n", hl_limit_name((hl_limit_id)i),
+                hl_limit_format((hl_limit_id)i, hl_limit_get(NULL, (hl_limit_id)i), v,
+                                sizeof v),
+                hl_limit_what((hl_limit_id)i));
+    }
+    fputs("  --max-memory SIZE  the same as --limit memory=SIZE\n"
           "\n",
           f);
 }
@@ -201,13 +290,15 @@ hl_status hl_cli_registry(hl_registry **out, hl_diag *d)
 hl_status hl_cli_load_model(const hl_registry *reg, const char *path, hl_diag *d,
                             hl_model **out)
 {
-    return hl_hmf_is_hmf_path(path) ? hl_hmf_read(reg, path, d, out, NULL)
-                                    : hl_netlist_read(reg, path, NULL, d, out);
+    const hl_netlist_limits *lim = &cli_limits.netlist;
+    return hl_hmf_is_hmf_path(path) ? hl_hmf_read_with_limits(reg, path, lim, d, out, NULL)
+                                    : hl_netlist_read(reg, path, lim, d, out);
 }
 
 hl_status hl_cli_load_model_plugins(hl_registry *reg, const char *path, hl_diag *d,
                                     hl_model **out)
 {
-    return hl_hmf_is_hmf_path(path) ? hl_hmf_read(reg, path, d, out, NULL)
-                                    : hl_netlist_read_with_plugins(reg, path, NULL, d, out);
+    const hl_netlist_limits *lim = &cli_limits.netlist;
+    return hl_hmf_is_hmf_path(path) ? hl_hmf_read_with_limits(reg, path, lim, d, out, NULL)
+                                    : hl_netlist_read_with_plugins(reg, path, lim, d, out);
 }

@@ -98,5 +98,12 @@ size_t hl_cli_nplugins(void);
 const char *hl_cli_plugin(size_t i);
 /* The "Options of every command" paragraph of --help (hl_cli_exit_codes_help prints it). */
 void hl_cli_common_help(FILE *f);
+/* The limits of --limit NAME=VALUE and --max-memory SIZE (options of every command, taken
+ * by hl_cli_take_common; docs/robustness.md, "Limits"): a field not set is 0, the default.
+ * hl_cli_load_model* read with them; a subcommand passes the record (or the part it needs)
+ * to every other reader. Forked batch workers inherit them. */
+const hl_limits *hl_cli_limits(void);
+/* hl_run_opts_default() with the results memory limit (--max-memory) set. */
+hl_run_opts hl_cli_run_opts(void);
 
 #endif

@@ -315,7 +315,7 @@ static int has_name(char *const *list, size_t n, const char *name)
 
 static hl_status init_serial(hl_model *m)
 {
-    hl_run_opts o = hl_run_opts_default();
+    hl_run_opts o = hl_cli_run_opts();
     o.threads = 1;
     return hl_model_init(m, &o);
 }
@@ -408,8 +408,9 @@ static hl_status check_runs(batch *b, hl_diag *d)
             return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
         hl_model *m = NULL;
         hl_status s = load_model(b, (long)i, NULL, 0, NULL, rd, &m);
+        hl_run_opts o = hl_cli_run_opts();
         if (s == HL_OK)
-            s = hl_model_check(m);
+            s = hl_model_check_opts(m, &o);
         if (m)
             hl_model_destroy(m);
         if (s != HL_OK && hl_status_exit_code(s) != HL_EXIT_FAILED) {
@@ -970,7 +971,7 @@ static hl_status make_keys(batch *b, hl_diag *d)
 
 static hl_status setup(batch *b, hl_diag *d)
 {
-    hl_status s = hl_plan_read(b->a.plan, &b->plan, d);
+    hl_status s = hl_plan_read_with_limits(b->a.plan, hl_cli_limits(), &b->plan, d);
     if (s != HL_OK)
         return s;
     size_t n = b->plan.nruns;

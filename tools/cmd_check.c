@@ -64,8 +64,9 @@ int hl_cmd_check(int argc, char **argv)
     hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK)
         s = hl_cli_load_model_plugins(reg, model, d, &m);
+    hl_run_opts opts = hl_cli_run_opts();
     if (s == HL_OK)
-        s = hl_model_check(m);
+        s = hl_model_check_opts(m, &opts);
     if (s == HL_OK) {
         size_t warnings = 0;
         for (size_t i = 0; i < hl_diag_count(d); i++)

@@ -162,11 +162,12 @@ int hl_cmd_diagnose(int argc, char **argv)
         hl_model_destroy(first);
     }
     if (s == HL_OK)
-        s = hl_measured_read(pos[1], d, &meas);
+        s = hl_measured_read_with_limits(pos[1], hl_cli_limits(), d, &meas);
     if (s == HL_OK && map) {
         char *buf = NULL;
         size_t len = 0;
-        s = hl_measured_slurp(map, (size_t)16 << 20, d, &buf, &len);
+        s = hl_measured_slurp(map, hl_limit_get(hl_cli_limits(), HL_LIMIT_MEASURED_SIZE), d,
+                              &buf, &len);
         if (s == HL_OK)
             s = hl_measured_apply_map(meas, buf, len, map, d);
         free(buf);

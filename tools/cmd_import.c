@@ -76,10 +76,11 @@ int hl_cmd_import(int argc, char **argv)
     hl_model *m = NULL;
     hl_hmf_info *info = NULL;
     hl_status s = hl_cli_registry(&reg, d);
+    hl_run_opts opts = hl_cli_run_opts();
     if (s == HL_OK)
-        s = hl_hmf_read(reg, in, d, &m, &info);
+        s = hl_hmf_read_with_limits(reg, in, &hl_cli_limits()->netlist, d, &m, &info);
     if (s == HL_OK)
-        s = hl_model_check(m);
+        s = hl_model_check_opts(m, &opts);
     if (s == HL_OK) {
         for (size_t i = 0; i < hl_hmf_info_ndropped(info); i++)
             hl_diag_add(d, HL_OK, HL_LEVEL_INFO, hl_where_file(in, 0),

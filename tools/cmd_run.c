@@ -411,7 +411,7 @@ int hl_cmd_run(int argc, char **argv)
             goto fail;
     }
 
-    hl_run_opts opts = hl_run_opts_default();
+    hl_run_opts opts = hl_cli_run_opts();
     if (a.has_threads)
         opts.threads = (int)a.threads;
     opts.exact_threads = a.exact_threads;

@@ -241,7 +241,8 @@ static hl_status pick_edit(const hl_registry *reg, const sy_opts *o, unsigned lo
     hl_status s = hl_dx_load(reg, o->model, o->sets, o->nsets, NULL, 0, d, &m);
     if (s != HL_OK)
         return s;
-    s = hl_model_init(m, NULL);
+    hl_run_opts ro = hl_cli_run_opts();
+    s = hl_model_init(m, &ro);
     hl_dx_comp *comps = NULL;
     size_t nc = 0;
     if (s == HL_OK)
@@ -427,7 +428,8 @@ static hl_status synth(const hl_registry *reg, sy_opts *o, hl_diag *d)
     hl_model *m = NULL;
     if ((s = hl_dx_load(reg, o->model, o->sets, o->nsets, NULL, 0, d, &m)) != HL_OK)
         return s;
-    if ((s = hl_model_init(m, NULL)) != HL_OK) {
+    hl_run_opts ro = hl_cli_run_opts();
+    if ((s = hl_model_init(m, &ro)) != HL_OK) {
         hl_model_destroy(m);
         return s;
     }
@@ -483,7 +485,7 @@ static hl_status synth(const hl_registry *reg, sy_opts *o, hl_diag *d)
         set->step /= (double)o->step_div;
         set->samples = (base - 1) * 4 + 1;
         if (s == HL_OK)
-            s = hl_model_init(m, NULL);
+            s = hl_model_init(m, &ro);
         if (s == HL_OK)
             s = hl_model_run(m);
     }

@@ -35,7 +35,6 @@
 #define SIM_ZERO 1e-100
 #define DEFAULT_TOL 0.01
 /* Reference files at most this big. */
-#define MAX_REF_BYTES ((size_t)256 << 20)
 /* Runs for the consistency check: thread counts. */
 static const int RUN_THREADS[] = {1, 1, 2};
 #define NRUNS 3
@@ -69,6 +68,8 @@ typedef struct vctx {
     size_t nrefs;
     locale_t loc;
     hl_diag *d;
+    const hl_limits *lim; /* NULL: the defaults. The case (.hvc) and its model are bounded
+                             by the netlist limits, reference data by max_ref_bytes */
 } vctx;
 
 void hl_cmd_validate_help(FILE *f)
@@ -262,6 +263,19 @@ static hl_status var_fields(vctx *c, const xmlNode *v, int need_timecol, int *ti
 
 static hl_status read_hvc(vctx *c)
 {
+    /* A regular file only (a device would be read forever), within the file-size limit.
+     * A missing file is left to the parser, which reports it. */
+    struct stat st;
+    size_t max = hl_limit_get(c->lim, HL_LIMIT_FILE_SIZE);
+    char lt[HL_LIMIT_TEXT];
+    if (stat(c->hvc, &st) == 0 && !S_ISREG(st.st_mode))
+        return bad(c, HL_ERR_IO, 0,
+                   "cannot read the validation configuration: not a regular file");
+    if (stat(c->hvc, &st) == 0 && (unsigned long long)st.st_size > (unsigned long long)max)
+        return bad(c, HL_ERR_LIMIT, 0,
+                   "the validation configuration is %lld bytes, more than the limit of %s; %s",
+                   (long long)st.st_size, hl_limit_format(HL_LIMIT_FILE_SIZE, max, lt, sizeof lt),
+                   hl_limit_hint(HL_LIMIT_FILE_SIZE));
     xmlInitParser();
     xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
     if (!ctxt)
@@ -407,10 +421,14 @@ static hl_status read_ref(vctx *c, ref_data *r)
         return hl_diag_error(c->d, HL_ERR_IO, hl_where_file(r->path, 0),
                              "cannot read the reference data: not a regular file");
     }
-    if (fd >= 0 && (unsigned long long)st.st_size > (unsigned long long)MAX_REF_BYTES) {
+    size_t max = hl_limit_get(c->lim, HL_LIMIT_REF_SIZE);
+    char lt[HL_LIMIT_TEXT];
+    hl_limit_format(HL_LIMIT_REF_SIZE, max, lt, sizeof lt);
+    if (fd >= 0 && (unsigned long long)st.st_size > (unsigned long long)max) {
         close(fd);
         return hl_diag_error(c->d, HL_ERR_LIMIT, hl_where_file(r->path, 0),
-                             "reference data larger than %zu bytes", MAX_REF_BYTES);
+                             "reference data of %lld bytes, more than the limit of %s; %s",
+                             (long long)st.st_size, lt, hl_limit_hint(HL_LIMIT_REF_SIZE));
     }
     FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
     if (!f) {
@@ -429,9 +447,10 @@ static hl_status read_ref(vctx *c, ref_data *r)
     while ((len = getline(&line, &lcap, f)) >= 0) {
         lineno++;
         total += (size_t)len;
-        if (total > MAX_REF_BYTES) {
+        if (total > max) {
             s = hl_diag_error(c->d, HL_ERR_LIMIT, hl_where_file(r->path, lineno),
-                              "reference data larger than %zu bytes", MAX_REF_BYTES);
+                              "reference data larger than the limit of %s; %s", lt,
+                              hl_limit_hint(HL_LIMIT_REF_SIZE));
             break;
         }
         const char *p = line;
@@ -609,10 +628,11 @@ static hl_status do_run(vctx *c, const hl_registry *reg, int threads, int resolv
     hl_model *m = NULL;
     hl_hmf_info *info = NULL;
     hl_status s;
+    const hl_netlist_limits *nl = c->lim ? &c->lim->netlist : NULL;
     if (hl_hmf_is_hmf_path(c->model))
-        s = hl_hmf_read(reg, c->model, c->d, &m, &info);
+        s = hl_hmf_read_with_limits(reg, c->model, nl, c->d, &m, &info);
     else
-        s = hl_netlist_read(reg, c->model, NULL, c->d, &m);
+        s = hl_netlist_read(reg, c->model, nl, c->d, &m);
     if (s != HL_OK)
         goto done;
     hl_model_clear_logs(m);
@@ -639,6 +659,7 @@ static hl_status do_run(vctx *c, const hl_registry *reg, int threads, int resolv
     if (s != HL_OK)
         goto done;
     hl_run_opts opts = hl_run_opts_default();
+    opts.max_log_bytes = hl_limit_get(c->lim, HL_LIMIT_MEMORY);
     opts.threads = threads;
     opts.exact_threads = 1;
     s = hl_model_init(m, &opts);
@@ -737,6 +758,7 @@ int hl_cmd_validate(int argc, char **argv)
     vctx c;
     memset(&c, 0, sizeof c);
     c.hvc = hvc;
+    c.lim = hl_cli_limits();
     c.d = hl_diag_create();
     c.loc = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     hl_registry *reg = NULL;

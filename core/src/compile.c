@@ -1528,16 +1528,24 @@ static hl_status build_logs(compile_ctx *cc)
     long slots = st->samples < log_steps + 1 ? st->samples : log_steps + 1;
     if (slots < 1)
         slots = 1;
-    size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes : ((size_t)1 << 30);
+    size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes
+                                               : hl_limit_get(NULL, HL_LIMIT_MEMORY);
     /* time, the sample-major rows and the variable-major results */
     double need = (2.0 * (double)nlog + 1.0) * (double)slots * sizeof(double);
     if (need > (double)bytes_limit) {
         free(idx);
+        /* the limit as "1 GiB = 1073741824 bytes", or "20199 bytes (19.7 KiB)" */
+        char needt[HL_LIMIT_TEXT], limt[HL_LIMIT_TEXT], limb[HL_LIMIT_TEXT] = "";
+        hl_limit_format(HL_LIMIT_MEMORY, bytes_limit, limt, sizeof limt);
+        if (strstr(limt, "bytes") == NULL)
+            snprintf(limb, sizeof limb, " = %zu bytes", bytes_limit);
         return note(cc, hl_diag_error(m->diag, HL_ERR_LIMIT, hl_where_file(m->source, 0),
-                                      "the results would need %.0f MB (%zu variables x %ld "
-                                      "samples), more than the limit of %.0f MB; log fewer "
-                                      "variables (--log) or fewer samples (--samples)",
-                                      need / 1e6, nlog, slots, (double)bytes_limit / 1e6));
+                                      "the results would need %s for %zu variables x %ld "
+                                      "samples, more than the results memory limit of %s%s; "
+                                      "%s, or log fewer variables (--log) or fewer samples "
+                                      "(--samples)",
+                                      hl_bytes_format(need, needt, sizeof needt), nlog, slots,
+                                      limt, limb, hl_limit_hint(HL_LIMIT_MEMORY)));
     }
     m->nslots = (size_t)slots;
     m->nlog = nlog;

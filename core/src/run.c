@@ -221,7 +221,12 @@ hl_status hl_model_init(hl_model *m, const hl_run_opts *opts)
 
 hl_status hl_model_check(hl_model *m)
 {
-    hl_run_opts o = hl_run_opts_default();
+    return hl_model_check_opts(m, NULL);
+}
+
+hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts)
+{
+    hl_run_opts o = opts ? *opts : hl_run_opts_default();
     hl_status s = hl_model_init_compiled(m, &o);
     if (s != HL_OK)
         return s;

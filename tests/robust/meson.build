@@ -14,8 +14,9 @@ foreach t : ['fault_hook', 'fault_registry', 'fault_faults', 'fault_faults_stick
 endforeach
 
 test_limits_exe = executable('test_limits', 'test_limits.c',
-  include_directories : testkit_inc, dependencies : [components_dep])
-foreach t : ['results_limit_default', 'results_limit_configured', 'table_not_regular']
+  include_directories : testkit_inc, dependencies : [components_dep, netlist_dep])
+foreach t : ['limits_record', 'results_limit_default', 'results_limit_configured',
+             'table_not_regular']
   test(t, test_limits_exe, args : [t], suite : 'robust')
 endforeach
 
@@ -27,3 +28,16 @@ test('kill_run', robust_py,
           meson.current_source_dir() / 'models',
           meson.project_source_root() / 'tests/import/models', '50'],
   depends : hoplite_exe, suite : 'robust', timeout : 300)
+
+# Limits set on the command line (--limit NAME=VALUE, --max-memory SIZE): each limit lowered
+# below what a small real input needs fails with exit 3, the limit's value and the option
+# that raises it, and no output; raised, the input goes; bad syntax is exit 2
+# (limits_cli.py).
+foreach t : ['file_size', 'xml_depth', 'attr_size', 'subsystem_depth', 'components',
+             'elements', 'memory', 'samples', 'ref_size', 'plan_size', 'plan_runs',
+             'measured', 'usage']
+  test('limits_cli_' + t, robust_py,
+    args : [meson.current_source_dir() / 'limits_cli.py', hoplite_exe.full_path(),
+            meson.project_source_root(), t],
+    depends : hoplite_exe, suite : 'robust', timeout : 120)
+endforeach

@@ -140,9 +140,10 @@ hl_status hl_dx_bind(const hl_registry *reg, hl_measured *meas, const hl_dx_opts
                      hl_diag *d)
 {
     bind_ctx b = {NULL, NULL};
+    hl_run_opts ro = hl_cli_run_opts();
     hl_status s = hl_dx_load(reg, o->model_path, o->sets, o->nsets, NULL, 0, d, &b.all);
     if (s == HL_OK)
-        s = hl_model_init(b.all, NULL);
+        s = hl_model_init(b.all, &ro);
     if (s != HL_OK) {
         hl_model_destroy(b.all);
         return s;
@@ -159,7 +160,7 @@ hl_status hl_dx_bind(const hl_registry *reg, hl_measured *meas, const hl_dx_opts
             if (known)
                 hl_def_add_log(b.units, meas->ch[i].var, w);
         }
-        if (hl_model_init(b.units, NULL) != HL_OK) {
+        if (hl_model_init(b.units, &ro) != HL_OK) {
             hl_model_destroy(b.units);
             b.units = NULL;
         }
@@ -197,7 +198,7 @@ hl_status dx_simulate(dx_ctx *x, const hl_dx_edit *cand, double *out)
             s = hl_def_add_log(m, x->reg_var[r], w);
         hl_sim_settings *set = hl_model_settings(m);
         set->samples = (long)x->ngrid;
-        hl_run_opts ro = hl_run_opts_default();
+        hl_run_opts ro = hl_cli_run_opts();
         ro.threads = 1;
         if (s == HL_OK)
             s = hl_model_init(m, &ro);

@@ -13,6 +13,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli.h"
+
 /* Strong evidence on the BIC scale (Kass & Raftery 1995: a difference above 10). */
 static const double DBIC_MIN = 10.0;
 /* Candidates within this BIC difference of the winner cannot be told apart ("X or Y"). */
@@ -510,7 +512,7 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
         set->samples = 50;
     if (set->samples > 5000)
         set->samples = 5000;
-    hl_run_opts ro = hl_run_opts_default();
+    hl_run_opts ro = hl_cli_run_opts();
     ro.threads = 1;
     s = hl_model_init(m, &ro);
     if (s == HL_OK)

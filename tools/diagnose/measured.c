@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 
 /* ------------------------------------------------------------------ CSV records ---- */
@@ -23,7 +24,54 @@ typedef struct csv_in {
     int line;
     const char *name;
     hl_diag *d;
+    size_t max_columns, max_field; /* hl_limits in effect */
+    char *fb;                      /* the field being read (fcap bytes, grown up to
+                                      max_field + 1) */
+    size_t fcap;
 } csv_in;
+
+static csv_in csv_open(const char *buf, size_t len, const char *name, hl_diag *d,
+                       const hl_limits *lim)
+{
+    csv_in in = {buf, buf + len, 1, name, d, hl_limit_get(lim, HL_LIMIT_MEASURED_COLUMNS),
+                 hl_limit_get(lim, HL_LIMIT_MEASURED_FIELD), NULL, 0};
+    return in;
+}
+
+static void csv_close(csv_in *in)
+{
+    free(in->fb);
+    in->fb = NULL;
+    in->fcap = 0;
+}
+
+/* Append ch to the field (n bytes so far), within max_field bytes. */
+static hl_status field_add(csv_in *in, size_t *n, char ch, int line)
+{
+    if (*n >= in->max_field) {
+        char lt[HL_LIMIT_TEXT];
+        return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, line),
+                             "a field is longer than the limit of %s; %s",
+                             hl_limit_format(HL_LIMIT_MEASURED_FIELD, in->max_field, lt,
+                                             sizeof lt),
+                             hl_limit_hint(HL_LIMIT_MEASURED_FIELD));
+    }
+    if (*n + 1 >= in->fcap) {
+        size_t nc = in->fcap ? 2 * in->fcap : 256;
+        if (nc > in->max_field + 1)
+            nc = in->max_field + 1;
+        if (nc < *n + 2)
+            nc = *n + 2;
+        char *nb = realloc(in->fb, nc);
+        if (!nb)
+            return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, line),
+                                 "out of memory");
+        in->fb = nb;
+        in->fcap = nc;
+    }
+    in->fb[(*n)++] = ch;
+    return HL_OK;
+}
 
 static void row_clear(csv_row *r)
 {
@@ -72,7 +120,7 @@ static hl_status csv_next(csv_in *in, csv_row *r)
     if (in->p >= in->end)
         return HL_OK;
     r->line = in->line;
-    char buf[HL_MEAS_MAX_FIELD];
+    hl_status fs;
     for (;;) {
         size_t n = 0;
         while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
@@ -97,10 +145,8 @@ static hl_status csv_next(csv_in *in, csv_row *r)
                 if (ch == '\0')
                     return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
                                          "NUL byte in the data");
-                if (n + 1 >= sizeof buf)
-                    return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
-                                         "a field is longer than %d bytes", HL_MEAS_MAX_FIELD);
-                buf[n++] = ch;
+                if ((fs = field_add(in, &n, ch, r->line)) != HL_OK)
+                    return fs;
             }
             while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
                 in->p++;
@@ -112,18 +158,17 @@ static hl_status csv_next(csv_in *in, csv_row *r)
                 if (*in->p == '"')
                     return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
                                          "a quote inside an unquoted field");
-                if (n + 1 >= sizeof buf)
-                    return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
-                                         "a field is longer than %d bytes", HL_MEAS_MAX_FIELD);
-                buf[n++] = *in->p++;
+                if ((fs = field_add(in, &n, *in->p++, r->line)) != HL_OK)
+                    return fs;
             }
-            while (n > 0 && (buf[n - 1] == ' ' || buf[n - 1] == '\t'))
+            while (n > 0 && (in->fb[n - 1] == ' ' || in->fb[n - 1] == '\t'))
                 n--;
         }
-        if (r->n >= HL_MEAS_MAX_COLUMNS)
+        if (r->n >= in->max_columns)
             return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
-                                 "more than %d columns", HL_MEAS_MAX_COLUMNS);
-        if (row_push(r, buf, n) != HL_OK)
+                                 "more than the limit of %zu columns; %s", in->max_columns,
+                                 hl_limit_hint(HL_LIMIT_MEASURED_COLUMNS));
+        if (row_push(r, n ? in->fb : "", n) != HL_OK)
             return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, r->line),
                                  "out of memory");
         if (in->p >= in->end)
@@ -313,6 +358,12 @@ static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
 hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_diag *d,
                             hl_measured **out)
 {
+    return hl_measured_parse_with_limits(buf, len, name, NULL, d, out);
+}
+
+hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char *name,
+                                        const hl_limits *lim, hl_diag *d, hl_measured **out)
+{
     *out = NULL;
     if (!name)
         name = "<memory>";
@@ -325,7 +376,8 @@ hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_di
         hl_measured_free(m);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0), "out of memory");
     }
-    csv_in in = {buf, buf + len, 1, name, d};
+    m->lim = hl_limits_effective(lim);
+    csv_in in = csv_open(buf, len, name, d, &m->lim);
     /* a UTF-8 byte order mark */
     if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB &&
         (unsigned char)buf[2] == 0xBF)
@@ -333,6 +385,7 @@ hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_di
     csv_row r = {0};
     hl_status s = parse_body(&in, &r, m);
     row_free(&r);
+    csv_close(&in);
     if (s != HL_OK) {
         hl_measured_free(m);
         return s;
@@ -350,27 +403,32 @@ hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf
     if (!f)
         return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
                              strerror(errno));
-    size_t cap = 65536, n = 0;
+    /* Read at most max + 1 bytes: one more than the limit says the file exceeds it. */
+    size_t cap = max < 65536 ? max + 1 : 65536, n = 0;
     char *b = malloc(cap);
     while (b) {
         size_t got = fread(b + n, 1, cap - n, f);
         n += got;
         if (n < cap)
             break;
-        if (cap >= max) {
+        if (cap > max) {
             fclose(f);
             free(b);
+            char lt[HL_LIMIT_TEXT];
             return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
-                                 "file larger than %zu bytes", max);
+                                 "file larger than the limit of %s; %s",
+                                 hl_limit_format(HL_LIMIT_MEASURED_SIZE, max, lt, sizeof lt),
+                                 hl_limit_hint(HL_LIMIT_MEASURED_SIZE));
         }
-        char *nb = realloc(b, cap * 2);
+        size_t ncap = cap <= max / 2 ? cap * 2 : max < SIZE_MAX ? max + 1 : max;
+        char *nb = realloc(b, ncap);
         if (!nb) {
             free(b);
             b = NULL;
             break;
         }
         b = nb;
-        cap *= 2;
+        cap = ncap;
     }
     int err = ferror(f);
     fclose(f);
@@ -387,13 +445,20 @@ hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf
 
 hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out)
 {
+    return hl_measured_read_with_limits(path, NULL, d, out);
+}
+
+hl_status hl_measured_read_with_limits(const char *path, const hl_limits *lim, hl_diag *d,
+                                       hl_measured **out)
+{
     char *buf;
     size_t len;
     *out = NULL;
-    hl_status s = hl_measured_slurp(path, (size_t)256 << 20, d, &buf, &len);
+    hl_status s =
+        hl_measured_slurp(path, hl_limit_get(lim, HL_LIMIT_MEASURED_SIZE), d, &buf, &len);
     if (s != HL_OK)
         return s;
-    s = hl_measured_parse(buf, len, path, d, out);
+    s = hl_measured_parse_with_limits(buf, len, path, lim, d, out);
     free(buf);
     return s;
 }
@@ -403,7 +468,7 @@ hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out)
 hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, const char *name,
                                 hl_diag *d)
 {
-    csv_in in = {buf, buf + len, 1, name ? name : "<map>", d};
+    csv_in in = csv_open(buf, len, name ? name : "<map>", d, &m->lim);
     csv_row r = {0};
     hl_status s;
     while ((s = csv_next(&in, &r)) == HL_OK && r.n > 0) {
@@ -453,6 +518,7 @@ hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, con
         }
     }
     row_free(&r);
+    csv_close(&in);
     return s;
 }
 

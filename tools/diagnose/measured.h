@@ -39,9 +39,12 @@ typedef struct hl_measured {
     hl_channel *ch;
     size_t nch;
     int bound;       /* 1 after hl_measured_bind */
+    hl_limits lim;   /* the limits it was read with, in effect; a map is read with them */
 } hl_measured;
 
-/* Limits of the reader (bad input is an error, never a crash). */
+/* Default limits of the reader (bad input is an error, never a crash); hl_limits'
+ * max_measured_columns and max_measured_field (--limit measured-columns=N,
+ * measured-field=SIZE) set others. */
 enum { HL_MEAS_MAX_COLUMNS = 4096, HL_MEAS_MAX_FIELD = 4096 };
 /* Fewest samples a channel needs to be diagnosed. */
 enum { HL_MEAS_MIN_SAMPLES = 20 };
@@ -51,12 +54,18 @@ enum { HL_MEAS_MIN_SAMPLES = 20 };
  * strictly increasing; HL_ERR_LIMIT: too many columns or too long a field). */
 hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_diag *d,
                             hl_measured **out);
+/* The same with limits (NULL: the defaults): max_measured_columns, max_measured_field. */
+hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char *name,
+                                        const hl_limits *lim, hl_diag *d, hl_measured **out);
 /* Read a whole file into a malloc'd buffer (*buf, *len; caller frees), refusing one larger
  * than max bytes (HL_ERR_LIMIT) and naming the path in every message. */
 hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf,
                             size_t *len);
 /* Read a file (bounded to 256 MiB) and parse it. */
 hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out);
+/* The same with limits (NULL: the defaults): max_measured_bytes bounds the file. */
+hl_status hl_measured_read_with_limits(const char *path, const hl_limits *lim, hl_diag *d,
+                                       hl_measured **out);
 void hl_measured_free(hl_measured *m);
 
 /* Apply a map file's text: rename columns to variables, set units. A map row naming a

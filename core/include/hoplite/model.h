@@ -198,6 +198,9 @@ hl_status hl_model_init(hl_model *m, const hl_run_opts *opts);
 
 /* Check only: everything hl_model_init checks, without keeping the compiled model. */
 hl_status hl_model_check(hl_model *m);
+/* The same with the options a run would use (opts->max_log_bytes: whether the results
+ * buffers fit); NULL: hl_run_opts_default(). */
+hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts);
 
 /* Run from the current time to stop. Returns HL_OK, or the failure (the samples logged up to
  * it are kept and hl_model_complete() is 0). */
