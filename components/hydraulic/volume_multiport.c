@@ -9,7 +9,8 @@
  * volume integrates sum_k q_k with gain beta_e/V: dp/dt = beta_e*sum(q)/V.
  * Initialise (Hopsan): p0 = (1/N) sum_k (p_k0 + Zc*q_k0) from the start values, then
  * c_k = 2*p0 - p_k0 - Zc*q_k0.
- * V, beta_e and alpha may follow signals, as in Hopsan; Zc is recomputed every step.
+ * V, beta_e and alpha may follow signals, as in Hopsan; Zc is then recomputed every step,
+ * and otherwise (constant parameters, use_beta_p = 0) once at init.
  * + Bulk modulus over pressure (hoplite; actuators/bulk_modulus.h): with use_beta_p = 1,
  * beta_e is replaced by beta(p) of the table p_beta_lo/beta_e_lo .. p_beta_hi/beta_e_hi at
  * the mean port pressure of the previous step (the start pressures at init).
@@ -29,6 +30,9 @@ enum { PAR_V, PAR_BETA, PAR_ALPHA, PAR_BULK };
 
 typedef struct {
     hl_bulk bulk;
+    int fixed;    /* Zc is constant: no live V, beta_e, alpha and use_beta_p = 0 */
+    double zc;    /* that Zc, Pa*s/m^3 */
+    double alpha; /* and alpha */
 } vmp_state;
 
 static const hl_port_def ports[] = {
@@ -82,6 +86,10 @@ static hl_status vmp_init(hl_comp *c)
     double zc = vmp_zc(c, n);
     if (zc < 0.0)
         return vmp_bad(c);
+    s->fixed = !s->bulk.on && !hl_pin_live(c, PAR_V) && !hl_pin_live(c, PAR_BETA) &&
+               !hl_pin_live(c, PAR_ALPHA);
+    s->zc = zc;
+    s->alpha = hl_pin(c, PAR_ALPHA);
     /* The nodes hold the start values here (merged by the kernel: an explicit start on
      * either port of a node wins), so read them rather than this port's own hl_start(). */
     double p0 = 0.0;
@@ -101,11 +109,15 @@ static hl_status vmp_init(hl_comp *c)
 static hl_status vmp_step(hl_comp *c, double t)
 {
     (void)t;
+    const vmp_state *s = c->state;
     int n = hl_port_n(c, P1);
-    double zc = vmp_zc(c, n);
-    if (zc < 0.0)
-        return vmp_bad(c);
-    double alpha = hl_pin(c, PAR_ALPHA);
+    double zc = s->zc, alpha = s->alpha;
+    if (!s->fixed) {
+        zc = vmp_zc(c, n);
+        if (zc < 0.0)
+            return vmp_bad(c);
+        alpha = hl_pin(c, PAR_ALPHA);
+    }
     double sum = 0.0;
     for (int k = 0; k < n; k++) {
         const double *nd = hl_port_k(c, P1, k);

@@ -1786,6 +1786,7 @@ static size_t block_size(const hl_comp *c)
     size_t np = (size_t)c->priv->nports_all, npar = (size_t)c->type->nparams;
     size_t n = sizeof(hl_comp);
     n += (size_t)c->priv->nslots * sizeof(double *);
+    n += np * sizeof(double *);
     n += npar * (sizeof(double *) + sizeof(double));
     n += 2 * np * sizeof(int);
     n = (n + 15) & ~(size_t)15;
@@ -1840,6 +1841,10 @@ static hl_status compact(hl_model *m)
             double **node = (double **)(void *)q;
             memcpy(node, c->node, nsl * sizeof *node);
             q += nsl * sizeof(double *);
+            double **port_node = (double **)(void *)q;
+            for (size_t j = 0; j < np; j++)
+                port_node[j] = node[c->port_first[j]];
+            q += np * sizeof(double *);
             const double **pin = (const double **)(void *)q;
             q += npar * sizeof(double *);
             double *par = (double *)(void *)q;
@@ -1866,6 +1871,7 @@ static hl_status compact(hl_model *m)
             free((void *)c->port_count);
             free(c->state);
             nc->node = node;
+            nc->port_node = port_node;
             nc->pin = pin;
             nc->par = par;
             nc->port_first = first;

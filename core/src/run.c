@@ -98,11 +98,12 @@ static void transpose_rows(hl_model *m)
     m->ntransposed = m->nsampled;
 }
 
-/* Whether every node value is finite. v - v is +0 for a finite v and NaN for an infinite
- * or NaN one, and a sum of zeros stays zero. Eight independent sums vectorise (the lanes
- * never mix, so no reassociation is needed); on x86-64 the function is also built for AVX2
- * and AVX-512 and the loader picks what the processor has (0.07 ns per value with AVX-512,
- * against 0.15 with SSE2 and 1 ns for a test on the exponent bits). */
+/* Whether every node value is finite, in one addition per value: a sum is NaN or infinite
+ * when any term is (Inf + -Inf is NaN), and finite terms keep it finite unless it overflows
+ * (|sum| > 1.8e308, far beyond any physical node value), which only costs the full scan in
+ * hl_model_check_finite() that then finds every value finite. Eight independent sums
+ * vectorise (the lanes never mix, so no reassociation is needed); on x86-64 the function is
+ * also built for AVX2 and AVX-512 and the loader picks what the processor has. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
@@ -112,13 +113,13 @@ int hl_nodes_finite(const double *v, size_t n)
     size_t i = 0;
     for (; i + 8 <= n; i += 8)
         for (int k = 0; k < 8; k++)
-            a[k] += v[i + (size_t)k] - v[i + (size_t)k];
+            a[k] += v[i + (size_t)k];
     double sum = 0.0;
     for (; i < n; i++)
-        sum += v[i] - v[i];
+        sum += v[i];
     for (int k = 0; k < 8; k++)
         sum += a[k];
-    return sum == sum;
+    return sum - sum == 0.0;
 }
 
 hl_status hl_model_check_finite(hl_model *m)
@@ -128,6 +129,8 @@ hl_status hl_model_check_finite(hl_model *m)
     size_t bad = 0;
     while (bad < m->nnodevals && isfinite(m->nodes[bad]))
         bad++;
+    if (bad == m->nnodevals)
+        return HL_OK; /* the sum overflowed; every value is finite */
     /* the variable entry of that value whose component writes it */
     const hl_var_entry *best = NULL;
     for (size_t i = 0; i < m->nvars; i++) {

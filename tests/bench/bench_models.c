@@ -3,7 +3,10 @@
  * samples and log variables). Prints microseconds per step and nanoseconds per
  * component-step, the best of R repetitions of the whole run (init excluded).
  *
- *   bench_models [--reps R] [--stop T] MODEL.hmf...
+ *   bench_models [--reps R] [--stop T] [--check K] MODEL.hmf...
+ *
+ * --check K: check node values for NaN/Inf every K steps (default 1, every step, as
+ * `hoplite run` does); a large K shows what the check costs.
  *
  * Reference on this kind of machine (the project brief): Hopsan's CLI runs the Load Sensing
  * System example (53 components) at about 0.67 us per step and the Position Servo
@@ -39,6 +42,7 @@ int main(int argc, char **argv)
 {
     int reps = 5;
     double stop = 0;
+    int check_every = 1;
     hl_diag *d = hl_diag_create();
     hl_registry *r = hl_registry_create(d);
     if (!r || hl_library_register(r, d) != HL_OK) {
@@ -57,6 +61,10 @@ int main(int argc, char **argv)
             stop = atof(argv[++i]);
             continue;
         }
+        if (strcmp(argv[i], "--check") == 0 && i + 1 < argc) {
+            check_every = atoi(argv[++i]);
+            continue;
+        }
         double best = 1e300;
         long steps = 0;
         size_t ncomp = 0, nlog = 0;
@@ -71,6 +79,7 @@ int main(int argc, char **argv)
             if (stop > 0)
                 hl_model_settings(m)->stop = stop;
             hl_run_opts o = hl_run_opts_default();
+            o.check_every = check_every;
             if (hl_model_init(m, &o) != HL_OK) {
                 print_diag(d);
                 hl_model_destroy(m);

@@ -140,12 +140,14 @@ struct hl_comp {
     void *state;          /* type->state_size bytes */
     const char *const *text; /* [nparams] values of HL_PAR_TEXT parameters, else NULL */
     struct hl_comp_priv *priv; /* kernel-private: messages, start values, source location */
+    double *const *port_node; /* [nports + ninputs] node of each port's first connection,
+                                 node[port_first[p]], one load fewer on the hot path */
 };
 
 /* Node variables of port `port` (index into type->ports), first or only connection. */
 static inline double *hl_port(const hl_comp *c, int port)
 {
-    return c->node[c->port_first[port]];
+    return c->port_node[port];
 }
 /* Node variables of connection k (0-based) of a multi-port. */
 static inline double *hl_port_k(const hl_comp *c, int port, int k)
@@ -160,12 +162,12 @@ static inline int hl_port_n(const hl_comp *c, int port)
 /* Current value of a signal input port, or of an unconnected one's start value. */
 static inline double hl_in(const hl_comp *c, int port)
 {
-    return c->node[c->port_first[port]][HL_SIG_VALUE];
+    return c->port_node[port][HL_SIG_VALUE];
 }
 /* Write a signal output port. */
 static inline void hl_out(hl_comp *c, int port, double v)
 {
-    c->node[c->port_first[port]][HL_SIG_VALUE] = v;
+    c->port_node[port][HL_SIG_VALUE] = v;
 }
 /* Live value of parameter i (follows its signal input when connected). */
 static inline double hl_pin(const hl_comp *c, int i)

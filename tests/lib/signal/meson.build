@@ -19,6 +19,7 @@ test('signal/switch', test_signal_blocks_exe, args : ['switch'], suite : 'lib-si
 test('signal/min_max_abs', test_signal_blocks_exe, args : ['min_max_abs'], suite : 'lib-signal', timeout : 10)
 test('signal/soft_step', test_signal_blocks_exe, args : ['soft_step'], suite : 'lib-signal', timeout : 10)
 test('signal/pulse_wave', test_signal_blocks_exe, args : ['pulse_wave'], suite : 'lib-signal', timeout : 10)
+test('signal/pulse_wave_hold', test_signal_blocks_exe, args : ['pulse_wave_hold'], suite : 'lib-signal', timeout : 30)
 test('signal/triple_route', test_signal_blocks_exe, args : ['triple_route'], suite : 'lib-signal', timeout : 10)
 test('signal/lookup_text', test_signal_blocks_exe, args : ['lookup_text'], suite : 'lib-signal', timeout : 10)
 test('signal/lookup_file', test_signal_blocks_exe, args : ['lookup_file'], suite : 'lib-signal', timeout : 10)

@@ -826,6 +826,43 @@ static int test_pulse_wave(void)
     return 0;
 }
 
+/* The held output (constant parameters: the formula is evaluated only near edges) against
+ * the same train with its period fed by a signal, which evaluates it every step: awkward
+ * period, duty and start (no edge on a step time), 40 s, 1e-4 s step; every sample equal. */
+static int test_pulse_wave_hold(void)
+{
+    fx f;
+    ENSURE(fx_open(&f, "pulse_wave_hold") == 0);
+    fx_addn(&f, "signal.pulse_wave", "held");
+    fx_addn(&f, "signal.pulse_wave", "live");
+    fx_addn(&f, "signal.constant", "period");
+    fx_setn(&f, "period", "y", "0.01237");
+    fx_con(&f, "period.out", "live.dT");
+    const char *names[] = {"held", "live"};
+    for (int k = 0; k < 2; k++) {
+        fx_setn(&f, names[k], "y_0", "-0.3");
+        fx_setn(&f, names[k], "y_A", "1.1");
+        fx_setn(&f, names[k], "t_start", "0.03117");
+        fx_setn(&f, names[k], "D", "0.37");
+    }
+    fx_setn(&f, "held", "dT", "0.01237");
+    const double dt = 1e-4;
+    fx_sim(&f, 0.0, 40.0, dt, 400001);
+    ENSURE_OK(fx_run(&f), f.d);
+    const double *a = fx_var(&f, "held.out"), *b = fx_var(&f, "live.out");
+    ENSURE(a && b);
+    size_t n = fx_n(&f), differ = 0, edges = 0;
+    for (size_t i = 0; i < n; i++) {
+        differ += a[i] != b[i];
+        edges += i > 0 && b[i] != b[i - 1];
+    }
+    fprintf(stderr, "pulse_wave_hold: %zu samples, %zu edges, %zu differ\n", n, edges, differ);
+    fx_close(&f);
+    ENSURE(differ == 0);
+    ENSURE(edges > 6400); /* 2 per period: 40 s / 12.37 ms = 3233 periods */
+    return 0;
+}
+
 /* ------------------------------------------------------------------ triple route ----- */
 
 /* route = t from 0 to 2 (limits 0.5 and 1.5): in1 = 1, in2 = 2, in3 unconnected with a
@@ -1074,6 +1111,7 @@ static const tk_test tests[] = {
     {"min_max_abs", test_min_max_abs},
     {"soft_step", test_soft_step},
     {"pulse_wave", test_pulse_wave},
+    {"pulse_wave_hold", test_pulse_wave_hold},
     {"triple_route", test_triple_route},
     {"lookup_text", test_lookup_text},
     {"lookup_file", test_lookup_file},
