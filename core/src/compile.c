@@ -1547,6 +1547,8 @@ static hl_status build_logs(compile_ctx *cc)
                                       hl_bytes_format(need, needt, sizeof needt), nlog, slots,
                                       limt, limb, hl_limit_hint(HL_LIMIT_MEMORY)));
     }
+    if (m->check_only)
+        slots = 1; /* a check never steps: what the run would need was checked above */
     m->nslots = (size_t)slots;
     m->nlog = nlog;
     m->log_var = idx;

@@ -206,6 +206,8 @@ struct hl_model {
     int fail_lock_ok;
     int finished;
     int stepping; /* inside hl_model_step (messages carry the time) */
+    int check_only; /* compiled by hl_model_check: the results buffers are checked against
+                       the memory limit but not allocated */
 };
 
 /* compile.c */

@@ -230,7 +230,9 @@ hl_status hl_model_check(hl_model *m)
 hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts)
 {
     hl_run_opts o = opts ? *opts : hl_run_opts_default();
+    m->check_only = 1;
     hl_status s = hl_model_init_compiled(m, &o);
+    m->check_only = 0;
     if (s != HL_OK)
         return s;
     hl_model_finish(m);

@@ -204,6 +204,31 @@ def case_samples(work):
                  ["40000000000 bytes", "limit of 16 GiB = 17179869184 bytes"], ["out.json"])
 
 
+def case_check_no_alloc(work):
+    # `hoplite check` compares what the results would need with the limit but allocates
+    # none of it: 4e6 samples of 12 variables need 800 MB, under the default 1 GiB; the
+    # check must pass with its process never near that size. Over the limit it fails.
+    import resource
+    text = open(MODEL).read()
+    sim = '<simulation start="0" stop="0.2" step="1e-4" samples="101"/>'
+    if sim not in text:
+        fail("the model's <simulation> line changed", [MODEL], 0, "")
+    model = write(work, "big.xml",
+                  text.replace(sim, '<simulation start="0" stop="40" step="1e-5" '
+                                    'samples="4000000"/>'))
+    over = write(work, "over.xml",
+                 text.replace(sim, '<simulation start="0" stop="2000" step="1e-5" '
+                                   'samples="200000000"/>'))
+    args = ["check", model]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    expect_exit(work, args, 0, "the check passes", [])
+    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
+    if peak_mb > 300 or before / 1024.0 > 300:
+        fail("hoplite check grew to %.0f MB for an 800 MB result" % peak_mb, args, 0, "")
+    print("ok: check of an 800 MB result peaked at %.0f MB" % peak_mb)
+    expect_limit(work, ["check", over], ["the results would need 40000000000 bytes"])
+
+
 # ---------------------------------------------------------------- other readers ----
 
 def case_ref_size(work):
@@ -307,6 +332,7 @@ CASES = {
     "file_size": case_file_size, "xml_depth": case_xml_depth, "attr_size": case_attr_size,
     "subsystem_depth": case_subsystem_depth, "components": case_components,
     "elements": case_elements, "memory": case_memory, "samples": case_samples,
+    "check_no_alloc": case_check_no_alloc,
     "ref_size": case_ref_size, "plan_size": case_plan_size, "plan_runs": case_plan_runs,
     "measured": case_measured, "usage": case_usage,
 }

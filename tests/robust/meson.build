@@ -34,7 +34,8 @@ test('kill_run', robust_py,
 # that raises it, and no output; raised, the input goes; bad syntax is exit 2
 # (limits_cli.py).
 foreach t : ['file_size', 'xml_depth', 'attr_size', 'subsystem_depth', 'components',
-             'elements', 'memory', 'samples', 'ref_size', 'plan_size', 'plan_runs',
+             'elements', 'memory', 'samples', 'check_no_alloc', 'ref_size', 'plan_size',
+             'plan_runs',
              'measured', 'usage']
   test('limits_cli_' + t, robust_py,
     args : [meson.current_source_dir() / 'limits_cli.py', hoplite_exe.full_path(),
