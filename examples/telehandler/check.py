@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """What the telehandler example must show (issue 8), read from hoplite's results.
 
-  check.py HOPLITE CASE      CASE: idle_lift_apl | lowering_apl | kinematics | forks_disturb
+  check.py HOPLITE CASE [MODEL]   CASE: idle_lift_apl | lowering_apl | kinematics |
+                                        forks_disturb | flow_sharing
+                                  MODEL: the netlist (default: model.xml here)
 
 Each case runs a scenario of model.xml with the hoplite program (scenarios/*.args), reads
 the results JSON and checks one finding of the paper (shared/seeds/001): section 5.2 for
-the boom cycle, 2.3 / fig. 7 for the kinematics, 5.3 for the forks cycle. The figures it
-saw go to stderr ("figure: ..."). Exit 0 when the finding holds, 1 when not.
+the boom cycle, 2.3 / fig. 7 for the kinematics, 5.3 for the forks cycle, 2.2 (the
+post-compensated valves) for flow sharing. The figures it saw go to stderr ("figure:
+..."). Exit 0 when the finding holds, 1 when not.
 """
 import json
 import math
@@ -23,6 +26,7 @@ P_TANK = 1 * BAR           # absolute pressures: gauge = p - 1 bar
 DEG = 180.0 / math.pi
 TBA_STROKE = 1.079256      # model.xml stroke_1: the boom from -2 deg to 68 deg
 failed = []
+model = os.path.join(HERE, "model.xml")
 
 
 def check(cond, text):
@@ -49,7 +53,7 @@ def scenario_args(name):
 def run(hoplite, scenario):
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "results.json")
-        cmd = [hoplite, "run", os.path.join(HERE, "model.xml"), "-o", out]
+        cmd = [hoplite, "run", model, "-o", out]
         r = subprocess.run(cmd + scenario_args(scenario), capture_output=True, text=True)
         if r.returncode != 0:
             sys.stderr.write(r.stderr)
@@ -203,13 +207,62 @@ def case_forks_disturb(hoplite):
     check(feed_a > 5.0 * max(idle_a, 1e-3), "the disturbance is visible in the boom angle")
 
 
+def case_flow_sharing(hoplite):
+    """2.2: both directional valves are post-compensated, "to prevent loss of controllability
+    in case of flow saturation". The boom lifts (PDCV1 fully open) and the forks close (PDCV2
+    at 0.6 of its stroke) together, demanding more than the pump delivers: the pump is at
+    full displacement and cannot hold its DPL margin, yet both actuators keep moving, the
+    two sections meter at the same pressure drop (each compensator holds its chamber M at
+    the highest LS pressure + p_comp), so their flows divide in the ratio of their metering
+    openings."""
+    tr = Trace(run(hoplite, "sharing"))
+    # alone (the boom lifting, PDCV2 closed) and together (the forks' spool settled)
+    a0, a1, t0, t1 = 2.5, 2.95, 3.3, 4.4
+    def drop(i, u0, u1):
+        return (tr.mean("meter%d.P1.p" % i, u0, u1) - tr.mean("meter%d.P2.p" % i, u0, u1))
+    q1_alone = tr.mean("meter1.P2.q", a0, a1)
+    dp_alone = drop(1, a0, a1)
+    q1, q2 = tr.mean("meter1.P2.q", t0, t1), tr.mean("meter2.P2.q", t0, t1)
+    o1, o2 = tr.mean("open1.out", t0, t1), tr.mean("open2.out", t0, t1)
+    dp1, dp2 = drop(1, t0, t1), drop(2, t0, t1)
+    # what the forks' opening would take at the metering drop the boom had alone
+    q2_demand = q1_alone * o2 / tr.mean("open1.out", a0, a1)
+    q_pump = tr.mean("pump.P2.q", t0, t1)
+    eps = tr.mean("pump.eps", t0, t1)
+    margin = tr.mean("pump.P2.p", t0, t1) - tr.mean("ls_shuttle.P3.p", t0, t1)
+    v_tba = -tr.mean("mech.A1.v", t0, t1)
+    v_fa = -(tr.at("mech.A3.x", t1) - tr.at("mech.A3.x", t0)) / (t1 - t0)
+    lpm = 60e3
+    figure("boom alone (%.2f..%.2f s): %.1f L/min at a metering drop of %.2f bar; the "
+           "forks' opening would add %.1f L/min: demand %.1f L/min, pump %.1f L/min"
+           % (a0, a1, q1_alone * lpm, dp_alone / BAR, q2_demand * lpm,
+              (q1_alone + q2_demand) * lpm, q_pump * lpm))
+    figure("together (%.2f..%.2f s): pump displacement %.3f, delivery - LS %.2f bar; flows "
+           "%.1f (boom) and %.1f L/min (forks), ratio %.3f; openings %.2f and %.2f mm^2, "
+           "ratio %.3f; metering drops %.2f and %.2f bar; TBA %.3f m/s, FA %.3f m/s"
+           % (t0, t1, eps, margin / BAR, q1 * lpm, q2 * lpm, q1 / q2, o1 * 1e6, o2 * 1e6,
+              o1 / o2, dp1 / BAR, dp2 / BAR, v_tba, v_fa))
+    check(q1_alone + q2_demand > 1.2 * q_pump, "the demanded flow exceeds the pump's")
+    check(eps > 0.95, "the pump is at full displacement")
+    check(margin < 0.8 * 0.07 * P_MAX, "... and cannot hold the DPL margin (saturated)")
+    check(v_tba > 0.03 and v_fa > 0.01, "both actuators keep moving")
+    check(abs(q1 / q2 / (o1 / o2) - 1.0) < 0.1,
+          "the flows divide in the ratio of the metering openings (within 10 %)")
+    check(abs(dp1 - dp2) < 2.0 * BAR, "the two sections' metering drops are equal within 2 bar")
+    check(dp1 < 0.8 * dp_alone, "... and both fell below the drop of a section alone")
+
+
 CASES = {"idle_lift_apl": case_idle_lift_apl, "lowering_apl": case_lowering_apl,
-         "kinematics": case_kinematics, "forks_disturb": case_forks_disturb}
+         "kinematics": case_kinematics, "forks_disturb": case_forks_disturb,
+         "flow_sharing": case_flow_sharing}
 
 
 def main():
-    if len(sys.argv) != 3 or sys.argv[2] not in CASES:
+    global model
+    if len(sys.argv) not in (3, 4) or sys.argv[2] not in CASES:
         raise SystemExit(__doc__)
+    if len(sys.argv) == 4:
+        model = os.path.abspath(sys.argv[3])
     CASES[sys.argv[2]](sys.argv[1])
     if failed:
         sys.stderr.write("%d check(s) failed\n" % len(failed))

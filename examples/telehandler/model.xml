@@ -3,9 +3,10 @@
      the boom and forks linkage (Altare, Lovuolo, Nervegna, Rundo: "Coupled simulation of a
      telehandler forks handling hydraulics", shared/seeds/001_4e4392ebf16efb73.txt).
      Every value the paper gives is cited (section); the others are assumptions listed in
-     README.md. Scenarios are parameter sets (scenarios/*.args, one NAME=VALUE a line):
-       boom.args   the boom lift/lower cycle (fig. 22, dt1 = 26 s)
-       forks.args  the forks open/close cycle (fig. 22, dt2 = 19 s)
+     README.md. Scenarios are `hoplite run` options (scenarios/*.args, one a line):
+       boom.args     the boom lift/lower cycle (fig. 22, dt1 = 26 s)
+       forks.args    the forks open/close cycle (fig. 22, dt2 = 19 s)
+       sharing.args  boom lift and forks close together, beyond the pump's flow (2.2)
      The mechanism's exchange_steps = 1 couples every step; 10 and 20 are the paper's
      co-simulation at 1 ms and 2 ms exchange intervals (table 3), see table.py. -->
 <model name="telehandler" version="1">
@@ -42,10 +43,28 @@
     <parameter name="A1_fla" value="k_lev*A1_fa"/>
     <parameter name="A2_fla" value="k_lev*A2_fa"/>
     <!-- directional valves PDCV1 (closed centre) and PDCV2 (float centre), post-compensated
-         (2.2): spool d_spool, travel x_vmax, fractions of the circumference per path -->
+         (2.2): spool d_spool, travel x_vmax, fractions of the circumference per path. Each
+         section: a metering edge P -> M opening f_m*pi*d_spool*(|xv| - overlap), then the
+         compensator M -> bridge that holds M at the highest LS pressure + p_comp (flow
+         sharing, LUDV), then the direction bridge -->
     <parameter name="d_spool" value="16 mm"/>
     <parameter name="x_vmax" value="4 mm"/>
-    <parameter name="p_comp" value="15 bar"/>
+    <parameter name="x_meter" value="0.1 mm"/>
+    <parameter name="f_m1" value="0.18"/>
+    <parameter name="f_m2" value="0.12"/>
+    <parameter name="p_comp" value="8 bar"/>
+    <parameter name="f_bridge" value="1"/>
+    <!-- the compensators (assumed): fully open they pass q_comp at 70 bar (3.8 bar at
+         the boom's 84 L/min, with the wide-open bridge's 0.5 bar below p_comp, so even the
+         highest-loaded section's compensator throttles); the regulated M - LS droops by
+         up to q_comp/k_comp_s = 2 bar from fully open to closed; hysteresis p_comp_h; a
+         stiffer (k_comp_s 1e-7) or faster (t_comp 0.005 s) compensator rings with the LS
+         line at the 0.1 ms step while the forks close (README.md) -->
+    <parameter name="q_comp" value="6e-3"/>
+    <parameter name="k_comp_s" value="3e-8"/>
+    <parameter name="k_comp_f" value="1e-6"/>
+    <parameter name="p_comp_h" value="0.5 bar"/>
+    <parameter name="t_comp" value="0.02 s"/>
     <parameter name="w_spool" value="60"/>
     <!-- overcentre valves (3): settings assumed -->
     <parameter name="p_ovc4" value="300 bar"/>
@@ -136,15 +155,31 @@
   <component type="hydraulic.volume_multiport" name="ls2" x="520" y="500"><param name="V" value="0.02 L"/></component>
 
   <!-- ===== PDCV1: boom, closed centre, post-compensated (2.2) ===== -->
-  <component type="hydraulic.pressure_compensator" name="comp1" x="460" y="360">
-    <param name="p_ref" value="p_comp"/><param name="q_nom" value="4e-3"/><param name="tao" value="0.005"/>
+  <!-- metering edge P -> M1: the spool position xv less the overlap, |.|, times the edge's
+       width f_m1*pi*d_spool = the opening area of a variable turbulent orifice -->
+  <component type="signal.dead_zone" name="dz1" x="380" y="320">
+    <param name="u_dstart" value="-x_meter"/><param name="u_dend" value="x_meter"/>
+  </component>
+  <component type="signal.abs" name="abs1" x="420" y="320"/>
+  <component type="signal.gain" name="open1" x="460" y="320"><param name="k" value="f_m1*pi*d_spool"/></component>
+  <component type="hydraulic.turbulent_orifice" name="meter1" x="370" y="360"><param name="rho" value="rho"/></component>
+  <component type="hydraulic.volume_multiport" name="m1" x="400" y="360"><param name="V" value="0.05 L"/></component>
+  <!-- post-compensator M1 -> bridge: p(M1) acts to open it, the highest LS pressure and the
+       spring p_comp to close it (P_OPEN is the pilot that closes: p_ref = -p_comp), so it
+       holds p(M1) = p_LS + p_comp and every section meters at delivery - p_LS - p_comp -->
+  <component type="hydraulic.pressure_compensator" name="comp1" x="450" y="360">
+    <param name="p_ref" value="-p_comp"/><param name="p_h" value="p_comp_h"/>
+    <param name="q_nom" value="q_comp"/><param name="k_cs" value="k_comp_s"/><param name="k_cf" value="k_comp_f"/>
+    <param name="tao" value="t_comp"/>
   </component>
   <component type="hydraulic.volume_multiport" name="pp1" x="520" y="360"><param name="V" value="0.05 L"/></component>
+  <!-- the direction bridge: P-A / P-B wide open when shifted; A-T is the metering that,
+       with OVC4, makes the lowering back pressure -->
   <component type="hydraulic.valve_43_ls" name="pdcv1" x="600" y="360">
     <param name="rho" value="rho"/><param name="d" value="d_spool"/><param name="x_vmax" value="x_vmax"/>
-    <param name="f_pa" value="0.18"/><param name="f_pb" value="0.18"/>
+    <param name="f_pa" value="f_bridge"/><param name="f_pb" value="f_bridge"/>
     <param name="f_at" value="0.085"/><param name="f_bt" value="0.3"/>
-    <param name="x_pa" value="0.1 mm"/><param name="x_pb" value="0.1 mm"/>
+    <param name="x_pa" value="x_meter"/><param name="x_pb" value="x_meter"/>
     <param name="x_at" value="-0.1 mm"/><param name="x_bt" value="-0.1 mm"/>
     <param name="omega_h" value="w_spool"/><param name="delta_h" value="0.9"/>
   </component>
@@ -167,15 +202,25 @@
   </component>
 
   <!-- ===== PDCV2: forks, float centre, post-compensated (2.2) ===== -->
-  <component type="hydraulic.pressure_compensator" name="comp2" x="460" y="240">
-    <param name="p_ref" value="p_comp"/><param name="q_nom" value="4e-3"/><param name="tao" value="0.005"/>
+  <component type="signal.dead_zone" name="dz2" x="380" y="200">
+    <param name="u_dstart" value="-x_meter"/><param name="u_dend" value="x_meter"/>
+  </component>
+  <component type="signal.abs" name="abs2" x="420" y="200"/>
+  <component type="signal.gain" name="open2" x="460" y="200"><param name="k" value="f_m2*pi*d_spool"/></component>
+  <component type="hydraulic.turbulent_orifice" name="meter2" x="370" y="240"><param name="rho" value="rho"/></component>
+  <component type="hydraulic.volume_multiport" name="m2" x="400" y="240"><param name="V" value="0.05 L"/></component>
+  <component type="hydraulic.pressure_compensator" name="comp2" x="450" y="240">
+    <param name="p_ref" value="-p_comp"/><param name="p_h" value="p_comp_h"/>
+    <param name="q_nom" value="q_comp"/><param name="k_cs" value="k_comp_s"/><param name="k_cf" value="k_comp_f"/>
+    <param name="tao" value="t_comp"/>
   </component>
   <component type="hydraulic.volume_multiport" name="pp2" x="520" y="240"><param name="V" value="0.05 L"/></component>
+  <!-- the direction bridge; float centre: A-T and B-T open at rest (negative overlap) -->
   <component type="hydraulic.valve_43_ls" name="pdcv2" x="600" y="240">
     <param name="rho" value="rho"/><param name="d" value="d_spool"/><param name="x_vmax" value="x_vmax"/>
-    <param name="f_pa" value="0.12"/><param name="f_pb" value="0.12"/>
+    <param name="f_pa" value="f_bridge"/><param name="f_pb" value="f_bridge"/>
     <param name="f_at" value="0.3"/><param name="f_bt" value="0.3"/>
-    <param name="x_pa" value="0.1 mm"/><param name="x_pb" value="0.1 mm"/>
+    <param name="x_pa" value="x_meter"/><param name="x_pb" value="x_meter"/>
     <param name="x_at" value="-0.5 mm"/><param name="x_bt" value="-0.5 mm"/>
     <param name="omega_h" value="w_spool"/><param name="delta_h" value="0.9"/>
   </component>
@@ -292,10 +337,16 @@
   <connect from="ls_shuttle.P1" to="ls1.P1"/>
   <connect from="ls_shuttle.P2" to="ls2.P1"/>
   <!-- PDCV1 section -->
-  <connect from="comp1.P1" to="delivery.P1"/>
+  <connect from="pdcv1.xv" to="dz1.in"/>
+  <connect from="dz1.out" to="abs1.in"/>
+  <connect from="abs1.out" to="open1.in"/>
+  <connect from="open1.out" to="meter1.A"/>
+  <connect from="meter1.P1" to="delivery.P1"/>
+  <connect from="meter1.P2" to="m1.P1"/>
+  <connect from="comp1.P1" to="m1.P1"/>
   <connect from="comp1.P2" to="pp1.P1"/>
-  <connect from="comp1.P_OPEN" to="pp1.P1"/>
-  <connect from="comp1.P_CLOSE" to="ls_line.P1"/>
+  <connect from="comp1.P_OPEN" to="ls_line.P1"/>
+  <connect from="comp1.P_CLOSE" to="m1.P1"/>
   <connect from="pdcv1.PP" to="pp1.P1"/>
   <connect from="pdcv1.PT" to="tank.MP"/>
   <connect from="pdcv1.PL" to="ls1.P1"/>
@@ -308,10 +359,16 @@
   <connect from="ovc4.P_CONTROL" to="tba.P2"/>
   <connect from="tba.P3" to="mech.A1"/>
   <!-- PDCV2 section -->
-  <connect from="comp2.P1" to="delivery.P1"/>
+  <connect from="pdcv2.xv" to="dz2.in"/>
+  <connect from="dz2.out" to="abs2.in"/>
+  <connect from="abs2.out" to="open2.in"/>
+  <connect from="open2.out" to="meter2.A"/>
+  <connect from="meter2.P1" to="delivery.P1"/>
+  <connect from="meter2.P2" to="m2.P1"/>
+  <connect from="comp2.P1" to="m2.P1"/>
   <connect from="comp2.P2" to="pp2.P1"/>
-  <connect from="comp2.P_OPEN" to="pp2.P1"/>
-  <connect from="comp2.P_CLOSE" to="ls_line.P1"/>
+  <connect from="comp2.P_OPEN" to="ls_line.P1"/>
+  <connect from="comp2.P_CLOSE" to="m2.P1"/>
   <connect from="pdcv2.PP" to="pp2.P1"/>
   <connect from="pdcv2.PT" to="tank.MP"/>
   <connect from="pdcv2.PL" to="ls2.P1"/>
@@ -350,6 +407,15 @@
   <log var="ovc2.P1.p"/>
   <log var="pdcv1.xv"/>
   <log var="pdcv2.xv"/>
+  <log var="meter1.P2.q"/>
+  <log var="meter2.P2.q"/>
+  <log var="open1.out"/>
+  <log var="open2.out"/>
+  <log var="meter1.P1.p"/>
+  <log var="meter1.P2.p"/>
+  <log var="meter2.P1.p"/>
+  <log var="meter2.P2.p"/>
+  <log var="ls_shuttle.P3.p"/>
   <log var="mech.phi_1"/>
   <log var="mech.phi_2"/>
   <log var="mech.phi_3"/>

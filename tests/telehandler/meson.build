@@ -14,7 +14,7 @@ endforeach
 # runs a scenario of examples/telehandler/model.xml with the hoplite program.
 python3 = find_program('python3')
 tele_dir = meson.project_source_root() / 'examples' / 'telehandler'
-foreach c : ['idle_lift_apl', 'lowering_apl', 'kinematics', 'forks_disturb']
+foreach c : ['idle_lift_apl', 'lowering_apl', 'kinematics', 'forks_disturb', 'flow_sharing']
   test('telehandler/example_' + c, python3,
     args : [tele_dir / 'check.py', hoplite_exe.full_path(), c],
     depends : hoplite_exe, suite : 'telehandler', timeout : 120)
