@@ -7,6 +7,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -403,7 +404,10 @@ hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf
     if (!f)
         return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
                              strerror(errno));
-    /* Read at most max + 1 bytes: one more than the limit says the file exceeds it. */
+    /* Read at most max + 1 bytes: one more than the limit says the file exceeds it. No
+     * object can be larger than PTRDIFF_MAX bytes, so a larger limit is that. */
+    if (max > (size_t)PTRDIFF_MAX - 1)
+        max = (size_t)PTRDIFF_MAX - 1;
     size_t cap = max < 65536 ? max + 1 : 65536, n = 0;
     char *b = malloc(cap);
     while (b) {
@@ -420,7 +424,7 @@ hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf
                                  hl_limit_format(HL_LIMIT_MEASURED_SIZE, max, lt, sizeof lt),
                                  hl_limit_hint(HL_LIMIT_MEASURED_SIZE));
         }
-        size_t ncap = cap <= max / 2 ? cap * 2 : max < SIZE_MAX ? max + 1 : max;
+        size_t ncap = cap <= max / 2 ? cap * 2 : max + 1;
         char *nb = realloc(b, ncap);
         if (!nb) {
             free(b);
