@@ -45,6 +45,22 @@ static inline double cyl_chamber_step(hl_comp *c, int port, double zc, double *c
 {
     const double a = CYL_ALPHA;
     int n = hl_port_n(c, port);
+    if (n == 1) {
+        /* the usual single connection: the loops below with n = 1, the same operations in
+         * the same order, without the loop bookkeeping */
+        double *nd = hl_port(c, port);
+        double sum1 = (*ci + 2.0 * zc * qi) + (*cl + 2.0 * zc * ql);
+        sum1 += nd[HL_HYD_C] + 2.0 * zc * nd[HL_HYD_Q];
+        if (nd[HL_HYD_P] == 0.0)
+            *cav = 1;
+        double mean1 = sum1 / 3.0;
+        *ci = a * *ci + (1.0 - a) * (2.0 * mean1 - *ci - 2.0 * zc * qi);
+        *cl = a * *cl + (1.0 - a) * (2.0 * mean1 - *cl - 2.0 * zc * ql);
+        nd[HL_HYD_C] = a * nd[HL_HYD_C] + (1.0 - a) * (2.0 * mean1 - nd[HL_HYD_C] -
+                                                        2.0 * zc * nd[HL_HYD_Q]);
+        nd[HL_HYD_ZC] = zc;
+        return mean1;
+    }
     double sum = (*ci + 2.0 * zc * qi) + (*cl + 2.0 * zc * ql);
     for (int k = 0; k < n; k++) {
         const double *nd = hl_port_k(c, port, k);
