@@ -2,6 +2,7 @@
 #ifndef HOPLITE_INTERNAL_H
 #define HOPLITE_INTERNAL_H
 
+#include <fenv.h>
 #include <pthread.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -208,6 +209,8 @@ struct hl_model {
     int stepping; /* inside hl_model_step (messages carry the time) */
     int check_only; /* compiled by hl_model_check: the results buffers are checked against
                        the memory limit but not allocated */
+    int scan_always; /* scan every node value after every step: check_every is 1, or the
+                        components raised a floating-point exception flag (run.c) */
 };
 
 /* compile.c */
@@ -220,10 +223,34 @@ hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out);
 void hl_pool_destroy(hl_pool *p);
 /* Run the C group then the Q group of the top system on the pool; returns the first
  * failing status. With check set, each thread also checks its share of the node values
- * and *nonfinite says whether any was NaN or infinite. */
-hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite);
+ * and *nonfinite says whether any was NaN or infinite. *fpflag says whether the
+ * arithmetic of any thread raised one of HL_FE_NONFINITE (each thread clears its own). */
+hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite, int *fpflag);
 /* Whether n node values are all finite (run.c). */
 int hl_nodes_finite(const double *v, size_t n);
+
+/* The IEEE exception flags that arithmetic raises when it makes a NaN or an infinity out
+ * of finite operands (0/0, Inf-Inf, sqrt(-1): invalid; x/0: divide-by-zero; a result too
+ * large: overflow). A value can only become non-finite without one of them by being
+ * copied from something already non-finite. Where <fenv.h> lacks them, every test says
+ * "raised", which makes the kernel scan the nodes after every step. Flags are per thread. */
+#if defined(FE_INVALID) && defined(FE_DIVBYZERO) && defined(FE_OVERFLOW)
+#define HL_FE_NONFINITE (FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW)
+#else
+#define HL_FE_NONFINITE 0
+#endif
+
+/* Whether this thread's arithmetic raised one of HL_FE_NONFINITE since the flags were last
+ * cleared; clears them if so (clearing costs more than testing, so only then). */
+static inline int hl_fp_take_flags(void)
+{
+#if HL_FE_NONFINITE
+    if (!fetestexcept(HL_FE_NONFINITE))
+        return 0;
+    feclearexcept(HL_FE_NONFINITE);
+#endif
+    return 1;
+}
 /* def.c */
 void hl_def_system_free(hl_def_system *s);
 /* Copy w.file and w.line into l; 0 when the file name could not be copied. */

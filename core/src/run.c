@@ -15,7 +15,7 @@
 
 hl_run_opts hl_run_opts_default(void)
 {
-    hl_run_opts o = {1, 0, 0, 1};
+    hl_run_opts o = {1, 0, 0, 0};
     return o;
 }
 
@@ -122,6 +122,23 @@ int hl_nodes_finite(const double *v, size_t n)
     return sum - sum == 0.0;
 }
 
+/* Rank of a variable entry as the origin of a non-finite value: the kind of the component
+ * that writes it (S 0, C 1, Q 2: the order they run in within a step, so a NaN made by a C
+ * component and passed on by a Q component in the same step is blamed on the C one), or 3
+ * when the entry is not the writer's own (the wave variables c, Zc are written by C
+ * components, the others by S and Q components). */
+static int origin_rank(const hl_model *m, const hl_var_entry *v)
+{
+    if (v->writer == SIZE_MAX)
+        return 3;
+    const hl_comp *c = m->comps[v->writer];
+    const char *dot = strrchr(v->name, '.');
+    int wave = dot && (strcmp(dot, ".c") == 0 || strcmp(dot, ".Zc") == 0);
+    if (wave != (c->type->kind == HL_KIND_C))
+        return 3;
+    return (int)c->type->kind;
+}
+
 hl_status hl_model_check_finite(hl_model *m)
 {
     if (hl_nodes_finite(m->nodes, m->nnodevals))
@@ -131,24 +148,25 @@ hl_status hl_model_check_finite(hl_model *m)
         bad++;
     if (bad == m->nnodevals)
         return HL_OK; /* the sum overflowed; every value is finite */
-    /* the variable entry of that value whose component writes it */
+    /* of the non-finite values, the one whose writer ran first in the step (lowest rank,
+     * then lowest node index); one pass over the variables, no allocation */
     const hl_var_entry *best = NULL;
+    int best_rank = 4;
+    size_t best_at = SIZE_MAX;
     for (size_t i = 0; i < m->nvars; i++) {
         const hl_var_entry *v = &m->vars[i];
-        if (v->ptr != &m->nodes[bad])
+        if (v->ptr < m->nodes || v->ptr >= m->nodes + m->nnodevals || isfinite(*v->ptr))
             continue;
-        if (!best)
+        size_t at = (size_t)(v->ptr - m->nodes);
+        int rank = origin_rank(m, v);
+        if (rank < best_rank || (rank == best_rank && at < best_at)) {
             best = v;
-        if (v->writer == SIZE_MAX)
-            continue;
-        const hl_comp *c = m->comps[v->writer];
-        const char *dot = strrchr(v->name, '.');
-        int wave = dot && (strcmp(dot, ".c") == 0 || strcmp(dot, ".Zc") == 0);
-        if ((wave && c->type->kind == HL_KIND_C) || (!wave && c->type->kind != HL_KIND_C)) {
-            best = v;
-            break;
+            best_rank = rank;
+            best_at = at;
         }
     }
+    if (best)
+        bad = best_at;
     hl_where w = hl_where_none();
     w.time = m->t;
     const hl_comp *c = best && best->writer != SIZE_MAX ? m->comps[best->writer] : NULL;
@@ -186,6 +204,7 @@ hl_status hl_model_init(hl_model *m, const hl_run_opts *opts)
     m->ntransposed = 0;
     m->complete = 0;
     m->failed = 0;
+    m->scan_always = 0;
     m->wall = 0;
     m->top->t = m->t;
     s = hl_model_check_finite(m);
@@ -247,6 +266,19 @@ static double now_s(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Fewest steps between two full scans of the node values when the exception flags are
+ * clear (check_every 0): a value copied from something non-finite, which raises no flag
+ * (a plug-in writing NAN, say), is still found within this many steps. A scan of the Load
+ * Sensing System's nodes costs about a tenth of its step; one in 32 costs 0.3 %. */
+enum { HL_SCAN_EVERY = 32 };
+
+/* The NaN/Inf check of a step (docs/robustness.md, "Numerical faults"). Every node value is
+ * scanned after a step that raised an exception flag of HL_FE_NONFINITE, after every
+ * step once any step has (m->scan_always: the components raise flags without making
+ * non-finite node values, so the flags no longer tell), before every logged sample, after
+ * the last step, and every `every` steps. A NaN or an infinity made by arithmetic is thus
+ * found in the step that made it, as by a scan of every step, at the cost of reading the
+ * flags. */
 hl_status hl_model_step(hl_model *m, long n)
 {
     if (!m->compiled || m->failed || m->finished)
@@ -255,7 +287,15 @@ hl_status hl_model_step(hl_model *m, long n)
     double t0 = now_s();
     hl_sys *top = m->top;
     const double dt = top->dt;
-    const int every = m->opts.check_every > 0 ? m->opts.check_every : 1;
+    const int every = m->opts.check_every > 0 ? m->opts.check_every : HL_SCAN_EVERY;
+    if (m->opts.check_every == 1)
+        m->scan_always = 1;
+    /* the caller's flags are put back on return: the kernel's own are its business */
+#if HL_FE_NONFINITE
+    fexcept_t caller_flags;
+    fegetexceptflag(&caller_flags, HL_FE_NONFINITE);
+    feclearexcept(HL_FE_NONFINITE);
+#endif
     hl_status st = HL_OK;
     long end = m->step_no + n;
     if (end > m->nsteps)
@@ -266,22 +306,26 @@ hl_status hl_model_step(hl_model *m, long n)
         m->t += dt;
         top->t = m->t;
         int is_sample = m->step_no + 1 == m->sample_step[m->nsampled];
-        int check = --countdown == 0 || is_sample || m->step_no + 1 == end;
-        if (check)
+        int scan = --countdown == 0 || is_sample || m->step_no + 1 == end || m->scan_always;
+        if (scan)
             countdown = every;
+        int flag = 0;
         if (m->pool) {
             int bad = 0;
             st = run_list(top->s, top->ns, m->t);
             if (st == HL_OK)
-                st = hl_pool_step(m->pool, m->t, check, &bad);
+                st = hl_pool_step(m->pool, m->t, scan, &bad, &flag);
             /* the threads checked their shares; the full scan names the variable */
-            if (st == HL_OK && bad)
+            if (st == HL_OK && (bad || (flag && !scan)))
                 st = hl_model_check_finite(m);
         } else {
             st = sys_groups(top, m->t);
-            if (st == HL_OK && check)
+            flag = hl_fp_take_flags();
+            if (st == HL_OK && (scan || flag))
                 st = hl_model_check_finite(m);
         }
+        if (flag)
+            m->scan_always = 1;
         m->step_no++;
         if (st != HL_OK)
             break;
@@ -289,6 +333,9 @@ hl_status hl_model_step(hl_model *m, long n)
             log_sample(m);
     }
     m->stepping = 0;
+#if HL_FE_NONFINITE
+    fesetexceptflag(&caller_flags, HL_FE_NONFINITE);
+#endif
     transpose_rows(m);
     m->wall += now_s() - t0;
     if (st != HL_OK) {

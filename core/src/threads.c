@@ -74,6 +74,7 @@ typedef struct worker {
     size_t c_lo, c_hi, q_lo, q_hi;
     size_t n_lo, n_hi; /* the share of the node array this thread checks for NaN/Inf */
     int nonfinite;
+    int fpflag; /* this step raised a flag of HL_FE_NONFINITE on this thread */
     hl_status status;
     pthread_t th;
     int started;
@@ -114,12 +115,16 @@ static void do_share(worker *w)
      * to its core each step (that halved the speed of two threads) */
     if (p->check)
         w->nonfinite = !hl_nodes_finite(p->m->nodes + w->n_lo, w->n_hi - w->n_lo);
+    w->fpflag = hl_fp_take_flags();
 }
 
 static void *worker_main(void *arg)
 {
     worker *w = arg;
     hl_pool *p = w->pool;
+#if HL_FE_NONFINITE
+    feclearexcept(HL_FE_NONFINITE);
+#endif
 
     for (;;) {
         barrier_wait(&p->bar); /* start of a step */
@@ -197,7 +202,7 @@ void hl_pool_destroy(hl_pool *p)
     free(p);
 }
 
-hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite)
+hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite, int *fpflag)
 {
     hl_sys *top = p->m->top;
     /* latches of both groups read values no component of this step has written yet */
@@ -211,8 +216,11 @@ hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite)
     do_share(&p->w[0]);
     barrier_wait(&p->bar); /* all done */
     *nonfinite = 0;
-    for (int k = 0; k < p->n; k++)
+    *fpflag = 0;
+    for (int k = 0; k < p->n; k++) {
         *nonfinite |= check && p->w[k].nonfinite;
+        *fpflag |= p->w[k].fpflag;
+    }
     for (int k = 0; k < p->n; k++)
         if (p->w[k].status != HL_OK)
             return p->w[k].status;

@@ -4,7 +4,8 @@
  *
  *   bench_chain [N ...] [--steps S] [--threads T ...] [--check K]
  *
- * --check K: check node values for NaN/Inf every K steps (default 1, every step).
+ * --check K: hl_run_opts.check_every (default 0, the kernel's default: a full NaN/Inf scan
+ * after a step that raised an IEEE exception flag, and every 32 steps; 1: every step).
  *
  * Default: N = 10, 100, 1000; threads 1 and 2; steps chosen so each case runs ~0.3 s.
  * Threads are as requested (the kernel's small-model rule is bypassed: exact_threads) and
@@ -65,8 +66,9 @@ static hl_model *build(hl_registry *r, hl_diag *d, int n, long steps)
     return m;
 }
 
+static int check_every = 0;
+
 /* Returns ns per component-step, or a negative number on failure. */
-static int check_every = 1;
 
 static double run_case(hl_registry *r, int n, int threads, int exact, long steps, int *used)
 {

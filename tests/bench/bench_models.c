@@ -5,8 +5,10 @@
  *
  *   bench_models [--reps R] [--stop T] [--check K] MODEL.hmf...
  *
- * --check K: check node values for NaN/Inf every K steps (default 1, every step, as
- * `hoplite run` does); a large K shows what the check costs.
+ * --check K: hl_run_opts.check_every (default 0, as `hoplite run` does: a full NaN/Inf
+ * scan of the node values after a step that raised an IEEE exception flag, before every
+ * logged sample and every 32 steps); 1 scans after every step, a large K shows what the
+ * scans cost.
  *
  * Reference on this kind of machine (the project brief): Hopsan's CLI runs the Load Sensing
  * System example (53 components) at about 0.67 us per step and the Position Servo
@@ -42,7 +44,7 @@ int main(int argc, char **argv)
 {
     int reps = 5;
     double stop = 0;
-    int check_every = 1;
+    int check_every = 0;
     hl_diag *d = hl_diag_create();
     hl_registry *r = hl_registry_create(d);
     if (!r || hl_library_register(r, d) != HL_OK) {

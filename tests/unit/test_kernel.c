@@ -1,7 +1,9 @@
 /* hoplite kernel tests: units, expressions, overrides, time and samples, determinism across
  * runs and thread counts, subsystems, start values, numerical-failure handling and the
  * conformance of every registered type. */
+#include <fenv.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -510,6 +512,200 @@ static int test_nan_stops_run(void)
     return 0;
 }
 
+/* test.fault: a C component on one hydraulic port that writes c = 1 bar, Zc = 1e9 until it
+ * is told to fail, in one of three ways from a given time on:
+ *   t_overflow: c = big*big, an overflow that the arithmetic flags (FE_OVERFLOW);
+ *   t_nan:      its signal output `out` (0 until then, read by nobody) becomes a NaN copied
+ *               from its state, which raises no flag at all (a comparison that read it
+ *               would: C's < on a NaN raises "invalid");
+ *   t_flag:     a division by zero whose infinity it throws away (a flag, no bad value). */
+enum { FT_TOVER, FT_TNAN, FT_TFLAG, FT_BIG };
+typedef struct { double nan; long steps; } fault_state;
+
+static hl_status fault_init(hl_comp *c)
+{
+    fault_state *s = c->state;
+    s->nan = NAN;
+    double *n = hl_port(c, 0);
+    n[HL_HYD_C] = 1e5;
+    n[HL_HYD_ZC] = 1e9;
+    return HL_OK;
+}
+
+static hl_status fault_step(hl_comp *c, double t)
+{
+    fault_state *s = c->state;
+    double *n = hl_port(c, 0);
+    double cv = 1e5;
+    if (t >= c->par[FT_TFLAG]) {
+        volatile double zero = c->par[FT_BIG] * 0.0;
+        volatile double inf = 1.0 / zero;
+        (void)inf;
+    }
+    if (t >= c->par[FT_TOVER])
+        cv = c->par[FT_BIG] * c->par[FT_BIG];
+    n[HL_HYD_C] = cv;
+    n[HL_HYD_ZC] = 1e9;
+    hl_out(c, 1, t >= c->par[FT_TNAN] ? s->nan : 0.0);
+    s->steps++;
+    return HL_OK;
+}
+
+static const hl_port_def fault_ports[] = {
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "the port"},
+    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "0, or the copied NaN"},
+};
+static const hl_param_def fault_params[] = {
+    {"t_overflow", "s", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0, "time of the overflow", NULL},
+    {"t_nan", "s", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0, "time of the copied NaN", NULL},
+    {"t_flag", "s", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0, "time of the harmless flag", NULL},
+    {"big", "", 1e200, 0.0, HUGE_VAL, 0, "a large number", NULL},
+};
+static const hl_type fault_type = {
+    .name = "test.fault",
+    .kind = HL_KIND_C,
+    .summary = "fails on request",
+    .ports = fault_ports,
+    .nports = HL_COUNT(fault_ports),
+    .params = fault_params,
+    .nparams = HL_COUNT(fault_params),
+    .state_size = sizeof(fault_state),
+    .init = fault_init,
+    .step = fault_step,
+};
+
+/* chains fault -- orifice -- tank, k of them; the one named `bad` gets `par` = `value` */
+static int fault_model(fx *f, int k, const char *bad, const char *par, const char *value)
+{
+    if (fx_open(f, "fault"))
+        return 1;
+    if (hl_registry_add(f->r, &fault_type, "test", f->d) != HL_OK) {
+        tk_print_diag(f->d);
+        return 1;
+    }
+    for (int i = 0; i < k; i++) {
+        char fn[32], on[32], tn[32], a[64], b[64];
+        snprintf(fn, sizeof fn, "f%02d", i);
+        snprintf(on, sizeof on, "o%02d", i);
+        snprintf(tn, sizeof tn, "t%02d", i);
+        hl_def_comp *fc = fx_add(f, "test.fault", fn);
+        if (strcmp(fn, bad) == 0)
+            fx_set(f, fc, par, value);
+        fx_set(f, fx_add(f, "hydraulic.laminar_orifice", on), "Kc", "1e-11");
+        fx_add(f, "hydraulic.tank", tn);
+        snprintf(a, sizeof a, "%s.P1", fn);
+        snprintf(b, sizeof b, "%s.P1", on);
+        fx_con(f, a, b);
+        snprintf(a, sizeof a, "%s.P2", on);
+        snprintf(b, sizeof b, "%s.P1", tn);
+        fx_con(f, a, b);
+    }
+    /* 1000 steps, 3 samples: the scans before samples are far apart */
+    fx_sim(f, 0.0, 0.1, 1e-4, 3);
+    return f->st != HL_OK;
+}
+
+/* Run it with check_every and threads; the step and component of the NaN/Inf message (-1
+ * and "" when the run succeeded). */
+static int fault_run(int k, const char *bad, const char *par, const char *value, int every,
+                     int threads, long *step, char *comp, size_t ncomp, hl_status *st)
+{
+    fx f;
+    if (fault_model(&f, k, bad, par, value)) {
+        fx_close(&f);
+        return 1;
+    }
+    hl_run_opts o = hl_run_opts_default();
+    o.check_every = every;
+    o.threads = threads;
+    o.exact_threads = 1;
+    ENSURE_OK(hl_model_init(f.m, &o), f.d);
+    ENSURE(hl_model_threads_used(f.m) == threads);
+    *st = hl_model_run(f.m);
+    *step = -1;
+    comp[0] = '\0';
+    for (size_t i = 0; i < hl_diag_count(f.d); i++) {
+        const hl_msg *msg = hl_diag_get(f.d, i);
+        const char *at = msg->text ? strstr(msg->text, "at step ") : NULL;
+        if (msg->status != HL_ERR_NUMERIC || !at)
+            continue;
+        *step = strtol(at + 8, NULL, 10);
+        snprintf(comp, ncomp, "%s/%s", msg->component ? msg->component : "?",
+                 msg->variable ? msg->variable : "?");
+    }
+    ENSURE((*st == HL_OK) == (*step < 0));
+    ENSURE(*st == HL_OK || !hl_model_complete(f.m));
+    fx_close(&f);
+    return 0;
+}
+
+/* The default check (check_every 0) reads the exception flags after each step and scans
+ * the nodes only when one is raised, before samples and every 32 steps: an overflow is
+ * still found in the step that made it, by the same component and variable as a scan of
+ * every step finds it, on 1 and on 2 threads (either thread's share). */
+static int test_nan_flags(void)
+{
+    const char *bads[] = {"f00", "f05"};
+    for (int b = 0; b < 2; b++) {
+        for (int th = 1; th <= 2; th++) {
+            long s1, s0;
+            char c1[96], c0[96];
+            hl_status st1, st0;
+            ENSURE(fault_run(6, bads[b], "t_overflow", "0.04235", 1, th, &s1, c1, sizeof c1,
+                             &st1) == 0);
+            ENSURE(fault_run(6, bads[b], "t_overflow", "0.04235", 0, th, &s0, c0, sizeof c0,
+                             &st0) == 0);
+            fprintf(stderr, "overflow in %s, %d thread(s): scan every step: step %ld %s; "
+                    "flags: step %ld %s\n", bads[b], th, s1, c1, s0, c0);
+            ENSURE(st1 == HL_ERR_NUMERIC && st0 == HL_ERR_NUMERIC);
+            ENSURE(s1 == 423); /* t = 0.0424 s, the first step at or after 0.04235 s */
+            ENSURE(s0 == s1);
+            ENSURE(strcmp(c0, c1) == 0);
+            ENSURE(strncmp(c0, bads[b], 3) == 0);
+        }
+    }
+    return 0;
+}
+
+/* A NaN copied from memory raises no flag: the scan every 32 steps finds it, at most 31
+ * steps late, and a scan of every step in its step. After a harmless flag the kernel
+ * scans every step, so a later copied NaN is found in its step again. */
+static int test_nan_copied(void)
+{
+    long s1, s0;
+    char c1[96], c0[96];
+    hl_status st1, st0;
+    ENSURE(fault_run(3, "f01", "t_nan", "0.0601", 1, 1, &s1, c1, sizeof c1, &st1) == 0);
+    ENSURE(fault_run(3, "f01", "t_nan", "0.0601", 0, 1, &s0, c0, sizeof c0, &st0) == 0);
+    fprintf(stderr, "copied NaN: scan every step: step %ld %s; default: step %ld %s\n", s1,
+            c1, s0, c0);
+    ENSURE(st1 == HL_ERR_NUMERIC && st0 == HL_ERR_NUMERIC);
+    ENSURE(s1 == 600); /* t = 0.0601 s, the 601st step */
+    ENSURE(s0 > s1 && s0 < s1 + 32); /* no sample near: found by the scan every 32 steps */
+    ENSURE(strcmp(c1, "f01/f01.out") == 0 && strcmp(c0, c1) == 0);
+    /* a harmless flag alone: the run completes */
+    ENSURE(fault_run(3, "f01", "t_flag", "0.02", 0, 1, &s0, c0, sizeof c0, &st0) == 0);
+    ENSURE(st0 == HL_OK);
+    /* a harmless flag first (every step from 0.02 s), then the copied NaN */
+    fx f;
+    ENSURE(fault_model(&f, 3, "f01", "t_flag", "0.02") == 0);
+    fx_setn(&f, "f01", "t_nan", "0.0601");
+    hl_run_opts o = hl_run_opts_default();
+    ENSURE_OK(hl_model_init(f.m, &o), f.d);
+    /* the caller's flags are its own: one raised before the run is still raised after it,
+     * and the flags the run raised are not */
+    feclearexcept(FE_ALL_EXCEPT);
+    feraiseexcept(FE_OVERFLOW);
+    ENSURE(hl_model_run(f.m) == HL_ERR_NUMERIC);
+    ENSURE(fetestexcept(FE_OVERFLOW));
+    ENSURE(!fetestexcept(FE_DIVBYZERO));
+    feclearexcept(FE_ALL_EXCEPT);
+    ENSURE(tk_diag_has(f.d, "at step 600;"));
+    ENSURE(tk_diag_has(f.d, "component 'f01'"));
+    fx_close(&f);
+    return 0;
+}
+
 static int test_connection_errors(void)
 {
     fx f;
@@ -743,6 +939,8 @@ static const tk_test tests[] = {
     {"subsystem", test_subsystem},
     {"subsystem_errors", test_subsystem_errors},
     {"nan_stops_run", test_nan_stops_run},
+    {"nan_flags", test_nan_flags},
+    {"nan_copied", test_nan_copied},
     {"connection_errors", test_connection_errors},
     {"conformance", test_conformance},
     {"registry_checks", test_registry_checks},

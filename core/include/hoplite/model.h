@@ -185,8 +185,12 @@ typedef struct hl_run_opts {
                           small model, and says so in a message; 0 = the number of cores */
     int exact_threads; /* nonzero: use exactly `threads`, even for small models (tests) */
     size_t max_log_bytes; /* results buffer limit; 0 = default (1 GiB) */
-    int check_every;   /* check node values for NaN/Inf every N steps (1 = every step,
-                          the default when 0) */
+    int check_every;   /* NaN/Inf check of the node values. 0 (the default): after every
+                          step whose arithmetic raised an IEEE invalid, divide-by-zero or
+                          overflow flag (and after every step once one has), before each
+                          logged sample, and at least every 32 steps; N > 0: the same, at
+                          least every N steps; 1 scans after every step
+                          (docs/robustness.md, "Numerical faults") */
 } hl_run_opts;
 
 hl_run_opts hl_run_opts_default(void);
