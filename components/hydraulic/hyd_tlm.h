@@ -24,6 +24,9 @@ static inline double hyd_pos(double x)
  * kc in m^3/(s*Pa) (>= 0), zc_sum = Zc1 + Zc2. */
 static inline double hyd_laminar_flow(double kc, double c1, double c2, double zc_sum)
 {
+    /* kc = 0 (a cylinder without leakage): the same +-0 as the formula, no division */
+    if (kc == 0.0)
+        return kc * (c1 - c2);
     return kc * (c1 - c2) / (1.0 + kc * zc_sum);
 }
 

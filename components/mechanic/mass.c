@@ -46,6 +46,12 @@ typedef struct {
     double vu1;      /* G_v input history w_{n-1}, N */
     double vy1;      /* G_v output history v_{n-1}, m/s */
     double len;      /* L = x1 + x2 at start, m */
+    /* the filter coefficients of the last (b, k): the same values and the same two
+     * divisions as forming them every step, done again only when b or k changes (b holds
+     * the neighbours' Zc, which a volume or a cylinder keeps for many steps) */
+    double key_b, key_k;
+    double rcy0, cy1, cy2; /* 1/cy0 and cy1, cy2 of G_x */
+    double rdv1, dv0;      /* 1/dv1 and dv0 of G_v */
 } mass_state;
 
 static const hl_port_def ports[] = {
@@ -91,6 +97,7 @@ static hl_status mass_init(hl_comp *c)
     s->xy2 = x2 - v2 * c->dt;
     s->vu1 = f1 - f2 - hl_pin(c, PAR_K) * x2;
     s->vy1 = v2;
+    s->key_b = NAN; /* no coefficients yet */
     double *w1 = hl_port(c, P1), *w2 = hl_port(c, P2);
     w1[HL_MEC_ME] = c->par[PAR_M];
     w2[HL_MEC_ME] = c->par[PAR_M];
@@ -116,10 +123,18 @@ static hl_status mass_step(hl_comp *c, double t)
      * offset of about 1/(b*T/m) times itself; over 10^6 steps a different order drifts by
      * micrometres (the bouncing-ball validation case). */
     const double cu0 = T * T, cu1 = 2.0 * T * T, cu2 = T * T;
-    const double cy0 = k * T * T + 2.0 * b * T + 4.0 * m;
-    const double cy1 = 2.0 * k * T * T - 8.0 * m;
-    const double cy2 = k * T * T - 2.0 * b * T + 4.0 * m;
-    double x = 1.0 / cy0 *
+    if (b != s->key_b || k != s->key_k) {
+        const double cy0 = k * T * T + 2.0 * b * T + 4.0 * m;
+        s->cy1 = 2.0 * k * T * T - 8.0 * m;
+        s->cy2 = k * T * T - 2.0 * b * T + 4.0 * m;
+        s->rcy0 = 1.0 / cy0;
+        s->dv0 = b * T - 2.0 * m;
+        s->rdv1 = 1.0 / (b * T + 2.0 * m);
+        s->key_b = b;
+        s->key_k = k;
+    }
+    const double cy1 = s->cy1, cy2 = s->cy2;
+    double x = s->rcy0 *
                (cu0 * u + cu1 * s->xu1 + cu2 * s->xu2 - cy1 * s->xy1 - cy2 * s->xy2);
     s->xu2 = s->xu1;
     s->xu1 = u;
@@ -129,8 +144,7 @@ static hl_status mass_step(hl_comp *c, double t)
     /* G_v = 1/(m s + b), bilinear, input u - k*x with the new x; Hopsan's order
      * (FirstOrderTransferFunction::setDen and ::update) */
     double w = u - k * x;
-    const double dv0 = b * T - 2.0 * m, dv1 = b * T + 2.0 * m;
-    double v = 1.0 / dv1 * (T * w + T * s->vu1 - dv0 * s->vy1);
+    double v = s->rdv1 * (T * w + T * s->vu1 - s->dv0 * s->vy1);
     s->vu1 = w;
     s->vy1 = v;
 

@@ -6,7 +6,8 @@
  * multi-port plus two internal ports: the piston (flow qi into the chamber, wave variable
  * ci) and the internal leakage (flow ql into the chamber, wave variable cl). With
  * M = N + 2 ports and Zc = M/2 * beta*dt / (V*(1 - alpha)):
- *   p_mean = (1/M) * sum_k (c_k + 2*Zc*q_k)           (over external and internal ports)
+ *   p_mean = (1/M) * sum_k (c_k + 2*Zc*q_k)           (over external and internal ports;
+ *                                                      Hopsan divides the sum by M)
  *   c_k'   = alpha*c_k + (1 - alpha)*(2*p_mean - c_k - 2*Zc*q_k)
  * Flows are positive into the chamber (node.h: out of the Q component into this C one).
  */
@@ -20,10 +21,12 @@
 #define CYL_ALPHA 0.1
 #define CYL_WFAK 0.1
 
-/* Zc of a chamber of volume v with n external connections. */
+/* Zc of a chamber of volume v with n external connections, (n+2)/2*beta*dt/(v*(1-alpha)).
+ * Hopsan divides three times, ((n+2)/2*beta/v*dt/(1-alpha)); one division here (the
+ * divider is the busiest unit of a step), which moves Zc by an ulp or two. */
 static inline double cyl_zc(int n, double beta, double v, double dt)
 {
-    return ((double)n + 2.0) / 2.0 * beta / v * dt / (1.0 - CYL_ALPHA);
+    return ((double)n + 2.0) * 0.5 * dt * (1.0 / (1.0 - CYL_ALPHA)) * beta / v;
 }
 
 /* Mean pressure of the external nodes of `port` as the Q components wrote it in the
@@ -53,7 +56,7 @@ static inline double cyl_chamber_step(hl_comp *c, int port, double zc, double *c
         sum1 += nd[HL_HYD_C] + 2.0 * zc * nd[HL_HYD_Q];
         if (nd[HL_HYD_P] == 0.0)
             *cav = 1;
-        double mean1 = sum1 / 3.0;
+        double mean1 = sum1 * (1.0 / 3.0);
         *ci = a * *ci + (1.0 - a) * (2.0 * mean1 - *ci - 2.0 * zc * qi);
         *cl = a * *cl + (1.0 - a) * (2.0 * mean1 - *cl - 2.0 * zc * ql);
         nd[HL_HYD_C] = a * nd[HL_HYD_C] + (1.0 - a) * (2.0 * mean1 - nd[HL_HYD_C] -
@@ -68,7 +71,7 @@ static inline double cyl_chamber_step(hl_comp *c, int port, double zc, double *c
         if (nd[HL_HYD_P] == 0.0)
             *cav = 1;
     }
-    double mean = sum / (double)(n + 2);
+    double mean = sum * (1.0 / (double)(n + 2));
     *ci = a * *ci + (1.0 - a) * (2.0 * mean - *ci - 2.0 * zc * qi);
     *cl = a * *cl + (1.0 - a) * (2.0 * mean - *cl - 2.0 * zc * ql);
     for (int k = 0; k < n; k++) {
