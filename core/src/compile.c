@@ -1582,6 +1582,29 @@ static hl_status build_logs(compile_ctx *cc)
 
 /* ------------------------------------------------------------------ init, top level ---- */
 
+static int by_type(const void *a, const void *b)
+{
+    const hl_comp *x = *(hl_comp *const *)a, *y = *(hl_comp *const *)b;
+    int r = strcmp(x->type->name, y->type->name);
+    if (r != 0)
+        return r;
+    return x->priv->index < y->priv->index ? -1 : x->priv->index > y->priv->index;
+}
+
+/* Stepping order within the C and within the Q group of every system: by type name, then
+ * load order. The order within a group changes no result (the latches above make every
+ * same-group signal one step old), and components of one type in a row step faster, the
+ * same code with the same call target (the Load Sensing System: 2 %). Done after init,
+ * which runs in load order. */
+static void group_by_type(hl_model *m)
+{
+    for (size_t i = 0; i < m->nsystems; i++) {
+        hl_sys *s = m->systems[i];
+        qsort(s->c, s->nc, sizeof *s->c, by_type);
+        qsort(s->q, s->nq, sizeof *s->q, by_type);
+    }
+}
+
 static hl_status init_list(hl_comp **list, size_t n)
 {
     hl_status first = HL_OK;
@@ -2006,6 +2029,7 @@ static hl_status compile(hl_model *m, compile_ctx *cc, conn_ctx *x)
     m->t = m->set.start;
     if ((s = sys_init(top)) != HL_OK)
         return note(cc, s);
+    group_by_type(m);
     return HL_OK;
 }
 

@@ -40,9 +40,11 @@ static inline double dv_clamp(double x, double lo, double hi)
  *   b2 = dt^2 - 4*delta*dt/omega + 4/omega^2
  *   y  = (a0*u + a1*u[-1] + a2*u[-2] - b1*y[-1] - b2*y[-2]) / b0, clamped to [min, max];
  * the delayed outputs hold the clamped value, the delayed inputs the unclamped input. Hopsan
- * starts it with u[-1] = u[-2] = y0 and y[-1] = y[-2] = clamp(y0). */
+ * starts it with u[-1] = u[-2] = y0 and y[-1] = y[-2] = clamp(y0). The division by b0 is a
+ * multiplication by 1/b0 here (an ulp from Hopsan's quotient; the divider's latency is on
+ * the path from the spool command to every flow of the valve). */
 typedef struct dv_tf2 {
-    double a0, a1, a2, b0, b1, b2;
+    double a0, a1, a2, b0, b1, b2, rb0;
     double u1, u2, y1, y2;
     double value;
     double lo, hi;
@@ -58,6 +60,7 @@ static inline void dv_tf2_init(dv_tf2 *f, double dt, double omega, double delta,
     f->b0 = dt2 + 4.0 * delta * dt / omega + 4.0 / w2;
     f->b1 = 2.0 * dt2 - 8.0 / w2;
     f->b2 = dt2 - 4.0 * delta * dt / omega + 4.0 / w2;
+    f->rb0 = 1.0 / f->b0;
     f->lo = lo;
     f->hi = hi;
     f->u1 = y0;
@@ -69,7 +72,7 @@ static inline void dv_tf2_init(dv_tf2 *f, double dt, double omega, double delta,
 
 static inline double dv_tf2_update(dv_tf2 *f, double u)
 {
-    double y = (f->a0 * u + f->a1 * f->u1 + f->a2 * f->u2 - f->b1 * f->y1 - f->b2 * f->y2) / f->b0;
+    double y = (f->a0 * u + f->a1 * f->u1 + f->a2 * f->u2 - f->b1 * f->y1 - f->b2 * f->y2) * f->rb0;
     y = dv_clamp(y, f->lo, f->hi);
     f->u2 = f->u1;
     f->u1 = u;
