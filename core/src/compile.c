@@ -1175,6 +1175,16 @@ static int all_inputs_no_feedthrough(const hl_comp *c)
 
 enum { MAX_DEPS = 256 };
 
+static int by_type(const void *a, const void *b)
+{
+    const hl_comp *x = *(hl_comp *const *)a, *y = *(hl_comp *const *)b;
+    int r = strcmp(x->type->name, y->type->name);
+    if (r != 0)
+        return r;
+    return x->priv->index < y->priv->index ? -1 : x->priv->index > y->priv->index;
+}
+
+
 static hl_status sort_s(compile_ctx *cc, edge_ctx *ec, hl_sys *s)
 {
     hl_model *m = cc->m;
@@ -1330,6 +1340,13 @@ static hl_status build_groups(compile_ctx *cc, conn_ctx *x)
         }
         if (sort_s(cc, &ec, s) == HL_ERR_NOMEM)
             st = HL_ERR_NOMEM;
+        /* Stepping order within the C and within the Q group: by type name, then load
+         * order. The order within a group changes no result (the latches below make every
+         * same-group signal one step old), and components of one type in a row step
+         * faster, the same code with the same call target (the Load Sensing System: 2 %).
+         * The arena (compact()) follows this order; init keeps load order (sys_init). */
+        qsort(s->c, s->nc, sizeof *s->c, by_type);
+        qsort(s->q, s->nq, sizeof *s->q, by_type);
     }
     /* latches: a signal written by a C (Q) item and read by another C (Q) item of the same
      * system is read through a copy made before the group runs, i.e. one step old. This
@@ -1582,29 +1599,6 @@ static hl_status build_logs(compile_ctx *cc)
 
 /* ------------------------------------------------------------------ init, top level ---- */
 
-static int by_type(const void *a, const void *b)
-{
-    const hl_comp *x = *(hl_comp *const *)a, *y = *(hl_comp *const *)b;
-    int r = strcmp(x->type->name, y->type->name);
-    if (r != 0)
-        return r;
-    return x->priv->index < y->priv->index ? -1 : x->priv->index > y->priv->index;
-}
-
-/* Stepping order within the C and within the Q group of every system: by type name, then
- * load order. The order within a group changes no result (the latches above make every
- * same-group signal one step old), and components of one type in a row step faster, the
- * same code with the same call target (the Load Sensing System: 2 %). Done after init,
- * which runs in load order. */
-static void group_by_type(hl_model *m)
-{
-    for (size_t i = 0; i < m->nsystems; i++) {
-        hl_sys *s = m->systems[i];
-        qsort(s->c, s->nc, sizeof *s->c, by_type);
-        qsort(s->q, s->nq, sizeof *s->q, by_type);
-    }
-}
-
 static hl_status init_list(hl_comp **list, size_t n)
 {
     hl_status first = HL_OK;
@@ -1620,11 +1614,27 @@ static hl_status init_list(hl_comp **list, size_t n)
     return first;
 }
 
+/* Initialise the items of one group in load order (the C and Q lists are in stepping
+ * order, by type). */
+static hl_status init_group(hl_sys *s, hl_kind g)
+{
+    hl_status first = HL_OK;
+    for (size_t i = 0; i < s->nitems; i++) {
+        hl_comp *c = s->items[i];
+        if (c->priv->group != g)
+            continue;
+        hl_status st = init_list(&c, 1);
+        if (first == HL_OK)
+            first = st;
+    }
+    return first;
+}
+
 static hl_status sys_init(hl_sys *s)
 {
-    hl_status a = init_list(s->s, s->ns);
-    hl_status b = init_list(s->c, s->nc);
-    hl_status c = init_list(s->q, s->nq);
+    hl_status a = init_list(s->s, s->ns); /* in dependency order */
+    hl_status b = init_group(s, HL_KIND_C);
+    hl_status c = init_group(s, HL_KIND_Q);
     return a != HL_OK ? a : b != HL_OK ? b : c;
 }
 
@@ -2029,7 +2039,6 @@ static hl_status compile(hl_model *m, compile_ctx *cc, conn_ctx *x)
     m->t = m->set.start;
     if ((s = sys_init(top)) != HL_OK)
         return note(cc, s);
-    group_by_type(m);
     return HL_OK;
 }
 
