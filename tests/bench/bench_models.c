@@ -3,7 +3,11 @@
  * samples and log variables). Prints microseconds per step and nanoseconds per
  * component-step, the best of R repetitions of the whole run (init excluded).
  *
- *   bench_models [--reps R] [--stop T] [--check K] MODEL.hmf...
+ *   bench_models [--reps R] [--steps N | --stop T] [--check K] MODEL.hmf...
+ *
+ * --steps N: run N steps of the model's own time step (default 300000: the issue's
+ * 30 s of the Position Servo at 0.1 ms and 300 s of the Load Sensing System at 1 ms);
+ * --stop T: run to T s instead.
  *
  * --check K: hl_run_opts.check_every (default 0, as `hoplite run` does: a full NaN/Inf
  * scan of the node values after a step that raised an IEEE exception flag, before every
@@ -44,6 +48,7 @@ int main(int argc, char **argv)
 {
     int reps = 5;
     double stop = 0;
+    long nsteps = 300000;
     int check_every = 0;
     hl_diag *d = hl_diag_create();
     hl_registry *r = hl_registry_create(d);
@@ -63,6 +68,11 @@ int main(int argc, char **argv)
             stop = atof(argv[++i]);
             continue;
         }
+        if (strcmp(argv[i], "--steps") == 0 && i + 1 < argc) {
+            nsteps = atol(argv[++i]);
+            stop = 0;
+            continue;
+        }
         if (strcmp(argv[i], "--check") == 0 && i + 1 < argc) {
             check_every = atoi(argv[++i]);
             continue;
@@ -78,8 +88,11 @@ int main(int argc, char **argv)
                 fail = 1;
                 break;
             }
+            hl_sim_settings *set = hl_model_settings(m);
             if (stop > 0)
-                hl_model_settings(m)->stop = stop;
+                set->stop = stop;
+            else if (nsteps > 0)
+                set->stop = set->start + (double)nsteps * set->step;
             hl_run_opts o = hl_run_opts_default();
             o.check_every = check_every;
             if (hl_model_init(m, &o) != HL_OK) {
