@@ -873,7 +873,7 @@ static int whole_number(const walk *w, const xmlNode *el, const char *attr, cons
 /* ------------------------------------------------------------------ elements ---- */
 
 static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_kind kind,
-                        hl_sim_settings *sim);
+                        hl_sim_settings *sim, hl_def_comp *item);
 
 /* Count one component or subsystem item against max_components. */
 static int count_item(const walk *w, const xmlNode *el)
@@ -972,7 +972,7 @@ static void read_parameters(const walk *w, hl_def_system *s, const xmlNode *el)
 static const attr_def A_PARAM[] = {{"name", 1}, {"value", 1}, {NULL, 0}};
 static const attr_def A_START[] = {{"port", 1}, {"var", 1}, {"value", 1}, {NULL, 0}};
 
-/* A <param> child of a component or file subsystem item. c NULL: check only. */
+/* A <param> child of a component or subsystem item. c NULL: check only. */
 static void read_param(const walk *w, hl_def_comp *c, const xmlNode *n)
 {
     attrs a;
@@ -1095,6 +1095,15 @@ static int check_version(const walk *w, const xmlNode *el, const char *version)
     return 0;
 }
 
+/* Mark s and the systems inside it as unchanged since read (hl_def_system.edited). */
+static void clear_edited(hl_def_system *s)
+{
+    s->edited = 0;
+    for (size_t i = 0; i < s->ncomps; i++)
+        if (s->comps[i]->sub)
+            clear_edited(s->comps[i]->sub);
+}
+
 /* Read the file of a <subsystem file="..."> into item->sub. */
 static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *file_ref,
                                 const xmlNode *el)
@@ -1164,8 +1173,10 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
             rd_err_var(r, HL_ERR_PARSE, path, line_of(root), "name",
                        "attribute 'name' of <model> is empty");
         attrs_free(&a);
-        read_system(&sub, item->sub, root, SYS_FILE, NULL);
+        read_system(&sub, item->sub, root, SYS_FILE, NULL, NULL);
     }
+    /* the content is as the file has it: only later changes make the writer inline it */
+    clear_edited(item->sub);
     xmlFreeDoc(doc);
     free(path);
 }
@@ -1225,7 +1236,7 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
             if (!item->sub->source)
                 rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
         }
-        read_system(w, item ? item->sub : NULL, el, SYS_INLINE, NULL);
+        read_system(w, item ? item->sub : NULL, el, SYS_INLINE, NULL, item);
     }
     attrs_free(&a);
 }
@@ -1283,14 +1294,15 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
 
 /* The children of a system element: <model> (root or subsystem file) or inline
  * <subsystem>. s NULL: check only (the item could not be made). sim: the model's settings
- * for SYS_ROOT, NULL otherwise. */
+ * for SYS_ROOT, NULL otherwise. item: the inline subsystem's item, which takes the <param>
+ * overrides (NULL otherwise). */
 static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_kind kind,
-                        hl_sim_settings *sim)
+                        hl_sim_settings *sim, hl_def_comp *item)
 {
     static const char *const model_allowed[] = {"simulation", "parameters", "plugin",
                                                 "port",       "component",  "subsystem",
                                                 "connect",    "log",        NULL};
-    static const char *const inline_allowed[] = {"parameters", "port",    "component",
+    static const char *const inline_allowed[] = {"parameters", "param",   "port", "component",
                                                  "subsystem",  "connect", NULL};
     const char *const *allowed = kind == SYS_INLINE ? inline_allowed : model_allowed;
     reader *r = w->r;
@@ -1326,6 +1338,9 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
             read_subsystem(w, s, n);
         } else if (strcmp(name, "parameters") == 0) {
             read_parameters(w, s, n);
+        } else if (kind == SYS_INLINE && strcmp(name, "param") == 0) {
+            /* an override of one of the subsystem's parameters, as on a file subsystem */
+            read_param(w, s ? item : NULL, n);
         } else if (strcmp(name, "port") == 0) {
             read_port(w, s, n);
         } else if (strcmp(name, "connect") == 0) {
@@ -1357,9 +1372,8 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
                                        strcmp(name, "log") == 0 || strcmp(name, "plugin") == 0))
                 why = "it belongs to the top <model> (or a subsystem file's <model>)";
             else if (strcmp(name, "param") == 0)
-                why = kind == SYS_INLINE ? "an inline subsystem's parameters go in <parameters>"
-                                         : "<param> sets a value on a <component> or a file "
-                                           "<subsystem>; model parameters go in <parameters>";
+                why = "<param> sets a value on a <component> or a <subsystem>; model "
+                      "parameters go in <parameters>";
             bad_child(w, el, n, allowed, why);
         }
     }
@@ -1412,7 +1426,7 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
         if (!hl_model_source(r->m) || !rs || !rs->source)
             rd_err(r, HL_ERR_NOMEM, base, 0, "out of memory");
     }
-    read_system(&w, rs, root, SYS_ROOT, hl_model_settings(r->m));
+    read_system(&w, rs, root, SYS_ROOT, hl_model_settings(r->m), NULL);
     xmlFreeDoc(doc);
     if (r->nerrors > 0) {
         hl_model_destroy(r->m);

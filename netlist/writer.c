@@ -247,19 +247,35 @@ static void write_xy(writer *w, int has_xy, double x, double y, const hl_loc *lo
 
 static void write_system_body(writer *w, const hl_def_system *s, int level);
 
+/* Whether s, or a system inside it, was changed after it was read from its file: then
+ * the file no longer holds what the model runs. */
+static int changed_since_read(const hl_def_system *s)
+{
+    if (s->edited)
+        return 1;
+    for (size_t i = 0; i < s->ncomps; i++)
+        if (s->comps[i]->sub && changed_since_read(s->comps[i]->sub))
+            return 1;
+    return 0;
+}
+
 static void write_item(writer *w, const hl_def_comp *c, int level)
 {
     indent(w, level);
     if (c->sub) {
         const hl_def_system *sub = c->sub;
+        /* a file subsystem is written as a reference to its file while the file holds its
+         * content; one changed since (an override of a component inside it, a component
+         * added by a diagnose effect) is written inline, with its overrides */
+        int by_ref = sub->file_ref && !changed_since_read(sub);
         puts_(w, "<subsystem");
         attr(w, "name", c->name, &c->loc);
-        if (sub->file_ref)
+        if (by_ref)
             path_attr(w, "file", sub->source, sub->file_ref, &c->loc);
         write_xy(w, c->has_xy, c->x, c->y, &c->loc);
         if (sub->step > 0.0)
             num_attr(w, "step", sub->step, &c->loc);
-        if (sub->file_ref) {
+        if (by_ref) {
             /* the file holds the content; the item carries only its overrides */
             if (c->nparams == 0) {
                 puts_(w, "/>\n");
@@ -269,11 +285,12 @@ static void write_item(writer *w, const hl_def_comp *c, int level)
             write_param_list(w, "param", c->params, c->nparams, level + 1);
         } else {
             if (sub->nparams == 0 && sub->nports == 0 && sub->ncomps == 0 &&
-                sub->nconnects == 0) {
+                sub->nconnects == 0 && c->nparams == 0) {
                 puts_(w, "/>\n");
                 return;
             }
             puts_(w, ">\n");
+            write_param_list(w, "param", c->params, c->nparams, level + 1);
             write_system_body(w, sub, level + 1);
         }
         indent(w, level);

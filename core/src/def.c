@@ -205,6 +205,7 @@ hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, cons
         return HL_ERR_NOMEM;
     }
     s->nparams++;
+    s->edited = 1;
     return HL_OK;
 }
 
@@ -252,7 +253,9 @@ static hl_status list_item(hl_model *m, hl_def_system *s, hl_def_comp *c, hl_sta
         free(c);
         return st;
     }
+    c->owner = s;
     s->comps[s->ncomps++] = c;
+    s->edited = 1;
     return HL_OK;
 }
 
@@ -346,6 +349,8 @@ hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const 
                                  sug ? "'?)" : "", t->nparams ? list : "(none)");
         }
     }
+    if (c->owner)
+        c->owner->edited = 1;
     for (size_t i = 0; i < c->nparams; i++) {
         if (strcmp(c->params[i].name, name) == 0) {
             char *v = hl_strdup(value ? value : "");
@@ -401,6 +406,8 @@ hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const 
                              "port '%s' (%s) has no variable '%s'; its variables are: %s",
                              port, di->name, var, list);
     }
+    if (c->owner)
+        c->owner->edited = 1;
     for (size_t i = 0; i < c->nstarts; i++) {
         if (strcmp(c->starts[i].port, port) == 0 && strcmp(c->starts[i].var, var) == 0) {
             char *v = hl_strdup(value ? value : "");
@@ -432,6 +439,8 @@ hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const 
 
 void hl_def_set_xy(hl_def_comp *c, double x, double y)
 {
+    if (c->owner)
+        c->owner->edited = 1;
     c->has_xy = 1;
     c->x = x;
     c->y = y;
@@ -463,6 +472,7 @@ hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_wh
         return HL_ERR_NOMEM;
     }
     s->nports++;
+    s->edited = 1;
     if (out)
         *out = p;
     return HL_OK;
@@ -490,6 +500,7 @@ hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, co
         return HL_ERR_NOMEM;
     }
     s->nconnects++;
+    s->edited = 1;
     return HL_OK;
 }
 
@@ -582,6 +593,7 @@ hl_status hl_model_override(hl_model *m, const char *fullname, const char *value
                         return HL_ERR_NOMEM;
                     free(s->params[i].value);
                     s->params[i].value = v;
+                    s->edited = 1;
                     return HL_OK;
                 }
             }

@@ -29,6 +29,6 @@ netlist_roundtrip_exe = executable('test_netlist_roundtrip', 'test_netlist_round
   include_directories : testkit_inc, dependencies : [netlist_dep, components_dep],
   c_args : netlist_test_args)
 foreach t : ['roundtrip_tree', 'roundtrip_run', 'roundtrip_paths', 'write_numbers',
-             'write_escaping', 'write_refuses', 'write_atomic']
+             'write_escaping', 'write_refuses', 'write_atomic', 'write_edited_subsystems']
   test('netlist_' + t, netlist_roundtrip_exe, args : [t], suite : 'netlist')
 endforeach

@@ -448,10 +448,11 @@ static int test_err_many(void)
     /* the component of line 5 was built despite its unknown attribute */
     ENSURE(nl_find(d, HL_ERR_DUPLICATE, f, 11, "duplicate name 'tank'"));
     ENSURE(nl_find(d, HL_ERR_PARSE, f, 12, "unknown element <wire>"));
-    ENSURE(nl_find(d, HL_ERR_PARSE, f, 14, "<param> is not allowed in <subsystem>"));
+    /* line 14, <param> in the inline subsystem, is an override (its name is checked at
+     * initialise) */
     ENSURE(nl_find(d, HL_ERR_PARSE, f, 15, "<log> is not allowed in <subsystem>"));
     ENSURE(nl_find(d, HL_ERR_PARSE, f, 17, "has 'x' without 'y'"));
-    ENSURE(hl_diag_errors(d) == 11);
+    ENSURE(hl_diag_errors(d) == 10);
     hl_registry_destroy(reg);
     hl_diag_destroy(d);
     return 0;

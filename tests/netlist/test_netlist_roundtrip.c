@@ -221,6 +221,30 @@ static int count_entries(const char *dir, const char *needle)
     return n;
 }
 
+/* A temporary tree dir/{models/sub, out} for tests that write next to and away from the
+ * model they read. */
+typedef struct tree {
+    char dir[256], mdir[512], sdir[600], odir[512];
+} tree;
+
+static int tree_make(tree *t)
+{
+    if (!nl_tmpdir(t->dir, sizeof t->dir))
+        return 0;
+    snprintf(t->mdir, sizeof t->mdir, "%s/models", t->dir);
+    snprintf(t->sdir, sizeof t->sdir, "%s/sub", t->mdir);
+    snprintf(t->odir, sizeof t->odir, "%s/out", t->dir);
+    return mkdir(t->mdir, 0700) == 0 && mkdir(t->sdir, 0700) == 0 && mkdir(t->odir, 0700) == 0;
+}
+
+static void tree_remove(const tree *t)
+{
+    remove_dir(t->sdir);
+    remove_dir(t->mdir);
+    remove_dir(t->odir);
+    remove_dir(t->dir);
+}
+
 /* --------------------------------------------------------------------- tests ---- */
 
 static int test_roundtrip_tree(void)
@@ -349,12 +373,10 @@ static int test_roundtrip_paths(void)
     hl_diag *d = hl_diag_create();
     hl_registry *reg = library_registry(d);
     ENSURE(reg != NULL);
-    char dir[256], mdir[512], sdir[600], odir[512], in[700], out[700];
-    ENSURE(nl_tmpdir(dir, sizeof dir));
-    snprintf(mdir, sizeof mdir, "%s/models", dir);
-    snprintf(sdir, sizeof sdir, "%s/sub", mdir);
-    snprintf(odir, sizeof odir, "%s/out", dir);
-    ENSURE(mkdir(mdir, 0700) == 0 && mkdir(sdir, 0700) == 0 && mkdir(odir, 0700) == 0);
+    tree t;
+    char in[700], out[700];
+    ENSURE(tree_make(&t));
+    const char *mdir = t.mdir, *odir = t.odir;
     ENSURE(copy_model("plugins.xml", mdir) && copy_model("sub/plugin_sub.xml", mdir));
     snprintf(in, sizeof in, "%s/plugins.xml", mdir);
     snprintf(out, sizeof out, "%s/p.xml", odir);
@@ -397,10 +419,146 @@ static int test_roundtrip_paths(void)
     unlink(out);
     snprintf(out, sizeof out, "%s/p.xml", odir);
     unlink(out);
-    remove_dir(sdir);
-    remove_dir(mdir);
-    remove_dir(odir);
-    remove_dir(dir);
+    tree_remove(&t);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* A file subsystem changed after it was read is written inline, with its overrides, so
+ * that the written model runs as the changed one did (diagnose's patched.xml is such a
+ * model); one left as read stays a reference to its file. An override of an inline
+ * subsystem's parameter is written as its <param>. */
+static const char EDIT_MAIN[] =
+    "<model version=\"1\">\n"
+    "  <simulation stop=\"0.02\" step=\"1e-4\" samples=\"21\"/>\n"
+    "  <component type=\"hydraulic.pressure_source\" name=\"supply\">\n"
+    "    <param name=\"p\" value=\"100 bar\"/>\n"
+    "  </component>\n"
+    "  <component type=\"hydraulic.pressure_source\" name=\"supply2\"/>\n"
+    "  <subsystem name=\"load\" file=\"sub/load.xml\">\n"
+    "    <param name=\"V_load\" value=\"0.5 L\"/>\n"
+    "  </subsystem>\n"
+    "  <subsystem name=\"spare\" file=\"sub/load.xml\"/>\n"
+    "  <subsystem name=\"meter\">\n"
+    "    <parameters>\n"
+    "      <parameter name=\"Kc_m\" value=\"3e-11\"/>\n"
+    "    </parameters>\n"
+    "    <port name=\"P1\"/>\n"
+    "    <component type=\"hydraulic.laminar_orifice\" name=\"orif\">\n"
+    "      <param name=\"Kc\" value=\"Kc_m\"/>\n"
+    "    </component>\n"
+    "    <component type=\"hydraulic.tank\" name=\"tank\"/>\n"
+    "    <connect from=\"P1\" to=\"orif.P1\"/>\n"
+    "    <connect from=\"orif.P2\" to=\"tank.P1\"/>\n"
+    "  </subsystem>\n"
+    "  <component type=\"hydraulic.laminar_orifice\" name=\"os1\"/>\n"
+    "  <component type=\"hydraulic.laminar_orifice\" name=\"os2\"/>\n"
+    "  <component type=\"hydraulic.laminar_orifice\" name=\"o2\"/>\n"
+    "  <component type=\"hydraulic.tank\" name=\"t2\"/>\n"
+    "  <connect from=\"supply.P1\" to=\"os1.P1\"/>\n"
+    "  <connect from=\"os1.P2\" to=\"load.P1\"/>\n"
+    "  <connect from=\"load.P2\" to=\"meter.P1\"/>\n"
+    "  <connect from=\"supply2.P1\" to=\"os2.P1\"/>\n"
+    "  <connect from=\"os2.P2\" to=\"spare.P1\"/>\n"
+    "  <connect from=\"spare.P2\" to=\"o2.P1\"/>\n"
+    "  <connect from=\"o2.P2\" to=\"t2.P1\"/>\n"
+    "</model>\n";
+static const char EDIT_SUB[] =
+    "<model version=\"1\">\n"
+    "  <parameters>\n"
+    "    <parameter name=\"V_load\" value=\"1 L\"/>\n"
+    "    <parameter name=\"Kc_load\" value=\"1e-10\"/>\n"
+    "  </parameters>\n"
+    "  <port name=\"P1\"/>\n"
+    "  <port name=\"P2\"/>\n"
+    "  <component type=\"hydraulic.volume\" name=\"v1\">\n"
+    "    <param name=\"V\" value=\"V_load\"/>\n"
+    "  </component>\n"
+    "  <component type=\"hydraulic.laminar_orifice\" name=\"orif\">\n"
+    "    <param name=\"Kc\" value=\"Kc_load\"/>\n"
+    "  </component>\n"
+    "  <component type=\"hydraulic.volume\" name=\"v2\">\n"
+    "    <param name=\"V\" value=\"V_load\"/>\n"
+    "  </component>\n"
+    "  <connect from=\"P1\" to=\"v1.P1\"/>\n"
+    "  <connect from=\"v1.P2\" to=\"orif.P1\"/>\n"
+    "  <connect from=\"orif.P2\" to=\"v2.P1\"/>\n"
+    "  <connect from=\"v2.P2\" to=\"P2\"/>\n"
+    "</model>\n";
+
+static int run_hash(hl_model *m, hl_diag *d, unsigned long long *h)
+{
+    hl_run_opts o = hl_run_opts_default();
+    o.threads = 1;
+    ENSURE_OK(hl_model_init(m, &o), d);
+    ENSURE_OK(hl_model_run(m), d);
+    ENSURE(hl_model_complete(m));
+    *h = hl_results_hash(m);
+    return 0;
+}
+
+static int test_write_edited_subsystems(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = library_registry(d);
+    ENSURE(reg != NULL);
+    tree t;
+    char in[700], sub[700], out[700];
+    ENSURE(tree_make(&t));
+    snprintf(in, sizeof in, "%s/main.xml", t.mdir);
+    snprintf(sub, sizeof sub, "%s/load.xml", t.sdir);
+    snprintf(out, sizeof out, "%s/o.xml", t.odir);
+    ENSURE(nl_write_file(in, EDIT_MAIN, sizeof EDIT_MAIN - 1));
+    ENSURE(nl_write_file(sub, EDIT_SUB, sizeof EDIT_SUB - 1));
+
+    /* as read: both file subsystems unchanged, written by reference */
+    hl_model *m0 = NULL, *m1 = NULL, *m2 = NULL;
+    ENSURE_OK(hl_netlist_read(reg, in, NULL, d, &m1), d);
+    hl_def_comp *load = hl_def_find(hl_model_root(m1), "load");
+    ENSURE(load && load->sub && load->sub->file_ref && !load->sub->edited);
+    ENSURE_OK(hl_netlist_write(m1, out, d), d);
+    size_t n = 0;
+    char *text = nl_read_file(out, &n);
+    ENSURE(text);
+    ENSURE(strstr(text, "<subsystem name=\"load\" file=\"../models/sub/load.xml\">"));
+    ENSURE(strstr(text, "<subsystem name=\"spare\" file=\"../models/sub/load.xml\"/>"));
+    free(text);
+
+    /* changed: a component inside "load", an override of the inline subsystem */
+    ENSURE_OK(hl_model_override(m1, "load.orif.Kc", "2e-10", hl_where_none()), d);
+    ENSURE_OK(hl_model_override(m1, "meter.Kc_m", "4e-11", hl_where_none()), d);
+    ENSURE(load->sub->edited);
+    ENSURE_OK(hl_netlist_write(m1, out, d), d);
+    text = nl_read_file(out, &n);
+    ENSURE(text);
+    fprintf(stderr, "written:\n%s", text);
+    const char *ld = strstr(text, "<subsystem name=\"load\">");
+    ENSURE(ld); /* inline now */
+    const char *ldend = strstr(ld, "</subsystem>");
+    const char *ov = strstr(ld, "<param name=\"V_load\" value=\"0.5 L\"/>");
+    const char *kc = strstr(ld, "<param name=\"Kc\" value=\"2e-10\"/>");
+    ENSURE(ldend && ov && ov < ldend && kc && kc < ldend);
+    ENSURE(strstr(text, "<subsystem name=\"spare\" file=\"../models/sub/load.xml\"/>"));
+    const char *me = strstr(text, "<subsystem name=\"meter\">");
+    ENSURE(me && strstr(me, "<param name=\"Kc_m\" value=\"4e-11\"/>"));
+    free(text);
+
+    /* the written model runs as the changed one, and the changes changed the run */
+    ENSURE_OK(hl_netlist_read(reg, out, NULL, d, &m2), d);
+    ENSURE_OK(hl_netlist_read(reg, in, NULL, d, &m0), d);
+    unsigned long long h0 = 0, h1 = 0, h2 = 0;
+    ENSURE(run_hash(m0, d, &h0) == 0 && run_hash(m1, d, &h1) == 0 &&
+           run_hash(m2, d, &h2) == 0);
+    fprintf(stderr, "results hash: as read %016llx, changed %016llx, written and re-read "
+            "%016llx\n", h0, h1, h2);
+    ENSURE(h1 == h2);
+    ENSURE(h1 != h0);
+    hl_model_destroy(m0);
+    hl_model_destroy(m1);
+    hl_model_destroy(m2);
+    unlink(out);
+    tree_remove(&t);
     hl_registry_destroy(reg);
     hl_diag_destroy(d);
     return 0;
@@ -586,6 +744,7 @@ static const tk_test tests[] = {
     {"write_escaping", test_write_escaping},
     {"write_refuses", test_write_refuses},
     {"write_atomic", test_write_atomic},
+    {"write_edited_subsystems", test_write_edited_subsystems},
     {NULL, NULL},
 };
 

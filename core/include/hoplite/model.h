@@ -63,6 +63,7 @@ typedef struct hl_def_comp {
     double x, y;         /* layout hints */
     hl_def_system *sub;  /* the subsystem, when this item is one */
     hl_loc loc;
+    hl_def_system *owner; /* the system this item is in */
 } hl_def_comp;
 
 typedef struct hl_def_connect {
@@ -92,6 +93,8 @@ struct hl_def_system {
     hl_def_port *ports;
     size_t nports;
     hl_loc loc;
+    int edited; /* changed through the hl_def_* calls since it was read from file_ref (the
+                   reader clears it): the netlist writer then writes the content inline */
 };
 
 typedef struct hl_def_log {
