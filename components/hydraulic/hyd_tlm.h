@@ -8,14 +8,36 @@
 #define HOPLITE_HYD_TLM_H
 
 #include <math.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <hoplite/node.h>
 
-/* max(x, 0) as fmax(x, 0.0) computes it (a NaN gives 0), but inline: fmax() is a library
- * call under IEEE semantics, which made it a large part of a spool valve's step. */
+/* x > 0 ? x : 0, i.e. max(x, 0) with a NaN giving 0 (as fmax(x, 0.0); fmax() itself is a
+ * library call under IEEE semantics, which made it a large part of a spool valve's step).
+ * On SSE2 one MAXSD: MAXSD(a, b) is a > b ? a : b, its second operand when they are
+ * unordered or equal (so -0 gives +0), and it raises "invalid" for a NaN as the comparison
+ * does: the same value and flags as the test, without a branch to mispredict. */
 static inline double hyd_pos(double x)
 {
+#if defined(__SSE2__)
+    return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd()));
+#else
     return x > 0.0 ? x : 0.0;
+#endif
+}
+
+/* p < 0 ? 0 : p, the cavitation clamp: a NaN stays NaN (it must reach the kernel's check,
+ * not become 0) and -0 stays -0. On SSE2 MAXSD(0, p), which is exactly that (see
+ * hyd_pos). */
+static inline double hyd_clamp0(double p)
+{
+#if defined(__SSE2__)
+    return _mm_cvtsd_f64(_mm_max_sd(_mm_setzero_pd(), _mm_set_sd(p)));
+#else
+    return p < 0.0 ? 0.0 : p;
+#endif
 }
 
 /* Laminar restriction q = Kc*(p1 - p2), solved against the lines p1 = c1 - Zc1*q2 and
@@ -73,11 +95,8 @@ static inline void hyd_restriction(hyd_flow_law law, double k, double *n1, doubl
         q2 = law(k, c1, c2, zc1 + zc2);
         p1 = c1 - zc1 * q2;
         p2 = c2 + zc2 * q2;
-        /* explicit tests, not fmax(): a NaN must reach the kernel's check, not become 0 */
-        if (p1 < 0.0)
-            p1 = 0.0;
-        if (p2 < 0.0)
-            p2 = 0.0;
+        p1 = hyd_clamp0(p1);
+        p2 = hyd_clamp0(p2);
     }
     n1[HL_HYD_Q] = -q2;
     n1[HL_HYD_P] = p1;

@@ -195,11 +195,11 @@ static hl_status cyl_step(hl_comp *c, double t)
 
     double ci1m = s->ci1, ci2m = s->ci2, zc1m = zc1, zc2m = zc2;
     if (cav1) {
-        ci1m = s->ci1 > 0.0 ? s->ci1 : 0.0;
+        ci1m = hyd_pos(s->ci1);
         zc1m = 0.0;
     }
     if (cav2) {
-        ci2m = s->ci2 > 0.0 ? s->ci2 : 0.0;
+        ci2m = hyd_pos(s->ci2);
         zc2m = 0.0;
     }
     m3[HL_MEC_C] = a1 * ci1m - a2 * ci2m + s->clim;

@@ -139,7 +139,7 @@ static hl_status cyl1_step(hl_comp *c, double t)
         s->clim = 0.0;
     double ci1m = s->ci1, zc1m = zc1;
     if (cav) {
-        ci1m = s->ci1 > 0.0 ? s->ci1 : 0.0;
+        ci1m = hyd_pos(s->ci1);
         zc1m = 0.0;
     }
     m3[HL_MEC_C] = a1 * ci1m - a2 * pt + s->clim;

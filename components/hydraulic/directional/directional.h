@@ -197,11 +197,8 @@ static inline void dv_solve4(double *const *n, const double *ks)
             p[i] = c[i] + zc[i] * q[i];
     }
     for (int i = 0; i < 4; i++) {
-        /* explicit test, not fmax(): a NaN must reach the kernel's check, not become 0 */
-        if (p[i] < 0.0)
-            p[i] = 0.0;
         n[i][HL_HYD_Q] = q[i];
-        n[i][HL_HYD_P] = p[i];
+        n[i][HL_HYD_P] = hyd_clamp0(p[i]); /* a NaN stays NaN, for the kernel's check */
     }
 }
 

@@ -19,6 +19,7 @@
 #include <hoplite/component.h>
 
 #include "valves_types.h"
+#include "hydraulic/hyd_tlm.h"
 
 enum { P1, P2, P3, OUT };
 
@@ -36,17 +37,14 @@ static hl_status shuttle_init(hl_comp *c)
     return HL_OK;
 }
 
-static inline double clamp0(double p)
-{
-    return p < 0.0 ? 0.0 : p;
-}
-
 static hl_status shuttle_step(hl_comp *c, double t)
 {
     (void)t;
     double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2), *n3 = hl_port(c, P3);
     int first = n1[HL_HYD_P] > n2[HL_HYD_P];
-    double *ni = first ? n1 : n2, *no = first ? n2 : n1;
+    /* the inlet by index, not by a branch: the two pressures are often close */
+    double *const inlet[2] = {n2, n1};
+    double *ni = inlet[first], *no = inlet[!first];
     double zs = ni[HL_HYD_ZC] + n3[HL_HYD_ZC];
     double dc = ni[HL_HYD_C] - n3[HL_HYD_C];
     double q3 = 0.0;
@@ -57,11 +55,11 @@ static hl_status shuttle_step(hl_comp *c, double t)
                             "the selected inlet and P3 are ideal sources (Zc = 0) at "
                             "different pressures; put a volume or a line at one of them");
     ni[HL_HYD_Q] = -q3;
-    ni[HL_HYD_P] = clamp0(ni[HL_HYD_C] - ni[HL_HYD_ZC] * q3);
+    ni[HL_HYD_P] = hyd_clamp0(ni[HL_HYD_C] - ni[HL_HYD_ZC] * q3);
     no[HL_HYD_Q] = 0.0;
-    no[HL_HYD_P] = clamp0(no[HL_HYD_C]);
+    no[HL_HYD_P] = hyd_clamp0(no[HL_HYD_C]);
     n3[HL_HYD_Q] = q3;
-    n3[HL_HYD_P] = clamp0(n3[HL_HYD_C] + n3[HL_HYD_ZC] * q3);
+    n3[HL_HYD_P] = hyd_clamp0(n3[HL_HYD_C] + n3[HL_HYD_ZC] * q3);
     hl_out(c, OUT, first ? -1.0 : 1.0);
     return HL_OK;
 }
