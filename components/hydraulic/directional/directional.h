@@ -82,6 +82,31 @@ static inline double dv_tf2_update(dv_tf2 *f, double u)
     return y;
 }
 
+/* The spool of the on/off and proportional 2/2, 3/2 and 4/2 valves (Hopsan
+ * Hydraulic22Valve, Hydraulic32DirectionalValve, Hydraulic42DirectionalValve): the command
+ * `in` clamped to [0, x_vmax] (proportional) or x_vmax when in > 0.5 else 0 (on/off),
+ * through the second-order filter clamped to [0, x_vmax]. dv_spool_start() starts the
+ * filter at xv0 (clamped; a non-finite one is 0) and returns that start position. */
+static inline double dv_spool_start(dv_tf2 *tf, double dt, double omega, double delta,
+                                    double xv0, double xvmax)
+{
+    xv0 = dv_clamp(xv0, 0.0, xvmax);
+    if (!isfinite(xv0))
+        xv0 = 0.0;
+    dv_tf2_init(tf, dt, omega, delta, xv0, 0.0, xvmax);
+    return xv0;
+}
+
+static inline double dv_spool_step(dv_tf2 *tf, double in, double xvmax, int proportional)
+{
+    double u;
+    if (proportional)
+        u = dv_clamp(in, 0.0, xvmax);
+    else
+        u = in > 0.5 ? xvmax : 0.0;
+    return dv_tf2_update(tf, u);
+}
+
 /* Rate-limited spool (hoplite extension, the forklift thesis section 5.1.2): the spool
  * follows its command at most at r_rise (m/s) while it moves away from the centre
  * (|x| grows) and at most at r_fall (m/s) while it moves back towards the centre. A move

@@ -54,13 +54,7 @@ static hl_status valve22_step(hl_comp *c, double t)
     (void)t;
     v22_state *s = c->state;
     double xvmax = hl_pin(c, PAR_XVMAX);
-    double in = hl_pin(c, PAR_IN);
-    double u;
-    if (c->par[PAR_PROP] != 0.0)
-        u = dv_clamp(in, 0.0, xvmax);
-    else
-        u = in > 0.5 ? xvmax : 0.0;
-    double xv = dv_tf2_update(&s->tf, u);
+    double xv = dv_spool_step(&s->tf, hl_pin(c, PAR_IN), xvmax, c->par[PAR_PROP] != 0.0);
     double ks = dv_edge_ks(hl_pin(c, PAR_CQ), hl_pin(c, PAR_F), hl_pin(c, PAR_D),
                            hl_pin(c, PAR_RHO), hyd_pos(xv));
     hyd_restriction(hyd_turbulent_flow, ks, hl_port(c, PP), hl_port(c, PA));
@@ -71,11 +65,8 @@ static hl_status valve22_step(hl_comp *c, double t)
 static hl_status valve22_init(hl_comp *c)
 {
     v22_state *s = c->state;
-    double xvmax = hl_pin(c, PAR_XVMAX);
-    double xv0 = dv_clamp(hl_start(c, XV, 0, HL_SIG_VALUE), 0.0, xvmax);
-    if (!isfinite(xv0))
-        xv0 = 0.0;
-    dv_tf2_init(&s->tf, c->dt, c->par[PAR_OMEGA], c->par[PAR_DELTA], xv0, 0.0, xvmax);
+    dv_spool_start(&s->tf, c->dt, c->par[PAR_OMEGA], c->par[PAR_DELTA],
+                   hl_start(c, XV, 0, HL_SIG_VALUE), hl_pin(c, PAR_XVMAX));
     return valve22_step(c, 0.0);
 }
 

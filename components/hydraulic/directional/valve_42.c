@@ -65,11 +65,8 @@ static const hl_param_def params[] = {
 static hl_status valve42_init(hl_comp *c)
 {
     v42_state *s = c->state;
-    double xvmax = hl_pin(c, PAR_XVMAX);
-    double xv0 = dv_clamp(hl_pin(c, PAR_IN), 0.0, xvmax);
-    if (!isfinite(xv0))
-        xv0 = 0.0;
-    dv_tf2_init(&s->tf, c->dt, c->par[PAR_OMEGA], c->par[PAR_DELTA], xv0, 0.0, xvmax);
+    double xv0 = dv_spool_start(&s->tf, c->dt, c->par[PAR_OMEGA], c->par[PAR_DELTA],
+                                hl_pin(c, PAR_IN), hl_pin(c, PAR_XVMAX));
     hl_out(c, XV, xv0);
     return HL_OK;
 }
@@ -79,13 +76,7 @@ static hl_status valve42_step(hl_comp *c, double t)
     (void)t;
     v42_state *s = c->state;
     double xvmax = hl_pin(c, PAR_XVMAX);
-    double in = hl_pin(c, PAR_IN);
-    double u;
-    if (c->par[PAR_PROP] != 0.0)
-        u = dv_clamp(in, 0.0, xvmax);
-    else
-        u = in > 0.5 ? xvmax : 0.0;
-    double xv = dv_tf2_update(&s->tf, u);
+    double xv = dv_spool_step(&s->tf, hl_pin(c, PAR_IN), xvmax, c->par[PAR_PROP] != 0.0);
     double cq = hl_pin(c, PAR_CQ), d = hl_pin(c, PAR_D), rho = hl_pin(c, PAR_RHO);
     double x_on = hyd_pos(xv), x_off = hyd_pos(xvmax - xv);
     /* node order of the solve: 0 = P, 1 = T, 2 = A, 3 = B */
