@@ -185,46 +185,55 @@ static inline void dv_solve(double *const *n, int nports, const dv_path *paths, 
 /* dv_solve() for the 4/3 valve's four edges P->A, P->B, A->T, B->T on nodes n[0..3] =
  * P, T, A, B with edge coefficients ks[4], written out for the hot path: the same flows,
  * sums (in the same order), cavitation guard and clamp as dv_solve() with those four
- * paths, so the results are bit-identical. */
-static inline void dv_flows4(const double *ks, const double *c, const double *zc, double *q)
+ * paths, so the results are bit-identical. Scalars, not arrays, so that everything stays
+ * in registers. */
+static inline double dv_edge4(double ks, double c1, double c2, double zc_sum)
 {
-    enum { P, T, A, B };
-    double qpa = ks[0] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[0], c[P], c[A], zc[P] + zc[A]);
-    double qpb = ks[1] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[1], c[P], c[B], zc[P] + zc[B]);
-    double qat = ks[2] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[2], c[A], c[T], zc[A] + zc[T]);
-    double qbt = ks[3] == 0.0 ? 0.0 : hyd_turbulent_flow(ks[3], c[B], c[T], zc[B] + zc[T]);
-    q[P] = -qpa - qpb;
-    q[A] = qpa - qat;
-    q[B] = qpb - qbt;
-    q[T] = qat + qbt;
+    /* a closed edge carries no flow (the law gives +-0); skipping it saves a square root */
+    return ks == 0.0 ? 0.0 : hyd_turbulent_flow(ks, c1, c2, zc_sum);
 }
 
 static inline void dv_solve4(double *const *n, const double *ks)
 {
-    double c[4], zc[4], q[4], p[4];
-    for (int i = 0; i < 4; i++) {
-        c[i] = n[i][HL_HYD_C];
-        zc[i] = n[i][HL_HYD_ZC];
+    double *nP = n[0], *nT = n[1], *nA = n[2], *nB = n[3];
+    double cP = nP[HL_HYD_C], cT = nT[HL_HYD_C], cA = nA[HL_HYD_C], cB = nB[HL_HYD_C];
+    double zP = nP[HL_HYD_ZC], zT = nT[HL_HYD_ZC], zA = nA[HL_HYD_ZC], zB = nB[HL_HYD_ZC];
+    double qpa = dv_edge4(ks[0], cP, cA, zP + zA), qpb = dv_edge4(ks[1], cP, cB, zP + zB);
+    double qat = dv_edge4(ks[2], cA, cT, zA + zT), qbt = dv_edge4(ks[3], cB, cT, zB + zT);
+    double qP = -qpa - qpb, qA = qpa - qat, qB = qpb - qbt, qT = qat + qbt;
+    double pP = cP + zP * qP, pT = cT + zT * qT, pA = cA + zA * qA, pB = cB + zB * qB;
+    if (pP < 0.0 || pT < 0.0 || pA < 0.0 || pB < 0.0) {
+        /* cavitation: the ports below zero see vacuum (c = Zc = 0), solved again */
+        if (pP < 0.0)
+            cP = zP = 0.0;
+        if (pT < 0.0)
+            cT = zT = 0.0;
+        if (pA < 0.0)
+            cA = zA = 0.0;
+        if (pB < 0.0)
+            cB = zB = 0.0;
+        qpa = dv_edge4(ks[0], cP, cA, zP + zA);
+        qpb = dv_edge4(ks[1], cP, cB, zP + zB);
+        qat = dv_edge4(ks[2], cA, cT, zA + zT);
+        qbt = dv_edge4(ks[3], cB, cT, zB + zT);
+        qP = -qpa - qpb;
+        qA = qpa - qat;
+        qB = qpb - qbt;
+        qT = qat + qbt;
+        pP = cP + zP * qP;
+        pT = cT + zT * qT;
+        pA = cA + zA * qA;
+        pB = cB + zB * qB;
     }
-    dv_flows4(ks, c, zc, q);
-    int cav = 0;
-    for (int i = 0; i < 4; i++) {
-        p[i] = c[i] + zc[i] * q[i];
-        if (p[i] < 0.0) {
-            c[i] = 0.0;
-            zc[i] = 0.0;
-            cav = 1;
-        }
-    }
-    if (cav) {
-        dv_flows4(ks, c, zc, q);
-        for (int i = 0; i < 4; i++)
-            p[i] = c[i] + zc[i] * q[i];
-    }
-    for (int i = 0; i < 4; i++) {
-        n[i][HL_HYD_Q] = q[i];
-        n[i][HL_HYD_P] = hyd_clamp0(p[i]); /* a NaN stays NaN, for the kernel's check */
-    }
+    /* a NaN stays NaN through the clamp, for the kernel's check */
+    nP[HL_HYD_Q] = qP;
+    nP[HL_HYD_P] = hyd_clamp0(pP);
+    nT[HL_HYD_Q] = qT;
+    nT[HL_HYD_P] = hyd_clamp0(pT);
+    nA[HL_HYD_Q] = qA;
+    nA[HL_HYD_P] = hyd_clamp0(pA);
+    nB[HL_HYD_Q] = qB;
+    nB[HL_HYD_P] = hyd_clamp0(pB);
 }
 
 /* Steady-state flow force of one metering edge (Merritt, Hydraulic Control Systems, 1967,
