@@ -2,7 +2,7 @@
 # One file per subcommand; the result writers and atomic output files are a small library
 # of their own so that tests/cli can test them directly.
 hoplite_results_lib = static_library('hoplite_results',
-  files('results_common.c', 'results_json.c', 'results_csv.c'),
+  files('results_common.c', 'results_json.c', 'results_csv.c', 'csv_scan.c'),
   dependencies : [core_dep, cjson_dep])
 hoplite_results_dep = declare_dependency(link_with : hoplite_results_lib,
   include_directories : include_directories('.'), dependencies : [core_dep, cjson_dep])

@@ -1,5 +1,6 @@
 /* hoplite CLI — reading results JSON and CSV back (results_read.h). */
 #include "results_read.h"
+#include "csv_scan.h"
 
 #include <cjson/cJSON.h>
 #include <ctype.h>
@@ -233,121 +234,32 @@ done:
 
 /* ------------------------------------------------------------------------- CSV ---- */
 
-/* A CSV scanner over the whole buffer: fields of one record at a time. */
+/* The shared CSV scanner (csv_scan.h) in its lenient form (blanks kept, no limits), with
+ * the fields of the current record. */
 typedef struct csv {
-    const char *p, *end;
-    int line;
-    char sep;
+    hl_csv s;
     char **fields;
-    size_t nfields, cap;
+    size_t nfields;
     int nomem;
+    int line; /* line of the scan (where an error was found) */
 } csv;
-
-static void csv_clear(csv *c)
-{
-    for (size_t i = 0; i < c->nfields; i++)
-        free(c->fields[i]);
-    c->nfields = 0;
-}
-
-static int csv_push(csv *c, const char *s, size_t n)
-{
-    if (c->nfields == c->cap) {
-        size_t nc = c->cap ? 2 * c->cap : 16;
-        char **nf = realloc(c->fields, nc * sizeof *nf);
-        if (!nf)
-            return 0;
-        c->fields = nf;
-        c->cap = nc;
-    }
-    char *f = malloc(n + 1);
-    if (!f)
-        return 0;
-    memcpy(f, s, n);
-    f[n] = '\0';
-    c->fields[c->nfields++] = f;
-    return 1;
-}
 
 /* Read the next non-empty record. Returns 1 with fields, 0 at the end, -1 on a malformed
  * quote or allocation failure (nomem set). *line_out is the record's first line. */
 static int csv_record(csv *c, int *line_out)
 {
-    csv_clear(c);
-    /* Skip blank lines. */
-    while (c->p < c->end && (*c->p == '\n' || *c->p == '\r')) {
-        if (*c->p == '\n')
-            c->line++;
-        c->p++;
-    }
-    if (c->p >= c->end)
+    hl_csv_error e = hl_csv_next(&c->s);
+    c->fields = c->s.f;
+    c->nfields = e == HL_CSV_OK ? c->s.n : 0;
+    c->line = c->s.line;
+    if (e == HL_CSV_NOMEM)
+        c->nomem = 1;
+    if (e != HL_CSV_OK)
+        return -1;
+    if (c->s.n == 0)
         return 0;
-    *line_out = c->line;
-    for (;;) {
-        if (c->p < c->end && *c->p == '"') {
-            /* Quoted field: "" is a quote; may span lines. */
-            c->p++;
-            size_t cap = 64, n = 0;
-            char *b = malloc(cap);
-            if (!b) {
-                c->nomem = 1;
-                return -1;
-            }
-            for (;;) {
-                if (c->p >= c->end) {
-                    free(b);
-                    return -1;
-                }
-                char ch = *c->p++;
-                if (ch == '"') {
-                    if (c->p < c->end && *c->p == '"')
-                        c->p++;
-                    else
-                        break;
-                }
-                if (ch == '\n')
-                    c->line++;
-                if (n + 1 >= cap) {
-                    char *nb = realloc(b, cap *= 2);
-                    if (!nb) {
-                        free(b);
-                        c->nomem = 1;
-                        return -1;
-                    }
-                    b = nb;
-                }
-                b[n++] = ch;
-            }
-            int ok = csv_push(c, b, n);
-            free(b);
-            if (!ok) {
-                c->nomem = 1;
-                return -1;
-            }
-            if (c->p < c->end && *c->p != c->sep && *c->p != '\n' && *c->p != '\r')
-                return -1;
-        } else {
-            const char *s = c->p;
-            while (c->p < c->end && *c->p != c->sep && *c->p != '\n' && *c->p != '\r')
-                c->p++;
-            if (!csv_push(c, s, (size_t)(c->p - s))) {
-                c->nomem = 1;
-                return -1;
-            }
-        }
-        if (c->p < c->end && *c->p == c->sep) {
-            c->p++;
-            continue;
-        }
-        /* End of record. */
-        if (c->p < c->end && *c->p == '\r')
-            c->p++;
-        if (c->p < c->end && *c->p == '\n') {
-            c->p++;
-            c->line++;
-        }
-        return 1;
-    }
+    *line_out = c->s.rec_line;
+    return 1;
 }
 
 /* A number field: blanks around allowed, "nan"/"inf" accepted, empty = NaN. */
@@ -408,12 +320,13 @@ static int split_header(const char *h, char **name, char **unit)
 static hl_status read_csv(const char *path, const char *buf, size_t len, hl_dataset *ds,
                           hl_diag *d)
 {
-    csv c = {buf, buf + len, 1, ',', NULL, 0, 0, 0};
+    csv c = {0};
+    hl_csv_init(&c.s, buf, len, ',');
     /* Separator: a comma, or a semicolon when the first line has none (European CSV). */
     const char *eol = memchr(buf, '\n', len);
     size_t first = eol ? (size_t)(eol - buf) : len;
     if (!memchr(buf, ',', first) && memchr(buf, ';', first))
-        c.sep = ';';
+        c.s.sep = ';';
     hl_status s = HL_OK;
     char **names = NULL, **units = NULL;
     double *rows = NULL;
@@ -531,8 +444,7 @@ bad_record:
 nomem:
     s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
 done:
-    csv_clear(&c);
-    free(c.fields);
+    hl_csv_free(&c.s);
     for (size_t i = 0; i < ncols; i++) {
         free(names ? names[i] : NULL);
         free(units ? units[i] : NULL);

@@ -2,6 +2,7 @@
 #include "measured.h"
 
 #include "cli.h"
+#include "csv_scan.h"
 
 #include <errno.h>
 #include <math.h>
@@ -13,183 +14,78 @@
 
 /* ------------------------------------------------------------------ CSV records ---- */
 
-/* A record (row) of fields, each a copy of its unquoted text. */
+/* A record: the fields of the scanner's current record (not owned) and its line. */
 typedef struct csv_row {
     char **f;
-    size_t n, cap;
+    size_t n;
     int line; /* 1-based line where the record starts */
 } csv_row;
 
+/* The shared scanner (csv_scan.h) in its strict form: blanks trimmed, NUL bytes and stray
+ * quotes refused, the hl_limits on columns and field length in effect. */
 typedef struct csv_in {
-    const char *p, *end;
-    int line;
+    hl_csv c;
     const char *name;
     hl_diag *d;
-    size_t max_columns, max_field; /* hl_limits in effect */
-    char *fb;                      /* the field being read (fcap bytes, grown up to
-                                      max_field + 1) */
-    size_t fcap;
 } csv_in;
 
 static csv_in csv_open(const char *buf, size_t len, const char *name, hl_diag *d,
                        const hl_limits *lim)
 {
-    csv_in in = {buf, buf + len, 1, name, d, hl_limit_get(lim, HL_LIMIT_MEASURED_COLUMNS),
-                 hl_limit_get(lim, HL_LIMIT_MEASURED_FIELD), NULL, 0};
+    csv_in in;
+    hl_csv_init(&in.c, buf, len, ',');
+    in.c.trim = 1;
+    in.c.strict = 1;
+    in.c.max_columns = hl_limit_get(lim, HL_LIMIT_MEASURED_COLUMNS);
+    in.c.max_field = hl_limit_get(lim, HL_LIMIT_MEASURED_FIELD);
+    in.name = name;
+    in.d = d;
     return in;
 }
 
 static void csv_close(csv_in *in)
 {
-    free(in->fb);
-    in->fb = NULL;
-    in->fcap = 0;
+    hl_csv_free(&in->c);
 }
 
-/* Append ch to the field (n bytes so far), within max_field bytes. */
-static hl_status field_add(csv_in *in, size_t *n, char ch, int line)
+/* Read the next record; returns HL_OK with r->n == 0 at the end of input. */
+static hl_status csv_next(csv_in *in, csv_row *r)
 {
-    if (*n >= in->max_field) {
-        char lt[HL_LIMIT_TEXT];
-        return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, line),
-                             "a field is longer than the limit of %s; %s",
-                             hl_limit_format(HL_LIMIT_MEASURED_FIELD, in->max_field, lt,
+    hl_csv_error e = hl_csv_next(&in->c);
+    r->f = in->c.f;
+    r->n = e == HL_CSV_OK ? in->c.n : 0;
+    r->line = in->c.rec_line;
+    hl_where w = hl_where_file(in->name, in->c.err_line);
+    char lt[HL_LIMIT_TEXT];
+    switch (e) {
+    case HL_CSV_OK:
+        return HL_OK;
+    case HL_CSV_UNTERMINATED:
+        return hl_diag_error(in->d, HL_ERR_PARSE, w, "unterminated quoted field");
+    case HL_CSV_TEXT_AFTER_QUOTE:
+        return hl_diag_error(in->d, HL_ERR_PARSE, w, "text after a closing quote");
+    case HL_CSV_NUL:
+        return hl_diag_error(in->d, HL_ERR_PARSE, w, "NUL byte in the data");
+    case HL_CSV_QUOTE_IN_FIELD:
+        return hl_diag_error(in->d, HL_ERR_PARSE, w, "a quote inside an unquoted field");
+    case HL_CSV_FIELD_LIMIT:
+        return hl_diag_error(in->d, HL_ERR_LIMIT, w, "a field is longer than the limit of %s; %s",
+                             hl_limit_format(HL_LIMIT_MEASURED_FIELD, in->c.max_field, lt,
                                              sizeof lt),
                              hl_limit_hint(HL_LIMIT_MEASURED_FIELD));
+    case HL_CSV_COLUMN_LIMIT:
+        return hl_diag_error(in->d, HL_ERR_LIMIT, w, "more than the limit of %zu columns; %s",
+                             in->c.max_columns, hl_limit_hint(HL_LIMIT_MEASURED_COLUMNS));
+    case HL_CSV_NOMEM:
+        break;
     }
-    if (*n + 1 >= in->fcap) {
-        size_t nc = in->fcap ? 2 * in->fcap : 256;
-        if (nc > in->max_field + 1)
-            nc = in->max_field + 1;
-        if (nc < *n + 2)
-            nc = *n + 2;
-        char *nb = realloc(in->fb, nc);
-        if (!nb)
-            return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, line),
-                                 "out of memory");
-        in->fb = nb;
-        in->fcap = nc;
-    }
-    in->fb[(*n)++] = ch;
-    return HL_OK;
-}
-
-static void row_clear(csv_row *r)
-{
-    for (size_t i = 0; i < r->n; i++)
-        free(r->f[i]);
-    r->n = 0;
+    return hl_diag_error(in->d, HL_ERR_NOMEM, w, "out of memory");
 }
 
 static void row_free(csv_row *r)
 {
-    row_clear(r);
-    free(r->f);
     r->f = NULL;
-    r->cap = 0;
-}
-
-static hl_status row_push(csv_row *r, const char *s, size_t n)
-{
-    if (r->n == r->cap) {
-        size_t cap = r->cap ? 2 * r->cap : 16;
-        char **f = realloc(r->f, cap * sizeof *f);
-        if (!f)
-            return HL_ERR_NOMEM;
-        r->f = f;
-        r->cap = cap;
-    }
-    char *c = malloc(n + 1);
-    if (!c)
-        return HL_ERR_NOMEM;
-    memcpy(c, s, n);
-    c[n] = '\0';
-    r->f[r->n++] = c;
-    return HL_OK;
-}
-
-/* Read the next record; returns HL_OK with r->n == 0 at the end of input. Blank lines are
- * skipped. Fields are trimmed of blanks outside quotes. */
-static hl_status csv_next(csv_in *in, csv_row *r)
-{
-    row_clear(r);
-    while (in->p < in->end && (*in->p == '\n' || *in->p == '\r')) {
-        if (*in->p == '\n')
-            in->line++;
-        in->p++;
-    }
-    if (in->p >= in->end)
-        return HL_OK;
-    r->line = in->line;
-    hl_status fs;
-    for (;;) {
-        size_t n = 0;
-        while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
-            in->p++;
-        int quoted = in->p < in->end && *in->p == '"';
-        if (quoted) {
-            in->p++;
-            for (;;) {
-                if (in->p >= in->end)
-                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
-                                         "unterminated quoted field");
-                char ch = *in->p++;
-                if (ch == '"') {
-                    if (in->p < in->end && *in->p == '"') {
-                        in->p++;
-                    } else {
-                        break;
-                    }
-                }
-                if (ch == '\n')
-                    in->line++;
-                if (ch == '\0')
-                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
-                                         "NUL byte in the data");
-                if ((fs = field_add(in, &n, ch, r->line)) != HL_OK)
-                    return fs;
-            }
-            while (in->p < in->end && (*in->p == ' ' || *in->p == '\t'))
-                in->p++;
-        } else {
-            while (in->p < in->end && *in->p != ',' && *in->p != '\n' && *in->p != '\r') {
-                if (*in->p == '\0')
-                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
-                                         "NUL byte in the data");
-                if (*in->p == '"')
-                    return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, in->line),
-                                         "a quote inside an unquoted field");
-                if ((fs = field_add(in, &n, *in->p++, r->line)) != HL_OK)
-                    return fs;
-            }
-            while (n > 0 && (in->fb[n - 1] == ' ' || in->fb[n - 1] == '\t'))
-                n--;
-        }
-        if (r->n >= in->max_columns)
-            return hl_diag_error(in->d, HL_ERR_LIMIT, hl_where_file(in->name, r->line),
-                                 "more than the limit of %zu columns; %s", in->max_columns,
-                                 hl_limit_hint(HL_LIMIT_MEASURED_COLUMNS));
-        if (row_push(r, n ? in->fb : "", n) != HL_OK)
-            return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, r->line),
-                                 "out of memory");
-        if (in->p >= in->end)
-            return HL_OK;
-        char ch = *in->p;
-        if (ch == ',') {
-            in->p++;
-            continue;
-        }
-        if (ch == '\r' || ch == '\n') {
-            if (ch == '\r')
-                in->p++;
-            if (in->p < in->end && *in->p == '\n')
-                in->p++;
-            in->line++;
-            return HL_OK;
-        }
-        return hl_diag_error(in->d, HL_ERR_PARSE, hl_where_file(in->name, r->line),
-                             "text after a closing quote");
-    }
+    r->n = 0;
 }
 
 static char *dup_str(const char *s)
@@ -382,7 +278,7 @@ hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char 
     /* a UTF-8 byte order mark */
     if (len >= 3 && (unsigned char)buf[0] == 0xEF && (unsigned char)buf[1] == 0xBB &&
         (unsigned char)buf[2] == 0xBF)
-        in.p += 3;
+        in.c.p += 3;
     csv_row r = {0};
     hl_status s = parse_body(&in, &r, m);
     row_free(&r);
