@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: install what is needed, build, and run the example model
-# examples/step-response/ — writes its results (JSON and CSV) into out/step-response/ and
-# prints a summary and the comparison with the analytic response.
+# examples/step-response/ — writes its results (JSON and CSV) and plots of them (PNG and
+# SVG) into out/step-response/ and prints a summary and the comparison with the analytic
+# response.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -11,4 +12,10 @@ mkdir -p out/step-response
   -o out/step-response/results.json --csv out/step-response/results.csv
 ./build/tools/hoplite run examples/step-response/model.xml
 python3 examples/step-response/check.py out/step-response/results.json
+for fmt in png svg; do
+  ./build/tools/hoplite plot out/step-response/results.json \
+    -o out/step-response/response.$fmt --title "step response: a 1 to 100 bar step charging a 1 L volume through an orifice" \
+    --panel gauge.out --unit bar --panel orifice.P2.q --unit L/min --panel command.out
+done
 echo "results: out/step-response/results.json, out/step-response/results.csv"
+echo "plots:   out/step-response/response.png, out/step-response/response.svg"
