@@ -33,6 +33,10 @@
  * and q2 to one sign instead. The validation case load-sensing-system (Hopsan 2.20), whose
  * pump line cavitates when four cylinders retract at once (t = 2.447 s), follows the flow
  * limit to 3e-7 and departs by 10 % with the clamps.
+ * Evaluation: the parameter-only factors (1/dt, 2/(omega_p1*dt), 1/sqrt(pnom*t_p), ...) are
+ * kept until a parameter changes, and each step divides by den and g once and multiplies,
+ * where Hopsan divides 20 times; results differ from Hopsan's order by ulps (the
+ * load-sensing-system case agrees to 3e-7 either way).
  * Units: l_p is a regulator inductance [Pa*s^2/m^3], r_p a static droop [Pa*s/m^3].
  * Check: tests/lib/pumps/test_pumps.c (ls_margin, ls_absolute, ls_droop).
  */
@@ -61,9 +65,25 @@ enum {
 #define LS_PNOM 7.0e6       /* Pa, Hopsan's nominal pressure of l_p */
 #define LS_MOVEMENTNOM 125.0 /* rad/s, Hopsan's nominal speed of q_max */
 
+/* What a step derives from parameters alone, formed again only when one of them changes
+ * (they are signal inputs, usually constant): the divider and the square root are the
+ * slowest units of a step, and Hopsan's form takes 20 divisions and 3 roots per step. */
+enum { LK_DT, LK_WP1, LK_TP, LK_TM, LK_QMAXL, LK_MOVEMENT, LK_LP, LK_N };
+typedef struct {
+    double key[LK_N]; /* dt, omega_p1, t_p, t_m, qmaxl, omega_p, l_p of the values below */
+    double ws;        /* 1/dt, 1/s */
+    double alf1;      /* 2/(omega_p1*dt) */
+    double rwp1;      /* 1/omega_p1, s */
+    double stp, stm;  /* 1/sqrt(pnom*t_p), 1/sqrt(pnom*t_m), 1/(sqrt(Pa)*sqrt(s)) */
+    double rqmaxl;    /* 1/qmaxl, s/m^3 */
+    double lpk;       /* l_p*sqrt(pnom)*125/(omega_p + 0.001), to be divided by sqrt(p2) */
+} ls_coef;
+
 typedef struct {
     double y1, y2, u1, u2, yd, ud; /* regulator filter memory (Hopsan's fltppu) */
     double a;                      /* shaft angle, rad */
+    double key_clp, key_zs, gamma; /* gamma of the last (C_lp, Zc1 + Zc2) */
+    ls_coef k;
 } ls_state;
 
 static const hl_port_def ports[] = {
@@ -113,25 +133,49 @@ static double ls_error(double pdif, double c2e, double cref, double pmax)
     return pdif - c2e + cref;
 }
 
-/* Hopsan's fltppu: (1 + s/w01)/(k1*s^2 + s + k2), Tustin, with rate and value limits. */
-static double ls_filter(ls_state *s, double dt, double u, double w01, double k1, double k2,
+/* Refresh the parameter-only coefficients when a parameter they come from has changed
+ * (key: LK_* order). */
+static void ls_coef_update(ls_coef *k, const double key[LK_N])
+{
+    int same = 1;
+    for (int i = 0; i < LK_N; i++)
+        same &= key[i] == k->key[i];
+    if (same)
+        return;
+    for (int i = 0; i < LK_N; i++)
+        k->key[i] = key[i];
+    double dt = key[LK_DT], wp1 = key[LK_WP1];
+    k->ws = 1.0 / dt;
+    k->alf1 = 2.0 / (wp1 * dt);
+    k->rwp1 = 1.0 / wp1;
+    k->stp = 1.0 / sqrt(LS_PNOM * key[LK_TP]);
+    k->stm = 1.0 / sqrt(LS_PNOM * key[LK_TM]);
+    k->rqmaxl = 1.0 / key[LK_QMAXL];
+    k->lpk = key[LK_LP] * sqrt(LS_PNOM) * (LS_MOVEMENTNOM / (key[LK_MOVEMENT] + 0.001));
+}
+
+/* Hopsan's fltppu: (1 + s/w01)/(k1*s^2 + s + k2), Tustin, with rate and value limits.
+ * Hopsan divides each coefficient by g and the rate by dt; here one reciprocal of g and
+ * the cached 1/dt (an ulp's difference). */
+static double ls_filter(ls_state *s, const ls_coef *kc, double u, double k1, double k2,
                         double ymin, double ymax, double vmin, double vmax)
 {
     s->y2 = s->y1;
     s->y1 = s->yd;
     s->u2 = s->u1;
     s->u1 = s->ud;
-    double ws = 1.0 / dt;
+    double ws = kc->ws;
     double alf2 = k1 * 4.0 * ws * ws;
-    double alf1 = 2.0 / (w01 * dt);
-    double g = k2 + alf2 + ws * 2.0;
-    double a1 = (k2 - alf2) * 2.0 / g;
-    double a2 = (k2 + alf2 - ws * 2.0) / g;
-    double b1 = (alf1 + 1.0) / g;
-    double b2 = 2.0 / g;
-    double b3 = (1.0 - alf1) / g;
+    double alf1 = kc->alf1;
+    double rg = 1.0 / (k2 + alf2 + ws * 2.0);
+    double a1 = (k2 - alf2) * 2.0 * rg;
+    double a2 = (k2 + alf2 - ws * 2.0) * rg;
+    double b1 = (alf1 + 1.0) * rg;
+    double b2 = 2.0 * rg;
+    double b3 = (1.0 - alf1) * rg;
     double y = -a1 * s->y1 - a2 * s->y2 + b1 * u + b2 * s->u1 + b3 * s->u2;
-    double v = (y - s->y1) / dt;
+    double v = (y - s->y1) * ws;
+    double dt = kc->key[LK_DT];
     if (v > vmax)
         y = s->y1 + vmax * dt;
     else if (v <= vmin)
@@ -152,9 +196,10 @@ static double ls_filter(ls_state *s, double dt, double u, double w01, double k1,
  * ignore; only c < 0 behind Zc = 0 would differ, and that Hopsan run has no meaning. */
 static double ls_flow_limit(double qp, double c1, double zc1, double c2, double zc2)
 {
-    if (zc2 > 0.0 && qp < -c2 / zc2)
+    /* qp < -c2/Zc2 as qp*Zc2 < -c2 (Zc2 > 0): no division unless the bound is taken */
+    if (zc2 > 0.0 && qp * zc2 < -c2)
         qp = -c2 / zc2;
-    if (zc1 > 0.0 && qp > c1 / zc1)
+    if (zc1 > 0.0 && qp * zc1 > c1)
         qp = c1 / zc1;
     return qp;
 }
@@ -187,6 +232,8 @@ static hl_status ls_init(hl_comp *c)
     s->y2 = y0;
     s->u2 = u;
     s->a = hl_start(c, OUT_A, 0, HL_SIG_VALUE);
+    s->key_clp = NAN; /* no gamma yet */
+    s->k.key[LK_DT] = NAN; /* no coefficients yet */
     n2[HL_HYD_Q] = q2;
     hl_out(c, OUT_EPS, eps0);
     hl_out(c, OUT_A, s->a);
@@ -204,34 +251,44 @@ static hl_status ls_step(hl_comp *c, double t)
     double c3 = n3[HL_HYD_C];
 
     double movement = hl_pin(c, PAR_OMEGA);
-    double qmax = hl_pin(c, PAR_QMAX);
     double rp = hl_pin(c, PAR_RP);
-    double wp1 = hl_pin(c, PAR_OMEGA1);
     double clp = hl_pin(c, PAR_CLP);
     double taov = hl_pin(c, PAR_TAOV);
-    double tp = hl_pin(c, PAR_TP);
-    double tm = hl_pin(c, PAR_TM);
-
-    double qmaxl = qmax * (movement / LS_MOVEMENTNOM);
+    double qmaxl = hl_pin(c, PAR_QMAX) * (movement / LS_MOVEMENTNOM);
     double qminl = c->par[PAR_QMIN] * (movement / LS_MOVEMENTNOM);
+    ls_coef *kc = &s->k;
+    const double key[LK_N] = {c->dt, hl_pin(c, PAR_OMEGA1), hl_pin(c, PAR_TP),
+                              hl_pin(c, PAR_TM), qmaxl, movement, hl_pin(c, PAR_LP)};
+    ls_coef_update(kc, key);
     if (p2 < 1.0)
         p2 = 1.0;
-    double lpe = hl_pin(c, PAR_LP) * sqrt(LS_PNOM / p2) * (LS_MOVEMENTNOM / (movement + 0.001));
+    /* l_p*sqrt(pnom/p2)*125/(omega_p + 0.001), as l_pk/sqrt(p2) */
+    double sq2 = sqrt(p2);
+    double lpe = kc->lpk / sq2;
     if (c3 < 0.0)
         c3 = 0.0;
-    double gamma = 1.0 / (clp * (zc1 + zc2) + 1.0);
+    double zs = zc1 + zc2;
+    if (clp != s->key_clp || zs != s->key_zs) {
+        s->gamma = 1.0 / (clp * zs + 1.0);
+        s->key_clp = clp;
+        s->key_zs = zs;
+    }
+    double gamma = s->gamma;
     double c1e = (clp * zc2 + 1.0) * gamma * c1 + clp * zc1 * gamma * c2;
     double c2e = (clp * zc1 + 1.0) * gamma * c2 + clp * zc2 * gamma * c1;
 
-    double den = lpe + rp * taov + zc2 * gamma / wp1;
-    double k1 = lpe * taov / den;
-    double k2 = (rp + zc2 * gamma) / den;
+    double den = lpe + rp * taov + zc2 * gamma * kc->rwp1;
+    double rden = 1.0 / den;
+    double k1 = lpe * taov * rden;
+    double k2 = (rp + zc2 * gamma) * rden;
     double u = ls_error(hl_pin(c, PAR_PDIF), c2e, c3, hl_pin(c, PAR_PMAX));
     double ymax = qmaxl * den;
     double ymin = qminl * den;
-    double vmax = qmaxl * den * sqrt(fabs(p2 - 1e5) / (LS_PNOM * tp));
-    double vmin = -qmaxl * den * sqrt(fabs(p2 - 1e5) / (LS_PNOM * tm));
-    double qp = ls_filter(s, c->dt, u, wp1, k1, k2, ymin, ymax, vmin, vmax) / den;
+    /* qmaxl*den*sqrt(|p2 - 1e5|/(pnom*t)) with one root for both rate limits */
+    double vs = qmaxl * den * sqrt(fabs(p2 - 1e5));
+    double vmax = vs * kc->stp;
+    double vmin = -vs * kc->stm;
+    double qp = ls_filter(s, kc, u, k1, k2, ymin, ymax, vmin, vmax) * rden;
 
     qp = ls_flow_limit(qp, c1, zc1, c2, zc2);
     double p1 = c1e - zc1 * gamma * qp;
@@ -244,7 +301,7 @@ static hl_status ls_step(hl_comp *c, double t)
     n3[HL_HYD_P] = c3;
     n3[HL_HYD_Q] = 0.0;
     s->a += movement * c->dt;
-    hl_out(c, OUT_EPS, q2 / qmaxl);
+    hl_out(c, OUT_EPS, q2 * kc->rqmaxl);
     hl_out(c, OUT_A, s->a);
     return HL_OK;
 }
