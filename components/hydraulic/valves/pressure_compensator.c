@@ -87,7 +87,7 @@ static hl_status comp_step(hl_comp *c, double t)
     double b1 = s->cs + s->cf * (n1[HL_HYD_P] - n2[HL_HYD_P]);
     double xs = s->xmax - (no[HL_HYD_P] - hl_pin(c, PAR_PREF) - nc[HL_HYD_P]) / b1;
     double xsh = vlv_hysteresis(xs, hl_pin(c, PAR_PH) / b1, s->x_prev);
-    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, 1.0 / c->par[PAR_TAO], 0.0, s->xmax);
+    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, 2.0 * c->par[PAR_TAO], 0.0, s->xmax);
     hyd_restriction(hyd_turbulent_flow, x, n1, n2);
     vlv_pilot_port(no);
     vlv_pilot_port(nc);

@@ -12,6 +12,7 @@
  *   xs    = (gamma*c1 + b2*x_prev/2 - p_max) / (b1 + b2)      static target
  *   xsh   = hysteresis of width p_h/(b1 + b2) around xs, from x_prev
  *   x     = 1/(1 + s/wc) of xsh, wc = (1 + b2/b1)/tao, bilinear, clamped to [0, x_max]
+ *           (evaluated with 1/(b1 + b2) once: 2/wc = 2*tao*b1/(b1 + b2))
  *   q2    = turbulent flow through x solved against the lines (hyd_tlm.h), q1 = -q2.
  * In steady state with Zs*x << sqrt(dp) this is x*(Cs + Cf*dp) = p1 - p_max: closed below
  * the cracking pressure p_max, and above it, at dp = p_nom, q = k_cs*(p1 - p_max) for the
@@ -94,10 +95,12 @@ static hl_status relief_step(hl_comp *c, double t)
     if (b2 < 0.0)
         b2 = 0.0;
 
-    double xs = (gamma * n1[HL_HYD_C] + 0.5 * b2 * s->x_prev - pmax) / (b1 + b2);
-    double xsh = vlv_hysteresis(xs, ph / (b1 + b2), s->x_prev);
-    double wc = (1.0 + b2 / b1) / tao;
-    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, wc, 0.0, s->xmax);
+    /* one reciprocal of b1 + b2 for xs, the hysteresis width and 2/wc =
+     * 2*tao/(1 + b2/b1) = 2*tao*b1/(b1 + b2): three divisions where Hopsan has six */
+    double rb = 1.0 / (b1 + b2);
+    double xs = (gamma * n1[HL_HYD_C] + 0.5 * b2 * s->x_prev - pmax) * rb;
+    double xsh = vlv_hysteresis(xs, ph * rb, s->x_prev);
+    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, 2.0 * tao * b1 * rb, 0.0, s->xmax);
 
     hyd_restriction(hyd_turbulent_flow, x, n1, n2);
     s->x_prev = x;

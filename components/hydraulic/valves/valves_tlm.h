@@ -28,11 +28,11 @@ typedef struct vlv_lowpass {
  * the clamped output and the unclamped input are stored (Hopsan FirstOrderTransferFunction
  * with num = {1, 0}, den = {1, 1/wc}, its update()):
  *   y = (dt*(u + u_prev) - (dt - 2/wc)*y_prev) / (dt + 2/wc).
- * wc in rad/s, dt in s. wc may change from step to step (Hopsan's setNumDen). */
-static inline double vlv_lowpass_step(vlv_lowpass *f, double u, double dt, double wc,
+ * It takes a = 2/wc in s (2*tao for wc = 1/tao), which the callers form without a
+ * division; dt in s. a may change from step to step (Hopsan's setNumDen). */
+static inline double vlv_lowpass_step(vlv_lowpass *f, double u, double dt, double a,
                                       double lo, double hi)
 {
-    double a = 2.0 / wc;
     double y = (dt * (u + f->u) - (dt - a) * f->y) / (dt + a);
     if (y >= hi)
         y = hi;
