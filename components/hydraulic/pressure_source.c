@@ -35,6 +35,8 @@ static hl_status psource_step(hl_comp *c, double t)
 static hl_status psource_init(hl_comp *c)
 {
     hl_port(c, P1)[HL_HYD_P] = hl_pin(c, PAR_P);
+    if (!hl_pin_live(c, PAR_P))
+        hl_comp_set_constant(c); /* c and Zc never change */
     return psource_step(c, 0.0);
 }
 

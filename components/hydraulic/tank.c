@@ -3,7 +3,8 @@
  * Equations (Hopsan HydraulicTankC; TLM_NOTES "Components"):
  *   c = p,  Zc = 0,
  * with p a constant (default 1 bar absolute). init() also sets the node pressure to p, as
- * Hopsan overrides the start value. step() rewrites c and Zc, which nothing else writes.
+ * Hopsan overrides the start value. c and Zc, which nothing else writes, never change, so
+ * init declares the tank constant and the kernel does not step it (hl_comp_set_constant).
  * Check: tests/components/test_hydraulic.c (sign_orifice, laminar_series).
  */
 #include <math.h>
@@ -35,6 +36,7 @@ static hl_status tank_step(hl_comp *c, double t)
 static hl_status tank_init(hl_comp *c)
 {
     hl_port(c, P1)[HL_HYD_P] = c->par[PAR_P];
+    hl_comp_set_constant(c); /* p is a plain parameter: c and Zc never change */
     return tank_step(c, 0.0);
 }
 

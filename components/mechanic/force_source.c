@@ -36,6 +36,8 @@ static hl_status fsrc_step(hl_comp *c, double t)
 static hl_status fsrc_init(hl_comp *c)
 {
     hl_port(c, P1)[HL_MEC_F] = hl_pin(c, PAR_F);
+    if (!hl_pin_live(c, PAR_F))
+        hl_comp_set_constant(c); /* c and Zc never change */
     return fsrc_step(c, 0.0);
 }
 

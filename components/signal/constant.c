@@ -2,8 +2,8 @@
  *
  * Equation (Hopsan SignalConstant): out = y. Hopsan's block has no input variable; y is a
  * plain parameter, evaluated once at initialise. The output is written at init (so sample 0
- * holds y) and again every step, which costs nothing and keeps the node right should a
- * start value have been set on it.
+ * holds y, over any start value set on the node), and init declares it constant, so the
+ * kernel does not step the block (hl_comp_set_constant).
  * Check: tests/signal/test_signal.c, test "sources".
  */
 #include <math.h>
@@ -26,6 +26,7 @@ static const hl_param_def params[] = {
 static hl_status constant_init(hl_comp *c)
 {
     hl_out(c, OUT, c->par[PAR_Y]);
+    hl_comp_set_constant(c); /* y is a plain parameter */
     return HL_OK;
 }
 

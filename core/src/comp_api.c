@@ -32,6 +32,11 @@ const char *hl_comp_source_file(const hl_comp *c)
     return d ? d->loc.file : NULL;
 }
 
+void hl_comp_set_constant(hl_comp *c)
+{
+    c->priv->constant = 1;
+}
+
 static hl_where comp_where(const hl_comp *c, const char *variable)
 {
     hl_where w = hl_where_none();

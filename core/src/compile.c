@@ -10,7 +10,8 @@
  *      (all power boundary ports C -> C, all Q -> Q, none -> S, mixed is an error);
  *   5. groups: S, C, Q lists per system; S sorted (stable, load order; leftovers are an
  *      algebraic loop, named); same-group signal edges get latches;
- *   6. variables and logs; buffers sized; start values into nodes; init S, C, Q.
+ *   6. variables and logs; buffers sized; start values into nodes; init S, C, Q; the
+ *      components that declared constant outputs leave the step lists.
  */
 #include <limits.h>
 #include <math.h>
@@ -1638,6 +1639,28 @@ static hl_status sys_init(hl_sys *s)
     return a != HL_OK ? a : b != HL_OK ? b : c;
 }
 
+/* Leave the components whose init() declared constant outputs (hl_comp_set_constant) out
+ * of a step list, keeping the order of the rest. */
+static size_t drop_constant(hl_comp **list, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++)
+        if (!list[i]->priv->constant)
+            list[k++] = list[i];
+    return k;
+}
+
+/* After every system is initialised: the step lists without the constant components. */
+static void drop_constants(hl_model *m)
+{
+    for (size_t i = 0; i < m->nsystems; i++) {
+        hl_sys *s = m->systems[i];
+        s->ns = drop_constant(s->s, s->ns);
+        s->nc = drop_constant(s->c, s->nc);
+        s->nq = drop_constant(s->q, s->nq);
+    }
+}
+
 static hl_status sub_init(hl_comp *c)
 {
     return sys_init(c->priv->sub);
@@ -2039,6 +2062,7 @@ static hl_status compile(hl_model *m, compile_ctx *cc, conn_ctx *x)
     m->t = m->set.start;
     if ((s = sys_init(top)) != HL_OK)
         return note(cc, s);
+    drop_constants(m);
     return HL_OK;
 }
 

@@ -108,6 +108,7 @@ struct hl_comp_priv {
     hl_kind group;        /* the group it is stepped in (subsystems: from their boundary) */
     int sort_mark;
     int inited;           /* init() was called (so finish() is due) */
+    int constant;         /* init() declared its outputs constant: not stepped */
     size_t index;         /* position in model->comps */
 };
 

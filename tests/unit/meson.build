@@ -1,6 +1,7 @@
 kernel_tests = ['units', 'determinism', 'auto_threads', 'time_and_samples', 'expressions',
   'expression_errors', 'override', 'start_values', 'subsystem', 'subsystem_errors',
-  'nan_stops_run', 'nan_flags', 'nan_copied', 'connection_errors', 'conformance', 'registry_checks']
+  'nan_stops_run', 'nan_flags', 'nan_copied', 'constant_outputs', 'connection_errors',
+  'conformance', 'registry_checks']
 test_kernel = executable('test_kernel', 'test_kernel.c',
   include_directories : [testkit_inc, include_directories('../components')],
   dependencies : [components_dep])

@@ -519,8 +519,10 @@ static int test_nan_stops_run(void)
  *               from its state, which raises no flag at all (a comparison that read it
  *               would: C's < on a NaN raises "invalid");
  *   t_flag:     a division by zero whose infinity it throws away (a flag, no bad value). */
-enum { FT_TOVER, FT_TNAN, FT_TFLAG, FT_BIG };
+enum { FT_TOVER, FT_TNAN, FT_TFLAG, FT_BIG, FT_CONST };
 typedef struct { double nan; long steps; } fault_state;
+/* steps taken by test.fault components with constant = 1, and by the others */
+static long fault_steps_const, fault_steps_plain;
 
 static hl_status fault_init(hl_comp *c)
 {
@@ -529,6 +531,10 @@ static hl_status fault_init(hl_comp *c)
     double *n = hl_port(c, 0);
     n[HL_HYD_C] = 1e5;
     n[HL_HYD_ZC] = 1e9;
+    hl_out(c, 1, 0.0);
+    /* what step() writes is constant as long as it is told no failure */
+    if (c->par[FT_CONST] != 0.0)
+        hl_comp_set_constant(c);
     return HL_OK;
 }
 
@@ -548,6 +554,9 @@ static hl_status fault_step(hl_comp *c, double t)
     n[HL_HYD_ZC] = 1e9;
     hl_out(c, 1, t >= c->par[FT_TNAN] ? s->nan : 0.0);
     s->steps++;
+    /* atomic: the threads of a 2-thread run both step faults */
+    __atomic_add_fetch(c->par[FT_CONST] != 0.0 ? &fault_steps_const : &fault_steps_plain, 1,
+                       __ATOMIC_RELAXED);
     return HL_OK;
 }
 
@@ -560,6 +569,7 @@ static const hl_param_def fault_params[] = {
     {"t_nan", "s", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0, "time of the copied NaN", NULL},
     {"t_flag", "s", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0, "time of the harmless flag", NULL},
     {"big", "", 1e200, 0.0, HUGE_VAL, 0, "a large number", NULL},
+    {"constant", "", 0.0, 0.0, 1.0, 0, "1: init declares the outputs constant", NULL},
 };
 static const hl_type fault_type = {
     .name = "test.fault",
@@ -703,6 +713,42 @@ static int test_nan_copied(void)
     ENSURE(tk_diag_has(f.d, "at step 600;"));
     ENSURE(tk_diag_has(f.d, "component 'f01'"));
     fx_close(&f);
+    return 0;
+}
+
+/* A component whose init declares constant outputs (hl_comp_set_constant) is left out of
+ * the step lists: never stepped, on 1 or 2 threads, and the results are those of stepping
+ * it, bit for bit (the tanks of the chains are constant as well). */
+static int test_constant_outputs(void)
+{
+    for (int th = 1; th <= 2; th++) {
+        unsigned long long hash[2];
+        for (int k = 0; k < 2; k++) {
+            fx f;
+            ENSURE(fault_model(&f, 4, "f02", "constant", k ? "1" : "0") == 0);
+            fx_setn(&f, "t02", "p", "0.5 bar"); /* a flow through o02 */
+            fx_log(&f, "f02.P1.c");
+            fx_log(&f, "o02.P2.q");
+            hl_run_opts o = hl_run_opts_default();
+            o.threads = th;
+            o.exact_threads = 1;
+            ENSURE_OK(hl_model_init(f.m, &o), f.d);
+            fault_steps_const = fault_steps_plain = 0;
+            ENSURE_OK(hl_model_run(f.m), f.d);
+            ENSURE(hl_model_complete(f.m));
+            /* 1000 steps of the chain's 4 faults, one of them constant when k = 1 */
+            ENSURE(fault_steps_const == 0);
+            ENSURE(fault_steps_plain == (k ? 3000 : 4000));
+            hash[k] = hl_results_hash(f.m);
+            const double *c = fx_var(&f, "f02.P1.c"), *q = fx_var(&f, "o02.P2.q");
+            ENSURE(c && q && fx_n(&f) == 3 && c[0] == 1e5 && c[2] == 1e5);
+            ENSURE(q[2] > 0.0); /* flow into the tank */
+            fx_close(&f);
+        }
+        fprintf(stderr, "constant outputs, %d thread(s): results hash %016llx stepped, "
+                "%016llx constant\n", th, hash[0], hash[1]);
+        ENSURE(hash[0] == hash[1]);
+    }
     return 0;
 }
 
@@ -941,6 +987,7 @@ static const tk_test tests[] = {
     {"nan_stops_run", test_nan_stops_run},
     {"nan_flags", test_nan_flags},
     {"nan_copied", test_nan_copied},
+    {"constant_outputs", test_constant_outputs},
     {"connection_errors", test_connection_errors},
     {"conformance", test_conformance},
     {"registry_checks", test_registry_checks},

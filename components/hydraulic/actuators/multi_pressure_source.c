@@ -42,6 +42,8 @@ static hl_status mps_init(hl_comp *c)
     double p = hl_pin(c, PAR_P);
     for (int k = 0; k < hl_port_n(c, MP); k++)
         hl_port_k(c, MP, k)[HL_HYD_P] = p;
+    if (!hl_pin_live(c, PAR_P))
+        hl_comp_set_constant(c); /* c and Zc never change */
     return mps_step(c, 0.0);
 }
 

@@ -40,6 +40,7 @@ static hl_status mtank_init(hl_comp *c)
 {
     for (int k = 0; k < hl_port_n(c, MP); k++)
         hl_port_k(c, MP, k)[HL_HYD_P] = c->par[PAR_P];
+    hl_comp_set_constant(c); /* p is a plain parameter: c and Zc never change */
     return mtank_step(c, 0.0);
 }
 

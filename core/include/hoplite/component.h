@@ -213,6 +213,13 @@ hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char
 #endif
     ;
 
+/* From init() only: declare that the component's outputs are constants, i.e. that step()
+ * would write exactly what init() has just written, every step (it reads no node, no time,
+ * no state that changes, and no live parameter: see hl_pin_live). The kernel then leaves
+ * the component out of the step lists (a tank, a constant source). Results are the same
+ * as stepping it, bit for bit, because nothing else writes those node variables. */
+void hl_comp_set_constant(hl_comp *c);
+
 /* Record a warning from init (not from step()). */
 void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
 #if defined(__GNUC__)
