@@ -33,6 +33,7 @@ typedef struct {
     int fixed;    /* Zc is constant: no live V, beta_e, alpha and use_beta_p = 0 */
     double zc;    /* that Zc, Pa*s/m^3 */
     double alpha; /* and alpha */
+    double rn;    /* 1/N: the mean as a product (an ulp from Hopsan's division) */
 } vmp_state;
 
 static const hl_port_def ports[] = {
@@ -90,6 +91,7 @@ static hl_status vmp_init(hl_comp *c)
                !hl_pin_live(c, PAR_ALPHA);
     s->zc = zc;
     s->alpha = hl_pin(c, PAR_ALPHA);
+    s->rn = 1.0 / (double)n;
     /* The nodes hold the start values here (merged by the kernel: an explicit start on
      * either port of a node wins), so read them rather than this port's own hl_start(). */
     double p0 = 0.0;
@@ -123,7 +125,7 @@ static hl_status vmp_step(hl_comp *c, double t)
         const double *nd = hl_port_k(c, P1, k);
         sum += nd[HL_HYD_C] + 2.0 * zc * nd[HL_HYD_Q];
     }
-    double p_avg = sum / (double)n;
+    double p_avg = sum * s->rn;
     /* each new c_k needs only p_avg and its own old c_k, q_k: update in place */
     for (int k = 0; k < n; k++) {
         double *nd = hl_port_k(c, P1, k);

@@ -31,10 +31,16 @@ static const hl_param_def params[] = {
      NULL},
 };
 
+typedef struct {
+    double dta; /* dt/(1 - alpha), s: Zc = k*dta, without a division per step */
+} spring_state;
+
 static hl_status spring_init(hl_comp *c)
 {
+    spring_state *s = c->state;
     double k = hl_pin(c, PAR_K), alpha = c->par[PAR_ALPHA];
-    double zc = k * c->dt / (1.0 - alpha);
+    s->dta = c->dt / (1.0 - alpha);
+    double zc = k * s->dta;
     /* The nodes hold the start values here (merged by the kernel: an explicit start on
      * either port of a node wins), so read them rather than this port's own hl_start(). */
     double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2);
@@ -50,8 +56,9 @@ static hl_status spring_init(hl_comp *c)
 static hl_status spring_step(hl_comp *c, double t)
 {
     (void)t;
+    const spring_state *s = c->state;
     double alpha = c->par[PAR_ALPHA];
-    double zc = hl_pin(c, PAR_K) * c->dt / (1.0 - alpha);
+    double zc = hl_pin(c, PAR_K) * s->dta;
     double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2);
     double c1 = n1[HL_MEC_C], c2 = n2[HL_MEC_C];
     n1[HL_MEC_C] = (1.0 - alpha) * (c2 + 2.0 * zc * n2[HL_MEC_V]) + alpha * c1;
@@ -69,7 +76,7 @@ const hl_type hl_type_mechanic_spring = {
     .nports = HL_COUNT(ports),
     .params = params,
     .nparams = HL_COUNT(params),
-    .state_size = 0,
+    .state_size = sizeof(spring_state),
     .init = spring_init,
     .step = spring_step,
     .equations = "Zc = k*dt/(1-alpha); c1' = (1-alpha)*(c2 + 2*Zc*v2) + alpha*c1; "

@@ -29,6 +29,17 @@ static inline double cyl_zc(int n, double beta, double v, double dt)
     return ((double)n + 2.0) * 0.5 * dt * (1.0 / (1.0 - CYL_ALPHA)) * beta / v;
 }
 
+/* Zc of both chambers of a double-acting cylinder (cyl_zc), with one division for the two:
+ * Zc1 = K1*beta1*v2/(v1*v2), Zc2 = K2*beta2*v1/(v1*v2), an ulp from two divisions. */
+static inline void cyl_zc_pair(int n1, double beta1, double v1, int n2, double beta2,
+                               double v2, double dt, double *zc1, double *zc2)
+{
+    double r = 1.0 / (v1 * v2);
+    double k = 0.5 * dt * (1.0 / (1.0 - CYL_ALPHA));
+    *zc1 = ((double)n1 + 2.0) * k * beta1 * v2 * r;
+    *zc2 = ((double)n2 + 2.0) * k * beta2 * v1 * r;
+}
+
 /* Mean pressure of the external nodes of `port` as the Q components wrote it in the
  * previous step (the pressure the bulk modulus is evaluated at), Pa. */
 static inline double cyl_node_pressure(const hl_comp *c, int port)

@@ -73,8 +73,8 @@ static const hl_param_def params[] = {
 };
 
 /* Chamber volumes at rod position x3 with the floor for equivalent mass me, m^3. */
-static void cyl_volumes(const hl_comp *c, cyl_state *s, double x3, double me, double beta1,
-                        double beta2, double *v1, double *v2)
+static inline void cyl_volumes(const hl_comp *c, cyl_state *s, double x3, double me,
+                               double beta1, double beta2, double *v1, double *v2)
 {
     double a1 = hl_pin(c, PAR_A1), a2 = hl_pin(c, PAR_A2), dt = c->dt;
     *v1 = hl_pin(c, PAR_V1) - a1 * x3;
@@ -121,7 +121,8 @@ static hl_status cyl_init(hl_comp *c)
     double beta1 = hl_bulk_beta(&s->bulk, beta_c, p1), beta2 = hl_bulk_beta(&s->bulk, beta_c, p2);
     double v1, v2;
     cyl_volumes(c, s, x3, 1.0, beta1, beta2, &v1, &v2); /* me is not in the node yet (Hopsan) */
-    double zc1 = cyl_zc(n1, beta1, v1, c->dt), zc2 = cyl_zc(n2, beta2, v2, c->dt);
+    double zc1, zc2;
+    cyl_zc_pair(n1, beta1, v1, n2, beta2, v2, c->dt, &zc1, &zc2);
     s->ci1 = p1 + zc1 * a1 * v3;
     s->ci2 = p2 - zc2 * a2 * v3;
     double qleak = cleak * (p1 - p2);
@@ -181,8 +182,8 @@ static hl_status cyl_step(hl_comp *c, double t)
     }
     double v1, v2;
     cyl_volumes(c, s, x3, me, beta1, beta2, &v1, &v2);
-    double zc1 = cyl_zc(hl_port_n(c, P1), beta1, v1, dt);
-    double zc2 = cyl_zc(hl_port_n(c, P2), beta2, v2, dt);
+    double zc1, zc2;
+    cyl_zc_pair(hl_port_n(c, P1), beta1, v1, hl_port_n(c, P2), beta2, v2, dt, &zc1, &zc2);
     int cav1 = 0, cav2 = 0;
     cyl_chamber_step(c, P1, zc1, &s->ci1, qi1, &s->cl1, -qleak, &cav1);
     cyl_chamber_step(c, P2, zc2, &s->ci2, qi2, &s->cl2, qleak, &cav2);

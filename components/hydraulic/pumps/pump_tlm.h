@@ -25,9 +25,10 @@ static inline double pump_flow(double qg, double cl, double c1, double zc1, doub
                                double zc2)
 {
     double q2 = (qg + cl * (c1 - c2)) / ((zc1 + zc2) * cl + 1.0);
-    if (zc2 > 0.0 && q2 < -c2 / zc2)
+    /* q2 < -c2/Zc2 as q2*Zc2 < -c2 (Zc2 > 0): no division unless the bound is taken */
+    if (zc2 > 0.0 && q2 * zc2 < -c2)
         q2 = -c2 / zc2;
-    if (zc1 > 0.0 && q2 > c1 / zc1)
+    if (zc1 > 0.0 && q2 * zc1 > c1)
         q2 = c1 / zc1;
     return q2;
 }
