@@ -67,11 +67,11 @@ typedef struct v43_state {
     dv_tf2 tf;     /* low-pass spool, limits fixed at init as Hopsan */
     double xv;     /* spool position of the last step, m */
     double cos_th; /* cos(theta_jet) */
-    /* Per edge PA, PB, AT, BT: kq = C_q*f*pi*d (m) and kf = 2*C_q*f*pi*d (m), and
-     * sq = sqrt(2/rho); then Ks = kq*x*sq and F = kf*x*|dp|*cos(theta), the same products
-     * in the same order as dv_edge_ks() and dv_edge_force(), so bit-identical. Computed at
-     * init, and again every step when one of C_q, rho, d, f_* follows a signal (live). */
-    double kq[4], kf[4], sq;
+    /* Per edge PA, PB, AT, BT: kq = C_q*f*pi*d*sqrt(2/rho) (m^4/(s*kg^0.5)) and
+     * kf = 2*C_q*f*pi*d*cos(theta) (m); then Ks = kq*x and F = kf*x*|dp|, the products of
+     * dv_edge_ks() and dv_edge_force() grouped otherwise (an ulp). Computed at init, and
+     * again every step when one of C_q, rho, d, f_* follows a signal (live). */
+    double kq[4], kf[4];
     int live;
 } v43_state;
 
@@ -79,12 +79,12 @@ static inline void v43_coefs(const hl_comp *c, v43_state *s)
 {
     static const int fpar[4] = {V43_FPA, V43_FPB, V43_FAT, V43_FBT};
     double cq = hl_pin(c, V43_CQ), d = hl_pin(c, V43_D);
+    double sq = sqrt(2.0 / hl_pin(c, V43_RHO));
     for (int e = 0; e < 4; e++) {
         double f = hl_pin(c, fpar[e]);
-        s->kq[e] = cq * f * DV_PI * d;
-        s->kf[e] = 2.0 * cq * f * DV_PI * d;
+        s->kq[e] = cq * f * DV_PI * d * sq;
+        s->kf[e] = 2.0 * cq * f * DV_PI * d * s->cos_th;
     }
-    s->sq = sqrt(2.0 / hl_pin(c, V43_RHO));
 }
 
 /* Initial spool position: the start value of the xv output, clamped (Hopsan initialize()). */
@@ -122,10 +122,10 @@ static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int 
     double x0 = s->xv;
     double pp = n[V43_NP][HL_HYD_P], pt = n[V43_NT][HL_HYD_P];
     double pa = n[V43_NA][HL_HYD_P], pb = n[V43_NB][HL_HYD_P];
-    double fs = -kf[0] * hyd_pos(x0 - x_pa) * fabs(pp - pa) * s->cos_th
-                + kf[1] * hyd_pos(-x0 - x_pb) * fabs(pp - pb) * s->cos_th
-                + kf[2] * hyd_pos(-x0 - x_at) * fabs(pa - pt) * s->cos_th
-                - kf[3] * hyd_pos(x0 - x_bt) * fabs(pb - pt) * s->cos_th;
+    double fs = -kf[0] * hyd_pos(x0 - x_pa) * fabs(pp - pa)
+                + kf[1] * hyd_pos(-x0 - x_pb) * fabs(pp - pb)
+                + kf[2] * hyd_pos(-x0 - x_at) * fabs(pa - pt)
+                - kf[3] * hyd_pos(x0 - x_bt) * fabs(pb - pt);
 
     double xin = dv_clamp(hl_pin(c, V43_IN), -xvmax, xvmax);
     if (c->par[V43_FF] != 0.0)
@@ -139,9 +139,8 @@ static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int 
         xv = dv_tf2_update(&s->tf, xin);
     s->xv = xv;
 
-    const double sq = s->sq;
-    const double ks[4] = {kq[0] * hyd_pos(xv - x_pa) * sq, kq[1] * hyd_pos(-xv - x_pb) * sq,
-                          kq[2] * hyd_pos(-xv - x_at) * sq, kq[3] * hyd_pos(xv - x_bt) * sq};
+    const double ks[4] = {kq[0] * hyd_pos(xv - x_pa), kq[1] * hyd_pos(-xv - x_pb),
+                          kq[2] * hyd_pos(-xv - x_at), kq[3] * hyd_pos(xv - x_bt)};
     dv_solve4(n, ks);
     hl_out(c, port_xv, xv);
     hl_out(c, port_fs, fs);

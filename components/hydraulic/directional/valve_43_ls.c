@@ -37,17 +37,25 @@ static const hl_param_def params[] = {
      NULL},
 };
 
+typedef struct {
+    v43_state v;
+    double key_zcl, rzcl; /* 1/ZcL of the last ZcL (the LS line's, constant in a volume) */
+} v43ls_state;
+
 static hl_status valve43ls_init(hl_comp *c)
 {
-    v43_init(c, c->state, XV, FS);
+    v43ls_state *s = c->state;
+    v43_init(c, &s->v, XV, FS);
+    s->key_zcl = NAN;
     return HL_OK;
 }
 
 static hl_status valve43ls_step(hl_comp *c, double t)
 {
     (void)t;
+    v43ls_state *s = c->state;
     double *const n[4] = {hl_port(c, PP), hl_port(c, PT), hl_port(c, PA), hl_port(c, PB)};
-    double xv = v43_step(c, c->state, n, XV, FS);
+    double xv = v43_step(c, &s->v, n, XV, FS);
     double pa = n[V43_NA][HL_HYD_P], pb = n[V43_NB][HL_HYD_P];
     double pl;
     if (c->par[PAR_LS_SELECT] != 0.0)
@@ -57,7 +65,12 @@ static hl_status valve43ls_step(hl_comp *c, double t)
     double *nl = hl_port(c, PL);
     double zcl = nl[HL_HYD_ZC];
     nl[HL_HYD_P] = pl;
-    nl[HL_HYD_Q] = zcl != 0.0 ? (pl - nl[HL_HYD_C]) / zcl : 0.0;
+    if (zcl != s->key_zcl) {
+        s->key_zcl = zcl;
+        s->rzcl = 1.0 / zcl;
+    }
+    /* (pL - cL)/ZcL as a product with the kept reciprocal (an ulp) */
+    nl[HL_HYD_Q] = zcl != 0.0 ? (pl - nl[HL_HYD_C]) * s->rzcl : 0.0;
     return HL_OK;
 }
 
@@ -69,7 +82,7 @@ const hl_type hl_type_hydraulic_valve_43_ls = {
     .nports = HL_COUNT(ports),
     .params = params,
     .nparams = HL_COUNT(params),
-    .state_size = sizeof(v43_state),
+    .state_size = sizeof(v43ls_state),
     .init = valve43ls_init,
     .step = valve43ls_step,
     .equations = V43_EQUATIONS "; LS port: pL = pA if xv >= 0 else pB (ls_select 0, Hopsan "

@@ -83,6 +83,8 @@ typedef struct {
     double y1, y2, u1, u2, yd, ud; /* regulator filter memory (Hopsan's fltppu) */
     double a;                      /* shaft angle, rad */
     double key_clp, key_zs, gamma; /* gamma of the last (C_lp, Zc1 + Zc2) */
+    int live_pars; /* a parameter of ls_coef follows a signal (compare its key every step) */
+    int update;    /* compare the key in this step: the first, then every step if live */
     ls_coef k;
 } ls_state;
 
@@ -234,6 +236,11 @@ static hl_status ls_init(hl_comp *c)
     s->a = hl_start(c, OUT_A, 0, HL_SIG_VALUE);
     s->key_clp = NAN; /* no gamma yet */
     s->k.key[LK_DT] = NAN; /* no coefficients yet */
+    static const int coef_par[] = {PAR_OMEGA1, PAR_TP, PAR_TM, PAR_QMAX, PAR_OMEGA, PAR_LP};
+    s->live_pars = 0;
+    for (size_t i = 0; i < sizeof coef_par / sizeof coef_par[0]; i++)
+        s->live_pars |= hl_pin_live(c, coef_par[i]);
+    s->update = 1;
     n2[HL_HYD_Q] = q2;
     hl_out(c, OUT_EPS, eps0);
     hl_out(c, OUT_A, s->a);
@@ -257,9 +264,12 @@ static hl_status ls_step(hl_comp *c, double t)
     double qmaxl = hl_pin(c, PAR_QMAX) * (movement / LS_MOVEMENTNOM);
     double qminl = c->par[PAR_QMIN] * (movement / LS_MOVEMENTNOM);
     ls_coef *kc = &s->k;
-    const double key[LK_N] = {c->dt, hl_pin(c, PAR_OMEGA1), hl_pin(c, PAR_TP),
-                              hl_pin(c, PAR_TM), qmaxl, movement, hl_pin(c, PAR_LP)};
-    ls_coef_update(kc, key);
+    if (s->update) {
+        const double key[LK_N] = {c->dt, hl_pin(c, PAR_OMEGA1), hl_pin(c, PAR_TP),
+                                  hl_pin(c, PAR_TM), qmaxl, movement, hl_pin(c, PAR_LP)};
+        ls_coef_update(kc, key);
+        s->update = s->live_pars;
+    }
     if (p2 < 1.0)
         p2 = 1.0;
     /* l_p*sqrt(pnom/p2)*125/(omega_p + 0.001), as l_pk/sqrt(p2) */
