@@ -4,6 +4,9 @@
 
 #include <fenv.h>
 #include <pthread.h>
+#if defined(__x86_64__) && defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -242,12 +245,21 @@ int hl_nodes_finite(const double *v, size_t n);
 #endif
 
 /* Whether this thread's arithmetic raised one of HL_FE_NONFINITE since the flags were last
- * cleared; clears them if so (clearing costs more than testing, so only then). */
+ * cleared; clears them if so (clearing costs more than testing, so only then).
+ * On x86-64 double arithmetic is SSE2, whose flags are in MXCSR (invalid bit 0,
+ * divide-by-zero bit 2, overflow bit 3): one inline read of it per step instead of
+ * fetestexcept(), a library call that also reads the x87 status word. Only long double
+ * arithmetic uses the x87 unit; a NaN it makes is still found by the periodic scan. */
 static inline int hl_fp_take_flags(void)
 {
 #if HL_FE_NONFINITE
+#if defined(__x86_64__) && defined(__SSE2__)
+    if (!(_mm_getcsr() & 0x0du))
+        return 0;
+#else
     if (!fetestexcept(HL_FE_NONFINITE))
         return 0;
+#endif
     feclearexcept(HL_FE_NONFINITE);
 #endif
     return 1;
