@@ -1650,15 +1650,24 @@ static size_t drop_constant(hl_comp **list, size_t n)
     return k;
 }
 
-/* After every system is initialised: the step lists without the constant components. */
-static void drop_constants(hl_model *m)
+/* After every system is initialised: the step lists without the constant components, and
+ * the three of them in one (see sys_groups in run.c). */
+static hl_status final_lists(hl_model *m)
 {
     for (size_t i = 0; i < m->nsystems; i++) {
         hl_sys *s = m->systems[i];
         s->ns = drop_constant(s->s, s->ns);
         s->nc = drop_constant(s->c, s->nc);
         s->nq = drop_constant(s->q, s->nq);
+        s->nall = s->ns + s->nc + s->nq;
+        s->all = hl_calloc(s->nall ? s->nall : 1, sizeof *s->all);
+        if (!s->all)
+            return HL_ERR_NOMEM;
+        memcpy(s->all, s->s, s->ns * sizeof *s->all);
+        memcpy(s->all + s->ns, s->c, s->nc * sizeof *s->all);
+        memcpy(s->all + s->ns + s->nc, s->q, s->nq * sizeof *s->all);
     }
+    return HL_OK;
 }
 
 static hl_status sub_init(hl_comp *c)
@@ -1778,6 +1787,7 @@ void hl_model_free_compiled(hl_model *m)
         free(s->s);
         free(s->c);
         free(s->q);
+        free(s->all);
         free(s->items);
         free(s->latch_src_c);
         free(s->latch_dst_c);
@@ -2062,8 +2072,7 @@ static hl_status compile(hl_model *m, compile_ctx *cc, conn_ctx *x)
     m->t = m->set.start;
     if ((s = sys_init(top)) != HL_OK)
         return note(cc, s);
-    drop_constants(m);
-    return HL_OK;
+    return final_lists(m);
 }
 
 hl_status hl_model_init_compiled(hl_model *m, const hl_run_opts *opts);

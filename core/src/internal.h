@@ -124,6 +124,8 @@ struct hl_sys {
     hl_comp *self;         /* the subsystem item in the parent, NULL for the root */
     hl_comp **s, **c, **q; /* groups in run order */
     size_t ns, nc, nq;
+    hl_comp **all;         /* s, c, q one after the other (the serial step), nall = ns+nc+nq */
+    size_t nall;
     hl_comp **items;       /* all direct items in load order */
     size_t nitems;
     double dt;

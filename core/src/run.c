@@ -36,18 +36,29 @@ static inline void run_latches(double *const *src, double *const *dst, size_t n)
         *dst[i] = *src[i];
 }
 
-/* One step of a system's groups at time t (serial). */
+/* One step of a system's groups at time t (serial): S, the latches, C, Q. One loop over
+ * the three lists in one, so that every step function is called from one call site: the
+ * processor's indirect-branch predictor then learns the model's whole sequence of step
+ * functions at that site (three sites took the Position Servo 18 % longer). */
 static hl_status sys_groups(hl_sys *s, double t)
 {
-    hl_status st = run_list(s->s, s->ns, t);
-    if (st != HL_OK)
-        return st;
-    run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
-    run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
-    st = run_list(s->c, s->nc, t);
-    if (st != HL_OK)
-        return st;
-    return run_list(s->q, s->nq, t);
+    hl_comp *const *all = s->all;
+    const size_t n = s->nall, ns = s->ns;
+    if (ns == 0) {
+        run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
+        run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
+    }
+    for (size_t i = 0; i < n; i++) {
+        hl_comp *c = all[i];
+        hl_status st = c->type->step(c, t);
+        if (st != HL_OK)
+            return st;
+        if (i + 1 == ns) {
+            run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
+            run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
+        }
+    }
+    return HL_OK;
 }
 
 hl_status hl_sys_step(hl_comp *self, double t)
