@@ -36,6 +36,14 @@ static const hl_type subsystem_type = {
     .step = hl_sys_step,
 };
 
+/* The latches of a system as an item of its serial step list, between S and C. */
+static const hl_type latch_type = {
+    .name = "core.latches",
+    .kind = HL_KIND_S,
+    .summary = "copies the signals latched between groups",
+    .step = hl_latch_step,
+};
+
 /* ------------------------------------------------------------------ scopes ------------- */
 
 enum { P_NEW, P_BUSY, P_DONE, P_FAILED };
@@ -1651,7 +1659,8 @@ static size_t drop_constant(hl_comp **list, size_t n)
 }
 
 /* After every system is initialised: the step lists without the constant components, and
- * the three of them in one (see sys_groups in run.c). */
+ * the serial step list (sys_groups in run.c): S, an item that runs the latches (when
+ * there are any), C, Q. */
 static hl_status final_lists(hl_model *m)
 {
     for (size_t i = 0; i < m->nsystems; i++) {
@@ -1659,13 +1668,21 @@ static hl_status final_lists(hl_model *m)
         s->ns = drop_constant(s->s, s->ns);
         s->nc = drop_constant(s->c, s->nc);
         s->nq = drop_constant(s->q, s->nq);
-        s->nall = s->ns + s->nc + s->nq;
+        size_t nl = s->nlatch_c + s->nlatch_q > 0;
+        s->nall = s->ns + nl + s->nc + s->nq;
         s->all = hl_calloc(s->nall ? s->nall : 1, sizeof *s->all);
         if (!s->all)
             return HL_ERR_NOMEM;
-        memcpy(s->all, s->s, s->ns * sizeof *s->all);
-        memcpy(s->all + s->ns, s->c, s->nc * sizeof *s->all);
-        memcpy(s->all + s->ns + s->nc, s->q, s->nq * sizeof *s->all);
+        s->latch_item.type = &latch_type;
+        s->latch_item.name = "(latches)";
+        s->latch_item.state = s;
+        hl_comp **a = s->all;
+        memcpy(a, s->s, s->ns * sizeof *a);
+        a += s->ns;
+        if (nl)
+            *a++ = &s->latch_item;
+        memcpy(a, s->c, s->nc * sizeof *a);
+        memcpy(a + s->nc, s->q, s->nq * sizeof *a);
     }
     return HL_OK;
 }

@@ -124,8 +124,9 @@ struct hl_sys {
     hl_comp *self;         /* the subsystem item in the parent, NULL for the root */
     hl_comp **s, **c, **q; /* groups in run order */
     size_t ns, nc, nq;
-    hl_comp **all;         /* s, c, q one after the other (the serial step), nall = ns+nc+nq */
+    hl_comp **all;         /* the serial step: s, the latch item (if any latches), c, q */
     size_t nall;
+    hl_comp latch_item;    /* runs the latches (hl_latch_step, state = this system) */
     hl_comp **items;       /* all direct items in load order */
     size_t nitems;
     double dt;
@@ -223,6 +224,8 @@ struct hl_model {
 void hl_model_free_compiled(hl_model *m);
 /* run.c */
 hl_status hl_sys_step(hl_comp *self, double t);
+/* Step of a system's latch item: copies the latched signals (state: the hl_sys). */
+hl_status hl_latch_step(hl_comp *self, double t);
 hl_status hl_model_check_finite(hl_model *m);
 /* threads.c */
 hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out);

@@ -36,27 +36,29 @@ static inline void run_latches(double *const *src, double *const *dst, size_t n)
         *dst[i] = *src[i];
 }
 
-/* One step of a system's groups at time t (serial): S, the latches, C, Q. One loop over
- * the three lists in one, so that every step function is called from one call site: the
- * processor's indirect-branch predictor then learns the model's whole sequence of step
- * functions at that site (three sites took the Position Servo 18 % longer). */
+hl_status hl_latch_step(hl_comp *self, double t)
+{
+    (void)t;
+    const hl_sys *s = self->state;
+    run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
+    run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
+    return HL_OK;
+}
+
+/* One step of a system's groups at time t (serial): S, the latches, C, Q, from the one
+ * list s->all (the latches are an item of it), so that every step function is called from
+ * one call site: the processor's indirect-branch predictor then learns the model's whole
+ * sequence of step functions at that site (an extra site for the S list took the Position
+ * Servo 18 % longer). */
 static hl_status sys_groups(hl_sys *s, double t)
 {
     hl_comp *const *all = s->all;
-    const size_t n = s->nall, ns = s->ns;
-    if (ns == 0) {
-        run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
-        run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
-    }
+    const size_t n = s->nall;
     for (size_t i = 0; i < n; i++) {
         hl_comp *c = all[i];
         hl_status st = c->type->step(c, t);
         if (st != HL_OK)
             return st;
-        if (i + 1 == ns) {
-            run_latches(s->latch_src_c, s->latch_dst_c, s->nlatch_c);
-            run_latches(s->latch_src_q, s->latch_dst_q, s->nlatch_q);
-        }
     }
     return HL_OK;
 }

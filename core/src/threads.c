@@ -206,10 +206,7 @@ hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite, int *fpf
 {
     hl_sys *top = p->m->top;
     /* latches of both groups read values no component of this step has written yet */
-    for (size_t i = 0; i < top->nlatch_c; i++)
-        *top->latch_dst_c[i] = *top->latch_src_c[i];
-    for (size_t i = 0; i < top->nlatch_q; i++)
-        *top->latch_dst_q[i] = *top->latch_src_q[i];
+    hl_latch_step(&top->latch_item, t);
     p->t = t;
     p->check = check;
     barrier_wait(&p->bar); /* release the workers */
