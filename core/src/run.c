@@ -285,6 +285,19 @@ static double now_s(void)
  * Sensing System's nodes costs about a tenth of its step; one in 32 costs 0.3 %. */
 enum { HL_SCAN_EVERY = 32 };
 
+/* The first step number (1-based) at or after which something besides stepping is due: the
+ * next logged sample, the last step `end`, or the periodic scan `next_scan`; every one of
+ * them is a scan step (hl_model_step). */
+static long next_event(const hl_model *m, long end, long next_scan)
+{
+    long ev = m->sample_step[m->nsampled];
+    if (ev > end)
+        ev = end;
+    if (ev > next_scan)
+        ev = next_scan;
+    return ev;
+}
+
 /* The NaN/Inf check of a step (docs/robustness.md, "Numerical faults"). Every node value is
  * scanned after a step that raised an exception flag of HL_FE_NONFINITE, after every
  * step once any step has (m->scan_always: the components raise flags without making
@@ -313,15 +326,15 @@ hl_status hl_model_step(hl_model *m, long n)
     long end = m->step_no + n;
     if (end > m->nsteps)
         end = m->nsteps;
-    int countdown = every;
+    /* step numbers are 1-based, as sample_step's; a scan step is the next event */
+    long next_scan = m->step_no + every;
+    long ev = next_event(m, end, next_scan);
     m->stepping = 1;
     while (m->step_no < end) {
+        const long k = m->step_no + 1;
         m->t += dt;
         top->t = m->t;
-        int is_sample = m->step_no + 1 == m->sample_step[m->nsampled];
-        int scan = --countdown == 0 || is_sample || m->step_no + 1 == end || m->scan_always;
-        if (scan)
-            countdown = every;
+        const int scan = k == ev || m->scan_always;
         int flag = 0;
         if (m->pool) {
             int bad = 0;
@@ -342,8 +355,12 @@ hl_status hl_model_step(hl_model *m, long n)
         m->step_no++;
         if (st != HL_OK)
             break;
-        if (is_sample)
-            log_sample(m);
+        if (scan) {
+            if (k == m->sample_step[m->nsampled])
+                log_sample(m);
+            next_scan = k + every;
+            ev = next_event(m, end, next_scan);
+        }
     }
     m->stepping = 0;
 #if HL_FE_NONFINITE
