@@ -18,10 +18,15 @@
  * library call under IEEE semantics, which made it a large part of a spool valve's step).
  * On SSE2 one MAXSD: MAXSD(a, b) is a > b ? a : b, its second operand when they are
  * unordered or equal (so -0 gives +0), and it raises "invalid" for a NaN as the comparison
- * does: the same value and flags as the test, without a branch to mispredict. */
+ * does: the same value and flags as the test, without a branch to mispredict. With GCC
+ * or Clang on x86-64 the instruction is written directly: the intrinsic first clears the
+ * upper half of the register (_mm_set_sd), one more instruction per call. */
 static inline double hyd_pos(double x)
 {
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
+    __asm__("maxsd %1, %0" : "+x"(x) : "x"(0.0));
+    return x;
+#elif defined(__SSE2__)
     return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(x), _mm_setzero_pd()));
 #else
     return x > 0.0 ? x : 0.0;
@@ -33,7 +38,11 @@ static inline double hyd_pos(double x)
  * hyd_pos). */
 static inline double hyd_clamp0(double p)
 {
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
+    double z = 0.0;
+    __asm__("maxsd %1, %0" : "+x"(z) : "x"(p));
+    return z;
+#elif defined(__SSE2__)
     return _mm_cvtsd_f64(_mm_max_sd(_mm_setzero_pd(), _mm_set_sd(p)));
 #else
     return p < 0.0 ? 0.0 : p;
