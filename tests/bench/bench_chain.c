@@ -110,8 +110,18 @@ int main(int argc, char **argv)
             check_every = atoi(argv[++i]);
         else if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc && nt < 8)
             th_list[nt++] = atoi(argv[++i]);
-        else if (nn < 16)
-            ns_list[nn++] = atoi(argv[i]);
+        else {
+            char *end;
+            long v = strtol(argv[i], &end, 10);
+            if (end == argv[i] || *end != '\0' || v < 1 || v > 100000 || nn == 16) {
+                fprintf(stderr, "bench_chain: unexpected argument '%s'\n"
+                                "usage: bench_chain [N ...] [--steps S] [--threads T ...] "
+                                "[--check K]  (N: 1 to 100000 pairs, at most 16)\n",
+                        argv[i]);
+                return 2;
+            }
+            ns_list[nn++] = (int)v;
+        }
     }
     if (nn == 0) {
         ns_list[0] = 10;
