@@ -52,15 +52,7 @@ hl_status hl_latch_step(hl_comp *self, double t)
  * Servo 18 % longer). */
 static hl_status sys_groups(hl_sys *s, double t)
 {
-    hl_comp *const *all = s->all;
-    const size_t n = s->nall;
-    for (size_t i = 0; i < n; i++) {
-        hl_comp *c = all[i];
-        hl_status st = c->type->step(c, t);
-        if (st != HL_OK)
-            return st;
-    }
-    return HL_OK;
+    return run_list(s->all, s->nall, t);
 }
 
 hl_status hl_sys_step(hl_comp *self, double t)
