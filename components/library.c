@@ -1,5 +1,5 @@
 /* hoplite — registration of the built-in library. */
-#include "library.h"
+#include <hoplite/library.h>
 
 hl_status hl_library_register(hl_registry *r, hl_diag *d)
 {

@@ -5,6 +5,8 @@ subdir('hydraulic')
 subdir('mechanic')
 subdir('signal')
 components_lib = static_library('hoplite_components', components_src,
+  include_directories : include_directories('include'),
   dependencies : [core_dep])
+# include/hoplite/library.h is public; the domain folders' headers are for the tests.
 components_dep = declare_dependency(link_with : components_lib,
-  include_directories : include_directories('.'), dependencies : [core_dep])
+  include_directories : include_directories('include', '.'), dependencies : [core_dep])

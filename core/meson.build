@@ -22,6 +22,8 @@ core_src += files('src/embed.c')
 core_src += files('src/limits.c')
 # The plug-in loader (dlopen; docs/plugins.md).
 core_src += files('src/plugin.c')
+# The one CSV record scanner of every table reader (hoplite/csv.h).
+core_src += files('src/csv.c')
 core_lib = static_library('hoplite_core', core_src,
   include_directories : core_inc,
   dependencies : [m_dep, thread_dep, udunits_dep, sundials_dep, dl_dep])

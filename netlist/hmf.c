@@ -38,7 +38,7 @@
 #include <libxml/tree.h>
 #include <hoplite/alloc.h>
 
-#include "hmf.h"
+#include <hoplite/hmf.h>
 #include "paths.h"
 
 /* The size of one file and the nesting of external subsystem files are the netlist

@@ -12,7 +12,7 @@
  */
 #include <string.h>
 
-#include "hmf.h"
+#include <hoplite/hmf.h>
 
 /* Hopsan's "Beta_e" is hoplite's "beta_e" (same quantity, Pa). */
 static const hl_hmf_rename VOLUME_PARAMS[] = {{"Beta_e", "beta_e", 0.0}, {NULL, NULL, 0.0}};

@@ -1,6 +1,10 @@
-# netlist: the XML netlist reader and writer (libxml2). docs/netlist.md describes the format.
+# netlist: the XML netlist reader and writer (libxml2), the Hopsan .hmf importer.
+# docs/netlist.md describes the format. Public headers in include/hoplite/; paths.h is
+# internal to netlist/ and its tests.
+netlist_inc = include_directories('include')
 netlist_src = files('paths.c', 'reader.c', 'writer.c', 'hmf.c', 'hmf_map.c')
 netlist_lib = static_library('hoplite_netlist', netlist_src,
-  dependencies : [core_dep, xml_dep])
+  include_directories : netlist_inc, dependencies : [core_dep, xml_dep])
 netlist_dep = declare_dependency(link_with : netlist_lib,
-  include_directories : include_directories('.'), dependencies : [core_dep, xml_dep])
+  include_directories : [netlist_inc, include_directories('.')],
+  dependencies : [core_dep, xml_dep])

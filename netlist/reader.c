@@ -35,7 +35,7 @@
 
 #include <hoplite/plugin.h>
 
-#include "netlist.h"
+#include <hoplite/netlist.h>
 #include "paths.h"
 
 /* libxml2 2.12 made the structured error argument const. */

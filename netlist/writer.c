@@ -21,7 +21,7 @@
 
 #include <hoplite/alloc.h>
 
-#include "netlist.h"
+#include <hoplite/netlist.h>
 #include "paths.h"
 
 typedef struct writer {

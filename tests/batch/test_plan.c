@@ -4,8 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "batch_plan.h"
-#include "batch_store.h"
+#include <hoplite/batch_plan.h>
+#include <hoplite/batch_store.h>
 #include "testkit.h"
 
 /* Parse `text` as "dir/plan.json" into *p; returns the status, messages in *d. */

@@ -19,7 +19,7 @@
 
 #include <hoplite/hoplite.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 
 static double now_s(void)
 {

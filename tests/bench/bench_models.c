@@ -25,8 +25,8 @@
 
 #include <hoplite/hoplite.h>
 
-#include "hmf.h"
-#include "library.h"
+#include <hoplite/hmf.h>
+#include <hoplite/library.h>
 
 static double now_s(void)
 {

@@ -18,7 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "testkit.h"
 
 /* ------------------------------------------------------------------ harness ---- */

@@ -10,7 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "results.h"
+#include <hoplite/results.h>
 #include "testkit.h"
 
 /* splitmix64: a fixed sequence of 64-bit patterns. */

@@ -17,7 +17,7 @@
 
 #include <hoplite/hoplite.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "testkit.h"
 
 typedef struct fx {

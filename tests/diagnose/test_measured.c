@@ -4,9 +4,9 @@
 #include <string.h>
 
 #include "cli.h"
-#include "effects.h"
-#include "engine.h"
-#include "measured.h"
+#include <hoplite/effects.h>
+#include <hoplite/diagnose.h>
+#include <hoplite/measured.h>
 #include "testkit.h"
 
 #ifndef DIAG_MODELS

@@ -15,7 +15,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "batch_plan.h"
+#include <hoplite/batch_plan.h>
 #include "fuzz_common.h"
 
 static int same_text(const char *a, const char *b)

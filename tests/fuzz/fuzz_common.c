@@ -6,7 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 
 /* Process-wide harness state: made on first use, read-only afterwards. A fuzz harness is
  * a process of its own; the library itself keeps no such state. */

@@ -7,8 +7,8 @@
 #include <stdlib.h>
 
 #include "fuzz_common.h"
-#include "hmf.h"
-#include "netlist.h"
+#include <hoplite/hmf.h>
+#include <hoplite/netlist.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

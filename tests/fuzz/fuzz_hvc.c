@@ -6,7 +6,7 @@
  * as an .hvc, then the same bytes are read as reference data. Reference files that an .hvc
  * names are not opened: they would be files of this machine, not the input.
  */
-#include "../../tools/cmd_validate.c"
+#include "../../tools/cli/cmd_validate.c"
 
 #include "fuzz_common.h"
 

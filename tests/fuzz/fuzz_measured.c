@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "fuzz_common.h"
-#include "measured.h"
+#include <hoplite/measured.h>
 
 static const char *unit_of(void *ctx, const char *var)
 {

@@ -11,7 +11,7 @@
 #include <string.h>
 
 #include "fuzz_common.h"
-#include "netlist.h"
+#include <hoplite/netlist.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {

@@ -21,9 +21,9 @@
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 
-#include "hmf.h"
-#include "library.h"
-#include "netlist.h"
+#include <hoplite/hmf.h>
+#include <hoplite/library.h>
+#include <hoplite/netlist.h>
 #include "testkit.h"
 
 /* ------------------------------------------------------------------ helpers ---- */

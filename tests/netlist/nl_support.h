@@ -20,7 +20,7 @@
 
 #include <hoplite/hoplite.h>
 
-#include "netlist.h"
+#include <hoplite/netlist.h>
 #include "testkit.h"
 
 #ifndef MODELS_DIR

@@ -10,7 +10,7 @@
 #include <dirent.h>
 #include <stdarg.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "nl_support.h"
 
 /* ------------------------------------------------------------ tree comparison ---- */

@@ -7,8 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "plot.h"
-#include "results_read.h"
+#include <hoplite/plot.h>
+#include <hoplite/results_read.h>
 #include "testkit.h"
 
 static char tmpdir[PATH_MAX];

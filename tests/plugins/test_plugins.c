@@ -12,7 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "testkit.h"
 
 typedef struct fixture {

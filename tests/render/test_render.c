@@ -6,10 +6,10 @@
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "library.h"
-#include "hmf.h"
-#include "netlist.h"
-#include "render.h"
+#include <hoplite/library.h>
+#include <hoplite/hmf.h>
+#include <hoplite/netlist.h>
+#include <hoplite/render.h>
 #include "testkit.h"
 
 typedef struct fixture {

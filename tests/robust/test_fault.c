@@ -25,9 +25,9 @@
 #include <libxml/parser.h>
 #include <libxml/xmlmemory.h>
 
-#include "hmf.h"
-#include "library.h"
-#include "netlist.h"
+#include <hoplite/hmf.h>
+#include <hoplite/library.h>
+#include <hoplite/netlist.h>
 #include "testkit.h"
 
 #ifndef MODELS_DIR

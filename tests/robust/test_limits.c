@@ -17,8 +17,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "library.h"
-#include "netlist.h"
+#include <hoplite/library.h>
+#include <hoplite/netlist.h>
 #include "testkit.h"
 
 typedef struct fx {

@@ -15,7 +15,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "testkit.h"
 
 enum { NSTEPS = 1024 };

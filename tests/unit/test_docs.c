@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "library.h"
+#include <hoplite/library.h>
 #include "testkit.h"
 
 static const char *docs_dir;

@@ -4,7 +4,7 @@
  * counterbalance valve), 5.3 (friction rising near full angle), 3 (accumulator, polytropic
  * exponent 1.5, precharge); the telehandler paper (001_*.txt) for leakage and bulk modulus.
  * A parameter name "a|b" means: the first of a, b that the component's type has. */
-#include "effects.h"
+#include <hoplite/effects.h>
 
 #include <math.h>
 #include <stdio.h>

@@ -2,7 +2,7 @@
 #ifndef HOPLITE_DIAGNOSE_ENGINE_PRIV_H
 #define HOPLITE_DIAGNOSE_ENGINE_PRIV_H
 
-#include "engine.h"
+#include <hoplite/diagnose.h>
 
 enum { DX_MAXCH = 64, DX_MAXREG = 32, DX_MAXACC = 8 };
 

@@ -1,8 +1,8 @@
 /* hoplite diagnose — measured-data reader (measured.h). */
-#include "measured.h"
+#include <hoplite/measured.h>
 
 #include "cli.h"
-#include "csv_scan.h"
+#include <hoplite/csv.h>
 
 #include <errno.h>
 #include <math.h>

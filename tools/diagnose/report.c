@@ -9,9 +9,9 @@
 #include <string.h>
 #include <sys/stat.h>
 
-#include "netlist.h"
-#include "plot.h"
-#include "results.h"
+#include <hoplite/netlist.h>
+#include <hoplite/plot.h>
+#include <hoplite/results.h>
 
 static cJSON *num(double v)
 {

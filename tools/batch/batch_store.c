@@ -1,0 +1,319 @@
+/* hoplite batch — run records, keys and summary.json (batch_store.h). */
+#include <hoplite/batch_store.h>
+
+#include <cjson/cJSON.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <hoplite/results.h>
+
+/* Largest run record read back (a record is well under a kilobyte per metric). */
+#define RECORD_MAX_BYTES ((size_t)4 * 1024 * 1024)
+
+void hl_run_outcome_clear(hl_run_outcome *o)
+{
+    free(o->message);
+    free(o->metrics);
+    memset(o, 0, sizeof *o);
+}
+
+uint64_t hl_fnv1a(uint64_t h, const void *data, size_t n)
+{
+    const unsigned char *b = data;
+    for (size_t i = 0; i < n; i++) {
+        h ^= b[i];
+        h *= 0x100000001b3ULL; /* the 64-bit FNV prime */
+    }
+    return h;
+}
+
+/* A string and its terminator, so that ("ab","c") and ("a","bc") hash apart. */
+static uint64_t hash_str(uint64_t h, const char *s)
+{
+    return hl_fnv1a(h, s ? s : "", strlen(s ? s : "") + 1);
+}
+
+static uint64_t hash_num(uint64_t h, int has, double x)
+{
+    char buf[40];
+    return hash_str(h, has ? hl_json_number(x, buf, sizeof buf) : "-");
+}
+
+uint64_t hl_batch_base_key(const hl_plan *p, const void *model, size_t nmodel,
+                           const char *const *logs, size_t nlogs,
+                           const char *const *plugins, size_t nplugins)
+{
+    uint64_t h = hash_str(HL_FNV_OFFSET, "hoplite-batch-key 1");
+    h = hl_fnv1a(h, model, nmodel);
+    h = hash_str(h, "settings");
+    h = hash_num(h, p->has_stop, p->stop);
+    h = hash_num(h, p->has_step, p->step);
+    h = hash_num(h, p->has_samples, (double)p->samples);
+    h = hash_str(h, "logs");
+    for (size_t i = 0; i < nlogs; i++)
+        h = hash_str(h, logs[i]);
+    h = hash_str(h, "metrics");
+    for (size_t i = 0; i < p->nmetrics; i++) {
+        const hl_plan_metric *m = &p->metrics[i];
+        h = hash_str(h, m->name);
+        h = hash_str(h, m->var);
+        h = hash_str(h, hl_metric_stat_name(m->stat));
+        h = hash_str(h, m->threshold_text);
+        h = hash_str(h, m->falling ? "falling" : "rising");
+    }
+    h = hash_str(h, "plugins");
+    for (size_t i = 0; i < nplugins; i++)
+        h = hash_str(h, plugins[i]);
+    return h;
+}
+
+void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out[17])
+{
+    const hl_plan_run *r = &p->runs[i];
+    uint64_t h = hash_str(base, "sets");
+    for (size_t k = 0; k < r->nsets; k++) {
+        h = hash_str(h, r->sets[k].name);
+        h = hash_str(h, r->sets[k].value);
+    }
+    snprintf(out, 17, "%016llx", (unsigned long long)h);
+}
+
+/* ------------------------------------------------------------------- writing ---- */
+
+/* A number member, written exactly (hl_json_number; cJSON's own printer may round the last
+ * digit), null when not finite. */
+static int put_num(cJSON *o, const char *key, double x)
+{
+    char buf[40];
+    return cJSON_AddRawToObject(o, key, hl_json_number(x, buf, sizeof buf)) != NULL;
+}
+
+static int put_str_or_null(cJSON *o, const char *key, const char *s)
+{
+    return (s ? cJSON_AddStringToObject(o, key, s) : cJSON_AddNullToObject(o, key)) != NULL;
+}
+
+static const char *state_name(hl_run_state s)
+{
+    switch (s) {
+    case HL_RUN_PENDING:
+        return "pending";
+    case HL_RUN_RUNNING:
+        return "running";
+    case HL_RUN_OK:
+        return "ok";
+    case HL_RUN_FAILED:
+        return "failed";
+    }
+    return "pending";
+}
+
+/* The run's overrides as one object: each name once, with the value it ends with (a later
+ * override of the same name replaces an earlier one), in the order of those last ones. */
+static cJSON *overrides_object(const hl_plan_run *r)
+{
+    cJSON *o = cJSON_CreateObject();
+    for (size_t k = 0; o && k < r->nsets; k++) {
+        int later = 0;
+        for (size_t j = k + 1; j < r->nsets && !later; j++)
+            later = strcmp(r->sets[j].name, r->sets[k].name) == 0;
+        if (later)
+            continue;
+        cJSON *v = cJSON_CreateString(r->sets[k].value);
+        if (!v) {
+            cJSON_Delete(o);
+            return NULL;
+        }
+        cJSON_AddItemToObject(o, r->sets[k].name, v);
+    }
+    return o;
+}
+
+static cJSON *metrics_object(const hl_plan *p, const hl_run_outcome *o)
+{
+    cJSON *m = cJSON_CreateObject();
+    for (size_t k = 0; m && k < p->nmetrics; k++)
+        if (!put_num(m, p->metrics[k].name, o->metrics ? o->metrics[k] : NAN)) {
+            cJSON_Delete(m);
+            return NULL;
+        }
+    return m;
+}
+
+/* One run as summary.json and the record write it; record adds "format", "key". */
+static cJSON *run_object(const hl_plan *p, size_t i, const hl_run_outcome *o,
+                         const char *key)
+{
+    const hl_plan_run *r = &p->runs[i];
+    cJSON *j = cJSON_CreateObject();
+    int ok = j != NULL;
+    if (ok && key) {
+        ok = cJSON_AddStringToObject(j, "format", "hoplite-batch-run") != NULL &&
+             cJSON_AddNumberToObject(j, "version", 1) != NULL &&
+             cJSON_AddStringToObject(j, "key", key) != NULL;
+    }
+    ok = ok && cJSON_AddStringToObject(j, "name", r->name) != NULL;
+    ok = ok && cJSON_AddStringToObject(j, "group", r->group) != NULL;
+    cJSON *ov = ok ? overrides_object(r) : NULL;
+    ok = ok && ov && cJSON_AddItemToObject(j, "overrides", ov);
+    ok = ok && cJSON_AddStringToObject(j, "status", state_name(o->state)) != NULL;
+    int done = o->state == HL_RUN_OK || o->state == HL_RUN_FAILED;
+    if (ok && done) {
+        char file[sizeof ".json" + 256];
+        snprintf(file, sizeof file, "%s.json", r->name);
+        ok = cJSON_AddNumberToObject(j, "exit_code", o->exit_code) != NULL &&
+             put_str_or_null(j, "message", o->message) && put_num(j, "wall_s", o->wall_s) &&
+             put_str_or_null(j, "results", o->has_results ? file : NULL);
+        if (ok && key)
+            ok = cJSON_AddNumberToObject(j, "results_bytes", (double)o->results_bytes) != NULL;
+        if (ok && !key)
+            ok = cJSON_AddBoolToObject(j, "reused", o->reused) != NULL;
+        cJSON *m = ok ? metrics_object(p, o) : NULL;
+        ok = ok && m && cJSON_AddItemToObject(j, "metrics", m);
+    }
+    if (!ok) {
+        cJSON_Delete(j);
+        return NULL;
+    }
+    return j;
+}
+
+static hl_status write_doc(const char *path, cJSON *doc, hl_diag *d)
+{
+    char *text = doc ? cJSON_Print(doc) : NULL;
+    cJSON_Delete(doc);
+    if (!text)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    hl_out_file f;
+    hl_status s = hl_out_open(&f, path, d);
+    if (s == HL_OK) {
+        fputs(text, f.f);
+        fputc('\n', f.f);
+        s = hl_out_commit(&f, d);
+    }
+    cJSON_free(text);
+    return s;
+}
+
+hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
+                                const char *key, const hl_run_outcome *o, hl_diag *d)
+{
+    return write_doc(path, run_object(p, i, o, key), d);
+}
+
+hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
+                                 const hl_run_outcome *outs, const hl_batch_info *info,
+                                 hl_diag *d)
+{
+    size_t passed = 0, failed = 0, reused = 0;
+    for (size_t i = 0; i < p->nruns; i++) {
+        passed += outs[i].state == HL_RUN_OK;
+        failed += outs[i].state == HL_RUN_FAILED;
+        reused += outs[i].reused;
+    }
+    size_t done = passed + failed;
+    cJSON *doc = cJSON_CreateObject();
+    int ok = doc != NULL;
+    ok = ok && cJSON_AddStringToObject(doc, "format", "hoplite-batch-summary") != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "version", 1) != NULL;
+    ok = ok && cJSON_AddStringToObject(doc, "hoplite_version", hl_version()) != NULL;
+    ok = ok && cJSON_AddStringToObject(doc, "plan", p->path) != NULL;
+    ok = ok && cJSON_AddStringToObject(doc, "model", p->model) != NULL;
+    ok = ok && cJSON_AddStringToObject(doc, "output", info->out_dir) != NULL;
+    ok = ok && cJSON_AddBoolToObject(doc, "complete", done == p->nruns) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "total", (double)p->nruns) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "done", (double)done) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "passed", (double)passed) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "failed", (double)failed) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "pending", (double)(p->nruns - done)) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "reused", (double)reused) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "jobs", info->jobs) != NULL;
+    ok = ok && put_num(doc, "wall_s", info->wall_s);
+    cJSON *names = ok ? cJSON_AddArrayToObject(doc, "metrics") : NULL;
+    ok = ok && names;
+    for (size_t k = 0; ok && k < p->nmetrics; k++) {
+        cJSON *s = cJSON_CreateString(p->metrics[k].name);
+        ok = s && cJSON_AddItemToArray(names, s);
+    }
+    cJSON *runs = ok ? cJSON_AddArrayToObject(doc, "runs") : NULL;
+    ok = ok && runs;
+    for (size_t i = 0; ok && i < p->nruns; i++) {
+        cJSON *r = run_object(p, i, &outs[i], NULL);
+        ok = r && cJSON_AddItemToArray(runs, r);
+    }
+    if (!ok) {
+        cJSON_Delete(doc);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    }
+    return write_doc(path, doc, d);
+}
+
+/* ------------------------------------------------------------------- reading ---- */
+
+static int is_str(const cJSON *o, const char *key, const char *want)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsString(v) && strcmp(v->valuestring, want) == 0;
+}
+
+/* A number member, or null (NaN); 0 when missing or of another type. */
+static int get_num(const cJSON *o, const char *key, double *out)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    if (cJSON_IsNull(v)) {
+        *out = NAN;
+        return 1;
+    }
+    if (!cJSON_IsNumber(v))
+        return 0;
+    *out = v->valuedouble;
+    return 1;
+}
+
+int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
+                         hl_run_outcome *o)
+{
+    size_t len = 0;
+    char *text = hl_plan_read_file(path, RECORD_MAX_BYTES, &len);
+    cJSON *doc = text ? cJSON_Parse(text) : NULL;
+    free(text);
+    if (!doc)
+        return 0;
+    hl_run_outcome r;
+    memset(&r, 0, sizeof r);
+    double code = 0, bytes = 0;
+    const cJSON *msg = cJSON_GetObjectItemCaseSensitive(doc, "message");
+    const cJSON *res = cJSON_GetObjectItemCaseSensitive(doc, "results");
+    const cJSON *mets = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
+    int ok = is_str(doc, "format", "hoplite-batch-run") && is_str(doc, "key", key) &&
+             is_str(doc, "name", p->runs[i].name) && get_num(doc, "exit_code", &code) &&
+             get_num(doc, "wall_s", &r.wall_s) && get_num(doc, "results_bytes", &bytes) &&
+             (cJSON_IsNull(msg) || cJSON_IsString(msg)) &&
+             (cJSON_IsNull(res) || cJSON_IsString(res)) && cJSON_IsObject(mets);
+    if (ok && is_str(doc, "status", "ok"))
+        r.state = HL_RUN_OK;
+    else if (ok && is_str(doc, "status", "failed"))
+        r.state = HL_RUN_FAILED;
+    else
+        ok = 0;
+    if (ok) {
+        r.exit_code = (int)code;
+        r.has_results = cJSON_IsString(res);
+        r.results_bytes = (long long)bytes;
+        r.recorded = 1;
+        r.metrics = calloc(p->nmetrics + 1, sizeof *r.metrics);
+        ok = r.metrics != NULL;
+        for (size_t k = 0; ok && k < p->nmetrics; k++)
+            ok = get_num(mets, p->metrics[k].name, &r.metrics[k]);
+        if (ok && cJSON_IsString(msg))
+            ok = (r.message = strdup(msg->valuestring)) != NULL;
+    }
+    cJSON_Delete(doc);
+    if (!ok) {
+        hl_run_outcome_clear(&r);
+        return 0;
+    }
+    *o = r;
+    return 1;
+}

@@ -1,0 +1,78 @@
+/* hoplite batch — what a batch keeps on disk (docs/batch.md, "Output folder"):
+ *
+ *   DIR/NAME.json                 the results of run NAME (hoplite-results, results.h)
+ *   DIR/.hoplite-batch/NAME.json  the run's record: its key, status, message, wall time,
+ *                                 metrics and the size of its results file
+ *   DIR/summary.json              every run of the plan, rewritten as runs complete
+ *
+ * A run is done when its record exists and carries the run's current key: a hash of
+ * everything that decides its results (the base model file's bytes, the plan's settings,
+ * log list and metrics, the --plugin paths and the run's overrides). Every file is written
+ * atomically (hl_out_open / hl_out_commit), the results before the record, so a record
+ * never points at a missing or partial results file. Nothing here prints.
+ */
+#ifndef HOPLITE_TOOLS_BATCH_STORE_H
+#define HOPLITE_TOOLS_BATCH_STORE_H
+
+#include <hoplite/batch_plan.h>
+
+/* Folder of the run records inside the output folder. */
+#define HL_BATCH_STATE_DIR ".hoplite-batch"
+
+typedef enum hl_run_state {
+    HL_RUN_PENDING,
+    HL_RUN_RUNNING,
+    HL_RUN_OK,
+    HL_RUN_FAILED
+} hl_run_state;
+
+typedef struct hl_run_outcome {
+    hl_run_state state;
+    int exit_code;            /* the run's exit code class (0 ok, 1 failed, 3 bad input) */
+    char *message;            /* owned; the first error of a failed run, NULL when none */
+    double wall_s;            /* load + run + write, s */
+    int has_results;          /* a results file was written (also for a run failed midway) */
+    long long results_bytes;  /* its size, checked when the record is reused */
+    double *metrics;          /* owned; one per plan metric, NaN when undefined */
+    int reused;               /* taken from an earlier batch's record */
+    int recorded;             /* the worker wrote its record (not a crash or timeout) */
+} hl_run_outcome;
+
+void hl_run_outcome_clear(hl_run_outcome *o);
+
+/* FNV-1a, 64 bits (Fowler, Noll, Vo), over n bytes, continuing from h (start with
+ * HL_FNV_OFFSET). */
+#define HL_FNV_OFFSET 0xcbf29ce484222325ULL
+uint64_t hl_fnv1a(uint64_t h, const void *data, size_t n);
+
+/* The part of every run's key shared by the whole plan: the model file's bytes, the
+ * settings, the final log list, the metrics and the plug-in paths. */
+uint64_t hl_batch_base_key(const hl_plan *p, const void *model, size_t nmodel,
+                           const char *const *logs, size_t nlogs,
+                           const char *const *plugins, size_t nplugins);
+/* The key of run i: the base key and the run's overrides, as 16 hex digits. */
+void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out[17]);
+
+/* Write the record of run i to `path` (atomically). */
+hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
+                                const char *key, const hl_run_outcome *o, hl_diag *d);
+/* Read the record of run i: 1 when it exists, parses, names run i, carries `key` and says
+ * "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
+int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
+                         hl_run_outcome *o);
+
+/* What summary.json says about the batch as a whole. */
+typedef struct hl_batch_info {
+    const char *out_dir;
+    int jobs;
+    double wall_s; /* this invocation so far */
+    int finished;  /* the scheduler has stopped (every run has an outcome, or it gave up) */
+} hl_batch_info;
+
+/* Write summary.json (atomically): the batch's counts and every run with its overrides,
+ * status, message, wall time, results file and metrics. */
+hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
+                                 const hl_run_outcome *outs, const hl_batch_info *info,
+                                 hl_diag *d);
+
+#endif

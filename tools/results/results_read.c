@@ -1,0 +1,492 @@
+/* hoplite CLI — reading results JSON and CSV back (results_read.h). */
+#include <hoplite/results_read.h>
+#include <hoplite/csv.h>
+
+#include <cjson/cJSON.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+/* Results files are read whole; this bounds the memory a wrong file name can cost. */
+#define MAX_FILE_BYTES ((size_t)1 << 30)
+
+void hl_dataset_free(hl_dataset *ds)
+{
+    if (!ds)
+        return;
+    for (size_t i = 0; i < ds->nvars; i++) {
+        free(ds->names ? ds->names[i] : NULL);
+        free(ds->units ? ds->units[i] : NULL);
+        free(ds->values ? ds->values[i] : NULL);
+    }
+    free(ds->names);
+    free(ds->units);
+    free(ds->values);
+    free(ds->time);
+    free(ds->source);
+    free(ds->model);
+    free(ds);
+}
+
+long hl_dataset_find(const hl_dataset *ds, const char *name)
+{
+    for (size_t i = 0; i < ds->nvars; i++)
+        if (strcmp(ds->names[i], name) == 0)
+            return (long)i;
+    return -1;
+}
+
+/* Levenshtein distance, capped at 255 (names are short). */
+static size_t edit_distance(const char *a, const char *b)
+{
+    size_t la = strlen(a), lb = strlen(b);
+    if (la > 254 || lb > 254)
+        return 255;
+    size_t row[256];
+    for (size_t j = 0; j <= lb; j++)
+        row[j] = j;
+    for (size_t i = 1; i <= la; i++) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= lb; j++) {
+            size_t up = row[j];
+            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            size_t best = diag + cost;
+            if (up + 1 < best)
+                best = up + 1;
+            if (row[j - 1] + 1 < best)
+                best = row[j - 1] + 1;
+            row[j] = best;
+            diag = up;
+        }
+    }
+    return row[lb];
+}
+
+const char *hl_dataset_suggest(const hl_dataset *ds, const char *name)
+{
+    const char *best = NULL;
+    size_t bestd = strlen(name) / 3 + 2; /* a third of the letters, plus two */
+    for (size_t i = 0; i < ds->nvars; i++) {
+        size_t dd = edit_distance(name, ds->names[i]);
+        if (dd < bestd) {
+            bestd = dd;
+            best = ds->names[i];
+        }
+    }
+    return best;
+}
+
+static hl_status read_file(const char *path, char **buf, size_t *len, hl_diag *d)
+{
+    *buf = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
+                             strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *b = malloc(cap + 1);
+    while (b) {
+        size_t got = fread(b + n, 1, cap - n, f);
+        n += got;
+        if (n < cap)
+            break;
+        if (cap >= MAX_FILE_BYTES) {
+            free(b);
+            fclose(f);
+            return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
+                                 "file is larger than 1 GiB");
+        }
+        cap *= 2;
+        char *nb = realloc(b, cap + 1);
+        if (!nb)
+            free(b);
+        b = nb;
+    }
+    int err = ferror(f);
+    fclose(f);
+    if (!b)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    if (err) {
+        free(b);
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "read error");
+    }
+    b[n] = '\0';
+    *buf = b;
+    *len = n;
+    return HL_OK;
+}
+
+/* Allocate the columns of a dataset: nvars names/units/values of n samples. */
+static int ds_alloc(hl_dataset *ds, size_t nvars, size_t n)
+{
+    ds->n = n;
+    ds->time = calloc(n ? n : 1, sizeof *ds->time);
+    ds->names = calloc(nvars ? nvars : 1, sizeof *ds->names);
+    ds->units = calloc(nvars ? nvars : 1, sizeof *ds->units);
+    ds->values = calloc(nvars ? nvars : 1, sizeof *ds->values);
+    if (!ds->time || !ds->names || !ds->units || !ds->values)
+        return 0;
+    ds->nvars = nvars;
+    for (size_t i = 0; i < nvars; i++) {
+        ds->values[i] = malloc((n ? n : 1) * sizeof **ds->values);
+        if (!ds->values[i])
+            return 0;
+    }
+    return 1;
+}
+
+/* ------------------------------------------------------------------------ JSON ---- */
+
+static int json_numbers(const cJSON *arr, double *out, size_t n)
+{
+    size_t i = 0;
+    const cJSON *v;
+    cJSON_ArrayForEach(v, arr)
+    {
+        if (i >= n)
+            return 0;
+        if (cJSON_IsNumber(v))
+            out[i] = v->valuedouble;
+        else if (cJSON_IsNull(v))
+            out[i] = NAN;
+        else
+            return 0;
+        i++;
+    }
+    return i == n;
+}
+
+static hl_status read_json(const char *path, const char *buf, size_t len, hl_dataset *ds,
+                           hl_diag *d)
+{
+    hl_where w = hl_where_file(path, 0);
+    cJSON *root = cJSON_ParseWithLength(buf, len);
+    if (!root) {
+        /* cJSON gives the position of the error; count lines up to it. */
+        const char *at = cJSON_GetErrorPtr();
+        int line = 1;
+        if (at && at >= buf && at <= buf + len)
+            for (const char *p = buf; p < at; p++)
+                line += *p == '\n';
+        return hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, line),
+                             "malformed JSON");
+    }
+    hl_status s = HL_OK;
+    const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(root, "format");
+    const cJSON *time = cJSON_GetObjectItemCaseSensitive(root, "time");
+    const cJSON *vars = cJSON_GetObjectItemCaseSensitive(root, "variables");
+    if (!cJSON_IsString(fmt) || strcmp(fmt->valuestring, "hoplite-results") != 0) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w,
+                          "not a hoplite results file (no \"format\": \"hoplite-results\")");
+        goto done;
+    }
+    if (!cJSON_IsArray(time) || !cJSON_IsObject(vars)) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w, "results file without \"time\" or \"variables\"");
+        goto done;
+    }
+    size_t n = (size_t)cJSON_GetArraySize(time), nv = (size_t)cJSON_GetArraySize(vars);
+    if (!ds_alloc(ds, nv, n)) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+        goto done;
+    }
+    if (!json_numbers(time, ds->time, n)) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w, "\"time\" must be an array of numbers");
+        goto done;
+    }
+    const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
+    if (cJSON_IsString(model) && !(ds->model = strdup(model->valuestring))) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+        goto done;
+    }
+    const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "simulation");
+    const cJSON *complete = sim ? cJSON_GetObjectItemCaseSensitive(sim, "complete") : NULL;
+    ds->complete = complete ? cJSON_IsTrue(complete) : 1;
+    size_t i = 0;
+    const cJSON *v;
+    cJSON_ArrayForEach(v, vars)
+    {
+        const cJSON *unit = cJSON_GetObjectItemCaseSensitive(v, "unit");
+        const cJSON *vals = cJSON_GetObjectItemCaseSensitive(v, "values");
+        ds->names[i] = strdup(v->string ? v->string : "");
+        ds->units[i] = strdup(cJSON_IsString(unit) ? unit->valuestring : "");
+        if (!ds->names[i] || !ds->units[i]) {
+            s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+            goto done;
+        }
+        if (!cJSON_IsArray(vals) || !json_numbers(vals, ds->values[i], n)) {
+            s = hl_diag_error(d, HL_ERR_PARSE, w,
+                              "variable '%s': \"values\" must be an array of %zu numbers "
+                              "(as many as \"time\")",
+                              ds->names[i], n);
+            goto done;
+        }
+        i++;
+    }
+done:
+    cJSON_Delete(root);
+    return s;
+}
+
+/* ------------------------------------------------------------------------- CSV ---- */
+
+/* The shared CSV scanner (csv_scan.h) in its lenient form (blanks kept, no limits), with
+ * the fields of the current record. */
+typedef struct csv {
+    hl_csv s;
+    char **fields;
+    size_t nfields;
+    int nomem;
+    int line; /* line of the scan (where an error was found) */
+} csv;
+
+/* Read the next non-empty record. Returns 1 with fields, 0 at the end, -1 on a malformed
+ * quote or allocation failure (nomem set). *line_out is the record's first line. */
+static int csv_record(csv *c, int *line_out)
+{
+    hl_csv_error e = hl_csv_next(&c->s);
+    c->fields = c->s.f;
+    c->nfields = e == HL_CSV_OK ? c->s.n : 0;
+    c->line = c->s.line;
+    if (e == HL_CSV_NOMEM)
+        c->nomem = 1;
+    if (e != HL_CSV_OK)
+        return -1;
+    if (c->s.n == 0)
+        return 0;
+    *line_out = c->s.rec_line;
+    return 1;
+}
+
+/* A number field: blanks around allowed, "nan"/"inf" accepted, empty = NaN. */
+static int csv_number(const char *s, double *out)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    if (!*s) {
+        *out = NAN;
+        return 1;
+    }
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s)
+        return 0;
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (*end)
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static char *trimmed(const char *s, size_t n)
+{
+    while (n && isspace((unsigned char)*s)) {
+        s++;
+        n--;
+    }
+    while (n && isspace((unsigned char)s[n - 1]))
+        n--;
+    char *r = malloc(n + 1);
+    if (r) {
+        memcpy(r, s, n);
+        r[n] = '\0';
+    }
+    return r;
+}
+
+/* "name [unit]" -> name and unit; otherwise the whole header is the name, unit NULL. */
+static int split_header(const char *h, char **name, char **unit)
+{
+    size_t n = strlen(h);
+    const char *open = strrchr(h, '[');
+    *unit = NULL;
+    while (n && isspace((unsigned char)h[n - 1]))
+        n--;
+    if (open && n > 0 && h[n - 1] == ']') {
+        *name = trimmed(h, (size_t)(open - h));
+        *unit = trimmed(open + 1, (size_t)(h + n - 1 - (open + 1)));
+        return *name && *unit;
+    }
+    *name = trimmed(h, n);
+    return *name != NULL;
+}
+
+static hl_status read_csv(const char *path, const char *buf, size_t len, hl_dataset *ds,
+                          hl_diag *d)
+{
+    csv c = {0};
+    hl_csv_init(&c.s, buf, len, ',');
+    /* Separator: a comma, or a semicolon when the first line has none (European CSV). */
+    const char *eol = memchr(buf, '\n', len);
+    size_t first = eol ? (size_t)(eol - buf) : len;
+    if (!memchr(buf, ',', first) && memchr(buf, ';', first))
+        c.s.sep = ';';
+    hl_status s = HL_OK;
+    char **names = NULL, **units = NULL;
+    double *rows = NULL;
+    size_t ncols = 0, nrows = 0, cap = 0;
+    int line = 0, r;
+    hl_where w = hl_where_file(path, 0);
+
+    r = csv_record(&c, &line);
+    if (r == 0) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w, "empty file: no header and no samples");
+        goto done;
+    }
+    if (r < 0)
+        goto bad_record;
+    ncols = c.nfields;
+    names = calloc(ncols, sizeof *names);
+    units = calloc(ncols, sizeof *units);
+    if (!names || !units)
+        goto nomem;
+    for (size_t i = 0; i < ncols; i++)
+        if (!split_header(c.fields[i], &names[i], &units[i]))
+            goto nomem;
+    size_t tcol = 0;
+    for (size_t i = 0; i < ncols; i++)
+        if (strcasecmp(names[i], "time") == 0 || strcasecmp(names[i], "t") == 0) {
+            tcol = i;
+            break;
+        }
+    int header_line = line;
+    int first_data = 1;
+    for (;;) {
+        r = csv_record(&c, &line);
+        if (r == 0)
+            break;
+        if (r < 0)
+            goto bad_record;
+        double probe;
+        if (first_data && nrows == 0 && !csv_number(c.fields[0], &probe)) {
+            /* The unit row. */
+            first_data = 0;
+            if (c.nfields != ncols) {
+                s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, line),
+                                  "the unit row has %zu fields, the header %zu", c.nfields,
+                                  ncols);
+                goto done;
+            }
+            for (size_t i = 0; i < ncols; i++) {
+                if (units[i])
+                    continue;
+                units[i] = trimmed(c.fields[i], strlen(c.fields[i]));
+                if (!units[i])
+                    goto nomem;
+            }
+            continue;
+        }
+        first_data = 0;
+        if (c.nfields != ncols) {
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, line),
+                              "row has %zu fields, the header (line %d) has %zu", c.nfields,
+                              header_line, ncols);
+            goto done;
+        }
+        if (nrows == cap) {
+            size_t ncap = cap ? 2 * cap : 1024;
+            double *nr = realloc(rows, ncap * ncols * sizeof *nr);
+            if (!nr)
+                goto nomem;
+            rows = nr;
+            cap = ncap;
+        }
+        for (size_t i = 0; i < ncols; i++) {
+            if (!csv_number(c.fields[i], &rows[nrows * ncols + i])) {
+                s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, line),
+                                  "column '%s': '%s' is not a number", names[i], c.fields[i]);
+                goto done;
+            }
+        }
+        double t = rows[nrows * ncols + tcol];
+        if (!isfinite(t) || (nrows > 0 && t < rows[(nrows - 1) * ncols + tcol])) {
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, line),
+                              "time '%s' is not finite or goes backwards", c.fields[tcol]);
+            goto done;
+        }
+        nrows++;
+    }
+    if (nrows == 0) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w, "no samples: the file has a header but no rows "
+                                              "of numbers");
+        goto done;
+    }
+    if (!ds_alloc(ds, ncols - 1, nrows))
+        goto nomem;
+    for (size_t k = 0; k < nrows; k++)
+        ds->time[k] = rows[k * ncols + tcol];
+    for (size_t i = 0, j = 0; i < ncols; i++) {
+        if (i == tcol)
+            continue;
+        ds->names[j] = names[i];
+        ds->units[j] = units[i] ? units[i] : strdup("");
+        names[i] = units[i] = NULL;
+        if (!ds->units[j])
+            goto nomem;
+        for (size_t k = 0; k < nrows; k++)
+            ds->values[j][k] = rows[k * ncols + i];
+        j++;
+    }
+    ds->complete = 1;
+    goto done;
+bad_record:
+    if (c.nomem)
+        goto nomem;
+    s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, c.line),
+                      "malformed CSV: an unterminated or misplaced quote");
+    goto done;
+nomem:
+    s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+done:
+    hl_csv_free(&c.s);
+    for (size_t i = 0; i < ncols; i++) {
+        free(names ? names[i] : NULL);
+        free(units ? units[i] : NULL);
+    }
+    free(names);
+    free(units);
+    free(rows);
+    return s;
+}
+
+hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d)
+{
+    *out = NULL;
+    char *buf = NULL;
+    size_t len = 0;
+    hl_status s = read_file(path, &buf, &len, d);
+    if (s != HL_OK)
+        return s;
+    hl_dataset *ds = calloc(1, sizeof *ds);
+    if (!ds || !(ds->source = strdup(path))) {
+        free(ds);
+        free(buf);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    }
+    const char *p = buf;
+    while (p < buf + len && isspace((unsigned char)*p))
+        p++;
+    if (p == buf + len)
+        s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                          "empty file: no results in it");
+    else if (*p == '{')
+        s = read_json(path, buf, len, ds, d);
+    else
+        s = read_csv(path, buf, len, ds, d);
+    free(buf);
+    if (s == HL_OK && ds->n == 0)
+        s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                          "no samples: the results hold no time points");
+    if (s != HL_OK) {
+        hl_dataset_free(ds);
+        return s;
+    }
+    *out = ds;
+    return HL_OK;
+}
