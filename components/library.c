@@ -1,6 +1,8 @@
 /* hoplite — registration of the built-in library. */
 #include <hoplite/library.h>
 
+#include "library_tables.h"
+
 hl_status hl_library_register(hl_registry *r, hl_diag *d)
 {
     static const hl_type *const *const domains[] = {

@@ -45,11 +45,10 @@ hoplite_diagnose_lib = static_library('hoplite_diagnose',
         'diagnose/report.c', 'cli/cli.c'),
   include_directories : [tools_diagnose_inc, tools_cli_inc],
   dependencies : [core_dep, netlist_dep, components_dep, cjson_dep, nlopt_dep, m_dep,
-                  hoplite_results_dep, hoplite_plot_dep])
+                  hoplite_results_dep])
 hoplite_diagnose_dep = declare_dependency(link_with : hoplite_diagnose_lib,
   include_directories : [tools_diagnose_inc, tools_cli_inc],
-  dependencies : [core_dep, cjson_dep, nlopt_dep, m_dep, hoplite_results_dep,
-                  hoplite_plot_dep])
+  dependencies : [core_dep, cjson_dep, nlopt_dep, m_dep, hoplite_results_dep])
 
 hoplite_exe = executable('hoplite',
   files(

@@ -1,5 +1,5 @@
 /* hoplite — the translational mechanic types of the built-in library (one file per type). */
-#include <hoplite/library.h>
+#include "library_tables.h"
 #include "mechanic_types.h"
 
 const hl_type *const hl_mechanic_types[] = {

@@ -1,5 +1,5 @@
 /* hoplite — the signal domain's table of built-in types (components/library.h). */
-#include <hoplite/library.h>
+#include "library_tables.h"
 #include "signal_types.h"
 
 const hl_type *const hl_signal_types[] = {

@@ -126,7 +126,7 @@ def case_unexplained(work):
 
 def case_report(work):
     """The report folder: every round and candidate, the patched netlist runs and holds
-    the accepted change, plot data per channel; the summary line."""
+    the accepted change, plot data and a figure per channel; the summary line."""
     data, truth = synth(work, "vcm.xml", "leak", 2, "valve_leakage")
     rep, out = diagnose(work, "vcm.xml", data, "leak", 2)
     print(out)
@@ -151,6 +151,9 @@ def case_report(work):
         with open(os.path.join(d, "plot_%s.csv" % v)) as f:
             lines = f.read().splitlines()
         ok = ok and lines[0].startswith("time,measured,before,after") and len(lines) > 1000
+        # the figure of the channel, drawn by the drawing library from the report's data
+        with open(os.path.join(d, "plot_%s.png" % v), "rb") as f:
+            ok = ok and f.read(8) == b"\x89PNG\r\n\x1a\n"
     return ok
 
 

@@ -16,6 +16,8 @@
 #include <unistd.h>
 
 #include <hoplite/library.h>
+
+#include "library_tables.h"
 #include "testkit.h"
 
 enum { NSTEPS = 1024 };

@@ -6,6 +6,7 @@
 
 #include "cli.h"
 #include <hoplite/diagnose.h>
+#include <hoplite/plot.h>
 
 void hl_cmd_diagnose_help(FILE *f)
 {
@@ -42,6 +43,22 @@ void hl_cmd_diagnose_help(FILE *f)
           "\n",
           f);
     hl_cli_exit_codes_help(f);
+}
+
+/* The figure of one channel, as the report's PNG: measured, before and after (top),
+ * residuals (bottom). */
+static hl_status draw_figure(const hl_dx_figure *f, const char *outdir, hl_diag *d)
+{
+    hl_plot_series top[3] = {{"measured", f->t, f->measured, f->n, 0, 1},
+                             {"model before", f->t, f->before, f->n, 1, 0},
+                             {"model after", f->t, f->after, f->n, 2, 0}};
+    hl_plot_series bot[2] = {{"residual before", f->t, f->res_before, f->n, 1, 0},
+                             {"residual after", f->t, f->res_after, f->n, 2, 0}};
+    hl_plot_panel panels[2] = {{f->var, f->unit, top, 3}, {"residual", f->unit, bot, 2}};
+    hl_plot_spec spec = {900, 600, f->var, "time", "s", panels, 2};
+    char path[4096];
+    snprintf(path, sizeof path, "%s/%s.png", outdir, f->stem);
+    return hl_plot_write(&spec, path, d);
 }
 
 static int parse_count(const char *opt, const char *v, long lo, long hi, long *out)
@@ -175,8 +192,11 @@ int hl_cmd_diagnose(int argc, char **argv)
     if (s == HL_OK)
         s = hl_dx_bind(reg, meas, &o, d);
     hl_dx_result res;
+    memset(&res, 0, sizeof res);
     if (s == HL_OK)
         s = hl_dx_run(reg, meas, &o, outdir, &res, d);
+    for (size_t c = 0; s == HL_OK && c < res.nfigures; c++)
+        s = draw_figure(&res.figures[c], outdir, d);
     int code = HL_EXIT_OK;
     if (s != HL_OK) {
         for (size_t i = 0; i < hl_diag_count(d); i++)
@@ -189,6 +209,7 @@ int hl_cmd_diagnose(int argc, char **argv)
         fputs(res.summary, stdout);
         printf("report: %s/diagnosis.json, %s/patched.xml\n", outdir, outdir);
     }
+    hl_dx_result_free(&res);
     hl_measured_free(meas);
     hl_registry_destroy(reg);
     hl_diag_destroy(d);

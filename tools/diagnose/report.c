@@ -10,7 +10,6 @@
 #include <sys/stat.h>
 
 #include <hoplite/netlist.h>
-#include <hoplite/plot.h>
 #include <hoplite/results.h>
 
 static cJSON *num(double v)
@@ -84,47 +83,59 @@ static hl_status write_text(const char *path, const char *text, hl_diag *d)
     return hl_out_commit(&f, d);
 }
 
-/* The figure of one channel: measured, before and after (top), residuals (bottom). */
-static hl_status write_plot_svg(const dx_ctx *x, size_t c, const double *sim1,
-                                const dx_eval *ev, const double *res_before,
-                                const char *outdir, const char *safe, hl_diag *d)
+void hl_dx_result_free(hl_dx_result *res)
+{
+    if (!res)
+        return;
+    for (size_t c = 0; c < res->nfigures; c++) {
+        hl_dx_figure *f = &res->figures[c];
+        free(f->var);
+        free(f->unit);
+        free(f->stem);
+        free(f->t); /* one block: t and the five series after it */
+    }
+    free(res->figures);
+    res->figures = NULL;
+    res->nfigures = 0;
+}
+
+/* The figure data of channel c: measured, before and after (top), residuals (bottom). */
+static hl_status fill_figure(const dx_ctx *x, size_t c, const double *sim1, const dx_eval *ev,
+                             const double *res_before, const char *stem, hl_dx_figure *f)
 {
     size_t n = x->ngrid;
     const dx_chan *ch = &x->ch[c];
-    double *buf = malloc(5 * n * sizeof *buf);
-    if (!buf)
+    const char *u = ch->mc->si_unit ? ch->mc->si_unit : "";
+    f->n = n;
+    f->var = strdup(ch->mc->var);
+    f->unit = strdup(u);
+    f->stem = strdup(stem);
+    f->t = malloc(6 * (n ? n : 1) * sizeof *f->t);
+    if (!f->var || !f->unit || !f->stem || !f->t)
         return HL_ERR_NOMEM;
-    double *meas = buf, *bef = buf + n, *aft = buf + 2 * n, *rb = buf + 3 * n,
-           *ra = buf + 4 * n;
+    f->measured = f->t + n;
+    f->before = f->t + 2 * n;
+    f->after = f->t + 3 * n;
+    f->res_before = f->t + 4 * n;
+    f->res_after = f->t + 5 * n;
+    memcpy(f->t, x->grid, n * sizeof *f->t);
     for (size_t i = 0; i < n; i++) {
         double a = ev->gain[c] * sim1[c * n + i] + ev->offset[c];
         int ok = ch->ok[i] && isfinite(res_before[i]);
-        meas[i] = ok ? ch->y[i] : NAN;
-        bef[i] = ok ? ch->y[i] - res_before[i] : NAN;
-        aft[i] = ok ? a : NAN;
-        rb[i] = ok ? res_before[i] : NAN;
-        ra[i] = ok ? ch->y[i] - a : NAN;
+        f->measured[i] = ok ? ch->y[i] : NAN;
+        f->before[i] = ok ? ch->y[i] - res_before[i] : NAN;
+        f->after[i] = ok ? a : NAN;
+        f->res_before[i] = ok ? res_before[i] : NAN;
+        f->res_after[i] = ok ? ch->y[i] - a : NAN;
     }
-    const char *u = ch->mc->si_unit ? ch->mc->si_unit : "";
-    hl_plot_series top[3] = {{"measured", x->grid, meas, n, 0, 1},
-                             {"model before", x->grid, bef, n, 1, 0},
-                             {"model after", x->grid, aft, n, 2, 0}};
-    hl_plot_series bot[2] = {{"residual before", x->grid, rb, n, 1, 0},
-                             {"residual after", x->grid, ra, n, 2, 0}};
-    hl_plot_panel panels[2] = {{ch->mc->var, u, top, 3}, {"residual", u, bot, 2}};
-    hl_plot_spec spec = {900, 600, ch->mc->var, "time", "s", panels, 2};
-    char path[4096];
-    snprintf(path, sizeof path, "%s/plot_%s.png", outdir, safe);
-    hl_status s = hl_plot_write(&spec, path, d);
-    free(buf);
-    return s;
+    return HL_OK;
 }
 
 /* measured vs simulated before/after, residuals: one CSV per channel, in SI. The
  * measured column is aligned with the final model's delay; "before" is the first model
  * with its own offset, gain and delay. */
 static hl_status write_plot_data(dx_ctx *x, const double *sim0, const double *sim1,
-                                 const char *outdir, hl_diag *d)
+                                 const char *outdir, hl_dx_result *res, hl_diag *d)
 {
     size_t n = x->ngrid;
     double *before = malloc(x->nch * n * sizeof *before);
@@ -139,6 +150,11 @@ static hl_status write_plot_data(dx_ctx *x, const double *sim0, const double *si
                                                : NAN;
     dx_evaluate(x, sim1, &ev, NULL);
     hl_status s = HL_OK;
+    res->figures = calloc(x->nch ? x->nch : 1, sizeof *res->figures);
+    if (!res->figures) {
+        free(before);
+        return HL_ERR_NOMEM;
+    }
     for (size_t c = 0; c < x->nch && s == HL_OK; c++) {
         char path[4096], safe[256];
         const char *v = x->ch[c].mc->var;
@@ -164,7 +180,10 @@ static hl_status write_plot_data(dx_ctx *x, const double *sim0, const double *si
         }
         if ((s = hl_out_commit(&f, d)) != HL_OK)
             break;
-        s = write_plot_svg(x, c, sim1, &ev, before + c * n, outdir, safe, d);
+        char stem[300];
+        snprintf(stem, sizeof stem, "plot_%s", safe);
+        res->nfigures = c + 1;
+        s = fill_figure(x, c, sim1, &ev, before + c * n, stem, &res->figures[c]);
     }
     free(before);
     return s;
@@ -262,5 +281,5 @@ hl_status dx_write_report(dx_ctx *x, const dx_round *rounds, size_t nrounds,
     hl_model_destroy(m);
     if (s != HL_OK)
         return s;
-    return write_plot_data(x, sim0, sim1, outdir, d);
+    return write_plot_data(x, sim0, sim1, outdir, res, d);
 }

@@ -1,5 +1,5 @@
 /* hoplite — the hydraulic actuators of the built-in library (one file per type). */
-#include <hoplite/library.h>
+#include "library_tables.h"
 #include "actuators_types.h"
 
 const hl_type *const hl_hydraulic_actuators_types[] = {

@@ -1,5 +1,5 @@
 /* hoplite — the hydraulic directional of the built-in library (one file per type). */
-#include <hoplite/library.h>
+#include "library_tables.h"
 
 #include "directional_types.h"
 

@@ -1,6 +1,6 @@
 /* hoplite — the hydraulic pressure and check valves of the built-in library (one file per
  * type). */
-#include <hoplite/library.h>
+#include "library_tables.h"
 #include "valves_types.h"
 
 const hl_type *const hl_hydraulic_valves_types[] = {

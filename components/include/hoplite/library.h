@@ -1,19 +1,20 @@
-/* hoplite — the built-in component library. */
+/* hoplite — the built-in component library (components/, one file per type; the types are
+ * described in docs/components/). */
 #ifndef HOPLITE_LIBRARY_H
 #define HOPLITE_LIBRARY_H
 
+#include <hoplite/api.h>
 #include <hoplite/registry.h>
 
-/* NULL-terminated tables of each domain (components/<domain>/<domain>_lib.c). */
-extern const hl_type *const hl_hydraulic_types[];
-extern const hl_type *const hl_hydraulic_pumps_types[];       /* pumps, accumulator */
-extern const hl_type *const hl_hydraulic_valves_types[];      /* pressure and check valves */
-extern const hl_type *const hl_hydraulic_directional_types[]; /* 4/3, 2/2, 3/2, 4/2 */
-extern const hl_type *const hl_hydraulic_actuators_types[];   /* cylinders, lines */
-extern const hl_type *const hl_mechanic_types[];
-extern const hl_type *const hl_signal_types[];
+#ifdef __cplusplus
+extern "C" {
+#endif
 
-/* Register every built-in type in r. */
-hl_status hl_library_register(hl_registry *r, hl_diag *d);
+/* Register every built-in type in r (origin "built-in"). Returns HL_OK, or the first
+ * refusal of hl_registry_add with its message in d (a type of that name is already in r). */
+HL_API hl_status hl_library_register(hl_registry *r, hl_diag *d);
 
+#ifdef __cplusplus
+}
+#endif
 #endif

@@ -17,22 +17,24 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-void *hl_malloc(size_t n);
-void *hl_calloc(size_t n, size_t size);
-void *hl_realloc(void *p, size_t n); /* on failure p is untouched (still to be freed) */
-char *hl_strdup(const char *s);      /* NULL for s NULL, too */
-char *hl_strndup(const char *s, size_t n);
+HL_API void *hl_malloc(size_t n);
+HL_API void *hl_calloc(size_t n, size_t size);
+HL_API void *hl_realloc(void *p, size_t n); /* on failure p is untouched (still to be freed) */
+HL_API char *hl_strdup(const char *s);      /* NULL for s NULL, too */
+HL_API char *hl_strndup(const char *s, size_t n);
 
-void hl_alloc_fail_at(long n, int sticky);
+HL_API void hl_alloc_fail_at(long n, int sticky);
 /* Allocations requested on this thread since the last hl_alloc_fail_at (failed included);
  * counted only while injection is on. */
-long hl_alloc_count(void);
+HL_API long hl_alloc_count(void);
 /* Allocations failed on purpose on this thread since the last hl_alloc_fail_at. */
-long hl_alloc_failed(void);
+HL_API long hl_alloc_failed(void);
 
 #ifdef __cplusplus
 }

@@ -20,6 +20,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #include "node.h"
 #include "status.h"
 
@@ -191,23 +193,23 @@ static inline int hl_connected(const hl_comp *c, int port)
 
 /* Start value of variable `var` (HL_HYD_P, ...) of port `port`, connection k: the value
  * set in the netlist, else the type's hl_start_def, else the domain default. SI. */
-double hl_start(const hl_comp *c, int port, int k, int var);
+HL_API double hl_start(const hl_comp *c, int port, int k, int var);
 
 /* Time of the component's system: the start time during init(), the time of the step being
  * computed during step() (the same t that step() receives). s. */
-double hl_time(const hl_comp *c);
+HL_API double hl_time(const hl_comp *c);
 
 /* Text value of a HL_PAR_TEXT parameter (never NULL; "" if unset). */
-const char *hl_text(const hl_comp *c, int param);
+HL_API const char *hl_text(const hl_comp *c, int param);
 
 /* The netlist file a relative path in a parameter is relative to (the file that defined
  * the component), or NULL when built without a file. */
-const char *hl_comp_source_file(const hl_comp *c);
+HL_API const char *hl_comp_source_file(const hl_comp *c);
 
 /* Report a failure from init/step/finish: records a message naming the component, the
  * variable (may be NULL) and the time, and returns s. Thread-safe; may allocate (the
  * run stops after it, so the no-allocation rule of step() does not apply to it). */
-hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char *fmt, ...)
+HL_API hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -218,10 +220,10 @@ hl_status hl_comp_fail(hl_comp *c, hl_status s, const char *variable, const char
  * no state that changes, and no live parameter: see hl_pin_live). The kernel then leaves
  * the component out of the step lists (a tank, a constant source). Results are the same
  * as stepping it, bit for bit, because nothing else writes those node variables. */
-void hl_comp_set_constant(hl_comp *c);
+HL_API void hl_comp_set_constant(hl_comp *c);
 
 /* Record a warning from init (not from step()). */
-void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
+HL_API void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 3, 4)))
 #endif
@@ -229,8 +231,8 @@ void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
 
 /* Index of a port / parameter by name in a type table, or -1. For init() code that wants
  * names rather than enum indices, and for the kernel. */
-int hl_type_port_index(const hl_type *t, const char *name);
-int hl_type_param_index(const hl_type *t, const char *name);
+HL_API int hl_type_port_index(const hl_type *t, const char *name);
+HL_API int hl_type_param_index(const hl_type *t, const char *name);
 
 #ifdef __cplusplus
 }

@@ -16,6 +16,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 typedef enum hl_csv_error {
     HL_CSV_OK = 0,
     HL_CSV_UNTERMINATED,     /* a quoted field runs to the end of the data */
@@ -43,9 +45,9 @@ typedef struct hl_csv {
 } hl_csv;
 
 /* A scanner over len bytes of buf (not copied: it must outlive the scanner). */
-void hl_csv_init(hl_csv *c, const char *buf, size_t len, char sep);
+HL_API void hl_csv_init(hl_csv *c, const char *buf, size_t len, char sep);
 /* The next record into f[0..n): HL_CSV_OK, with n == 0 at the end of the data. */
-hl_csv_error hl_csv_next(hl_csv *c);
-void hl_csv_free(hl_csv *c);
+HL_API hl_csv_error hl_csv_next(hl_csv *c);
+HL_API void hl_csv_free(hl_csv *c);
 
 #endif

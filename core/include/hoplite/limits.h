@@ -15,6 +15,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -62,42 +64,42 @@ typedef enum hl_limit_id {
 } hl_limit_id;
 
 /* The defaults, every field set. */
-hl_limits hl_limits_default(void);
+HL_API hl_limits hl_limits_default(void);
 /* *in with every field that is 0 (or negative) replaced by its default; NULL: defaults. */
-hl_limits hl_limits_effective(const hl_limits *in);
+HL_API hl_limits hl_limits_effective(const hl_limits *in);
 
 /* The limit's name ("file-size"), and a few words on what it bounds. NULL for a bad id. */
-const char *hl_limit_name(hl_limit_id id);
-const char *hl_limit_what(hl_limit_id id);
+HL_API const char *hl_limit_name(hl_limit_id id);
+HL_API const char *hl_limit_what(hl_limit_id id);
 /* 1 when the limit is a number of bytes (its values take KiB, MiB, GiB), 0 a count. */
-int hl_limit_is_bytes(hl_limit_id id);
+HL_API int hl_limit_is_bytes(hl_limit_id id);
 /* The largest value the limit may be set to (the depths are bounded by libxml2's own
  * nesting limit and by the reader's recursion). */
-size_t hl_limit_max(hl_limit_id id);
+HL_API size_t hl_limit_max(hl_limit_id id);
 /* The value in effect in l (NULL: the default). */
-size_t hl_limit_get(const hl_limits *l, hl_limit_id id);
+HL_API size_t hl_limit_get(const hl_limits *l, hl_limit_id id);
 /* Set one limit; v must be from 1 to hl_limit_max(id) (returns 0, l unchanged, if not). */
-int hl_limit_set(hl_limits *l, hl_limit_id id, size_t v);
+HL_API int hl_limit_set(hl_limits *l, hl_limit_id id, size_t v);
 
 /* The id of a name, or -1. */
-int hl_limit_find(const char *name);
+HL_API int hl_limit_find(const char *name);
 /* A limit name close to `name` (for "did you mean"), or NULL. */
-const char *hl_limit_suggest(const char *name);
+HL_API const char *hl_limit_suggest(const char *name);
 /* Every name, comma-separated, into buf (truncated to n). */
-void hl_limit_names(char *buf, size_t n);
+HL_API void hl_limit_names(char *buf, size_t n);
 
 /* Parse a value of limit id: a whole number, for a byte limit with an optional suffix KiB,
  * MiB, GiB or TiB (powers of 1024; any case; "B" or no suffix: bytes). From 1 to
  * hl_limit_max(id). Returns 1 and *out, or 0 with the reason in why (n bytes). */
-int hl_limit_parse(hl_limit_id id, const char *text, size_t *out, char *why, size_t n);
+HL_API int hl_limit_parse(hl_limit_id id, const char *text, size_t *out, char *why, size_t n);
 /* A value as text: bytes as "64 MiB" when a whole number of KiB, MiB or GiB, else as
  * "1120000024 bytes (1.04 GiB)" or "200 bytes"; a count as "1000000". Returns buf. */
-const char *hl_limit_format(hl_limit_id id, size_t v, char *buf, size_t n);
+HL_API const char *hl_limit_format(hl_limit_id id, size_t v, char *buf, size_t n);
 /* Bytes as hl_limit_format writes them, for sizes that are not a limit's value. */
-const char *hl_bytes_format(double bytes, char *buf, size_t n);
+HL_API const char *hl_bytes_format(double bytes, char *buf, size_t n);
 /* How the user raises the limit: "raise it with --limit file-size=SIZE",
  * "raise it with --max-memory SIZE". Never NULL. */
-const char *hl_limit_hint(hl_limit_id id);
+HL_API const char *hl_limit_hint(hl_limit_id id);
 
 /* HL_LIMIT_TEXT: enough for any hl_limit_format text. The largest depths (hl_limit_max):
  * libxml2 refuses nesting deeper than 256 on its own (XML_PARSE_HUGE is never set); each

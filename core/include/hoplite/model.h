@@ -18,6 +18,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #include "component.h"
 #include "registry.h"
 #include "status.h"
@@ -119,67 +121,67 @@ typedef struct hl_sim_settings {
 typedef struct hl_model hl_model;
 
 /* Create an empty model named `name`; messages go to d (owned by the caller). */
-hl_model *hl_model_create(const hl_registry *reg, const char *name, hl_diag *d);
-void hl_model_destroy(hl_model *m);
+HL_API hl_model *hl_model_create(const hl_registry *reg, const char *name, hl_diag *d);
+HL_API void hl_model_destroy(hl_model *m);
 
-const hl_registry *hl_model_registry(const hl_model *m);
-hl_diag *hl_model_diag(const hl_model *m);
-const char *hl_model_name(const hl_model *m);
+HL_API const hl_registry *hl_model_registry(const hl_model *m);
+HL_API hl_diag *hl_model_diag(const hl_model *m);
+HL_API const char *hl_model_name(const hl_model *m);
 /* The root system of the definition (the model itself). */
-hl_def_system *hl_model_root(hl_model *m);
-const hl_def_system *hl_model_root_c(const hl_model *m);
+HL_API hl_def_system *hl_model_root(hl_model *m);
+HL_API const hl_def_system *hl_model_root_c(const hl_model *m);
 
 /* Settings (definition level, also written back). Defaults: 0..1 s, step 1e-3, 1024. */
-hl_sim_settings *hl_model_settings(hl_model *m);
-const hl_sim_settings *hl_model_settings_c(const hl_model *m);
+HL_API hl_sim_settings *hl_model_settings(hl_model *m);
+HL_API const hl_sim_settings *hl_model_settings_c(const hl_model *m);
 /* Source file of the model (for messages and relative paths), may be NULL. */
-void hl_model_set_source(hl_model *m, const char *file);
-const char *hl_model_source(const hl_model *m);
+HL_API void hl_model_set_source(hl_model *m, const char *file);
+HL_API const char *hl_model_source(const hl_model *m);
 
 /* Building. Each call checks what it can at once (names, known types, duplicate names,
  * known parameters and ports) and records a message with `loc` on failure. */
-hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, const char *value,
-                           hl_where loc);
-hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
-                               const char *name, hl_where loc, hl_def_comp **out);
+HL_API hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name,
+                                  const char *value, hl_where loc);
+HL_API hl_status hl_def_add_component(hl_model *m, hl_def_system *s, const char *type,
+                                      const char *name, hl_where loc, hl_def_comp **out);
 /* Adds a subsystem item (type NULL) with an empty system; *out is the item, (*out)->sub the
  * system to fill (a reader sets sub->source, sub->step and fills it). */
-hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *name,
-                               const char *file_ref, hl_where loc, hl_def_comp **out);
+HL_API hl_status hl_def_add_subsystem(hl_model *m, hl_def_system *parent, const char *name,
+                                      const char *file_ref, hl_where loc, hl_def_comp **out);
 /* Set a parameter on a component (the name is checked against the type at once), or a
  * parameter override on a subsystem item (checked at init, when the subsystem's parameters
  * are known). Setting the same name twice replaces the value. */
-hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const char *value,
-                           hl_where loc);
-hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
-                           const char *value, hl_where loc);
-void hl_def_set_xy(hl_def_comp *c, double x, double y);
-hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
-                          hl_def_port **out);
+HL_API hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const char *value,
+                                  hl_where loc);
+HL_API hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
+                                  const char *value, hl_where loc);
+HL_API void hl_def_set_xy(hl_def_comp *c, double x, double y);
+HL_API hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
+                                 hl_def_port **out);
 /* Connections and log requests are checked at init (names resolve then); their loc is what
  * the messages point at. */
-hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, const char *to,
-                         hl_where loc);
-hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc);
-hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc);
+HL_API hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *from, const char *to,
+                                hl_where loc);
+HL_API hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc);
+HL_API hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc);
 
-size_t hl_model_nlogdefs(const hl_model *m);
-const hl_def_log *hl_model_logdef(const hl_model *m, size_t i);
-size_t hl_model_nplugins(const hl_model *m);
-const hl_def_plugin *hl_model_plugin(const hl_model *m, size_t i);
+HL_API size_t hl_model_nlogdefs(const hl_model *m);
+HL_API const hl_def_log *hl_model_logdef(const hl_model *m, size_t i);
+HL_API size_t hl_model_nplugins(const hl_model *m);
+HL_API const hl_def_plugin *hl_model_plugin(const hl_model *m, size_t i);
 /* Replace the log list (the CLI's --log). */
-void hl_model_clear_logs(hl_model *m);
+HL_API void hl_model_clear_logs(hl_model *m);
 
 /* The item of a system by local name, or NULL. */
-hl_def_comp *hl_def_find(const hl_def_system *s, const char *name);
+HL_API hl_def_comp *hl_def_find(const hl_def_system *s, const char *name);
 
 /* Override a parameter by full name: "valve.x_pa", "p_sys", "load.m_load",
  * "load.cyl.A_1". `loc` says where the override came from ("--set", a batch plan).
  * Unknown names are errors (with a suggestion). */
-hl_status hl_model_override(hl_model *m, const char *fullname, const char *value,
-                            hl_where loc);
+HL_API hl_status hl_model_override(hl_model *m, const char *fullname, const char *value,
+                                   hl_where loc);
 /* Parse "NAME=VALUE" and apply it with hl_model_override. */
-hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc);
+HL_API hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc);
 
 /* --------------------------------------------------------------- init and running ---- */
 
@@ -196,61 +198,62 @@ typedef struct hl_run_opts {
                           (docs/robustness.md, "Numerical faults") */
 } hl_run_opts;
 
-hl_run_opts hl_run_opts_default(void);
+HL_API hl_run_opts hl_run_opts_default(void);
 
 /* Compile the definition: evaluate parameters, build and check nodes, sort, size the
  * buffers, apply start values, and initialise S, C, Q. On failure every problem found is in
  * the diag list and the model stays a definition (init may be called again after fixes). */
-hl_status hl_model_init(hl_model *m, const hl_run_opts *opts);
+HL_API hl_status hl_model_init(hl_model *m, const hl_run_opts *opts);
 
 /* Check only: everything hl_model_init checks, without keeping the compiled model. */
-hl_status hl_model_check(hl_model *m);
+HL_API hl_status hl_model_check(hl_model *m);
 /* The same with the options a run would use (opts->max_log_bytes: whether the results
  * buffers fit); NULL: hl_run_opts_default(). */
-hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts);
+HL_API hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts);
 
 /* Run from the current time to stop. Returns HL_OK, or the failure (the samples logged up to
  * it are kept and hl_model_complete() is 0). */
-hl_status hl_model_run(hl_model *m);
+HL_API hl_status hl_model_run(hl_model *m);
 /* Run n steps (or fewer at stop); for tests and benchmarks. */
-hl_status hl_model_step(hl_model *m, long n);
+HL_API hl_status hl_model_step(hl_model *m, long n);
 /* Call finish() of every component and stop worker threads (also done by destroy). */
-void hl_model_finish(hl_model *m);
+HL_API void hl_model_finish(hl_model *m);
 
 /* ------------------------------------------------------------------------ results ---- */
 
-long hl_model_steps_total(const hl_model *m);  /* steps of the whole run */
-long hl_model_steps_done(const hl_model *m);
-double hl_model_time(const hl_model *m);       /* current time, s */
-int hl_model_threads_used(const hl_model *m);
-int hl_model_complete(const hl_model *m);      /* 1 after a run to stop without failure */
-double hl_model_wall_seconds(const hl_model *m);
-size_t hl_model_ncomponents(const hl_model *m); /* compiled components, subsystems' included */
+HL_API long hl_model_steps_total(const hl_model *m);  /* steps of the whole run */
+HL_API long hl_model_steps_done(const hl_model *m);
+HL_API double hl_model_time(const hl_model *m);       /* current time, s */
+HL_API int hl_model_threads_used(const hl_model *m);
+HL_API int hl_model_complete(const hl_model *m);      /* 1 after a run to stop without failure */
+HL_API double hl_model_wall_seconds(const hl_model *m);
+/* Compiled components, subsystems' included. */
+HL_API size_t hl_model_ncomponents(const hl_model *m);
 
-size_t hl_results_nsamples(const hl_model *m);  /* samples logged so far */
-size_t hl_results_nslots(const hl_model *m);    /* samples the run will log */
-const double *hl_results_time(const hl_model *m);
-size_t hl_results_nvars(const hl_model *m);
-const char *hl_results_name(const hl_model *m, size_t i); /* full name "valve.PA.p" */
-const char *hl_results_unit(const hl_model *m, size_t i); /* SI unit, "" for none */
-const double *hl_results_values(const hl_model *m, size_t i); /* nsamples values */
+HL_API size_t hl_results_nsamples(const hl_model *m);  /* samples logged so far */
+HL_API size_t hl_results_nslots(const hl_model *m);    /* samples the run will log */
+HL_API const double *hl_results_time(const hl_model *m);
+HL_API size_t hl_results_nvars(const hl_model *m);
+HL_API const char *hl_results_name(const hl_model *m, size_t i); /* full name "valve.PA.p" */
+HL_API const char *hl_results_unit(const hl_model *m, size_t i); /* SI unit, "" for none */
+HL_API const double *hl_results_values(const hl_model *m, size_t i); /* nsamples values */
 /* Index of a logged variable by full name, or -1. */
-long hl_results_find(const hl_model *m, const char *name);
+HL_API long hl_results_find(const hl_model *m, const char *name);
 
 /* Evaluated parameters of the compiled model, by full name ("valve.x_pa"), SI. */
-size_t hl_model_nparams(const hl_model *m);
-const char *hl_model_param_name(const hl_model *m, size_t i);
-double hl_model_param_value(const hl_model *m, size_t i);
-const char *hl_model_param_unit(const hl_model *m, size_t i);
-const char *hl_model_param_text(const hl_model *m, size_t i); /* text params, else NULL */
+HL_API size_t hl_model_nparams(const hl_model *m);
+HL_API const char *hl_model_param_name(const hl_model *m, size_t i);
+HL_API double hl_model_param_value(const hl_model *m, size_t i);
+HL_API const char *hl_model_param_unit(const hl_model *m, size_t i);
+HL_API const char *hl_model_param_text(const hl_model *m, size_t i); /* text params, else NULL */
 
 /* Every variable that can be logged, by full name (after init): for --log checks and docs. */
-size_t hl_model_nvariables(const hl_model *m);
-const char *hl_model_variable_name(const hl_model *m, size_t i);
+HL_API size_t hl_model_nvariables(const hl_model *m);
+HL_API const char *hl_model_variable_name(const hl_model *m, size_t i);
 
 /* A hash of all logged results (FNV-1a over the bytes of time and values): for
  * determinism checks. */
-unsigned long long hl_results_hash(const hl_model *m);
+HL_API unsigned long long hl_results_hash(const hl_model *m);
 
 #ifdef __cplusplus
 }

@@ -21,6 +21,8 @@
 #ifndef HOPLITE_NODE_H
 #define HOPLITE_NODE_H
 
+#include "api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -70,11 +72,11 @@ typedef struct hl_domain_info {
 } hl_domain_info;
 
 /* The metadata table of a domain; NULL for an invalid domain. */
-const hl_domain_info *hl_domain_get(hl_domain d);
+HL_API const hl_domain_info *hl_domain_get(hl_domain d);
 /* Domain by name ("hydraulic"); returns HL_DOMAIN_COUNT when unknown. */
-hl_domain hl_domain_by_name(const char *name);
+HL_API hl_domain hl_domain_by_name(const char *name);
 /* Variable index by short name within a domain, or -1. */
-int hl_domain_var_index(hl_domain d, const char *var);
+HL_API int hl_domain_var_index(hl_domain d, const char *var);
 
 #ifdef __cplusplus
 }

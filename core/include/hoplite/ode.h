@@ -23,6 +23,7 @@
 #ifndef HOPLITE_ODE_H
 #define HOPLITE_ODE_H
 
+#include "api.h"
 #include "component.h"
 #include "status.h"
 
@@ -50,34 +51,34 @@ typedef struct hl_ode_def {
 } hl_ode_def;
 
 /* Defaults as documented above, with n = 0 and rhs = NULL to be filled in. */
-hl_ode_def hl_ode_def_default(void);
+HL_API hl_ode_def hl_ode_def_default(void);
 
 /* Create the integrator for component c (used in messages) with start time t0 (s) and
  * start state y0 (n values, copied). On failure returns a status after hl_comp_fail and
  * leaves *out NULL. Call from init() only: it allocates. */
-hl_status hl_ode_create(hl_comp *c, const hl_ode_def *def, double t0, const double *y0,
-                        hl_ode **out);
+HL_API hl_status hl_ode_create(hl_comp *c, const hl_ode_def *def, double t0, const double *y0,
+                               hl_ode **out);
 
 /* Integrate from the object's current time to t_end (> current time, s) without stepping
  * past t_end, and copy the state at t_end into y (n values). The rhs sees the inputs the
  * component holds in its own state during the call. No allocation. */
-hl_status hl_ode_advance(hl_ode *o, double t_end, double *y);
+HL_API hl_status hl_ode_advance(hl_ode *o, double t_end, double *y);
 
 /* Restart from (t, y) after a discontinuity of the state or of the right-hand side that
  * the integrator's history must not smooth over (an end stop, a reset). No allocation. */
-hl_status hl_ode_reset(hl_ode *o, double t, const double *y);
+HL_API hl_status hl_ode_reset(hl_ode *o, double t, const double *y);
 
 /* The object's current time, s, and its state there (n values, owned by the object). */
-double hl_ode_time(const hl_ode *o);
-const double *hl_ode_state(const hl_ode *o);
+HL_API double hl_ode_time(const hl_ode *o);
+HL_API const double *hl_ode_state(const hl_ode *o);
 
 /* Statistics since create: internal steps taken and right-hand-side evaluations (the
  * latter includes those of the difference-quotient Jacobian). */
-long hl_ode_nsteps(const hl_ode *o);
-long hl_ode_nrhs(const hl_ode *o);
+HL_API long hl_ode_nsteps(const hl_ode *o);
+HL_API long hl_ode_nrhs(const hl_ode *o);
 
 /* Free everything; NULL is allowed. */
-void hl_ode_destroy(hl_ode *o);
+HL_API void hl_ode_destroy(hl_ode *o);
 
 #ifdef __cplusplus
 }

@@ -29,6 +29,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #include "component.h"
 #include "registry.h"
 #include "status.h"
@@ -91,12 +93,12 @@ typedef const hl_plugin_info *(*hl_plugin_entry_fn)(void);
  * A path without a '/' is taken relative to the current directory (never searched for in
  * the system's library path). The registry keeps the library open until
  * hl_registry_destroy(), so every model built from r must be destroyed before r. */
-hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_diag *d);
+HL_API hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_diag *d);
 
 /* Plug-ins loaded into r, in load order: count, and the path of the i-th (as given to
  * hl_plugin_load), NULL when out of range. */
-size_t hl_registry_nplugins(const hl_registry *r);
-const char *hl_registry_plugin_path(const hl_registry *r, size_t i);
+HL_API size_t hl_registry_nplugins(const hl_registry *r);
+HL_API const char *hl_registry_plugin_path(const hl_registry *r, size_t i);
 
 #ifdef __cplusplus
 }

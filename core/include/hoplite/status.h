@@ -10,6 +10,8 @@
 
 #include <stddef.h>
 
+#include "api.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -47,11 +49,11 @@ typedef enum hl_status {
 } hl_status;
 
 /* The default one-line text of a status ("unknown component type"). Never NULL. */
-const char *hl_status_text(hl_status s);
+HL_API const char *hl_status_text(hl_status s);
 /* The short symbolic name ("HL_ERR_UNKNOWN_TYPE"). Never NULL. */
-const char *hl_status_name(hl_status s);
+HL_API const char *hl_status_name(hl_status s);
 /* The command-line exit code class of a status (0, 1, 2 or 3), ARCHITECTURE §4. */
-int hl_status_exit_code(hl_status s);
+HL_API int hl_status_exit_code(hl_status s);
 
 typedef enum hl_level { HL_LEVEL_INFO, HL_LEVEL_WARNING, HL_LEVEL_ERROR } hl_level;
 
@@ -72,13 +74,13 @@ typedef struct hl_msg {
  * Not thread-safe: one list per thread of use. */
 typedef struct hl_diag hl_diag;
 
-hl_diag *hl_diag_create(void);
-void hl_diag_destroy(hl_diag *d);
-void hl_diag_clear(hl_diag *d);
-size_t hl_diag_count(const hl_diag *d);
-const hl_msg *hl_diag_get(const hl_diag *d, size_t i);
+HL_API hl_diag *hl_diag_create(void);
+HL_API void hl_diag_destroy(hl_diag *d);
+HL_API void hl_diag_clear(hl_diag *d);
+HL_API size_t hl_diag_count(const hl_diag *d);
+HL_API const hl_msg *hl_diag_get(const hl_diag *d, size_t i);
 /* Number of messages at HL_LEVEL_ERROR. */
-size_t hl_diag_errors(const hl_diag *d);
+HL_API size_t hl_diag_errors(const hl_diag *d);
 
 /* Where a message points. Zero-initialise and fill what is known; time = NaN when unknown
  * (use HL_WHERE_NONE or hl_where_file()). */
@@ -90,20 +92,21 @@ typedef struct hl_where {
     double time;
 } hl_where;
 
-hl_where hl_where_none(void);
-hl_where hl_where_file(const char *file, int line);
+HL_API hl_where hl_where_none(void);
+HL_API hl_where hl_where_file(const char *file, int line);
 
 /* Append a message (printf-style text). Returns status unchanged, so that error paths read
  * `return hl_diag_add(d, HL_ERR_UNIT, HL_LEVEL_ERROR, w, "...")`. d may be NULL (message
  * dropped). On allocation failure the message is dropped and the status still returned. */
-hl_status hl_diag_add(hl_diag *d, hl_status s, hl_level lvl, hl_where w, const char *fmt, ...)
+HL_API hl_status hl_diag_add(hl_diag *d, hl_status s, hl_level lvl, hl_where w,
+                             const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 5, 6)))
 #endif
     ;
 
 /* Shorthand for an error-level message. */
-hl_status hl_diag_error(hl_diag *d, hl_status s, hl_where w, const char *fmt, ...)
+HL_API hl_status hl_diag_error(hl_diag *d, hl_status s, hl_where w, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 4, 5)))
 #endif
@@ -111,10 +114,10 @@ hl_status hl_diag_error(hl_diag *d, hl_status s, hl_where w, const char *fmt, ..
 
 /* Format message i as one line: "file:line: component 'c', variable 'v', t=…: text".
  * Writes at most n bytes including the terminator; returns the length it wanted. */
-int hl_msg_format(const hl_msg *m, char *buf, size_t n);
+HL_API int hl_msg_format(const hl_msg *m, char *buf, size_t n);
 
 /* Copy every message of src to the end of dst. */
-hl_status hl_diag_append(hl_diag *dst, const hl_diag *src);
+HL_API hl_status hl_diag_append(hl_diag *dst, const hl_diag *src);
 
 #ifdef __cplusplus
 }

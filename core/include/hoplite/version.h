@@ -2,6 +2,8 @@
 #ifndef HOPLITE_VERSION_H
 #define HOPLITE_VERSION_H
 
+#include "api.h"
+
 #define HL_VERSION_STRING "0.1.0"
 /* Bumped whenever hl_type, hl_comp or any inline accessor of component.h changes layout.
  * A plug-in built against another ABI is refused. */
@@ -11,7 +13,7 @@
 extern "C" {
 #endif
 /* The library's version string, e.g. "0.1.0". */
-const char *hl_version(void);
+HL_API const char *hl_version(void);
 #ifdef __cplusplus
 }
 #endif

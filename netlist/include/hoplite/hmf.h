@@ -20,6 +20,7 @@
 #ifndef HOPLITE_NETLIST_HMF_H
 #define HOPLITE_NETLIST_HMF_H
 
+#include <hoplite/api.h>
 #include <hoplite/limits.h>
 #include <hoplite/model.h>
 
@@ -51,23 +52,23 @@ typedef struct hl_hmf_type {
 } hl_hmf_type;
 
 /* The table: every Hopsan type hoplite imports, NULL-terminated by a row with hopsan NULL. */
-extern const hl_hmf_type hl_hmf_types[];
+HL_API extern const hl_hmf_type hl_hmf_types[];
 /* Row of a Hopsan typename, or NULL. */
-const hl_hmf_type *hl_hmf_type_find(const char *hopsan_type);
+HL_API const hl_hmf_type *hl_hmf_type_find(const char *hopsan_type);
 /* Hopsan node variable name ("Pressure") -> hoplite variable ("p") in `domain`
  * ("hydraulic", "mechanic", "rotational"), or NULL. */
-const char *hl_hmf_var_name(const char *domain, const char *hopsan_var);
+HL_API const char *hl_hmf_var_name(const char *domain, const char *hopsan_var);
 /* Whether a Hopsan start-value variable carries no state hoplite keeps (Temperature,
  * HeatFlow) or is a TLM internal that Hopsan 2.x itself ignores as a start value
  * (WaveVariable, CharImpedance, EquivalentMass). */
-int hl_hmf_var_ignored(const char *hopsan_var);
+HL_API int hl_hmf_var_ignored(const char *hopsan_var);
 
 /* Side data of an import, for Hopsan-style names. */
 typedef struct hl_hmf_info hl_hmf_info;
-void hl_hmf_info_free(hl_hmf_info *info);
+HL_API void hl_hmf_info_free(hl_hmf_info *info);
 /* Components the importer dropped because their type has no physics (SignalSink). */
-size_t hl_hmf_info_ndropped(const hl_hmf_info *info);
-const char *hl_hmf_info_dropped(const hl_hmf_info *info, size_t i); /* hoplite full name */
+HL_API size_t hl_hmf_info_ndropped(const hl_hmf_info *info);
+HL_API const char *hl_hmf_info_dropped(const hl_hmf_info *info, size_t i); /* hoplite full name */
 
 /* Read a Hopsan model file. On success *out is the model (its source file is `path`,
  * messages go to d, which must outlive the model) and *info (if info is not NULL) the side
@@ -78,29 +79,29 @@ const char *hl_hmf_info_dropped(const hl_hmf_info *info, size_t i); /* hoplite f
  * counterpart), HL_ERR_UNKNOWN_NAME (a parameter or port the mapping does not know),
  * HL_ERR_CONNECT (a connection to a missing component or port), HL_ERR_EXPR (a parameter
  * expression naming an unknown system parameter). */
-hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_model **out,
-                      hl_hmf_info **info);
+HL_API hl_status hl_hmf_read(const hl_registry *reg, const char *path, hl_diag *d, hl_model **out,
+                             hl_hmf_info **info);
 /* The same with limits (NULL: the defaults): the importer honours max_file_bytes (each
  * file) and max_subsystem_depth (external subsystem files within each other); exceeding one
  * is HL_ERR_LIMIT naming the option that raises it. */
-hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
-                                  const hl_netlist_limits *limits, hl_diag *d, hl_model **out,
-                                  hl_hmf_info **info);
+HL_API hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
+                                         const hl_netlist_limits *limits, hl_diag *d,
+                                         hl_model **out, hl_hmf_info **info);
 
 /* Resolve a Hopsan variable name to a hoplite full variable name (malloc'd in *out):
  * "Volume#P1#Pressure" -> "Volume.P1.p", "Servo1$Gain#out#Value" -> "Servo1.Gain.out",
  * "2_2_Valve#xv#Value" -> "_2_2_Valve.xv". A first "$" field that names no subsystem is
  * ignored (Hopsan's legacy top-level system prefix); a name without '#' is an alias of the
  * system it is in. HL_ERR_UNKNOWN_NAME with a message in d when it does not resolve. */
-hl_status hl_hmf_resolve(const hl_hmf_info *info, const char *hopsan_name, char **out,
-                         hl_diag *d);
+HL_API hl_status hl_hmf_resolve(const hl_hmf_info *info, const char *hopsan_name, char **out,
+                                hl_diag *d);
 
 /* The reversible name mangling above; malloc'd results, NULL when out of memory (or, for
  * unmangle, when `name` is not a mangled name: a bad escape). */
-char *hl_hmf_mangle(const char *hopsan_name);
-char *hl_hmf_unmangle(const char *name);
+HL_API char *hl_hmf_mangle(const char *hopsan_name);
+HL_API char *hl_hmf_unmangle(const char *name);
 
 /* Whether `path` names a Hopsan model by its extension (".hmf", any case). */
-int hl_hmf_is_hmf_path(const char *path);
+HL_API int hl_hmf_is_hmf_path(const char *path);
 
 #endif

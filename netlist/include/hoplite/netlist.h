@@ -7,6 +7,7 @@
 #ifndef HOPLITE_NETLIST_H
 #define HOPLITE_NETLIST_H
 
+#include <hoplite/api.h>
 #include <hoplite/limits.h>
 #include <hoplite/model.h>
 
@@ -15,7 +16,7 @@
  * its default (so a struct zero-filled, or filled before a field was added, stays valid).
  * Exceeding one is HL_ERR_LIMIT with file:line and the --limit option that raises it. */
 
-hl_netlist_limits hl_netlist_limits_default(void);
+HL_API hl_netlist_limits hl_netlist_limits_default(void);
 
 /* Read a netlist file into a new model. On failure *out is NULL, d holds every problem
  * found (each with file:line, at most 1000) and the status is that of the first (the
@@ -29,22 +30,22 @@ hl_netlist_limits hl_netlist_limits_default(void);
  * file. Thread-safety: the reader keeps no global state and sets no libxml2 global; reads
  * on several threads at once are safe once libxml2 is initialised, which the first read
  * does (xmlInitParser): let one read (or xmlInitParser()) happen on one thread first. */
-hl_status hl_netlist_read(const hl_registry *reg, const char *path,
-                          const hl_netlist_limits *limits, hl_diag *d, hl_model **out);
+HL_API hl_status hl_netlist_read(const hl_registry *reg, const char *path,
+                                 const hl_netlist_limits *limits, hl_diag *d, hl_model **out);
 /* As hl_netlist_read, and load the plug-ins the netlist names into reg while reading
  * (hl_plugin_load, plugin.h): each file's <plugin> elements are loaded before any of its
  * components is read, wherever they stand in the file, so that their types resolve. A
  * plug-in that fails to load is a problem of the read, at the <plugin> element's file:line.
  * Loaded plug-ins stay in reg (also when the read fails) until hl_registry_destroy. */
-hl_status hl_netlist_read_with_plugins(hl_registry *reg, const char *path,
-                                       const hl_netlist_limits *limits, hl_diag *d,
-                                       hl_model **out);
+HL_API hl_status hl_netlist_read_with_plugins(hl_registry *reg, const char *path,
+                                              const hl_netlist_limits *limits, hl_diag *d,
+                                              hl_model **out);
 /* Read from memory; `name` (NULL: "<memory>") is used as the file name in messages and
  * for the default model name, relative paths are relative to the current directory, and
  * the model gets no source file. */
-hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t len,
-                                 const char *name, const hl_netlist_limits *limits,
-                                 hl_diag *d, hl_model **out);
+HL_API hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t len,
+                                        const char *name, const hl_netlist_limits *limits,
+                                        hl_diag *d, hl_model **out);
 
 /* Write the model's definition as a netlist. Subsystems read from files are written as
  * references to those files (with their overrides); inline ones inline. The file is written
@@ -56,10 +57,10 @@ hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t
  * Fails with HL_ERR_RANGE (nothing written) for a value XML cannot carry (control
  * characters, invalid UTF-8, a non-finite number), HL_ERR_IO when the file cannot be
  * written. */
-hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d);
+HL_API hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d);
 /* Write to a malloc'd NUL-terminated string (*out, caller frees; *len its length, len may
  * be NULL). Paths are written relative to the current directory (the way
  * hl_netlist_read_memory reads them). */
-hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl_diag *d);
+HL_API hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl_diag *d);
 
 #endif

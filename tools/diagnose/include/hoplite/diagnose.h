@@ -56,7 +56,20 @@ typedef struct hl_dx_opts {
 
 hl_dx_opts hl_dx_opts_default(void);
 
-/* The result summary (the details are in the JSON document). */
+/* The data of one channel's figure (the report's plot_<name>.csv, as arrays): measured,
+ * the model before and after the accepted effects (each with its fitted sensor offset and
+ * gain) and the two residuals, on the time grid t, SI. NaN where the channel has no
+ * sample. The drawing library draws it (the command line writes plot_<name>.png). */
+typedef struct hl_dx_figure {
+    char *var;  /* the channel's variable */
+    char *unit; /* its SI unit ("" when none) */
+    char *stem; /* "plot_<var>", '/' and '\\' replaced by '_': the report's file names */
+    size_t n;
+    double *t, *measured, *before, *after, *res_before, *res_after; /* [n] each */
+} hl_dx_figure;
+
+/* The result summary (the details are in the JSON document). Release with
+ * hl_dx_result_free (also after a failed hl_dx_run). */
 typedef struct hl_dx_result {
     int verdict;          /* 0 nothing significant, 1 effect(s) found, 2 unexplained residual
                              remains (with or without effects found) */
@@ -65,7 +78,11 @@ typedef struct hl_dx_result {
     char summary[2048];   /* the stdout text, several lines */
     long nsims;
     double wall;
+    hl_dx_figure *figures; /* one per measured channel, filled with the report */
+    size_t nfigures;
 } hl_dx_result;
+
+void hl_dx_result_free(hl_dx_result *res);
 
 /* Run the whole diagnosis: meas must be bound to the model (the caller binds it with
  * hl_dx_bind). Writes the report folder outdir (created if missing): diagnosis.json,
