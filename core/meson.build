@@ -24,6 +24,11 @@ core_src += files('src/limits.c')
 core_src += files('src/plugin.c')
 # The one CSV record scanner of every table reader (hoplite/csv.h).
 core_src += files('src/csv.c')
+# Whole-file reading, atomic output files (hoplite/files.h); suggestions, the clock
+# (hoplite/util.h).
+core_src += files('src/files.c', 'src/util.c')
+# The worker pool of batch and diagnose (hoplite/workers.h).
+core_src += files('src/workers.c')
 core_lib = static_library('hoplite_core', core_src,
   include_directories : core_inc,
   dependencies : [m_dep, thread_dep, udunits_dep, sundials_dep, dl_dep])

@@ -37,9 +37,11 @@
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 #include <hoplite/alloc.h>
+#include <hoplite/files.h>
 
 #include <hoplite/hmf.h>
 #include "paths.h"
+#include "xml_safe.h"
 
 /* The size of one file and the nesting of external subsystem files are the netlist
  * reader's limits (hl_netlist_limits: max_file_bytes, max_subsystem_depth); the stack of
@@ -313,12 +315,6 @@ static void err(imp *im, hl_status s, const char *file, int line, const char *co
     note(im, s);
 }
 
-static int line_of(const xmlNode *n)
-{
-    long l = xmlGetLineNo(n);
-    return l < 0 ? 0 : (l > INT_MAX ? INT_MAX : (int)l);
-}
-
 static int is_el(const xmlNode *n, const char *name)
 {
     return n && n->type == XML_ELEMENT_NODE && strcmp((const char *)n->name, name) == 0;
@@ -336,7 +332,7 @@ static const xmlNode *child(const xmlNode *n, const char *name)
  * that the import fails (an absent attribute and a failed copy both read as NULL). */
 static void lost_text(imp *im, const xmlNode *n, const char *name)
 {
-    err(im, HL_ERR_NOMEM, n->doc ? (const char *)n->doc->URL : NULL, line_of(n), NULL, name,
+    err(im, HL_ERR_NOMEM, n->doc ? (const char *)n->doc->URL : NULL, nl_xml_line(n), NULL, name,
         "out of memory");
 }
 
@@ -364,7 +360,7 @@ static char *text_of(imp *im, const xmlNode *n)
 
 static hl_where where(const sysctx *sc, const xmlNode *n)
 {
-    return hl_where_file(sc->file, line_of(n));
+    return hl_where_file(sc->file, nl_xml_line(n));
 }
 
 /* ----------------------------------------------------------------- numbers ---- */
@@ -406,7 +402,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
     while (len > 0 && isspace((unsigned char)s[len - 1]))
         len--;
     if (len == 0) {
-        err(im, HL_ERR_PARSE, sc->file, line_of(el), comp, pname, "empty value for '%s'",
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), comp, pname, "empty value for '%s'",
             pname);
         return 0;
     }
@@ -454,7 +450,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
                 after++;
             if (end == p || isalpha((unsigned char)*after) || *after == '_' || *end == '.' ||
                 !isfinite(v)) {
-                err(im, HL_ERR_PARSE, sc->file, line_of(el), comp, pname,
+                err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), comp, pname,
                     "malformed number '%s' in the value of '%s'", t, pname);
                 ok = 0;
                 break;
@@ -472,7 +468,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
             size_t nl = (size_t)(p - b);
             char name[256];
             if (nl >= sizeof name) {
-                err(im, HL_ERR_EXPR, sc->file, line_of(el), comp, pname,
+                err(im, HL_ERR_EXPR, sc->file, nl_xml_line(el), comp, pname,
                     "name too long in the value of '%s'", pname);
                 ok = 0;
                 break;
@@ -483,7 +479,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
             while (isspace((unsigned char)*q))
                 q++;
             if (*q != '(' && !param_in_scope(sc, name)) {
-                err(im, HL_ERR_EXPR, sc->file, line_of(el), comp, pname,
+                err(im, HL_ERR_EXPR, sc->file, nl_xml_line(el), comp, pname,
                     "the value '%s' of '%s' names '%s', which is not a system parameter of "
                     "this system or one around it",
                     t, pname, name);
@@ -499,7 +495,7 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
             p++;
             continue;
         }
-        err(im, HL_ERR_PARSE, sc->file, line_of(el), comp, pname,
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), comp, pname,
             "unexpected character '%c' in the value '%s' of '%s'", (char)c, t, pname);
         ok = 0;
     }
@@ -524,127 +520,53 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
 
 /* --------------------------------------------------------------- XML files ---- */
 
-typedef struct parse_flags {
-    int entity;
-    int nomem; /* libxml2 reported XML_ERR_NO_MEMORY (later errors may hide it) */
-} parse_flags;
-
-/* libxml2 2.12 made the structured error argument const. */
-#if LIBXML_VERSION >= 21200
-typedef const xmlError hmf_xml_error;
-#else
-typedef xmlError hmf_xml_error;
-#endif
-
-/* Structured errors: only out of memory is kept; the message reported is the context's
- * last error (XML_PARSE_NOERROR keeps libxml2 from printing). */
-static void on_xml_error(void *ctx, hmf_xml_error *e)
-{
-    xmlParserCtxtPtr c = ctx;
-    parse_flags *pf = c ? c->_private : NULL;
-    if (pf && e && e->code == XML_ERR_NO_MEMORY)
-        pf->nomem = 1;
-}
-
-static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
-                           const xmlChar *system_id, xmlChar *content)
-{
-    (void)name;
-    (void)type;
-    (void)public_id;
-    (void)system_id;
-    (void)content;
-    xmlParserCtxtPtr c = ctx;
-    parse_flags *pf = c->_private;
-    if (pf)
-        pf->entity = 1;
-    xmlStopParser(c);
-}
-
-static void on_reference(void *ctx, const xmlChar *name)
-{
-    on_entity_decl(ctx, name, 0, NULL, NULL, NULL);
-}
-
 /* Read and parse one file; NULL after reporting (at file, or at the naming element). */
 static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int from_line)
 {
     const char *mfile = from_file ? from_file : path;
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0) {
-        err(im, HL_ERR_IO, mfile, from_line, NULL, NULL, "cannot open Hopsan model '%s': %s",
-            path, strerror(errno));
-        return NULL;
-    }
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        err(im, HL_ERR_IO, mfile, from_line, NULL, NULL,
-            "cannot read Hopsan model '%s': not a regular file", path);
-        close(fd);
-        return NULL;
-    }
-    if ((unsigned long long)st.st_size > (unsigned long long)im->lim.max_file_bytes) {
+    char *buf = NULL;
+    size_t n = 0;
+    hl_file_error fe;
+    hl_status rs = hl_file_read(path, im->lim.max_file_bytes, &buf, &n, &fe);
+    if (rs != HL_OK) {
         char lt[HL_LIMIT_TEXT];
-        err(im, HL_ERR_LIMIT, mfile, from_line, NULL, NULL,
-            "Hopsan model '%s' is %lld bytes, more than the limit of %s (max_file_bytes); %s",
-            path, (long long)st.st_size,
-            hl_limit_format(HL_LIMIT_FILE_SIZE, im->lim.max_file_bytes, lt, sizeof lt),
-            hl_limit_hint(HL_LIMIT_FILE_SIZE));
-        close(fd);
-        return NULL;
-    }
-    size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = hl_malloc(cap);
-    if (!buf) {
-        close(fd);
-        note(im, HL_ERR_NOMEM);
-        return NULL;
-    }
-    for (;;) {
-        if (n == cap) {
+        if (fe.fail == HL_FILE_OPEN)
+            err(im, HL_ERR_IO, mfile, from_line, NULL, NULL,
+                "cannot open Hopsan model '%s': %s", path, strerror(fe.err));
+        else if (fe.fail == HL_FILE_NOT_REGULAR || fe.fail == HL_FILE_STAT)
+            err(im, HL_ERR_IO, mfile, from_line, NULL, NULL,
+                "cannot read Hopsan model '%s': not a regular file", path);
+        else if (fe.fail == HL_FILE_TOO_BIG && fe.size)
+            err(im, HL_ERR_LIMIT, mfile, from_line, NULL, NULL,
+                "Hopsan model '%s' is %llu bytes, more than the limit of %s "
+                "(max_file_bytes); %s",
+                path, fe.size,
+                hl_limit_format(HL_LIMIT_FILE_SIZE, im->lim.max_file_bytes, lt, sizeof lt),
+                hl_limit_hint(HL_LIMIT_FILE_SIZE));
+        else if (fe.fail == HL_FILE_TOO_BIG)
             err(im, HL_ERR_IO, mfile, from_line, NULL, NULL,
                 "Hopsan model '%s' changed while being read", path);
-            free(buf);
-            close(fd);
-            return NULL;
-        }
-        ssize_t r = read(fd, buf + n, cap - n);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r < 0) {
+        else if (fe.fail == HL_FILE_READ)
             err(im, HL_ERR_IO, mfile, from_line, NULL, NULL, "cannot read '%s': %s", path,
-                strerror(errno));
-            free(buf);
-            close(fd);
-            return NULL;
-        }
-        if (r == 0)
-            break;
-        n += (size_t)r;
+                strerror(fe.err));
+        else
+            note(im, HL_ERR_NOMEM);
+        return NULL;
     }
-    close(fd);
     if (n == 0) {
         err(im, HL_ERR_PARSE, path, 1, NULL, NULL, "the file is empty, not a Hopsan model");
         free(buf);
         return NULL;
     }
-    xmlInitParser();
-    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    nl_xml_guard pf = {0, 0, 0};
+    xmlParserCtxtPtr ctxt = nl_xml_context(&pf);
     if (!ctxt) {
         free(buf);
         note(im, HL_ERR_NOMEM);
         return NULL;
     }
-    parse_flags pf = {0};
-    ctxt->_private = &pf;
-    ctxt->sax->entityDecl = on_entity_decl;
-    ctxt->sax->reference = on_reference;
-    ctxt->sax->serror = on_xml_error;
-    /* NONET: never fetch anything; no NOENT, DTDLOAD or XINCLUDE. The parser's own error
-     * output is silenced and its last error taken from the context. */
-    const int options =
-        XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_BIG_LINES;
-    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, options);
+    /* the parser's own error output is silenced and its last error taken from the context */
+    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, NL_XML_QUIET_OPTIONS);
     int wf = ctxt->wellFormed;
     int nomem = pf.nomem || ctxt->errNo == XML_ERR_NO_MEMORY ||
                 ctxt->lastError.code == XML_ERR_NO_MEMORY;
@@ -660,7 +582,7 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     ctxt->_private = NULL;
     xmlFreeParserCtxt(ctxt);
     free(buf);
-    if (pf.entity) {
+    if (pf.entity_line || pf.external_dtd) {
         err(im, HL_ERR_PARSE, path, eline, NULL, NULL,
             "entities are not allowed in a Hopsan model read by hoplite");
         if (doc)
@@ -681,7 +603,7 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     }
     const xmlNode *root = xmlDocGetRootElement(doc);
     if (!is_el(root, "hopsanmodelfile")) {
-        err(im, HL_ERR_PARSE, path, root ? line_of(root) : 1, NULL, NULL,
+        err(im, HL_ERR_PARSE, path, root ? nl_xml_line(root) : 1, NULL, NULL,
             "not a Hopsan model: the root element is <%s>, expected <hopsanmodelfile>",
             root ? (const char *)root->name : "?");
         xmlFreeDoc(doc);
@@ -747,7 +669,7 @@ static void read_comp_param(sysctx *sc, const xmlNode *pe, hl_def_comp *c,
     char *name = attr(im, pe, "name");
     char *value = attr(im, pe, "value");
     if (!name || !value) {
-        err(im, HL_ERR_PARSE, sc->file, line_of(pe), cname, NULL,
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(pe), cname, NULL,
             "<parameter> needs a name and a value");
         goto done;
     }
@@ -770,7 +692,7 @@ static void read_comp_param(sysctx *sc, const xmlNode *pe, hl_def_comp *c,
         /* A start value of a power port. */
         int pi = port_of(map, t, key);
         if (pi < 0) {
-            err(im, HL_ERR_UNKNOWN_NAME, sc->file, line_of(pe), cname, name,
+            err(im, HL_ERR_UNKNOWN_NAME, sc->file, nl_xml_line(pe), cname, name,
                 "start value '%s#%s': Hopsan port '%s' of %s has no counterpart in %s "
                 "(netlist/hmf_map.c)",
                 key, var, key, map->hopsan, map->hoplite);
@@ -783,7 +705,7 @@ static void read_comp_param(sysctx *sc, const xmlNode *pe, hl_def_comp *c,
         const hl_domain_info *di = hl_domain_get(pd->domain);
         const char *hv = hl_hmf_var_name(di ? di->name : "", var);
         if (!hv) {
-            err(im, HL_ERR_UNKNOWN_NAME, sc->file, line_of(pe), cname, name,
+            err(im, HL_ERR_UNKNOWN_NAME, sc->file, nl_xml_line(pe), cname, name,
                 "start value '%s#%s': Hopsan variable '%s' has no hoplite counterpart in the "
                 "%s domain",
                 key, var, var, di ? di->name : "?");
@@ -823,7 +745,7 @@ static void read_comp_param(sysctx *sc, const xmlNode *pe, hl_def_comp *c,
         }
         goto done;
     }
-    err(im, HL_ERR_UNKNOWN_NAME, sc->file, line_of(pe), cname, key,
+    err(im, HL_ERR_UNKNOWN_NAME, sc->file, nl_xml_line(pe), cname, key,
         "Hopsan parameter '%s' of %s has no counterpart in %s; map or list it in "
         "netlist/hmf_map.c",
         key, map->hopsan, map->hoplite);
@@ -876,7 +798,7 @@ static void read_component(sysctx *sc, const xmlNode *el)
     char *name = attr(im, el, "name");
     char *mname = NULL, *full = NULL;
     if (!type || !name || !*name) {
-        err(im, HL_ERR_PARSE, sc->file, line_of(el), NULL, NULL,
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), NULL, NULL,
             "<component> needs a typename and a name");
         goto done;
     }
@@ -888,7 +810,7 @@ static void read_component(sysctx *sc, const xmlNode *el)
     }
     const hl_hmf_type *map = hl_hmf_type_find(type);
     if (!map) {
-        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, line_of(el), full, NULL,
+        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, nl_xml_line(el), full, NULL,
             "Hopsan component type '%s' (component '%s') has no hoplite counterpart; "
             "docs/import.md lists the types that import",
             type, name);
@@ -919,7 +841,7 @@ static void read_component(sysctx *sc, const xmlNode *el)
     }
     const hl_type *t = hl_registry_find(im->reg, map->hoplite);
     if (!t) {
-        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, line_of(el), full, NULL,
+        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, nl_xml_line(el), full, NULL,
             "Hopsan component type '%s' maps to '%s', which is not in the library",
             type, map->hoplite);
         goto done;
@@ -965,7 +887,7 @@ static void read_sys_params(sysctx *sc, const xmlNode *sysel)
             continue;
         char *name = attr(im, p, "name"), *value = attr(im, p, "value");
         if (!name || !value || !*name) {
-            err(im, HL_ERR_PARSE, sc->file, line_of(p), NULL, NULL,
+            err(im, HL_ERR_PARSE, sc->file, nl_xml_line(p), NULL, NULL,
                 "system <parameter> needs a name and a value");
         } else {
             char *v = NULL;
@@ -999,7 +921,7 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
     char *mname = NULL, *full = NULL, *path = NULL, *clean = NULL;
     xmlDocPtr doc = NULL;
     if (!name || !*name) {
-        err(im, HL_ERR_PARSE, sc->file, line_of(el), NULL, NULL, "<system> needs a name");
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), NULL, NULL, "<system> needs a name");
         goto done;
     }
     mname = hl_hmf_mangle(name);
@@ -1009,7 +931,7 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         goto done;
     }
     if (!ext && type && strcmp(type, "Subsystem") != 0) {
-        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, line_of(el), full, NULL,
+        err(im, HL_ERR_UNKNOWN_TYPE, sc->file, nl_xml_line(el), full, NULL,
             "Hopsan system type '%s' (system '%s') has no hoplite counterpart", type, name);
         goto done;
     }
@@ -1024,19 +946,19 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         }
         for (int i = 0; i < im->depth; i++)
             if (strcmp(im->stack[i], clean) == 0) {
-                err(im, HL_ERR_PARSE, sc->file, line_of(el), full, NULL,
+                err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), full, NULL,
                     "external subsystem '%s' includes itself", ext);
                 goto done;
             }
         /* im->depth - 1 external files are open; this one would be level im->depth */
         if (im->depth > im->lim.max_subsystem_depth || im->depth >= HMF_STACK) {
-            err(im, HL_ERR_LIMIT, sc->file, line_of(el), full, NULL,
+            err(im, HL_ERR_LIMIT, sc->file, nl_xml_line(el), full, NULL,
                 "external subsystem files are nested deeper than the limit of %d "
                 "(max_subsystem_depth) at '%s'; %s",
                 im->lim.max_subsystem_depth, ext, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
             goto done;
         }
-        doc = load_doc(im, path, sc->file, line_of(el));
+        doc = load_doc(im, path, sc->file, nl_xml_line(el));
         if (!doc)
             goto done;
         body = child(xmlDocGetRootElement(doc), "system");
@@ -1063,7 +985,7 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         char *end = NULL;
         double v = strtod_l(ts, &end, im->c_locale);
         if (end == ts || *end || !(v > 0.0))
-            err(im, HL_ERR_PARSE, bodyfile, line_of(st), full, "timestep",
+            err(im, HL_ERR_PARSE, bodyfile, nl_xml_line(st), full, "timestep",
                 "malformed number '%s' in timestep", ts);
         else
             sub->step = v;
@@ -1124,7 +1046,7 @@ static void read_systemport(sysctx *sc, const xmlNode *el)
     imp *im = sc->im;
     char *name = attr(im, el, "name");
     if (!name || !*name) {
-        err(im, HL_ERR_PARSE, sc->file, line_of(el), NULL, NULL, "<systemport> needs a name");
+        err(im, HL_ERR_PARSE, sc->file, nl_xml_line(el), NULL, NULL, "<systemport> needs a name");
     } else {
         char *mname = hl_hmf_mangle(name);
         if (mname)
@@ -1170,7 +1092,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
     }
     const hl_def_comp *item = hl_def_find(sc->sys, mc);
     if (!item) {
-        err(im, HL_ERR_CONNECT, sc->file, line_of(el), NULL, NULL,
+        err(im, HL_ERR_CONNECT, sc->file, nl_xml_line(el), NULL, NULL,
             "connection to '%s.%s': there is no component '%s' in this system", comp, port,
             comp);
         goto done;
@@ -1182,7 +1104,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
                 r = 1;
                 goto done;
             }
-        err(im, HL_ERR_CONNECT, sc->file, line_of(el), NULL, NULL,
+        err(im, HL_ERR_CONNECT, sc->file, nl_xml_line(el), NULL, NULL,
             "connection to '%s.%s': subsystem '%s' has no system port '%s'", comp, port, comp,
             port);
         goto done;
@@ -1201,7 +1123,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
         while (sp[1 + n])
             n++;
         if (k >= n) {
-            err(im, HL_ERR_CONNECT, sc->file, line_of(el), NULL, NULL,
+            err(im, HL_ERR_CONNECT, sc->file, nl_xml_line(el), NULL, NULL,
                 "connection %d to '%s.%s': Hopsan's %s takes any number of signals at '%s', "
                 "hoplite's %s takes %d",
                 k + 1, comp, port, rec->map->hopsan, port, rec->map->hoplite, n);
@@ -1212,7 +1134,7 @@ static int conn_end(sysctx *sc, const xmlNode *el, const char *comp, const char 
     int pi = hl_type_port_index(rec->type, hp);
     int ai = hl_type_param_index(rec->type, hp);
     if (pi < 0 && !(ai >= 0 && (rec->type->params[ai].flags & HL_PAR_INPUT))) {
-        err(im, HL_ERR_CONNECT, sc->file, line_of(el), NULL, NULL,
+        err(im, HL_ERR_CONNECT, sc->file, nl_xml_line(el), NULL, NULL,
             "connection to '%s.%s': the component (Hopsan %s, hoplite %s) has no port '%s'",
             comp, port, rec->map->hopsan, rec->map->hoplite, port);
         goto done;
@@ -1239,7 +1161,7 @@ static void read_connections(sysctx *sc, const xmlNode *sysel)
         char *a = attr(im, c, "startcomponent"), *ap = attr(im, c, "startport");
         char *b = attr(im, c, "endcomponent"), *bp = attr(im, c, "endport");
         if (!a || !ap || !b || !bp) {
-            err(im, HL_ERR_PARSE, sc->file, line_of(c), NULL, NULL,
+            err(im, HL_ERR_PARSE, sc->file, nl_xml_line(c), NULL, NULL,
                 "<connect> needs startcomponent, startport, endcomponent and endport");
         } else {
             char *from = NULL, *to = NULL;
@@ -1268,7 +1190,7 @@ static void read_aliases(sysctx *sc, const xmlNode *sysel)
         const xmlNode *fn = child(a, "fullname");
         char *target = fn ? text_of(im, fn) : NULL;
         if (!name || !target) {
-            err(im, HL_ERR_PARSE, sc->file, line_of(a), NULL, NULL,
+            err(im, HL_ERR_PARSE, sc->file, nl_xml_line(a), NULL, NULL,
                 "<alias> needs a name and a <fullname>");
         } else if (!type || strcasecmp(type, "variable") == 0) {
             hl_hmf_info *in = im->info;
@@ -1336,7 +1258,7 @@ static void read_system_body(sysctx *sc, const xmlNode *sysel)
         else if (is_el(o, "textboxwidget") || is_el(o, "boxwidget") || is_el(o, "hopsangui"))
             continue; /* GUI only */
         else
-            err(sc->im, HL_ERR_PARSE, sc->file, line_of(o), NULL, NULL,
+            err(sc->im, HL_ERR_PARSE, sc->file, nl_xml_line(o), NULL, NULL,
                 "unknown element <%s> in <objects>", (const char *)o->name);
     }
     for (size_t i = 0; i < sc->nwired; i++)
@@ -1361,7 +1283,7 @@ static int num_attr(imp *im, const char *file, const xmlNode *el, const char *na
     double x = strtod_l(v, &end, im->c_locale);
     int ok = end != v && *end == '\0' && isfinite(x);
     if (!ok)
-        err(im, HL_ERR_PARSE, file, line_of(el), NULL, name, "malformed number '%s' in '%s'",
+        err(im, HL_ERR_PARSE, file, nl_xml_line(el), NULL, name, "malformed number '%s' in '%s'",
             v, name);
     else {
         *out = x;
@@ -1393,7 +1315,7 @@ static void read_settings(imp *im, const char *file, const xmlNode *sysel)
     }
     if (has_ns) {
         if (!(ns >= 2.0 && ns <= 1e9 && floor(ns) == ns))
-            err(im, HL_ERR_RANGE, file, line_of(ls ? ls : sysel), NULL, "numsamples",
+            err(im, HL_ERR_RANGE, file, nl_xml_line(ls ? ls : sysel), NULL, "numsamples",
                 "number of log samples %g: expected a whole number >= 2", ns);
         else
             st->samples = (long)ns;
@@ -1404,7 +1326,7 @@ static void read_settings(imp *im, const char *file, const xmlNode *sysel)
         st->has_log_start = 1;
     }
     if (!(st->step > 0.0) || !(st->stop > st->start))
-        err(im, HL_ERR_RANGE, file, line_of(t ? t : sysel), NULL, NULL,
+        err(im, HL_ERR_RANGE, file, nl_xml_line(t ? t : sysel), NULL, NULL,
             "simulation time: expected start < stop and timestep > 0 (start %g, stop %g, "
             "timestep %g)",
             st->start, st->stop, st->step);

@@ -32,18 +32,15 @@
 #include <libxml/tree.h>
 #include <libxml/xmlerror.h>
 #include <hoplite/alloc.h>
+#include <hoplite/files.h>
 
 #include <hoplite/plugin.h>
+#include <hoplite/util.h>
 
 #include <hoplite/netlist.h>
 #include "paths.h"
+#include "xml_safe.h"
 
-/* libxml2 2.12 made the structured error argument const. */
-#if LIBXML_VERSION >= 21200
-typedef const xmlError nl_xml_error;
-#else
-typedef xmlError nl_xml_error;
-#endif
 
 /* libxml2 messages kept per file: the parser stops at the first fatal error, so more than
  * a few are only warnings or consequences. */
@@ -185,14 +182,6 @@ static void rd_err_var(reader *r, hl_status s, const char *file, int line, const
     va_end(ap);
 }
 
-static int line_of(const xmlNode *n)
-{
-    long l = xmlGetLineNo(n);
-    if (l < 0)
-        return 0;
-    return l > INT_MAX ? INT_MAX : (int)l;
-}
-
 static const char *nm(const xmlNode *n)
 {
     return (const char *)n->name;
@@ -200,55 +189,26 @@ static const char *nm(const xmlNode *n)
 
 static hl_where where_of(const walk *w, const xmlNode *n)
 {
-    return hl_where_file(w->file, line_of(n));
+    return hl_where_file(w->file, nl_xml_line(n));
 }
 
 /* ---------------------------------------------------------------- suggestions ---- */
 
-/* Levenshtein distance, capped: names here are short, `a` may be long (hostile input), so
- * one row over the candidate b suffices. */
-static size_t edit_distance(const char *a, const char *b)
+/* A candidate is suggested within 2 edits and less than half its own length. */
+static size_t near_rule(const char *name, const char *cand)
 {
-    size_t nb = strlen(b);
-    if (nb > 63)
-        return (size_t)-1;
-    size_t row[64];
-    for (size_t j = 0; j <= nb; j++)
-        row[j] = j;
-    size_t i = 0;
-    for (const char *p = a; *p; p++) {
-        i++;
-        if (i > 256)
-            return (size_t)-1;
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= nb; j++) {
-            size_t up = row[j];
-            size_t best = diag + (*p == b[j - 1] ? 0 : 1);
-            if (up + 1 < best)
-                best = up + 1;
-            if (row[j - 1] + 1 < best)
-                best = row[j - 1] + 1;
-            row[j] = best;
-            diag = up;
-        }
-    }
-    return row[nb];
+    (void)name;
+    size_t len = strlen(cand), half = len ? (len - 1) / 2 : 0;
+    return half < 2 ? half : 2;
 }
 
-/* The candidate closest to name within 2 edits (and less than half its length), or NULL. */
+/* The candidate closest to name (near_rule), or NULL; cands is NULL-terminated. */
 static const char *closest(const char *name, const char *const *cands)
 {
-    const char *best = NULL;
-    size_t bestd = 3;
-    for (size_t i = 0; cands[i]; i++) {
-        size_t dist = edit_distance(name, cands[i]);
-        if (dist < bestd && dist * 2 < strlen(cands[i])) {
-            bestd = dist;
-            best = cands[i];
-        }
-    }
-    return best;
+    size_t n = 0;
+    while (cands[n])
+        n++;
+    return hl_suggest(name, cands, n, near_rule);
 }
 
 /* "a, b, c" of a NULL-terminated list, into buf. */
@@ -269,12 +229,11 @@ static const char *list_of(const char *const *names, char *buf, size_t n)
 
 /* Per-parse state reached from the libxml2 callbacks through ctxt->_private. */
 typedef struct parse_state {
+    nl_xml_guard g;      /* first: the safe set-up's hooks find it at ctxt->_private */
     reader *r;
     const char *file;
     int messages;        /* libxml2 messages recorded */
     int xml_errors;      /* of which errors */
-    int entity_line;     /* first entity declaration or reference (line), 0: none */
-    int external_dtd;    /* line of a DOCTYPE naming an external DTD, 0: none */
     int depth_line;      /* first element beyond max_depth, 0: none */
     int attr_line;       /* first attribute longer than max_attr_bytes, 0: none */
     size_t attr_len;
@@ -318,51 +277,6 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     rd_err(ps->r, HL_ERR_PARSE, ps->file, e->line, "malformed XML: %s", text);
 }
 
-static int sax_line(void *ctx)
-{
-    int l = xmlSAX2GetLineNumber(ctx);
-    return l > 0 ? l : 1;
-}
-
-static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
-                           const xmlChar *system_id, xmlChar *content)
-{
-    (void)name;
-    (void)type;
-    (void)public_id;
-    (void)system_id;
-    (void)content;
-    parse_state *ps = state_of(ctx);
-    if (ps && !ps->entity_line)
-        ps->entity_line = sax_line(ctx);
-    xmlStopParser(ctx);
-}
-
-static void on_unparsed_entity_decl(void *ctx, const xmlChar *name, const xmlChar *public_id,
-                                    const xmlChar *system_id, const xmlChar *notation)
-{
-    (void)notation;
-    on_entity_decl(ctx, name, 0, public_id, system_id, NULL);
-}
-
-static void on_reference(void *ctx, const xmlChar *name)
-{
-    on_entity_decl(ctx, name, 0, NULL, NULL, NULL);
-}
-
-static void on_internal_subset(void *ctx, const xmlChar *name, const xmlChar *external_id,
-                               const xmlChar *system_id)
-{
-    if (external_id || system_id) {
-        parse_state *ps = state_of(ctx);
-        if (ps && !ps->external_dtd)
-            ps->external_dtd = sax_line(ctx);
-        xmlStopParser(ctx);
-        return;
-    }
-    xmlSAX2InternalSubset(ctx, name, external_id, system_id);
-}
-
 static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
                              const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
                              int nb_attributes, int nb_defaulted, const xmlChar **attributes)
@@ -371,12 +285,12 @@ static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar 
     ps->depth++;
     ps->elements++;
     if (ps->depth > ps->r->lim.max_depth) {
-        ps->depth_line = sax_line(ctx);
+        ps->depth_line = nl_xml_sax_line(ctx);
         xmlStopParser(ctx);
         return;
     }
     if (ps->elements > ps->r->lim.max_elements) {
-        ps->count_line = sax_line(ctx);
+        ps->count_line = nl_xml_sax_line(ctx);
         xmlStopParser(ctx);
         return;
     }
@@ -385,7 +299,7 @@ static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar 
         const xmlChar *const *a = attributes + 5 * i;
         size_t len = (size_t)(a[4] - a[3]);
         if (len > ps->r->lim.max_attr_bytes) {
-            ps->attr_line = sax_line(ctx);
+            ps->attr_line = nl_xml_sax_line(ctx);
             ps->attr_len = len;
             snprintf(ps->attr_name, sizeof ps->attr_name, "%s", (const char *)a[0]);
             xmlStopParser(ctx);
@@ -404,26 +318,6 @@ static void on_end_element(void *ctx, const xmlChar *localname, const xmlChar *p
     xmlSAX2EndElementNs(ctx, localname, prefix, uri);
 }
 
-/* Any entity reference node left in the tree (belt and braces: the SAX hooks stop the
- * parser before one can be made). Returns its line, or 0. */
-static int find_entity_ref(const xmlNode *n)
-{
-    for (; n; n = n->next) {
-        if (n->type == XML_ENTITY_REF_NODE || n->type == XML_ENTITY_NODE)
-            return line_of(n) > 0 ? line_of(n) : 1;
-        if (n->type == XML_ELEMENT_NODE) {
-            for (const xmlAttr *a = n->properties; a; a = a->next)
-                for (const xmlNode *c = a->children; c; c = c->next)
-                    if (c->type == XML_ENTITY_REF_NODE)
-                        return line_of(n) > 0 ? line_of(n) : 1;
-            int l = find_entity_ref(n->children);
-            if (l)
-                return l;
-        }
-    }
-    return 0;
-}
-
 /* Parse one document; NULL (problems reported) on failure. */
 static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *file)
 {
@@ -438,43 +332,34 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
                lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt), hl_limit_hint(HL_LIMIT_FILE_SIZE));
         return NULL;
     }
-    xmlInitParser();
-    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
-    if (!ctxt) {
-        rd_err(r, HL_ERR_NOMEM, file, 0, "out of memory creating the XML parser");
-        return NULL;
-    }
     parse_state ps;
     memset(&ps, 0, sizeof ps);
     ps.r = r;
     ps.file = file;
-    ctxt->_private = &ps;
+    xmlParserCtxtPtr ctxt = nl_xml_context(&ps.g);
+    if (!ctxt) {
+        rd_err(r, HL_ERR_NOMEM, file, 0, "out of memory creating the XML parser");
+        return NULL;
+    }
+    /* the reader reports libxml2's messages itself, and bounds depth, count and
+     * attribute length as the elements arrive */
     ctxt->sax->serror = on_xml_error;
-    ctxt->sax->entityDecl = on_entity_decl;
-    ctxt->sax->unparsedEntityDecl = on_unparsed_entity_decl;
-    ctxt->sax->reference = on_reference;
-    ctxt->sax->internalSubset = on_internal_subset;
     ctxt->sax->startElementNs = on_start_element;
     ctxt->sax->endElementNs = on_end_element;
-    /* NONET: never fetch anything. No NOENT (entities are not substituted), no DTDLOAD or
-     * DTDATTR (no external DTD, no defaulted attributes), no HUGE (libxml2 keeps its own
-     * hard limits as a second fence), no XINCLUDE. BIG_LINES: true line numbers past
-     * 65535. */
-    int options = XML_PARSE_NONET | XML_PARSE_BIG_LINES;
-    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL, options);
+    xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL, NL_XML_OPTIONS);
     int well_formed = ctxt->wellFormed;
     ctxt->_private = NULL;
     xmlFreeParserCtxt(ctxt);
 
     int bad = 0;
-    if (ps.entity_line) {
-        rd_err(r, HL_ERR_PARSE, file, ps.entity_line,
+    if (ps.g.entity_line) {
+        rd_err(r, HL_ERR_PARSE, file, ps.g.entity_line,
                "entities are not allowed: a netlist may not declare or use entities "
                "(<!ENTITY ...>, &name;); write the text itself or a character reference");
         bad = 1;
     }
-    if (ps.external_dtd) {
-        rd_err(r, HL_ERR_PARSE, file, ps.external_dtd,
+    if (ps.g.external_dtd) {
+        rd_err(r, HL_ERR_PARSE, file, ps.g.external_dtd,
                "external DTDs are not allowed: remove the SYSTEM/PUBLIC part of <!DOCTYPE>");
         bad = 1;
     }
@@ -509,7 +394,7 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
         bad = 1;
     }
     if (!bad) {
-        int l = find_entity_ref(doc->children);
+        int l = nl_xml_find_entity(doc->children);
         if (l) {
             rd_err(r, HL_ERR_PARSE, file, l, "entities are not allowed (entity reference)");
             bad = 1;
@@ -523,100 +408,36 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
     return doc;
 }
 
-/* Read a whole regular file into a malloc'd NUL-terminated buffer. Problems are reported
- * at (file, line): the file itself for the model, the naming <subsystem> for a subsystem. */
+/* Read a whole regular file into a malloc'd NUL-terminated buffer (hl_file_read), its
+ * identity into id. Problems are reported at (file, line): the file itself for the model,
+ * the naming <subsystem> for a subsystem. */
 static int load_file(reader *r, const char *path, const char *file, int line, const char *what,
-                     char **out, size_t *len, struct stat *st_out)
+                     char **out, size_t *len, unsigned long long id[2])
 {
-    *out = NULL;
-    *len = 0;
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0) {
-        rd_err(r, HL_ERR_IO, file, line, "cannot open %s '%s': %s", what, path,
-               strerror(errno));
-        return 0;
-    }
-    struct stat st;
-    if (fstat(fd, &st) != 0) {
-        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': %s", what, path,
-               strerror(errno));
-        close(fd);
-        return 0;
-    }
-    if (!S_ISREG(st.st_mode)) {
-        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': not a regular file", what, path);
-        close(fd);
-        return 0;
-    }
+    hl_file_error e;
+    if (hl_file_read_id(path, r->lim.max_file_bytes, out, len, &e, id) == HL_OK)
+        return 1;
     char lt[HL_LIMIT_TEXT];
-    if ((unsigned long long)st.st_size > (unsigned long long)r->lim.max_file_bytes) {
+    if (e.fail == HL_FILE_TOO_BIG && e.size)
         rd_err(r, HL_ERR_LIMIT, file, line,
-               "%s '%s' is %lld bytes, more than the limit of %s (max_file_bytes); %s", what,
-               path, (long long)st.st_size, lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt),
+               "%s '%s' is %llu bytes, more than the limit of %s (max_file_bytes); %s", what,
+               path, e.size, lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt),
                hl_limit_hint(HL_LIMIT_FILE_SIZE));
-        close(fd);
-        return 0;
-    }
-    /* Read up to one byte past the limit: a file that grows while being read is caught. */
-    size_t cap = (size_t)st.st_size + 1, n = 0;
-    char *buf = hl_malloc(cap + 1);
-    if (!buf) {
-        rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what, path);
-        close(fd);
-        return 0;
-    }
-    for (;;) {
-        if (n == cap) {
-            if (cap > r->lim.max_file_bytes) {
-                rd_err(r, HL_ERR_LIMIT, file, line,
-                       "%s '%s' is more than the limit of %s (max_file_bytes); %s", what,
-                       path, lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt),
-                       hl_limit_hint(HL_LIMIT_FILE_SIZE));
-                free(buf);
-                close(fd);
-                return 0;
-            }
-            size_t ncap = cap * 2 > r->lim.max_file_bytes + 1 ? r->lim.max_file_bytes + 1
-                                                              : cap * 2;
-            char *nb = hl_realloc(buf, ncap + 1);
-            if (!nb) {
-                rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what,
-                       path);
-                free(buf);
-                close(fd);
-                return 0;
-            }
-            buf = nb;
-            cap = ncap;
-        }
-        ssize_t k = read(fd, buf + n, cap - n);
-        if (k < 0) {
-            if (errno == EINTR)
-                continue;
-            rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': %s", what, path,
-                   strerror(errno));
-            free(buf);
-            close(fd);
-            return 0;
-        }
-        if (k == 0)
-            break;
-        n += (size_t)k;
-    }
-    close(fd);
-    if (n > r->lim.max_file_bytes) {
+    else if (e.fail == HL_FILE_TOO_BIG)
         rd_err(r, HL_ERR_LIMIT, file, line,
                "%s '%s' is more than the limit of %s (max_file_bytes); %s", what, path,
                lim_text(r, HL_LIMIT_FILE_SIZE, lt, sizeof lt), hl_limit_hint(HL_LIMIT_FILE_SIZE));
-        free(buf);
-        return 0;
-    }
-    buf[n] = '\0';
-    *out = buf;
-    *len = n;
-    if (st_out)
-        *st_out = st;
-    return 1;
+    else if (e.fail == HL_FILE_NOMEM)
+        rd_err(r, HL_ERR_NOMEM, file, line, "out of memory reading %s '%s'", what, path);
+    else if (e.fail == HL_FILE_OPEN)
+        rd_err(r, HL_ERR_IO, file, line, "cannot open %s '%s': %s", what, path,
+               strerror(e.err));
+    else if (e.fail == HL_FILE_NOT_REGULAR)
+        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': not a regular file", what, path);
+    else
+        rd_err(r, HL_ERR_IO, file, line, "cannot read %s '%s': %s", what, path,
+               strerror(e.err));
+    return 0;
 }
 
 /* ---------------------------------------------------------------- attributes ---- */
@@ -666,7 +487,7 @@ static int get_attrs(const walk *w, const xmlNode *el, const attr_def *defs, att
             char hint[96] = "";
             if (sug)
                 snprintf(hint, sizeof hint, "did you mean '%s'? ", sug);
-            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), an,
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), an,
                        "unknown attribute '%s%s%.60s' on <%s>; %sallowed: %s",
                        a->ns && a->ns->prefix ? (const char *)a->ns->prefix : "",
                        a->ns && a->ns->prefix ? ":" : "", an, nm(el), hint,
@@ -678,7 +499,7 @@ static int get_attrs(const walk *w, const xmlNode *el, const attr_def *defs, att
         if (!v && !a->children)
             v = xmlStrdup((const xmlChar *)"");
         if (!v) {
-            rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+            rd_err(w->r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
             ok = 0;
             continue;
         }
@@ -688,11 +509,11 @@ static int get_attrs(const walk *w, const xmlNode *el, const attr_def *defs, att
         if (!defs[i].required)
             continue;
         if (!out->v[i]) {
-            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), defs[i].name,
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), defs[i].name,
                        "<%s> needs a '%s' attribute", nm(el), defs[i].name);
             ok = 0;
         } else if (out->v[i][0] == '\0') {
-            rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), defs[i].name,
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), defs[i].name,
                        "attribute '%s' of <%s> is empty", defs[i].name, nm(el));
             ok = 0;
         }
@@ -726,9 +547,9 @@ static int skip_non_element(const walk *w, const xmlNode *el, const xmlNode *n)
             lead += *p == '\n';
             p++;
         }
-        int line = line_of(n) ? line_of(n) - total + lead : line_of(el);
-        if (line < line_of(el))
-            line = line_of(el);
+        int line = nl_xml_line(n) ? nl_xml_line(n) - total + lead : nl_xml_line(el);
+        if (line < nl_xml_line(el))
+            line = nl_xml_line(el);
         char shown[40];
         size_t k = 0;
         while (k + 1 < sizeof shown && p[k] && p[k] != '\n' && p[k] != '\r') {
@@ -750,7 +571,7 @@ static void no_children(const walk *w, const xmlNode *el)
     for (const xmlNode *n = el->children; n; n = n->next) {
         if (skip_non_element(w, el, n))
             continue;
-        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n), "<%s> takes no child elements, found <%.60s>",
+        rd_err(w->r, HL_ERR_PARSE, w->file, nl_xml_line(n), "<%s> takes no child elements, found <%.60s>",
                nm(el), nm(n));
     }
 }
@@ -776,7 +597,7 @@ static void bad_child(const walk *w, const xmlNode *parent, const xmlNode *n,
     char list[256];
     const char *name = nm(n);
     if (n->ns) {
-        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n),
+        rd_err(w->r, HL_ERR_PARSE, w->file, nl_xml_line(n),
                "unknown element <%s%s%.60s> in <%s>: netlist elements have no namespace",
                n->ns->prefix ? (const char *)n->ns->prefix : "", n->ns->prefix ? ":" : "",
                name, nm(parent));
@@ -785,11 +606,11 @@ static void bad_child(const walk *w, const xmlNode *parent, const xmlNode *n,
         char hint[96] = "";
         if (sug)
             snprintf(hint, sizeof hint, "did you mean <%s>? ", sug);
-        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n),
+        rd_err(w->r, HL_ERR_PARSE, w->file, nl_xml_line(n),
                "unknown element <%.60s> in <%s>; %sallowed here: %s", name, nm(parent), hint,
                list_of(allowed, list, sizeof list));
     } else {
-        rd_err(w->r, HL_ERR_PARSE, w->file, line_of(n), "<%s> is not allowed in <%s>%s%s; allowed here: %s",
+        rd_err(w->r, HL_ERR_PARSE, w->file, nl_xml_line(n), "<%s> is not allowed in <%s>%s%s; allowed here: %s",
                name, nm(parent), why ? ": " : "", why ? why : "",
                list_of(allowed, list, sizeof list));
     }
@@ -808,7 +629,7 @@ static int plain_number(const walk *w, const xmlNode *el, const char *attr, cons
     while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r'))
         end++;
     if (end == text || !end || *end != '\0' || !isfinite(v)) {
-        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), attr,
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), attr,
                    "attribute '%s' of <%s> must be a number, got '%.60s'", attr, nm(el), text);
         return 0;
     }
@@ -823,7 +644,7 @@ static int layout_xy(const walk *w, const xmlNode *el, const char *xs, const cha
     if (!xs && !ys)
         return 0;
     if (!xs || !ys) {
-        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), xs ? "y" : "x",
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), xs ? "y" : "x",
                    "<%s> has '%s' without '%s'; give both layout coordinates or neither",
                    nm(el), xs ? "x" : "y", xs ? "y" : "x");
         return -1;
@@ -845,7 +666,7 @@ static int time_value(const walk *w, const xmlNode *el, const char *attr, const 
         return 0;
     }
     if (!isfinite(*out)) {
-        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), attr,
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, nl_xml_line(el), attr,
                    "attribute '%s' of <%s> must be finite, got '%.60s'", attr, nm(el), text);
         return 0;
     }
@@ -861,7 +682,7 @@ static int whole_number(const walk *w, const xmlNode *el, const char *attr, cons
     while (end && (*end == ' ' || *end == '\t' || *end == '\n' || *end == '\r'))
         end++;
     if (end == text || !end || *end != '\0' || errno == ERANGE) {
-        rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), attr,
+        rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), attr,
                    "attribute '%s' of <%s> must be a whole number, got '%.60s'", attr, nm(el),
                    text);
         return 0;
@@ -884,7 +705,7 @@ static int count_item(const walk *w, const xmlNode *el)
         return 1;
     if (!r->items_reported) {
         r->items_reported = 1;
-        rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
+        rd_err(r, HL_ERR_LIMIT, w->file, nl_xml_line(el),
                "the model has more than the limit of %zu components and subsystems "
                "(max_components); %s",
                r->lim.max_components, hl_limit_hint(HL_LIMIT_COMPONENTS));
@@ -918,7 +739,7 @@ static void read_simulation(const walk *w, const xmlNode *el, hl_sim_settings *s
     }
     if (a.v[3] && whole_number(w, el, "samples", a.v[3], &n)) {
         if (n < 2)
-            rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "samples",
+            rd_err_var(w->r, HL_ERR_RANGE, w->file, nl_xml_line(el), "samples",
                        "samples must be at least 2 (the first and the last point), got %ld", n);
         else
             sim->samples = n;
@@ -931,14 +752,14 @@ static void read_simulation(const walk *w, const xmlNode *el, hl_sim_settings *s
         }
     }
     if (ok_step && !(sim->step > 0.0))
-        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "step",
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, nl_xml_line(el), "step",
                    "the time step must be positive, got %g s", sim->step);
     if (ok_start && ok_stop && !(sim->stop > sim->start))
-        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "stop",
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, nl_xml_line(el), "stop",
                    "stop (%g s) must be after start (%g s)", sim->stop, sim->start);
     if (ok_start && ok_stop && ok_log && sim->has_log_start &&
         !(sim->log_start >= sim->start && sim->log_start <= sim->stop))
-        rd_err_var(w->r, HL_ERR_RANGE, w->file, line_of(el), "log_start",
+        rd_err_var(w->r, HL_ERR_RANGE, w->file, nl_xml_line(el), "log_start",
                    "log_start (%g s) must lie between start (%g s) and stop (%g s)",
                    sim->log_start, sim->start, sim->stop);
     attrs_free(&a);
@@ -1078,7 +899,7 @@ static void report_cycle(const walk *w, const xmlNode *el, const file_frame *mat
         }
         strcat(chain, again);
     }
-    rd_err(w->r, HL_ERR_PARSE, w->file, line_of(el),
+    rd_err(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el),
            "subsystem file '%s' includes itself: %s", again, chain ? chain : again);
     free(chain);
 }
@@ -1090,7 +911,7 @@ static int check_version(const walk *w, const xmlNode *el, const char *version)
 {
     if (!version || strcmp(version, "1") == 0)
         return 1;
-    rd_err_var(w->r, HL_ERR_PARSE, w->file, line_of(el), "version",
+    rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), "version",
                "unsupported netlist version '%.20s': this hoplite reads version 1", version);
     return 0;
 }
@@ -1111,11 +932,11 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     reader *r = w->r;
     char *path = nl_path_resolve(w->base, file_ref);
     if (!path) {
-        rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+        rd_err(r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
         return;
     }
     if (w->frame->depth + 1 > r->lim.max_subsystem_depth) {
-        rd_err(r, HL_ERR_LIMIT, w->file, line_of(el),
+        rd_err(r, HL_ERR_LIMIT, w->file, nl_xml_line(el),
                "subsystem files are nested deeper than the limit of %d (max_subsystem_depth) "
                "at '%s'; %s",
                r->lim.max_subsystem_depth, path, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
@@ -1126,10 +947,10 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     if (stat(path, &st) != 0) {
         int e = errno;
         if (strcmp(path, file_ref) == 0)
-            rd_err(r, HL_ERR_IO, w->file, line_of(el), "cannot read subsystem file '%s': %s",
+            rd_err(r, HL_ERR_IO, w->file, nl_xml_line(el), "cannot read subsystem file '%s': %s",
                    file_ref, strerror(e));
         else
-            rd_err(r, HL_ERR_IO, w->file, line_of(el),
+            rd_err(r, HL_ERR_IO, w->file, nl_xml_line(el),
                    "cannot read subsystem file '%s' (looked for '%s'): %s", file_ref, path,
                    strerror(e));
         free(path);
@@ -1144,7 +965,8 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     }
     char *buf = NULL;
     size_t len = 0;
-    if (!load_file(r, path, w->file, line_of(el), "subsystem file", &buf, &len, &st)) {
+    unsigned long long id[2];
+    if (!load_file(r, path, w->file, nl_xml_line(el), "subsystem file", &buf, &len, id)) {
         free(path);
         return;
     }
@@ -1157,12 +979,12 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     free(item->sub->source);
     item->sub->source = hl_strdup(path);
     if (!item->sub->source)
-        rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
-    file_frame frame = {path, 1, st.st_dev, st.st_ino, w->frame->depth + 1, w->frame};
+        rd_err(r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
+    file_frame frame = {path, 1, (dev_t)id[0], (ino_t)id[1], w->frame->depth + 1, w->frame};
     walk sub = {r, path, path, &frame};
     const xmlNode *root = xmlDocGetRootElement(doc);
     if (!root || root->ns || strcmp(nm(root), "model") != 0) {
-        rd_err(r, HL_ERR_PARSE, path, root ? line_of(root) : 1,
+        rd_err(r, HL_ERR_PARSE, path, root ? nl_xml_line(root) : 1,
                "a subsystem file has a <model> root element, found <%.60s>",
                root ? nm(root) : "nothing");
     } else {
@@ -1170,7 +992,7 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
         get_attrs(&sub, root, A_MODEL, &a);
         check_version(&sub, root, a.v[1]);
         if (a.v[0] && a.v[0][0] == '\0')
-            rd_err_var(r, HL_ERR_PARSE, path, line_of(root), "name",
+            rd_err_var(r, HL_ERR_PARSE, path, nl_xml_line(root), "name",
                        "attribute 'name' of <model> is empty");
         attrs_free(&a);
         read_system(&sub, item->sub, root, SYS_FILE, NULL, NULL);
@@ -1191,7 +1013,7 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
     int ok = get_attrs(w, el, A_SUBSYSTEM, &a);
     const char *file_ref = a.v[1];
     if (file_ref && file_ref[0] == '\0') {
-        rd_err_var(r, HL_ERR_PARSE, w->file, line_of(el), "file",
+        rd_err_var(r, HL_ERR_PARSE, w->file, nl_xml_line(el), "file",
                    "attribute 'file' of <subsystem> is empty; leave it out for an inline "
                    "subsystem");
         ok = 0;
@@ -1199,7 +1021,7 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
     double x = 0.0, y = 0.0, step = 0.0;
     int xy = layout_xy(w, el, a.v[2], a.v[3], &x, &y);
     if (a.v[4] && time_value(w, el, "step", a.v[4], &step) && !(step > 0.0)) {
-        rd_err_var(r, HL_ERR_RANGE, w->file, line_of(el), "step",
+        rd_err_var(r, HL_ERR_RANGE, w->file, nl_xml_line(el), "step",
                    "the subsystem's time step must be positive, got %g s", step);
         step = 0.0;
     }
@@ -1234,7 +1056,7 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
             free(item->sub->source);
             item->sub->source = hl_strdup(w->base);
             if (!item->sub->source)
-                rd_err(w->r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+                rd_err(w->r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
         }
         read_system(w, item ? item->sub : NULL, el, SYS_INLINE, NULL, item);
     }
@@ -1277,7 +1099,7 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
     if (ok && apply) {
         char *path = nl_path_resolve(w->base, a.v[0]);
         if (!path) {
-            rd_err(r, HL_ERR_NOMEM, w->file, line_of(el), "out of memory");
+            rd_err(r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
         } else {
             int dup = 0;
             for (size_t i = 0; i < hl_model_nplugins(r->m) && !dup; i++)
@@ -1322,7 +1144,7 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
         if (r->nerrors >= MAX_PROBLEMS) {
             if (!r->stopped) {
                 r->stopped = 1;
-                hl_diag_error(r->d, r->first, hl_where_file(w->file, line_of(n)),
+                hl_diag_error(r->d, r->first, hl_where_file(w->file, nl_xml_line(n)),
                               "stopped reading after %d problems", MAX_PROBLEMS);
             }
             return;
@@ -1352,7 +1174,7 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
             attrs_free(&a);
         } else if (kind != SYS_INLINE && strcmp(name, "simulation") == 0) {
             if (++nsim > 1)
-                rd_err(r, HL_ERR_DUPLICATE, w->file, line_of(n),
+                rd_err(r, HL_ERR_DUPLICATE, w->file, nl_xml_line(n),
                        "a second <simulation> element; a model has at most one");
             /* A subsystem file's settings are checked but not used (docs/netlist.md). */
             read_simulation(w, n, (kind == SYS_ROOT && s && sim) ? sim : &scratch);
@@ -1390,7 +1212,7 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
     walk w = {r, file, base, frame};
     const xmlNode *root = xmlDocGetRootElement(doc);
     if (!root || root->ns || strcmp(nm(root), "model") != 0) {
-        rd_err(r, HL_ERR_PARSE, file, root ? line_of(root) : 1,
+        rd_err(r, HL_ERR_PARSE, file, root ? nl_xml_line(root) : 1,
                "the root element of a netlist is <model>, found <%.60s>",
                root ? nm(root) : "nothing");
         xmlFreeDoc(doc);
@@ -1402,7 +1224,7 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
     char *stem = NULL;
     const char *name = a.v[0];
     if (name && name[0] == '\0') {
-        rd_err_var(r, HL_ERR_PARSE, file, line_of(root), "name",
+        rd_err_var(r, HL_ERR_PARSE, file, nl_xml_line(root), "name",
                    "attribute 'name' of <model> is empty; leave it out to use the file name");
         name = NULL;
     }
@@ -1414,7 +1236,7 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
     free(stem);
     attrs_free(&a);
     if (!r->m) {
-        rd_err(r, HL_ERR_NOMEM, file, line_of(root), "cannot create the model");
+        rd_err(r, HL_ERR_NOMEM, file, nl_xml_line(root), "cannot create the model");
         xmlFreeDoc(doc);
         return r->first;
     }
@@ -1460,10 +1282,10 @@ static hl_status read_file_root(reader *r, const char *path, hl_model **out)
 {
     char *buf = NULL;
     size_t len = 0;
-    struct stat st;
-    if (!load_file(r, path, path, 0, "netlist", &buf, &len, &st))
+    unsigned long long id[2];
+    if (!load_file(r, path, path, 0, "netlist", &buf, &len, id))
         return r->first;
-    file_frame frame = {path, 1, st.st_dev, st.st_ino, 0, NULL};
+    file_frame frame = {path, 1, (dev_t)id[0], (ino_t)id[1], 0, NULL};
     hl_status s = read_root(r, buf, len, path, path, &frame, out);
     free(buf);
     return s;

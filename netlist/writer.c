@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include <hoplite/alloc.h>
+#include <hoplite/files.h>
 
 #include <hoplite/netlist.h>
 #include "paths.h"
@@ -435,21 +436,6 @@ hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl
     return HL_OK;
 }
 
-static int write_all(int fd, const char *p, size_t n)
-{
-    while (n > 0) {
-        ssize_t k = write(fd, p, n);
-        if (k < 0) {
-            if (errno == EINTR)
-                continue;
-            return 0;
-        }
-        p += k;
-        n -= (size_t)k;
-    }
-    return 1;
-}
-
 hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d)
 {
     if (!m || !path || !*path)
@@ -469,54 +455,8 @@ hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d)
         free(w.out_dir);
         return s;
     }
-    size_t tlen = strlen(path) + 32;
-    char *tmp = hl_malloc(tlen);
-    if (!tmp) {
-        free(w.buf);
-        free(w.out_dir);
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
-    }
-    snprintf(tmp, tlen, "%s.tmp.%ld", path, (long)getpid());
-    /* create, write, sync, close, rename: the first that fails names the step */
-    const char *step = NULL;
-    int e = 0;
-    int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
-    if (fd < 0) {
-        step = "create";
-        e = errno;
-    } else {
-        if (!write_all(fd, w.buf ? w.buf : "", w.len)) {
-            step = "write";
-            e = errno;
-        } else if (fsync(fd) != 0) {
-            step = "sync";
-            e = errno;
-        }
-        if (close(fd) != 0 && !step) {
-            step = "close";
-            e = errno;
-        }
-        if (!step && rename(tmp, path) != 0) {
-            step = "rename";
-            e = errno;
-        }
-        if (step)
-            unlink(tmp);
-    }
-    if (step) {
-        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
-                          "cannot write netlist '%s' (%s of '%s' failed: %s)", path, step, tmp,
-                          strerror(e));
-    } else {
-        /* Make the rename itself durable; a folder that cannot be opened or synced (some
-         * file systems) does not make the write fail, the data is already on disk. */
-        int dfd = open(w.out_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-        if (dfd >= 0) {
-            (void)fsync(dfd);
-            close(dfd);
-        }
-    }
-    free(tmp);
+    /* atomic: the old file stays whole until the new one is complete (hoplite/files.h) */
+    s = hl_out_write_all(path, "netlist", w.buf ? w.buf : "", w.len, d);
     free(w.buf);
     free(w.out_dir);
     return s;

@@ -4,6 +4,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <hoplite/util.h>
+
 #include "internal.h"
 
 typedef struct {
@@ -314,56 +316,23 @@ const hl_type *hl_registry_at(const hl_registry *r, size_t i)
     return i < r->n ? r->e[i].type : NULL;
 }
 
-/* Levenshtein distance, bounded strings. */
-static size_t edit_distance(const char *a, const char *b)
-{
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 64 || lb > 64)
-        return (size_t)-1;
-    size_t row[65];
-    for (size_t j = 0; j <= lb; j++)
-        row[j] = j;
-    for (size_t i = 1; i <= la; i++) {
-        size_t prev = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            size_t cur = row[j];
-            size_t sub = prev + (a[i - 1] != b[j - 1]);
-            size_t m = row[j] + 1 < row[j - 1] + 1 ? row[j] + 1 : row[j - 1] + 1;
-            row[j] = sub < m ? sub : m;
-            prev = cur;
-        }
-    }
-    return row[lb];
-}
-
 const char *hl_suggest_among(const char *name, const char *const *names, size_t n);
 const char *hl_suggest_among(const char *name, const char *const *names, size_t n)
 {
-    const char *best = NULL;
-    size_t bd = (size_t)-1;
-    for (size_t i = 0; i < n; i++) {
-        size_t dd = edit_distance(name, names[i]);
-        if (dd < bd) {
-            bd = dd;
-            best = names[i];
-        }
-    }
-    size_t len = strlen(name);
-    return best && bd <= (len < 6 ? 2 : len / 3) ? best : NULL;
+    return hl_suggest(name, names, n, NULL);
 }
 
 const char *hl_registry_suggest(const hl_registry *r, const char *name)
 {
     const char *best = NULL;
-    size_t bd = (size_t)-1;
+    size_t cap = hl_suggest_default(name, NULL), bd = cap + 1;
     for (size_t i = 0; i < r->n; i++) {
         const char *cand = r->e[i].type->name;
-        size_t dd = edit_distance(name, cand);
+        size_t dd = hl_edit_distance(name, cand, cap);
         /* also compare against the part after the domain ("volume" vs "hydraulic.volume") */
         const char *dot = strchr(cand, '.');
         if (dot && !strchr(name, '.')) {
-            size_t d2 = edit_distance(name, dot + 1);
+            size_t d2 = hl_edit_distance(name, dot + 1, cap);
             if (d2 < dd)
                 dd = d2;
         }
@@ -372,8 +341,7 @@ const char *hl_registry_suggest(const hl_registry *r, const char *name)
             best = cand;
         }
     }
-    size_t len = strlen(name);
-    return best && bd <= (len < 6 ? 2 : len / 3) ? best : NULL;
+    return best;
 }
 
 hl_status hl_registry_quantity(const hl_registry *r, const char *text, const char *si_unit,

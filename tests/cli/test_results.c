@@ -163,7 +163,7 @@ static int test_out_commit(void)
     snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
     hl_diag *d = hl_diag_create();
     hl_out_file o;
-    ENSURE_OK(hl_out_open(&o, path, d), d);
+    ENSURE_OK(hl_out_open(&o, path, NULL, d), d);
     fputs("new content\n", o.f);
     /* While writing, only the temporary file exists, next to the final one. */
     ENSURE(access(path, F_OK) != 0);
@@ -193,7 +193,7 @@ static int test_out_abort_keeps_old(void)
     fclose(f);
     hl_diag *d = hl_diag_create();
     hl_out_file o;
-    ENSURE_OK(hl_out_open(&o, path, d), d);
+    ENSURE_OK(hl_out_open(&o, path, NULL, d), d);
     fputs("half a fil", o.f);
     hl_out_abort(&o);
     char *text = read_all(path);
@@ -216,7 +216,7 @@ static int test_out_unwritable(void)
     snprintf(path, sizeof path, "%s/missing/out.json", t.path);
     hl_diag *d = hl_diag_create();
     hl_out_file o;
-    ENSURE(hl_out_open(&o, path, d) == HL_ERR_IO);
+    ENSURE(hl_out_open(&o, path, NULL, d) == HL_ERR_IO);
     ENSURE(hl_diag_errors(d) == 1);
     ENSURE(tk_diag_has(d, "missing/out.json"));
     ENSURE(o.f == NULL);

@@ -3,7 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
+#include <hoplite/job.h>
 #include <hoplite/effects.h>
 #include <hoplite/diagnose.h>
 #include <hoplite/measured.h>
@@ -28,7 +28,7 @@ static int says(const hl_diag *d, const char *what)
         if (strstr(hl_diag_get(d, i)->text, what))
             return 1;
     fprintf(stderr, "no message containing '%s'; messages:\n", what);
-    hl_cli_print_diag(d, stderr);
+    tk_print_diag(d);
     return 0;
 }
 
@@ -118,22 +118,22 @@ static char *rows(const char *header, const char *units, int n)
 
 static hl_status bind_text(const char *text, hl_diag *d)
 {
-    hl_registry *reg = NULL;
-    hl_status s = hl_cli_registry(&reg, d);
+    hl_job_opts jo = hl_job_opts_default();
+    jo.model = DIAG_MODELS "/vcm.xml";
+    hl_dx_opts o = hl_dx_opts_default();
+    hl_status s = hl_job_create(&jo, d, &o.job);
     hl_measured *m = NULL;
     if (s == HL_OK)
         s = parse(text, d, &m);
-    hl_dx_opts o = hl_dx_opts_default();
-    o.model_path = DIAG_MODELS "/vcm.xml";
     if (s == HL_OK)
-        s = hl_dx_bind(reg, m, &o, d);
+        s = hl_dx_bind(m, &o, d);
     if (s == HL_OK) {
         /* converted to SI: bar -> Pa, mm -> m */
         if (!(fabs(m->ch[0].v[1] - 2e5) < 1e-6 && fabs(m->ch[1].v[1] - 1e-6) < 1e-15))
             s = HL_ERR_INTERNAL;
     }
     hl_measured_free(m);
-    hl_registry_destroy(reg);
+    hl_job_destroy(o.job);
     return s;
 }
 
@@ -200,8 +200,11 @@ static int test_channel_at_gap(void)
 static int test_catalogue(void)
 {
     hl_diag *d = hl_diag_create();
-    hl_registry *reg = NULL;
-    ENSURE_OK(hl_cli_registry(&reg, d), d);
+    hl_job_opts jo = hl_job_opts_default();
+    jo.model = DIAG_MODELS "/vcm.xml";
+    hl_job *job = NULL;
+    ENSURE_OK(hl_job_create(&jo, d, &job), d);
+    const hl_registry *reg = hl_job_registry(job);
     ENSURE(hl_effects_count() >= 12);
     static const char *const required[] = {
         "valve_leakage", "cylinder_leakage", "external_leakage_1", "viscous_friction",
@@ -243,7 +246,7 @@ static int test_catalogue(void)
         for (int j = 0; j < ed.e->npar; j++)
             ed.theta[j] = hl_effect_theta(ed.e, j, 0.5, 1.0);
         hl_model *m = NULL;
-        ENSURE_OK(hl_dx_load(reg, DIAG_MODELS "/vcm.xml", NULL, 0, &ed, 1, d, &m), d);
+        ENSURE_OK(hl_dx_load(job, NULL, 0, &ed, 1, d, &m), d);
         ENSURE_OK(hl_model_check(m), d);
         hl_model_destroy(m);
     }
@@ -268,7 +271,7 @@ static int test_catalogue(void)
         }
     }
     free(doc);
-    hl_registry_destroy(reg);
+    hl_job_destroy(job);
     hl_diag_destroy(d);
     return 0;
 }

@@ -15,8 +15,7 @@ fuzz_targets = {
                           meson.project_source_root() / 'examples/step-response']},
   'hmf' : {'deps' : [netlist_dep, components_dep], 'extra' : [],
            'seeds' : [meson.project_source_root() / 'tests/import/models']},
-  'hvc' : {'deps' : [netlist_dep, components_dep, cjson_dep, hoplite_results_dep],
-           'extra' : files('../../tools/cli/cli.c'),
+  'hvc' : {'deps' : [netlist_dep, components_dep], 'extra' : [],
            'seeds' : [meson.project_source_root() / 'tests/import/models']},
   'signal_csv' : {'deps' : [components_dep], 'extra' : [],
                   'seeds' : [meson.current_source_dir() / 'seeds/signal_csv']},
@@ -25,14 +24,12 @@ fuzz_targets = {
   'batch_plan' : {'deps' : [hoplite_batch_dep, components_dep], 'extra' : [],
                   'seeds' : [meson.project_source_root() / 'examples/step-response',
                              meson.current_source_dir() / 'seeds/batch_plan']},
-  'measured' : {'deps' : [netlist_dep, components_dep, cjson_dep, hoplite_results_dep],
-                'extra' : files('../../tools/diagnose/measured.c', '../../tools/cli/cli.c'),
+  'measured' : {'deps' : [hoplite_diagnose_dep, netlist_dep, components_dep], 'extra' : [],
                 'seeds' : [meson.current_source_dir() / 'seeds/measured',
                            meson.current_source_dir() / 'seeds/signal_csv',
                            meson.project_source_root() / 'examples/forklift-steering/scenarios']},
 }
-fuzz_inc = include_directories('.', '../../tools/cli', '../../tools/diagnose',
-  '../../tools/diagnose/include')
+fuzz_inc = include_directories('.')
 
 foreach name, t : fuzz_targets
   replay = executable('fuzz_replay_' + name,

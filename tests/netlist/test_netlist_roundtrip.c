@@ -716,7 +716,7 @@ static int test_write_atomic(void)
     hl_diag_clear(d);
     ENSURE(hl_netlist_write(m, bad, d) == HL_ERR_IO);
     ENSURE(nl_find(d, HL_ERR_IO, bad, 0, "No such file or directory") != NULL);
-    ENSURE(nl_find(d, HL_ERR_IO, bad, 0, "create of '") != NULL);
+    ENSURE(nl_find(d, HL_ERR_IO, bad, 0, "cannot create the netlist '") != NULL);
     /* the target is a folder: the rename fails, the temporary file is removed */
     char sub[600];
     snprintf(sub, sizeof sub, "%s/folder", dir);

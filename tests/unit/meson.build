@@ -27,3 +27,11 @@ test_embed = executable('test_embed', 'test_embed.c',
 foreach t : ['set_input', 'refused']
   test('kernel/embed_' + t, test_embed, args : [t], suite : 'kernel')
 endforeach
+
+# the core helpers: whole-file reading, atomic output through links, devices and FIFOs,
+# suggestions (hoplite/files.h, hoplite/util.h)
+test_files = executable('test_files', 'test_files.c',
+  include_directories : [testkit_inc], dependencies : [core_dep, thread_dep])
+foreach t : ['read', 'out_link', 'out_device_fifo', 'suggest']
+  test('core/' + t, test_files, args : [t], suite : 'kernel')
+endforeach

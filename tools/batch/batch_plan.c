@@ -1,5 +1,6 @@
 /* hoplite batch — reading and expanding a plan (batch_plan.h, docs/batch.md). */
 #include <hoplite/batch_plan.h>
+#include <hoplite/files.h>
 
 #include <cjson/cJSON.h>
 #include <errno.h>
@@ -995,39 +996,6 @@ hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *pa
     return c.status;
 }
 
-char *hl_plan_read_file(const char *path, size_t max, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    int e = 0;
-    while (buf) {
-        n += fread(buf + n, 1, cap - n - 1, f);
-        if (n + 1 < cap) {
-            e = ferror(f) ? EIO : 0;
-            break;
-        }
-        char *g = cap > max ? NULL : realloc(buf, cap * 2);
-        if (!g) {
-            e = cap > max ? EFBIG : ENOMEM;
-            break;
-        }
-        buf = g;
-        cap *= 2;
-    }
-    fclose(f);
-    if (!buf || e || n > max) {
-        free(buf);
-        errno = !buf ? ENOMEM : e ? e : EFBIG;
-        return NULL;
-    }
-    buf[n] = '\0';
-    *len = n;
-    return buf;
-}
-
 hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d)
 {
     return hl_plan_read_with_limits(path, NULL, p, d);
@@ -1039,8 +1007,10 @@ hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_pl
     memset(p, 0, sizeof *p);
     size_t n = 0;
     size_t max = hl_limit_get(lim, HL_LIMIT_PLAN_SIZE);
-    char *buf = hl_plan_read_file(path, max, &n);
-    if (!buf && errno == EFBIG) {
+    char *buf = NULL;
+    hl_file_error e;
+    hl_status rs = hl_file_read(path, max, &buf, &n, &e);
+    if (rs == HL_ERR_LIMIT) {
         char lt[HL_LIMIT_TEXT];
         return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
                              "cannot read the plan: larger than the limit of %s; is it a "
@@ -1048,9 +1018,11 @@ hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_pl
                              hl_limit_format(HL_LIMIT_PLAN_SIZE, max, lt, sizeof lt),
                              hl_limit_hint(HL_LIMIT_PLAN_SIZE));
     }
-    if (!buf)
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot read the plan: %s",
-                             strerror(errno));
+    if (rs != HL_OK)
+        return hl_diag_error(d, rs, hl_where_file(path, 0), "cannot read the plan: %s",
+                             e.fail == HL_FILE_NOT_REGULAR ? "not a regular file"
+                             : e.fail == HL_FILE_NOMEM     ? "out of memory"
+                                                           : strerror(e.err));
     hl_status s = hl_plan_parse_with_limits(buf, n, path, lim, p, d);
     free(buf);
     return s;

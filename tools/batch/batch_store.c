@@ -1,5 +1,6 @@
 /* hoplite batch — run records, keys and summary.json (batch_store.h). */
 #include <hoplite/batch_store.h>
+#include <hoplite/files.h>
 
 #include <cjson/cJSON.h>
 #include <math.h>
@@ -186,7 +187,7 @@ static hl_status write_doc(const char *path, cJSON *doc, hl_diag *d)
     if (!text)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     hl_out_file f;
-    hl_status s = hl_out_open(&f, path, d);
+    hl_status s = hl_out_open(&f, path, NULL, d);
     if (s == HL_OK) {
         fputs(text, f.f);
         fputc('\n', f.f);
@@ -275,7 +276,8 @@ int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const cha
                          hl_run_outcome *o)
 {
     size_t len = 0;
-    char *text = hl_plan_read_file(path, RECORD_MAX_BYTES, &len);
+    char *text = NULL;
+    (void)hl_file_read(path, RECORD_MAX_BYTES, &text, &len, NULL);
     cJSON *doc = text ? cJSON_Parse(text) : NULL;
     free(text);
     if (!doc)

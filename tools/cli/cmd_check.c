@@ -1,72 +1,38 @@
-/* hoplite check — load a netlist and check it (hl_model_check) without running it.
+/* hoplite check — load a model and check it (hl_model_check) without running it.
  *
  * Prints every message (warnings included) to stderr; on success one line to stdout. The
  * exit code is the class of the first failure's status (hl_status_exit_code): a malformed
  * or inconsistent netlist is invalid input (3), a component whose init() refuses its
  * parameters is a failed check (1).
  */
-#include <string.h>
+#include <stddef.h>
 
 #include "cli.h"
-#include <hoplite/netlist.h>
 
-void hl_cmd_check_help(FILE *f)
+typedef struct check_args {
+    hl_cli_list pos; /* MODEL */
+} check_args;
+
+static const hl_cli_opt check_opts[] = {
+    {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
+};
+
+static int check(const hl_cli *cli, void *vargs)
 {
-    fputs("Usage: hoplite check MODEL\n"
-          "(a MODEL ending in .hmf is a Hopsan model, imported first)\n"
-          "\n"
-          "Load the netlist MODEL and check it as 'hoplite run' would before running:\n"
-          "the XML, component types, ports and connections (one C and one Q port per\n"
-          "power node), parameters (units, expressions, ranges), subsystems, log\n"
-          "requests, signal ordering, and each component's initialisation. Nothing is\n"
-          "run and nothing is written. Every problem found is printed to standard error,\n"
-          "one per line, with the file and line, component or variable it concerns.\n"
-          "\n"
-          "Options:\n"
-          "  -h, --help   show this help\n"
-          "\n",
-          f);
-    hl_cli_exit_codes_help(f);
-}
-
-int hl_cmd_check(int argc, char **argv)
-{
-    static const char *const cmd = "check";
-    const char *model = NULL;
-    int opts_done = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (!opts_done && arg[0] == '-' && arg[1] != '\0') {
-            if (strcmp(arg, "--") == 0) {
-                opts_done = 1;
-                continue;
-            }
-            if (hl_cli_is_help(arg)) {
-                hl_cmd_check_help(stdout);
-                return HL_EXIT_OK;
-            }
-            return hl_cli_usage_error(cmd, "unknown option '%s'", arg);
-        }
-        if (model)
-            return hl_cli_usage_error(cmd, "unexpected argument '%s'", arg);
-        model = arg;
-    }
-    if (!model)
-        return hl_cli_usage_error(cmd, "missing MODEL (a netlist file)");
-
+    const char *model = ((check_args *)vargs)->pos.v[0];
     hl_diag *d = hl_diag_create();
     if (!d) {
         fputs("hoplite check: out of memory\n", stderr);
         return HL_EXIT_FAILED;
     }
-    hl_registry *reg = NULL;
+    hl_job_opts o = hl_cli_job_opts(cli, model);
+    hl_job *job = NULL;
     hl_model *m = NULL;
-    hl_status s = hl_cli_registry(&reg, d);
+    hl_status s = hl_job_create(&o, d, &job);
     if (s == HL_OK)
-        s = hl_cli_load_model_plugins(reg, model, d, &m);
-    hl_run_opts opts = hl_cli_run_opts();
+        s = hl_job_load(job, NULL, 0, d, &m, NULL);
     if (s == HL_OK)
-        s = hl_model_check_opts(m, &opts);
+        s = hl_job_check(job, m);
     if (s == HL_OK) {
         size_t warnings = 0;
         for (size_t i = 0; i < hl_diag_count(d); i++)
@@ -78,13 +44,30 @@ int hl_cmd_check(int argc, char **argv)
             printf("%s: model '%s' checked: no problems found\n", model, hl_model_name(m));
     }
     hl_cli_print_diag(d, stderr);
-    int code = hl_status_exit_code(s);
-    if (s != HL_OK && code == HL_EXIT_OK)
-        code = HL_EXIT_FAILED;
     if (m)
         hl_model_destroy(m);
-    if (reg)
-        hl_registry_destroy(reg);
+    hl_job_destroy(job);
     hl_diag_destroy(d);
-    return code;
+    return hl_cli_exit_code(s);
 }
+
+const hl_cli_cmd hl_cmd_check = {
+    "check",
+    "MODEL\n(a MODEL ending in .hmf is a Hopsan model, imported first)",
+    "load and check a netlist, run nothing",
+    "Load the netlist MODEL and check it as 'hoplite run' would before running:\n"
+    "the XML, component types, ports and connections (one C and one Q port per\n"
+    "power node), parameters (units, expressions, ranges), subsystems, log\n"
+    "requests, signal ordering, and each component's initialisation. Nothing is\n"
+    "run and nothing is written. Every problem found is printed to standard error,\n"
+    "one per line, with the file and line, component or variable it concerns.",
+    check_opts,
+    1,
+    1,
+    offsetof(check_args, pos),
+    "missing MODEL (a netlist file)",
+    NULL,
+    sizeof(check_args),
+    NULL,
+    check,
+};

@@ -7,30 +7,12 @@
  */
 #include <cjson/cJSON.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
 #include <hoplite/results.h>
-
-void hl_cmd_components_help(FILE *f)
-{
-    fputs("Usage: hoplite components [TYPE] [--json]\n"
-          "\n"
-          "Without TYPE, list every component type of the library: name, kind (C\n"
-          "capacitive, Q resistive, S signal/sensor) and a one-line summary.\n"
-          "With TYPE (e.g. hydraulic.volume), describe it: ports (name, domain,\n"
-          "direction, unit, flags, node variables), parameters (name, SI unit, default,\n"
-          "range, flags, summary; 'input' marks a parameter that is also a signal input\n"
-          "port of the same name), type start values and equations.\n"
-          "\n"
-          "Options:\n"
-          "  --json       print the same information as JSON on standard output\n"
-          "  -h, --help   show this help\n"
-          "\n",
-          f);
-    hl_cli_exit_codes_help(f);
-}
 
 /* ---------------------------------------------------------------- text tables ---- */
 
@@ -511,43 +493,35 @@ static int describe_json(const hl_registry *reg, const hl_type *ty)
 
 /* --------------------------------------------------------------------- command ---- */
 
-int hl_cmd_components(int argc, char **argv)
-{
-    static const char *const cmd = "components";
-    const char *name = NULL;
-    int json = 0, opts_done = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (!opts_done && arg[0] == '-' && arg[1] != '\0') {
-            if (strcmp(arg, "--") == 0)
-                opts_done = 1;
-            else if (hl_cli_is_help(arg)) {
-                hl_cmd_components_help(stdout);
-                return HL_EXIT_OK;
-            } else if (strcmp(arg, "--json") == 0)
-                json = 1;
-            else
-                return hl_cli_usage_error(cmd, "unknown option '%s'", arg);
-            continue;
-        }
-        if (name)
-            return hl_cli_usage_error(cmd, "unexpected argument '%s' (one TYPE at most)", arg);
-        name = arg;
-    }
+typedef struct components_args {
+    hl_cli_list pos; /* [TYPE] */
+    int json;
+} components_args;
 
+static const hl_cli_opt components_opts[] = {
+    {"--json", NULL, HL_OPT_FLAG, NULL, "print the same information as JSON on standard output",
+     offsetof(components_args, json), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
+};
+
+static int components(const hl_cli *cli, void *vargs)
+{
+    const components_args *a = vargs;
+    const char *name = a->pos.n ? a->pos.v[0] : NULL;
+    int json = a->json;
     hl_diag *d = hl_diag_create();
     if (!d) {
         fputs("hoplite components: out of memory\n", stderr);
         return HL_EXIT_FAILED;
     }
-    hl_registry *reg = NULL;
-    hl_status s = hl_cli_registry(&reg, d);
+    hl_job_opts o = hl_cli_job_opts(cli, NULL);
+    hl_job *job = NULL;
+    hl_status s = hl_job_create(&o, d, &job);
+    const hl_registry *reg = job ? hl_job_registry(job) : NULL;
     int code;
     if (s != HL_OK) {
         hl_cli_print_diag(d, stderr);
-        code = hl_status_exit_code(s);
-        if (code == HL_EXIT_OK)
-            code = HL_EXIT_FAILED;
+        code = hl_cli_exit_code(s);
     } else if (!name) {
         code = json ? list_json(reg) : list_text(reg);
     } else {
@@ -575,8 +549,28 @@ int hl_cmd_components(int argc, char **argv)
         fputs("hoplite components: cannot write to standard output\n", stderr);
         code = HL_EXIT_FAILED;
     }
-    if (reg)
-        hl_registry_destroy(reg);
+    hl_job_destroy(job);
     hl_diag_destroy(d);
     return code;
 }
+
+const hl_cli_cmd hl_cmd_components = {
+    "components",
+    "[TYPE] [--json]",
+    "list the component library or describe one type",
+    "Without TYPE, list every component type of the library: name, kind (C\n"
+    "capacitive, Q resistive, S signal/sensor) and a one-line summary.\n"
+    "With TYPE (e.g. hydraulic.volume), describe it: ports (name, domain,\n"
+    "direction, unit, flags, node variables), parameters (name, SI unit, default,\n"
+    "range, flags, summary; 'input' marks a parameter that is also a signal input\n"
+    "port of the same name), type start values and equations.",
+    components_opts,
+    0,
+    1,
+    offsetof(components_args, pos),
+    NULL,
+    NULL,
+    sizeof(components_args),
+    NULL,
+    components,
+};

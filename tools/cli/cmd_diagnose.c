@@ -1,53 +1,98 @@
 /* hoplite diagnose — find where model and measurement disagree, name the missing effect
- * from the catalogue, add it, show the gap shrink (docs/effects.md, docs/cli.md). */
+ * from the catalogue, add it, show the gap shrink (docs/effects.md, docs/cli.md). The
+ * diagnosis is the library's (hoplite/diagnose.h); its figures are drawn by the drawing
+ * library. */
+#include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
-#include "cli.h"
 #include <hoplite/diagnose.h>
-#include <hoplite/plot.h>
+#include <hoplite/draw_api.h>
 
-void hl_cmd_diagnose_help(FILE *f)
+#include "cli.h"
+
+typedef struct diagnose_args {
+    hl_cli_list pos; /* MODEL DATA */
+    const char *out, *map, *effect;
+    hl_cli_list sets;
+    long jobs, seed, budget, starts, fit, rounds;
+    double max_delay, tolerance;
+    int no_holdout, quiet;
+} diagnose_args;
+
+#define F(x) offsetof(diagnose_args, x)
+#define COUNT(opt, field, lo, hi, meta, help)                                                \
+    {opt, NULL, HL_OPT_LONG, meta, help, F(field), HL_NOFIELD, lo, hi, 0, NULL, NULL, NULL,     \
+     NULL}
+static const hl_cli_opt diagnose_opts[] = {
+    {"-o", NULL, HL_OPT_STRING, "FOLDER", "report folder (created if missing); required", F(out),
+     HL_NOFIELD, 0, 0, 0, NULL, "a folder", NULL, NULL},
+    {"--map", NULL, HL_OPT_STRING, "FILE",
+     "CSV rows 'column,variable[,unit]': rename columns to model\n"
+     "variables and give their units",
+     F(map), HL_NOFIELD, 0, 0, 0, NULL, "a file", NULL, NULL},
+    {"--set", NULL, HL_OPT_LIST, "NAME=VALUE", "override a model parameter first (may be repeated)",
+     F(sets), HL_NOFIELD, 0, 0, 0, NULL, "NAME=VALUE", NULL, NULL},
+    {"--effect", NULL, HL_OPT_STRING, "ID[@COMP]",
+     "consider only this effect (on this component)", F(effect), HL_NOFIELD, 0, 0, 0, NULL,
+     "an effect id", NULL, NULL},
+    COUNT("--jobs", jobs, 1, 64, "N", "worker processes for screening and fits (default 1)"),
+    COUNT("--seed", seed, 0, 0x7fffffffL, "N",
+          "seed of the random starts (default 1): same seed, same answer"),
+    COUNT("--budget", budget, 4, 100000, "N",
+          "simulations per candidate fit, all starts (default 60)"),
+    COUNT("--starts", starts, 1, 100, "N", "starts per fit (default 3)"),
+    COUNT("--fit", fit, 1, 1000, "N", "candidates fitted per round after screening (default 4)"),
+    COUNT("--rounds", rounds, 1, 8, "N", "at most N rounds, one effect each (default 3)"),
+    {"--max-delay", NULL, HL_OPT_DOUBLE, "S",
+     "largest time shift searched, s (default 5 % of the run)", F(max_delay), HL_NOFIELD, 0,
+     HUGE_VAL, 0, "needs a time >= 0 in s", NULL, NULL, NULL},
+    {"--tolerance", NULL, HL_OPT_DOUBLE, "F",
+     "NRMSE a channel may keep without counting as unexplained\n"
+     "(fraction of its range, default 0.01; the noise floor\n"
+     "counts too: twice the channel's noise NRMSE)",
+     F(tolerance), HL_NOFIELD, 0, HUGE_VAL, 0, "needs a fraction >= 0", NULL, NULL, NULL},
+    {"--no-holdout", NULL, HL_OPT_FLAG, NULL,
+     "fit on all samples (skips the held-out confirmation)", F(no_holdout), HL_NOFIELD, 0, 0, 0,
+     NULL, NULL, NULL, NULL},
+    {"--quiet", NULL, HL_OPT_FLAG, NULL, "no progress line", F(quiet), HL_NOFIELD, 0, 0, 0, NULL,
+     NULL, NULL, NULL},
+    {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
+};
+#undef COUNT
+#undef F
+
+static void diagnose_defaults(void *vargs)
 {
-    fputs("Usage: hoplite diagnose MODEL DATA -o FOLDER [options]\n"
-          "\n"
-          "Compare the model MODEL with the measured data DATA (CSV: time column, then\n"
-          "columns named by model variables, optional units row), find out whether an\n"
-          "effect of the catalogue (docs/effects.md) is missing, fit it, add it to the\n"
-          "netlist and repeat while something significant remains. A sensor offset and\n"
-          "gain per channel and one time delay are fitted in every model, so they are\n"
-          "never named as physics. The report goes to FOLDER: diagnosis.json, patched.xml\n"
-          "(the model with the accepted effects) and plot_<variable>.csv per channel;\n"
-          "a short summary is printed.\n"
-          "\n"
-          "Options:\n"
-          "  -o FOLDER          report folder (created if missing); required\n"
-          "  --map FILE         CSV rows 'column,variable[,unit]': rename columns to model\n"
-          "                     variables and give their units\n"
-          "  --set NAME=VALUE   override a model parameter first (may be repeated)\n"
-          "  --effect ID[@COMP] consider only this effect (on this component)\n"
-          "  --jobs N           worker processes for screening and fits (default 1)\n"
-          "  --seed N           seed of the random starts (default 1): same seed, same answer\n"
-          "  --budget N         simulations per candidate fit, all starts (default 60)\n"
-          "  --starts N         starts per fit (default 3)\n"
-          "  --fit N            candidates fitted per round after screening (default 4)\n"
-          "  --rounds N         at most N rounds, one effect each (default 3)\n"
-          "  --max-delay S      largest time shift searched, s (default 5 % of the run)\n"
-          "  --tolerance F      NRMSE a channel may keep without counting as unexplained\n"
-          "                     (fraction of its range, default 0.01; the noise floor\n"
-          "                     counts too: twice the channel's noise NRMSE)\n"
-          "  --no-holdout       fit on all samples (skips the held-out confirmation)\n"
-          "  --quiet            no progress line\n"
-          "  -h, --help         show this help\n"
-          "\n",
-          f);
-    hl_cli_exit_codes_help(f);
+    diagnose_args *a = vargs;
+    hl_dx_opts o = hl_dx_opts_default();
+    a->jobs = o.jobs;
+    a->seed = (long)o.seed;
+    a->budget = o.budget;
+    a->starts = o.starts;
+    a->fit = o.nfit;
+    a->rounds = o.max_rounds;
+    a->max_delay = o.max_delay;
+    a->tolerance = o.tolerance;
+}
+
+/* The progress line on stderr: "diagnose: screening 3/12 (40 simulations)". */
+static void show_progress(void *ctx, const char *what, size_t done, size_t total, long nsims)
+{
+    (void)ctx;
+    if (what)
+        fprintf(stderr, "\rdiagnose: %s %zu/%zu (%ld simulations)   ", what, done, total, nsims);
+    else
+        fputc('\n', stderr);
+    fflush(stderr);
 }
 
 /* The figure of one channel, as the report's PNG: measured, before and after (top),
  * residuals (bottom). */
-static hl_status draw_figure(const hl_dx_figure *f, const char *outdir, hl_diag *d)
+static hl_status draw_figure(const hl_draw_api *api, const hl_dx_figure *f, const char *outdir,
+                             hl_diag *d)
 {
     hl_plot_series top[3] = {{"measured", f->t, f->measured, f->n, 0, 1},
                              {"model before", f->t, f->before, f->n, 1, 0},
@@ -58,161 +103,108 @@ static hl_status draw_figure(const hl_dx_figure *f, const char *outdir, hl_diag 
     hl_plot_spec spec = {900, 600, f->var, "time", "s", panels, 2};
     char path[4096];
     snprintf(path, sizeof path, "%s/%s.png", outdir, f->stem);
-    return hl_plot_write(&spec, path, d);
+    return api->plot_write(&spec, path, d);
 }
 
-static int parse_count(const char *opt, const char *v, long lo, long hi, long *out)
+static int diagnose(const hl_cli *cli, void *vargs)
 {
-    if (!hl_cli_parse_long(v, out) || *out < lo || *out > hi) {
-        hl_cli_usage_error("diagnose", "%s needs a whole number in %ld..%ld, got '%s'", opt, lo,
-                           hi, v);
-        return 0;
-    }
-    return 1;
-}
-
-int hl_cmd_diagnose(int argc, char **argv)
-{
-    hl_dx_opts o = hl_dx_opts_default();
-    const char *pos[2] = {NULL, NULL};
-    int npos = 0;
-    const char *outdir = NULL, *map = NULL;
-    char **sets = calloc((size_t)argc + 1, sizeof *sets);
-    size_t nsets = 0;
-    int quiet = 0;
-    if (!sets)
-        return HL_EXIT_FAILED;
-    int rc = -1;
-    for (int i = 1; i < argc && rc < 0; i++) {
-        const char *a = argv[i], *v = NULL;
-        long n;
-        int r;
-        if (hl_cli_is_help(a)) {
-            hl_cmd_diagnose_help(stdout);
-            rc = HL_EXIT_OK;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "-o", &v)) != 0) {
-            if (r < 0)
-                rc = hl_cli_usage_error("diagnose", "-o needs a folder");
-            outdir = v;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--map", &v)) != 0) {
-            if (r < 0)
-                rc = hl_cli_usage_error("diagnose", "--map needs a file");
-            map = v;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--set", &v)) != 0) {
-            if (r < 0)
-                rc = hl_cli_usage_error("diagnose", "--set needs NAME=VALUE");
-            else
-                sets[nsets++] = (char *)v;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--effect", &v)) != 0) {
-            if (r < 0)
-                rc = hl_cli_usage_error("diagnose", "--effect needs an effect id");
-            o.only = v;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--jobs", &v)) != 0) {
-            if (r < 0 || !parse_count("--jobs", v, 1, 64, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.jobs = (int)n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--seed", &v)) != 0) {
-            if (r < 0 || !parse_count("--seed", v, 0, 0x7fffffffL, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.seed = (unsigned long long)n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--budget", &v)) != 0) {
-            if (r < 0 || !parse_count("--budget", v, 4, 100000, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.budget = n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--starts", &v)) != 0) {
-            if (r < 0 || !parse_count("--starts", v, 1, 100, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.starts = (int)n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--fit", &v)) != 0) {
-            if (r < 0 || !parse_count("--fit", v, 1, 1000, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.nfit = (int)n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--rounds", &v)) != 0) {
-            if (r < 0 || !parse_count("--rounds", v, 1, 8, &n))
-                rc = HL_EXIT_USAGE;
-            else
-                o.max_rounds = (int)n;
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--max-delay", &v)) != 0) {
-            if (r < 0 || !hl_cli_parse_double(v, &o.max_delay) || o.max_delay < 0)
-                rc = hl_cli_usage_error("diagnose", "--max-delay needs a time >= 0 in s");
-        } else if ((r = hl_cli_opt_value(argc, argv, &i, "--tolerance", &v)) != 0) {
-            if (r < 0 || !hl_cli_parse_double(v, &o.tolerance) || o.tolerance < 0)
-                rc = hl_cli_usage_error("diagnose", "--tolerance needs a fraction >= 0");
-        } else if (strcmp(a, "--no-holdout") == 0) {
-            o.no_holdout = 1;
-        } else if (strcmp(a, "--quiet") == 0) {
-            quiet = 1;
-        } else if (a[0] == '-' && a[1] != '\0') {
-            rc = hl_cli_usage_error("diagnose", "unknown option '%s'", a);
-        } else if (npos < 2) {
-            pos[npos++] = a;
-        } else {
-            rc = hl_cli_usage_error("diagnose", "unexpected argument '%s'", a);
-        }
-    }
-    if (rc < 0 && npos < 2)
-        rc = hl_cli_usage_error("diagnose", "expected MODEL and DATA");
-    if (rc < 0 && !outdir)
-        rc = hl_cli_usage_error("diagnose", "-o FOLDER is required");
-    if (rc >= 0) {
-        free(sets);
-        return rc;
-    }
-    o.model_path = pos[0];
-    o.sets = sets;
-    o.nsets = nsets;
-    o.progress = !quiet && isatty(2);
-
+    diagnose_args *a = vargs;
+    if (!a->out)
+        return hl_cli_usage_error("diagnose", "-o FOLDER is required");
+    const char *model = a->pos.v[0], *data = a->pos.v[1], *outdir = a->out;
+    hl_override *sets = calloc(a->sets.n + 1, sizeof *sets);
     hl_diag *d = hl_diag_create();
-    hl_registry *reg = NULL;
+    if (!sets || !d) {
+        free(sets);
+        hl_diag_destroy(d);
+        fputs("hoplite diagnose: out of memory\n", stderr);
+        return HL_EXIT_FAILED;
+    }
+    for (size_t i = 0; i < a->sets.n; i++) {
+        sets[i].value = a->sets.v[i];
+        sets[i].where = hl_where_file("--set", 0);
+    }
+    hl_job_opts jo = hl_cli_job_opts(cli, model);
+    jo.overrides = sets;
+    jo.noverrides = a->sets.n;
+    hl_dx_opts o = hl_dx_opts_default();
+    o.only = a->effect;
+    o.jobs = (int)a->jobs;
+    o.seed = (unsigned long long)a->seed;
+    o.budget = a->budget;
+    o.starts = (int)a->starts;
+    o.nfit = (int)a->fit;
+    o.max_rounds = (int)a->rounds;
+    o.max_delay = a->max_delay;
+    o.tolerance = a->tolerance;
+    o.no_holdout = a->no_holdout;
+    if (!a->quiet && isatty(STDERR_FILENO))
+        o.progress = show_progress;
+
+    /* the drawing library first: without it there would be no figures at the end */
+    const hl_draw_api *api = hl_cli_draw(cli, d);
+    hl_status s = api ? hl_job_create(&jo, d, &o.job) : HL_ERR_IO;
     hl_measured *meas = NULL;
-    hl_status s = hl_cli_registry(&reg, d);
     if (s == HL_OK) {
         /* the first load brings in the plug-ins the netlist names */
         hl_model *first = NULL;
-        s = hl_cli_load_model_plugins(reg, o.model_path, d, &first);
+        s = hl_job_load(o.job, NULL, 0, d, &first, NULL);
         hl_model_destroy(first);
     }
     if (s == HL_OK)
-        s = hl_measured_read_with_limits(pos[1], hl_cli_limits(), d, &meas);
-    if (s == HL_OK && map) {
+        s = hl_measured_read_with_limits(data, &cli->limits, d, &meas);
+    if (s == HL_OK && a->map) {
         char *buf = NULL;
         size_t len = 0;
-        s = hl_measured_slurp(map, hl_limit_get(hl_cli_limits(), HL_LIMIT_MEASURED_SIZE), d,
+        s = hl_measured_slurp(a->map, hl_limit_get(&cli->limits, HL_LIMIT_MEASURED_SIZE), d,
                               &buf, &len);
         if (s == HL_OK)
-            s = hl_measured_apply_map(meas, buf, len, map, d);
+            s = hl_measured_apply_map(meas, buf, len, a->map, d);
         free(buf);
     }
     if (s == HL_OK)
-        s = hl_dx_bind(reg, meas, &o, d);
+        s = hl_dx_bind(meas, &o, d);
     hl_dx_result res;
     memset(&res, 0, sizeof res);
     if (s == HL_OK)
-        s = hl_dx_run(reg, meas, &o, outdir, &res, d);
+        s = hl_dx_run(meas, &o, outdir, &res, d);
     for (size_t c = 0; s == HL_OK && c < res.nfigures; c++)
-        s = draw_figure(&res.figures[c], outdir, d);
+        s = draw_figure(api, &res.figures[c], outdir, d);
     int code = HL_EXIT_OK;
     if (s != HL_OK) {
-        for (size_t i = 0; i < hl_diag_count(d); i++)
-            if (hl_diag_get(d, i)->level != HL_LEVEL_INFO)
-                hl_cli_print_msg(hl_diag_get(d, i), stderr);
-        code = hl_status_exit_code(s);
-        if (code == 0)
-            code = HL_EXIT_FAILED;
+        hl_cli_print_problems(d, stderr);
+        code = hl_cli_exit_code(s);
     } else {
         fputs(res.summary, stdout);
         printf("report: %s/diagnosis.json, %s/patched.xml\n", outdir, outdir);
     }
     hl_dx_result_free(&res);
     hl_measured_free(meas);
-    hl_registry_destroy(reg);
+    hl_job_destroy(o.job);
     hl_diag_destroy(d);
     free(sets);
     return code;
 }
+
+const hl_cli_cmd hl_cmd_diagnose = {
+    "diagnose",
+    "MODEL DATA -o FOLDER [options]",
+    "find the effect a model misses against measured data, add it, show the gap shrink",
+    "Compare the model MODEL with the measured data DATA (CSV: time column, then\n"
+    "columns named by model variables, optional units row), find out whether an\n"
+    "effect of the catalogue (docs/effects.md) is missing, fit it, add it to the\n"
+    "netlist and repeat while something significant remains. A sensor offset and\n"
+    "gain per channel and one time delay are fitted in every model, so they are\n"
+    "never named as physics. The report goes to FOLDER: diagnosis.json, patched.xml\n"
+    "(the model with the accepted effects), plot_<variable>.csv and .png per\n"
+    "channel; a short summary is printed.",
+    diagnose_opts,
+    2,
+    2,
+    offsetof(diagnose_args, pos),
+    "expected MODEL and DATA",
+    NULL,
+    sizeof(diagnose_args),
+    diagnose_defaults,
+    diagnose,
+};

@@ -2,69 +2,34 @@
  * (docs/import.md, docs/cli.md). The written netlist runs the same as the .hmf does with
  * `hoplite run`: both are the same definition tree.
  */
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 #include <hoplite/hmf.h>
 #include <hoplite/netlist.h>
-#include <hoplite/results.h>
 
-void hl_cmd_import_help(FILE *f)
-{
-    fputs("Usage: hoplite import FILE.hmf -o MODEL.xml\n"
-          "\n"
-          "Read the Hopsan model FILE.hmf (settings, system parameters, components,\n"
-          "start values, subsystems, system ports, connections) and write it as a\n"
-          "hoplite netlist. Every Hopsan component type goes through one mapping table\n"
-          "(docs/import.md); a type with no hoplite counterpart is an error naming it.\n"
-          "Component names are kept as Hopsan wrote them, or mangled reversibly when\n"
-          "hoplite does not allow them (docs/import.md, \"Names\"). The model is\n"
-          "checked (as by 'hoplite check') before it is written.\n"
-          "\n"
-          "Options:\n"
-          "  -o FILE      the netlist to write ('-': standard output); required\n"
-          "  -h, --help   show this help\n"
-          "\n",
-          f);
-    hl_cli_exit_codes_help(f);
-}
+#include "cli.h"
 
-int hl_cmd_import(int argc, char **argv)
+typedef struct import_args {
+    hl_cli_list pos; /* FILE.hmf */
+    const char *out; /* -o MODEL.xml, "-": standard output */
+} import_args;
+
+static const hl_cli_opt import_opts[] = {
+    {"-o", NULL, HL_OPT_STRING, "FILE", "the netlist to write ('-': standard output); required",
+     offsetof(import_args, out), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
+};
+
+static int import(const hl_cli *cli, void *vargs)
 {
     static const char *const cmd = "import";
-    const char *in = NULL, *outp = NULL;
-    int opts_done = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        if (!opts_done && arg[0] == '-' && arg[1] != '\0') {
-            if (strcmp(arg, "--") == 0) {
-                opts_done = 1;
-                continue;
-            }
-            if (hl_cli_is_help(arg)) {
-                hl_cmd_import_help(stdout);
-                return HL_EXIT_OK;
-            }
-            const char *v = NULL;
-            int r = hl_cli_opt_value(argc, argv, &i, "-o", &v);
-            if (r < 0)
-                return hl_cli_usage_error(cmd, "option -o needs a value");
-            if (r > 0) {
-                outp = v;
-                continue;
-            }
-            return hl_cli_usage_error(cmd, "unknown option '%s'", arg);
-        }
-        if (in)
-            return hl_cli_usage_error(cmd, "unexpected argument '%s'", arg);
-        in = arg;
-    }
-    if (!in)
-        return hl_cli_usage_error(cmd, "missing FILE.hmf (a Hopsan model)");
+    const import_args *a = vargs;
+    const char *in = a->pos.v[0], *outp = a->out;
     if (!outp)
         return hl_cli_usage_error(cmd, "missing -o MODEL.xml (the netlist to write)");
-    if (strcmp(outp, in) == 0)
+    if (strcmp(outp, in) == 0 || hl_same_file(outp, in))
         return hl_cli_usage_error(cmd, "the output file '%s' is the Hopsan model itself", outp);
 
     hl_diag *d = hl_diag_create();
@@ -72,15 +37,16 @@ int hl_cmd_import(int argc, char **argv)
         fputs("hoplite import: out of memory\n", stderr);
         return HL_EXIT_FAILED;
     }
-    hl_registry *reg = NULL;
+    hl_job_opts o = hl_cli_job_opts(cli, in);
+    hl_job *job = NULL;
     hl_model *m = NULL;
     hl_hmf_info *info = NULL;
-    hl_status s = hl_cli_registry(&reg, d);
-    hl_run_opts opts = hl_cli_run_opts();
+    hl_status s = hl_job_create(&o, d, &job);
+    /* a Hopsan model whatever its name: the importer, not the netlist reader */
     if (s == HL_OK)
-        s = hl_hmf_read_with_limits(reg, in, &hl_cli_limits()->netlist, d, &m, &info);
+        s = hl_hmf_read_with_limits(hl_job_registry(job), in, &o.limits.netlist, d, &m, &info);
     if (s == HL_OK)
-        s = hl_model_check_opts(m, &opts);
+        s = hl_job_check(job, m);
     if (s == HL_OK) {
         for (size_t i = 0; i < hl_hmf_info_ndropped(info); i++)
             hl_diag_add(d, HL_OK, HL_LEVEL_INFO, hl_where_file(in, 0),
@@ -100,14 +66,32 @@ int hl_cmd_import(int argc, char **argv)
         }
     }
     hl_cli_print_diag(d, stderr);
-    int code = hl_status_exit_code(s);
-    if (s != HL_OK && code == HL_EXIT_OK)
-        code = HL_EXIT_FAILED;
     hl_hmf_info_free(info);
     if (m)
         hl_model_destroy(m);
-    if (reg)
-        hl_registry_destroy(reg);
+    hl_job_destroy(job);
     hl_diag_destroy(d);
-    return code;
+    return hl_cli_exit_code(s);
 }
+
+const hl_cli_cmd hl_cmd_import = {
+    "import",
+    "FILE.hmf -o MODEL.xml",
+    "convert a Hopsan model (.hmf) to a netlist",
+    "Read the Hopsan model FILE.hmf (settings, system parameters, components,\n"
+    "start values, subsystems, system ports, connections) and write it as a\n"
+    "hoplite netlist. Every Hopsan component type goes through one mapping table\n"
+    "(docs/import.md); a type with no hoplite counterpart is an error naming it.\n"
+    "Component names are kept as Hopsan wrote them, or mangled reversibly when\n"
+    "hoplite does not allow them (docs/import.md, \"Names\"). The model is\n"
+    "checked (as by 'hoplite check') before it is written.",
+    import_opts,
+    1,
+    1,
+    offsetof(import_args, pos),
+    "missing FILE.hmf (a Hopsan model)",
+    NULL,
+    sizeof(import_args),
+    NULL,
+    import,
+};

@@ -8,44 +8,15 @@
  * arrays. The figure is written atomically; on any error nothing is written.
  */
 #include <math.h>
+#include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
-#include <hoplite/plot.h>
+#include <hoplite/draw_api.h>
 #include <hoplite/results_read.h>
 
-void hl_cmd_plot_help(FILE *f)
-{
-    fputs("Usage: hoplite plot RESULTS... -o FIGURE.png|FIGURE.svg [options]\n"
-          "\n"
-          "Plot variables of one or more results files (JSON or CSV, as written by\n"
-          "'hoplite run') against time, in panels stacked over one time axis, or one\n"
-          "variable against another (--xy). The format follows the output file name.\n"
-          "\n"
-          "Options:\n"
-          "  -o FILE              output image, .png or .svg (required)\n"
-          "  --var VAR[,VAR...]   variables of a single panel (repeatable, same panel)\n"
-          "  --panel VAR[,VAR...] one panel per option, stacked top to bottom\n"
-          "  --unit UNIT          display unit of the panel given just before it (bar,\n"
-          "                       L/min, mm, deg, ...); before any --panel/--var: of\n"
-          "                       every panel without its own\n"
-          "  --measured FILE.csv  measured data: a CSV with a time column ('time' or 't',\n"
-          "                       else the first); columns named like a plotted variable\n"
-          "                       are drawn dashed over it (units from a unit row or a\n"
-          "                       'name [unit]' header, else SI)\n"
-          "  --xy X,Y             plot Y against X (one panel); --unit sets Y's unit\n"
-          "  --xunit UNIT         display unit of X with --xy\n"
-          "  --size WxH           image size in pixels (default 900 wide, 200 + 250 per\n"
-          "                       panel high)\n"
-          "  --title TEXT         a title above the panels\n"
-          "  -h, --help           show this help\n"
-          "\n"
-          "Without --var, --panel or --xy every variable is plotted, one panel per unit.\n"
-          "\n",
-          f);
-    hl_cli_exit_codes_help(f);
-}
+#include "cli.h"
 
 #define MAX_PANELS 16
 #define MAX_VARS 64 /* per panel */
@@ -384,155 +355,174 @@ static void job_free(plot_job *j)
     free(j->owned);
 }
 
-int hl_cmd_plot(int argc, char **argv)
+typedef struct plot_args {
+    hl_cli_list pos; /* RESULTS... */
+    const char *out, *measured, *title, *size;
+    plot_job j;
+    panel_req *last; /* the panel a following --unit belongs to */
+} plot_args;
+
+/* --var VAR[,VAR...] adds to the one --var panel, --panel VAR[,VAR...] starts a panel. */
+static int take_panel(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
+{
+    plot_args *pa = args;
+    plot_job *j = &pa->j;
+    int is_var = o->name[2] == 'v';
+    size_t p;
+    const char *why = NULL;
+    if (is_var && j->var_panel >= 0) {
+        p = (size_t)j->var_panel;
+    } else {
+        if (j->npanels == MAX_PANELS) {
+            hl_cli_usage_error(cmd, "too many panels (at most %d)", MAX_PANELS);
+            return 0;
+        }
+        p = j->npanels++;
+        if (is_var)
+            j->var_panel = (int)p;
+    }
+    if (!add_vars(j, &j->panels[p], val, &why)) {
+        hl_cli_usage_error(cmd, "%s '%s': %s", o->name, val, why);
+        return 0;
+    }
+    pa->last = &j->panels[p];
+    return 1;
+}
+
+/* --unit: of the panel given just before it, else of every panel without its own. */
+static int take_unit(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
+{
+    (void)o;
+    (void)cmd;
+    plot_args *pa = args;
+    if (pa->last)
+        pa->last->unit = val;
+    else
+        pa->j.all_unit = val;
+    return 1;
+}
+
+static int take_xy(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
+{
+    (void)o;
+    const char *c1 = strchr(val, ',');
+    if (!c1 || c1 == val || !c1[1] || strchr(c1 + 1, ',')) {
+        hl_cli_usage_error(cmd, "--xy wants two variables, X,Y (got '%s')", val);
+        return 0;
+    }
+    ((plot_args *)args)->j.xy = val;
+    return 1;
+}
+
+static int take_xunit(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
+{
+    (void)o;
+    (void)cmd;
+    ((plot_args *)args)->j.xunit = val;
+    return 1;
+}
+
+#define F(x) offsetof(plot_args, x)
+static const hl_cli_opt plot_opts[] = {
+    {"-o", NULL, HL_OPT_STRING, "FILE", "output image, .png or .svg (required)", F(out),
+     HL_NOFIELD, 0, 0, 0, NULL, "a value", NULL, NULL},
+    {"--var", NULL, HL_OPT_CUSTOM, "VAR[,VAR...]",
+     "variables of a single panel (repeatable, same panel)", HL_NOFIELD, HL_NOFIELD, 0, 0, 0,
+     NULL, "a value", take_panel, NULL},
+    {"--panel", NULL, HL_OPT_CUSTOM, "VAR[,VAR...]", "one panel per option, stacked top to bottom",
+     HL_NOFIELD, HL_NOFIELD, 0, 0, 0, NULL, "a value", take_panel, NULL},
+    {"--unit", NULL, HL_OPT_CUSTOM, "UNIT",
+     "display unit of the panel given just before it (bar,\n"
+     "L/min, mm, deg, ...); before any --panel/--var: of\n"
+     "every panel without its own",
+     HL_NOFIELD, HL_NOFIELD, 0, 0, 0, NULL, "a value", take_unit, NULL},
+    {"--measured", NULL, HL_OPT_STRING, "FILE.csv",
+     "measured data: a CSV with a time column ('time' or 't',\n"
+     "else the first); columns named like a plotted variable\n"
+     "are drawn dashed over it (units from a unit row or a\n"
+     "'name [unit]' header, else SI)",
+     F(measured), HL_NOFIELD, 0, 0, 0, NULL, "a value", NULL, NULL},
+    {"--xy", NULL, HL_OPT_CUSTOM, "X,Y", "plot Y against X (one panel); --unit sets Y's unit",
+     HL_NOFIELD, HL_NOFIELD, 0, 0, 0, NULL, "a value", take_xy, NULL},
+    {"--xunit", NULL, HL_OPT_CUSTOM, "UNIT", "display unit of X with --xy", HL_NOFIELD,
+     HL_NOFIELD, 0, 0, 0, NULL, "a value", take_xunit, NULL},
+    {"--size", NULL, HL_OPT_STRING, "WxH",
+     "image size in pixels (default 900 wide, 200 + 250 per\npanel high)", F(size), HL_NOFIELD,
+     0, 0, 0, NULL, "a value", NULL, NULL},
+    {"--title", NULL, HL_OPT_STRING, "TEXT", "a title above the panels", F(title), HL_NOFIELD, 0,
+     0, 0, NULL, "a value", NULL, NULL},
+    {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
+};
+#undef F
+
+static void plot_defaults(void *args)
+{
+    ((plot_args *)args)->j.var_panel = -1;
+}
+
+static int plot(const hl_cli *cli, void *vargs)
 {
     static const char *const cmd = "plot";
-    plot_job j;
-    memset(&j, 0, sizeof j);
-    j.var_panel = -1;
-    const char *out = NULL, *measured = NULL, *title = NULL;
-    int width = 0, height = 0, opts_done = 0;
-    const char **inputs = calloc((size_t)argc, sizeof *inputs);
-    size_t ninputs = 0;
-    int code = HL_EXIT_OK;
-    if (!inputs) {
-        fputs("hoplite plot: out of memory\n", stderr);
-        return HL_EXIT_FAILED;
-    }
-    panel_req *last = NULL;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *val = NULL, *why = NULL;
-        if (opts_done || arg[0] != '-' || arg[1] == '\0') {
-            inputs[ninputs++] = arg;
-            continue;
-        }
-        if (strcmp(arg, "--") == 0) {
-            opts_done = 1;
-            continue;
-        }
-        if (hl_cli_is_help(arg)) {
-            hl_cmd_plot_help(stdout);
-            free(inputs);
-            job_free(&j);
-            return HL_EXIT_OK;
-        }
-        int r;
-        static const char *const valued[] = {"-o", "--var", "--panel", "--unit", "--measured",
-                                              "--xy", "--xunit", "--size", "--title", NULL};
-        size_t k = 0;
-        for (r = 0; valued[k]; k++)
-            if ((r = hl_cli_opt_value(argc, argv, &i, valued[k], &val)) != 0)
-                break;
-        if (!valued[k]) {
-            code = hl_cli_usage_error(cmd, "unknown option '%s'", arg);
-            goto done;
-        }
-        if (r < 0) {
-            code = hl_cli_usage_error(cmd, "%s needs a value", valued[k]);
-            goto done;
-        }
-        const char *o = valued[k];
-        if (strcmp(o, "-o") == 0) {
-            out = val;
-        } else if (strcmp(o, "--var") == 0 || strcmp(o, "--panel") == 0) {
-            int is_var = o[2] == 'v';
-            size_t p;
-            if (is_var && j.var_panel >= 0) {
-                p = (size_t)j.var_panel;
-            } else {
-                if (j.npanels == MAX_PANELS) {
-                    code = hl_cli_usage_error(cmd, "too many panels (at most %d)", MAX_PANELS);
-                    goto done;
-                }
-                p = j.npanels++;
-                if (is_var)
-                    j.var_panel = (int)p;
-            }
-            if (!add_vars(&j, &j.panels[p], val, &why)) {
-                code = hl_cli_usage_error(cmd, "%s '%s': %s", o, val, why);
-                goto done;
-            }
-            last = &j.panels[p];
-        } else if (strcmp(o, "--unit") == 0) {
-            if (last)
-                last->unit = val;
-            else
-                j.all_unit = val;
-        } else if (strcmp(o, "--measured") == 0) {
-            measured = val;
-        } else if (strcmp(o, "--xy") == 0) {
-            const char *c1 = strchr(val, ',');
-            if (!c1 || c1 == val || !c1[1] || strchr(c1 + 1, ',')) {
-                code = hl_cli_usage_error(cmd, "--xy wants two variables, X,Y (got '%s')",
-                                          val);
-                goto done;
-            }
-            j.xy = val;
-        } else if (strcmp(o, "--xunit") == 0) {
-            j.xunit = val;
-        } else if (strcmp(o, "--size") == 0) {
-            if (!hl_draw_parse_size(val, &width, &height)) {
-                code = hl_cli_usage_error(cmd, "--size wants WIDTHxHEIGHT in pixels, each "
-                                               "100..8192 (got '%s')",
-                                          val);
-                goto done;
-            }
-        } else if (strcmp(o, "--title") == 0) {
-            title = val;
-        }
-    }
-    if (ninputs == 0) {
-        code = hl_cli_usage_error(cmd, "missing RESULTS (a results file, JSON or CSV)");
-        goto done;
-    }
-    if (!out) {
-        code = hl_cli_usage_error(cmd, "missing -o FIGURE.png or FIGURE.svg");
-        goto done;
-    }
-    if (!hl_draw_format_of(out)) {
-        code = hl_cli_usage_error(cmd, "-o '%s': the output must end in .png or .svg", out);
-        goto done;
-    }
-    if (j.xy && j.npanels) {
-        code = hl_cli_usage_error(cmd, "--xy plots one panel: give it without --var/--panel");
-        goto done;
-    }
-    if (j.xunit && !j.xy) {
-        code = hl_cli_usage_error(cmd, "--xunit is for --xy plots");
-        goto done;
-    }
-
+    plot_args *pa = vargs;
+    plot_job *jp = &pa->j;
+    const char *out = pa->out, *measured = pa->measured;
+    const char **inputs = pa->pos.v;
+    size_t ninputs = pa->pos.n;
+    int width = 0, height = 0, code = -1;
     hl_diag *d = hl_diag_create();
-    hl_registry *reg = d ? hl_registry_create(d) : NULL;
+    const hl_draw_api *api = d ? hl_cli_draw(cli, d) : NULL;
+    if (!api) {
+        hl_cli_print_diag(d, stderr);
+        code = HL_EXIT_FAILED;
+    } else if (!out) {
+        code = hl_cli_usage_error(cmd, "missing -o FIGURE.png or FIGURE.svg");
+    } else if (!api->format_of(out)) {
+        code = hl_cli_usage_error(cmd, "-o '%s': the output must end in .png or .svg", out);
+    } else if (pa->size && !api->parse_size(pa->size, &width, &height)) {
+        code = hl_cli_usage_error(cmd, "--size wants WIDTHxHEIGHT in pixels, each 100..8192 "
+                                       "(got '%s')",
+                                  pa->size);
+    } else if (jp->xy && jp->npanels) {
+        code = hl_cli_usage_error(cmd, "--xy plots one panel: give it without --var/--panel");
+    } else if (jp->xunit && !jp->xy) {
+        code = hl_cli_usage_error(cmd, "--xunit is for --xy plots");
+    }
+    if (code >= 0) {
+        hl_diag_destroy(d);
+        job_free(jp);
+        return code;
+    }
+    plot_job *j = jp;
+    hl_registry *reg = hl_registry_create(d);
     hl_status s = reg ? HL_OK : HL_ERR_INTERNAL;
-    j.files = calloc(ninputs, sizeof *j.files);
-    if (!j.files)
+    j->files = calloc(ninputs, sizeof *j->files);
+    if (!j->files)
         s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     for (size_t i = 0; s == HL_OK && i < ninputs; i++) {
-        s = hl_dataset_read(inputs[i], &j.files[i], d);
+        s = hl_dataset_read(inputs[i], &j->files[i], d);
         if (s == HL_OK)
-            j.nfiles++;
+            j->nfiles++;
     }
     if (s == HL_OK && measured)
-        s = hl_dataset_read(measured, &j.measured, d);
+        s = hl_dataset_read(measured, &j->measured, d);
     hl_plot_panel panels[MAX_PANELS];
     memset(panels, 0, sizeof panels);
     hl_plot_spec spec;
     memset(&spec, 0, sizeof spec);
-    if (s == HL_OK && j.xy) {
-        s = build_xy(&j, reg, &spec, &panels[0], d);
+    if (s == HL_OK && j->xy) {
+        s = build_xy(j, reg, &spec, &panels[0], d);
         spec.npanels = 1;
     } else if (s == HL_OK) {
-        if (j.npanels == 0 && !default_panels(&j))
+        if (j->npanels == 0 && !default_panels(j))
             s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(inputs[0], 0),
                               "the results hold no variables to plot");
-        for (size_t p = 0; s == HL_OK && p < j.npanels; p++)
-            s = build_panel(&j, reg, &j.panels[p], &panels[p], d);
-        spec.npanels = j.npanels;
+        for (size_t p = 0; s == HL_OK && p < j->npanels; p++)
+            s = build_panel(j, reg, &j->panels[p], &panels[p], d);
+        spec.npanels = j->npanels;
         spec.xlabel = "time";
         spec.xunit = "s";
     }
-    if (s == HL_OK && j.measured) {
+    if (s == HL_OK && j->measured) {
         /* A measured file none of whose columns is plotted is almost surely a mistake. */
         int used = 0;
         for (size_t p = 0; p < spec.npanels; p++)
@@ -545,19 +535,33 @@ int hl_cmd_plot(int argc, char **argv)
     }
     if (s == HL_OK) {
         spec.panels = panels;
-        spec.title = title;
+        spec.title = pa->title;
         spec.width = width ? width : 900;
         spec.height = height ? height : 200 + 250 * (int)(spec.npanels < 7 ? spec.npanels : 7);
-        s = hl_plot_write(&spec, out, d);
+        s = api->plot_write(&spec, out, d);
     }
     hl_cli_print_diag(d, stderr);
-    code = s == HL_OK ? HL_EXIT_OK : hl_status_exit_code(s);
-    if (s == HL_ERR_INTERNAL && !d)
-        fputs("hoplite plot: out of memory\n", stderr);
+    code = hl_cli_exit_code(s);
     hl_registry_destroy(reg);
     hl_diag_destroy(d);
-done:
-    free(inputs);
-    job_free(&j);
+    job_free(j);
     return code;
 }
+
+const hl_cli_cmd hl_cmd_plot = {
+    "plot",
+    "RESULTS... -o FIGURE.png|FIGURE.svg [options]",
+    "plot results (and measured data) as PNG or SVG",
+    "Plot variables of one or more results files (JSON or CSV, as written by\n"
+    "'hoplite run') against time, in panels stacked over one time axis, or one\n"
+    "variable against another (--xy). The format follows the output file name.",
+    plot_opts,
+    1,
+    SIZE_MAX,
+    offsetof(plot_args, pos),
+    "missing RESULTS (a results file, JSON or CSV)",
+    "Without --var, --panel or --xy every variable is plotted, one panel per unit.",
+    sizeof(plot_args),
+    plot_defaults,
+    plot,
+};

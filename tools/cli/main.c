@@ -4,36 +4,24 @@
 
 #include "cli.h"
 
-typedef struct subcommand {
-    const char *name;
-    int (*run)(int argc, char **argv);
-    void (*help)(FILE *f);
-    const char *summary;
-} subcommand;
+extern const hl_cli_cmd hl_cmd_run, hl_cmd_check, hl_cmd_components, hl_cmd_import,
+    hl_cmd_validate, hl_cmd_plot, hl_cmd_render, hl_cmd_batch, hl_cmd_diagnose, hl_cmd_synth;
 
-static const subcommand commands[] = {
-    {"run", hl_cmd_run, hl_cmd_run_help, "run a netlist and write its results"},
-    {"check", hl_cmd_check, hl_cmd_check_help, "load and check a netlist, run nothing"},
-    {"components", hl_cmd_components, hl_cmd_components_help,
-     "list the component library or describe one type"},
-    {"import", hl_cmd_import, hl_cmd_import_help, "convert a Hopsan model (.hmf) to a netlist"},
-    {"validate", hl_cmd_validate, hl_cmd_validate_help,
-     "run a Hopsan validation case (.hvc) and compare with its reference"},
-    {"plot", hl_cmd_plot, hl_cmd_plot_help, "plot results (and measured data) as PNG or SVG"},
-    {"render", hl_cmd_render, hl_cmd_render_help, "draw the block diagram of a netlist"},
-    {"batch", hl_cmd_batch, hl_cmd_batch_help,
-     "run many variants and sweeps of a model in parallel, resumable"},
-    {"diagnose", hl_cmd_diagnose, hl_cmd_diagnose_help,
-     "find the effect a model misses against measured data, add it, show the gap shrink"},
-    {"synth", hl_cmd_synth, hl_cmd_synth_help,
-     "make test data from a model with a hidden effect, noise, offsets and delay"},
+static const hl_cli_cmd *const commands[] = {
+    &hl_cmd_run,  &hl_cmd_check,  &hl_cmd_components, &hl_cmd_import, &hl_cmd_validate,
+    &hl_cmd_plot, &hl_cmd_render, &hl_cmd_batch,      &hl_cmd_diagnose, &hl_cmd_synth, NULL,
 };
 
-static const subcommand *find_command(const char *name)
+const hl_cli_cmd *const *hl_cli_commands(void)
 {
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (strcmp(commands[i].name, name) == 0)
-            return &commands[i];
+    return commands;
+}
+
+const hl_cli_cmd *hl_cli_find(const char *name)
+{
+    for (size_t i = 0; commands[i]; i++)
+        if (strcmp(commands[i]->name, name) == 0)
+            return commands[i];
     return NULL;
 }
 
@@ -47,8 +35,8 @@ static void main_help(FILE *f)
           "\n"
           "Commands:\n",
           f);
-    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    for (size_t i = 0; commands[i]; i++)
+        fprintf(f, "  %-12s %s\n", commands[i]->name, commands[i]->summary);
     fputs("  help         show this help, or 'help COMMAND' for one command\n"
           "\n"
           "Options:\n"
@@ -61,18 +49,14 @@ static void main_help(FILE *f)
     hl_cli_exit_codes_help(f);
 }
 
-int main(int argc, char **argv)
+static int dispatch(hl_cli *cli, int argc, char **argv)
 {
-    /* --plugin PATH is an option of every command, wherever it stands (cli.h). */
-    int common_exit = HL_EXIT_OK;
-    if (!hl_cli_take_common(&argc, argv, &common_exit))
-        return common_exit;
     if (argc < 2) {
         main_help(stderr);
         return HL_EXIT_USAGE;
     }
     const char *name = argv[1];
-    if (hl_cli_is_help(name)) {
+    if (strcmp(name, "-h") == 0 || strcmp(name, "--help") == 0) {
         main_help(stdout);
         return HL_EXIT_OK;
     }
@@ -87,16 +71,28 @@ int main(int argc, char **argv)
         }
         if (argc > 3)
             return hl_cli_usage_error("help", "expected at most one COMMAND");
-        const subcommand *c = find_command(argv[2]);
+        const hl_cli_cmd *c = hl_cli_find(argv[2]);
         if (!c)
             return hl_cli_usage_error(NULL, "unknown command '%s'", argv[2]);
-        c->help(stdout);
+        hl_cli_help(c, stdout);
         return HL_EXIT_OK;
     }
     if (name[0] == '-')
         return hl_cli_usage_error(NULL, "unknown option '%s'", name);
-    const subcommand *c = find_command(name);
+    const hl_cli_cmd *c = hl_cli_find(name);
     if (!c)
         return hl_cli_usage_error(NULL, "unknown command '%s'", name);
-    return c->run(argc - 1, argv + 1);
+    return hl_cli_main(c, cli, argc - 1, argv + 1);
+}
+
+int main(int argc, char **argv)
+{
+    /* --plugin, --limit, --max-memory are options of every command, wherever they stand */
+    hl_cli cli;
+    memset(&cli, 0, sizeof cli);
+    int code = HL_EXIT_OK;
+    if (hl_cli_take_common(&cli, &argc, argv, &code))
+        code = dispatch(&cli, argc, argv);
+    hl_cli_free(&cli);
+    return code;
 }

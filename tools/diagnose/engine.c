@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cli.h"
 
 /* ----------------------------------------------------------------------- random ---- */
 
@@ -34,21 +33,14 @@ double hl_dx_normal(unsigned long long *state)
 
 /* ---------------------------------------------------------------------- models ---- */
 
-hl_status hl_dx_load(const hl_registry *reg, const char *path, char *const *sets,
-                     size_t nsets, const hl_dx_edit *edits, size_t nedits, hl_diag *d,
-                     hl_model **out)
+hl_status hl_dx_load(hl_job *job, const hl_override *extra, size_t nextra,
+                     const hl_dx_edit *edits, size_t nedits, hl_diag *d, hl_model **out)
 {
     *out = NULL;
     hl_model *m = NULL;
-    hl_status s = hl_cli_load_model(reg, path, d, &m);
+    hl_status s = hl_job_load(job, extra, nextra, d, &m, NULL);
     if (s != HL_OK)
         return s;
-    hl_where w = {"--set", 0, NULL, NULL, NAN};
-    for (size_t i = 0; i < nsets; i++)
-        if ((s = hl_model_override_arg(m, sets[i], w)) != HL_OK) {
-            hl_model_destroy(m);
-            return s;
-        }
     for (size_t i = 0; i < nedits; i++)
         if ((s = hl_effect_apply(m, edits[i].e, edits[i].comp, edits[i].theta, d)) != HL_OK) {
             hl_model_destroy(m);
@@ -136,21 +128,20 @@ static const char *unit_of(void *vctx, const char *var)
     return k >= 0 ? hl_results_unit(b->units, (size_t)k) : "";
 }
 
-hl_status hl_dx_bind(const hl_registry *reg, hl_measured *meas, const hl_dx_opts *o,
-                     hl_diag *d)
+hl_status hl_dx_bind(hl_measured *meas, const hl_dx_opts *o, hl_diag *d)
 {
     bind_ctx b = {NULL, NULL};
-    hl_run_opts ro = hl_cli_run_opts();
-    hl_status s = hl_dx_load(reg, o->model_path, o->sets, o->nsets, NULL, 0, d, &b.all);
+    const hl_registry *reg = hl_job_registry(o->job);
+    hl_status s = hl_dx_load(o->job, NULL, 0, NULL, 0, d, &b.all);
     if (s == HL_OK)
-        s = hl_model_init(b.all, &ro);
+        s = hl_job_init(o->job, b.all);
     if (s != HL_OK) {
         hl_model_destroy(b.all);
         return s;
     }
     /* a second copy logging the known channel variables, for their units */
     hl_diag *quiet = hl_diag_create();
-    if (hl_dx_load(reg, o->model_path, o->sets, o->nsets, NULL, 0, quiet, &b.units) == HL_OK) {
+    if (hl_dx_load(o->job, NULL, 0, NULL, 0, quiet, &b.units) == HL_OK) {
         hl_model_clear_logs(b.units);
         hl_where w = {meas->file, 1, NULL, NULL, NAN};
         for (size_t i = 0; i < meas->nch; i++) {
@@ -160,7 +151,7 @@ hl_status hl_dx_bind(const hl_registry *reg, hl_measured *meas, const hl_dx_opts
             if (known)
                 hl_def_add_log(b.units, meas->ch[i].var, w);
         }
-        if (hl_model_init(b.units, &ro) != HL_OK) {
+        if (hl_job_init(o->job, b.units) != HL_OK) {
             hl_model_destroy(b.units);
             b.units = NULL;
         }
@@ -188,7 +179,7 @@ hl_status dx_simulate(dx_ctx *x, const hl_dx_edit *cand, double *out)
     if (cand)
         edits[ne++] = *cand;
     hl_model *m = NULL;
-    hl_status s = hl_dx_load(x->reg, x->o.model_path, x->o.sets, x->o.nsets, edits, ne, d, &m);
+    hl_status s = hl_dx_load(x->o.job, NULL, 0, edits, ne, d, &m);
     if (s == HL_OK) {
         hl_model_clear_logs(m);
         hl_where w = {"diagnose", 0, NULL, NULL, NAN};
@@ -198,12 +189,12 @@ hl_status dx_simulate(dx_ctx *x, const hl_dx_edit *cand, double *out)
             s = hl_def_add_log(m, x->reg_var[r], w);
         hl_sim_settings *set = hl_model_settings(m);
         set->samples = (long)x->ngrid;
-        hl_run_opts ro = hl_cli_run_opts();
+        hl_run_opts ro = hl_job_run_opts(x->o.job);
         ro.threads = 1;
         if (s == HL_OK)
             s = hl_model_init(m, &ro);
         if (s == HL_OK)
-            s = hl_model_run(m);
+            s = hl_job_run(m, NULL, NULL);
     }
     if (s == HL_OK && hl_results_nsamples(m) != x->ngrid)
         s = HL_ERR_INTERNAL;

@@ -13,7 +13,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "cli.h"
 
 /* Strong evidence on the BIC scale (Kass & Raftery 1995: a difference above 10). */
 static const double DBIC_MIN = 10.0;
@@ -70,10 +69,8 @@ static size_t read_all(int fd, void *buf, size_t n)
 
 static void progress(const dx_ctx *x, const char *what, size_t done, size_t n)
 {
-    if (!x->o.progress)
-        return;
-    fprintf(stderr, "\rdiagnose: %s %zu/%zu (%ld simulations)   ", what, done, n, x->nsims);
-    fflush(stderr);
+    if (x->o.progress)
+        x->o.progress(x->o.progress_ctx, what, done, n, x->nsims);
 }
 
 /* Run tasks 0..n-1 (each writing nout doubles) on `jobs` processes; task i always runs
@@ -504,7 +501,7 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
 {
     /* the grid: the model's own log samples, at least 50 and at most 5000 */
     hl_model *m = NULL;
-    hl_status s = hl_dx_load(x->reg, x->o.model_path, x->o.sets, x->o.nsets, NULL, 0, d, &m);
+    hl_status s = hl_dx_load(x->o.job, NULL, 0, NULL, 0, d, &m);
     if (s != HL_OK)
         return s;
     hl_sim_settings *set = hl_model_settings(m);
@@ -512,14 +509,14 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
         set->samples = 50;
     if (set->samples > 5000)
         set->samples = 5000;
-    hl_run_opts ro = hl_cli_run_opts();
+    hl_run_opts ro = hl_job_run_opts(x->o.job);
     ro.threads = 1;
     s = hl_model_init(m, &ro);
     if (s == HL_OK)
-        s = hl_model_run(m);
+        s = hl_job_run(m, NULL, NULL);
     if (s != HL_OK) {
         hl_model_destroy(m);
-        return hl_diag_error(d, s, hl_where_file(x->o.model_path, 0),
+        return hl_diag_error(d, s, hl_where_file(hl_job_options(x->o.job)->model, 0),
                              "the model does not run as it is: nothing to diagnose");
     }
     x->ngrid = hl_results_nsamples(m);
@@ -798,8 +795,8 @@ static int one_round(dx_ctx *x, dx_cand *cands, size_t ncand, dx_round *rd, doub
         return -2;
     }
     run_tasks(x, fit_task, tofit, nf, nfo, fo, "fitting");
-    if (x->o.progress)
-        fputc('\n', stderr);
+    /* the end of this round's progress */
+    progress(x, NULL, 0, 0);
     double best_j = HUGE_VAL, neff = rd->base.neff;
     for (size_t q = 0; q < nf; q++) {
         dx_cand *c = &cs[fit_idx[q]];
@@ -930,9 +927,10 @@ static void fmt_value(char *buf, size_t n, const hl_effect_param *p, double v, d
         snprintf(buf, n, "%s = %.3g %s", p->name, sv, u);
 }
 
-hl_status hl_dx_run(const hl_registry *reg, hl_measured *meas, const hl_dx_opts *o,
-                    const char *outdir, hl_dx_result *res, hl_diag *d)
+hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
+                    hl_dx_result *res, hl_diag *d)
 {
+    const hl_registry *reg = hl_job_registry(o->job);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     memset(res, 0, sizeof *res);
@@ -964,7 +962,7 @@ hl_status hl_dx_run(const hl_registry *reg, hl_measured *meas, const hl_dx_opts 
     while (s == HL_OK && (int)nr < maxr) {
         int w = one_round(x, cands, ncand, &rounds[nr], sim1);
         if (w == -2) {
-            s = hl_diag_error(d, HL_ERR_NUMERIC, hl_where_file(o->model_path, 0),
+            s = hl_diag_error(d, HL_ERR_NUMERIC, hl_where_file(hl_job_options(o->job)->model, 0),
                               "the model fails to run during the diagnosis");
             nr++;
             break;

@@ -1,8 +1,9 @@
 /* hoplite diagnose — measured-data reader (measured.h). */
 #include <hoplite/measured.h>
 
-#include "cli.h"
 #include <hoplite/csv.h>
+#include <hoplite/files.h>
+#include <hoplite/util.h>
 
 #include <errno.h>
 #include <math.h>
@@ -193,7 +194,7 @@ static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
             break;
         }
         double t;
-        if (!hl_cli_parse_double(r->f[0], &t)) {
+        if (!hl_parse_double(r->f[0], &t)) {
             if (first && m->nrows == 0) {
                 /* the units row */
                 first = 0;
@@ -232,7 +233,7 @@ static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
             if (!*f)
                 continue; /* no sample of this channel at this time */
             double v;
-            if (!hl_cli_parse_double(f, &v)) {
+            if (!hl_parse_double(f, &v)) {
                 s = hl_diag_error(in->d, HL_ERR_PARSE,
                                   (hl_where){in->name, r->line, NULL, m->ch[i].column, NAN},
                                   "'%s' is not a number (column '%s')", f, m->ch[i].column);
@@ -294,53 +295,26 @@ hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char 
 hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf,
                             size_t *len)
 {
-    *buf = NULL;
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
-                             strerror(errno));
-    /* Read at most max + 1 bytes: one more than the limit says the file exceeds it. No
-     * object can be larger than PTRDIFF_MAX bytes, so a larger limit is that. */
-    if (max > (size_t)PTRDIFF_MAX - 1)
-        max = (size_t)PTRDIFF_MAX - 1;
-    size_t cap = max < 65536 ? max + 1 : 65536, n = 0;
-    char *b = malloc(cap);
-    while (b) {
-        size_t got = fread(b + n, 1, cap - n, f);
-        n += got;
-        if (n < cap)
-            break;
-        if (cap > max) {
-            fclose(f);
-            free(b);
-            char lt[HL_LIMIT_TEXT];
-            return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
-                                 "file larger than the limit of %s; %s",
-                                 hl_limit_format(HL_LIMIT_MEASURED_SIZE, max, lt, sizeof lt),
-                                 hl_limit_hint(HL_LIMIT_MEASURED_SIZE));
-        }
-        size_t ncap = cap <= max / 2 ? cap * 2 : max + 1;
-        char *nb = realloc(b, ncap);
-        if (!nb) {
-            free(b);
-            b = NULL;
-            break;
-        }
-        b = nb;
-        cap = ncap;
+    hl_file_error e;
+    hl_status s = hl_file_read(path, max, buf, len, &e);
+    if (s == HL_OK)
+        return HL_OK;
+    char lt[HL_LIMIT_TEXT];
+    hl_where w = hl_where_file(path, 0);
+    switch (e.fail) {
+    case HL_FILE_TOO_BIG:
+        return hl_diag_error(d, HL_ERR_LIMIT, w, "file larger than the limit of %s; %s",
+                             hl_limit_format(HL_LIMIT_MEASURED_SIZE, max, lt, sizeof lt),
+                             hl_limit_hint(HL_LIMIT_MEASURED_SIZE));
+    case HL_FILE_OPEN:
+        return hl_diag_error(d, HL_ERR_IO, w, "cannot open: %s", strerror(e.err));
+    case HL_FILE_NOT_REGULAR:
+        return hl_diag_error(d, HL_ERR_IO, w, "cannot read: not a regular file");
+    case HL_FILE_NOMEM:
+        return hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+    default:
+        return hl_diag_error(d, HL_ERR_IO, w, "read error: %s", strerror(e.err));
     }
-    int err = ferror(f);
-    fclose(f);
-    if (!b)
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
-    if (err) {
-        free(b);
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "read error");
-    }
-    *buf = b;
-    *len = n;
-    return HL_OK;
 }
 
 hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out)

@@ -76,7 +76,7 @@ static cJSON *cand_json(const dx_ctx *x, const dx_cand *c)
 static hl_status write_text(const char *path, const char *text, hl_diag *d)
 {
     hl_out_file f;
-    hl_status s = hl_out_open(&f, path, d);
+    hl_status s = hl_out_open(&f, path, NULL, d);
     if (s != HL_OK)
         return s;
     fputs(text, f.f);
@@ -164,7 +164,7 @@ static hl_status write_plot_data(dx_ctx *x, const double *sim0, const double *si
         safe[k] = '\0';
         snprintf(path, sizeof path, "%s/plot_%s.csv", outdir, safe);
         hl_out_file f;
-        if ((s = hl_out_open(&f, path, d)) != HL_OK)
+        if ((s = hl_out_open(&f, path, NULL, d)) != HL_OK)
             break;
         fprintf(f.f, "time,measured,before,after,residual_before,residual_after\n");
         const char *u = x->ch[c].mc->si_unit ? x->ch[c].mc->si_unit : "";
@@ -201,7 +201,7 @@ hl_status dx_write_report(dx_ctx *x, const dx_round *rounds, size_t nrounds,
     cJSON_AddStringToObject(root, "format", "hoplite-diagnosis");
     cJSON_AddNumberToObject(root, "version", 1);
     cJSON_AddStringToObject(root, "hoplite_version", hl_version());
-    cJSON_AddStringToObject(root, "model", x->o.model_path);
+    cJSON_AddStringToObject(root, "model", hl_job_options(x->o.job)->model);
     static const char *const verdicts[] = {"nothing significant", "missing effect",
                                            "unexplained residual remains"};
     cJSON_AddStringToObject(root, "verdict", verdicts[res->verdict]);
@@ -272,8 +272,7 @@ hl_status dx_write_report(dx_ctx *x, const dx_round *rounds, size_t nrounds,
 
     /* the patched netlist: the model with the accepted effects */
     hl_model *m = NULL;
-    s = hl_dx_load(x->reg, x->o.model_path, x->o.sets, x->o.nsets, res->accepted,
-                   res->naccepted, d, &m);
+    s = hl_dx_load(x->o.job, NULL, 0, res->accepted, res->naccepted, d, &m);
     if (s != HL_OK)
         return s;
     snprintf(path, sizeof path, "%s/patched.xml", outdir);

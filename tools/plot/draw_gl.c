@@ -513,7 +513,7 @@ hl_status hl_draw_write_png(const hl_draw *c, const char *path, hl_diag *d)
     if (s != HL_OK)
         return s;
     hl_out_file o;
-    s = hl_out_open(&o, path, d);
+    s = hl_out_open(&o, path, NULL, d);
     if (s != HL_OK) {
         free(rgba);
         return s;

@@ -204,7 +204,7 @@ hl_status hl_draw_write_svg(const hl_draw *c, const char *path, hl_diag *d)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
                              "out of memory while drawing; nothing was written");
     hl_out_file o;
-    hl_status s = hl_out_open(&o, path, d);
+    hl_status s = hl_out_open(&o, path, NULL, d);
     if (s != HL_OK)
         return s;
     FILE *f = o.f;

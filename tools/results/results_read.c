@@ -1,6 +1,7 @@
 /* hoplite CLI — reading results JSON and CSV back (results_read.h). */
 #include <hoplite/results_read.h>
 #include <hoplite/csv.h>
+#include <hoplite/util.h>
 
 #include <cjson/cJSON.h>
 #include <ctype.h>
@@ -40,45 +41,16 @@ long hl_dataset_find(const hl_dataset *ds, const char *name)
     return -1;
 }
 
-/* Levenshtein distance, capped at 255 (names are short). */
-static size_t edit_distance(const char *a, const char *b)
+/* A third of the name's letters, plus one. */
+static size_t dataset_rule(const char *name, const char *cand)
 {
-    size_t la = strlen(a), lb = strlen(b);
-    if (la > 254 || lb > 254)
-        return 255;
-    size_t row[256];
-    for (size_t j = 0; j <= lb; j++)
-        row[j] = j;
-    for (size_t i = 1; i <= la; i++) {
-        size_t diag = row[0];
-        row[0] = i;
-        for (size_t j = 1; j <= lb; j++) {
-            size_t up = row[j];
-            size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            size_t best = diag + cost;
-            if (up + 1 < best)
-                best = up + 1;
-            if (row[j - 1] + 1 < best)
-                best = row[j - 1] + 1;
-            row[j] = best;
-            diag = up;
-        }
-    }
-    return row[lb];
+    (void)cand;
+    return strlen(name) / 3 + 1;
 }
 
 const char *hl_dataset_suggest(const hl_dataset *ds, const char *name)
 {
-    const char *best = NULL;
-    size_t bestd = strlen(name) / 3 + 2; /* a third of the letters, plus two */
-    for (size_t i = 0; i < ds->nvars; i++) {
-        size_t dd = edit_distance(name, ds->names[i]);
-        if (dd < bestd) {
-            bestd = dd;
-            best = ds->names[i];
-        }
-    }
-    return best;
+    return hl_suggest(name, (const char *const *)ds->names, ds->nvars, dataset_rule);
 }
 
 static hl_status read_file(const char *path, char **buf, size_t *len, hl_diag *d)

@@ -39,7 +39,8 @@ extern "C" {
     X(HL_ERR_INIT, 1, "component initialisation failed")                                     \
     X(HL_ERR_NUMERIC, 1, "numerical failure during the run")                                 \
     X(HL_ERR_COMPONENT, 1, "component reported a failure")                                   \
-    X(HL_ERR_INTERNAL, 1, "internal error")
+    X(HL_ERR_INTERNAL, 1, "internal error")                                                  \
+    X(HL_ERR_STOPPED, 1, "the run was stopped before its stop time")
 
 typedef enum hl_status {
 #define HL_X_ENUM(name, exitc, text) name,

@@ -17,6 +17,7 @@
 
 #include <stdint.h>
 
+#include <hoplite/api.h>
 #include <hoplite/hoplite.h>
 
 /* Most runs one plan may expand to by default (a typo in a grid should not fill the disk);
@@ -70,23 +71,20 @@ typedef struct hl_plan {
 
 /* Read and expand a plan file. On failure *p is freed and zeroed and every problem found
  * is in d, each naming the file (and the line, for malformed JSON). */
-hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d);
+HL_API hl_status hl_plan_read(const char *path, hl_plan *p, hl_diag *d);
 /* The same from text already in memory; `path` names it in messages and resolves "model". */
-hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
-                        hl_diag *d);
+HL_API hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
+                               hl_diag *d);
 /* The same with limits (NULL: the defaults): max_plan_bytes bounds the file, max_plan_runs
  * the runs it expands to; exceeding one is HL_ERR_LIMIT naming the option that raises it. */
-hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_plan *p,
-                                   hl_diag *d);
-hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *path,
-                                    const hl_limits *lim, hl_plan *p, hl_diag *d);
-void hl_plan_free(hl_plan *p);
+HL_API hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim, hl_plan *p,
+                                          hl_diag *d);
+HL_API hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *path,
+                                           const hl_limits *lim, hl_plan *p, hl_diag *d);
+HL_API void hl_plan_free(hl_plan *p);
 
-/* A whole file (at most `max` bytes) in a malloc'd buffer with a terminating NUL after its
- * *len bytes; NULL with errno set when it cannot be read (EFBIG: larger than max). */
-char *hl_plan_read_file(const char *path, size_t max, size_t *len);
 
-const char *hl_metric_stat_name(hl_metric_stat s);
+HL_API const char *hl_metric_stat_name(hl_metric_stat s);
 
 /* The metric of one logged series: t and v hold n samples (t in s, v in the variable's SI
  * unit). NaN when it is undefined: no samples, no finite sample, a threshold never crossed.
@@ -94,16 +92,17 @@ const char *hl_metric_stat_name(hl_metric_stat s);
  * is the first pair of consecutive finite samples a, b with a < threshold <= b, falling the
  * first with a > threshold >= b; a series that starts beyond the threshold has not crossed
  * it until it comes back and crosses. */
-double hl_metric_compute(const hl_plan_metric *m, const double *t, const double *v, size_t n);
+HL_API double hl_metric_compute(const hl_plan_metric *m, const double *t, const double *v,
+                                size_t n);
 
 /* The deterministic generator of sampled sweeps (SplitMix64, Steele, Lea & Flood,
  * "Fast splittable pseudorandom number generators", OOPSLA 2014): exposed for tests. */
 typedef struct hl_plan_rng {
     uint64_t state;
 } hl_plan_rng;
-void hl_plan_rng_seed(hl_plan_rng *r, uint64_t seed);
-uint64_t hl_plan_rng_next(hl_plan_rng *r);
+HL_API void hl_plan_rng_seed(hl_plan_rng *r, uint64_t seed);
+HL_API uint64_t hl_plan_rng_next(hl_plan_rng *r);
 /* Uniform in [0, 1), 53 random bits. */
-double hl_plan_rng_uniform(hl_plan_rng *r);
+HL_API double hl_plan_rng_uniform(hl_plan_rng *r);
 
 #endif

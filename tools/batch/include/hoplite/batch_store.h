@@ -14,6 +14,7 @@
 #ifndef HOPLITE_TOOLS_BATCH_STORE_H
 #define HOPLITE_TOOLS_BATCH_STORE_H
 
+#include <hoplite/api.h>
 #include <hoplite/batch_plan.h>
 
 /* Folder of the run records inside the output folder. */
@@ -38,28 +39,28 @@ typedef struct hl_run_outcome {
     int recorded;             /* the worker wrote its record (not a crash or timeout) */
 } hl_run_outcome;
 
-void hl_run_outcome_clear(hl_run_outcome *o);
+HL_API void hl_run_outcome_clear(hl_run_outcome *o);
 
 /* FNV-1a, 64 bits (Fowler, Noll, Vo), over n bytes, continuing from h (start with
  * HL_FNV_OFFSET). */
 #define HL_FNV_OFFSET 0xcbf29ce484222325ULL
-uint64_t hl_fnv1a(uint64_t h, const void *data, size_t n);
+HL_API uint64_t hl_fnv1a(uint64_t h, const void *data, size_t n);
 
 /* The part of every run's key shared by the whole plan: the model file's bytes, the
  * settings, the final log list, the metrics and the plug-in paths. */
-uint64_t hl_batch_base_key(const hl_plan *p, const void *model, size_t nmodel,
-                           const char *const *logs, size_t nlogs,
-                           const char *const *plugins, size_t nplugins);
+HL_API uint64_t hl_batch_base_key(const hl_plan *p, const void *model, size_t nmodel,
+                                  const char *const *logs, size_t nlogs,
+                                  const char *const *plugins, size_t nplugins);
 /* The key of run i: the base key and the run's overrides, as 16 hex digits. */
-void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out[17]);
+HL_API void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out[17]);
 
 /* Write the record of run i to `path` (atomically). */
-hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
-                                const char *key, const hl_run_outcome *o, hl_diag *d);
+HL_API hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
+                                       const char *key, const hl_run_outcome *o, hl_diag *d);
 /* Read the record of run i: 1 when it exists, parses, names run i, carries `key` and says
  * "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
-int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
-                         hl_run_outcome *o);
+HL_API int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
+                                hl_run_outcome *o);
 
 /* What summary.json says about the batch as a whole. */
 typedef struct hl_batch_info {
@@ -71,8 +72,8 @@ typedef struct hl_batch_info {
 
 /* Write summary.json (atomically): the batch's counts and every run with its overrides,
  * status, message, wall time, results file and metrics. */
-hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
-                                 const hl_run_outcome *outs, const hl_batch_info *info,
-                                 hl_diag *d);
+HL_API hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
+                                        const hl_run_outcome *outs, const hl_batch_info *info,
+                                        hl_diag *d);
 
 #endif

@@ -1,18 +1,22 @@
 /* hoplite diagnose — the loop: alignment, screening, fitting, selection, report
- * (docs/effects.md, "How diagnose decides").
+ * (docs/effects.md, "How diagnose decides"), and the test-data generator (synth).
  *
- * Every simulation builds the model afresh from its file (the kernel compiles a model
- * once), applies the user's --set overrides and the effects (hl_effect_apply on the
- * definition tree), logs the measured variables and the regime variables, and runs it in
- * this process. Candidate screening and fits run in --jobs worker processes (fork); each
- * task depends only on its inputs and the seed, so the answer does not depend on --jobs.
+ * Every simulation builds the model afresh through the job (hoplite/job.h: the model
+ * file, the user's --set overrides, limits and plug-ins), applies the effects
+ * (hl_effect_apply on the definition tree), logs the measured variables and the regime
+ * variables, and runs it. Candidate screening and fits run in --jobs worker processes
+ * (hoplite/workers.h); each task depends only on its inputs and the seed, so the answer
+ * does not depend on --jobs. Nothing is printed: progress goes to a callback, the report
+ * to files and to hl_dx_result.
  */
 #ifndef HOPLITE_DIAGNOSE_ENGINE_H
 #define HOPLITE_DIAGNOSE_ENGINE_H
 
 #include <stdio.h>
 
+#include <hoplite/api.h>
 #include <hoplite/hoplite.h>
+#include <hoplite/job.h>
 
 #include <hoplite/effects.h>
 #include <hoplite/measured.h>
@@ -24,22 +28,20 @@ typedef struct hl_dx_edit {
     double theta[HL_EFFECT_MAXPAR];
 } hl_dx_edit;
 
-/* Load the model file, apply the overrides ("NAME=VALUE") and the edits, in that order. */
-hl_status hl_dx_load(const hl_registry *reg, const char *path, char *const *sets,
-                     size_t nsets, const hl_dx_edit *edits, size_t nedits, hl_diag *d,
-                     hl_model **out);
+/* Load the job's model (hl_job_load: its settings and overrides), the extra overrides,
+ * then apply the edits, in that order. */
+HL_API hl_status hl_dx_load(hl_job *job, const hl_override *extra, size_t nextra,
+                            const hl_dx_edit *edits, size_t nedits, hl_diag *d, hl_model **out);
 
 /* The component (full name, type) of every component in the definition tree. */
 typedef struct hl_dx_comp {
     char name[256];
     const hl_type *type;
 } hl_dx_comp;
-hl_status hl_dx_components(hl_model *m, hl_dx_comp **out, size_t *n);
+HL_API hl_status hl_dx_components(hl_model *m, hl_dx_comp **out, size_t *n);
 
 typedef struct hl_dx_opts {
-    const char *model_path;
-    char *const *sets;     /* --set NAME=VALUE */
-    size_t nsets;
+    hl_job *job;           /* the model, its overrides (--set), limits and plug-ins */
     const char *only;      /* --effect ID[@COMPONENT]: consider only this; NULL = all */
     int jobs;              /* worker processes (>= 1) */
     unsigned long long seed;
@@ -50,11 +52,13 @@ typedef struct hl_dx_opts {
     double max_delay;      /* s, largest time shift searched; < 0: 5 % of the run */
     double tolerance;      /* NRMSE (fraction) a channel may keep without counting as
                               unexplained, unless the noise is larger */
-    int progress;          /* 1: progress line on stderr */
+    /* called after each task with what is being done and how far (may be NULL) */
+    void (*progress)(void *ctx, const char *what, size_t done, size_t total, long nsims);
+    void *progress_ctx;
     int no_holdout;        /* 1: fit on all samples (the held-out check always passes) */
 } hl_dx_opts;
 
-hl_dx_opts hl_dx_opts_default(void);
+HL_API hl_dx_opts hl_dx_opts_default(void);
 
 /* The data of one channel's figure (the report's plot_<name>.csv, as arrays): measured,
  * the model before and after the accepted effects (each with its fitted sensor offset and
@@ -82,23 +86,56 @@ typedef struct hl_dx_result {
     size_t nfigures;
 } hl_dx_result;
 
-void hl_dx_result_free(hl_dx_result *res);
+HL_API void hl_dx_result_free(hl_dx_result *res);
 
 /* Run the whole diagnosis: meas must be bound to the model (the caller binds it with
  * hl_dx_bind). Writes the report folder outdir (created if missing): diagnosis.json,
  * patched.xml, plot data. */
-hl_status hl_dx_run(const hl_registry *reg, hl_measured *meas, const hl_dx_opts *o,
-                    const char *outdir, hl_dx_result *res, hl_diag *d);
+HL_API hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
+                           hl_dx_result *res, hl_diag *d);
 
 /* Bind measured data to the model of o (names and units; hl_measured_bind). */
-hl_status hl_dx_bind(const hl_registry *reg, hl_measured *meas, const hl_dx_opts *o,
-                     hl_diag *d);
+HL_API hl_status hl_dx_bind(hl_measured *meas, const hl_dx_opts *o, hl_diag *d);
+
+/* What `hoplite synth` makes (docs/effects.md, "Test data"): the defaults are those of
+ * hl_synth_opts_default. Lists are arrays of `n` entries (may be NULL when 0). */
+typedef struct hl_synth_opts {
+    const char *out;            /* the CSV to write (atomically) */
+    const char *truth;          /* JSON of what was hidden, or NULL */
+    const char *effect;         /* "ID[@COMPONENT]" to hide, or NULL for none */
+    const char *const *logs;    /* measured variables (none: the model's <log> list) */
+    size_t nlogs;
+    const char *const *perturb; /* parameters (full names) perturbed by +-perturb_f */
+    size_t nperturb;
+    const double *size;         /* effect parameters, SI (fewer: drawn in the test range) */
+    int nsize;
+    const double *rate;         /* sample rate per channel, Hz (fewer: the last, or the
+                                   model's log rate) */
+    size_t nrate;
+    const char *const *gaps;    /* "VAR:T0:T1": no samples of VAR between T0 and T1 */
+    size_t ngaps;
+    const char *const *units;   /* "VAR=UNIT": write VAR in UNIT (default SI) */
+    size_t nunits;
+    double perturb_f;           /* fraction of the nominal value */
+    double noise, cnoise;       /* white and coloured noise sigma, fractions of the range */
+    double ctime;               /* coloured noise's time constant, s */
+    double quant;               /* quantisation step, fraction of the range */
+    double offset, gain;        /* sensor offsets in +-offset of the range, gains 1 +- gain */
+    double shift;               /* s the sensors lag by */
+    long step_div;              /* simulate with the model's step / step_div */
+    unsigned long long seed;    /* of every random draw */
+} hl_synth_opts;
+
+HL_API hl_synth_opts hl_synth_opts_default(void);
+/* Run the job's model (its --set overrides) with the effect added and write what sensors
+ * would have measured, as the CSV that diagnose reads (and the truth, when asked). */
+HL_API hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d);
 
 /* splitmix64: the deterministic generator of diagnose and synth. */
 unsigned long long hl_dx_rand(unsigned long long *state);
 /* Uniform in [0, 1). */
-double hl_dx_uniform(unsigned long long *state);
+HL_API double hl_dx_uniform(unsigned long long *state);
 /* Standard normal (Box-Muller). */
-double hl_dx_normal(unsigned long long *state);
+HL_API double hl_dx_normal(unsigned long long *state);
 
 #endif

@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/hoplite.h>
 
 /* The operating regime where an effect's residual concentrates. */
@@ -76,28 +77,28 @@ typedef struct hl_effect {
 } hl_effect;
 
 /* The catalogue: hl_effects_count() entries. */
-size_t hl_effects_count(void);
-const hl_effect *hl_effect_at(size_t i);
-const hl_effect *hl_effect_find(const char *id);
-const char *hl_signature_name(hl_signature s);
+HL_API size_t hl_effects_count(void);
+HL_API const hl_effect *hl_effect_at(size_t i);
+HL_API const hl_effect *hl_effect_find(const char *id);
+HL_API const char *hl_signature_name(hl_signature s);
 
 /* Whether the effect applies to a component of type t (the type is listed and has every
  * parameter and port the effect writes). */
-int hl_effect_applies(const hl_effect *e, const hl_type *t);
+HL_API int hl_effect_applies(const hl_effect *e, const hl_type *t);
 
 /* theta of parameter j from u in [0, 1] (nominal: the component parameter's SI value, used
  * for rel ranges), and back. */
-double hl_effect_theta(const hl_effect *e, int j, double u, double nominal);
-double hl_effect_u(const hl_effect *e, int j, double theta, double nominal);
+HL_API double hl_effect_theta(const hl_effect *e, int j, double u, double nominal);
+HL_API double hl_effect_u(const hl_effect *e, int j, double theta, double nominal);
 
 /* Find a component of the definition tree by full name ("sub.valve"); NULL if none. *sys
  * receives the system holding it. */
-hl_def_comp *hl_def_find_full(hl_model *m, const char *full, hl_def_system **sys);
+HL_API hl_def_comp *hl_def_find_full(hl_model *m, const char *full, hl_def_system **sys);
 
 /* Apply the effect to component `comp` (full name) of model m with parameters theta:
  * writes parameters and inserts components through the definition tree (hl_def_*), so
  * the netlist writer writes the change. */
-hl_status hl_effect_apply(hl_model *m, const hl_effect *e, const char *comp,
-                          const double *theta, hl_diag *d);
+HL_API hl_status hl_effect_apply(hl_model *m, const hl_effect *e, const char *comp,
+                                 const double *theta, hl_diag *d);
 
 #endif

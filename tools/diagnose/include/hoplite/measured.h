@@ -18,6 +18,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/hoplite.h>
 
 /* One measured channel: its own samples (t strictly increasing), no missing values. */
@@ -52,26 +53,26 @@ enum { HL_MEAS_MIN_SAMPLES = 20 };
 /* Parse measured data from buf[0..len). name is used in messages (file:line). On failure
  * *out is NULL and d holds the reason (HL_ERR_PARSE: malformed; HL_ERR_RANGE: time not
  * strictly increasing; HL_ERR_LIMIT: too many columns or too long a field). */
-hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_diag *d,
-                            hl_measured **out);
+HL_API hl_status hl_measured_parse(const char *buf, size_t len, const char *name, hl_diag *d,
+                                   hl_measured **out);
 /* The same with limits (NULL: the defaults): max_measured_columns, max_measured_field. */
-hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char *name,
-                                        const hl_limits *lim, hl_diag *d, hl_measured **out);
+HL_API hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char *name,
+                                               const hl_limits *lim, hl_diag *d, hl_measured **out);
 /* Read a whole file into a malloc'd buffer (*buf, *len; caller frees), refusing one larger
  * than max bytes (HL_ERR_LIMIT) and naming the path in every message. */
-hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf,
-                            size_t *len);
+HL_API hl_status hl_measured_slurp(const char *path, size_t max, hl_diag *d, char **buf,
+                                   size_t *len);
 /* Read a file (bounded to 256 MiB) and parse it. */
-hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out);
+HL_API hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out);
 /* The same with limits (NULL: the defaults): max_measured_bytes bounds the file. */
-hl_status hl_measured_read_with_limits(const char *path, const hl_limits *lim, hl_diag *d,
-                                       hl_measured **out);
-void hl_measured_free(hl_measured *m);
+HL_API hl_status hl_measured_read_with_limits(const char *path, const hl_limits *lim, hl_diag *d,
+                                              hl_measured **out);
+HL_API void hl_measured_free(hl_measured *m);
 
 /* Apply a map file's text: rename columns to variables, set units. A map row naming a
  * column the data does not have is an error (HL_ERR_UNKNOWN_NAME). */
-hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, const char *name,
-                                hl_diag *d);
+HL_API hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len,
+                                       const char *name, hl_diag *d);
 
 /* Check every channel against the model (initialised, or at least checked: its variables
  * are listed by hl_model_nvariables) and convert values to SI:
@@ -81,11 +82,11 @@ hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, con
  * unit_of(var) gives the model variable's SI unit ("Pa"; NULL when there is no such
  * variable). */
 typedef const char *(*hl_unit_of_fn)(void *ctx, const char *var);
-hl_status hl_measured_bind(hl_measured *m, const hl_registry *reg, hl_unit_of_fn unit_of,
-                           void *ctx, hl_diag *d);
+HL_API hl_status hl_measured_bind(hl_measured *m, const hl_registry *reg, hl_unit_of_fn unit_of,
+                                  void *ctx, hl_diag *d);
 
 /* Value of channel c at time t by linear interpolation between its samples; returns 0 (no
  * value) outside the channel's time span or inside a gap, 1 otherwise. */
-int hl_channel_at(const hl_channel *c, double t, double *v);
+HL_API int hl_channel_at(const hl_channel *c, double t, double *v);
 
 #endif

@@ -24,6 +24,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/status.h>
 
 /* Supersampling factor of the raster output (each output pixel averages S x S samples). */
@@ -68,59 +69,60 @@ typedef struct hl_draw hl_draw;
 /* A width x height canvas (px, 1..8192 each) filled with `background`. Returns NULL with
  * a message in d when the size is out of range or the font cannot be found or loaded
  * (the message lists the paths tried). */
-hl_draw *hl_draw_create(int width, int height, hl_color background, hl_diag *d);
-void hl_draw_destroy(hl_draw *c);
+HL_API hl_draw *hl_draw_create(int width, int height, hl_color background, hl_diag *d);
+HL_API void hl_draw_destroy(hl_draw *c);
 /* The status of the failure hl_draw_create() just reported in d (its last message):
  * HL_ERR_RANGE, HL_ERR_IO (font), HL_ERR_NOMEM; HL_ERR_INTERNAL when d holds none. */
-hl_status hl_draw_create_status(const hl_diag *d);
+HL_API hl_status hl_draw_create_status(const hl_diag *d);
 
-int hl_draw_width(const hl_draw *c);
-int hl_draw_height(const hl_draw *c);
+HL_API int hl_draw_width(const hl_draw *c);
+HL_API int hl_draw_height(const hl_draw *c);
 /* Path of the font file in use. */
-const char *hl_draw_font_path(const hl_draw *c);
+HL_API const char *hl_draw_font_path(const hl_draw *c);
 
 /* Tag the items drawn from now on (SVG class attribute, e.g. "trace", "axis"); NULL or ""
  * for none. For tests and style sheets; the raster output ignores it. */
-void hl_draw_set_class(hl_draw *c, const char *cls);
+HL_API void hl_draw_set_class(hl_draw *c, const char *cls);
 
 /* A straight segment. */
-void hl_draw_line(hl_draw *c, double x0, double y0, double x1, double y1, const hl_stroke *s);
+HL_API void hl_draw_line(hl_draw *c, double x0, double y0, double x1, double y1,
+                         const hl_stroke *s);
 /* An open polyline through n points xy[2*i], xy[2*i+1] (n >= 2), round joins. Points with a
  * non-finite coordinate break the line into pieces. */
-void hl_draw_polyline(hl_draw *c, const double *xy, size_t n, const hl_stroke *s);
+HL_API void hl_draw_polyline(hl_draw *c, const double *xy, size_t n, const hl_stroke *s);
 /* A filled simple polygon (convex or not; even-odd rule), n >= 3 points, optional outline
  * (s may be NULL). */
-void hl_draw_polygon(hl_draw *c, const double *xy, size_t n, hl_color fill,
-                     const hl_stroke *s);
+HL_API void hl_draw_polygon(hl_draw *c, const double *xy, size_t n, hl_color fill,
+                            const hl_stroke *s);
 /* An axis-aligned rectangle, top-left (x, y), size w x h; fill and/or outline (s NULL or
  * s->color.a == 0: none). */
-void hl_draw_rect(hl_draw *c, double x, double y, double w, double h, hl_color fill,
-                  const hl_stroke *s);
+HL_API void hl_draw_rect(hl_draw *c, double x, double y, double w, double h, hl_color fill,
+                         const hl_stroke *s);
 /* A circle centred at (cx, cy), radius r; fill and/or outline. */
-void hl_draw_circle(hl_draw *c, double cx, double cy, double r, hl_color fill,
-                    const hl_stroke *s);
+HL_API void hl_draw_circle(hl_draw *c, double cx, double cy, double r, hl_color fill,
+                           const hl_stroke *s);
 /* UTF-8 text anchored at (x, y). */
-void hl_draw_text(hl_draw *c, double x, double y, const char *utf8, const hl_text_style *t);
+HL_API void hl_draw_text(hl_draw *c, double x, double y, const char *utf8, const hl_text_style *t);
 
 /* Advance width of utf8 at `size` px (unhinted font metrics), px. */
-double hl_draw_text_width(const hl_draw *c, const char *utf8, double size);
+HL_API double hl_draw_text_width(const hl_draw *c, const char *utf8, double size);
 /* Font ascender (above the baseline, > 0) and descender (below, > 0) at `size`, px. */
-double hl_draw_ascender(const hl_draw *c, double size);
-double hl_draw_descender(const hl_draw *c, double size);
+HL_API double hl_draw_ascender(const hl_draw *c, double size);
+HL_API double hl_draw_descender(const hl_draw *c, double size);
 
 /* Render to a malloc'd RGBA buffer, rows top to bottom, 4 bytes per pixel, width*height
  * pixels (*rgba, caller frees). */
-hl_status hl_draw_raster(const hl_draw *c, unsigned char **rgba, hl_diag *d);
+HL_API hl_status hl_draw_raster(const hl_draw *c, unsigned char **rgba, hl_diag *d);
 
 /* Output by file name: ".png" or ".svg" (case-insensitive). Written atomically (temporary
  * file, then rename); on failure nothing is left at path. Unknown extension: HL_ERR_PARSE
  * with a message. */
-hl_status hl_draw_write(const hl_draw *c, const char *path, hl_diag *d);
-hl_status hl_draw_write_png(const hl_draw *c, const char *path, hl_diag *d);
-hl_status hl_draw_write_svg(const hl_draw *c, const char *path, hl_diag *d);
+HL_API hl_status hl_draw_write(const hl_draw *c, const char *path, hl_diag *d);
+HL_API hl_status hl_draw_write_png(const hl_draw *c, const char *path, hl_diag *d);
+HL_API hl_status hl_draw_write_svg(const hl_draw *c, const char *path, hl_diag *d);
 /* Parse "WIDTHxHEIGHT" (pixels, each 100..8192) for the commands' --size. 1 on success. */
-int hl_draw_parse_size(const char *s, int *w, int *h);
+HL_API int hl_draw_parse_size(const char *s, int *w, int *h);
 /* 'p' for a .png path, 's' for .svg, 0 otherwise. */
-int hl_draw_format_of(const char *path);
+HL_API int hl_draw_format_of(const char *path);
 
 #endif

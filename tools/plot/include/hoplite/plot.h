@@ -15,6 +15,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/status.h>
 
 #include <hoplite/draw.h>
@@ -52,20 +53,20 @@ typedef struct hl_plot_axes {
 } hl_plot_axes;
 
 /* The palette colour of index i (wraps around). */
-hl_color hl_plot_color(int i);
+HL_API hl_color hl_plot_color(int i);
 
 /* Round tick values covering [lo, hi] with about `target` intervals: the first tick
  * *first (<= lo), the spacing *step (1, 2 or 5 times a power of ten) and the count *n of
  * ticks up to the first one >= hi. lo < hi, both finite. */
-void hl_plot_ticks(double lo, double hi, int target, double *first, double *step, int *n);
+HL_API void hl_plot_ticks(double lo, double hi, int target, double *first, double *step, int *n);
 
 /* Draw the figure on c (its size is the figure's; spec->width/height are ignored). axes,
  * when not NULL, receives spec->npanels entries. Fails (HL_ERR_RANGE, with a message) for
  * no panels, a panel without any finite point, or an image too small for its panels. */
-hl_status hl_plot_draw(hl_draw *c, const hl_plot_spec *spec, hl_plot_axes *axes, hl_diag *d);
+HL_API hl_status hl_plot_draw(hl_draw *c, const hl_plot_spec *spec, hl_plot_axes *axes, hl_diag *d);
 
 /* Draw on a new white canvas of spec->width x spec->height and write it (PNG or SVG by
  * the file name's extension, atomically). */
-hl_status hl_plot_write(const hl_plot_spec *spec, const char *path, hl_diag *d);
+HL_API hl_status hl_plot_write(const hl_plot_spec *spec, const char *path, hl_diag *d);
 
 #endif

@@ -21,6 +21,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/model.h>
 
 #include <hoplite/draw.h>
@@ -42,11 +43,11 @@ typedef struct hl_render_box {
  * boxes, when not NULL, receives a malloc'd array (*nboxes entries, caller frees).
  * Fails for an unknown `system` path or an empty system (HL_ERR_UNKNOWN_NAME /
  * HL_ERR_RANGE, with a message), or when the font is missing. */
-hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **out,
-                         hl_render_box **boxes, size_t *nboxes, hl_diag *d);
+HL_API hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **out,
+                                hl_render_box **boxes, size_t *nboxes, hl_diag *d);
 
 /* Draw and write (PNG or SVG by the file name's extension, atomically). */
-hl_status hl_render_write(const hl_model *m, const hl_render_opts *o, const char *path,
-                          hl_diag *d);
+HL_API hl_status hl_render_write(const hl_model *m, const hl_render_opts *o, const char *path,
+                                 hl_diag *d);
 
 #endif

@@ -9,28 +9,9 @@
 
 #include <stdio.h>
 
+#include <hoplite/api.h>
+#include <hoplite/files.h>
 #include <hoplite/hoplite.h>
-
-/* ------------------------------------------------------------ atomic output files ---- */
-
-/* An output file written atomically: the data goes to "<path>.tmp.<pid>" in the same
- * folder and is renamed over <path> only by hl_out_commit() after fflush + fsync, so a
- * reader never sees a half-written file and a failed run leaves an old file untouched.
- * The path "-" means standard output (no temporary file, no rename). */
-typedef struct hl_out_file {
-    FILE *f;      /* write here between open and commit/abort */
-    char *path;   /* final path (owned) */
-    char *tmp;    /* temporary path (owned), NULL for stdout */
-    int is_stdout;
-} hl_out_file;
-
-/* Open the temporary file. On failure returns HL_ERR_IO with a message naming the path. */
-hl_status hl_out_open(hl_out_file *o, const char *path, hl_diag *d);
-/* Flush, fsync, close and rename into place. On any failure the temporary file is removed
- * and HL_ERR_IO returned with a message. The struct is released either way. */
-hl_status hl_out_commit(hl_out_file *o, hl_diag *d);
-/* Close and remove the temporary file; release the struct. Safe on a zeroed struct. */
-void hl_out_abort(hl_out_file *o);
 
 /* ------------------------------------------------------------------- statistics ---- */
 
@@ -43,7 +24,7 @@ typedef struct hl_var_stats {
     size_t nonfinite;
 } hl_var_stats;
 
-hl_var_stats hl_stats_compute(const double *v, size_t n);
+HL_API hl_var_stats hl_stats_compute(const double *v, size_t n);
 
 /* ------------------------------------------------------------------ JSON / CSV ---- */
 
@@ -59,16 +40,16 @@ typedef struct hl_results_meta {
  * Numbers are written in the shortest form that reads back to the same double (15, 16 or
  * 17 significant digits); NaN and Inf are written as null and a warning saying how many
  * values that concerned is added to "messages". */
-hl_status hl_results_write_json(const hl_model *m, const hl_results_meta *meta, FILE *f,
-                                hl_diag *d);
+HL_API hl_status hl_results_write_json(const hl_model *m, const hl_results_meta *meta, FILE *f,
+                                       hl_diag *d);
 
 /* Write CSV: a header row of full names ("time" first), a row of SI units ("s" first),
  * then one row per sample; numbers with %.17g (NaN and Inf as "nan", "inf", "-inf").
  * Names containing a comma, a quote or a line break are quoted (RFC 4180). */
-hl_status hl_results_write_csv(const hl_model *m, FILE *f, hl_diag *d);
+HL_API hl_status hl_results_write_csv(const hl_model *m, FILE *f, hl_diag *d);
 
 /* Shortest decimal text of x that strtod() reads back to exactly x ("null" for NaN and
  * Inf). buf must hold at least 32 bytes. Returns buf. */
-char *hl_json_number(double x, char *buf, size_t n);
+HL_API char *hl_json_number(double x, char *buf, size_t n);
 
 #endif

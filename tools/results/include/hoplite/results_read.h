@@ -12,6 +12,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/api.h>
 #include <hoplite/status.h>
 
 typedef struct hl_dataset {
@@ -36,12 +37,12 @@ typedef struct hl_dataset {
  *     commas (or semicolons when the header has no comma), RFC 4180 quotes allowed.
  * Empty files, files with no samples, ragged rows and times that go backwards are errors
  * naming the file and line. On failure *out is NULL. */
-hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d);
-void hl_dataset_free(hl_dataset *ds);
+HL_API hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d);
+HL_API void hl_dataset_free(hl_dataset *ds);
 
 /* Column index by name, or -1. */
-long hl_dataset_find(const hl_dataset *ds, const char *name);
+HL_API long hl_dataset_find(const hl_dataset *ds, const char *name);
 /* A column name close to `name` (for "did you mean"), or NULL. */
-const char *hl_dataset_suggest(const hl_dataset *ds, const char *name);
+HL_API const char *hl_dataset_suggest(const hl_dataset *ds, const char *name);
 
 #endif

@@ -1,0 +1,114 @@
+/* hoplite netlist — the safe libxml2 set-up (xml_safe.h). */
+#include "xml_safe.h"
+
+#include <limits.h>
+#include <pthread.h>
+
+#include <libxml/SAX2.h>
+
+static pthread_once_t init_once = PTHREAD_ONCE_INIT;
+
+static void init_libxml(void)
+{
+    /* xmlInitParser is not reentrant: once per process, before the first context */
+    xmlInitParser();
+}
+
+int nl_xml_sax_line(void *ctx)
+{
+    int l = xmlSAX2GetLineNumber(ctx);
+    return l > 0 ? l : 1;
+}
+
+int nl_xml_line(const xmlNode *n)
+{
+    long l = xmlGetLineNo(n);
+    return l < 0 ? 0 : (l > INT_MAX ? INT_MAX : (int)l);
+}
+
+static nl_xml_guard *guard_of(void *ctx)
+{
+    xmlParserCtxtPtr c = ctx;
+    return c ? c->_private : NULL;
+}
+
+static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *public_id,
+                           const xmlChar *system_id, xmlChar *content)
+{
+    (void)name;
+    (void)type;
+    (void)public_id;
+    (void)system_id;
+    (void)content;
+    nl_xml_guard *g = guard_of(ctx);
+    if (g && !g->entity_line)
+        g->entity_line = nl_xml_sax_line(ctx);
+    xmlStopParser(ctx);
+}
+
+static void on_unparsed_entity_decl(void *ctx, const xmlChar *name, const xmlChar *public_id,
+                                    const xmlChar *system_id, const xmlChar *notation)
+{
+    (void)notation;
+    on_entity_decl(ctx, name, 0, public_id, system_id, NULL);
+}
+
+static void on_reference(void *ctx, const xmlChar *name)
+{
+    on_entity_decl(ctx, name, 0, NULL, NULL, NULL);
+}
+
+static void on_internal_subset(void *ctx, const xmlChar *name, const xmlChar *external_id,
+                               const xmlChar *system_id)
+{
+    if (external_id || system_id) {
+        nl_xml_guard *g = guard_of(ctx);
+        if (g && !g->external_dtd)
+            g->external_dtd = nl_xml_sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    xmlSAX2InternalSubset(ctx, name, external_id, system_id);
+}
+
+/* Structured errors: only running out of memory is kept (readers take the message from
+ * their own hook or from the context's last error). */
+static void on_xml_error(void *ctx, nl_xml_error *e)
+{
+    nl_xml_guard *g = guard_of(ctx);
+    if (g && e && e->code == XML_ERR_NO_MEMORY)
+        g->nomem = 1;
+}
+
+xmlParserCtxtPtr nl_xml_context(nl_xml_guard *g)
+{
+    pthread_once(&init_once, init_libxml);
+    xmlParserCtxtPtr ctxt = xmlNewParserCtxt();
+    if (!ctxt)
+        return NULL;
+    ctxt->_private = g;
+    ctxt->sax->entityDecl = on_entity_decl;
+    ctxt->sax->unparsedEntityDecl = on_unparsed_entity_decl;
+    ctxt->sax->reference = on_reference;
+    ctxt->sax->internalSubset = on_internal_subset;
+    ctxt->sax->serror = on_xml_error;
+    return ctxt;
+}
+
+int nl_xml_find_entity(const xmlNode *n)
+{
+    for (; n; n = n->next) {
+        if (n->type == XML_ENTITY_REF_NODE || n->type == XML_ENTITY_NODE)
+            return nl_xml_line(n) > 0 ? nl_xml_line(n) : 1;
+        if (n->type == XML_ELEMENT_NODE) {
+            for (const xmlAttr *a = n->properties; a; a = a->next)
+                for (const xmlNode *c = a->children; c; c = c->next)
+                    if (c->type == XML_ENTITY_REF_NODE)
+                        return nl_xml_line(n) > 0 ? nl_xml_line(n) : 1;
+            int l = nl_xml_find_entity(n->children);
+            if (l)
+                return l;
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,810 @@
+/* hoplite batch — the engine (hoplite/batch.h): validate a plan, then run it on the
+ * worker pool, resumable.
+ *
+ * Workers (hoplite/workers.h): one process per run, at most `jobs` at a time. The worker
+ * inherits the loaded job (registry, plug-ins) and plan, loads the model itself, runs it,
+ * writes its results and then its record, and exits; a crash or a kill takes only that
+ * process. The caller reads each finished run's record and rewrites summary.json.
+ */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <hoplite/alloc.h>
+#include <hoplite/batch.h>
+#include <hoplite/files.h>
+#include <hoplite/job.h>
+#include <hoplite/results.h>
+#include <hoplite/util.h>
+#include <hoplite/workers.h>
+
+/* Runs whose check fails that validation reports before it stops looking. */
+#define BATCH_MAX_REPORTED 3
+/* Least time between two rewrites of summary.json while runs complete, s: the records are
+ * what resuming trusts, the summary only has to be current to a fraction of a second. */
+#define SUMMARY_MIN_INTERVAL 0.1
+/* Largest base model file hashed for the run keys. */
+#define BATCH_MAX_MODEL_BYTES ((size_t)1 << 30)
+/* How often progress is reported, s. */
+#define PROGRESS_INTERVAL 0.25
+/* Most worker processes; more is almost certainly a typo. */
+#define BATCH_MAX_JOBS 1024
+
+struct hl_batch {
+    hl_batch_opts o;
+    hl_plan plan;
+    hl_job *job;
+    char *out_dir, *state_dir, *summary_path;
+    char **logs;       /* the log list every run uses (model's or plan's, plus metrics') */
+    size_t nlogs;
+    char (*keys)[17];
+    hl_run_outcome *outs;
+    int lock_fd;
+    int jobs;
+    double t0;
+    size_t finished_now; /* runs completed by this batch */
+    size_t ndone, nfailed; /* runs with an outcome, of them failed (reused included) */
+    /* the summary's rewrites while runs complete */
+    int dirty;
+    double last_summary, summary_gap, last_progress;
+    hl_status summary_status;
+    hl_diag *d;
+};
+typedef struct hl_batch batch;
+
+static char *join(const char *dir, const char *name, const char *ext)
+{
+    size_t n = strlen(dir) + strlen(name) + strlen(ext) + 2;
+    char *s = hl_malloc(n);
+    if (s)
+        snprintf(s, n, "%s/%s%s", dir, name, ext);
+    return s;
+}
+
+/* "dir/plan.json" -> "dir/plan-results" */
+static char *default_out_dir(const char *plan)
+{
+    size_t n = strlen(plan);
+    if (n > 5 && strcmp(plan + n - 5, ".json") == 0)
+        n -= 5;
+    char *s = hl_malloc(n + sizeof "-results");
+    if (s) {
+        memcpy(s, plan, n);
+        memcpy(s + n, "-results", sizeof "-results");
+    }
+    return s;
+}
+
+/* ---------------------------------------------------------------- preparing ---- */
+
+/* "PLAN: run 'NAME'" and the like: the "file" of messages about one part of the plan. */
+static char *where_text(const batch *b, const char *what, const char *name)
+{
+    size_t n = strlen(b->plan.path) + strlen(what) + (name ? strlen(name) : 0) + 16;
+    char *s = malloc(n);
+    if (s) {
+        if (name)
+            snprintf(s, n, "%s: %s '%s'", b->plan.path, what, name);
+        else
+            snprintf(s, n, "%s (%s)", b->plan.path, what);
+    }
+    return s;
+}
+
+static hl_status add_logs(hl_model *m, char *const *names, size_t n, const char *where)
+{
+    hl_model_clear_logs(m);
+    for (size_t i = 0; i < n; i++) {
+        hl_where w = hl_where_file(where, 0);
+        w.variable = names[i];
+        hl_status s = hl_def_add_log(m, names[i], w);
+        if (s != HL_OK)
+            return s;
+    }
+    return HL_OK;
+}
+
+/* Load a fresh copy of the base model with the plan's settings; then, for run >= 0, its
+ * overrides (every one applied, so that all bad ones are reported); then the log list
+ * (`logs`, when n > 0). Messages about the plan name it (`where`). */
+static hl_status load_model(batch *b, long run, char *const *logs, size_t nlogs,
+                            const char *log_where, hl_diag *d, hl_model **out)
+{
+    *out = NULL;
+    hl_model *m = NULL;
+    /* The job's first load also loads the netlist's <plugin>s into its registry, which
+     * every later load (and every worker, by fork) then shares. The job applies the plan's
+     * settings; the run's overrides come here, each naming the run. */
+    hl_override *ov = NULL;
+    size_t nov = 0;
+    char *where = NULL;
+    hl_status s = HL_OK;
+    if (run >= 0) {
+        const hl_plan_run *r = &b->plan.runs[run];
+        where = where_text(b, "run", r->name);
+        ov = calloc(r->nsets + 1, sizeof *ov);
+        if (!where || !ov)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        for (size_t k = 0; s == HL_OK && k < r->nsets; k++) {
+            ov[k].name = r->sets[k].name;
+            ov[k].value = r->sets[k].value;
+            ov[k].where = hl_where_file(where, 0);
+        }
+        nov = r->nsets;
+    }
+    if (s == HL_OK)
+        s = hl_job_load(b->job, ov, nov, d, &m, NULL);
+    free(ov);
+    free(where);
+    if (s != HL_OK)
+        return s;
+    if (nlogs > 0)
+        s = add_logs(m, logs, nlogs, log_where);
+    if (s != HL_OK) {
+        hl_model_destroy(m);
+        return s;
+    }
+    *out = m;
+    return HL_OK;
+}
+
+static int has_name(char *const *list, size_t n, const char *name)
+{
+    for (size_t i = 0; i < n; i++)
+        if (strcmp(list[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+static hl_status init_serial(const batch *b, hl_model *m)
+{
+    hl_run_opts o = hl_job_run_opts(b->job);
+    o.threads = 1;
+    return hl_model_init(m, &o);
+}
+
+/* Compile the base model with the plan's settings and log list; the final log list is what
+ * that logs plus the metrics' variables not among them. Then convert the thresholds into
+ * their variables' SI units. */
+static hl_status prepare_logs(batch *b, hl_diag *d)
+{
+    hl_plan *p = &b->plan;
+    char *where = where_text(b, "settings.log", NULL);
+    hl_model *m = NULL;
+    hl_status s = where ? load_model(b, -1, p->logs, p->nlogs, where, d, &m) : HL_ERR_NOMEM;
+    free(where);
+    if (s == HL_OK)
+        s = init_serial(b, m);
+    if (s != HL_OK)
+        goto done;
+    size_t nv = hl_results_nvars(m);
+    b->logs = calloc(nv + p->nmetrics + 1, sizeof *b->logs);
+    if (!b->logs) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < nv; i++)
+        if (!(b->logs[b->nlogs++] = hl_strdup(hl_results_name(m, i))))
+            s = HL_ERR_NOMEM;
+    int added = 0;
+    for (size_t k = 0; s == HL_OK && k < p->nmetrics; k++)
+        if (!has_name(b->logs, b->nlogs, p->metrics[k].var)) {
+            if (!(b->logs[b->nlogs++] = hl_strdup(p->metrics[k].var)))
+                s = HL_ERR_NOMEM;
+            added = 1;
+        }
+    if (s != HL_OK) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        goto done;
+    }
+    if (added) {
+        hl_model_destroy(m);
+        m = NULL;
+        where = where_text(b, "metrics", NULL);
+        s = where ? load_model(b, -1, b->logs, b->nlogs, where, d, &m) : HL_ERR_NOMEM;
+        free(where);
+        if (s == HL_OK)
+            s = init_serial(b, m);
+        if (s != HL_OK)
+            goto done;
+    }
+    for (size_t k = 0; k < p->nmetrics; k++) {
+        hl_plan_metric *mt = &p->metrics[k];
+        if (mt->stat != HL_METRIC_TIME_TO)
+            continue;
+        long vi = hl_results_find(m, mt->var);
+        char what[48];
+        snprintf(what, sizeof what, "metrics[%zu].threshold", k);
+        where = where_text(b, what, NULL);
+        if (vi < 0 || !where) {
+            free(where);
+            s = hl_diag_error(d, HL_ERR_INTERNAL, hl_where_none(), "metric variable '%s' "
+                              "is not logged", mt->var);
+            goto done;
+        }
+        hl_where w = hl_where_file(where, 0);
+        w.variable = mt->var;
+        hl_status sq = hl_registry_quantity(hl_job_registry(b->job), mt->threshold_text,
+                                            hl_results_unit(m, (size_t)vi), &mt->threshold,
+                                            d, w);
+        free(where);
+        if (s == HL_OK)
+            s = sq;
+    }
+done:
+    if (m)
+        hl_model_destroy(m);
+    return s;
+}
+
+/* Check every run's overrides on a fresh copy of the model. A run whose check fails as bad
+ * input (an unknown parameter, a bad unit or expression, a value out of its range: exit
+ * class 3) makes the plan invalid; one whose components fail their initialisation (class
+ * 1) is left to run and be recorded as failed. */
+static hl_status check_runs(batch *b, hl_diag *d)
+{
+    size_t bad = 0;
+    hl_status first = HL_OK;
+    for (size_t i = 0; i < b->plan.nruns && bad < BATCH_MAX_REPORTED; i++) {
+        hl_diag *rd = hl_diag_create();
+        if (!rd)
+            return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        hl_model *m = NULL;
+        hl_status s = load_model(b, (long)i, NULL, 0, NULL, rd, &m);
+        if (s == HL_OK)
+            s = hl_job_check(b->job, m);
+        if (m)
+            hl_model_destroy(m);
+        if (s != HL_OK && hl_status_exit_code(s) != 1) {
+            /* The kernel's messages point into the model; say which run it was. */
+            char *where = where_text(b, "run", b->plan.runs[i].name);
+            hl_diag_error(d, s, hl_where_file(where ? where : b->plan.path, 0),
+                          "the model does not check with this run's overrides:");
+            free(where);
+            hl_diag_append(d, rd);
+            if (first == HL_OK)
+                first = s;
+            bad++;
+        }
+        hl_diag_destroy(rd);
+    }
+    if (bad >= BATCH_MAX_REPORTED)
+        hl_diag_add(d, first, HL_LEVEL_INFO, hl_where_file(b->plan.path, 0),
+                    "stopped checking after %d runs with errors", BATCH_MAX_REPORTED);
+    return first;
+}
+
+/* ------------------------------------------------------------- output folder ---- */
+
+/* mkdir -p; messages name `what` (the output folder). */
+static hl_status make_dirs(const char *path, const char *what, hl_diag *d)
+{
+    char *p = hl_strdup(path);
+    if (!p)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    hl_status s = HL_OK;
+    for (char *q = p + 1;; q++) {
+        if (*q != '/' && *q != '\0')
+            continue;
+        char c = *q;
+        *q = '\0';
+        struct stat st;
+        if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+            s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                              "cannot create the output folder '%s': %s", p, strerror(errno));
+            break;
+        }
+        if (stat(p, &st) != 0 || !S_ISDIR(st.st_mode)) {
+            s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                              "cannot use '%s' as an output folder: it is not a folder", p);
+            break;
+        }
+        *q = c;
+        if (c == '\0')
+            break;
+    }
+    free(p);
+    return s;
+}
+
+/* Remove "*.tmp.PID" files a killed batch left (hl_out_open's temporary names). Only done
+ * under the folder's lock, so no live batch is writing them. */
+static void remove_stale_temps(const char *dir)
+{
+    DIR *dd = opendir(dir);
+    if (!dd)
+        return;
+    struct dirent *e;
+    while ((e = readdir(dd)) != NULL) {
+        const char *t = strstr(e->d_name, ".json.tmp.");
+        if (!t)
+            continue;
+        const char *digits = t + strlen(".json.tmp.");
+        size_t nd = strspn(digits, "0123456789");
+        if (nd == 0 || digits[nd] != '\0')
+            continue;
+        char *path = join(dir, e->d_name, "");
+        if (path)
+            unlink(path);
+        free(path);
+    }
+    closedir(dd);
+}
+
+static int is_file(const struct stat *a, const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && st.st_dev == a->st_dev && st.st_ino == a->st_ino;
+}
+
+/* A run's results must not overwrite the plan or the model (-o naming their folder and a
+ * run named like them). */
+static hl_status check_no_overwrite(batch *b, hl_diag *d)
+{
+    struct stat plan, model;
+    int has_plan = stat(b->plan.path, &plan) == 0, has_model = stat(b->plan.model, &model) == 0;
+    for (size_t i = 0; i < b->plan.nruns; i++) {
+        char *res = join(b->out_dir, b->plan.runs[i].name, ".json");
+        if (!res)
+            return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        int clash = (has_plan && is_file(&plan, res)) || (has_model && is_file(&model, res));
+        free(res);
+        if (clash)
+            return hl_diag_error(d, HL_ERR_IO, hl_where_file(b->plan.path, 0),
+                                 "the results of run '%s' would overwrite the plan or the "
+                                 "model; choose another output folder (-o) or run name",
+                                 b->plan.runs[i].name);
+    }
+    return HL_OK;
+}
+
+static hl_status open_output(batch *b, hl_diag *d)
+{
+    hl_status s = check_no_overwrite(b, d);
+    if (s == HL_OK)
+        s = make_dirs(b->state_dir, b->out_dir, d);
+    if (s != HL_OK)
+        return s;
+    char *lock = join(b->state_dir, "lock", "");
+    if (!lock)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    b->lock_fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (b->lock_fd < 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
+                          "cannot write in the output folder ('%s': %s)", lock, strerror(errno));
+    else if (flock(b->lock_fd, LOCK_EX | LOCK_NB) != 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
+                          errno == EWOULDBLOCK
+                              ? "another 'hoplite batch' is writing to this output folder"
+                              : "cannot lock the output folder: %s",
+                          strerror(errno));
+    free(lock);
+    if (s != HL_OK)
+        return s;
+    remove_stale_temps(b->out_dir);
+    remove_stale_temps(b->state_dir);
+    return HL_OK;
+}
+
+/* Take the runs whose record carries their current key (and whose results file is there,
+ * of the recorded size) as done. */
+static void reuse_records(batch *b)
+{
+    for (size_t i = 0; i < b->plan.nruns; i++) {
+        const char *name = b->plan.runs[i].name;
+        char *rec = join(b->state_dir, name, ".json");
+        char *res = join(b->out_dir, name, ".json");
+        hl_run_outcome o;
+        memset(&o, 0, sizeof o);
+        int ok = rec && res && hl_batch_read_record(rec, &b->plan, i, b->keys[i], &o);
+        if (ok && o.state == HL_RUN_FAILED && b->o.redo_failed)
+            ok = 0;
+        struct stat st;
+        if (ok && o.has_results)
+            ok = stat(res, &st) == 0 && (long long)st.st_size == o.results_bytes;
+        if (ok) {
+            o.reused = 1;
+            hl_run_outcome_clear(&b->outs[i]);
+            b->outs[i] = o;
+        } else {
+            hl_run_outcome_clear(&o);
+        }
+        free(rec);
+        free(res);
+    }
+}
+
+/* ------------------------------------------------------------------- workers ---- */
+
+/* The first error of d as one line, or NULL. */
+static char *first_error(const hl_diag *d)
+{
+    for (size_t k = 0; k < hl_diag_count(d); k++) {
+        const hl_msg *msg = hl_diag_get(d, k);
+        if (msg->level != HL_LEVEL_ERROR)
+            continue;
+        int n = hl_msg_format(msg, NULL, 0);
+        char *s = n >= 0 ? malloc((size_t)n + 1) : NULL;
+        if (s)
+            hl_msg_format(msg, s, (size_t)n + 1);
+        return s;
+    }
+    return NULL;
+}
+
+static hl_status write_results(const char *path, const hl_model *m, const hl_diag *msgs,
+                               hl_diag *d)
+{
+    hl_results_meta meta;
+    meta.settings = *hl_model_settings_c(m);
+    meta.messages = msgs;
+    hl_out_file o;
+    hl_status s = hl_out_open(&o, path, NULL, d);
+    if (s != HL_OK)
+        return s;
+    s = hl_results_write_json(m, &meta, o.f, d);
+    if (s != HL_OK) {
+        hl_out_abort(&o);
+        return s;
+    }
+    return hl_out_commit(&o, d);
+}
+
+/* One run, in the worker process: load, override, run, write the results, compute the
+ * metrics, write the record. Returns the process exit code. */
+static int run_one(batch *b, size_t i)
+{
+    double t0 = hl_clock_seconds();
+    const hl_plan *p = &b->plan;
+    const char *name = p->runs[i].name;
+    hl_run_outcome o;
+    memset(&o, 0, sizeof o);
+    o.metrics = calloc(p->nmetrics + 1, sizeof *o.metrics);
+    hl_diag *d = hl_diag_create();
+    char *res = join(b->out_dir, name, ".json");
+    char *rec = join(b->state_dir, name, ".json");
+    char *where = where_text(b, "metrics", NULL);
+    if (!o.metrics || !d || !res || !rec || !where) {
+        free(o.metrics);
+        hl_diag_destroy(d);
+        free(res);
+        free(rec);
+        free(where);
+        return 1;
+    }
+    for (size_t k = 0; k < p->nmetrics; k++)
+        o.metrics[k] = NAN;
+
+    hl_model *m = NULL;
+    hl_status s = load_model(b, (long)i, b->logs, b->nlogs, where, d, &m);
+    if (s == HL_OK)
+        s = init_serial(b, m);
+    if (s == HL_OK) {
+        hl_status srun = hl_job_run(m, NULL, NULL);
+        /* What a run logged is written even when it failed midway ("complete": false). */
+        hl_status sout = write_results(res, m, d, d);
+        struct stat st;
+        if (sout == HL_OK && stat(res, &st) == 0) {
+            o.has_results = 1;
+            o.results_bytes = (long long)st.st_size;
+        }
+        if (srun == HL_OK && sout == HL_OK)
+            for (size_t k = 0; k < p->nmetrics; k++) {
+                long vi = hl_results_find(m, p->metrics[k].var);
+                if (vi >= 0)
+                    o.metrics[k] = hl_metric_compute(&p->metrics[k], hl_results_time(m),
+                                                     hl_results_values(m, (size_t)vi),
+                                                     hl_results_nsamples(m));
+            }
+        s = srun != HL_OK ? srun : sout;
+    }
+    o.state = s == HL_OK ? HL_RUN_OK : HL_RUN_FAILED;
+    o.exit_code = hl_status_exit_code(s);
+    if (s != HL_OK && o.exit_code == 0)
+        o.exit_code = 1;
+    if (s != HL_OK)
+        o.message = first_error(d);
+    o.wall_s = hl_clock_seconds() - t0;
+    int code = o.exit_code;
+    if (hl_batch_write_record(rec, p, i, b->keys[i], &o, d) != HL_OK)
+        code = 3; /* no record: the parent reports the run as not recorded */
+    if (m)
+        hl_model_destroy(m);
+    hl_run_outcome_clear(&o);
+    hl_diag_destroy(d);
+    free(res);
+    free(rec);
+    free(where);
+    return code;
+}
+
+
+/* ------------------------------------------------------------- running ---- */
+
+static void progress(batch *b)
+{
+    if (!b->o.on_progress)
+        return;
+    hl_batch_progress p = {b->plan.nruns, b->ndone, b->nfailed, b->finished_now,
+                           hl_clock_seconds() - b->t0};
+    b->o.on_progress(b->o.ctx, &p);
+}
+
+/* Record that run i has an outcome (its b->outs[i] is filled), and say so if it failed. */
+static void count_outcome(batch *b, size_t i)
+{
+    b->ndone++;
+    if (b->outs[i].state != HL_RUN_FAILED)
+        return;
+    b->nfailed++;
+    if (b->o.on_failed)
+        b->o.on_failed(b->o.ctx, b->plan.runs[i].name, b->outs[i].message, 0);
+}
+
+/* The outcome of a run that has no record: state failed, with `msg`. */
+static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
+{
+    hl_run_outcome *o = &b->outs[i];
+    hl_run_outcome_clear(o);
+    o->state = HL_RUN_FAILED;
+    o->exit_code = 1;
+    o->message = hl_strdup(msg);
+    o->wall_s = wall;
+    o->metrics = hl_calloc(b->plan.nmetrics + 1, sizeof *o->metrics);
+    for (size_t k = 0; o->metrics && k < b->plan.nmetrics; k++)
+        o->metrics[k] = NAN;
+}
+
+static hl_status write_summary(batch *b, int finished, hl_diag *d)
+{
+    hl_batch_info info = {b->out_dir, b->jobs, hl_clock_seconds() - b->t0, finished};
+    return hl_batch_write_summary(b->summary_path, &b->plan, b->outs, &info, d);
+}
+
+/* The pool: a run is to be done when it has no outcome yet. */
+static int pool_want(void *ctx, size_t i)
+{
+    batch *b = ctx;
+    if (b->outs[i].state != HL_RUN_PENDING)
+        return 0;
+    /* A run done again starts clean: no stale record can pass for its outcome. */
+    const char *name = b->plan.runs[i].name;
+    char *rec = join(b->state_dir, name, ".json");
+    char *res = join(b->out_dir, name, ".json");
+    if (rec)
+        unlink(rec);
+    if (res)
+        unlink(res);
+    free(rec);
+    free(res);
+    b->outs[i].state = HL_RUN_RUNNING;
+    return 1;
+}
+
+static int pool_task(void *ctx, size_t i, hl_task_out *out)
+{
+    (void)out;
+    return run_one(ctx, i);
+}
+
+/* The worker of run e->task has ended: take its record, or say why there is none. */
+static void pool_end(void *ctx, const hl_task_end *e)
+{
+    batch *b = ctx;
+    size_t i = e->task;
+    hl_run_outcome o;
+    memset(&o, 0, sizeof o);
+    char *rec = join(b->state_dir, b->plan.runs[i].name, ".json");
+    if (e->started && rec && hl_batch_read_record(rec, &b->plan, i, b->keys[i], &o)) {
+        hl_run_outcome_clear(&b->outs[i]);
+        b->outs[i] = o;
+    } else {
+        char msg[256];
+        if (!e->started)
+            snprintf(msg, sizeof msg, "cannot start a worker process: %s", strerror(e->err));
+        else if (e->timed_out)
+            snprintf(msg, sizeof msg, "timed out: stopped after %.6g s (--timeout)",
+                     b->o.timeout);
+        else if (e->signal)
+            snprintf(msg, sizeof msg, "the worker process was killed by signal %d (%s)",
+                     e->signal, strsignal(e->signal));
+        else
+            snprintf(msg, sizeof msg,
+                     "the worker process exited with code %d without recording the run",
+                     e->code);
+        fail_unrecorded(b, i, msg, e->wall);
+    }
+    free(rec);
+    if (e->started)
+        b->finished_now++;
+    count_outcome(b, i);
+    b->dirty = 1;
+}
+
+/* summary.json is rewritten after runs complete, but not more often than every
+ * SUMMARY_MIN_INTERVAL nor than ten times the last rewrite took (a summary of many runs is
+ * large; the records keep every outcome anyway); progress every PROGRESS_INTERVAL. */
+static int pool_tick(void *ctx)
+{
+    batch *b = ctx;
+    double now = hl_clock_seconds();
+    if (b->dirty && now - b->last_summary >= b->summary_gap) {
+        hl_status s = write_summary(b, 0, b->d);
+        if (s != HL_OK && b->summary_status == HL_OK)
+            b->summary_status = s;
+        b->last_summary = hl_clock_seconds();
+        b->summary_gap = fmax(SUMMARY_MIN_INTERVAL, 10.0 * (b->last_summary - now));
+        b->dirty = 0;
+    }
+    if (now - b->last_progress >= PROGRESS_INTERVAL) {
+        progress(b);
+        b->last_progress = now;
+    }
+    return 0;
+}
+
+/* ----------------------------------------------------------------- the API ---- */
+
+void hl_batch_close(hl_batch *b)
+{
+    if (!b)
+        return;
+    for (size_t i = 0; b->outs && i < b->plan.nruns; i++)
+        hl_run_outcome_clear(&b->outs[i]);
+    free(b->outs);
+    for (size_t i = 0; i < b->nlogs; i++)
+        free(b->logs[i]);
+    free(b->logs);
+    free(b->keys);
+    free(b->out_dir);
+    free(b->state_dir);
+    free(b->summary_path);
+    hl_plan_free(&b->plan);
+    hl_job_destroy(b->job);
+    if (b->lock_fd >= 0)
+        close(b->lock_fd);
+    free(b);
+}
+
+/* Read the base model's bytes and compute every run's key. */
+static hl_status make_keys(batch *b, hl_diag *d)
+{
+    size_t n = 0;
+    char *buf = NULL;
+    hl_file_error fe;
+    if (hl_file_read(b->plan.model, BATCH_MAX_MODEL_BYTES, &buf, &n, &fe) != HL_OK)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(b->plan.path, 0),
+                             "cannot read the model '%s': %s", b->plan.model,
+                             fe.fail == HL_FILE_NOT_REGULAR ? "not a regular file"
+                             : fe.err                       ? strerror(fe.err)
+                                                            : "too large or out of memory");
+    uint64_t base = hl_batch_base_key(&b->plan, buf, n, (const char *const *)b->logs,
+                                      b->nlogs, b->o.plugins, b->o.nplugins);
+    free(buf);
+    for (size_t i = 0; i < b->plan.nruns; i++)
+        hl_batch_run_key(&b->plan, i, base, b->keys[i]);
+    return HL_OK;
+}
+
+hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
+{
+    *out = NULL;
+    batch *b = hl_calloc(1, sizeof *b);
+    if (!b)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    b->o = *o;
+    b->lock_fd = -1;
+    b->t0 = hl_clock_seconds();
+    hl_status s = hl_plan_read_with_limits(o->plan, &o->limits, &b->plan, d);
+    if (s != HL_OK) {
+        hl_batch_close(b);
+        return s;
+    }
+    size_t n = b->plan.nruns;
+    b->keys = hl_calloc(n ? n : 1, sizeof *b->keys);
+    b->outs = hl_calloc(n ? n : 1, sizeof *b->outs);
+    b->out_dir = o->out_dir ? hl_strdup(o->out_dir) : default_out_dir(o->plan);
+    b->state_dir = b->out_dir ? join(b->out_dir, HL_BATCH_STATE_DIR, "") : NULL;
+    b->summary_path = b->out_dir ? join(b->out_dir, "summary", ".json") : NULL;
+    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path) {
+        hl_batch_close(b);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    hl_job_opts jo = hl_job_opts_default();
+    jo.model = b->plan.model;
+    jo.limits = o->limits;
+    jo.plugins = o->plugins;
+    jo.nplugins = o->nplugins;
+    jo.has_stop = b->plan.has_stop;
+    jo.stop = b->plan.stop;
+    jo.has_step = b->plan.has_step;
+    jo.step = b->plan.step;
+    jo.has_samples = b->plan.has_samples;
+    jo.samples = b->plan.samples;
+    s = hl_job_create(&jo, d, &b->job);
+    if (s == HL_OK)
+        s = prepare_logs(b, d);
+    if (s == HL_OK)
+        s = check_runs(b, d);
+    if (s == HL_OK)
+        s = make_keys(b, d);
+    if (s != HL_OK) {
+        hl_batch_close(b);
+        return s;
+    }
+    *out = b;
+    return HL_OK;
+}
+
+const hl_plan *hl_batch_plan(const hl_batch *b)
+{
+    return &b->plan;
+}
+
+const char *hl_batch_out_dir(const hl_batch *b)
+{
+    return b->out_dir;
+}
+
+const char *hl_batch_summary_path(const hl_batch *b)
+{
+    return b->summary_path;
+}
+
+const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns ? &b->outs[i] : NULL;
+}
+
+void hl_batch_reuse(hl_batch *b)
+{
+    reuse_records(b);
+}
+
+hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
+{
+    b->t0 = hl_clock_seconds();
+    hl_status s = open_output(b, d);
+    if (s != HL_OK)
+        return s;
+    reuse_records(b);
+    size_t reused = 0;
+    for (size_t i = 0; i < b->plan.nruns; i++) {
+        reused += b->outs[i].reused;
+        b->ndone += b->outs[i].reused;
+        if (b->outs[i].reused && b->outs[i].state == HL_RUN_FAILED) {
+            b->nfailed++;
+            if (b->o.on_failed)
+                b->o.on_failed(b->o.ctx, b->plan.runs[i].name, b->outs[i].message, 1);
+        }
+    }
+    b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
+    if (b->jobs > BATCH_MAX_JOBS)
+        b->jobs = BATCH_MAX_JOBS;
+    if ((size_t)b->jobs > b->plan.nruns - reused)
+        b->jobs = b->plan.nruns - reused > 0 ? (int)(b->plan.nruns - reused) : 1;
+    b->d = d;
+    b->last_summary = -1.0;
+    b->summary_gap = SUMMARY_MIN_INTERVAL;
+    b->last_progress = -1.0;
+    b->summary_status = HL_OK;
+    s = write_summary(b, 0, d);
+    if (s == HL_OK) {
+        hl_workers w = {b->jobs, b->o.timeout, PROGRESS_INTERVAL, 0, b,
+                        pool_want, pool_task, pool_end, pool_tick};
+        s = hl_workers_run(&w, b->plan.nruns, d);
+    }
+    hl_status sw = write_summary(b, 1, d);
+    progress(b);
+    b->d = NULL;
+    if (s == HL_OK)
+        s = b->summary_status != HL_OK ? b->summary_status : sw;
+    return s;
+}

@@ -1,0 +1,81 @@
+/* hoplite batch — many runs of one model from a plan, in parallel worker processes,
+ * resumable (docs/batch.md): the engine behind `hoplite batch`.
+ *
+ * hl_batch_open() reads and expands the plan and validates everything before the first
+ * run: the base model with the plan's settings and log list, the metrics' variables and
+ * thresholds, and each run's overrides applied to a fresh copy of the model and checked.
+ * hl_batch_execute() then opens the output folder (creates it, locks it against a second
+ * batch), takes every run whose record carries its current key as done (batch_store.h),
+ * and runs the others on the worker pool (hoplite/workers.h): each run in a process of its
+ * own loads the model (hoplite/job.h), runs it, writes DIR/NAME.json and its record. The
+ * caller hears of failed runs and progress through callbacks; the library prints nothing.
+ */
+#ifndef HOPLITE_BATCH_H
+#define HOPLITE_BATCH_H
+
+#include <stddef.h>
+
+#include <hoplite/api.h>
+#include <hoplite/batch_plan.h>
+#include <hoplite/batch_store.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Where a batch stands, for progress. */
+typedef struct hl_batch_progress {
+    size_t total;    /* runs of the plan */
+    size_t done;     /* runs with an outcome (those of earlier batches included) */
+    size_t failed;   /* of them failed */
+    size_t finished; /* runs done by this batch */
+    double wall;     /* s since hl_batch_execute began */
+} hl_batch_progress;
+
+typedef struct hl_batch_opts {
+    const char *plan;     /* the plan file */
+    const char *out_dir;  /* output folder; NULL: next to the plan, PLAN-results */
+    int jobs;             /* worker processes at a time; 0: one per processor */
+    double timeout;       /* s a run may take (wall clock); 0: no limit */
+    int redo_failed;      /* do again the runs recorded as failed */
+    hl_limits limits;     /* the readers' limits (plan, model) and the results memory */
+    const char *const *plugins; /* plug-ins loaded before the model, in order */
+    size_t nplugins;
+    void *ctx;            /* passed to the callbacks */
+    /* A run failed (its message, NULL when none); earlier: it failed in an earlier batch
+     * and is kept (not done again without redo_failed). May be NULL. */
+    void (*on_failed)(void *ctx, const char *run, const char *message, int earlier);
+    /* At least every 0.25 s while runs go on, and once at the end. May be NULL. */
+    void (*on_progress)(void *ctx, const hl_batch_progress *p);
+} hl_batch_opts;
+
+typedef struct hl_batch hl_batch;
+
+/* Read the plan and validate everything (above). On success *out is the batch (close with
+ * hl_batch_close); d may also hold warnings and notes of the checks. On failure *out is
+ * NULL and d holds every problem found (file, run and parameter named). */
+HL_API hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d);
+HL_API void hl_batch_close(hl_batch *b);
+
+/* The expanded plan, and the output folder and summary file it writes. */
+HL_API const hl_plan *hl_batch_plan(const hl_batch *b);
+HL_API const char *hl_batch_out_dir(const hl_batch *b);
+HL_API const char *hl_batch_summary_path(const hl_batch *b);
+
+/* Take the runs recorded in the output folder with their current key as done (their
+ * outcome is then hl_batch_outcome, reused = 1); without taking the folder's lock, for a
+ * listing. hl_batch_execute does this itself, under the lock. */
+HL_API void hl_batch_reuse(hl_batch *b);
+/* The outcome of run i: state pending, running, ok or failed, with its message. */
+HL_API const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i);
+
+/* Open the output folder and run every run not done yet (above). Returns HL_OK when every
+ * run has an outcome (failed runs included: see hl_batch_outcome), or the failure that
+ * stopped the batch: the folder cannot be created or is locked by another batch
+ * (HL_ERR_IO), the summary cannot be written. */
+HL_API hl_status hl_batch_execute(hl_batch *b, hl_diag *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

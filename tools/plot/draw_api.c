@@ -1,0 +1,14 @@
+/* hoplite drawing library — the table of hoplite/draw_api.h. */
+#include <stddef.h>
+
+#include <hoplite/draw.h>
+#include <hoplite/draw_api.h>
+
+static const hl_draw_api api_v1 = {
+    HL_DRAW_API_VERSION, hl_plot_write, hl_render_write, hl_draw_parse_size, hl_draw_format_of,
+};
+
+const hl_draw_api *hl_draw_api_get(int version)
+{
+    return version == HL_DRAW_API_VERSION ? &api_v1 : NULL;
+}
