@@ -13,6 +13,13 @@ add_project_arguments(cc.get_supported_arguments([
 # GCC emits sqrt() as one instruction instead of a call on every negative-argument check.
 # Results are bit-identical (IEEE 754 sqrt is correctly rounded either way).
 add_project_arguments(cc.get_supported_arguments(['-fno-math-errno']), language : 'c')
+# libhoplite and libhoplite-draw export only what their public headers mark HL_API
+# (core/include/hoplite/api.h); everything else stays inside the library, and calls within
+# it bind directly: hidden symbols need no PLT or GOT, and -fno-semantic-interposition (with
+# -Bsymbolic-functions at the link, tools/meson.build) does the same for public functions
+# the library calls itself, so the step loop costs what it did in one executable.
+add_project_arguments(cc.get_supported_arguments(['-fvisibility=hidden',
+  '-fno-semantic-interposition']), language : 'c')
 
 m_dep = cc.find_library('m', required : true)
 thread_dep = dependency('threads')

@@ -6,6 +6,7 @@ core_src = files(
   'src/node.c',
   'src/registry.c',
   'src/units.c',
+  'src/units_known.c',
   'src/expr.c',
   'src/def.c',
   'src/compile.c',
@@ -35,12 +36,6 @@ core_lib = static_library('hoplite_core', core_src,
 core_dep = declare_dependency(link_with : core_lib, include_directories : core_inc,
   dependencies : [m_dep, thread_dep, udunits_dep, sundials_dep, dl_dep])
 
-# What a plug-in built outside this tree needs (docs/plugins.md): the public headers, and
-# hoplite.pc whose Cflags point at them. No library: a plug-in resolves the kernel's
-# functions from the program that loads it (tools/meson.build exports them), so Libs is
-# empty and a plug-in must not be linked with -Wl,--no-undefined.
+# The public headers, installed under include/hoplite/ with those of the other library
+# folders (tools/meson.build makes libhoplite and hoplite.pc).
 install_subdir('include/hoplite', install_dir : get_option('includedir'))
-import('pkgconfig').generate(
-  name : 'hoplite',
-  description : 'hoplite TLM simulator: headers for component plug-ins',
-  version : meson.project_version())

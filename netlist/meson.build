@@ -9,3 +9,4 @@ netlist_lib = static_library('hoplite_netlist', netlist_src,
 netlist_dep = declare_dependency(link_with : netlist_lib,
   include_directories : [netlist_inc, include_directories('.')],
   dependencies : [core_dep, xml_dep])
+install_subdir('include/hoplite', install_dir : get_option('includedir'))

@@ -45,21 +45,60 @@ hoplite_diagnose_dep = declare_dependency(link_with : hoplite_diagnose_lib,
   dependencies : [core_dep, cjson_dep, nlopt_dep, m_dep, hoplite_results_dep,
                   hoplite_job_dep])
 
-# Drawing (OSMesa raster + PNG, SVG), plots and block diagrams.
+# libhoplite.so: the kernel, the components, the netlist and Hopsan readers and every
+# library above but drawing, one shared library with a versioned SONAME (libhoplite.so.0)
+# built from the static archives above (which the tests of internals and the fuzz targets
+# link directly). Only HL_API symbols are exported (-fvisibility=hidden, meson.build);
+# -Bsymbolic-functions binds the library's calls of its own public functions inside it.
+symbolic = cc.get_supported_link_arguments(['-Wl,-Bsymbolic-functions'])
+hoplite_public_inc = [core_inc, components_inc, netlist_inc, tools_job_inc, tools_results_inc,
+                      tools_batch_inc, tools_diagnose_inc]
+hoplite_lib = shared_library('hoplite',
+  link_whole : [core_lib, components_lib, netlist_lib, hoplite_job_lib, hoplite_results_lib,
+                hoplite_batch_lib, hoplite_diagnose_lib],
+  dependencies : [m_dep, thread_dep, dl_dep, xml_dep, cjson_dep, udunits_dep, sundials_dep,
+                  nlopt_dep],
+  link_args : symbolic,
+  version : meson.project_version(), soversion : '0',
+  install : true)
+hoplite_dep = declare_dependency(link_with : hoplite_lib,
+  include_directories : hoplite_public_inc)
+foreach d : ['job', 'results', 'batch', 'diagnose', 'plot']
+  install_subdir(d / 'include' / 'hoplite', install_dir : get_option('includedir'))
+endforeach
+pkg = import('pkgconfig')
+pkg.generate(hoplite_lib,
+  name : 'hoplite',
+  description : 'hoplite TLM simulator: the library (kernel, components, netlists, job, '
+                + 'results, batch, diagnose) for embedders and component plug-ins',
+  version : meson.project_version())
+
+# libhoplite-draw.so: drawing (OSMesa raster + PNG, SVG, FreeType), plots and block
+# diagrams, a library of its own so that what only simulates never maps OSMesa and LLVM.
+# The hoplite program loads it with dlopen for plot, render and diagnose's figures
+# (cli/draw_load.c); embedders may link it (pkg-config hoplite-draw).
 osmesa_dep = dependency('osmesa')
 png_dep = dependency('libpng')
 freetype_dep = dependency('freetype2')
-hoplite_plot_lib = static_library('hoplite_plot',
+hoplite_draw_lib = shared_library('hoplite-draw',
   files('plot/draw.c', 'plot/draw_gl.c', 'plot/draw_svg.c', 'plot/plot.c', 'plot/render.c',
         'plot/draw_api.c'),
   include_directories : tools_plot_inc,
-  dependencies : [core_dep, cjson_dep, osmesa_dep, png_dep, freetype_dep, m_dep,
-                  hoplite_results_dep])
-hoplite_plot_dep = declare_dependency(link_with : hoplite_plot_lib,
-  include_directories : tools_plot_inc,
-  dependencies : [core_dep, cjson_dep, osmesa_dep, png_dep, freetype_dep, m_dep,
-                  hoplite_results_dep])
+  dependencies : [hoplite_dep, osmesa_dep, png_dep, freetype_dep, m_dep],
+  link_args : symbolic,
+  version : meson.project_version(), soversion : '0',
+  install : true)
+hoplite_draw_dep = declare_dependency(link_with : hoplite_draw_lib,
+  include_directories : tools_plot_inc, dependencies : [hoplite_dep])
+pkg.generate(hoplite_draw_lib,
+  name : 'hoplite-draw',
+  description : 'hoplite TLM simulator: drawing (plots, block diagrams; OSMesa, FreeType)',
+  requires : ['hoplite'],
+  version : meson.project_version())
 
+# The hoplite program (tools/cli/): it links libhoplite only (never OSMesa); its build path
+# build/tools/hoplite is what the tests, scripts and docs run. Installed, it finds the
+# libraries in ../<libdir> from its own folder (a staged or relocated install works).
 hoplite_exe = executable('hoplite',
   files(
     'cli/main.c',
@@ -76,8 +115,7 @@ hoplite_exe = executable('hoplite',
     'cli/cmd_diagnose.c',
     'cli/cmd_synth.c',
   ),
-  dependencies : [netlist_dep, components_dep, cjson_dep, hoplite_results_dep, hoplite_job_dep,
-                  hoplite_batch_dep, hoplite_plot_dep, hoplite_diagnose_dep],
-  link_whole : core_lib,
-  export_dynamic : true,
+  include_directories : tools_plot_inc, # hoplite/draw_api.h: declarations only
+  dependencies : [hoplite_dep, cjson_dep, dl_dep],
+  install_rpath : '$ORIGIN/../' + get_option('libdir'),
   install : true)

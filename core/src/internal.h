@@ -37,6 +37,8 @@ typedef struct hl_units hl_units;
 hl_units *hl_units_create(hl_diag *d);
 void hl_units_destroy(hl_units *u);
 const hl_units *hl_registry_units(const hl_registry *r);
+/* Whether the unit system has read its database yet (it does on first need). */
+int hl_units_loaded(const hl_units *u);
 
 /* A dimension: an SI-coherent udunits unit, or "wildcard" (a plain number: takes the
  * dimension its context wants). Owned by whoever holds it; free with hl_dim_free. */

@@ -112,7 +112,7 @@ static void transpose_rows(hl_model *m)
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
-int hl_nodes_finite(const double *v, size_t n)
+static int nodes_finite(const double *v, size_t n)
 {
     double a[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     size_t i = 0;
@@ -125,6 +125,13 @@ int hl_nodes_finite(const double *v, size_t n)
     for (int k = 0; k < 8; k++)
         sum += a[k];
     return sum - sum == 0.0;
+}
+
+/* The clones are static: GCC gives the dispatcher of an extern target_clones function
+ * default visibility whatever -fvisibility says, and the kernel must not export it. */
+int hl_nodes_finite(const double *v, size_t n)
+{
+    return nodes_finite(v, n);
 }
 
 /* Rank of a variable entry as the origin of a non-finite value: the kind of the component

@@ -6,8 +6,24 @@
  * offset. Plain numbers are "wildcards": SI values of whatever dimension the context wants
  * (Hopsan models write bare SI numbers everywhere).
  * Additions to the UDUNITS-2 database (ARCHITECTURE §6): rev = 2*pi rad, deg = degree.
+ *
+ * The database is read when a value first needs it, not when the registry is made: reading
+ * it (ut_read_xml) costs about 25 million instructions, more than importing and
+ * initialising a Hopsan model, whose values are bare SI numbers that never need it. A unit
+ * string of a type table is checked at registration against the list of the built-in
+ * library's unit strings (units_known.c, each checked against UDUNITS-2 by the test
+ * kernel/units_known) and only parsed, loading the database, when it is not in it.
+ *
+ * Threads: UDUNITS-2 is not thread-safe. Its unit parser keeps its state in globals
+ * ("thread-compatible but not thread-safe: multi-threaded access must be externally
+ * synchronized", lib/parser.y), as do the status every call sets (lib/status.c), the
+ * database reader (lib/xml.c) and the error handler. Every call into it is made with
+ * ut_lock held, one lock for the process, so that models on several threads may evaluate
+ * their parameters at the same time. Nothing else is serialised: the step loop never
+ * calls it.
  */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,32 +32,57 @@
 #include "internal.h"
 
 struct hl_units {
-    ut_system *sys;
+    ut_system *sys; /* NULL until a value needs it (or when it failed to load) */
     ut_unit *one;
+    int tried;      /* ut_read_xml was called */
 };
 
-struct hl_dim {
-    int wild;
-    ut_unit *u; /* NULL when wild */
-};
+/* Every call into UDUNITS-2 is made with this held (above). */
+static pthread_mutex_t ut_lock = PTHREAD_MUTEX_INITIALIZER;
+static pthread_once_t atfork_once = PTHREAD_ONCE_INIT;
 
-hl_units *hl_units_create(hl_diag *d)
+/* A child forked while another thread held the lock (the worker pool forks) would wait for
+ * it forever: the lock is taken around fork() and released on both sides. */
+static void before_fork(void)
 {
+    pthread_mutex_lock(&ut_lock);
+}
+
+static void after_fork(void)
+{
+    pthread_mutex_unlock(&ut_lock);
+}
+
+static void install_atfork(void)
+{
+    pthread_atfork(before_fork, after_fork, after_fork);
+}
+
+static void lock(void)
+{
+    pthread_mutex_lock(&ut_lock);
+}
+
+static void unlock(void)
+{
+    pthread_mutex_unlock(&ut_lock);
+}
+
+/* The built-in library's unit strings (units_known.c): valid without asking UDUNITS. */
+int hl_units_known(const char *unit);
+
+/* Read the database now, once (ut_lock held). 0 when it cannot be read. */
+static int loaded(const hl_units *cu)
+{
+    hl_units *u = (hl_units *)cu; /* loading is invisible to the const caller */
+    if (u->sys || u->tried)
+        return u->sys != NULL;
+    u->tried = 1;
     /* The handler is process-wide in UDUNITS; ut_ignore keeps the library silent. */
     ut_set_error_message_handler(ut_ignore);
-    hl_units *u = hl_calloc(1, sizeof *u);
-    if (!u) {
-        hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory for the unit system");
-        return NULL;
-    }
     u->sys = ut_read_xml(NULL);
-    if (!u->sys) {
-        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                      "cannot load the UDUNITS-2 database (install udunits-bin / "
-                      "libudunits2-data, or set UDUNITS2_XML_PATH)");
-        free(u);
-        return NULL;
-    }
+    if (!u->sys)
+        return 0;
     u->one = ut_get_dimensionless_unit_one(u->sys);
     ut_unit *rad = ut_parse(u->sys, "rad", UT_ASCII);
     ut_unit *deg = ut_parse(u->sys, "degree", UT_ASCII);
@@ -59,6 +100,37 @@ hl_units *hl_units_create(hl_diag *d)
         ut_map_name_to_unit("deg", UT_ASCII, deg);
         ut_free(deg);
     }
+    return 1;
+}
+
+struct hl_dim {
+    int wild;
+    ut_unit *u; /* NULL when wild */
+};
+
+hl_units *hl_units_create(hl_diag *d)
+{
+    pthread_once(&atfork_once, install_atfork);
+    hl_units *u = hl_calloc(1, sizeof *u);
+    if (!u) {
+        hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory for the unit system");
+        return NULL;
+    }
+    /* The database is read later (loaded()); that it is there is checked now, so that a
+     * missing database is said where it was before, when the registry is made. */
+    lock();
+    ut_status st;
+    const char *path = ut_get_path_xml(NULL, &st);
+    FILE *f = path ? fopen(path, "r") : NULL;
+    unlock();
+    if (!f) {
+        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
+                      "cannot load the UDUNITS-2 database (install udunits-bin / "
+                      "libudunits2-data, or set UDUNITS2_XML_PATH)");
+        free(u);
+        return NULL;
+    }
+    fclose(f);
     return u;
 }
 
@@ -66,11 +138,23 @@ void hl_units_destroy(hl_units *u)
 {
     if (!u)
         return;
-    ut_free_system(u->sys); /* frees `one` too */
+    if (u->sys) {
+        lock();
+        ut_free_system(u->sys); /* frees `one` too */
+        unlock();
+    }
     free(u);
 }
 
-/* Same dimension. ut_are_convertible() also accepts reciprocal units (it would convert s
+int hl_units_loaded(const hl_units *u)
+{
+    lock();
+    int r = u->sys != NULL;
+    unlock();
+    return r;
+}
+
+/* Same dimension (ut_lock held). ut_are_convertible() also accepts reciprocal units (it would convert s
  * to Hz by inverting the value), which a parameter must never do. */
 static int same_dim(const hl_units *u, const ut_unit *a, const ut_unit *b)
 {
@@ -91,6 +175,7 @@ static int same_dim(const hl_units *u, const ut_unit *a, const ut_unit *b)
     return ok;
 }
 
+/* ut_lock held. */
 static hl_dim *dim_new(ut_unit *unit)
 {
     hl_dim *d = hl_calloc(1, sizeof *d);
@@ -115,16 +200,22 @@ hl_dim *hl_dim_copy(const hl_units *u, const hl_dim *a)
     (void)u;
     if (a->wild)
         return hl_dim_wild();
+    lock();
     ut_unit *c = ut_clone(a->u);
-    return c ? dim_new(c) : NULL;
+    hl_dim *d = c ? dim_new(c) : NULL;
+    unlock();
+    return d;
 }
 
 void hl_dim_free(hl_dim *d)
 {
     if (!d)
         return;
-    if (d->u)
+    if (d->u) {
+        lock();
         ut_free(d->u);
+        unlock();
+    }
     free(d);
 }
 
@@ -133,7 +224,8 @@ int hl_dim_is_wild(const hl_dim *d)
     return d->wild;
 }
 
-/* The SI-coherent unit of `unit`: its definition in base units without scale or offset. */
+/* The SI-coherent unit of `unit`: its definition in base units without scale or offset
+ * (ut_lock held). */
 static ut_unit *si_of(const hl_units *u, const ut_unit *unit)
 {
     char def[512];
@@ -159,8 +251,11 @@ static ut_unit *si_of(const hl_units *u, const ut_unit *unit)
     return ut_parse(u->sys, p, UT_ASCII);
 }
 
+/* ut_lock held; NULL when the database cannot be read or the unit does not parse. */
 static ut_unit *parse_unit(const hl_units *u, const char *unit)
 {
+    if (!loaded(u))
+        return NULL;
     while (*unit == ' ')
         unit++;
     if (*unit == '\0')
@@ -182,25 +277,27 @@ static ut_unit *parse_unit(const hl_units *u, const char *unit)
 
 int hl_units_valid(const hl_units *u, const char *unit)
 {
-    if (strcmp(unit, HL_UNIT_ANY) == 0)
+    if (strcmp(unit, HL_UNIT_ANY) == 0 || hl_units_known(unit))
         return 1;
+    lock();
     ut_unit *r = parse_unit(u, unit);
-    if (!r)
-        return 0;
-    ut_free(r);
-    return 1;
+    if (r)
+        ut_free(r);
+    unlock();
+    return r != NULL;
 }
 
 hl_status hl_units_parse(const hl_units *u, const char *unit, hl_dim **dim)
 {
+    lock();
     ut_unit *r = parse_unit(u, unit);
-    if (!r)
-        return HL_ERR_UNIT;
-    ut_unit *si = si_of(u, r);
-    ut_free(r);
+    ut_unit *si = r ? si_of(u, r) : NULL;
+    if (r)
+        ut_free(r);
+    *dim = si ? dim_new(si) : NULL;
+    unlock();
     if (!si)
         return HL_ERR_UNIT;
-    *dim = dim_new(si);
     return *dim ? HL_OK : HL_ERR_NOMEM;
 }
 
@@ -222,24 +319,23 @@ static double snap_decimal(double v)
 hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, double *si,
                          hl_dim **dim)
 {
+    lock();
+    hl_status st = HL_ERR_UNIT;
     ut_unit *r = parse_unit(u, unit);
-    if (!r)
-        return HL_ERR_UNIT;
-    ut_unit *s = si_of(u, r);
-    if (!s) {
+    ut_unit *s = r ? si_of(u, r) : NULL;
+    cv_converter *cv = s ? ut_get_converter(r, s) : NULL;
+    if (r)
         ut_free(r);
-        return HL_ERR_UNIT;
-    }
-    cv_converter *cv = ut_get_converter(r, s);
-    ut_free(r);
-    if (!cv) {
+    if (cv) {
+        *si = snap_decimal(cv_convert_double(cv, value));
+        cv_free(cv);
+        *dim = dim_new(s);
+        st = *dim ? HL_OK : HL_ERR_NOMEM;
+    } else if (s) {
         ut_free(s);
-        return HL_ERR_UNIT;
     }
-    *si = snap_decimal(cv_convert_double(cv, value));
-    cv_free(cv);
-    *dim = dim_new(s);
-    return *dim ? HL_OK : HL_ERR_NOMEM;
+    unlock();
+    return st;
 }
 
 hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
@@ -249,20 +345,19 @@ hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
         *out = si;
         return HL_OK;
     }
+    lock();
+    hl_status st = HL_ERR_UNIT;
     ut_unit *decl = parse_unit(u, declared ? declared : "");
-    if (!decl)
-        return HL_ERR_UNIT;
-    if (!same_dim(u, dim->u, decl)) {
+    cv_converter *cv = decl && same_dim(u, dim->u, decl) ? ut_get_converter(dim->u, decl) : NULL;
+    if (decl)
         ut_free(decl);
-        return HL_ERR_UNIT;
+    if (cv) {
+        *out = snap_decimal(cv_convert_double(cv, si));
+        cv_free(cv);
+        st = HL_OK;
     }
-    cv_converter *cv = ut_get_converter(dim->u, decl);
-    ut_free(decl);
-    if (!cv)
-        return HL_ERR_UNIT;
-    *out = snap_decimal(cv_convert_double(cv, si));
-    cv_free(cv);
-    return HL_OK;
+    unlock();
+    return st;
 }
 
 hl_dim *hl_dim_mul(const hl_units *u, const hl_dim *a, const hl_dim *b)
@@ -273,8 +368,11 @@ hl_dim *hl_dim_mul(const hl_units *u, const hl_dim *a, const hl_dim *b)
         return hl_dim_copy(u, b);
     if (b->wild)
         return hl_dim_copy(u, a);
+    lock();
     ut_unit *r = ut_multiply(a->u, b->u);
-    return r ? dim_new(r) : NULL;
+    hl_dim *d = r ? dim_new(r) : NULL;
+    unlock();
+    return d;
 }
 
 hl_dim *hl_dim_div(const hl_units *u, const hl_dim *a, const hl_dim *b)
@@ -283,9 +381,12 @@ hl_dim *hl_dim_div(const hl_units *u, const hl_dim *a, const hl_dim *b)
         return hl_dim_wild();
     if (b->wild)
         return hl_dim_copy(u, a);
+    lock();
     /* a plain number over a dimension: the number is taken as dimensionless */
     ut_unit *r = a->wild ? ut_invert(b->u) : ut_divide(a->u, b->u);
-    return r ? dim_new(r) : NULL;
+    hl_dim *d = r ? dim_new(r) : NULL;
+    unlock();
+    return d;
 }
 
 hl_dim *hl_dim_pow(const hl_units *u, const hl_dim *a, int power)
@@ -293,8 +394,11 @@ hl_dim *hl_dim_pow(const hl_units *u, const hl_dim *a, int power)
     if (a->wild)
         return hl_dim_wild();
     (void)u;
+    lock();
     ut_unit *r = ut_raise(a->u, power);
-    return r ? dim_new(r) : NULL;
+    hl_dim *d = r ? dim_new(r) : NULL;
+    unlock();
+    return d;
 }
 
 hl_dim *hl_dim_root(const hl_units *u, const hl_dim *a, int root)
@@ -302,8 +406,11 @@ hl_dim *hl_dim_root(const hl_units *u, const hl_dim *a, int root)
     if (a->wild)
         return hl_dim_wild();
     (void)u;
+    lock();
     ut_unit *r = ut_root(a->u, root);
-    return r ? dim_new(r) : NULL;
+    hl_dim *d = r ? dim_new(r) : NULL;
+    unlock();
+    return d;
 }
 
 hl_dim *hl_dim_add(const hl_units *u, const hl_dim *a, const hl_dim *b)
@@ -312,14 +419,20 @@ hl_dim *hl_dim_add(const hl_units *u, const hl_dim *a, const hl_dim *b)
         return hl_dim_copy(u, b);
     if (b->wild)
         return hl_dim_copy(u, a);
-    if (!same_dim(u, a->u, b->u))
-        return NULL;
-    return hl_dim_copy(u, a);
+    lock();
+    int same = same_dim(u, a->u, b->u);
+    unlock();
+    return same ? hl_dim_copy(u, a) : NULL;
 }
 
 int hl_dim_is_one(const hl_units *u, const hl_dim *a)
 {
-    return a->wild || ut_are_convertible(a->u, u->one);
+    if (a->wild)
+        return 1;
+    lock();
+    int one = ut_are_convertible(a->u, u->one);
+    unlock();
+    return one;
 }
 
 void hl_dim_format(const hl_units *u, const hl_dim *a, char *buf, size_t n)
@@ -329,6 +442,8 @@ void hl_dim_format(const hl_units *u, const hl_dim *a, char *buf, size_t n)
         snprintf(buf, n, "a plain number");
         return;
     }
+    lock();
     if (ut_format(a->u, buf, n, UT_ASCII) < 0)
         snprintf(buf, n, "?");
+    unlock();
 }

@@ -2,8 +2,8 @@
 # examples can load them from the build folder: <build>/examples/plugins/libpump_logic.so.
 # Each plug-in folder also has its own meson.build and Makefile for building it outside
 # the tree against the installed headers (pkg-config hoplite), the way a user would.
-# A plug-in links nothing of hoplite: the kernel symbols come from the loading program
-# (shared_module allows undefined symbols); everything but the entry point is hidden.
+# A plug-in links libhoplite (the kernel functions its components call come from there);
+# everything but the entry point is hidden.
 pump_logic_plugin = shared_module('pump_logic', files('pump-logic/pump_logic.c'),
-  include_directories : core_inc,
+  dependencies : [hoplite_dep],
   gnu_symbol_visibility : 'hidden')

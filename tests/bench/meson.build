@@ -5,8 +5,9 @@ bench_chain = executable('bench_chain', 'bench_chain.c',
 # A short smoke run so that the benchmark keeps working (its figures are not checked).
 test('bench/chain_smoke', bench_chain, args : ['10', '--steps', '2000'], suite : 'bench')
 #   build/tests/bench/bench_models ../shared/hopsan-validation/{position-servo,load-sensing-system}/model.hmf
+# linked with libhoplite.so, as the hoplite program is: the step loop of the shared library
 bench_models = executable('bench_models', 'bench_models.c',
-  dependencies : [netlist_dep, components_dep])
+  dependencies : [hoplite_dep])
 shared_dir = meson.project_source_root() / '..' / 'shared' / 'hopsan-validation'
 test('bench/models_smoke', bench_models,
   args : ['--reps', '1', '--stop', '0.05', shared_dir / 'position-servo' / 'model.hmf'],

@@ -8,7 +8,8 @@ BUILD_DIR defaults to build (its tools/hoplite is run), N to 21, DIR to
 ../shared/hopsan-validation. Each case is started N times with posix_spawn; the wall time
 is from spawn to wait4. The peak memory is measured in separate runs by GNU time (%M, the
 child's ru_maxrss): a child spawned from Python would count Python's own pages mapped
-before the exec. The same
+before the exec. The CPU time (user + system, from wait4) is printed too: on a machine others
+are using, the wall time includes waiting for a processor, the CPU time much less so. The same
 is measured for /bin/true, whose time is what starting any program costs here (printed,
 not subtracted). The cases and the issue's targets:
 
@@ -28,13 +29,14 @@ import time
 
 def measure(argv, runs):
     devnull = os.open(os.devnull, os.O_WRONLY)
-    walls, rss = [], []
+    walls, cpus, rss = [], [], []
     for _ in range(runs):
         t0 = time.perf_counter()
         pid = os.posix_spawn(argv[0], argv, os.environ,
                              file_actions=[(os.POSIX_SPAWN_DUP2, devnull, 1)])
-        _, status, _ = os.wait4(pid, 0)
+        _, status, ru = os.wait4(pid, 0)
         walls.append(time.perf_counter() - t0)
+        cpus.append(ru.ru_utime + ru.ru_stime)
         if os.waitstatus_to_exitcode(status) != 0:
             sys.exit(f"whole_process: {' '.join(argv)} exited {status}")
         # peak RSS through /usr/bin/time, whose own pages before the exec are few
@@ -42,7 +44,7 @@ def measure(argv, runs):
                            stderr=subprocess.PIPE, text=True, check=True)
         rss.append(int(r.stderr.strip().splitlines()[-1]) / 1024.0)  # KiB -> MiB
     os.close(devnull)
-    return statistics.median(walls), statistics.median(rss), min(walls)
+    return statistics.median(walls), statistics.median(rss), min(walls), statistics.median(cpus)
 
 
 def main(args):
@@ -75,15 +77,15 @@ def main(args):
     ]
     print(f"load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}, "
           f"{runs} runs each, median (best)")
-    print(f"{'case':34} {'wall s':>16} {'peak MiB':>9}  target")
+    print(f"{'case':34} {'wall s':>16} {'cpu s':>7} {'peak MiB':>9}  target (wall)")
     for name, argv, t_max, m_max in cases:
-        wall, mib, best = measure(argv, runs)
+        wall, mib, best, cpu = measure(argv, runs)
         target = []
         if t_max is not None:
             target.append(f"<= {t_max:g} s " + ("ok" if wall <= t_max else "MISSED"))
         if m_max is not None:
             target.append(f"<= {m_max:g} MB " + ("ok" if mib * 1.048576 <= m_max else "MISSED"))
-        print(f"{name:34} {wall:9.4f} ({best:.4f}) {mib:9.1f}  {', '.join(target)}")
+        print(f"{name:34} {wall:9.4f} ({best:.4f}) {cpu:7.4f} {mib:9.1f}  {', '.join(target)}")
 
 
 if __name__ == "__main__":

@@ -65,3 +65,10 @@ foreach t : ['json_number_roundtrip', 'json_number_nonfinite', 'stats', 'out_com
              'out_abort_keeps_old', 'out_unwritable']
   test('cli_results_' + t, test_results, args : [t], suite : 'cli')
 endforeach
+
+# Only the commands that draw load the drawing library (libhoplite-draw, OSMesa, LLVM).
+foreach t : ['no_osmesa', 'missing']
+  test('cli_lazy_draw_' + t, find_program('python3'),
+    args : [files('lazy_draw.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
+    depends : [hoplite_exe, hoplite_draw_lib], suite : 'cli', timeout : 120)
+endforeach

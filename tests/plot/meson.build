@@ -2,7 +2,7 @@
 # results_read.c), and `hoplite plot` run as a user would (cli_plot.py).
 test_plot = executable('test_plot', 'test_plot.c',
   include_directories : testkit_inc,
-  dependencies : [hoplite_plot_dep])
+  dependencies : [hoplite_draw_dep, m_dep])
 foreach t : ['ticks_125', 'constant_row', 'axes_and_labels', 'svg_one_path_per_trace',
              'png_deterministic', 'plot_errors', 'decimation', 'draw_primitives', 'font_missing',
              'read_json', 'read_csv']

@@ -7,7 +7,7 @@ plugin_test_mods = []
 foreach b : ['no_entry', 'wrong_abi', 'duplicate', 'table', 'undefined']
   src = b == 'table' ? 'bad/bad_table.c' : 'bad/' + b + '.c'
   plugin_test_mods += shared_module('bad_' + b, src,
-    include_directories : core_inc,
+    dependencies : [hoplite_dep],
     gnu_symbol_visibility : 'hidden')
 endforeach
 plugin_env = environment()
@@ -20,12 +20,10 @@ plugin_env.set('HOPLITE_BUILD_ROOT', meson.project_build_root())
 plugin_env.set('PYTHONDONTWRITEBYTECODE', '1')
 plugin_deps = [hoplite_exe, pump_logic_plugin] + plugin_test_mods
 
-# The loader through the C API. Like the hoplite program, the test exports the kernel.
+# The loader through the C API, linking libhoplite as the hoplite program and plug-ins do.
 test_plugins = executable('test_plugins', 'test_plugins.c',
   include_directories : testkit_inc,
-  dependencies : [components_dep],
-  link_whole : core_lib,
-  export_dynamic : true)
+  dependencies : [hoplite_dep])
 foreach t : ['good', 'same_file', 'missing_file', 'not_a_library', 'directory', 'no_entry',
              'wrong_abi', 'duplicate', 'duplicate_between_plugins', 'bad_table',
              'undefined_symbol', 'where']

@@ -1,9 +1,16 @@
 #!/usr/bin/env python3
-"""Every function declared in the public headers (core/include/hoplite/*.h) is exported by
-the hoplite program (`nm -D --defined-only`), so that a plug-in calling it resolves at load
-time. static inline accessors (hl_port, hl_in, ...) need no symbol and are skipped.
+"""The libraries export exactly their public API (issue 17, "What it must show").
 
-Environment: HOPLITE_EXE, HOPLITE_SOURCE_ROOT.
+Every function (and variable) declared in the public headers (the include/hoplite/ folders
+of core/, components/, netlist/ and tools/*/) is exported by its library (`nm -D
+--defined-only`): libhoplite-draw for the drawing headers, libhoplite for the others, so
+that a plug-in or an embedder calling it resolves. And nothing else is: every symbol the
+libraries export is a declared one (internal functions stay hidden, -fvisibility=hidden),
+and the hoplite program exports no hl_ symbol at all (plug-ins resolve the kernel from
+libhoplite, not from the program). static inline accessors (hl_port, hl_in, ...) need no
+symbol and are skipped.
+
+Environment: HOPLITE_EXE, HOPLITE_SOURCE_ROOT, HOPLITE_BUILD_ROOT.
 """
 import glob
 import os
@@ -12,12 +19,16 @@ import subprocess
 import sys
 
 EXE = os.environ["HOPLITE_EXE"]
-INC = os.path.join(os.environ["HOPLITE_SOURCE_ROOT"], "core", "include", "hoplite")
+SRC = os.environ["HOPLITE_SOURCE_ROOT"]
+BUILD = os.environ["HOPLITE_BUILD_ROOT"]
+LIB = os.path.join(BUILD, "tools", "libhoplite.so")
+DRAW = os.path.join(BUILD, "tools", "libhoplite-draw.so")
+DRAW_HEADERS = {"draw.h", "plot.h", "render.h", "draw_api.h"}
 
 
-def declared_functions(text):
-    """Names of the non-inline functions a header declares (prototypes and definitions at
-    file scope), from the text with comments and preprocessor lines removed."""
+def declared_names(text):
+    """Names of the non-inline functions and extern variables a header declares at file
+    scope, from the text with comments and preprocessor lines removed."""
     text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
     text = re.sub(r"//[^\n]*", " ", text)
     text = re.sub(r"^\s*#(?:[^\n]*\\\n)*[^\n]*", " ", text, flags=re.M)
@@ -41,40 +52,65 @@ def declared_functions(text):
         if ch == ";":
             s = " ".join(stmt.split())
             stmt = ""
-            if s.startswith(("typedef", "static")) or "(" not in s:
+            if s.startswith(("typedef", "static")):
                 continue
             if re.match(r"^(?:struct|enum|union)\b[^(]*;$", s):
                 continue
             m = re.match(r"^[\w\s\*]*?\b(hl_\w+)\s*\(", s)
             if m:
                 names.add(m.group(1))
+                continue
+            m = re.match(r"^(?:HL_API\s+)?extern\s[\w\s\*]*?\b(hl_\w+)\s*(?:\[\])?;$", s)
+            if m:
+                names.add(m.group(1))
     return names
 
 
-def main():
-    headers = sorted(glob.glob(os.path.join(INC, "*.h")))
-    if not headers:
-        print("no headers in", INC, file=sys.stderr)
-        return 1
-    declared = {}
-    for h in headers:
-        with open(h) as f:
-            for name in declared_functions(f.read()):
-                declared[name] = os.path.basename(h)
-    nm = subprocess.run(["nm", "-D", "--defined-only", EXE], capture_output=True, text=True,
+def exported(path):
+    nm = subprocess.run(["nm", "-D", "--defined-only", path], capture_output=True, text=True,
                         check=True)
-    exported = {line.split()[-1] for line in nm.stdout.splitlines()
-                if len(line.split()) >= 3 and line.split()[1] in "TtWi"}
-    missing = sorted(n for n in declared if n not in exported)
-    print(f"{len(declared)} functions declared in {len(headers)} public headers; "
-          f"{len(declared) - len(missing)} exported by {os.path.basename(EXE)}")
-    for probe in ("hl_comp_fail", "hl_registry_add", "hl_plugin_load", "hl_start"):
-        if probe not in declared:
+    return {line.split()[-1] for line in nm.stdout.splitlines()
+            if len(line.split()) >= 3 and line.split()[1] in "TtWiDRBV"}
+
+
+def main():
+    headers = sorted(glob.glob(os.path.join(SRC, "core", "include", "hoplite", "*.h")) +
+                     glob.glob(os.path.join(SRC, "components", "include", "hoplite", "*.h")) +
+                     glob.glob(os.path.join(SRC, "netlist", "include", "hoplite", "*.h")) +
+                     glob.glob(os.path.join(SRC, "tools", "*", "include", "hoplite", "*.h")))
+    if not headers:
+        print("no public headers under", SRC, file=sys.stderr)
+        return 1
+    want = {LIB: {}, DRAW: {}}
+    for h in headers:
+        lib = DRAW if os.path.basename(h) in DRAW_HEADERS else LIB
+        with open(h) as f:
+            for name in declared_names(f.read()):
+                want[lib][name] = os.path.basename(h)
+    for probe in ("hl_comp_fail", "hl_registry_add", "hl_plugin_load", "hl_start",
+                  "hl_job_load", "hl_hmf_types"):
+        if probe not in want[LIB]:
             print(f"FAIL: the header parser missed {probe}", file=sys.stderr)
             return 1
-    for n in missing:
-        print(f"FAIL: {n} ({declared[n]}) is not exported", file=sys.stderr)
-    return 1 if missing else 0
+    bad = 0
+    for lib, declared in want.items():
+        have = exported(lib)
+        missing = sorted(n for n in declared if n not in have)
+        extra = sorted(n for n in have if n not in declared)
+        print(f"{os.path.basename(lib)}: {len(declared)} declared in the public headers, "
+              f"{len(have)} exported")
+        for n in missing:
+            print(f"FAIL: {n} ({declared[n]}) is not exported by {os.path.basename(lib)}",
+                  file=sys.stderr)
+        for n in extra:
+            print(f"FAIL: {os.path.basename(lib)} exports {n}, which no public header "
+                  f"declares (an internal symbol)", file=sys.stderr)
+        bad += len(missing) + len(extra)
+    from_exe = sorted(n for n in exported(EXE) if n.startswith("hl_"))
+    for n in from_exe:
+        print(f"FAIL: the hoplite program exports {n}", file=sys.stderr)
+    bad += len(from_exe)
+    return 1 if bad else 0
 
 
 if __name__ == "__main__":

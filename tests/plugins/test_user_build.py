@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
-"""The pump-logic plug-in built the way a user would (issue 5, "What it must show").
+"""The library installed, and the pump-logic plug-in and the embedding example built the
+way a user would (issues 5 and 17, "What it must show").
 
 1. `meson install` the project's build into a temporary staging folder (DESTDIR);
-2. check that the installed headers are the source's public headers and that
-   `pkg-config hoplite` (PKG_CONFIG_PATH + PKG_CONFIG_SYSROOT_DIR at the staged prefix)
-   gives their include path and the program's version;
+2. check that the installed headers are the source's public headers (every library
+   folder's include/hoplite/), that libhoplite.so.0 (its SONAME) and libhoplite-draw.so.0
+   are installed, and that `pkg-config hoplite` (PKG_CONFIG_PATH + PKG_CONFIG_SYSROOT_DIR
+   at the staged prefix) gives their include path, -lhoplite and the program's version;
 3. copy examples/plugins/pump-logic/ to a user folder and build the plug-in there with its
-   own Makefile, and again with its own meson.build;
+   own Makefile, and again with its own meson.build: it links libhoplite (DT_NEEDED) and
+   exports its entry point only;
 4. run demo.xml with the INSTALLED hoplite, which loads the Makefile-built plug-in from
    the netlist's <plugin path="libpump_logic.so"/>, and check the switching criteria
    (examples/plugins/pump-logic/check.py): on within 1 bar of p_low on every falling
@@ -15,7 +18,11 @@
 5. the same with --set logic.p_low=150 bar --set logic.p_high=200 bar: the switching
    points move to the new thresholds;
 6. the meson-built plug-in (--plugin, standing in for the netlist's) gives the same
-   results.
+   results;
+7. copy examples/embed/ and build it with its Makefile against the installed library; run
+   it on examples/step-response with the user's plug-in: it lists the plug-in's type (the
+   plug-in loads in the embedding program too) and finds both time constants within 1 %;
+8. the installed program draws (it finds the installed drawing library) and runs.
 
 Environment: HOPLITE_BUILD_ROOT, HOPLITE_SOURCE_ROOT (tests/plugins/meson.build).
 """
@@ -59,9 +66,32 @@ def run_demo(hoplite, user, extra, out):
         return json.load(f), p.stderr
 
 
+def public_headers():
+    """The public headers of the source, by file name: core, components, netlist, tools/*."""
+    found = {}
+    for d in ["core", "components", "netlist"] + [os.path.join("tools", t)
+                                                  for t in sorted(os.listdir(
+                                                      os.path.join(SRC, "tools")))]:
+        inc = os.path.join(SRC, d, "include", "hoplite")
+        if os.path.isdir(inc):
+            for f in os.listdir(inc):
+                found[f] = os.path.join(inc, f)
+    return found
+
+
+def needed(so):
+    dyn = sh(["readelf", "-d", so]).stdout
+    return [line.split("[")[1].split("]")[0] for line in dyn.splitlines() if "(NEEDED)" in line]
+
+
 def main_checks(tmp):
     stage = os.path.join(tmp, "stage")
     sh(["meson", "install", "-C", BUILD, "--no-rebuild", "--quiet", "--destdir", stage])
+    libs = glob.glob(os.path.join(stage, "**", "libhoplite.so.0"), recursive=True)
+    draws = glob.glob(os.path.join(stage, "**", "libhoplite-draw.so.0"), recursive=True)
+    ensure(len(libs) == 1 and len(draws) == 1, f"installed libraries: {libs} {draws}")
+    soname = sh(["readelf", "-d", libs[0]]).stdout
+    ensure("Library soname: [libhoplite.so.0]" in soname, f"SONAME of {libs[0]}:\n{soname}")
     pcs = glob.glob(os.path.join(stage, "**", "pkgconfig", "hoplite.pc"), recursive=True)
     ensure(len(pcs) == 1, f"installed hoplite.pc: {pcs}")
     exes = glob.glob(os.path.join(stage, "**", "bin", "hoplite"), recursive=True)
@@ -75,19 +105,19 @@ def main_checks(tmp):
     cflags = sh(["pkg-config", "--cflags", "hoplite"], env=env).stdout.split()
     incs = [f[2:] for f in cflags if f.startswith("-I")]
     ensure(len(incs) == 1 and incs[0].startswith(stage), f"pkg-config --cflags: {cflags}")
-    src_inc = os.path.join(SRC, "core", "include", "hoplite")
-    want = sorted(os.listdir(src_inc))
+    src_headers = public_headers()
+    want = sorted(src_headers)
     have = sorted(os.listdir(os.path.join(incs[0], "hoplite")))
     ensure(want == have, f"installed headers {have}, source {want}")
-    _, mismatch, errors = filecmp.cmpfiles(src_inc, os.path.join(incs[0], "hoplite"), want,
-                                           shallow=False)
-    ensure(not mismatch and not errors, f"headers differ: {mismatch} {errors}")
+    for name, path in src_headers.items():
+        ensure(filecmp.cmp(path, os.path.join(incs[0], "hoplite", name), shallow=False),
+               f"installed {name} differs from {path}")
     version = sh(["pkg-config", "--modversion", "hoplite"], env=env).stdout.strip()
     shown = sh([hoplite, "--version"]).stdout.strip()
     ensure(shown == f"hoplite {version}", f"pkg-config {version}, program '{shown}'")
-    libs = sh(["pkg-config", "--libs", "hoplite"], env=env).stdout.strip()
-    ensure(libs == "", f"pkg-config --libs should be empty (kernel comes from the program): "
-                       f"{libs!r}")
+    lflags = sh(["pkg-config", "--libs", "hoplite"], env=env).stdout.split()
+    ensure("-lhoplite" in lflags and any(f.startswith("-L" + stage) for f in lflags),
+           f"pkg-config --libs hoplite: {lflags}")
     print(f"installed: {len(have)} headers, hoplite.pc {version}, Cflags {' '.join(cflags)}")
 
     # 3. the user's copy, built with make and with meson
@@ -103,6 +133,9 @@ def main_checks(tmp):
     ensure(os.path.exists(so_meson), "meson built no libpump_logic.so")
     nm = sh(["nm", "-D", "--defined-only", so]).stdout.split()
     ensure("hoplite_plugin_entry" in nm, "the entry point is not exported")
+    for built in (so, so_meson):
+        ensure("libhoplite.so.0" in needed(built), f"{built} does not link libhoplite: "
+                                                   f"{needed(built)}")
     ensure(not [s for s in nm if s.startswith("pump_logic")],
            "internal symbols are exported (build with -fvisibility=hidden)")
     print("built:", so, "and", so_meson)
@@ -139,6 +172,28 @@ def main_checks(tmp):
     ensure("loaded before under the same file name" in err3, err3)
     ensure(res3["variables"] == res["variables"], "the meson build computes other results")
     print("meson-built plug-in: identical results")
+
+    # 7. the embedding example, built against the installed library, with the plug-in
+    embed = os.path.join(tmp, "user", "embed")
+    shutil.copytree(os.path.join(SRC, "examples", "embed"), embed,
+                    ignore=shutil.ignore_patterns("embed", "build*"))
+    sh(["make"], env=env, cwd=embed)
+    ensure(any(n.startswith("libhoplite.so.0") for n in needed(os.path.join(embed, "embed"))),
+           "the embedding example does not link libhoplite")
+    model = os.path.join(SRC, "examples", "step-response", "model.xml")
+    out = sh([os.path.join(embed, "embed"), model, "--plugin", so]).stdout
+    ensure(f"plug-in type forklift.pump_logic from {so}" in out, out)
+    taus = [line for line in out.splitlines() if line.startswith("kc = ")]
+    ensure(len(taus) == 2 and "0.10000 s analytic" in taus[0] and
+           "0.05000 s analytic" in taus[1], out)
+    print("embedding example:", *out.splitlines(), sep="\n  ")
+
+    # 8. the installed program finds the installed drawing library
+    png = os.path.join(tmp, "diagram.png")
+    sh([hoplite, "render", model, "-o", png])
+    with open(png, "rb") as f:
+        ensure(f.read(8) == b"\x89PNG\r\n\x1a\n", "render wrote no PNG")
+    print("installed render: drew", png)
 
 
 def main():

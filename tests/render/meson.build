@@ -2,7 +2,7 @@
 # `hoplite render` run as a user would (tests/plot/cli_plot.py).
 test_render = executable('test_render', 'test_render.c',
   include_directories : testkit_inc,
-  dependencies : [hoplite_plot_dep, netlist_dep, components_dep])
+  dependencies : [hoplite_draw_dep, m_dep])
 render_env = environment()
 render_env.set('HOPLITE_RENDER_MODELS', meson.current_source_dir() / 'models')
 render_env.set('HOPLITE_VALIDATION_DIR',

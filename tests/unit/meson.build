@@ -35,3 +35,11 @@ test_files = executable('test_files', 'test_files.c',
 foreach t : ['read', 'out_link', 'out_device_fifo', 'suggest']
   test('core/' + t, test_files, args : [t], suite : 'kernel')
 endforeach
+
+# the unit system reads its database on first need; the built-in library's unit strings
+test_units = executable('test_units', 'test_units.c',
+  include_directories : [testkit_inc], dependencies : [netlist_dep, components_dep],
+  c_args : ['-DIMPORT_DIR="@0@"'.format(meson.project_source_root() / 'tests/import/models')])
+foreach t : ['units_known', 'units_lazy']
+  test('kernel/' + t, test_units, args : [t], suite : 'kernel')
+endforeach

@@ -2,10 +2,11 @@
 #     make                      (PKG_CONFIG_PATH=<prefix>/lib/x86_64-linux-gnu/pkgconfig make
 #                                for a hoplite installed under <prefix>)
 #     hoplite run demo.xml
-# The plug-in links nothing of hoplite: the kernel functions it calls are resolved from
-# the hoplite program when it loads the plug-in. Everything but the entry point is hidden.
+# The plug-in links libhoplite (pkg-config --libs hoplite), where the kernel functions its
+# components call are. Everything but the entry point is hidden.
 PKG_CONFIG ?= pkg-config
 HOPLITE_CFLAGS := $(shell $(PKG_CONFIG) --cflags hoplite)
+HOPLITE_LIBS := $(shell $(PKG_CONFIG) --libs hoplite)
 ifneq ($(MAKECMDGOALS),clean)
 ifeq ($(shell $(PKG_CONFIG) --exists hoplite && echo yes),)
 $(error pkg-config cannot find hoplite: install it (meson install) and set PKG_CONFIG_PATH)
@@ -22,7 +23,7 @@ all: $(PLUGIN)
 
 $(PLUGIN): pump_logic.c
 	$(CC) $(WARN) $(CFLAGS) $(HOPLITE_CFLAGS) -fPIC -fvisibility=hidden -shared \
-	    -o $@ $< $(LDFLAGS)
+	    -o $@ $< $(LDFLAGS) $(HOPLITE_LIBS)
 
 clean:
 	rm -f $(PLUGIN)

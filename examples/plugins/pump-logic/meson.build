@@ -1,9 +1,8 @@
 # Build the pump-logic plug-in against an installed hoplite (pkg-config hoplite):
 #     meson setup build && ninja -C build        (PKG_CONFIG_PATH=... for another prefix)
 #     hoplite run demo.xml --plugin build/libpump_logic.so
-# A plug-in links nothing of hoplite: the kernel functions are resolved from the hoplite
-# program at load time, so it is a shared_module (undefined symbols allowed) and only the
-# entry point is visible.
+# A plug-in links libhoplite (pkg-config gives -lhoplite), where the kernel functions its
+# components call are; only the entry point is visible.
 project('pump-logic', 'c',
   version : '0.1.0',
   default_options : ['c_std=c17', 'warning_level=3', 'buildtype=debugoptimized'])

@@ -132,7 +132,7 @@ HL_API hl_synth_opts hl_synth_opts_default(void);
 HL_API hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d);
 
 /* splitmix64: the deterministic generator of diagnose and synth. */
-unsigned long long hl_dx_rand(unsigned long long *state);
+HL_API unsigned long long hl_dx_rand(unsigned long long *state);
 /* Uniform in [0, 1). */
 HL_API double hl_dx_uniform(unsigned long long *state);
 /* Standard normal (Box-Muller). */
