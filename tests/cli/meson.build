@@ -72,3 +72,12 @@ foreach t : ['no_osmesa', 'missing']
     args : [files('lazy_draw.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
     depends : [hoplite_exe, hoplite_draw_lib], suite : 'cli', timeout : 120)
 endforeach
+
+# Bad input through the library: the same diagnostics as through the program, returned to
+# the caller, never printed (test_api_diag.c).
+test_api_diag = executable('test_api_diag', 'test_api_diag.c',
+  include_directories : testkit_inc, dependencies : [hoplite_dep],
+  c_args : ['-DCLI_MODELS="@0@"'.format(meson.current_source_dir() / 'models'),
+            '-DNETLIST_MODELS="@0@"'.format(meson.project_source_root() / 'tests/netlist/models')])
+test('cli_api_same_diagnostics', test_api_diag, args : ['same_diagnostics'], env : cli_env,
+  depends : hoplite_exe, suite : 'cli', timeout : 120)

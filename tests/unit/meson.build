@@ -43,3 +43,12 @@ test_units = executable('test_units', 'test_units.c',
 foreach t : ['units_known', 'units_lazy']
   test('kernel/' + t, test_units, args : [t], suite : 'kernel')
 endforeach
+
+# separate models on separate threads at the same time, through libhoplite
+test_threads = executable('test_threads', 'test_threads.c',
+  include_directories : [testkit_inc], dependencies : [hoplite_dep, thread_dep],
+  c_args : ['-DEXAMPLES_DIR="@0@"'.format(meson.project_source_root() / 'examples'),
+            '-DSHARED_DIR="@0@"'.format(meson.project_source_root() / '..' / 'shared' /
+                                        'hopsan-validation')])
+test('kernel/threads_two_models', test_threads, args : ['two_models_at_once'],
+  suite : 'kernel', timeout : 300)
