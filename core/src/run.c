@@ -109,7 +109,10 @@ static void transpose_rows(hl_model *m)
  * hl_model_check_finite() that then finds every value finite. Eight independent sums
  * vectorise (the lanes never mix, so no reassociation is needed); on x86-64 the function is
  * also built for AVX2 and AVX-512 and the loader picks what the processor has. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+/* Not under ThreadSanitizer: the clones' resolver runs while the dynamic loader relocates
+ * the library, before the sanitizer's runtime is up, and crashes there. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_THREAD__)
 __attribute__((target_clones("avx512f", "avx2", "default")))
 #endif
 static int nodes_finite(const double *v, size_t n)
