@@ -4,14 +4,12 @@
  * The decision thresholds are documented in docs/effects.md, "How diagnose decides". */
 #include "engine_priv.h"
 
-#include <errno.h>
 #include <math.h>
 #include <nlopt.h>
+#include <hoplite/workers.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
 
 
 /* Strong evidence on the BIC scale (Kass & Raftery 1995: a difference above 10). */
@@ -36,133 +34,73 @@ static const double SE_MAX = 0.25, CORR_MAX = 0.95;
 
 typedef int (*task_fn)(dx_ctx *x, void *arg, size_t i, double *out);
 
-static int write_all(int fd, const void *buf, size_t n)
-{
-    const char *p = buf;
-    while (n > 0) {
-        ssize_t w = write(fd, p, n);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            return -1;
-        }
-        p += w;
-        n -= (size_t)w;
-    }
-    return 0;
-}
-
-static size_t read_all(int fd, void *buf, size_t n)
-{
-    char *p = buf;
-    size_t got = 0;
-    while (got < n) {
-        ssize_t r = read(fd, p + got, n - got);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            break;
-        got += (size_t)r;
-    }
-    return got;
-}
-
 static void progress(const dx_ctx *x, const char *what, size_t done, size_t n)
 {
     if (x->o.progress)
         x->o.progress(x->o.progress_ctx, what, done, n, x->nsims);
 }
 
-/* Run tasks 0..n-1 (each writing nout doubles) on `jobs` processes; task i always runs
- * with the same inputs, so results do not depend on the number of jobs. Returns 0, or -1
- * when a worker could not be started (then everything runs here). Simulations done by
- * workers are counted from out[nout-1] (each task reports its count there). */
+/* The tasks of one run_tasks call, for the worker pool. */
+typedef struct task_set {
+    dx_ctx *x;
+    task_fn fn;
+    void *arg;
+    size_t nout;
+    double *outs;
+    unsigned char *done;
+    size_t ndone, n;
+    const char *what;
+} task_set;
+
+/* In the worker: task i's nout doubles, the last one its number of simulations. */
+static int pool_task(void *ctx, size_t i, hl_task_out *out)
+{
+    task_set *t = ctx;
+    double *buf = out->data;
+    long before = t->x->nsims;
+    memset(buf, 0, t->nout * sizeof *buf);
+    t->fn(t->x, t->arg, i, buf);
+    buf[t->nout - 1] = (double)(t->x->nsims - before);
+    out->n = t->nout * sizeof *buf;
+    return 0;
+}
+
+/* In this process: a task ended; take its result when it is whole. */
+static void pool_end(void *ctx, const hl_task_end *e)
+{
+    task_set *t = ctx;
+    if (!e->exited || e->code != 0 || e->nresult != t->nout * sizeof(double))
+        return; /* run here afterwards */
+    memcpy(t->outs + e->task * t->nout, e->result, e->nresult);
+    t->x->nsims += (long)t->outs[e->task * t->nout + t->nout - 1];
+    t->done[e->task] = 1;
+    progress(t->x, t->what, ++t->ndone, t->n);
+}
+
+/* Run tasks 0..n-1 (each writing nout doubles) on `jobs` worker processes; task i always
+ * runs with the same inputs, so results do not depend on the number of jobs. Simulations
+ * done by workers are counted from out[nout-1] (each task reports its count there). A task
+ * whose worker did not deliver (it crashed, or could not start) runs here. */
 static void run_tasks(dx_ctx *x, task_fn fn, void *arg, size_t n, size_t nout, double *outs,
                       const char *what)
 {
     int jobs = x->o.jobs < 1 ? 1 : x->o.jobs;
-    if ((size_t)jobs > n)
-        jobs = (int)n;
-    if (jobs <= 1) {
-        for (size_t i = 0; i < n; i++) {
+    unsigned char *done = jobs > 1 && n > 1 ? calloc(n, 1) : NULL;
+    if (done) {
+        task_set t = {x, fn, arg, nout, outs, done, 0, n, what};
+        hl_workers w = {jobs, 0.0, 0.0, nout * sizeof(double), &t, NULL, pool_task, pool_end,
+                        NULL};
+        (void)hl_workers_run(&w, n, NULL);
+    }
+    for (size_t i = 0; i < n; i++)
+        if (!done || !done[i]) {
             long before = x->nsims;
             fn(x, arg, i, outs + i * nout);
             outs[i * nout + nout - 1] = (double)(x->nsims - before);
-            progress(x, what, i + 1, n);
-        }
-        return;
-    }
-    int fds[64];
-    pid_t pids[64];
-    if (jobs > 64)
-        jobs = 64;
-    fflush(NULL);
-    for (int w = 0; w < jobs; w++) {
-        int p[2];
-        if (pipe(p) != 0) {
-            fds[w] = -1;
-            pids[w] = -1;
-            continue;
-        }
-        pid_t pid = fork();
-        if (pid == 0) {
-            close(p[0]);
-            for (int k = 0; k < w; k++)
-                if (fds[k] >= 0)
-                    close(fds[k]);
-            double *buf = malloc((nout + 1) * sizeof *buf);
-            for (size_t i = (size_t)w; i < n && buf; i += (size_t)jobs) {
-                long before = x->nsims;
-                buf[0] = (double)i;
-                for (size_t k = 0; k < nout; k++)
-                    buf[1 + k] = 0;
-                fn(x, arg, i, buf + 1);
-                buf[nout] = (double)(x->nsims - before);
-                if (write_all(p[1], buf, (nout + 1) * sizeof *buf) != 0)
-                    break;
-            }
-            free(buf);
-            close(p[1]);
-            _exit(0);
-        }
-        close(p[1]);
-        if (pid < 0) {
-            close(p[0]);
-            fds[w] = -1;
-        } else {
-            fds[w] = p[0];
-        }
-        pids[w] = pid;
-    }
-    unsigned char *done = calloc(n, 1);
-    double *buf = malloc((nout + 1) * sizeof *buf);
-    size_t ndone = 0;
-    for (int w = 0; w < jobs && buf && done; w++) {
-        if (fds[w] < 0)
-            continue;
-        while (read_all(fds[w], buf, (nout + 1) * sizeof *buf) == (nout + 1) * sizeof *buf) {
-            size_t i = (size_t)buf[0];
-            if (i >= n)
-                break;
-            memcpy(outs + i * nout, buf + 1, nout * sizeof *buf);
-            x->nsims += (long)buf[nout];
-            done[i] = 1;
-            progress(x, what, ++ndone, n);
-        }
-        close(fds[w]);
-    }
-    for (int w = 0; w < jobs; w++)
-        if (pids[w] > 0)
-            waitpid(pids[w], NULL, 0);
-    /* anything a worker did not deliver (it crashed, or could not start) runs here */
-    for (size_t i = 0; i < n && done; i++)
-        if (!done[i]) {
-            long before = x->nsims;
-            fn(x, arg, i, outs + i * nout);
-            outs[i * nout + nout - 1] = (double)(x->nsims - before);
+            if (!done)
+                progress(x, what, i + 1, n);
         }
     free(done);
-    free(buf);
 }
 
 /* ------------------------------------------------------------------ candidates ---- */
