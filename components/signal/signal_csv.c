@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <hoplite/alloc.h>
+#include <hoplite/files.h>
 
 /* A parsed line: its cells, pointing into the (modified) buffer. */
 typedef struct {
@@ -99,63 +100,29 @@ static int none_numbers(const cells *cs)
 
 char *sig_csv_read_file(const char *path)
 {
-    /* O_NONBLOCK: opening a FIFO must not wait for a writer; it is refused below. */
-    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
-    if (fd < 0)
-        return NULL;
-    struct stat st;
-    int e = 0;
-    if (fstat(fd, &st) != 0)
-        e = errno;
-    else if (!S_ISREG(st.st_mode))
-        e = S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
-    else if ((unsigned long long)st.st_size > SIG_CSV_MAX_BYTES)
-        e = EFBIG;
-    if (e) {
-        close(fd);
-        errno = e;
-        return NULL;
+    /* a regular file within the limit (a FIFO is refused, not waited on); errno says why
+     * not, as the callers' messages want it */
+    char *buf = NULL;
+    size_t n = 0;
+    hl_file_error e;
+    if (hl_file_read(path, SIG_CSV_MAX_BYTES, &buf, &n, &e) == HL_OK)
+        return buf;
+    switch (e.fail) {
+    case HL_FILE_NOT_REGULAR: {
+        struct stat st;
+        errno = stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? EISDIR : EINVAL;
+        break;
     }
-    FILE *f = fdopen(fd, "rb");
-    if (!f) {
-        e = errno;
-        close(fd);
-        errno = e;
-        return NULL;
-    }
-    size_t cap = 65536, n = 0;
-    char *buf = hl_malloc(cap);
-    if (!buf)
+    case HL_FILE_TOO_BIG:
+        errno = EFBIG;
+        break;
+    case HL_FILE_NOMEM:
         errno = ENOMEM;
-    while (buf) {
-        if (n + 1 >= cap) {
-            /* a file that grows past the limit while being read */
-            char *nb = cap > SIG_CSV_MAX_BYTES ? NULL : hl_realloc(buf, 2 * cap);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                errno = cap > SIG_CSV_MAX_BYTES ? EFBIG : ENOMEM;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - 1 - n, f);
-        n += got;
-        if (got == 0) {
-            if (ferror(f)) {
-                e = errno ? errno : EIO;
-                free(buf);
-                buf = NULL;
-                errno = e;
-            }
-            break;
-        }
+        break;
+    default:
+        errno = e.err ? e.err : EIO;
     }
-    fclose(f);
-    if (buf)
-        buf[n] = '\0';
-    return buf;
+    return NULL;
 }
 
 char *sig_csv_resolve_path(const char *file, const char *source)

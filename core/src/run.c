@@ -11,6 +11,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <hoplite/util.h>
+
 #include "internal.h"
 
 hl_run_opts hl_run_opts_default(void)
@@ -276,9 +278,7 @@ hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts)
 
 static double now_s(void)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return hl_clock_seconds();
 }
 
 /* Fewest steps between two full scans of the node values when the exception flags are

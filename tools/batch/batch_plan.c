@@ -1,4 +1,5 @@
 /* hoplite batch — reading and expanding a plan (batch_plan.h, docs/batch.md). */
+#include <hoplite/alloc.h>
 #include <hoplite/batch_plan.h>
 #include <hoplite/files.h>
 
@@ -232,9 +233,9 @@ static char *value_text(pctx *c, const cJSON *v, const char *where)
     char buf[40];
     char *s = NULL;
     if (cJSON_IsNumber(v))
-        s = strdup(hl_json_number(v->valuedouble, buf, sizeof buf));
+        s = hl_strdup(hl_json_number(v->valuedouble, buf, sizeof buf));
     else if (cJSON_IsString(v) && v->valuestring[0] != '\0')
-        s = strdup(v->valuestring);
+        s = hl_strdup(v->valuestring);
     else {
         perr(c, HL_ERR_PARSE, "%s: expected a number or a non-empty string (\"2 bar\")",
              where);
@@ -286,8 +287,8 @@ static int setlist_add(pctx *c, setlist *l, const char *name, const char *value)
         l->v = g;
         l->cap = cap;
     }
-    l->v[l->n].name = strdup(name);
-    l->v[l->n].value = strdup(value);
+    l->v[l->n].name = hl_strdup(name);
+    l->v[l->n].value = hl_strdup(value);
     if (!l->v[l->n].name || !l->v[l->n].value) {
         free(l->v[l->n].name);
         free(l->v[l->n].value);
@@ -354,7 +355,7 @@ static int add_run(pctx *c, char *name, const char *group, setlist *l)
     }
     hl_plan_run *r = &p->runs[p->nruns];
     r->name = name;
-    r->group = strdup(group);
+    r->group = hl_strdup(group);
     r->sets = l->v;
     r->nsets = l->n;
     l->v = NULL;
@@ -411,7 +412,7 @@ static void read_settings(pctx *c, const cJSON *s)
                      p->nlogs);
                 return;
             }
-            if (!(p->logs[p->nlogs++] = strdup(e->valuestring))) {
+            if (!(p->logs[p->nlogs++] = hl_strdup(e->valuestring))) {
                 nomem(c);
                 return;
             }
@@ -455,7 +456,7 @@ static void read_variants(pctx *c, const cJSON *arr, const setlist *common)
             ok = read_set(c, set, w, &l);
         }
         if (ok)
-            ok = add_run(c, strdup(name->valuestring), "variants", &l);
+            ok = add_run(c, hl_strdup(name->valuestring), "variants", &l);
         free_sets(l.v, l.n);
     }
 }
@@ -568,7 +569,7 @@ static char *range_value(const axis *a, double u)
         x = a->hi;
     char buf[40];
     hl_json_number(x, buf, sizeof buf);
-    return a->unit ? dup_printf("%s %s", buf, a->unit) : strdup(buf);
+    return a->unit ? dup_printf("%s %s", buf, a->unit) : hl_strdup(buf);
 }
 
 /* Expand one sweep into runs. kind: 0 grid, 1 Latin hypercube, 2 uniform random. u holds
@@ -854,8 +855,8 @@ static void read_metrics(pctx *c, const cJSON *arr)
                  where);
             continue;
         }
-        m->var = strdup(var->valuestring);
-        m->name = name ? strdup(name->valuestring)
+        m->var = hl_strdup(var->valuestring);
+        m->name = name ? hl_strdup(name->valuestring)
                        : dup_printf("%s(%s)", stat_names[s], var->valuestring);
         p->nmetrics++;
         if (!m->var || !m->name) {
@@ -897,7 +898,7 @@ static char *resolve_model(const char *plan, const char *model)
 {
     const char *slash = strrchr(plan, '/');
     if (model[0] == '/' || !slash)
-        return strdup(model);
+        return hl_strdup(model);
     return dup_printf("%.*s/%s", (int)(slash - plan), plan, model);
 }
 
@@ -931,7 +932,7 @@ hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *pa
 {
     memset(p, 0, sizeof *p);
     pctx c = {path, d, HL_OK, p, 0, 0, hl_limit_get(lim, HL_LIMIT_PLAN_RUNS)};
-    p->path = strdup(path);
+    p->path = hl_strdup(path);
     if (!p->path)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     if (memchr(text, '\0', len)) {

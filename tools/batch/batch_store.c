@@ -1,4 +1,5 @@
 /* hoplite batch — run records, keys and summary.json (batch_store.h). */
+#include <hoplite/alloc.h>
 #include <hoplite/batch_store.h>
 #include <hoplite/files.h>
 
@@ -309,7 +310,7 @@ int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const cha
         for (size_t k = 0; ok && k < p->nmetrics; k++)
             ok = get_num(mets, p->metrics[k].name, &r.metrics[k]);
         if (ok && cJSON_IsString(msg))
-            ok = (r.message = strdup(msg->valuestring)) != NULL;
+            ok = (r.message = hl_strdup(msg->valuestring)) != NULL;
     }
     cJSON_Delete(doc);
     if (!ok) {

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include <hoplite/alloc.h>
 #include <hoplite/results.h>
 
 /* ---------------------------------------------------------------- text tables ---- */
@@ -22,15 +23,6 @@ typedef struct table {
     size_t ncols, nrows, cap;
     char **cells; /* nrows * ncols */
 } table;
-
-static char *dup_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *p = malloc(n);
-    if (p)
-        memcpy(p, s, n);
-    return p;
-}
 
 static int table_row(table *t, const char *const *cells)
 {
@@ -47,7 +39,7 @@ static int table_row(table *t, const char *const *cells)
         row[c] = NULL;
     t->nrows++;
     for (size_t c = 0; c < t->ncols; c++) {
-        row[c] = dup_str(cells[c] ? cells[c] : "");
+        row[c] = hl_strdup(cells[c] ? cells[c] : "");
         if (!row[c])
             return 0;
     }

@@ -14,6 +14,7 @@
 
 #include <cjson/cJSON.h>
 
+#include <hoplite/alloc.h>
 #include <hoplite/hmf.h>
 #include <hoplite/hvc.h>
 
@@ -69,7 +70,7 @@ static hl_status do_run(const hl_hvc *c, hl_job *job, int threads, char **names,
         if (info)
             s = hl_hmf_resolve(info, hopsan, &names[i], d);
         else
-            s = (names[i] = strdup(hopsan)) ? HL_OK : HL_ERR_NOMEM;
+            s = (names[i] = hl_strdup(hopsan)) ? HL_OK : HL_ERR_NOMEM;
         if (s != HL_OK)
             hl_diag_error(d, s, hl_where_file(c->path, 0),
                           "variable '%s' does not name a variable of the model", hopsan);

@@ -6,6 +6,8 @@
 
 #include <math.h>
 #include <nlopt.h>
+#include <hoplite/alloc.h>
+#include <hoplite/util.h>
 #include <hoplite/workers.h>
 #include <stdlib.h>
 #include <string.h>
@@ -546,8 +548,8 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
                 known = strcmp(hl_model_variable_name(m, q), name) == 0;
             if (!known)
                 continue;
-            x->reg_var[x->nreg] = strdup(name);
-            x->reg_comp[x->nreg] = strdup(comps[i].name);
+            x->reg_var[x->nreg] = hl_strdup(name);
+            x->reg_comp[x->nreg] = hl_strdup(comps[i].name);
             x->reg_kind[x->nreg] = regs[r].kind;
             if (x->reg_var[x->nreg] && x->reg_comp[x->nreg])
                 x->nreg++;
@@ -869,8 +871,7 @@ hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
                     hl_dx_result *res, hl_diag *d)
 {
     const hl_registry *reg = hl_job_registry(o->job);
-    struct timespec t0, t1;
-    clock_gettime(CLOCK_MONOTONIC, &t0);
+    double t0 = hl_clock_seconds();
     memset(res, 0, sizeof *res);
     dx_ctx *x = calloc(1, sizeof *x);
     if (!x)
@@ -959,8 +960,7 @@ hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
             s = HL_ERR_NUMERIC;
     }
     if (s == HL_OK) {
-        clock_gettime(CLOCK_MONOTONIC, &t1);
-        res->wall = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+        res->wall = hl_clock_seconds() - t0;
         res->nsims = x->nsims;
         /* verdict */
         int unexplained = 0;

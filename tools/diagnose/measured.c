@@ -1,4 +1,5 @@
 /* hoplite diagnose — measured-data reader (measured.h). */
+#include <hoplite/alloc.h>
 #include <hoplite/measured.h>
 
 #include <hoplite/csv.h>
@@ -89,15 +90,6 @@ static void row_free(csv_row *r)
     r->n = 0;
 }
 
-static char *dup_str(const char *s)
-{
-    size_t n = strlen(s) + 1;
-    char *c = malloc(n);
-    if (c)
-        memcpy(c, s, n);
-    return c;
-}
-
 /* --------------------------------------------------------------------- parsing ---- */
 
 void hl_measured_free(hl_measured *m)
@@ -170,9 +162,9 @@ static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
                 return hl_diag_error(in->d, HL_ERR_DUPLICATE, hl_where_file(in->name, r->line),
                                      "column '%s' appears twice", nm);
             }
-        m->ch[i].column = dup_str(nm);
-        m->ch[i].var = dup_str(nm);
-        m->ch[i].unit = dup_str("");
+        m->ch[i].column = hl_strdup(nm);
+        m->ch[i].var = hl_strdup(nm);
+        m->ch[i].unit = hl_strdup("");
         if (!m->ch[i].column || !m->ch[i].var || !m->ch[i].unit) {
             free(cap);
             return hl_diag_error(in->d, HL_ERR_NOMEM, hl_where_file(in->name, 0),
@@ -199,10 +191,10 @@ static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
                 /* the units row */
                 first = 0;
                 free(m->time_unit);
-                m->time_unit = dup_str(r->f[0]);
+                m->time_unit = hl_strdup(r->f[0]);
                 for (size_t i = 0; i < m->nch; i++) {
                     free(m->ch[i].unit);
-                    m->ch[i].unit = dup_str(r->f[i + 1]);
+                    m->ch[i].unit = hl_strdup(r->f[i + 1]);
                     if (!m->ch[i].unit)
                         s = HL_ERR_NOMEM;
                 }
@@ -268,8 +260,8 @@ hl_status hl_measured_parse_with_limits(const char *buf, size_t len, const char 
     hl_measured *m = calloc(1, sizeof *m);
     if (!m)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0), "out of memory");
-    m->file = dup_str(name);
-    m->time_unit = dup_str("");
+    m->file = hl_strdup(name);
+    m->time_unit = hl_strdup("");
     if (!m->file || !m->time_unit) {
         hl_measured_free(m);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0), "out of memory");
@@ -359,7 +351,7 @@ hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, con
         if (m->nch > 0 && (strcmp(r.f[0], "time") == 0) && r.n == 3 &&
             strcmp(r.f[1], "time") == 0) {
             free(m->time_unit);
-            m->time_unit = dup_str(r.f[2]);
+            m->time_unit = hl_strdup(r.f[2]);
             found = 1;
         }
         for (size_t i = 0; i < m->nch && !found; i++) {
@@ -367,8 +359,8 @@ hl_status hl_measured_apply_map(hl_measured *m, const char *buf, size_t len, con
             if (strcmp(c->column, r.f[0]) != 0)
                 continue;
             found = 1;
-            char *v = dup_str(r.f[1]);
-            char *u = r.n == 3 ? dup_str(r.f[2]) : NULL;
+            char *v = hl_strdup(r.f[1]);
+            char *u = r.n == 3 ? hl_strdup(r.f[2]) : NULL;
             if (!v || (r.n == 3 && !u)) {
                 free(v);
                 free(u);
@@ -443,7 +435,7 @@ hl_status hl_measured_bind(hl_measured *m, const hl_registry *reg, hl_unit_of_fn
             continue;
         }
         free(c->si_unit);
-        c->si_unit = dup_str(si);
+        c->si_unit = hl_strdup(si);
         double a = 1, b = 0;
         if (c->unit[0] && strcmp(c->unit, si) != 0) {
             int ok = hl_registry_units_compatible(reg, c->unit, si[0] ? si : "1");

@@ -9,6 +9,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include <hoplite/alloc.h>
 #include <hoplite/netlist.h>
 #include <hoplite/results.h>
 
@@ -107,9 +108,9 @@ static hl_status fill_figure(const dx_ctx *x, size_t c, const double *sim1, cons
     const dx_chan *ch = &x->ch[c];
     const char *u = ch->mc->si_unit ? ch->mc->si_unit : "";
     f->n = n;
-    f->var = strdup(ch->mc->var);
-    f->unit = strdup(u);
-    f->stem = strdup(stem);
+    f->var = hl_strdup(ch->mc->var);
+    f->unit = hl_strdup(u);
+    f->stem = hl_strdup(stem);
     f->t = malloc(6 * (n ? n : 1) * sizeof *f->t);
     if (!f->var || !f->unit || !f->stem || !f->t)
         return HL_ERR_NOMEM;

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include <hoplite/alloc.h>
 #include <hoplite/results.h>
 
 /* Where Debian (fonts-dejavu-core) and other common distributions put DejaVu Sans. */
@@ -24,7 +25,7 @@ static int load_font(hl_draw *c, const char *path)
         c->face = NULL;
         return 0;
     }
-    c->font_path = strdup(path);
+    c->font_path = hl_strdup(path);
     if (!c->font_path) {
         FT_Done_Face(c->face);
         c->face = NULL;
@@ -120,7 +121,7 @@ void hl_draw_set_class(hl_draw *c, const char *cls)
             return;
         }
     char **nc = realloc(c->classes, (c->nclasses + 1) * sizeof *nc);
-    char *s = strdup(cls);
+    char *s = hl_strdup(cls);
     if (!nc || !s) {
         if (nc)
             c->classes = nc;
@@ -231,7 +232,7 @@ void hl_draw_text(hl_draw *c, double x, double y, const char *utf8, const hl_tex
 {
     if (!utf8 || !*utf8)
         return;
-    char *s = strdup(utf8);
+    char *s = hl_strdup(utf8);
     if (!s) {
         c->nomem = 1;
         return;

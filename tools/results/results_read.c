@@ -1,6 +1,8 @@
 /* hoplite CLI — reading results JSON and CSV back (results_read.h). */
+#include <hoplite/alloc.h>
 #include <hoplite/results_read.h>
 #include <hoplite/csv.h>
+#include <hoplite/files.h>
 #include <hoplite/util.h>
 
 #include <cjson/cJSON.h>
@@ -55,42 +57,23 @@ const char *hl_dataset_suggest(const hl_dataset *ds, const char *name)
 
 static hl_status read_file(const char *path, char **buf, size_t *len, hl_diag *d)
 {
-    *buf = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot open: %s",
-                             strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *b = malloc(cap + 1);
-    while (b) {
-        size_t got = fread(b + n, 1, cap - n, f);
-        n += got;
-        if (n < cap)
-            break;
-        if (cap >= MAX_FILE_BYTES) {
-            free(b);
-            fclose(f);
-            return hl_diag_error(d, HL_ERR_LIMIT, hl_where_file(path, 0),
-                                 "file is larger than 1 GiB");
-        }
-        cap *= 2;
-        char *nb = realloc(b, cap + 1);
-        if (!nb)
-            free(b);
-        b = nb;
+    hl_file_error e;
+    hl_status s = hl_file_read(path, MAX_FILE_BYTES, buf, len, &e);
+    if (s == HL_OK)
+        return HL_OK;
+    hl_where w = hl_where_file(path, 0);
+    switch (e.fail) {
+    case HL_FILE_OPEN:
+        return hl_diag_error(d, HL_ERR_IO, w, "cannot open: %s", strerror(e.err));
+    case HL_FILE_NOT_REGULAR:
+        return hl_diag_error(d, HL_ERR_IO, w, "cannot read: not a regular file");
+    case HL_FILE_TOO_BIG:
+        return hl_diag_error(d, HL_ERR_LIMIT, w, "file is larger than 1 GiB");
+    case HL_FILE_NOMEM:
+        return hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+    default:
+        return hl_diag_error(d, HL_ERR_IO, w, "read error: %s", strerror(e.err));
     }
-    int err = ferror(f);
-    fclose(f);
-    if (!b)
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
-    if (err) {
-        free(b);
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "read error");
-    }
-    b[n] = '\0';
-    *buf = b;
-    *len = n;
-    return HL_OK;
 }
 
 /* Allocate the columns of a dataset: nvars names/units/values of n samples. */
@@ -171,7 +154,7 @@ static hl_status read_json(const char *path, const char *buf, size_t len, hl_dat
         goto done;
     }
     const cJSON *model = cJSON_GetObjectItemCaseSensitive(root, "model");
-    if (cJSON_IsString(model) && !(ds->model = strdup(model->valuestring))) {
+    if (cJSON_IsString(model) && !(ds->model = hl_strdup(model->valuestring))) {
         s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
         goto done;
     }
@@ -184,8 +167,8 @@ static hl_status read_json(const char *path, const char *buf, size_t len, hl_dat
     {
         const cJSON *unit = cJSON_GetObjectItemCaseSensitive(v, "unit");
         const cJSON *vals = cJSON_GetObjectItemCaseSensitive(v, "values");
-        ds->names[i] = strdup(v->string ? v->string : "");
-        ds->units[i] = strdup(cJSON_IsString(unit) ? unit->valuestring : "");
+        ds->names[i] = hl_strdup(v->string ? v->string : "");
+        ds->units[i] = hl_strdup(cJSON_IsString(unit) ? unit->valuestring : "");
         if (!ds->names[i] || !ds->units[i]) {
             s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
             goto done;
@@ -397,7 +380,7 @@ static hl_status read_csv(const char *path, const char *buf, size_t len, hl_data
         if (i == tcol)
             continue;
         ds->names[j] = names[i];
-        ds->units[j] = units[i] ? units[i] : strdup("");
+        ds->units[j] = units[i] ? units[i] : hl_strdup("");
         names[i] = units[i] = NULL;
         if (!ds->units[j])
             goto nomem;
@@ -436,7 +419,7 @@ hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d)
     if (s != HL_OK)
         return s;
     hl_dataset *ds = calloc(1, sizeof *ds);
-    if (!ds || !(ds->source = strdup(path))) {
+    if (!ds || !(ds->source = hl_strdup(path))) {
         free(ds);
         free(buf);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
