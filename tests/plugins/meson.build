@@ -18,6 +18,8 @@ plugin_env.set('HOPLITE_NOT_A_LIBRARY', meson.current_source_dir() / 'bad' / 'no
 plugin_env.set('HOPLITE_SOURCE_ROOT', meson.project_source_root())
 plugin_env.set('HOPLITE_BUILD_ROOT', meson.project_build_root())
 plugin_env.set('PYTHONDONTWRITEBYTECODE', '1')
+# a program built against a sanitized libhoplite needs the sanitizer too (user_build)
+plugin_env.set('HOPLITE_SANITIZE', get_option('b_sanitize'))
 plugin_deps = [hoplite_exe, pump_logic_plugin] + plugin_test_mods
 
 # The loader through the C API, linking libhoplite as the hoplite program and plug-ins do.

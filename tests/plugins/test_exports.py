@@ -67,10 +67,13 @@ def declared_names(text):
 
 
 def exported(path):
+    """The symbols path defines and exports, the sanitizers' own (__asan_*, __odr_asan.*,
+    __ubsan_*, in a -Db_sanitize build) left out."""
     nm = subprocess.run(["nm", "-D", "--defined-only", path], capture_output=True, text=True,
                         check=True)
     return {line.split()[-1] for line in nm.stdout.splitlines()
-            if len(line.split()) >= 3 and line.split()[1] in "TtWiDRBV"}
+            if len(line.split()) >= 3 and line.split()[1] in "TtWiDRBV" and
+            not line.split()[-1].startswith(("__asan", "__odr_asan", "__ubsan", "__lsan"))}
 
 
 def main():

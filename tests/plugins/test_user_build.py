@@ -177,7 +177,12 @@ def main_checks(tmp):
     embed = os.path.join(tmp, "user", "embed")
     shutil.copytree(os.path.join(SRC, "examples", "embed"), embed,
                     ignore=shutil.ignore_patterns("embed", "build*"))
-    sh(["make"], env=env, cwd=embed)
+    embed_env = dict(env)
+    sanitize = os.environ.get("HOPLITE_SANITIZE", "none")
+    if sanitize not in ("", "none"):
+        # the installed library is instrumented: its program must load the runtime first
+        embed_env["CFLAGS"] = f"-O1 -g -fsanitize={sanitize}"
+    sh(["make"], env=embed_env, cwd=embed)
     ensure(any(n.startswith("libhoplite.so.0") for n in needed(os.path.join(embed, "embed"))),
            "the embedding example does not link libhoplite")
     model = os.path.join(SRC, "examples", "step-response", "model.xml")

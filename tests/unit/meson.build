@@ -52,3 +52,13 @@ test_threads = executable('test_threads', 'test_threads.c',
                                         'hopsan-validation')])
 test('kernel/threads_two_models', test_threads, args : ['two_models_at_once'],
   suite : 'kernel', timeout : 300)
+
+# hl_job_run: chunks give the results of one run, progress every chunk, stopping
+test_job = executable('test_job', 'test_job.c',
+  include_directories : [testkit_inc], dependencies : [hoplite_dep],
+  c_args : ['-DEXAMPLES_DIR="@0@"'.format(meson.project_source_root() / 'examples'),
+            '-DSHARED_DIR="@0@"'.format(meson.project_source_root() / '..' / 'shared' /
+                                        'hopsan-validation')])
+foreach t : ['chunks_identical', 'stop']
+  test('kernel/job_' + t, test_job, args : [t], suite : 'kernel', timeout : 120)
+endforeach

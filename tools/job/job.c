@@ -251,11 +251,13 @@ hl_status hl_job_run(hl_model *m, hl_progress_fn fn, void *ctx)
         double c0 = hl_clock_seconds();
         s = hl_model_step(m, chunk);
         double c1 = hl_clock_seconds(), el = c1 - c0;
-        /* a chunk of about HL_JOB_CHUNK_SECONDS, whatever the model's speed */
+        /* a chunk of about HL_JOB_CHUNK_SECONDS, whatever the model's speed: doubling while
+         * chunks are quick, cut in proportion at once when one was slow (a model that
+         * slows down midway still calls back within a few chunk times) */
         if (el < 0.5 * HL_JOB_CHUNK_SECONDS && chunk < JOB_MAX_CHUNK)
             chunk *= 2;
         else if (el > 2.0 * HL_JOB_CHUNK_SECONDS && chunk > 1)
-            chunk /= 2;
+            chunk = (long)fmax(1.0, (double)chunk * HL_JOB_CHUNK_SECONDS / el);
         if (s == HL_OK && fn) {
             hl_progress p = {hl_model_steps_done(m), total, hl_model_time(m), c1 - t0};
             if (fn(ctx, &p) != 0) {
