@@ -5,7 +5,8 @@
 #include <hoplite/draw_api.h>
 
 static const hl_draw_api api_v1 = {
-    HL_DRAW_API_VERSION, hl_plot_write, hl_render_write, hl_draw_parse_size, hl_draw_format_of,
+    HL_DRAW_API_VERSION, hl_plot_write,     hl_render_write,
+    hl_draw_parse_size,  hl_draw_format_of, hl_plot_results,
 };
 
 const hl_draw_api *hl_draw_api_get(int version)

@@ -31,6 +31,8 @@ typedef struct hl_draw_api {
                               hl_diag *d);
     int (*parse_size)(const char *s, int *w, int *h);
     int (*format_of)(const char *path);
+    hl_status (*plot_results)(const hl_plot_request *r, const hl_registry *reg,
+                              const char *path, hl_diag *d);
 } hl_draw_api;
 
 typedef const hl_draw_api *(*hl_draw_api_fn)(int version);

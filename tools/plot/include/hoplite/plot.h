@@ -16,6 +16,8 @@
 #include <stddef.h>
 
 #include <hoplite/api.h>
+#include <hoplite/registry.h>
+#include <hoplite/results_read.h>
 #include <hoplite/status.h>
 
 #include <hoplite/draw.h>
@@ -63,10 +65,45 @@ HL_API void hl_plot_ticks(double lo, double hi, int target, double *first, doubl
 /* Draw the figure on c (its size is the figure's; spec->width/height are ignored). axes,
  * when not NULL, receives spec->npanels entries. Fails (HL_ERR_RANGE, with a message) for
  * no panels, a panel without any finite point, or an image too small for its panels. */
-HL_API hl_status hl_plot_draw(hl_draw *c, const hl_plot_spec *spec, hl_plot_axes *axes, hl_diag *d);
+HL_API hl_status hl_plot_draw(hl_draw *c, const hl_plot_spec *spec, hl_plot_axes *axes,
+                              hl_diag *d);
 
 /* Draw on a new white canvas of spec->width x spec->height and write it (PNG or SVG by
  * the file name's extension, atomically). */
 HL_API hl_status hl_plot_write(const hl_plot_spec *spec, const char *path, hl_diag *d);
+
+/* ------------------------------------------------------ plots of results files ---- */
+
+enum { HL_PLOT_MAX_PANELS = 16, HL_PLOT_MAX_VARS = 64 /* per panel */ };
+
+typedef struct hl_plot_request_panel {
+    const char *const *vars; /* full variable names, plotted against time */
+    size_t nvars;
+    const char *unit;        /* display unit ("bar", "L/min"); NULL: the request's, else the
+                                file's */
+} hl_plot_request_panel;
+
+/* What `hoplite plot` draws (docs/plot.md): results files read with hl_dataset_read
+ * (hoplite/results_read.h), one or more. */
+typedef struct hl_plot_request {
+    const hl_dataset *const *files;       /* nfiles >= 1 */
+    size_t nfiles;
+    const hl_dataset *measured;           /* columns named like a plotted variable are drawn
+                                             dashed over it; NULL: none */
+    const hl_plot_request_panel *panels;  /* stacked top to bottom; none (and no xy): every
+                                             variable of the first file, a panel per unit */
+    size_t npanels;
+    const char *unit;   /* display unit of the panels without their own (with xy: of Y) */
+    const char *xy;     /* "X,Y": one panel of Y against X instead; NULL: against time */
+    const char *xunit;  /* display unit of X with xy */
+    const char *title;  /* NULL or "" for none */
+    int width, height;  /* px; 0: 900 wide, 200 + 250 per panel (at most 7) high */
+} hl_plot_request;
+
+/* Build the figure of r and write it to path (PNG or SVG by its extension). Every
+ * variable must be in every file (HL_ERR_UNKNOWN_NAME with a suggestion otherwise); a unit
+ * of the wrong dimension is HL_ERR_UNIT. Conversions use reg's unit system. */
+HL_API hl_status hl_plot_results(const hl_plot_request *r, const hl_registry *reg,
+                                 const char *path, hl_diag *d);
 
 #endif
