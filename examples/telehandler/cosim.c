@@ -46,8 +46,8 @@
 
 #include <hoplite/hoplite.h>
 
-#include "library.h"
-#include "netlist.h"
+#include <hoplite/library.h>
+#include <hoplite/netlist.h>
 
 enum { MAX_LINKS = 16, NAME_LEN = 200 };
 

@@ -29,6 +29,7 @@
 
 #include <stddef.h>
 
+#include "api.h"
 #include "model.h"
 #include "status.h"
 
@@ -38,21 +39,21 @@ extern "C" {
 
 /* Index of a variable by full name, or -1 when there is none (or the model is not
  * initialised). */
-long hl_model_variable_find(const hl_model *m, const char *name);
+HL_API long hl_model_variable_find(const hl_model *m, const char *name);
 
 /* Current value of variable i, SI: what the last step (or init) left in it. NaN for an
  * index out of range or a model that is not initialised. */
-double hl_model_variable_value(const hl_model *m, size_t i);
+HL_API double hl_model_variable_value(const hl_model *m, size_t i);
 
 /* 1 when variable i is the output of a signal source the kernel does not step (it can be
  * set with hl_model_variable_set), else 0. */
-int hl_model_variable_settable(const hl_model *m, size_t i);
+HL_API int hl_model_variable_settable(const hl_model *m, size_t i);
 
 /* Set variable i to `value` (SI) between steps. Fails, with a message naming the variable,
  * with HL_ERR_STATE when the model is not initialised, has failed or finished, or the
  * variable cannot be set (see above), and HL_ERR_RANGE for an index out of range or a
  * value that is not finite. */
-hl_status hl_model_variable_set(hl_model *m, size_t i, double value);
+HL_API hl_status hl_model_variable_set(hl_model *m, size_t i, double value);
 
 #ifdef __cplusplus
 }
