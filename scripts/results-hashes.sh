@@ -7,7 +7,9 @@
 # Prints one line per run: "<sha256>  <label>". For a run that writes results, the hash is
 # of the results JSON without simulation.wall_s (keys sorted); for one that fails (a bad
 # model, on purpose) or a `validate`, it is of the exit code, standard output and standard
-# error, so that changed diagnostics show too. Compare two outputs with diff.
+# error, so that changed diagnostics show too. The build folder's own path (a message names
+# the plug-in it loads) is written as <BUILD>, so two build folders compare. Compare two
+# outputs with diff.
 # Runs one model at a time (the machine is shared); takes about a minute.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +19,7 @@ import glob, hashlib, json, os, shlex, subprocess, sys, tempfile, shutil
 
 build = sys.argv[1]
 root = os.getcwd()
+build_abs = os.path.abspath(build).encode()
 hoplite = os.path.abspath(os.path.join(build, "tools", "hoplite"))
 plugin = os.path.abspath(os.path.join(build, "examples", "plugins", "libpump_logic.so"))
 shared = os.path.normpath(os.path.join(root, "..", "shared", "hopsan-validation"))
@@ -26,7 +29,7 @@ tmp = tempfile.mkdtemp(prefix="hoplite-hashes.")
 
 
 def sha(b):
-    return hashlib.sha256(b).hexdigest()
+    return hashlib.sha256(b.replace(build_abs, b"<BUILD>")).hexdigest()
 
 
 def run(label, args, cwd=root):
