@@ -46,6 +46,11 @@ if get_option('fuzz')
   add_project_arguments('-fsanitize=fuzzer-no-link', language : 'c')
 endif
 
+# Debian's interpreter, which has python3-numpy and friends: another python3 may come first on
+# PATH (pyenv, a virtualenv) without them. Every Python script of the build and the tests runs
+# through this one.
+python3 = find_program('/usr/bin/python3', 'python3')
+
 subdir('core')
 subdir('components')
 subdir('netlist')

@@ -11,7 +11,7 @@ mkdir -p out/step-response
 ./build/tools/hoplite run examples/step-response/model.xml \
   -o out/step-response/results.json --csv out/step-response/results.csv
 ./build/tools/hoplite run examples/step-response/model.xml
-python3 examples/step-response/check.py out/step-response/results.json
+/usr/bin/python3 examples/step-response/check.py out/step-response/results.json
 for fmt in png svg; do
   ./build/tools/hoplite plot out/step-response/results.json \
     -o out/step-response/response.$fmt --title "step response: a 1 to 100 bar step charging a 1 L volume through an orifice" \

@@ -24,7 +24,7 @@ fi
 ninja -C "$dir" >/dev/null || { ninja -C "$dir" | tail -40; echo "build failed"; echo "0 passed, 1 failed"; exit 1; }
 meson test -C "$dir" --num-processes 2 --print-errorlogs "$@"
 rc=$?
-python3 - "$dir/meson-logs/testlog.json" <<'PY'
+/usr/bin/python3 - "$dir/meson-logs/testlog.json" <<'PY'
 import json, sys
 ok = bad = skip = 0
 for line in open(sys.argv[1]):

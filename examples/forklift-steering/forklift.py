@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Run the forklift steering example's scenarios and variants with hoplite and compute every
 figure of the thesis it can from the results (README.md has the table).
 

@@ -15,7 +15,7 @@ plugin=${PUMP_LOGIC:-$(dirname "$hoplite")/../examples/plugins/libpump_logic.so}
 mkdir -p "$out"
 start=$(date +%s%N)
 status=0
-python3 "$here/forklift.py" run "$hoplite" "$out" --jobs 2 --plugin "$plugin" || status=$?
+/usr/bin/python3 "$here/forklift.py" run "$hoplite" "$out" --jobs 2 --plugin "$plugin" || status=$?
 runs_done=$(date +%s%N)
 
 # Figures (hoplite plot); a results file per run is in $out.

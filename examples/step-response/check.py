@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Compare the step-response run with the analytic first-order response.
 
 p(t) = p0 + (ps - p0) * (1 - exp(-(t - t_step) / tau)),  tau = V / (beta_e * Kc)

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The telehandler example against the paper (shared/seeds/001, "the paper"): every figure
 of the paper that the example can compute, from hoplite's own results.
 

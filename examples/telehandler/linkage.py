@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Kinematic search for the telehandler's forks linkage (shared/seeds/001 section 2.3,
 figs. 4-7) and its levelling actuator: the geometry of model.xml.
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Coupled versus co-simulation (the paper's table 3, shared/seeds/001 sections 4 and 5.2).
 
 Runs the boom lift/lower cycle (scenarios/boom.args) five ways and prints, as Markdown, the

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Only the commands that draw load the drawing library (issue 17, "What it must show").
 
   lazy_draw.py HOPLITE SOURCE_ROOT CASE

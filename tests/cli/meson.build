@@ -68,7 +68,7 @@ endforeach
 
 # Only the commands that draw load the drawing library (libhoplite-draw, OSMesa, LLVM).
 foreach t : ['no_osmesa', 'missing']
-  test('cli_lazy_draw_' + t, find_program('python3'),
+  test('cli_lazy_draw_' + t, python3,
     args : [files('lazy_draw.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
     depends : [hoplite_exe, hoplite_draw_lib], suite : 'cli', timeout : 120)
 endforeach

@@ -15,7 +15,7 @@ endforeach
 diag_env = environment()
 diag_env.set('HOPLITE_EXE', hoplite_exe.full_path())
 diag_env.set('DIAG_MODELS', meson.current_source_dir() / 'models')
-diag_py = find_program('python3')
+diag_py = python3
 diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
               'matrix_accumulator_pump', 'negative_control', 'unexplained_residual', 'report',
               'deterministic', 'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']

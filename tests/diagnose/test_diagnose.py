@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """tests/diagnose — `hoplite diagnose` and `hoplite synth` run as a user would.
 
 Usage: test_diagnose.py CASE   (environment: HOPLITE_EXE, DIAG_MODELS)

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Every figure an example's README quotes comes from a script of the example and equals its
 output today: this runs the scripts and compares.
 

@@ -7,4 +7,4 @@ shift 3
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 "$exe" run "$model" -o "$out/results.json" "$@"
-python3 "$check" "$out/results.json"
+/usr/bin/python3 "$check" "$out/results.json"

@@ -14,7 +14,6 @@ endforeach
 # (examples/forklift-steering/forklift.py check HOPLITE GROUP --plugin SO); inputs and fits
 # as regression checks, predictions against the thesis with their tolerances.
 forklift_py = meson.project_source_root() / 'examples' / 'forklift-steering' / 'forklift.py'
-python3 = find_program('/usr/bin/python3', 'python3')
 foreach g : ['supply', 'valve', 'characteristic', 'mechanics', 'double_valves', 'accumulator',
            'interference', 'zigzag']
   test('forklift/figures_' + g, python3,

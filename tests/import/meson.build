@@ -46,7 +46,7 @@ test('import_check_hmf', hoplite_exe,
 # with parameters moved by 30-50 %, checked against hand calculations (steady states,
 # component laws, directions of change); Hopsan's references exist only at the shared
 # parameters, so they are not used.
-test('import_shared_variants', find_program('/usr/bin/python3', 'python3'),
+test('import_shared_variants', python3,
   args : [files('variants.py'), hoplite_exe.full_path(),
           meson.project_source_root() / '..' / 'shared' / 'hopsan-validation'],
   depends : hoplite_exe, suite : 'import', timeout : 300)

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """`hoplite plot` and `hoplite render` run as a user would: exit codes, messages, and the
 files written (or not written). Usage: cli_plot.py HOPLITE_EXE MODELS_DIR TEST_NAME.
 

@@ -10,7 +10,7 @@ foreach t : ['ticks_125', 'constant_row', 'axes_and_labels', 'svg_one_path_per_t
 endforeach
 
 # The commands, run as a user would (exit codes, messages, files written or not).
-plot_py = find_program('python3')
+plot_py = python3
 foreach t : ['help', 'plot_png', 'plot_units', 'plot_measured_xy', 'plot_pixels',
              'plot_bad_input', 'render']
   test('plot_cli_' + t, plot_py,

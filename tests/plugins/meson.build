@@ -34,7 +34,7 @@ foreach t : ['good', 'same_file', 'missing_file', 'not_a_library', 'directory', 
 endforeach
 
 # The hoplite program: --plugin and <plugin>, good and bad, and the pump logic's behaviour.
-py = find_program('python3')
+py = python3
 cli_plugin_cases = ['bad_cli', 'bad_netlist', 'components', 'netlist_order', 'subsystem',
                     'every_command', 'usage', 'logic_replay']
 foreach t : cli_plugin_cases

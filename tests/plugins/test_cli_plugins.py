@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The hoplite program with plug-ins: --plugin and <plugin>, good and bad (docs/plugins.md).
 
     test_cli_plugins.py CASE

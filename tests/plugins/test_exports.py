@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The libraries export exactly their public API (issue 17, "What it must show").
 
 Every function (and variable) declared in the public headers (the include/hoplite/ folders

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The library installed, and the pump-logic plug-in and the embedding example built the
 way a user would (issues 5 and 17, "What it must show").
 

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """tests/robust — kill-safe output (docs/robustness.md, "Kill-safe output").
 
 Starts `hoplite run MODEL -o out.json --csv out.csv` (and `hoplite import X.hmf -o out.xml`)

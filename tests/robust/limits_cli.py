@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """tests/robust — the resource limits set on the command line (docs/robustness.md, "Limits").
 
 Every limit of the table is lowered with `--limit NAME=VALUE` (or `--max-memory SIZE`) below

@@ -22,7 +22,7 @@ endforeach
 
 # Kill-safe output: 50 random SIGKILLs of `hoplite run` (and 20 of `hoplite import`), every
 # output absent, old or complete (kill_run.py).
-robust_py = find_program('python3')
+robust_py = python3
 test('kill_run', robust_py,
   args : [meson.current_source_dir() / 'kill_run.py', hoplite_exe.full_path(),
           meson.current_source_dir() / 'models',

@@ -14,7 +14,6 @@ endforeach
 # hoplite's results: check.py runs the scenarios of examples/telehandler/model.xml with the
 # hoplite program (and evaluates linkage.py's geometry) and checks inputs and fits as
 # regression checks, predictions against the paper with their tolerances.
-python3 = find_program('/usr/bin/python3', 'python3')
 tele_dir = meson.project_source_root() / 'examples' / 'telehandler'
 foreach g : ['boom', 'kinematics', 'loads', 'forks', 'sharing']
   test('telehandler/figures_' + g, python3,

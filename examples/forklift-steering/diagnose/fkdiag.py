@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The forklift diagnosis example's two helpers (run.sh calls both; README.md shows the
 result).
 

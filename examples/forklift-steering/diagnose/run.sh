@@ -22,7 +22,7 @@ mkdir -p "$work"
 
 # The diagnosing model: ../model.xml for the first $stop s of test 6 at 50 samples/s, the
 # accumulator charged to 230 bar as in the example's test-6 runs (forklift.py).
-python3 "$here/fkdiag.py" model "$here/../model.xml" "$work/model.xml" --stop "$stop" \
+/usr/bin/python3 "$here/fkdiag.py" model "$here/../model.xml" "$work/model.xml" --stop "$stop" \
     --samples "$(( ${stop%.*} * 50 + 1 ))" --scenario "$here/../scenarios/test6.csv"
 common=(--set "p_acc0=230 bar" --plugin "$plugin")
 channels=valve.PA.p,valve.PB.p,acc.P1.p,geom.theta
@@ -44,7 +44,7 @@ t1=$(date +%s%N)
 t2=$(date +%s%N)
 
 status=0
-python3 "$here/fkdiag.py" check "$work" || status=$?
+/usr/bin/python3 "$here/fkdiag.py" check "$work" || status=$?
 for v in valve.PA.p valve.PB.p acc.P1.p geom.theta; do
     cp "$work/report/plot_$v.png" "$out/plot_$v.png"
 done

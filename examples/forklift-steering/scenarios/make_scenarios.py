@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Write the forklift example's scenario traces (CSV) next to this script.
 
 Columns (time in s, the rest played by signal.table blocks of model.xml):

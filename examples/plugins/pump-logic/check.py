@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Check the pump logic's switching in a demo.xml results file (issue 5, "What it must show").
 
     check.py RESULTS.json [--cycles N] [--tol-bar B]
