@@ -1558,3 +1558,91 @@ hl_status hl_hmf_resolve(const hl_hmf_info *info, const char *hopsan_name, char 
     free(prefix);
     return s;
 }
+
+/* The Hopsan port of hoplite port `hp` of a component mapped by `map`. */
+static const char *hopsan_port_of(const hl_hmf_type *map, const char *hp)
+{
+    if (map->spread)
+        for (int k = 1; map->spread[k]; k++)
+            if (strcmp(map->spread[k], hp) == 0)
+                return map->spread[0];
+    for (const hl_hmf_rename *r = map->ports; r && r->hopsan; r++)
+        if (strcmp(r->hoplite, hp) == 0)
+            return r->hopsan;
+    return hp;
+}
+
+hl_status hl_hmf_hopsan_name(const hl_hmf_info *info, const char *name, char **out,
+                             hl_diag *d)
+{
+    *out = NULL;
+    hl_where w = hl_where_none();
+    w.variable = name;
+    /* the component: the longest recorded full name that `name` continues with a '.' */
+    const comp_rec *rec = NULL;
+    size_t best = 0;
+    for (size_t i = 0; i < info->ncomps; i++) {
+        size_t len = strlen(info->comps[i].full);
+        if (len > best && strncmp(name, info->comps[i].full, len) == 0 && name[len] == '.') {
+            rec = &info->comps[i];
+            best = len;
+        }
+    }
+    if (!rec)
+        return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w,
+                             "'%s' is not a variable of a component of the Hopsan model", name);
+    const char *rest = name + best + 1;
+    const char *dot = strchr(rest, '.');
+    size_t plen = dot ? (size_t)(dot - rest) : strlen(rest);
+    const char *br = memchr(rest, '[', plen);
+    char *port = hl_strndup(rest, br ? (size_t)(br - rest) : plen);
+    if (!port)
+        return HL_ERR_NOMEM;
+    const char *hvar = "Value";
+    int pi = hl_type_port_index(rec->type, port);
+    int ai = hl_type_param_index(rec->type, port);
+    hl_status s = HL_OK;
+    if (pi >= 0 && rec->type->ports[pi].domain != HL_DOMAIN_SIGNAL) {
+        const hl_domain_info *di = hl_domain_get(rec->type->ports[pi].domain);
+        hvar = dot ? hl_hmf_var_hopsan(di ? di->name : "", dot + 1) : NULL;
+    } else if ((pi < 0 && (ai < 0 || !(rec->type->params[ai].flags & HL_PAR_INPUT))) || dot) {
+        hvar = NULL;
+    }
+    if (!hvar) {
+        s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w,
+                          "'%s': no Hopsan variable of %s stands for it", name, rec->map->hopsan);
+        free(port);
+        return s;
+    }
+    /* Hopsan's path: the subsystems by '$', each name unmangled */
+    size_t cap = 3 * strlen(name) + 64, n = 0;
+    char *buf = malloc(cap);
+    char *part = hl_strndup(rec->full, best);
+    const char *p = part;
+    if (!part) {
+        free(buf);
+        buf = NULL;
+    }
+    while (buf && p) {
+        const char *sep = strchr(p, '.');
+        char *field = hl_strndup(p, sep ? (size_t)(sep - p) : strlen(p));
+        char *um = field ? hl_hmf_unmangle(field) : NULL;
+        if (!um || n + strlen(um) + 2 >= cap) {
+            free(field);
+            free(um);
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        n += (size_t)snprintf(buf + n, cap - n, "%s%s", um, sep ? "$" : "");
+        free(field);
+        free(um);
+        p = sep ? sep + 1 : NULL;
+    }
+    free(part);
+    if (buf)
+        *out = xasprintf("%s#%s#%s", buf, hopsan_port_of(rec->map, port), hvar);
+    free(buf);
+    free(port);
+    return *out ? HL_OK : HL_ERR_NOMEM;
+}

@@ -156,29 +156,30 @@ const hl_hmf_type *hl_hmf_type_find(const char *hopsan_type)
     return NULL;
 }
 
-/* Hopsan node data names (HopsanCore Nodes.cc) -> hoplite node variables (node.h). */
+/* Hopsan node data names (HopsanCore Nodes.cc) -> hoplite node variables (node.h), with
+ * the SI unit Hopsan's name implies (Hopsan logs SI). */
 typedef struct var_row {
-    const char *domain, *hopsan, *hoplite;
+    const char *domain, *hopsan, *hoplite, *unit;
 } var_row;
 
 static const var_row VARS[] = {
-    {"hydraulic", "Flow", "q"},
-    {"hydraulic", "Pressure", "p"},
-    {"hydraulic", "WaveVariable", "c"},
-    {"hydraulic", "CharImpedance", "Zc"},
-    {"mechanic", "Velocity", "v"},
-    {"mechanic", "Force", "F"},
-    {"mechanic", "Position", "x"},
-    {"mechanic", "WaveVariable", "c"},
-    {"mechanic", "CharImpedance", "Zc"},
-    {"mechanic", "EquivalentMass", "me"},
-    {"rotational", "AngularVelocity", "w"},
-    {"rotational", "Torque", "T"},
-    {"rotational", "Angle", "a"},
-    {"rotational", "WaveVariable", "c"},
-    {"rotational", "CharImpedance", "Zc"},
-    {"rotational", "EquivalentInertia", "Je"},
-    {NULL, NULL, NULL},
+    {"hydraulic", "Flow", "q", "m^3/s"},
+    {"hydraulic", "Pressure", "p", "Pa"},
+    {"hydraulic", "WaveVariable", "c", "Pa"},
+    {"hydraulic", "CharImpedance", "Zc", "Pa*s/m^3"},
+    {"mechanic", "Velocity", "v", "m/s"},
+    {"mechanic", "Force", "F", "N"},
+    {"mechanic", "Position", "x", "m"},
+    {"mechanic", "WaveVariable", "c", "N"},
+    {"mechanic", "CharImpedance", "Zc", "N*s/m"},
+    {"mechanic", "EquivalentMass", "me", "kg"},
+    {"rotational", "AngularVelocity", "w", "rad/s"},
+    {"rotational", "Torque", "T", "N*m"},
+    {"rotational", "Angle", "a", "rad"},
+    {"rotational", "WaveVariable", "c", "N*m"},
+    {"rotational", "CharImpedance", "Zc", "N*m*s/rad"},
+    {"rotational", "EquivalentInertia", "Je", "kg*m^2"},
+    {NULL, NULL, NULL, NULL},
 };
 
 const char *hl_hmf_var_name(const char *domain, const char *hopsan_var)
@@ -188,6 +189,26 @@ const char *hl_hmf_var_name(const char *domain, const char *hopsan_var)
     for (const var_row *r = VARS; r->domain; r++)
         if (strcmp(r->domain, domain) == 0 && strcmp(r->hopsan, hopsan_var) == 0)
             return r->hoplite;
+    return NULL;
+}
+
+const char *hl_hmf_var_hopsan(const char *domain, const char *var)
+{
+    if (!domain || !var)
+        return NULL;
+    for (const var_row *r = VARS; r->domain; r++)
+        if (strcmp(r->domain, domain) == 0 && strcmp(r->hoplite, var) == 0)
+            return r->hopsan;
+    return NULL;
+}
+
+const char *hl_hmf_var_unit(const char *hopsan_var)
+{
+    if (!hopsan_var)
+        return NULL;
+    for (const var_row *r = VARS; r->domain; r++)
+        if (strcmp(r->hopsan, hopsan_var) == 0)
+            return r->unit;
     return NULL;
 }
 

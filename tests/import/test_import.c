@@ -330,6 +330,36 @@ static int test_resolve(void)
         ENSURE(strcmp(out, ok[i][1]) == 0);
         free(out);
     }
+    /* The reverse (hl_hmf_hopsan_name: `hoplite synth --names hopsan`) gives back Hopsan's
+     * name of every resolved variable, without the legacy prefix and for aliases the
+     * name itself. */
+    for (size_t i = 0; i < sizeof ok / sizeof ok[0]; i++) {
+        const char *want = ok[i][0];
+        if (strncmp(want, "Tank Fill$", 10) == 0)
+            want += 10;
+        if (!strchr(want, '#'))
+            continue;
+        char *back = NULL;
+        ENSURE_OK(hl_hmf_hopsan_name(info, ok[i][1], &back, d), d);
+        if (strcmp(back, want) != 0)
+            fprintf(stderr, "%s -> %s, expected %s\n", ok[i][1], back, want);
+        ENSURE(strcmp(back, want) == 0);
+        free(back);
+    }
+    static const char *const nohopsan[] = {"Nosuch.P1.p", "Hydraulic_Volume.P1.nonsense",
+                                           "Hydraulic_Volume.P9.p", "Pressure_Sensor.out.p",
+                                           "Hydraulic_Volume"};
+    for (size_t i = 0; i < sizeof nohopsan / sizeof nohopsan[0]; i++) {
+        char *back = NULL;
+        hl_diag_clear(d);
+        ENSURE(hl_hmf_hopsan_name(info, nohopsan[i], &back, d) == HL_ERR_UNKNOWN_NAME && !back);
+        ENSURE(tk_diag_has(d, nohopsan[i]));
+    }
+    ENSURE(strcmp(hl_hmf_var_unit("Pressure"), "Pa") == 0 &&
+           strcmp(hl_hmf_var_unit("Flow"), "m^3/s") == 0 &&
+           strcmp(hl_hmf_var_unit("Position"), "m") == 0 &&
+           strcmp(hl_hmf_var_unit("Velocity"), "m/s") == 0 &&
+           strcmp(hl_hmf_var_unit("Force"), "N") == 0 && !hl_hmf_var_unit("Value"));
     static const char *const bad[] = {"Nosuch#P1#Pressure",
                                       "Hydraulic_Volume#P9#Pressure",
                                       "Hydraulic_Volume#P1#Nonsense",

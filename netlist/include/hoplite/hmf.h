@@ -58,6 +58,12 @@ HL_API const hl_hmf_type *hl_hmf_type_find(const char *hopsan_type);
 /* Hopsan node variable name ("Pressure") -> hoplite variable ("p") in `domain`
  * ("hydraulic", "mechanic", "rotational"), or NULL. */
 HL_API const char *hl_hmf_var_name(const char *domain, const char *hopsan_var);
+/* The reverse: hoplite variable ("p") in `domain` -> Hopsan's name ("Pressure"), or NULL. */
+HL_API const char *hl_hmf_var_hopsan(const char *domain, const char *var);
+/* The SI unit a Hopsan variable name implies ("Pressure" -> "Pa", "Flow" -> "m^3/s",
+ * "Position" -> "m", "Velocity" -> "m/s", "Force" -> "N"); NULL for "Value" (a signal: its
+ * port's unit) and names Hopsan's nodes do not have. */
+HL_API const char *hl_hmf_var_unit(const char *hopsan_var);
 /* Whether a Hopsan start-value variable carries no state hoplite keeps (Temperature,
  * HeatFlow) or is a TLM internal that Hopsan 2.x itself ignores as a start value
  * (WaveVariable, CharImpedance, EquivalentMass). */
@@ -95,6 +101,14 @@ HL_API hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *pat
  * system it is in. HL_ERR_UNKNOWN_NAME with a message in d when it does not resolve. */
 HL_API hl_status hl_hmf_resolve(const hl_hmf_info *info, const char *hopsan_name, char **out,
                                 hl_diag *d);
+
+/* The reverse of hl_hmf_resolve: a hoplite full variable name of an imported model
+ * ("_4_3_Servo_Valve.PA.p", "Servo1.Gain.out", "Volume.P1[1].p") -> Hopsan's
+ * ("4_3_Servo_Valve#PA#Pressure", "Servo1$Gain#out#Value", "Volume#P1#Pressure"),
+ * malloc'd in *out. HL_ERR_UNKNOWN_NAME with a message in d when the variable is not one of
+ * an imported component's ports (a component an effect inserted, a kernel variable). */
+HL_API hl_status hl_hmf_hopsan_name(const hl_hmf_info *info, const char *name, char **out,
+                                    hl_diag *d);
 
 /* The reversible name mangling above; malloc'd results, NULL when out of memory (or, for
  * unmangle, when `name` is not a mangled name: a bad escape). */
