@@ -15,21 +15,39 @@ endforeach
 diag_env = environment()
 diag_env.set('HOPLITE_EXE', hoplite_exe.full_path())
 diag_env.set('DIAG_MODELS', meson.current_source_dir() / 'models')
+diag_env.set('HOPSAN_VALIDATION',
+             meson.project_source_root() / '..' / 'shared' / 'hopsan-validation')
 diag_py = python3
 diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
               'matrix_accumulator_pump', 'negative_control', 'unexplained_residual', 'report',
-              'deterministic', 'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']
+              'deterministic', 'synth_rates_gaps_map', 'bad_input', 'synth_model_logs',
+              'hopsan_names', 'servo_hunting', 'servo_friction', 'servo_overlap',
+              # every effect hidden by other means than the catalogue's code (issue 22)
+              'hidden_valves', 'hidden_cylinder', 'hidden_mass', 'hidden_supply',
+              'hidden_cbv']
 # Under the sanitizers a diagnosis runs ~10x slower; the matrix, negative-control and
 # determinism cases repeat the code paths of the cases kept here, so the sanitizer build
 # runs these (about 3 minutes instead of 10) and the normal build runs them all.
 if get_option('b_sanitize') != 'none'
   diag_cases = ['matrix_accumulator_pump', 'unexplained_residual', 'report',
-                'synth_rates_gaps_map', 'bad_input', 'synth_model_logs']
+                'synth_rates_gaps_map', 'bad_input', 'synth_model_logs', 'hopsan_names_bad',
+                'hidden_supply']
 endif
 foreach t : diag_cases
   test('diagnose_' + t, diag_py, args : [files('test_diagnose.py'), t], env : diag_env,
        depends : hoplite_exe, suite : 'diagnose', timeout : 300)
 endforeach
+# The matrix's figures (named right >= 90 %, false alarms <= 5 %): one seed per effect and 5
+# negative-control seeds in the normal build, 5 seeds and 20 with long_tests.
+if get_option('b_sanitize') == 'none'
+  fig_env = environment()
+  fig_env.set('HOPLITE_EXE', hoplite_exe.full_path())
+  fig_env.set('DIAG_MODELS', meson.current_source_dir() / 'models')
+  fig_env.set('DIAG_LONG_SEEDS', '1')
+  fig_env.set('DIAG_NEG_SEEDS', '5')
+  test('diagnose_matrix_figures', diag_py, args : [files('test_diagnose.py'), 'matrix_long'],
+       env : fig_env, depends : hoplite_exe, suite : 'diagnose', timeout : 900)
+endif
 if get_option('long_tests')
   test('diagnose_matrix_long', diag_py, args : [files('test_diagnose.py'), 'matrix_long'],
        env : diag_env, depends : hoplite_exe, suite : 'diagnose_long', timeout : 3600)

@@ -12,6 +12,7 @@ accuracy and false-alarm figures.
 """
 import json
 import os
+import xml.etree.ElementTree as ET
 import shutil
 import subprocess
 import sys
@@ -19,6 +20,9 @@ import tempfile
 
 EXE = os.environ.get("HOPLITE_EXE", "hoplite")
 MODELS = os.environ.get("DIAG_MODELS", os.path.join(os.path.dirname(__file__), "models"))
+HOPSAN = os.environ.get("HOPSAN_VALIDATION",
+                        os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared",
+                                     "hopsan-validation"))
 LOGS = {"vcm.xml": "pA.out,pB.out,pos.out", "apc.xml": "p_acc.out,q_pump.out",
         "cbv.xml": "p_acc.out,p_back.out"}
 
@@ -144,8 +148,9 @@ def case_report(work):
     patched = os.path.join(d, "patched.xml")
     with open(patched) as f:
         text = f.read()
-    xp = rep["accepted"][0]["parameters"]["x_p"]
-    ok = ok and ('name="x_pa" value="%.17g"' % xp) in text
+    # the change is relative to the model's overlap, 0.01 mm (a quantity: written as the sum)
+    xp = rep["accepted"][0]["parameters"]["dx_p"]
+    ok = ok and ('name="x_pa" value="%.17g"' % (1e-5 + xp)) in text
     run(["check", patched])
     for v in LOGS["vcm.xml"].split(","):
         with open(os.path.join(d, "plot_%s.csv" % v)) as f:
@@ -244,10 +249,247 @@ def case_bad_input(work):
     return ok
 
 
+def judge(work, model, name, data, truth, seed=1, extra=()):
+    """Diagnose data with a known truth {"effect", "component", "parameters"}: whether the
+    effect is named (or among "X or Y"), its parameters within 20 % when identifiable, and
+    the gap shrinks by at least 70 % of what the true structure's fit achieves."""
+    rep, out = diagnose(work, model, data, name, seed, extra)
+    r1 = rep["rounds"][0]
+    names = [(a["effect"], a["component"]) for a in rep["accepted"]]
+    names += [(c["effect"], c["component"]) for c in r1["candidates"] if c["ambiguous"]]
+    cands = {(c["effect"], c["component"]): c for c in r1["candidates"]}
+    key = (truth["effect"], truth["component"])
+    named = key in names
+    par_ok, shrink_ok, gap_true = True, False, None
+    gap0, gap1 = rep["gap_before"], rep["gap_after"]
+    if named:
+        c = cands[key]
+        if c.get("identifiable"):
+            for pname, tv in truth["parameters"].items():
+                if abs(c["parameters"][pname]["value"] - tv) > 0.2 * abs(tv):
+                    par_ok = False
+        gap_true = c.get("gap")
+        if gap_true is not None:
+            shrink_ok = (gap0 - gap1) >= 0.7 * (gap0 - gap_true) - 1e-12
+    print("%-22s %s: truth %s -> %s | gap %.4f -> %.4f (true structure %s)" % (
+        truth["effect"], name, truth["parameters"], out.strip().replace("\n", " | "), gap0,
+        gap1, gap_true))
+    ok = named and par_ok and shrink_ok
+    if not ok:
+        print("  FAILED: named %s, parameter within 20 %% %s, gap shrink %s" %
+              (named, par_ok, shrink_ok))
+    return ok
+
+
+def variant(work, model, name, comps, conns):
+    """A copy of a test model with components and connections added (an effect hidden by
+    an extra component, not by the catalogue's code)."""
+    tree = ET.parse(os.path.join(MODELS, model))
+    root = tree.getroot()
+    for typ, cname, params in comps:
+        c = ET.SubElement(root, "component", {"type": typ, "name": cname})
+        for k, v in params.items():
+            ET.SubElement(c, "param", {"name": k, "value": v})
+    for a, b in conns:
+        ET.SubElement(root, "connect", {"from": a, "to": b})
+    path = os.path.join(work, name + ".xml")
+    tree.write(path)
+    return path
+
+
+def hidden_cases(work):
+    """Every effect of the catalogue hidden in the netlist by other means than the code
+    diagnose fits with: a changed parameter of the component itself (--set) or extra
+    components. An effect whose catalogue entry writes the wrong thing (or nothing) is not
+    named here. (model, truth, --set list or None, extra components, connections)."""
+    x_leak = lambda port, n: ([("hydraulic.laminar_orifice", "seal" + n, {"Kc": "4e-12"}),
+                               ("hydraulic.tank", "drain" + n, {})],
+                              [("cyl." + port, "seal%s.P1" % n), ("seal%s.P2" % n,
+                                                                   "drain%s.P1" % n)])
+    pos_f = ([("mechanic.position_sensor", "xs", {}), ("signal.multiply", "xsq", {}),
+              ("signal.gain", "xk", {"k": "1000"}), ("signal.constant", "xone", {"y": "1"}),
+              ("signal.add", "xsum", {})],
+             [("xs.P1", "mass.P2"), ("xs.out", "xsq.in1"), ("xs.out", "xsq.in2"),
+              ("xsq.out", "xk.in"), ("xk.out", "xsum.in1"), ("xone.out", "xsum.in2"),
+              ("xsum.out", "mass.f_scale")])
+    return [
+        ("vcm.xml", "valve_leakage", "valve", {"dx_p": -4e-5},
+         ["valve.x_pa=-0.03 mm", "valve.x_pb=-0.03 mm"], None),
+        ("vcm.xml", "valve_overlap", "valve", {"dx": -4e-5},
+         ["valve.x_%s=-0.03 mm" % e for e in ("pa", "pb", "at", "bt")], None),
+        ("vcm.xml", "cylinder_leakage", "cyl", {"c_leak": 4e-12}, ["cyl.c_leak=4e-12"], None),
+        ("vcm.xml", "external_leakage_1", "cyl", {"Kc": 4e-12}, None, x_leak("P1", "1")),
+        ("vcm.xml", "external_leakage_2", "cyl", {"Kc": 4e-12}, None, x_leak("P2", "2")),
+        ("vcm.xml", "viscous_friction", "mass", {"b": 5000}, ["mass.b=5000"], None),
+        ("vcm.xml", "coulomb_friction", "mass", {"f_k": 2000},
+         ["mass.f_k=2000", "mass.f_s=2500"], None),
+        ("vcm.xml", "position_friction", "mass", {"k": 1000}, None, pos_f),
+        ("vcm.xml", "spool_rate_limit", "valve", {"r_rise": 2e-3, "r_fall": 4e-3},
+         ["valve.spool_model=1", "valve.r_rise=2 mm/s", "valve.r_fall=4 mm/s"], None),
+        ("vcm.xml", "bulk_modulus", "cyl", {"beta_e": 2e8}, ["cyl.Beta_e=2e8"], None),
+        ("apc.xml", "accumulator_kappa", "acc", {"kappa": 1.55}, ["acc.kappa=1.55"], None),
+        ("apc.xml", "accumulator_precharge", "acc", {"p0": 24e5}, ["acc.p0=24 bar"], None),
+        ("apc.xml", "pump_efficiency", "pump", {"C_lp": 3e-11}, ["pump.C_lp=3e-11"], None),
+        ("cbv.xml", "cbv_flow_force", "cbv", {"k_ff": 3e-2}, ["cbv.k_ff=3e-2"], None),
+    ]
+
+
+def case_hidden(effects):
+    def f(work):
+        bad = 0
+        for model, effect, comp, pars, sets, extra in hidden_cases(work):
+            if effect not in effects:
+                continue
+            name = "hidden_" + effect
+            data = os.path.join(work, name + ".csv")
+            args = ["synth", os.path.join(MODELS, model), "-o", data, "--log", LOGS[model],
+                    "--seed", "3"]
+            if extra:
+                args[1] = variant(work, model, name, *extra)
+            for kv in sets or []:
+                args += ["--set", kv]
+            run(args)
+            truth = {"effect": effect, "component": comp, "parameters": pars}
+            bad += not judge(work, model, name, data, truth, 3)
+        return bad == 0
+    return f
+
+
+HIDDEN_ALL = [h[1] for h in hidden_cases(None)]
+
+
+def case_hopsan_names_bad(work):
+    """Columns named as Hopsan writes them (Comp#Port#Var, no units row) for an imported
+    model: synth writes them, diagnose resolves them with the importer's resolver (the one
+    `hoplite validate` uses); a name that resolves to nothing is refused naming the file and
+    the column, and --names hopsan on a netlist is refused."""
+    model = os.path.join(HOPSAN, "position-servo", "model.hmf")
+    data = os.path.join(work, "servo.csv")
+    cols = ["4_3_Servo_Valve#PA#Pressure", "4_3_Servo_Valve#PB#Pressure",
+            "Position_Sensor#out#Value"]
+    run(["synth", model, "-o", data, "--names", "hopsan", "--log", ",".join(cols),
+         "--seed", "1"])
+    with open(data) as f:
+        rows = f.read().splitlines()
+    ok = rows[0].split(",") == ["time"] + cols
+    ok = ok and all(float(x) == float(x) for x in rows[1].split(","))  # no units row
+    # hoplite names in, Hopsan's names out (the reverse of the resolver)
+    data2 = os.path.join(work, "servo2.csv")
+    run(["synth", model, "-o", data2, "--names", "hopsan", "--log",
+         "_4_3_Servo_Valve.PA.p,Position_Sensor.out,Hydraulic_Volume_Multi_Port.P1[1].p"])
+    with open(data2) as f:
+        hdr = f.readline().strip().split(",")
+    ok = ok and hdr == ["time", "4_3_Servo_Valve#PA#Pressure", "Position_Sensor#out#Value",
+                        "Hydraulic_Volume_Multi_Port#P1#Pressure"]
+    # a Hopsan name of no component: refused, naming file and column
+    bad = os.path.join(work, "bad.csv")
+    with open(bad, "w") as f:
+        f.write("\n".join([rows[0].replace("Position_Sensor#", "No_Sensor#")] + rows[1:]))
+    p = run(["diagnose", model, bad, "-o", os.path.join(work, "bad.report"), "--quiet"],
+            expect=3)
+    print(p.stderr.strip())
+    ok = ok and bad in p.stderr and "No_Sensor#out#Value" in p.stderr and \
+        "no component 'No_Sensor'" in p.stderr
+    p = run(["synth", os.path.join(MODELS, "vcm.xml"), "-o", os.path.join(work, "x.csv"),
+             "--names", "hopsan"], expect=2)
+    ok = ok and "not a Hopsan model" in p.stderr
+    return ok
+
+
+def case_hopsan_names(work):
+    """Hopsan-named data of Hopsan's Load Sensing System, made at the model's step as Hopsan
+    would make it: read by diagnose without a map; with nothing hidden, nothing is named."""
+    if not case_hopsan_names_bad(work):
+        return False
+    model = os.path.join(HOPSAN, "load-sensing-system", "model.hmf")
+    pump = "Variable_Pump_With_Pressure_Control"
+    data = os.path.join(work, "lss.csv")
+    run(["synth", model, "-o", data, "--names", "hopsan", "--step-div", "1", "--seed", "1",
+         "--log", "Position_Sensor#out#Value,Position_Sensor_2#out#Value,%s#P2#Pressure" % pump])
+    rep, out = diagnose(work, model, data, "lss", 1)
+    print(out)
+    units = {c["column"]: (c["variable"], c["unit"]) for c in rep["channels"]}
+    ok = units.get("%s#P2#Pressure" % pump) == ("%s.P2.p" % pump, "Pa")
+    ok = ok and units.get("Position_Sensor#out#Value") == ("Position_Sensor.out", "m")
+    return ok and rep["verdict"] == "nothing significant"
+
+
+SERVO_COLS = ["4_3_Servo_Valve#PA#Pressure", "4_3_Servo_Valve#PB#Pressure",
+              "Position_Sensor#out#Value"]
+
+
+def servo_synth(work, name, seed, sets=()):
+    model = os.path.join(HOPSAN, "position-servo", "model.hmf")
+    data = os.path.join(work, name + ".csv")
+    args = ["synth", model, "-o", data, "--names", "hopsan", "--log", ",".join(SERVO_COLS),
+            "--seed", str(seed)]
+    for kv in sets:
+        args += ["--set", kv]
+    run(args)
+    return model, data
+
+
+def case_servo_hunting(work):
+    """Hopsan's Position Servo hunts in a 23 Hz limit cycle; data made with Hopsan's names
+    and nothing hidden. Sample by sample the residual is phase (the samples alone leave a
+    gap, or name an effect that only moves the phase); compared in the features that
+    survive phase drift, nothing significant."""
+    model, data = servo_synth(work, "servo_none", 1)
+    rep, out = diagnose(work, model, data, "servo_none", 1)
+    print(out)
+    ok = rep["verdict"] == "nothing significant" and rep["comparison"] == "features"
+    ok = ok and rep["phase_share"] > 0.5
+    srep, sout = diagnose(work, model, data, "servo_none_samples", 1,
+                          ["--compare", "samples"])
+    print("sample by sample: " + sout)
+    return ok and srep["verdict"] != "nothing significant"
+
+
+def case_servo_friction(work):
+    """An effect hidden in the hunting servo by a parameter of its own (viscous friction
+    on the load, B = 1000 N*s/m; the model has none): named in the features."""
+    model, data = servo_synth(work, "servo_b", 2, ["Mass.B=1000"])
+    truth = {"effect": "viscous_friction", "component": "Mass", "parameters": {"b": 1000}}
+    return judge(work, model, "servo_b", data, truth, 2)
+
+
+def case_servo_overlap(work):
+    """Issue 22's first miss, rebuilt: Hopsan's Position Servo with all four edges changed
+    from +0.1 mm overlap to -0.02 mm underlap (its own parameters, --set), Hopsan's names.
+    The change removes the model's overlap (dx = -0.12 mm) and the servo hunts: named as
+    valve overlap (or valve leakage), dx within 20 %."""
+    v = "_4_3_Servo_Valve"
+    model, data = servo_synth(work, "servo_ov", 2,
+                              ["%s.x_%s=-0.02 mm" % (v, e) for e in ("pa", "pb", "at", "bt")])
+    rep, out = diagnose(work, model, data, "servo_ov", 2)
+    print(out)
+    names = [(a["effect"], a["component"]) for a in rep["accepted"]]
+    ok = rep["verdict"] == "missing effect" and (("valve_overlap", v) in names or
+                                                  ("valve_leakage", v) in names)
+    for a in rep["accepted"]:
+        if a["effect"] == "valve_overlap":
+            ok = ok and abs(a["parameters"]["dx"] + 0.12e-3) <= 0.2 * 0.12e-3
+    return ok
+
+
+def case_lss_pump_leakage(work):
+    """Issue 22's second miss, rebuilt: the Load Sensing System's pressure-controlled pump
+    with its leakage coefficient x50 (C_lp 1e-12 -> 5e-11, its own parameter), Hopsan's
+    names, data at the model's step. Not yet named (not registered): see the report."""
+    model = os.path.join(HOPSAN, "load-sensing-system", "model.hmf")
+    pump = "Variable_Pump_With_Pressure_Control"
+    data = os.path.join(work, "lss_leak.csv")
+    run(["synth", model, "-o", data, "--names", "hopsan", "--step-div", "1", "--seed", "2",
+         "--set", "%s.C_lp=5e-11" % pump, "--log",
+         "Position_Sensor#out#Value,Position_Sensor_2#out#Value,%s#P2#Pressure" % pump])
+    truth = {"effect": "pump_efficiency", "component": pump, "parameters": {"C_lp": 5e-11}}
+    return judge(work, model, "lss_leak", data, truth, 2)
+
+
 def case_matrix_long(work):
     """The larger matrix: every catalogue effect on the models it applies to, several
     seeds; the negative control on 20 seeds. Prints the figures."""
-    plan = [("vcm.xml", e) for e in ("valve_leakage", "cylinder_leakage",
+    plan = [("vcm.xml", e) for e in ("valve_leakage", "valve_overlap", "cylinder_leakage",
                                       "external_leakage_1", "external_leakage_2",
                                       "viscous_friction", "coulomb_friction",
                                       "position_friction", "spool_rate_limit",
@@ -297,6 +539,19 @@ CASES = {
     "bad_input": case_bad_input,
     "synth_model_logs": case_synth_model_logs,
     "matrix_long": case_matrix_long,
+    "hopsan_names": case_hopsan_names,
+    "hopsan_names_bad": case_hopsan_names_bad,
+    "servo_hunting": case_servo_hunting,
+    "servo_friction": case_servo_friction,
+    "servo_overlap": case_servo_overlap,
+    "lss_pump_leakage": case_lss_pump_leakage,
+    "hidden_valves": case_hidden(["valve_leakage", "valve_overlap", "spool_rate_limit"]),
+    "hidden_cylinder": case_hidden(["cylinder_leakage", "external_leakage_1",
+                                    "external_leakage_2", "bulk_modulus"]),
+    "hidden_mass": case_hidden(["viscous_friction", "coulomb_friction", "position_friction"]),
+    "hidden_supply": case_hidden(["accumulator_kappa", "accumulator_precharge",
+                                  "pump_efficiency"]),
+    "hidden_cbv": case_hidden(["cbv_flow_force"]),
 }
 
 if __name__ == "__main__":

@@ -207,7 +207,8 @@ static int test_catalogue(void)
     const hl_registry *reg = hl_job_registry(job);
     ENSURE(hl_effects_count() >= 12);
     static const char *const required[] = {
-        "valve_leakage", "cylinder_leakage", "external_leakage_1", "viscous_friction",
+        "valve_leakage", "valve_overlap", "cylinder_leakage", "external_leakage_1",
+        "viscous_friction",
         "coulomb_friction", "position_friction", "cbv_flow_force", "spool_rate_limit",
         "accumulator_kappa", "accumulator_precharge", "pump_efficiency", "bulk_modulus"};
     for (size_t i = 0; i < sizeof required / sizeof required[0]; i++)
@@ -228,12 +229,13 @@ static int test_catalogue(void)
             ENSURE(!p->log || p->lo * p->hi > 0); /* a log range keeps one sign */
             /* u <-> theta round trip */
             double th = hl_effect_theta(e, j, 0.3, 2.0);
-            ENSURE_NEAR(hl_effect_u(e, j, th, 2.0), 0.3, 1e-12);
+            ENSURE_NEAR(hl_effect_u(e, j, th, 2.0), 0.3, 1e-9);
         }
     }
     /* apply each effect of the vcm model and check the result */
     static const char *const vcm[][2] = {
-        {"valve_leakage", "valve"},     {"cylinder_leakage", "cyl"},
+        {"valve_leakage", "valve"},     {"valve_overlap", "valve"},
+        {"cylinder_leakage", "cyl"},
         {"external_leakage_1", "cyl"},  {"external_leakage_2", "cyl"},
         {"viscous_friction", "mass"},   {"coulomb_friction", "mass"},
         {"position_friction", "mass"},  {"spool_rate_limit", "valve"},
@@ -249,6 +251,55 @@ static int test_catalogue(void)
         ENSURE_OK(hl_dx_load(job, NULL, 0, &ed, 1, d, &m), d);
         ENSURE_OK(hl_model_check(m), d);
         hl_model_destroy(m);
+    }
+    /* A change relative to the model's value: vcm's valve has 0.01 mm on every edge, so
+     * valve_overlap's dx = -0.04 mm leaves -0.03 mm on all four, and valve_leakage only on
+     * P-A and P-B; its range reaches past the model's overlap (extend). */
+    {
+        const hl_effect *e = hl_effect_find("valve_overlap");
+        double lo, hi, slo, shi;
+        hl_effect_range(e, 0, 1e-4, &lo, &hi);
+        ENSURE_NEAR(lo, -0.2e-3, 1e-15);
+        ENSURE_NEAR(hi, -0.1001e-3, 1e-15);
+        /* log of the overlap left: u = 1/3 leaves -0.1 mm * 1e-3^(1/3) = -0.01 mm */
+        ENSURE_NEAR(hl_effect_theta(e, 0, 1.0 / 3.0, 1e-4), -0.11e-3, 1e-15);
+        ENSURE_NEAR(hl_effect_u(e, 0, -0.11e-3, 1e-4), 1.0 / 3.0, 1e-12);
+        hl_effect_synth_range(e, 0, 1e-4, &slo, &shi);
+        ENSURE_NEAR(slo, -0.16e-3, 1e-15);
+        ENSURE_NEAR(shi, -0.12e-3, 1e-15);
+        static const char *const ids[] = {"valve_overlap", "valve_leakage"};
+        for (int k = 0; k < 2; k++) {
+            hl_dx_edit ed;
+            memset(&ed, 0, sizeof ed);
+            ed.e = hl_effect_find(ids[k]);
+            snprintf(ed.comp, sizeof ed.comp, "valve");
+            ed.theta[0] = -4e-5;
+            hl_model *m = NULL;
+            ENSURE_OK(hl_dx_load(job, NULL, 0, &ed, 1, d, &m), d);
+            hl_def_comp *c = hl_def_find_full(m, "valve", NULL);
+            ENSURE(c != NULL);
+            static const char *const edges[] = {"x_pa", "x_pb", "x_at", "x_bt"};
+            for (int q = 0; q < 4; q++)
+                for (size_t i = 0; i < c->nparams; i++)
+                    if (strcmp(c->params[i].name, edges[q]) == 0) {
+                        double want = (k == 0 || q < 2) ? 1e-5 - 4e-5 : 1e-5;
+                        double got = q < 2 || k == 0 ? strtod(c->params[i].value, NULL)
+                                                     : 1e-5; /* "0.01 mm", untouched */
+                        ENSURE_NEAR(got, want, 1e-18);
+                        if (k == 1 && q >= 2)
+                            ENSURE(strcmp(c->params[i].value, "0.01 mm") == 0);
+                    }
+            /* an expression over the model's parameters is kept, the change added */
+            hl_where here = {"test", 0, NULL, NULL, NAN};
+            ENSURE_OK(hl_def_add_param(m, hl_model_root(m), "ov", "0.02 mm", here), d);
+            ENSURE_OK(hl_def_set_param(m, c, "x_pa", "ov/2", here), d);
+            ENSURE_OK(hl_effect_apply(m, ed.e, "valve", ed.theta, d), d);
+            for (size_t i = 0; i < c->nparams; i++)
+                if (strcmp(c->params[i].name, "x_pa") == 0)
+                    ENSURE(strcmp(c->params[i].value, "(ov/2) + (-4.0000000000000003e-05)") == 0);
+            ENSURE_OK(hl_model_check(m), d);
+            hl_model_destroy(m);
+        }
     }
     /* docs/effects.md names every entry, with its parameters */
     FILE *f = fopen(DIAG_DOCS "/effects.md", "rb");

@@ -15,12 +15,23 @@
 
 typedef struct diagnose_args {
     hl_cli_list pos; /* MODEL DATA */
-    const char *out, *map, *effect;
+    const char *out, *map, *effect, *compare;
     hl_cli_list sets;
     long jobs, seed, budget, starts, fit, rounds;
     double max_delay, tolerance;
     int no_holdout, quiet;
 } diagnose_args;
+
+static int check_compare(void *args, const hl_cli_opt *o, const char *v, const char *cmd)
+{
+    (void)args;
+    (void)o;
+    if (strcmp(v, "auto") != 0 && strcmp(v, "samples") != 0 && strcmp(v, "features") != 0) {
+        hl_cli_usage_error(cmd, "--compare needs auto, samples or features");
+        return 0;
+    }
+    return 1;
+}
 
 #define F(x) offsetof(diagnose_args, x)
 #define COUNT(opt, field, lo, hi, meta, help)                                                \
@@ -54,6 +65,12 @@ static const hl_cli_opt diagnose_opts[] = {
      "(fraction of its range, default 0.01; the noise floor\n"
      "counts too: twice the channel's noise NRMSE)",
      F(tolerance), HL_NOFIELD, 0, HUGE_VAL, 0, "needs a fraction >= 0", NULL, NULL, NULL},
+    {"--compare", NULL, HL_OPT_STRING, "auto|samples|features",
+     "compare sample by sample, in features that survive phase\n"
+     "drift (block means, envelopes, rates), or (auto, default)\n"
+     "in features where the samples' gap is mostly phase",
+     F(compare), HL_NOFIELD, 0, 0, 0, NULL, "auto, samples or features", check_compare,
+     NULL},
     {"--no-holdout", NULL, HL_OPT_FLAG, NULL,
      "fit on all samples (skips the held-out confirmation)", F(no_holdout), HL_NOFIELD, 0, 0, 0,
      NULL, NULL, NULL, NULL},
@@ -138,6 +155,9 @@ static int diagnose(const hl_cli *cli, void *vargs)
     o.max_delay = a->max_delay;
     o.tolerance = a->tolerance;
     o.no_holdout = a->no_holdout;
+    o.compare = !a->compare || strcmp(a->compare, "auto") == 0 ? HL_DX_COMPARE_AUTO
+                : strcmp(a->compare, "samples") == 0       ? HL_DX_COMPARE_SAMPLES
+                                                           : HL_DX_COMPARE_FEATURES;
     if (!a->quiet && isatty(STDERR_FILENO))
         o.progress = show_progress;
 

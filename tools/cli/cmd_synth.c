@@ -14,7 +14,7 @@ enum { SY_MAXLIST = 64 };
 
 typedef struct synth_args {
     hl_cli_list pos; /* MODEL */
-    const char *out, *effect, *truth;
+    const char *out, *effect, *truth, *names;
     const char *logs, *perturb, *size, *rate; /* comma lists, the last one given counts */
     hl_cli_list sets, gaps, units;
     double perturb_f, noise, cnoise, ctime, quant, offset, gain, shift;
@@ -27,6 +27,17 @@ static int check_unit(void *args, const hl_cli_opt *o, const char *v, const char
     (void)o;
     if (!strchr(v, '=')) {
         hl_cli_usage_error(cmd, "--unit needs VAR=UNIT");
+        return 0;
+    }
+    return 1;
+}
+
+static int check_names(void *args, const hl_cli_opt *o, const char *v, const char *cmd)
+{
+    (void)args;
+    (void)o;
+    if (strcmp(v, "hoplite") != 0 && strcmp(v, "hopsan") != 0) {
+        hl_cli_usage_error(cmd, "--names needs hoplite or hopsan");
         return 0;
     }
     return 1;
@@ -76,6 +87,10 @@ static const hl_cli_opt synth_opts[] = {
      NULL, "VAR:T0:T1", NULL, NULL},
     {"--unit", NULL, HL_OPT_LIST, "VAR=UNIT", "write VAR in UNIT (default SI; may be repeated)",
      F(units), HL_NOFIELD, 0, 0, 0, NULL, "VAR=UNIT", check_unit, NULL},
+    {"--names", NULL, HL_OPT_STRING, "hoplite|hopsan",
+     "column names: hoplite's full names with a units row (default),\n"
+     "or as Hopsan writes them for a .hmf model (Comp#Port#Var, SI,\nno units row)",
+     F(names), HL_NOFIELD, 0, 0, 0, NULL, "hoplite or hopsan", check_names, NULL},
     {"--truth", NULL, HL_OPT_STRING, "FILE", "write what was hidden (JSON)", F(truth),
      HL_NOFIELD, 0, 0, 0, NULL, "a file", NULL, NULL},
     {"--seed", NULL, HL_OPT_LONG, "N", "random seed (default 1)", F(seed), HL_NOFIELD, 0,
@@ -175,6 +190,7 @@ static int synth(const hl_cli *cli, void *vargs)
     o.shift = a->shift;
     o.step_div = a->step_div;
     o.seed = (unsigned long long)a->seed;
+    o.names_hopsan = a->names && strcmp(a->names, "hopsan") == 0;
     for (size_t i = 0; i < a->sets.n; i++) {
         sets[i].value = a->sets.v[i];
         sets[i].where = hl_where_file("--set", 0);

@@ -12,22 +12,43 @@
 #include <string.h>
 
 static const hl_effect catalogue[] = {
-    {"valve_leakage", "valve leakage P->A/B (negative overlap)",
+    {"valve_leakage", "valve leakage P->A/B (overlap reduced)",
      "A worn or underlapped spool lets oil pass from the supply port P to both load ports A "
      "and B while the spool is centred. The closed valve then builds pressure in both "
      "cylinder chambers, which falls again as soon as the valve opens a path to tank "
-     "(thesis 5.1.3). Modelled by a negative overlap x_p on the P-A and P-B edges.",
+     "(thesis 5.1.3). Modelled by a change dx_p of the overlap of the P-A and P-B edges "
+     "relative to the model's (negative: less overlap; past the model's overlap, an "
+     "underlap open at centre).",
      {"hydraulic.valve_43", "hydraulic.valve_43_ls", NULL},
-     /* log range, -0.1 mm .. -0.1 um: the leakage flow grows with |x_p| times the spool
-      * circumference, so a relevant underlap spans decades between valve sizes (the
-      * forklift's 8 mm spool leaks visibly at -2 um, examples/forklift-steering) */
-     {{"x_p", "m", "mm", -0.1e-3, -0.1e-6, 1, 0, -0.06e-3, -0.02e-3,
-       "overlap of the P-A and P-B edges (negative: open at centre)"}},
+     /* the overlap the change leaves, -0.1 mm .. -0.1 um, log: the leakage flow grows with
+      * the underlap times the spool circumference, so a relevant one spans decades between
+      * valve sizes (the forklift's 8 mm spool leaks visibly at -2 um,
+      * examples/forklift-steering); the change removes the model's overlap first (Hopsan's
+      * Position Servo: +0.1 mm) */
+     {{"dx_p", "m", "mm", -0.1e-3, -0.1e-6, 1, 0, -0.06e-3, -0.02e-3,
+       "change of the overlap of the P-A and P-B edges (negative: less overlap)", 1}},
      1,
-     {{"x_pa", 0, 1.0, NULL}, {"x_pb", 0, 1.0, NULL}},
+     {{"x_pa", 0, 1.0, NULL, 1}, {"x_pb", 0, 1.0, NULL, 1}},
      {{0}},
      {{0}},
      HL_SIG_VALVE_CLOSED, "pressure rises in both chambers while the valve signal is zero"},
+
+    {"valve_overlap", "valve overlap reduced on every edge (worn spool)",
+     "Wear rounds all four metering edges of the spool: the overlap of P-A, P-B, A-T and B-T "
+     "falls by the same amount, dx, relative to the model's; past the model's overlap the "
+     "valve is open at centre, P connected to A and B and both to T. The dead band around "
+     "centre shrinks (a servo's gain near centre rises) and the centred valve holds both "
+     "chambers at an intermediate pressure.",
+     {"hydraulic.valve_43", "hydraulic.valve_43_ls", NULL},
+     /* the range of valve_leakage: the overlap left -0.1 mm .. -0.1 um, log */
+     {{"dx", "m", "mm", -0.1e-3, -0.1e-6, 1, 0, -0.06e-3, -0.02e-3,
+       "change of the overlap of all four edges (negative: less overlap)", 1}},
+     1,
+     {{"x_pa", 0, 1.0, NULL, 1}, {"x_pb", 0, 1.0, NULL, 1}, {"x_at", 0, 1.0, NULL, 1},
+      {"x_bt", 0, 1.0, NULL, 1}},
+     {{0}},
+     {{0}},
+     HL_SIG_VALVE_CLOSED, "both chamber pressures move towards each other while the valve signal is zero"},
 
     {"cylinder_leakage", "cylinder internal leakage",
      "Oil passes the piston seal from the high- to the low-pressure chamber, q = c_leak*(p1 "
@@ -35,9 +56,9 @@ static const hl_effect catalogue[] = {
      "approach each other.",
      {"hydraulic.cylinder", NULL},
      {{"c_leak", "m^3/(s*Pa)", NULL, 1e-14, 1e-10, 1, 0, 2e-12, 6e-12,
-       "internal leakage coefficient"}},
+       "internal leakage coefficient", 0}},
      1,
-     {{"c_leak", 0, 1.0, NULL}},
+     {{"c_leak", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_PRESSURE_DIFF, "residual grows with the pressure difference across the piston"},
@@ -47,10 +68,10 @@ static const hl_effect catalogue[] = {
      "pressure decays while the valve is closed and the position drifts.",
      {"hydraulic.cylinder", NULL},
      {{"Kc", "m^3/(s*Pa)", NULL, 1e-14, 1e-10, 1, 0, 2e-12, 6e-12,
-       "leakage conductance to tank"}},
+       "leakage conductance to tank", 0}},
      1,
      {{0}},
-     {{"hydraulic.laminar_orifice", "xleak1", {{"Kc", 0, 1.0, NULL}}},
+     {{"hydraulic.laminar_orifice", "xleak1", {{"Kc", 0, 1.0, NULL, 0}}},
       {"hydraulic.tank", "xtank1", {{0}}}},
      {{"$C.P1", "$xleak1.P1"}, {"$xleak1.P2", "$xtank1.P1"}},
      HL_SIG_DRIFT, "slow drift of pressure and position while the valve is closed"},
@@ -60,10 +81,10 @@ static const hl_effect catalogue[] = {
      "decays while the valve is closed and the position drifts.",
      {"hydraulic.cylinder", NULL},
      {{"Kc", "m^3/(s*Pa)", NULL, 1e-14, 1e-10, 1, 0, 2e-12, 6e-12,
-       "leakage conductance to tank"}},
+       "leakage conductance to tank", 0}},
      1,
      {{0}},
-     {{"hydraulic.laminar_orifice", "xleak2", {{"Kc", 0, 1.0, NULL}}},
+     {{"hydraulic.laminar_orifice", "xleak2", {{"Kc", 0, 1.0, NULL, 0}}},
       {"hydraulic.tank", "xtank2", {{0}}}},
      {{"$C.P2", "$xleak2.P1"}, {"$xleak2.P2", "$xtank2.P1"}},
      HL_SIG_DRIFT, "slow drift of pressure and position while the valve is closed"},
@@ -72,9 +93,9 @@ static const hl_effect catalogue[] = {
      "A force proportional to velocity (seals, guides, oil shear), F = b*v: the load "
      "pressure needed to move rises with speed.",
      {"mechanic.mass_friction", "mechanic.mass", NULL},
-     {{"b", "N*s/m", NULL, 10, 1e5, 1, 0, 3e3, 8e3, "viscous friction coefficient"}},
+     {{"b", "N*s/m", NULL, 10, 1e5, 1, 0, 3e3, 8e3, "viscous friction coefficient", 0}},
      1,
-     {{"b|B", 0, 1.0, NULL}},
+     {{"b|B", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_FLOW_ABS, "pressure difference correlates with |velocity|"},
@@ -83,9 +104,9 @@ static const hl_effect catalogue[] = {
      "A friction force of constant size against the direction of motion, F = f_k*sign(v), "
      "with a breakaway force f_s = 1.25*f_k at rest (stick-slip).",
      {"mechanic.mass_friction", NULL},
-     {{"f_k", "N", NULL, 10, 2e4, 1, 0, 1.5e3, 3e3, "kinetic friction force"}},
+     {{"f_k", "N", NULL, 10, 2e4, 1, 0, 1.5e3, 3e3, "kinetic friction force", 0}},
      1,
-     {{"f_k", 0, 1.0, NULL}, {"f_s", 0, 1.25, NULL}},
+     {{"f_k", 0, 1.0, NULL, 0}, {"f_s", 0, 1.25, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_VELOCITY_SIGN, "a pressure step that changes sign with the velocity"},
@@ -95,13 +116,13 @@ static const hl_effect catalogue[] = {
      "near full steering angle). Modelled as a position feedback scaling the friction, "
      "f_scale = 1 + k*x^2, with a position sensor and signal blocks inserted.",
      {"mechanic.mass_friction", NULL},
-     {{"k", "1/m^2", NULL, 10, 1e5, 1, 0, 800, 1500, "friction growth with position squared"}},
+     {{"k", "1/m^2", NULL, 10, 1e5, 1, 0, 800, 1500, "friction growth with position squared", 0}},
      1,
      {{0}},
      {{"mechanic.position_sensor", "fxpos", {{0}}},
       {"signal.multiply", "fxsq", {{0}}},
-      {"signal.gain", "fxk", {{"k", 0, 1.0, NULL}}},
-      {"signal.constant", "fxone", {{"y", -1, 0, "1"}}},
+      {"signal.gain", "fxk", {{"k", 0, 1.0, NULL, 0}}},
+      {"signal.constant", "fxone", {{"y", -1, 0, "1", 0}}},
       {"signal.add", "fxsum", {{0}}}},
      {{"$fxpos.P1", "$C.P2"}, {"$fxpos.out", "$fxsq.in1"}, {"$fxpos.out", "$fxsq.in2"},
       {"$fxsq.out", "$fxk.in"}, {"$fxk.out", "$fxsum.in1"}, {"$fxone.out", "$fxsum.in2"}, {"$fxsum.out", "$C.f_scale"}},
@@ -112,9 +133,9 @@ static const hl_effect catalogue[] = {
      "with a force k_ff*|dp|*x (thesis 5.2, equation 11): the back pressure, and with it the "
      "system pressure, rises with the flow.",
      {"hydraulic.counterbalance_valve", NULL},
-     {{"k_ff", "m", NULL, 1e-4, 1e-1, 1, 0, 4e-3, 1e-2, "flow-force coefficient"}},
+     {{"k_ff", "m", NULL, 1e-4, 1e-1, 1, 0, 4e-3, 1e-2, "flow-force coefficient", 0}},
      1,
-     {{"k_ff", 0, 1.0, NULL}},
+     {{"k_ff", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_FLOW_ABS, "back pressure correlates with |flow| through the valve"},
@@ -124,10 +145,10 @@ static const hl_effect catalogue[] = {
      "from it (thesis 5.1.2: rise slower than fall), rather than as a linear low-pass: large "
      "steps take longer, and rising and falling edges differ.",
      {"hydraulic.valve_43", "hydraulic.valve_43_ls", NULL},
-     {{"r_rise", "m/s", "mm/s", 1e-4, 0.1, 1, 0, 1.5e-3, 3e-3, "spool speed away from centre"},
-      {"r_fall", "m/s", "mm/s", 1e-4, 0.1, 1, 0, 3e-3, 6e-3, "spool speed towards centre"}},
+     {{"r_rise", "m/s", "mm/s", 1e-4, 0.1, 1, 0, 1.5e-3, 3e-3, "spool speed away from centre", 0},
+      {"r_fall", "m/s", "mm/s", 1e-4, 0.1, 1, 0, 3e-3, 6e-3, "spool speed towards centre", 0}},
      2,
-     {{"spool_model", -1, 0, "1"}, {"r_rise", 0, 1.0, NULL}, {"r_fall", 1, 1.0, NULL}},
+     {{"spool_model", -1, 0, "1", 0}, {"r_rise", 0, 1.0, NULL, 0}, {"r_fall", 1, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_EDGE_ASYM, "residual differs between rising and falling command edges"},
@@ -137,9 +158,9 @@ static const hl_effect catalogue[] = {
      "(1.4 and above for a real gas at high pressure); the thesis found 1.5. A larger "
      "exponent makes the pressure swing more for the same oil volume.",
      {"hydraulic.accumulator", NULL},
-     {{"kappa", "1", NULL, 1.0, 2.0, 0, 0, 1.4, 1.7, "polytropic exponent"}},
+     {{"kappa", "1", NULL, 1.0, 2.0, 0, 0, 1.4, 1.7, "polytropic exponent", 0}},
      1,
-     {{"kappa", 0, 1.0, NULL}},
+     {{"kappa", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_TRANSIENT, "pressure swing too small or too large during charge and discharge"},
@@ -148,9 +169,9 @@ static const hl_effect catalogue[] = {
      "The precharge has leaked or was set differently: the accumulator starts delivering oil "
      "at another pressure, which shifts the pressure level of charge and discharge.",
      {"hydraulic.accumulator", NULL},
-     {{"p0", "Pa", "bar", 0.6, 1.4, 0, 1, 0.75, 0.85, "precharge pressure"}},
+     {{"p0", "Pa", "bar", 0.6, 1.4, 0, 1, 0.75, 0.85, "precharge pressure", 0}},
      1,
-     {{"p0", 0, 1.0, NULL}},
+     {{"p0", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_DRIFT, "pressure level offset that depends on the state of charge"},
@@ -158,10 +179,10 @@ static const hl_effect catalogue[] = {
     {"pump_efficiency", "pump volumetric efficiency",
      "Internal leakage of the pump, q_leak = C_lp*(p2 - p1), lowers the delivered flow as the "
      "pressure rises: charging slows down at high pressure.",
-     {"hydraulic.fixed_pump", "hydraulic.variable_pump", NULL},
-     {{"C_lp", "m^3/(s*Pa)", NULL, 1e-13, 1e-9, 1, 0, 2e-11, 5e-11, "pump leakage coefficient"}},
+     {"hydraulic.fixed_pump", "hydraulic.variable_pump", "hydraulic.ls_pump", NULL},
+     {{"C_lp", "m^3/(s*Pa)", NULL, 1e-13, 1e-9, 1, 0, 2e-11, 5e-11, "pump leakage coefficient", 0}},
      1,
-     {{"C_lp|K_cp", 0, 1.0, NULL}},
+     {{"C_lp|K_cp", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_PRESSURE_DIFF, "flow deficit growing with the pump pressure"},
@@ -170,9 +191,9 @@ static const hl_effect catalogue[] = {
      "Air in the oil and hose compliance lower the effective bulk modulus: pressures build "
      "more slowly and the load oscillates at a lower frequency.",
      {"hydraulic.volume", "hydraulic.volume_multiport", "hydraulic.cylinder", NULL},
-     {{"beta_e", "Pa", "bar", 5e7, 2e9, 1, 0, 1.5e8, 3e8, "effective bulk modulus"}},
+     {{"beta_e", "Pa", "bar", 5e7, 2e9, 1, 0, 1.5e8, 3e8, "effective bulk modulus", 0}},
      1,
-     {{"beta_e|Beta_e", 0, 1.0, NULL}},
+     {{"beta_e|Beta_e", 0, 1.0, NULL, 0}},
      {{0}},
      {{0}},
      HL_SIG_TRANSIENT, "pressure transients slower, oscillations at lower frequency"},
@@ -248,30 +269,57 @@ int hl_effect_applies(const hl_effect *e, const hl_type *t)
     return 1;
 }
 
-double hl_effect_theta(const hl_effect *e, int j, double u, double nominal)
+double hl_effect_shift(const hl_effect *e, int j, double nominal)
+{
+    return e->par[j].extend && nominal > 0 ? nominal : 0.0;
+}
+
+void hl_effect_range(const hl_effect *e, int j, double nominal, double *lo, double *hi)
 {
     const hl_effect_param *p = &e->par[j];
-    double lo = p->lo, hi = p->hi;
+    double sh = hl_effect_shift(e, j, nominal);
+    *lo = p->lo;
+    *hi = p->hi;
     if (p->rel) {
-        lo *= nominal;
-        hi *= nominal;
+        *lo *= nominal;
+        *hi *= nominal;
     }
+    *lo -= sh;
+    *hi -= sh;
+}
+
+void hl_effect_synth_range(const hl_effect *e, int j, double nominal, double *lo, double *hi)
+{
+    const hl_effect_param *p = &e->par[j];
+    double sh = hl_effect_shift(e, j, nominal);
+    *lo = p->synth_lo;
+    *hi = p->synth_hi;
+    if (p->rel) {
+        *lo *= nominal;
+        *hi *= nominal;
+    }
+    *lo -= sh;
+    *hi -= sh;
+}
+
+double hl_effect_theta(const hl_effect *e, int j, double u, double nominal)
+{
+    double lo, hi, sh = hl_effect_shift(e, j, nominal);
+    hl_effect_range(e, j, nominal, &lo, &hi);
     if (u < 0)
         u = 0;
     if (u > 1)
         u = 1;
-    return p->log ? lo * pow(hi / lo, u) : lo + u * (hi - lo);
+    /* log: of the value the shift is added back to (the overlap the change leaves) */
+    return e->par[j].log ? (lo + sh) * pow((hi + sh) / (lo + sh), u) - sh : lo + u * (hi - lo);
 }
 
 double hl_effect_u(const hl_effect *e, int j, double theta, double nominal)
 {
-    const hl_effect_param *p = &e->par[j];
-    double lo = p->lo, hi = p->hi;
-    if (p->rel) {
-        lo *= nominal;
-        hi *= nominal;
-    }
-    double u = p->log ? log(theta / lo) / log(hi / lo) : (theta - lo) / (hi - lo);
+    double lo, hi, sh = hl_effect_shift(e, j, nominal);
+    hl_effect_range(e, j, nominal, &lo, &hi);
+    double u = e->par[j].log ? log((theta + sh) / (lo + sh)) / log((hi + sh) / (lo + sh))
+                             : (theta - lo) / (hi - lo);
     return isfinite(u) ? u : 0.0;
 }
 
@@ -302,13 +350,38 @@ hl_def_comp *hl_def_find_full(hl_model *m, const char *full, hl_def_system **sys
     }
 }
 
-/* Write value v of a hl_effect_value with theta into buf. */
-static const char *value_text(const hl_effect_value *v, const double *theta, char *buf,
-                              size_t n)
+/* The value of parameter `param` of component c as written in the netlist (the type's
+ * default when not set), into buf; NULL when the type has no such parameter. */
+static const char *own_value(const hl_def_comp *c, const hl_type *t, const char *param,
+                             char *buf, size_t n)
+{
+    for (size_t i = 0; i < c->nparams; i++)
+        if (strcmp(c->params[i].name, param) == 0) {
+            snprintf(buf, n, "%s", c->params[i].value);
+            return buf;
+        }
+    int k = t ? hl_type_param_index(t, param) : -1;
+    if (k < 0)
+        return NULL;
+    snprintf(buf, n, "%.17g", t->params[k].def);
+    return buf;
+}
+
+/* Write value v of a hl_effect_value with theta into buf; for an `add` value, own is the
+ * component's own value as written and unit the parameter's SI unit. */
+static const char *value_text(const hl_registry *reg, const hl_effect_value *v,
+                              const double *theta, const char *own, const char *unit,
+                              char *buf, size_t n)
 {
     if (v->theta < 0)
         return v->text;
-    snprintf(buf, n, "%.17g", v->factor * theta[v->theta]);
+    double dv = v->factor * theta[v->theta], x0;
+    if (!v->add)
+        snprintf(buf, n, "%.17g", dv);
+    else if (hl_registry_quantity(reg, own, unit, &x0, NULL, hl_where_none()) == HL_OK)
+        snprintf(buf, n, "%.17g", x0 + dv);
+    else /* an expression over the model's parameters: kept, the change added to it */
+        snprintf(buf, n, "(%s) + (%.17g)", own, dv);
     return buf;
 }
 
@@ -332,15 +405,18 @@ hl_status hl_effect_apply(hl_model *m, const hl_effect *e, const char *comp,
         return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w, "no component '%s' for effect %s", comp,
                              e->id);
     const hl_type *t = hl_registry_find(hl_model_registry(m), c->type);
-    char pbuf[64], vbuf[64];
+    const hl_registry *reg = hl_model_registry(m);
+    char pbuf[64], vbuf[1100], own[1024];
     hl_where src = {"diagnose", 0, comp, NULL, NAN};
     for (int i = 0; i < HL_EFFECT_MAXSET && e->set[i].param; i++) {
         const char *pn = pick_param(t, e->set[i].param, pbuf, sizeof pbuf);
-        if (!pn)
+        const char *ov = pn ? own_value(c, t, pn, own, sizeof own) : NULL;
+        if (!pn || !ov)
             return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, w, "effect %s: type %s has no '%s'",
                                  e->id, c->type, e->set[i].param);
-        hl_status s = hl_def_set_param(m, c, pn, value_text(&e->set[i], theta, vbuf,
-                                                            sizeof vbuf), src);
+        const char *unit = t->params[hl_type_param_index(t, pn)].unit;
+        hl_status s = hl_def_set_param(m, c, pn, value_text(reg, &e->set[i], theta, ov, unit,
+                                                            vbuf, sizeof vbuf), src);
         if (s != HL_OK)
             return s;
     }
@@ -357,7 +433,8 @@ hl_status hl_effect_apply(hl_model *m, const hl_effect *e, const char *comp,
             hl_def_set_xy(nc, c->x + 40.0 * (i + 1), c->y + 60.0);
         for (int k = 0; k < 3 && nw->values[k].param; k++) {
             s = hl_def_set_param(m, nc, nw->values[k].param,
-                                 value_text(&nw->values[k], theta, vbuf, sizeof vbuf), src);
+                                 value_text(reg, &nw->values[k], theta, "0", "", vbuf,
+                                            sizeof vbuf), src);
             if (s != HL_OK)
                 return s;
         }

@@ -2,6 +2,9 @@
  * The loop itself (screening, fitting, selection) is in loop.c, the report in report.c. */
 #include "engine_priv.h"
 
+#include <hoplite/alloc.h>
+#include <hoplite/hmf.h>
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -128,13 +131,61 @@ static const char *unit_of(void *vctx, const char *var)
     return k >= 0 ? hl_results_unit(b->units, (size_t)k) : "";
 }
 
+/* Columns named the way Hopsan names its variables ("Comp#Port#Var", no units row) of an
+ * imported model: resolved to hoplite names by the importer's resolver (the one `hoplite
+ * validate` uses), a unit given by Hopsan's variable name where the file gives none. */
+static hl_status resolve_hopsan(hl_measured *meas, const hl_hmf_info *info, hl_diag *d)
+{
+    hl_status first = HL_OK;
+    hl_diag *why = hl_diag_create();
+    if (!why)
+        return HL_ERR_NOMEM;
+    for (size_t i = 0; i < meas->nch; i++) {
+        hl_channel *c = &meas->ch[i];
+        const char *h2 = strrchr(c->var, '#');
+        if (!h2)
+            continue;
+        char *name = NULL;
+        hl_diag_clear(why);
+        hl_status s = hl_hmf_resolve(info, c->var, &name, why);
+        if (s != HL_OK) {
+            const hl_msg *m = hl_diag_count(why) ? hl_diag_get(why, 0) : NULL;
+            hl_where w = {meas->file, 1, NULL, c->column, NAN};
+            s = hl_diag_error(d, s, w, "column '%s' names no variable of the model: %s",
+                              c->column, m ? m->text : hl_status_text(s));
+            if (first == HL_OK)
+                first = s;
+            continue;
+        }
+        const char *unit = hl_hmf_var_unit(h2 + 1);
+        if (!c->unit[0] && unit) {
+            char *u = hl_strdup(unit);
+            if (!u) {
+                free(name);
+                first = HL_ERR_NOMEM;
+                break;
+            }
+            free(c->unit);
+            c->unit = u;
+        }
+        free(c->var);
+        c->var = name;
+    }
+    hl_diag_destroy(why);
+    return first;
+}
+
 hl_status hl_dx_bind(hl_measured *meas, const hl_dx_opts *o, hl_diag *d)
 {
     bind_ctx b = {NULL, NULL};
     const hl_registry *reg = hl_job_registry(o->job);
-    hl_status s = hl_dx_load(o->job, NULL, 0, NULL, 0, d, &b.all);
+    hl_hmf_info *info = NULL;
+    hl_status s = hl_job_load(o->job, NULL, 0, d, &b.all, &info);
     if (s == HL_OK)
         s = hl_job_init(o->job, b.all);
+    if (s == HL_OK && info)
+        s = resolve_hopsan(meas, info, d);
+    hl_hmf_info_free(info);
     if (s != HL_OK) {
         hl_model_destroy(b.all);
         return s;
@@ -231,14 +282,17 @@ static double align(dx_ctx *x, const double *sim);
 /* Offset and gain of one channel: y ~ g*s + o by least squares on the training samples,
  * with a ridge towards g = 1 (weight 1 % of the signal's own variation) so that a channel
  * that barely moves does not get an arbitrary gain. */
-static void fit_nuisance(const dx_chan *c, const double *sim, size_t n, double *g, double *o)
+/* Sensor gain and offset, measured y ~ g*sim + o, by least squares over the points that are
+ * ok and not held out, with a small ridge towards g = 1 and g limited to 0.5 .. 2. */
+static void fit_line(const double *sim, const double *y, const unsigned char *ok,
+                     const unsigned char *held, size_t n, double *g, double *o)
 {
     double ns = 0, ms = 0, my = 0;
     for (size_t i = 0; i < n; i++)
-        if (c->ok[i] && !c->held[i]) {
+        if (ok[i] && !held[i]) {
             ns += 1;
             ms += sim[i];
-            my += c->y[i];
+            my += y[i];
         }
     if (ns < 2) {
         *g = 1;
@@ -249,9 +303,9 @@ static void fit_nuisance(const dx_chan *c, const double *sim, size_t n, double *
     my /= ns;
     double sxx = 0, sxy = 0;
     for (size_t i = 0; i < n; i++)
-        if (c->ok[i] && !c->held[i]) {
+        if (ok[i] && !held[i]) {
             sxx += (sim[i] - ms) * (sim[i] - ms);
-            sxy += (sim[i] - ms) * (c->y[i] - my);
+            sxy += (sim[i] - ms) * (y[i] - my);
         }
     double lam = 0.01 * sxx + 1e-300;
     double gg = (sxy + lam) / (sxx + lam);
@@ -263,12 +317,120 @@ static void fit_nuisance(const dx_chan *c, const double *sim, size_t n, double *
     *o = my - gg * ms;
 }
 
+static void fit_nuisance(const dx_chan *c, const double *sim, size_t n, double *g, double *o)
+{
+    fit_line(sim, c->y, c->ok, c->held, n, g, o);
+}
+
+/* One weighted residual r (a sample's or a feature's) into the sums of ev: held out or
+ * training (then also into rvec and the noise floor, what white noise of the channel's
+ * noise would leave). */
+static void add_residual(dx_eval *ev, const dx_chan *ch, double r, int held, double *rvec,
+                         size_t *nr)
+{
+    if (held) {
+        ev->j_held += r * r;
+        ev->n_held += 1;
+        return;
+    }
+    ev->j_train += r * r;
+    ev->n_train += 1;
+    ev->j_floor += (ch->noise / ch->sigma) * (ch->noise / ch->sigma);
+    if (rvec)
+        rvec[(*nr)++] = r;
+}
+
+/* The comparison in features that survive phase drift (docs/effects.md, "Features"): per
+ * channel and per block of the run (the DX_NBLOCK blocks of the hold-out), the mean (the
+ * level of the hold or operating regime), the standard deviation (the envelope of an
+ * oscillation) and the RMS of the first differences (with the standard deviation, the mean
+ * frequency: for A*sin(w*t) sampled at dt it is about A*w*dt/sqrt(2)). Measured spreads
+ * have the white noise's share removed (var - noise^2, var - 2*noise^2). Each feature is
+ * weighted by its standard error under white noise of the channel's sigma: sigma/sqrt(n),
+ * sigma/sqrt(2n), sigma/sqrt(n) for n samples in the block. The sensor gain and offset are
+ * fitted on the block means. Blocks held out are those of the samples' hold-out. */
+static void evaluate_features(dx_ctx *x, const double *sim, dx_eval *ev, double *rvec)
+{
+    size_t nr = 0;
+    for (size_t c = 0; c < x->nch; c++) {
+        const dx_chan *ch = &x->ch[c];
+        const double *s = sim + c * x->ngrid;
+        double n[DX_NBLOCK], my[DX_NBLOCK], ms[DX_NBLOCK], vy[DX_NBLOCK], vs[DX_NBLOCK],
+            dy[DX_NBLOCK], ds[DX_NBLOCK], nd[DX_NBLOCK];
+        unsigned char have[DX_NBLOCK], held[DX_NBLOCK];
+        memset(n, 0, sizeof n);
+        memset(my, 0, sizeof my);
+        memset(ms, 0, sizeof ms);
+        memset(vy, 0, sizeof vy);
+        memset(vs, 0, sizeof vs);
+        memset(dy, 0, sizeof dy);
+        memset(ds, 0, sizeof ds);
+        memset(nd, 0, sizeof nd);
+        memset(held, 0, sizeof held);
+        for (size_t i = 0; i < x->ngrid; i++) {
+            size_t b = i * DX_NBLOCK / x->ngrid;
+            held[b] = ch->held[i];
+            if (!ch->ok[i])
+                continue;
+            n[b] += 1;
+            my[b] += ch->y[i];
+            ms[b] += s[i];
+            if (i > 0 && ch->ok[i - 1] && (i - 1) * DX_NBLOCK / x->ngrid == b) {
+                double a = ch->y[i] - ch->y[i - 1], e = s[i] - s[i - 1];
+                dy[b] += a * a;
+                ds[b] += e * e;
+                nd[b] += 1;
+            }
+        }
+        for (size_t b = 0; b < DX_NBLOCK; b++) {
+            have[b] = n[b] >= 4 && nd[b] >= 3;
+            if (n[b] > 0) {
+                my[b] /= n[b];
+                ms[b] /= n[b];
+            }
+        }
+        for (size_t i = 0; i < x->ngrid; i++) {
+            size_t b = i * DX_NBLOCK / x->ngrid;
+            if (!ch->ok[i])
+                continue;
+            vy[b] += (ch->y[i] - my[b]) * (ch->y[i] - my[b]);
+            vs[b] += (s[i] - ms[b]) * (s[i] - ms[b]);
+        }
+        double g, o;
+        fit_line(ms, my, have, held, DX_NBLOCK, &g, &o);
+        ev->gain[c] = g;
+        ev->offset[c] = o;
+        double nz2 = ch->noise * ch->noise, ss = 0, cnt = 0;
+        for (size_t b = 0; b < DX_NBLOCK; b++) {
+            if (!have[b])
+                continue;
+            double sdy = sqrt(fmax(vy[b] / (n[b] - 1) - nz2, 0));
+            double sds = fabs(g) * sqrt(vs[b] / (n[b] - 1));
+            double rdy = sqrt(fmax(dy[b] / nd[b] - 2 * nz2, 0));
+            double rds = fabs(g) * sqrt(ds[b] / nd[b]);
+            double f[3] = {my[b] - (g * ms[b] + o), sdy - sds, rdy - rds};
+            double se[3] = {ch->sigma / sqrt(n[b]), ch->sigma / sqrt(2 * n[b]),
+                            ch->sigma / sqrt(nd[b])};
+            for (int k = 0; k < 3; k++) {
+                double r = f[k] / se[k];
+                ss += f[k] * f[k];
+                cnt += 1;
+                add_residual(ev, ch, r, held[b], rvec, &nr);
+            }
+        }
+        ev->nrmse[c] = cnt > 0 ? sqrt(ss / cnt) / ch->range : 0;
+        ev->neff += cnt;
+    }
+}
+
 void dx_evaluate(dx_ctx *x, const double *sim, dx_eval *ev, double *rvec)
 {
     memset(ev, 0, sizeof *ev);
     ev->delay = align(x, sim);
     size_t nr = 0;
-    for (size_t c = 0; c < x->nch; c++) {
+    if (x->features)
+        evaluate_features(x, sim, ev, rvec);
+    for (size_t c = 0; c < x->nch && !x->features; c++) {
         const dx_chan *ch = &x->ch[c];
         const double *s = sim + c * x->ngrid;
         double g, o;
@@ -285,16 +447,7 @@ void dx_evaluate(dx_ctx *x, const double *sim, dx_eval *ev, double *rvec)
             double r = (ch->y[i] - (g * s[i] + o)) / ch->sigma;
             ss += r * r * ch->sigma * ch->sigma;
             cnt += 1;
-            if (ch->held[i]) {
-                ev->j_held += r * r;
-                ev->n_held += 1;
-            } else {
-                ev->j_train += r * r;
-                ev->n_train += 1;
-                ev->j_floor += (ch->noise / ch->sigma) * (ch->noise / ch->sigma);
-                if (rvec)
-                    rvec[nr++] = r;
-            }
+            add_residual(ev, ch, r, ch->held[i], rvec, &nr);
             if (have_prev) {
                 r0 += prev * prev;
                 r1 += prev * r;
@@ -319,6 +472,64 @@ void dx_evaluate(dx_ctx *x, const double *sim, dx_eval *ev, double *rvec)
         sum += ev->nrmse[c];
     ev->gap = x->nch ? sum / (double)x->nch : 0;
     ev->ok = 1;
+}
+
+/* How much of the sample-by-sample residual of simulation sim is phase: the fraction of
+ * the weighted residual above the noise floor that goes away when each block of the run
+ * may take its own time shift (any of the lags searched) instead of the one global delay.
+ * A model that hunts in a limit cycle, or drifts in phase against the data, scores near 1;
+ * a level, gain or shape error near 0. Fills *excess with the residual's weighted mean
+ * square per sample (about 1 when only the noise remains). */
+double dx_phase_share(dx_ctx *x, const double *sim, double *excess)
+{
+    dx_eval ev;
+    dx_evaluate(x, sim, &ev, NULL);
+    double jg = 0, jl = 0, n = 0;
+    for (size_t c = 0; c < x->nch; c++) {
+        const dx_chan *ch = &x->ch[c];
+        const double *s = sim + c * x->ngrid;
+        double g = ev.gain[c], o = ev.offset[c];
+        for (size_t b = 0; b < DX_NBLOCK; b++) {
+            size_t i0 = b * x->ngrid / DX_NBLOCK, i1 = (b + 1) * x->ngrid / DX_NBLOCK;
+            double bg = 0, cnt = 0;
+            for (size_t i = i0; i < i1; i++)
+                if (ch->ok[i]) {
+                    double r = (ch->y[i] - (g * s[i] + o)) / ch->sigma;
+                    bg += r * r;
+                    cnt += 1;
+                }
+            double best = bg;
+            for (size_t k = 0; k < x->nlag; k++) {
+                const double *y = ch->ylag + k * x->ngrid;
+                const unsigned char *ok = ch->oklag + k * x->ngrid;
+                double bl = 0, cl = 0;
+                for (size_t i = i0; i < i1; i++)
+                    if (ok[i]) {
+                        double r = (y[i] - (g * s[i] + o)) / ch->sigma;
+                        bl += r * r;
+                        cl += 1;
+                    }
+                if (cl >= 0.9 * cnt && cl > 0 && bl * cnt / cl < best)
+                    best = bl * cnt / cl;
+            }
+            jg += bg;
+            jl += best;
+            n += cnt;
+        }
+    }
+    *excess = n > 0 ? jg / n : 0;
+    {
+        int keep = x->features;
+        x->features = 1;
+        dx_eval fe;
+        dx_evaluate(x, sim, &fe, NULL);
+        x->features = keep;
+        double qf = fe.n_train > 0 ? fe.j_train / fe.n_train : 0;
+        double qs = ev.n_train > 0 ? ev.j_train / ev.n_train : 0;
+        x->feature_ratio = qs > 0 ? qf / qs : 0;
+    }
+    double floor_j = n; /* white noise of the channel's sigma: one per sample */
+    return jg > floor_j ? (jg - (jl > floor_j ? jl : floor_j)) / (jg - floor_j) : 0;
 }
 
 /* ------------------------------------------------------------------- alignment ---- */

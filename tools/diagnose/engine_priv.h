@@ -5,6 +5,8 @@
 #include <hoplite/diagnose.h>
 
 enum { DX_MAXCH = 64, DX_MAXREG = 32, DX_MAXACC = 8 };
+/* Blocks of the run: every fifth is held out; the features are per block. */
+enum { DX_NBLOCK = 20 };
 
 /* A measured channel on the run's samples. */
 typedef struct dx_chan {
@@ -78,6 +80,10 @@ typedef struct dx_ctx {
     int acc_off[DX_MAXACC];
     size_t nacc;
     long nsims;
+    int features; /* 1: compare in the features that survive phase drift (block means,
+                     envelopes, rates) instead of sample by sample */
+    double phase_share; /* dx_phase_share of the baseline (auto comparison), else 0 */
+    double feature_ratio;
 } dx_ctx;
 
 /* Simulate the current model (accepted edits) plus cand (may be NULL); out holds
@@ -86,6 +92,9 @@ hl_status dx_simulate(dx_ctx *x, const hl_dx_edit *cand, double *out);
 /* Residuals of a simulation against the data; rvec (may be NULL) gets the training
  * residuals, weighted. */
 void dx_evaluate(dx_ctx *x, const double *sim, dx_eval *ev, double *rvec);
+/* The share of the residual of sim that per-block time shifts remove (phase drift), and
+ * the weighted mean square per sample (dx_phase_share in engine.c). */
+double dx_phase_share(dx_ctx *x, const double *sim, double *excess);
 /* Measured data at every lag searched (after the channels are set up). */
 hl_status dx_prepare_lags(dx_ctx *x);
 double dx_noise_sigma(const hl_channel *c);

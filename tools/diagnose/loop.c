@@ -16,6 +16,13 @@
 
 /* Strong evidence on the BIC scale (Kass & Raftery 1995: a difference above 10). */
 static const double DBIC_MIN = 10.0;
+/* Auto comparison: in features when the baseline's residual is more than noise (weighted
+ * mean square per sample above PHASE_EXCESS) and the block features' weighted mean square
+ * per feature is below FEATURE_RATIO * (samples per block) times the samples' per sample
+ * (dx_phase_share; docs/effects.md, "Features": 1.85 and 3.3 on Hopsan's hunting Position
+ * Servo, 11 to 46 on the test models, 8 to 13 on the Load Sensing System, with about 100
+ * samples per block). */
+static const double PHASE_EXCESS = 2.0, FEATURE_RATIO = 0.05;
 /* Candidates within this BIC difference of the winner cannot be told apart ("X or Y"). */
 static const double DBIC_AMBIG = 6.0;
 /* The winner must lower the held-out residual by at least this fraction. */
@@ -150,12 +157,14 @@ static int screen_task(dx_ctx *x, void *varg, size_t i, double *out)
     static const double probe1[3] = {0.1, 0.5, 0.9};
     static const double probe2[5][2] = {{0.1, 0.1}, {0.5, 0.5}, {0.9, 0.9}, {0.1, 0.9},
                                         {0.9, 0.1}};
-    int np = c->e->npar == 1 ? 3 : 5;
+    /* in features (a model that hunts: the residual can change abruptly with a
+     * parameter) one parameter is probed at 17 points, u = (k + 0.5)/17 */
+    int np = c->e->npar == 1 ? (x->features ? 17 : 3) : 5;
     double best = HUGE_VAL, bu[2] = {0.5, 0.5};
     for (int k = 0; k < np; k++) {
         double u[2];
         if (c->e->npar == 1) {
-            u[0] = probe1[k];
+            u[0] = np == 3 ? probe1[k] : (k + 0.5) / np;
             u[1] = 0;
         } else {
             u[0] = probe2[k][0];
@@ -322,9 +331,9 @@ static int fit_task(dx_ctx *x, void *varg, size_t i, double *out)
     for (int j = 0; j < k; j++) {
         double th = hl_effect_theta(c->e, j, f.bestu[j], c->nominal[j]);
         const hl_effect_param *p = &c->e->par[j];
-        double lo = p->rel ? p->lo * c->nominal[j] : p->lo;
-        double hi = p->rel ? p->hi * c->nominal[j] : p->hi;
-        double dth = p->log ? th * log(hi / lo) : (hi - lo);
+        double lo, hi, sh = hl_effect_shift(c->e, j, c->nominal[j]);
+        hl_effect_range(c->e, j, c->nominal[j], &lo, &hi);
+        double dth = p->log ? (th + sh) * log((hi + sh) / (lo + sh)) : (hi - lo);
         double se = jac_ok ? fabs(dth) * sqrt(cov[j * k + j] > 0 ? cov[j * k + j] : 0) : NAN;
         out[1 + j] = f.bestu[j];
         out[3 + j] = th;
@@ -501,7 +510,7 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
         ch->sigma = ch->noise > 1e-3 * ch->range ? ch->noise : 1e-3 * ch->range;
         /* held out: every fifth of twenty blocks of the run (blocks 2, 7, 12, 17) */
         for (size_t i = 0; i < x->ngrid; i++) {
-            size_t b = i * 20 / x->ngrid;
+            size_t b = i * DX_NBLOCK / x->ngrid;
             ch->held[i] = (unsigned char)(!x->o.no_holdout && b % 5 == 2);
         }
         /* the data must overlap the run */
@@ -600,8 +609,8 @@ static hl_status setup(dx_ctx *x, hl_measured *meas, hl_diag *d, dx_cand **cands
             c->e = ef;
             snprintf(c->comp, sizeof c->comp, "%s", comps[i].name);
             for (int j = 0; j < ef->npar; j++) {
-                c->nominal[j] = 1;
-                if (!ef->par[j].rel)
+                c->nominal[j] = ef->par[j].rel ? 1 : 0;
+                if (!ef->par[j].rel && !ef->par[j].extend)
                     continue;
                 char pn[320];
                 snprintf(pn, sizeof pn, "%s.%s", comps[i].name, ef->set[0].param);
@@ -867,6 +876,95 @@ static void fmt_value(char *buf, size_t n, const hl_effect_param *p, double v, d
         snprintf(buf, n, "%s = %.3g %s", p->name, sv, u);
 }
 
+/* The rounds of one comparison (samples or features, x->features) from the candidates
+ * cands (taken: accepted ones are removed), then the check that each accepted effect is
+ * still needed and the final evaluation. sim0 receives the baseline run, sim1 the last. */
+static hl_status run_rounds(dx_ctx *x, dx_cand *cands, size_t ncand, dx_round *rounds,
+                            size_t *nr_out, dx_eval *before, dx_eval *after, double *sim0,
+                            double *sim1)
+{
+    const hl_dx_opts *o = &x->o;
+    size_t nsim = (x->nch + x->nreg) * x->ngrid;
+    size_t nr = 0;
+    int maxr = o->max_rounds < 1 ? 1 : (o->max_rounds > 8 ? 8 : o->max_rounds);
+    memset(before, 0, sizeof *before);
+    memset(after, 0, sizeof *after);
+    hl_status s = HL_OK;
+    while (s == HL_OK && (int)nr < maxr) {
+        int w = one_round(x, cands, ncand, &rounds[nr], sim1);
+        if (w == -2) {
+            s = hl_diag_error(x->d, HL_ERR_NUMERIC,
+                              hl_where_file(hl_job_options(o->job)->model, 0),
+                              "the model fails to run during the diagnosis");
+            nr++;
+            break;
+        }
+        if (nr == 0) {
+            *before = rounds[0].base;
+            memcpy(sim0, sim1, nsim * sizeof *sim0);
+        }
+        nr++;
+        if (w < 0 || x->nacc >= DX_MAXACC)
+            break;
+        const dx_cand *c = &rounds[nr - 1].cand[w];
+        hl_dx_edit *ed = &x->acc[x->nacc++];
+        ed->e = c->e;
+        snprintf(ed->comp, sizeof ed->comp, "%s", c->comp);
+        for (int j = 0; j < HL_EFFECT_MAXPAR; j++)
+            ed->theta[j] = c->theta[j];
+        /* an accepted effect is not a candidate again */
+        for (size_t i = 0; i < ncand; i++)
+            if (cands[i].e == c->e && strcmp(cands[i].comp, c->comp) == 0) {
+                cands[i] = cands[--ncand];
+                break;
+            }
+    }
+    *nr_out = nr;
+    if (s != HL_OK)
+        return s;
+    /* still needed? with two or more accepted, drop each in turn */
+    if (x->nacc >= 2) {
+        dx_evaluate(x, sim1, after, NULL);
+        double ntr = after->n_train, neff_t = after->neff * ntr / (after->n_train +
+                                                                   after->n_held);
+        int kall = 0;
+        for (size_t i = 0; i < x->nacc; i++)
+            kall += x->acc[i].e->npar;
+        if (dx_simulate(x, NULL, sim1) == HL_OK) {
+            dx_evaluate(x, sim1, after, NULL);
+            double ball = bic(after->j_train, ntr, neff_t, kall);
+            for (size_t i = 0; i < x->nacc; i++) {
+                x->acc_off[i] = 1;
+                dx_eval e;
+                if (dx_simulate(x, NULL, sim1) == HL_OK) {
+                    dx_evaluate(x, sim1, &e, NULL);
+                    double bi = bic(e.j_train, ntr, neff_t, kall - x->acc[i].e->npar);
+                    if (bi - ball >= DBIC_MIN)
+                        x->acc_off[i] = 0;
+                } else {
+                    x->acc_off[i] = 0;
+                }
+            }
+        }
+    }
+    if (dx_simulate(x, NULL, sim1) == HL_OK)
+        dx_evaluate(x, sim1, after, NULL);
+    else
+        s = HL_ERR_NUMERIC;
+    return s;
+}
+
+/* Whether some channel keeps a gap above max(tolerance, NOISE_MULT x its noise). */
+static int unexplained_gap(const dx_ctx *x, const dx_eval *after)
+{
+    for (size_t c = 0; c < x->nch; c++) {
+        double floor_c = NOISE_MULT * x->ch[c].noise / x->ch[c].range;
+        if (after->nrmse[c] > (x->o.tolerance > floor_c ? x->o.tolerance : floor_c))
+            return 1;
+    }
+    return 0;
+}
+
 hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
                     hl_dx_result *res, hl_diag *d)
 {
@@ -891,84 +989,70 @@ hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
     size_t nsim = (x->nch + x->nreg) * x->ngrid;
     double *sim0 = malloc(nsim * sizeof *sim0);
     double *sim1 = malloc(nsim * sizeof *sim1);
-    dx_round rounds[8];
-    size_t nr = 0;
+    double *fsim0 = malloc(nsim * sizeof *fsim0);
+    double *fsim1 = malloc(nsim * sizeof *fsim1);
+    dx_cand *fcands = malloc((ncand ? ncand : 1) * sizeof *fcands);
+    dx_round rounds[8], frounds[8];
+    size_t nr = 0, fnr = 0;
     memset(rounds, 0, sizeof rounds);
-    int maxr = o->max_rounds < 1 ? 1 : (o->max_rounds > 8 ? 8 : o->max_rounds);
-    dx_eval before;
-    memset(&before, 0, sizeof before);
-    s = sim0 && sim1 ? HL_OK : HL_ERR_NOMEM;
-    while (s == HL_OK && (int)nr < maxr) {
-        int w = one_round(x, cands, ncand, &rounds[nr], sim1);
-        if (w == -2) {
-            s = hl_diag_error(d, HL_ERR_NUMERIC, hl_where_file(hl_job_options(o->job)->model, 0),
-                              "the model fails to run during the diagnosis");
-            nr++;
-            break;
-        }
-        if (nr == 0) {
-            before = rounds[0].base;
-            memcpy(sim0, sim1, nsim * sizeof *sim0);
-        }
-        nr++;
-        if (w < 0 || x->nacc >= DX_MAXACC)
-            break;
-        const dx_cand *c = &rounds[nr - 1].cand[w];
-        hl_dx_edit *ed = &x->acc[x->nacc++];
-        ed->e = c->e;
-        snprintf(ed->comp, sizeof ed->comp, "%s", c->comp);
-        for (int j = 0; j < HL_EFFECT_MAXPAR; j++)
-            ed->theta[j] = c->theta[j];
-        /* an accepted effect is not a candidate again */
-        for (size_t i = 0; i < ncand; i++)
-            if (cands[i].e == c->e && strcmp(cands[i].comp, c->comp) == 0) {
-                cands[i] = cands[--ncand];
-                break;
-            }
-    }
-    dx_eval after;
-    memset(&after, 0, sizeof after);
-    if (s == HL_OK) {
-        /* still needed? with two or more accepted, drop each in turn */
-        if (x->nacc >= 2) {
-            dx_evaluate(x, sim1, &after, NULL);
-            double ntr = after.n_train, neff_t = after.neff * ntr / (after.n_train +
-                                                                     after.n_held);
-            int kall = 0;
-            for (size_t i = 0; i < x->nacc; i++)
-                kall += x->acc[i].e->npar;
-            if (dx_simulate(x, NULL, sim1) == HL_OK) {
-                dx_evaluate(x, sim1, &after, NULL);
-                double ball = bic(after.j_train, ntr, neff_t, kall);
-                for (size_t i = 0; i < x->nacc; i++) {
-                    x->acc_off[i] = 1;
-                    dx_eval e;
-                    if (dx_simulate(x, NULL, sim1) == HL_OK) {
-                        dx_evaluate(x, sim1, &e, NULL);
-                        double bi = bic(e.j_train, ntr, neff_t, kall - x->acc[i].e->npar);
-                        if (bi - ball >= DBIC_MIN)
-                            x->acc_off[i] = 0;
-                    } else {
-                        x->acc_off[i] = 0;
-                    }
-                }
-            }
-        }
+    memset(frounds, 0, sizeof frounds);
+    dx_eval before, after, fbefore, fafter;
+    s = sim0 && sim1 && fsim0 && fsim1 && fcands ? HL_OK : HL_ERR_NOMEM;
+    /* Sample by sample, a model that hunts (a limit cycle) or drifts in phase against the
+     * data has a residual that is mostly phase: any parameter that moves the phase seems
+     * to explain it. Then the features that survive phase drift are compared instead. */
+    double phase = 0, excess = 0;
+    if (s == HL_OK && x->ngrid >= 8 * DX_NBLOCK) {
         if (dx_simulate(x, NULL, sim1) == HL_OK)
-            dx_evaluate(x, sim1, &after, NULL);
-        else
-            s = HL_ERR_NUMERIC;
+            phase = dx_phase_share(x, sim1, &excess);
+        /* white noise alone: about 1 per feature and per sample; a level or shape error
+         * weighs far more in the block features (a mean offset d: n_b*d^2/sigma^2 per mean
+         * against d^2/sigma^2 per sample, n_b samples per block, a ratio of about n_b/3);
+         * a residual that is phase leaves the features near the noise */
+        double nb = (double)x->ngrid / DX_NBLOCK;
+        x->features = o->compare == HL_DX_COMPARE_AUTO && excess > PHASE_EXCESS &&
+                      x->feature_ratio < nb * FEATURE_RATIO;
+    }
+    if (o->compare == HL_DX_COMPARE_FEATURES && x->ngrid >= 8 * DX_NBLOCK)
+        x->features = 1;
+    x->phase_share = phase;
+    if (s == HL_OK) {
+        memcpy(fcands, cands, ncand * sizeof *fcands);
+        s = run_rounds(x, cands, ncand, rounds, &nr, &before, &after, sim0, sim1);
+    }
+    /* in auto, when the samples name nothing and leave a gap, an effect the features
+     * name and that leaves them no gap is the answer */
+    if (s == HL_OK && o->compare == HL_DX_COMPARE_AUTO && !x->features && x->nacc == 0 &&
+        unexplained_gap(x, &after) && x->ngrid >= 8 * DX_NBLOCK) {
+        x->features = 1;
+        hl_status fs = run_rounds(x, fcands, ncand, frounds, &fnr, &fbefore, &fafter, fsim0,
+                                  fsim1);
+        if (fs == HL_OK && x->nacc > 0 && !unexplained_gap(x, &fafter)) {
+            for (size_t r = 0; r < nr; r++)
+                free(rounds[r].cand);
+            memcpy(rounds, frounds, sizeof rounds);
+            nr = fnr;
+            fnr = 0;
+            before = fbefore;
+            after = fafter;
+            double *t = sim0;
+            sim0 = fsim0;
+            fsim0 = t;
+            t = sim1;
+            sim1 = fsim1;
+            fsim1 = t;
+        } else {
+            /* the sample comparison's answer stands */
+            x->features = 0;
+            x->nacc = 0;
+            memset(x->acc_off, 0, sizeof x->acc_off);
+        }
     }
     if (s == HL_OK) {
         res->wall = hl_clock_seconds() - t0;
         res->nsims = x->nsims;
         /* verdict */
-        int unexplained = 0;
-        for (size_t c = 0; c < x->nch; c++) {
-            double floor_c = NOISE_MULT * x->ch[c].noise / x->ch[c].range;
-            if (after.nrmse[c] > (o->tolerance > floor_c ? o->tolerance : floor_c))
-                unexplained = 1;
-        }
+        int unexplained = unexplained_gap(x, &after);
         size_t na = 0;
         char *p = res->summary;
         size_t left = sizeof res->summary;
@@ -1015,13 +1099,27 @@ hl_status hl_dx_run(hl_measured *meas, const hl_dx_opts *o, const char *outdir,
                          unexplained ? "unexplained residual remains; "
                                      : (na ? "" : "nothing significant; "),
                          100 * before.gap, 100 * after.gap, x->nsims, res->wall);
+        if (w > 0 && (size_t)w < left && x->features) {
+            p += w;
+            left -= (size_t)w;
+            w = snprintf(p, left,
+                         "compared in features that survive phase drift (block means, "
+                         "envelopes, rates), not sample by sample: per-block time shifts "
+                         "remove %.0f %% of the samples' residual\n",
+                         100 * x->phase_share);
+        }
         (void)w;
         s = dx_write_report(x, rounds, nr, &before, &after, sim0, sim1, outdir, res);
     }
     for (size_t r = 0; r < nr; r++)
         free(rounds[r].cand);
+    for (size_t r = 0; r < fnr; r++)
+        free(frounds[r].cand);
     free(sim0);
     free(sim1);
+    free(fsim0);
+    free(fsim1);
+    free(fcands);
     free(cands);
     free_ctx(x);
     free(x);

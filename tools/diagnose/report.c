@@ -207,6 +207,11 @@ hl_status dx_write_report(dx_ctx *x, const dx_round *rounds, size_t nrounds,
                                            "unexplained residual remains"};
     cJSON_AddStringToObject(root, "verdict", verdicts[res->verdict]);
     cJSON_AddStringToObject(root, "summary", res->summary);
+    /* "samples", or "features" when the sample-by-sample comparison left the gap
+     * unexplained and the features that survive phase drift decided */
+    cJSON_AddStringToObject(root, "comparison", x->features ? "features" : "samples");
+    cJSON_AddNumberToObject(root, "phase_share", x->phase_share);
+    cJSON_AddNumberToObject(root, "feature_ratio", x->feature_ratio);
     cJSON *set = cJSON_AddObjectToObject(root, "settings");
     cJSON_AddNumberToObject(set, "seed", (double)x->o.seed);
     cJSON_AddNumberToObject(set, "jobs", x->o.jobs);

@@ -10,6 +10,7 @@
 
 #include <hoplite/diagnose.h>
 #include <hoplite/files.h>
+#include <hoplite/hmf.h>
 
 enum { SY_MAXCH = 64, SY_MAXLIST = 64 };
 
@@ -65,8 +66,8 @@ static hl_status pick_edit(hl_job *job, const hl_synth_opts *o, unsigned long lo
         s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_none(),
                           "--effect %s: no component of the model it applies to", o->effect);
     for (int j = 0; s == HL_OK && j < e->npar; j++) {
-        double nominal = 1;
-        if (e->par[j].rel) {
+        double nominal = e->par[j].rel ? 1 : 0;
+        if (e->par[j].rel || e->par[j].extend) {
             char pn[320];
             snprintf(pn, sizeof pn, "%s.%s", ed->comp, e->set[0].param);
             for (size_t q = 0; q < hl_model_nparams(m); q++)
@@ -74,10 +75,10 @@ static hl_status pick_edit(hl_job *job, const hl_synth_opts *o, unsigned long lo
                     nominal = hl_model_param_value(m, q);
         }
         double u = hl_dx_uniform(rs);
-        double lo = e->par[j].synth_lo, hi = e->par[j].synth_hi;
-        double th = e->par[j].log ? lo * pow(hi / lo, u) : lo + u * (hi - lo);
-        if (e->par[j].rel)
-            th *= nominal;
+        double lo, hi, sh = hl_effect_shift(e, j, nominal);
+        hl_effect_synth_range(e, j, nominal, &lo, &hi);
+        double th = e->par[j].log ? (lo + sh) * pow((hi + sh) / (lo + sh), u) - sh
+                                  : lo + u * (hi - lo);
         ed->theta[j] = j < o->nsize ? o->size[j] : th;
     }
     hl_model_destroy(m);
@@ -85,7 +86,8 @@ static hl_status pick_edit(hl_job *job, const hl_synth_opts *o, unsigned long lo
 }
 
 typedef struct sy_chan {
-    const char *var;
+    const char *var;   /* the model variable */
+    const char *column; /* its column: var, or Hopsan's name of it (names_hopsan) */
     const char *unit;  /* written unit */
     double ua, ub;     /* written = ua*SI + ub */
     double rate;
@@ -159,10 +161,12 @@ static hl_status write_csv(const hl_synth_opts *o, sy_chan *ch, size_t nch, hl_d
     }
     fputs("time", f.f);
     for (size_t c = 0; c < nch; c++)
-        fprintf(f.f, ",%s", ch[c].var);
-    fputs("\ns", f.f);
-    for (size_t c = 0; c < nch; c++)
-        fprintf(f.f, ",%s", ch[c].unit);
+        fprintf(f.f, ",%s", ch[c].column);
+    if (!o->names_hopsan) { /* Hopsan writes SI values and no units row */
+        fputs("\ns", f.f);
+        for (size_t c = 0; c < nch; c++)
+            fprintf(f.f, ",%s", ch[c].unit);
+    }
     fputc('\n', f.f);
     size_t *pos = calloc(nch, sizeof *pos);
     for (size_t i = 0; i < total && pos; i++) {
@@ -237,11 +241,23 @@ hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d)
                              SY_MAXCH, SY_MAXLIST);
     if (o->effect && (s = pick_edit(job, o, &rs, &ed, d)) != HL_OK)
         return s;
-    /* nominal values of the perturbed parameters */
+    /* nominal values of the perturbed parameters; Hopsan's names of an imported model */
     hl_model *m = NULL;
-    if ((s = hl_dx_load(job, NULL, 0, NULL, 0, d, &m)) != HL_OK)
+    hl_hmf_info *info = NULL;
+    if ((s = hl_job_load(job, NULL, 0, d, &m, &info)) != HL_OK)
         return s;
-    if ((s = hl_job_init(job, m)) != HL_OK) {
+    if (o->names_hopsan && !info)
+        s = hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                          "--names hopsan: the model is not a Hopsan model (.hmf), so its "
+                          "variables have no Hopsan names");
+    if (o->names_hopsan && o->nunits && s == HL_OK)
+        s = hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                          "--names hopsan writes SI values without a units row: --unit does "
+                          "not go with it");
+    if (s == HL_OK)
+        s = hl_job_init(job, m);
+    if (s != HL_OK) {
+        hl_hmf_info_free(info);
         hl_model_destroy(m);
         return s;
     }
@@ -255,6 +271,7 @@ hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d)
             if (strcmp(hl_model_param_name(m, q), o->perturb[i]) == 0)
                 k = (long)q;
         if (k < 0) {
+            hl_hmf_info_free(info);
             hl_model_destroy(m);
             return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_none(),
                                  "--perturb-param: the model has no parameter '%s'",
@@ -275,12 +292,26 @@ hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d)
     if (nlogs == 0)
         for (size_t i = 0; i < hl_model_nlogdefs(m) && nlogs < SY_MAXCH; i++)
             logs[nlogs++] = hl_model_logdef(m, i)->var;
-    /* copied before the model goes: the <log> names live in it */
-    char logcopy[SY_MAXCH][256];
-    for (size_t i = 0; i < nlogs; i++)
-        snprintf(logcopy[i], sizeof logcopy[i], "%s", logs[i]);
+    /* copied before the model goes: the <log> names live in it. A Hopsan name
+     * ("Comp#Port#Var") of an imported model is resolved as `hoplite validate` does. */
+    char logcopy[SY_MAXCH][256], colcopy[SY_MAXCH][256];
+    for (size_t i = 0; i < nlogs && s == HL_OK; i++) {
+        char *name = NULL;
+        if (info && strchr(logs[i], '#'))
+            s = hl_hmf_resolve(info, logs[i], &name, d);
+        snprintf(logcopy[i], sizeof logcopy[i], "%s", name ? name : logs[i]);
+        free(name);
+        char *col = NULL;
+        if (s == HL_OK && o->names_hopsan)
+            s = hl_hmf_hopsan_name(info, logcopy[i], &col, d);
+        snprintf(colcopy[i], sizeof colcopy[i], "%s", col ? col : logcopy[i]);
+        free(col);
+    }
+    hl_hmf_info_free(info);
     hl_model_destroy(m);
     m = NULL;
+    if (s != HL_OK)
+        return s;
     if (nlogs == 0)
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
                              "nothing to measure: give --log VAR,... or <log> in the model");
@@ -320,6 +351,7 @@ hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d)
         }
         const double *vv = hl_results_values(m, (size_t)k);
         q->var = logcopy[c];
+        q->column = colcopy[c];
         q->unit = hl_results_unit(m, (size_t)k);
         q->ua = 1;
         q->ub = 0;
@@ -368,7 +400,7 @@ hl_status hl_dx_synth(hl_job *job, const hl_synth_opts *o, hl_diag *d)
             double y = q->gain * interp(tt, vv, nt, t - o->shift) + q->offset + ar + white;
             if (qstep > 0)
                 y = qstep * nearbyint(y / qstep);
-            if (in_gap(o, q->var, t))
+            if (in_gap(o, q->var, t) || in_gap(o, q->column, t))
                 continue;
             q->t[q->n] = t;
             q->v[q->n] = y;

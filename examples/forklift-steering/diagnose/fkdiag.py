@@ -17,6 +17,7 @@ result).
 import argparse
 import json
 import os
+import re
 import sys
 import xml.etree.ElementTree as ET
 
@@ -60,17 +61,28 @@ def report(ok, text):
 
 
 def check_patched(work, comp, fitted):
-    """The patched netlist sets the accepted negative overlap on both P edges of comp."""
+    """The patched netlist lowers both P edges' overlap of comp by the accepted change,
+    relative to the model's: `valve` writes them as the expression ov_p, so the change is
+    added to it, "(ov_p) + (change)"; `valve_s` has "0 mm", so the sum is written, the
+    change itself."""
     root = ET.parse(os.path.join(work, "report", "patched.xml")).getroot()
     vals = {}
     for c in root.iter("component"):
         if c.get("name") == comp:
             vals = {p.get("name"): p.get("value") for p in c.findall("param")}
     got = [vals.get("x_pa"), vals.get("x_pb")]
-    good = all(v is not None and float(v) < 0 and abs(float(v) - fitted) <= 1e-9 * abs(fitted)
-               for v in got)
+
+    def change(v):
+        m = re.fullmatch(r"\((.*)\) \+ \((.*)\)", v or "")
+        try:
+            return float(m.group(2)) if m else float(v)
+        except (TypeError, ValueError):
+            return None
+
+    good = all(change(v) is not None and change(v) < 0 and
+               abs(change(v) - fitted) <= 1e-9 * abs(fitted) for v in got)
     return report(good, f"patched.xml: {comp} x_pa = {got[0]}, x_pb = {got[1]} (fitted "
-                  f"{fitted:.6g} m accepted)")
+                  f"change {fitted:.6g} m accepted)")
 
 
 def check(work, tol):
@@ -107,7 +119,7 @@ def check(work, tol):
                 report(True, text + ", reported as not identifiable (not checked)")
     acc = [a for a in rep["accepted"] if a["effect"] == key[0]]
     if acc:
-        ok = check_patched(work, acc[0]["component"], acc[0]["parameters"]["x_p"]) and ok
+        ok = check_patched(work, acc[0]["component"], acc[0]["parameters"]["dx_p"]) and ok
     before, after = rep["gap_before_per_channel"], rep["gap_after_per_channel"]
     for ch in CYL_PRESSURES:
         ok = report(after[ch] < before[ch],

@@ -56,7 +56,11 @@ typedef struct hl_dx_opts {
     void (*progress)(void *ctx, const char *what, size_t done, size_t total, long nsims);
     void *progress_ctx;
     int no_holdout;        /* 1: fit on all samples (the held-out check always passes) */
+    int compare;           /* HL_DX_COMPARE_*: sample by sample, in features that survive
+                              phase drift, or auto (docs/effects.md, "Features") */
 } hl_dx_opts;
+
+enum { HL_DX_COMPARE_AUTO = 0, HL_DX_COMPARE_SAMPLES = 1, HL_DX_COMPARE_FEATURES = 2 };
 
 HL_API hl_dx_opts hl_dx_opts_default(void);
 
@@ -123,6 +127,8 @@ typedef struct hl_synth_opts {
     double offset, gain;        /* sensor offsets in +-offset of the range, gains 1 +- gain */
     double shift;               /* s the sensors lag by */
     long step_div;              /* simulate with the model's step / step_div */
+    int names_hopsan;           /* 1: columns named as Hopsan names them ("Comp#Port#Var",
+                                   the model must be a .hmf), SI values, no units row */
     unsigned long long seed;    /* of every random draw */
 } hl_synth_opts;
 

@@ -32,8 +32,13 @@ enum { HL_EFFECT_MAXPAR = 2, HL_EFFECT_MAXSET = 4, HL_EFFECT_MAXNEW = 5,
        HL_EFFECT_MAXCONN = 8, HL_EFFECT_MAXTYPES = 4 };
 
 /* A parameter of an effect. Fitting is done in u in [0, 1]: theta = lo + u*(hi - lo), or
- * lo*(hi/lo)^u when log. When rel, lo and hi are factors of the nominal value of the
- * component parameter named by the effect's first `set` (accumulator precharge). */
+ * lo*(hi/lo)^u when log. The nominal value is that of the component parameter named by the
+ * effect's first `set`. When rel, lo and hi are factors of it (accumulator precharge). When
+ * extend, the range (and the test range) is of the value the change leaves, a positive
+ * nominal subtracted from every end (and, for log, the logarithm taken of theta + nominal):
+ * a change of the model's value (an `add` value) that removes an overlap the model already
+ * has before it opens the edge (valve leakage: +0.1 mm overlap to -0.02 mm underlap is
+ * theta = -0.12 mm). */
 typedef struct hl_effect_param {
     const char *name;       /* "x_p" */
     const char *unit;       /* SI unit */
@@ -42,16 +47,20 @@ typedef struct hl_effect_param {
     int log, rel;
     double synth_lo, synth_hi; /* range `hoplite synth` draws from (same convention) */
     const char *summary;
+    int extend;
 } hl_effect_param;
 
 /* A parameter value the effect writes: component parameter `param` (of the candidate's
  * component, or of an inserted one) = factor * theta[theta], or the fixed text when theta
- * is -1. */
+ * is -1. When add, the component's own value plus factor * theta[theta] (a change relative
+ * to the model: written as a number when the model's value is a quantity, else as
+ * "(value) + (change)"). */
 typedef struct hl_effect_value {
     const char *param;
     int theta;
     double factor;
     const char *text;
+    int add;
 } hl_effect_value;
 
 /* A component the effect inserts, named "<component>_<suffix>" in the component's system. */
@@ -86,8 +95,16 @@ HL_API const char *hl_signature_name(hl_signature s);
  * parameter and port the effect writes). */
 HL_API int hl_effect_applies(const hl_effect *e, const hl_type *t);
 
+/* The fitting range of parameter j (*lo, *hi, SI) for a component whose nominal value (the
+ * SI value of the first `set` parameter) is `nominal`; and the range `hoplite synth` draws
+ * from. */
+HL_API void hl_effect_range(const hl_effect *e, int j, double nominal, double *lo, double *hi);
+/* The shift of an extend parameter's range: the nominal when positive, else 0. */
+HL_API double hl_effect_shift(const hl_effect *e, int j, double nominal);
+HL_API void hl_effect_synth_range(const hl_effect *e, int j, double nominal, double *lo,
+                                  double *hi);
 /* theta of parameter j from u in [0, 1] (nominal: the component parameter's SI value, used
- * for rel ranges), and back. */
+ * for rel and extend ranges), and back. */
 HL_API double hl_effect_theta(const hl_effect *e, int j, double u, double nominal);
 HL_API double hl_effect_u(const hl_effect *e, int j, double theta, double nominal);
 
