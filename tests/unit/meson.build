@@ -59,6 +59,6 @@ test_job = executable('test_job', 'test_job.c',
   c_args : ['-DEXAMPLES_DIR="@0@"'.format(meson.project_source_root() / 'examples'),
             '-DSHARED_DIR="@0@"'.format(meson.project_source_root() / '..' / 'shared' /
                                         'hopsan-validation')])
-foreach t : ['chunks_identical', 'stop']
+foreach t : ['chunks_identical', 'stop', 'load_with']
   test('kernel/job_' + t, test_job, args : [t], suite : 'kernel', timeout : 120)
 endforeach

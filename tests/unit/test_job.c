@@ -1,9 +1,13 @@
 /* hoplite tests — the job layer's run (hoplite/job.h, hl_job_run), through libhoplite:
  * stepping in chunks gives the results of one hl_model_run bit for bit, the progress
  * function is called every chunk (of about 10 ms of the model's time), and asking it to
- * stop keeps the samples so far, marked incomplete. */
+ * stop keeps the samples so far, marked incomplete; a netlist's text loads as its file does,
+ * and one load's settings, overrides and logs (hl_job_load_with) replace the job's. */
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+#include <hoplite/files.h>
 
 #include <hoplite/job.h>
 
@@ -103,7 +107,81 @@ static int test_stop(void)
     return 0;
 }
 
+/* The step response from its text gives the results of the file; hl_job_load_with's
+ * settings, overrides and logs replace the job's for that load only. */
+static int test_load_with(void)
+{
+    const char *path = EXAMPLES_DIR "/step-response/model.xml";
+    char *text = NULL;
+    size_t len = 0;
+    hl_file_error err;
+    ENSURE(hl_file_read(path, 1u << 20, &text, &len, &err) == HL_OK);
+    hl_diag *d = hl_diag_create();
+    hl_job *file_job = job_for(path, d);
+    hl_job_opts o = hl_job_opts_default();
+    o.model = "step-response text";
+    o.model_text = text;
+    o.model_text_len = len;
+    o.has_stop = 1;
+    o.stop = 0.3;
+    hl_job *text_job = NULL;
+    ENSURE_OK(hl_job_create(&o, d, &text_job), d);
+    free(text); /* the job keeps its copy */
+
+    hl_job_load_opts lo = hl_job_load_opts_default();
+    lo.has_stop = 1;
+    lo.stop = 0.6; /* the file's own: replaces the text job's 0.3 */
+    hl_model *a = NULL, *b = NULL, *c = NULL;
+    ENSURE_OK(hl_job_load(file_job, NULL, 0, d, &a, NULL), d);
+    ENSURE_OK(hl_job_load_with(text_job, &lo, d, &b, NULL), d);
+    ENSURE_OK(hl_job_init(file_job, a), d);
+    ENSURE_OK(hl_job_init(text_job, b), d);
+    ENSURE_OK(hl_job_run(a, NULL, NULL), d);
+    ENSURE_OK(hl_job_run(b, NULL, NULL), d);
+    ENSURE(hl_results_nsamples(a) == 601 && hl_results_hash(a) == hl_results_hash(b));
+
+    /* another load of the same job: the job's stop again, and this load's own changes */
+    hl_override ov = {"kc", "2e-11", hl_where_file("test", 0)};
+    const char *logs[] = {"gauge.out"};
+    lo = hl_job_load_opts_default();
+    lo.overrides = &ov;
+    lo.noverrides = 1;
+    lo.has_samples = 1;
+    lo.samples = 31;
+    lo.logs = logs;
+    lo.nlogs = 1;
+    ENSURE_OK(hl_job_load_with(text_job, &lo, d, &c, NULL), d);
+    ENSURE_OK(hl_job_init(text_job, c), d);
+    ENSURE_OK(hl_job_run(c, NULL, NULL), d);
+    ENSURE(hl_model_settings_c(c)->stop == 0.3 && hl_results_nsamples(c) == 31);
+    ENSURE(hl_results_nvars(c) == 1 && strcmp(hl_results_name(c, 0), "gauge.out") == 0);
+    long k = -1;
+    for (size_t i = 0; i < hl_model_nparams(c); i++)
+        if (strcmp(hl_model_param_name(c, i), "orifice.Kc") == 0)
+            k = (long)i;
+    ENSURE(k >= 0 && hl_model_param_value(c, (size_t)k) == 2e-11);
+    /* a bad netlist text: the messages name the text */
+    hl_model_destroy(a);
+    hl_model_destroy(b);
+    hl_model_destroy(c);
+    hl_job_destroy(text_job);
+    o = hl_job_opts_default();
+    o.model = "my text";
+    o.model_text = "<model name='x'><component type='no.such' name='a'/></model>";
+    o.model_text_len = strlen(o.model_text);
+    ENSURE_OK(hl_job_create(&o, d, &text_job), d);
+    hl_diag_clear(d);
+    ENSURE(hl_job_load(text_job, NULL, 0, d, &a, NULL) == HL_ERR_UNKNOWN_TYPE && a == NULL);
+    ENSURE(hl_diag_count(d) > 0 && strcmp(hl_diag_get(d, 0)->file, "my text") == 0 &&
+           hl_diag_get(d, 0)->line == 1);
+    hl_job_destroy(text_job);
+    hl_job_destroy(file_job);
+    hl_diag_destroy(d);
+    return 0;
+}
+
 static const tk_test tests[] = {
+    {"load_with", test_load_with},
     {"chunks_identical", test_chunks_identical},
     {"stop", test_stop},
     {NULL, NULL},

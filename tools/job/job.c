@@ -18,6 +18,7 @@ struct hl_job {
     int loaded;         /* a load has loaded the netlist's plug-ins into reg */
     char **strings;     /* every string of the copy, freed with the job */
     size_t nstrings;
+    char *text;         /* the copy of o.model_text (its length: o.model_text_len) */
 };
 
 hl_job_opts hl_job_opts_default(void)
@@ -79,6 +80,15 @@ static int copy_opts(hl_job *j, const hl_job_opts *o)
     j->o.plugins = keep_list(j, o->plugins, o->nplugins, &ok);
     j->o.logs = keep_list(j, o->logs, o->nlogs, &ok);
     j->o.logs_where = keep_where(j, o->logs_where, &ok);
+    if (o->model_text) {
+        /* one byte more: the copy is a C string too, whatever the caller's text is */
+        j->text = hl_malloc(o->model_text_len + 1);
+        if (!j->text)
+            return 0;
+        memcpy(j->text, o->model_text, o->model_text_len);
+        j->text[o->model_text_len] = '\0';
+        j->o.model_text = j->text;
+    }
     j->o.overrides = NULL;
     if (o->noverrides > 0) {
         hl_override *ov = hl_calloc(o->noverrides, sizeof *ov);
@@ -129,6 +139,7 @@ void hl_job_destroy(hl_job *j)
     free((void *)j->o.plugins);
     free((void *)j->o.logs);
     free((void *)j->o.overrides);
+    free(j->text);
     free(j);
 }
 
@@ -160,54 +171,83 @@ static hl_status apply_override(hl_model *m, const hl_override *ov)
     return hl_model_override_arg(m, ov->value ? ov->value : "", ov->where);
 }
 
+hl_job_load_opts hl_job_load_opts_default(void)
+{
+    hl_job_load_opts lo;
+    memset(&lo, 0, sizeof lo);
+    lo.logs_where = hl_where_none();
+    return lo;
+}
+
 hl_status hl_job_load(hl_job *j, const hl_override *extra, size_t nextra, hl_diag *d,
                       hl_model **out, hl_hmf_info **info)
+{
+    hl_job_load_opts lo = hl_job_load_opts_default();
+    lo.overrides = extra;
+    lo.noverrides = nextra;
+    return hl_job_load_with(j, &lo, d, out, info);
+}
+
+/* Step 1: read the model file, or the options' text. */
+static hl_status read_model(hl_job *j, hl_diag *d, hl_model **m, hl_hmf_info **info)
+{
+    const char *path = j->o.model;
+    const hl_netlist_limits *lim = &j->o.limits.netlist;
+    if (j->o.model_text)
+        return hl_netlist_read_memory(j->reg, j->o.model_text, j->o.model_text_len, path, lim,
+                                      d, m);
+    if (!path)
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(), "the job names no model file");
+    if (hl_hmf_is_hmf_path(path))
+        return hl_hmf_read_with_limits(j->reg, path, lim, d, m, info);
+    if (j->loaded)
+        /* the netlist's plug-ins are in the registry since the first load: read only */
+        return hl_netlist_read(j->reg, path, lim, d, m);
+    j->loaded = 1;
+    return hl_netlist_read_with_plugins(j->reg, path, lim, d, m);
+}
+
+hl_status hl_job_load_with(hl_job *j, const hl_job_load_opts *lo, hl_diag *d, hl_model **out,
+                           hl_hmf_info **info)
 {
     *out = NULL;
     if (info)
         *info = NULL;
-    const char *path = j->o.model;
-    if (!path)
-        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(), "the job names no model file");
-    const hl_netlist_limits *lim = &j->o.limits.netlist;
+    hl_job_load_opts none = hl_job_load_opts_default();
+    if (!lo)
+        lo = &none;
     hl_model *m = NULL;
     hl_hmf_info *inf = NULL;
-    hl_status s;
-    if (hl_hmf_is_hmf_path(path))
-        s = hl_hmf_read_with_limits(j->reg, path, lim, d, &m, info ? &inf : NULL);
-    else if (j->loaded)
-        /* the netlist's plug-ins are in the registry since the first load: read only */
-        s = hl_netlist_read(j->reg, path, lim, d, &m);
-    else
-        s = hl_netlist_read_with_plugins(j->reg, path, lim, d, &m);
-    j->loaded = 1;
+    hl_status s = read_model(j, d, &m, info ? &inf : NULL);
     if (s != HL_OK)
         return s;
 
     hl_sim_settings *st = hl_model_settings(m);
-    if (j->o.has_stop)
-        st->stop = j->o.stop;
-    if (j->o.has_step)
-        st->step = j->o.step;
-    if (j->o.has_samples)
-        st->samples = j->o.samples;
+    if (lo->has_stop || j->o.has_stop)
+        st->stop = lo->has_stop ? lo->stop : j->o.stop;
+    if (lo->has_step || j->o.has_step)
+        st->step = lo->has_step ? lo->step : j->o.step;
+    if (lo->has_samples || j->o.has_samples)
+        st->samples = lo->has_samples ? lo->samples : j->o.samples;
     /* every override is applied, so that all bad ones are reported at once */
     for (size_t k = 0; k < j->o.noverrides; k++) {
         hl_status so = apply_override(m, &j->o.overrides[k]);
         if (s == HL_OK)
             s = so;
     }
-    for (size_t k = 0; k < nextra; k++) {
-        hl_status so = apply_override(m, &extra[k]);
+    for (size_t k = 0; k < lo->noverrides; k++) {
+        hl_status so = apply_override(m, &lo->overrides[k]);
         if (s == HL_OK)
             s = so;
     }
-    if (s == HL_OK && j->o.nlogs > 0) {
+    const char *const *logs = lo->nlogs > 0 ? lo->logs : j->o.logs;
+    size_t nlogs = lo->nlogs > 0 ? lo->nlogs : j->o.nlogs;
+    if (s == HL_OK && nlogs > 0) {
         hl_model_clear_logs(m);
-        for (size_t k = 0; s == HL_OK && k < j->o.nlogs; k++) {
-            hl_where w = j->o.logs_where;
-            w.variable = j->o.logs[k];
-            s = hl_def_add_log(m, j->o.logs[k], w);
+        for (size_t k = 0; s == HL_OK && k < nlogs; k++) {
+            hl_where w = lo->nlogs > 0 ? lo->logs_where : j->o.logs_where;
+            w.variable = logs[k];
+            s = hl_def_add_log(m, logs[k], w);
         }
     }
     if (s != HL_OK) {

@@ -66,6 +66,12 @@ typedef struct hl_job_opts {
                                    model's <log> list */
     size_t nlogs;
     hl_where logs_where;        /* where the log list came from (messages about a name) */
+    const char *model_text;     /* a netlist's text to read instead of a file (NULL: read
+                                   `model`); `model` then names it in messages (NULL:
+                                   "<memory>") and relative paths in it are relative to the
+                                   current directory; copied. <plugin> elements of the text
+                                   are not loaded: pass the plug-ins in `plugins` */
+    size_t model_text_len;      /* bytes of model_text */
 } hl_job_opts;
 
 typedef struct hl_job hl_job;
@@ -90,6 +96,23 @@ HL_API hl_registry *hl_job_registry(hl_job *j);
  * from the memory limit when it is 0. For a caller that initialises with other threads. */
 HL_API hl_run_opts hl_job_run_opts(const hl_job *j);
 
+/* What one load changes beyond the job's options: more overrides, and settings and a log
+ * list that replace the job's (for a caller that runs one job with other settings each time,
+ * such as the Python package). Start from hl_job_load_opts_default(): nothing changed. The
+ * strings need only live during the call. */
+typedef struct hl_job_load_opts {
+    const hl_override *overrides; /* applied after the job's, in order */
+    size_t noverrides;
+    int has_stop, has_step, has_samples; /* which settings replace the job's and the file's */
+    double stop, step;            /* s */
+    long samples;
+    const char *const *logs;      /* when nlogs > 0, replaces the job's and the model's list */
+    size_t nlogs;
+    hl_where logs_where;
+} hl_job_load_opts;
+
+HL_API hl_job_load_opts hl_job_load_opts_default(void);
+
 /* Load the options' model into a new model (*out), applying settings, the options'
  * overrides, then `extra` (nextra of them, may be NULL), then the log list (steps 1-4
  * above). info (may be NULL) receives the import's side table for a Hopsan model
@@ -98,6 +121,9 @@ HL_API hl_run_opts hl_job_run_opts(const hl_job *j);
  * file:line or the override's place; the status is that of the first. */
 HL_API hl_status hl_job_load(hl_job *j, const hl_override *extra, size_t nextra, hl_diag *d,
                              hl_model **out, hl_hmf_info **info);
+/* hl_job_load with lo's settings, overrides and log list (lo NULL: hl_job_load's). */
+HL_API hl_status hl_job_load_with(hl_job *j, const hl_job_load_opts *lo, hl_diag *d,
+                                  hl_model **out, hl_hmf_info **info);
 
 /* Compile m (hl_model_init) with hl_job_run_opts(j). */
 HL_API hl_status hl_job_init(const hl_job *j, hl_model *m);
