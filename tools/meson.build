@@ -119,3 +119,4 @@ hoplite_exe = executable('hoplite',
   dependencies : [hoplite_dep, cjson_dep, dl_dep],
   install_rpath : '$ORIGIN/../' + get_option('libdir'),
   install : true)
+subdir('python')
