@@ -19,7 +19,7 @@ if py_sanitized
     check : true).stdout().strip())
   py_runner = [find_program('sanitized.sh'), python3.full_path()]
 endif
-foreach t : ['api', 'identical', 'threads', 'memory', 'interrupt', 'examples']
+foreach t : ['api', 'identical', 'threads', 'memory', 'interrupt', 'examples', 'batch_diagnose']
   test('python/' + t, py_runner[0],
     args : py_runner.length() > 1 ? [py_runner[1], '-m', 'pytest', '-q', '-rs', '-p',
                                      'no:cacheprovider', files('test_' + t + '.py')]

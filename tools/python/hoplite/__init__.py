@@ -23,7 +23,8 @@ from . import _hoplite  # noqa: E402
 from .errors import (CLASSES, Error, FileError, Interrupted, LimitError,  # noqa: E402
                      ModelError, OutOfMemory, ParameterError, SimulationError, UsageError)
 
-__all__ = ["load", "components", "import_hmf", "Model", "Results",
+__all__ = ["load", "components", "import_hmf", "batch", "diagnose", "BatchResults",
+           "Figure", "Model", "Results",
            "Parameter", "Component", "Port", "ComponentType", "Message", "Error",
            "ModelError", "ParameterError", "LimitError", "FileError", "SimulationError",
            "UsageError", "OutOfMemory", "Interrupted", "version"]
@@ -97,6 +98,7 @@ def load(path_or_xml, plugins=(), limits=None, name=None):
         source = os.fspath(path_or_xml)
         job = _hoplite.Job(source, None, plugins, limits)
     m = Model(job, source)
+    m._plugins, m._limits = plugins, limits
     m.load_messages = job.load()
     return m
 
@@ -113,6 +115,7 @@ class Model:
         self.path = source
         self._overrides = {}  # name -> (value text, where), in order of set
         self._compiled = None  # Results of a compile without a run, for parameters
+        self._plugins, self._limits = [], None
         self.load_messages = []
 
     # ------------------------------------------------------------- parameters ---
@@ -414,3 +417,147 @@ def import_hmf(path, out=None, plugins=(), limits=None):
     """Import a Hopsan model (``.hmf``) as a hoplite netlist (``hoplite import``): the
     netlist's text, or written atomically to ``out``."""
     return load(path, plugins=plugins, limits=limits).to_netlist(out)
+
+
+# ------------------------------------------------------------ batch and diagnose ---
+class BatchResults(list):
+    """The runs of a batch, one dict each, in the plan's order: ``name``, ``group``,
+    ``status`` ("ok" or "failed"), ``message``, ``wall_s``, ``results`` (the run's results
+    file, None when the batch ran in a temporary folder), ``overrides`` (as the plan wrote
+    them) and each metric by name. ``summary`` is the whole summary.json, ``out`` the
+    output folder (None: removed)."""
+
+    summary = None
+    out = None
+
+    def to_pandas(self):
+        """A DataFrame: one row per run, the overrides and metrics as columns."""
+        import pandas
+        rows = []
+        for r in self:
+            row = {"name": r["name"], "group": r["group"], "status": r["status"],
+                   "message": r["message"], "wall_s": r["wall_s"]}
+            row.update(r["overrides"])
+            row.update({m: r[m] for m in self.summary["metrics"]})
+            rows.append(row)
+        return pandas.DataFrame(rows).set_index("name")
+
+
+def _plan_values(d, what):
+    """Overrides as a plan writes them: numbers exactly, strings as written."""
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, str):
+            out[k] = v
+        else:
+            _value_text(v)  # the same checks as Model.set
+            out[k] = float(v) if not isinstance(v, int) else v
+    return out
+
+
+def batch(model, variants=None, sweep=None, metrics=(), jobs=None, out=None, stop=None,
+          step=None, samples=None, log=None, timeout=None, redo_failed=False, plugins=(),
+          limits=None):
+    """Many runs of one model through the library's batch (docs/batch.md): worker
+    processes, each run checked before any runs, resumable with ``out``.
+
+    model: a model file, or a Model from a file (its overrides apply to every run, its
+    plug-ins and limits are used). variants: {name: {parameter: value}} or the plan's list
+    [{"name": ..., "set": {...}}]. sweep: one sweep or a list of them, as a plan writes
+    them ({"grid": {"kc": [1e-11, 2e-11]}}, {"lhs": {...}, "samples": 8, "seed": 1}).
+    metrics: the plan's metrics ({"var": "gauge.out", "stat": "max"}, ...). stop, step,
+    samples, log: the plan's settings. jobs: worker processes (None: one per core).
+    out: the output folder (results files, summary.json; running again skips what is
+    done); None: a temporary folder, removed. Returns BatchResults (a list of dicts).
+    Raises the plan's errors (every run is checked first, nothing runs if one is bad)."""
+    import json
+    import shutil
+    import tempfile
+    if isinstance(model, Model):
+        if model.path is None:
+            raise ValueError("batch needs a model file (this Model was loaded from text)")
+        base = dict(model.overrides)
+        plugins = list(model._plugins) + [os.fspath(p) for p in plugins]
+        limits = limits if limits is not None else model._limits
+        path = model.path
+    else:
+        base, path = {}, os.fspath(model)
+    plan = {"model": os.path.abspath(path)}
+    settings = {k: v for k, v in (("stop", stop), ("step", step), ("samples", samples))
+                if v is not None}
+    if log is not None:
+        settings["log"] = [log] if isinstance(log, str) else list(log)
+    if settings:
+        plan["settings"] = settings
+    if base:
+        plan["set"] = _plan_values(base, "set")
+    if variants:
+        if isinstance(variants, dict):
+            variants = [{"name": k, "set": v} for k, v in variants.items()]
+        plan["variants"] = [dict(v, set=_plan_values(v.get("set", {}), "variants"))
+                            for v in variants]
+    if sweep:
+        plan["sweeps"] = [sweep] if isinstance(sweep, dict) else list(sweep)
+    if metrics:
+        plan["metrics"] = list(metrics)
+    tmp = tempfile.mkdtemp(prefix="hoplite-batch.")
+    try:
+        plan_path = os.path.join(tmp, "plan.json")
+        with open(plan_path, "w") as f:
+            json.dump(plan, f, indent=1)
+        out_dir = os.fspath(out) if out is not None else os.path.join(tmp, "results")
+        summary_path = _hoplite.batch(plan_path, out_dir, jobs or 0, timeout or 0.0,
+                                      redo_failed, [os.fspath(p) for p in plugins], limits)
+        with open(summary_path) as f:
+            summary = json.load(f)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    rows = BatchResults()
+    for r in summary["runs"]:
+        row = dict(r)
+        metrics_of = row.pop("metrics", {}) or {}
+        row.update(metrics_of)
+        for m in summary["metrics"]:
+            row.setdefault(m, None)
+        row["results"] = (os.path.join(out_dir, r["results"])
+                          if out is not None and r.get("results") else None)
+        rows.append(row)
+    rows.summary = summary
+    rows.out = out_dir if out is not None else None
+    return rows
+
+
+Figure = namedtuple("Figure", "var unit stem time measured before after residual_before "
+                              "residual_after")
+Figure.__doc__ = """One measured channel of a diagnosis: the data, the model before and
+after the accepted effects, and the residuals, on the time grid, SI (numpy arrays)."""
+
+
+def diagnose(model, data, out, effect=None, map=None, jobs=1, seed=1, budget=None,
+             starts=None, fit=None, rounds=None, max_delay=None, tolerance=None,
+             holdout=True):
+    """The library's diagnosis (docs/effects.md, ``hoplite diagnose``): which effect of the
+    catalogue the model misses against the measured data (CSV), fitted and confirmed.
+
+    model: a model file or a Model (its overrides, plug-ins, limits apply). The report goes
+    to the folder ``out`` (diagnosis.json, patched.xml, plot_<variable>.csv; no PNG
+    figures: draw them from ``figures``). Returns the report as a dict (diagnosis.json)
+    with "verdict_code" (0 nothing significant, 1 effects found, 2 unexplained residual),
+    "text" (the summary the command prints), "simulations", "wall_s" and "figures" (one
+    Figure per channel)."""
+    import json
+    m = model if isinstance(model, Model) else load(model)
+    if m.path is None:
+        raise ValueError("diagnose needs a model file (this Model was loaded from text)")
+    out = os.fspath(out)
+    verdict, text, nsims, wall, figs = m._job.diagnose(
+        os.fspath(data), out, m._override_list(), None if map is None else os.fspath(map),
+        effect, jobs, seed, budget, starts, fit, rounds, max_delay, tolerance, not holdout)
+    with open(os.path.join(out, "diagnosis.json")) as f:
+        report = json.load(f)
+    report["verdict_code"] = verdict
+    report["text"] = text
+    report["simulations"] = nsims
+    report["wall_s"] = wall
+    report["figures"] = [Figure(**fd) for fd in figs]
+    return report

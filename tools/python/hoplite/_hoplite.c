@@ -996,6 +996,8 @@ static PyTypeObject RunType = {
     .tp_methods = Run_methods,
 };
 
+static PyObject *Job_diagnose(JobObject *self, PyObject *args, PyObject *kw);
+
 static PyMethodDef Job_methods[] = {
     {"load", (PyCFunction)Job_load, METH_NOARGS, "read the model (once); its messages"},
     {"reload", (PyCFunction)Job_reload, METH_NOARGS, "forget the definition"},
@@ -1005,6 +1007,8 @@ static PyMethodDef Job_methods[] = {
     {"types", (PyCFunction)Job_types, METH_NOARGS, "the registry"},
     {"netlist", (PyCFunction)Job_netlist, METH_VARARGS, "netlist(path=None)"},
     {"convert", (PyCFunction)Job_convert, METH_VARARGS, "convert(value, from, to)"},
+    {"diagnose", (PyCFunction)(void (*)(void))Job_diagnose, METH_VARARGS | METH_KEYWORDS,
+     "diagnose(data, outdir, overrides, ...)"},
     {"run", (PyCFunction)(void (*)(void))Job_run, METH_VARARGS | METH_KEYWORDS,
      "run(overrides, stop, step, samples, log, threads, run, interruptible)"},
     {NULL, NULL, 0, NULL},
@@ -1028,6 +1032,230 @@ static PyTypeObject JobType = {
     .tp_members = Job_members,
 };
 
+/* --------------------------------------------------------- batch and diagnose ---- */
+
+/* batch(plan, out_dir=None, jobs=0, timeout=0, redo_failed=False, plugins=(), limits=None)
+ * -> summary path: the library's batch (hoplite/batch.h) on a plan file, its runs in worker
+ * processes, with the GIL released. Raises the plan's errors; failed runs are in the
+ * summary. */
+static PyObject *mod_batch(PyObject *self, PyObject *args, PyObject *kw)
+{
+    (void)self;
+    static char *kwlist[] = {"plan", "out_dir", "jobs", "timeout", "redo_failed", "plugins",
+                             "limits", NULL};
+    hl_batch_opts bo;
+    memset(&bo, 0, sizeof bo);
+    int jobs = 0, redo = 0;
+    double timeout = 0.0;
+    PyObject *plugins = NULL, *limits = NULL;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "s|zidpOO", kwlist, &bo.plan, &bo.out_dir, &jobs,
+                                     &timeout, &redo, &plugins, &limits))
+        return NULL;
+    if (jobs < 0 || !(timeout >= 0.0))
+        return PyErr_Format(PyExc_ValueError, "jobs >= 0 and timeout >= 0 s");
+    if (!limits_from(limits, &bo.limits))
+        return NULL;
+    PyObject *ptuple = NULL;
+    const char **parr = NULL;
+    size_t np = 0;
+    if (!str_array(plugins, "plugins", &ptuple, &parr, &np))
+        return NULL;
+    bo.jobs = jobs;
+    bo.timeout = timeout;
+    bo.redo_failed = redo;
+    bo.plugins = parr;
+    bo.nplugins = np;
+    hl_diag *d = hl_diag_create();
+    PyObject *r = NULL;
+    if (!d) {
+        PyErr_NoMemory();
+    } else {
+        hl_batch *b = NULL;
+        hl_status s;
+        Py_BEGIN_ALLOW_THREADS
+        s = hl_batch_open(&bo, &b, d);
+        if (s == HL_OK)
+            s = hl_batch_execute(b, d);
+        Py_END_ALLOW_THREADS
+        if (s != HL_OK)
+            raise_status(s, d, 0);
+        else
+            r = PyUnicode_FromString(hl_batch_summary_path(b));
+        hl_batch_close(b);
+        hl_diag_destroy(d);
+    }
+    free(parr);
+    Py_XDECREF(ptuple);
+    return r;
+}
+
+/* An optional whole number or number argument (None: *out unchanged). 0 on error. */
+static int opt_long(PyObject *o, long *out)
+{
+    if (o == Py_None)
+        return 1;
+    long v = PyLong_AsLong(o);
+    if (v == -1 && PyErr_Occurred())
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static int opt_double(PyObject *o, double *out)
+{
+    if (o == Py_None)
+        return 1;
+    double v = PyFloat_AsDouble(o);
+    if (v == -1.0 && PyErr_Occurred())
+        return 0;
+    *out = v;
+    return 1;
+}
+
+/* n doubles as a new numpy array (a copy: the figures are freed with the result). */
+static PyObject *copy_array(const double *v, size_t n)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    PyObject *a = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    if (a && n > 0)
+        memcpy(PyArray_DATA((PyArrayObject *)a), v, n * sizeof *v);
+    return a;
+}
+
+/* Job.diagnose(data, outdir, overrides=(), map=None, effect=None, jobs=1, seed=1,
+ *              budget=None, starts=None, fit=None, rounds=None, max_delay=None,
+ *              tolerance=None, no_holdout=False) -> (verdict, summary, nsims, figures)
+ * The library's diagnosis (hoplite/diagnose.h) of this job's model with the overrides
+ * against the measured data: the report folder written, each channel's figure data
+ * returned as arrays. The GIL is released while it works. */
+static PyObject *Job_diagnose(JobObject *self, PyObject *args, PyObject *kw)
+{
+    static char *kwlist[] = {"data", "outdir", "overrides", "map", "effect", "jobs", "seed",
+                             "budget", "starts", "fit", "rounds", "max_delay", "tolerance",
+                             "no_holdout", NULL};
+    const char *data, *outdir, *map = NULL, *effect = NULL;
+    PyObject *overrides = NULL, *budget = Py_None, *starts = Py_None, *fit = Py_None,
+             *rounds = Py_None, *max_delay = Py_None, *tolerance = Py_None;
+    int jobs = 1, no_holdout = 0;
+    unsigned long long seed = 1;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "ss|OzziKOOOOOOp", kwlist, &data, &outdir,
+                                     &overrides, &map, &effect, &jobs, &seed, &budget, &starts,
+                                     &fit, &rounds, &max_delay, &tolerance, &no_holdout))
+        return NULL;
+    hl_dx_opts o = hl_dx_opts_default();
+    o.only = effect;
+    o.jobs = jobs;
+    o.seed = seed;
+    o.no_holdout = no_holdout;
+    long n_starts = o.starts, n_fit = o.nfit, n_rounds = o.max_rounds;
+    if (!opt_long(budget, &o.budget) || !opt_long(starts, &n_starts) ||
+        !opt_long(fit, &n_fit) || !opt_long(rounds, &n_rounds) ||
+        !opt_double(max_delay, &o.max_delay) || !opt_double(tolerance, &o.tolerance))
+        return NULL;
+    if (n_starts > 100 || n_fit > 1000 || n_rounds > 8)
+        return PyErr_Format(PyExc_ValueError, "diagnose: starts 1..100, fit 1..1000, "
+                            "rounds 1..8");
+    o.starts = (int)n_starts;
+    o.nfit = (int)n_fit;
+    o.max_rounds = (int)n_rounds;
+    if (jobs < 1 || jobs > 64 || o.budget < 4 || o.starts < 1 || o.nfit < 1 ||
+        o.max_rounds < 1 || o.max_rounds > 8 || !(o.tolerance >= 0.0))
+        return PyErr_Format(PyExc_ValueError, "diagnose: jobs 1..64, budget >= 4, starts >= "
+                            "1, fit >= 1, rounds 1..8, tolerance >= 0");
+    PyObject *otuple = NULL;
+    hl_override *ov = NULL;
+    size_t nov = 0;
+    if (overrides && overrides != Py_None) {
+        if (!(otuple = PySequence_Tuple(overrides)))
+            return NULL;
+        nov = (size_t)PyTuple_GET_SIZE(otuple);
+        if (!(ov = calloc(nov + 1, sizeof *ov))) {
+            Py_DECREF(otuple);
+            return PyErr_NoMemory();
+        }
+        for (size_t i = 0; i < nov; i++) {
+            const char *where = NULL;
+            PyObject *t = PyTuple_GET_ITEM(otuple, (Py_ssize_t)i);
+            if (!PyTuple_Check(t) ||
+                !PyArg_ParseTuple(t, "sss", &ov[i].name, &ov[i].value, &where)) {
+                if (!PyErr_Occurred())
+                    PyErr_SetString(PyExc_TypeError, "overrides: (name, value, where) triples");
+                free(ov);
+                Py_DECREF(otuple);
+                return NULL;
+            }
+            ov[i].where = hl_where_file(where, 0);
+        }
+    }
+    hl_diag *d = hl_diag_create();
+    if (!d) {
+        free(ov);
+        Py_XDECREF(otuple);
+        return PyErr_NoMemory();
+    }
+    hl_dx_result res;
+    memset(&res, 0, sizeof res);
+    hl_measured *meas = NULL;
+    job_lock(self);
+    /* a job of its own: this job's model, plug-ins and limits with the overrides as the
+     * options' (diagnose builds each of its models from the job) */
+    hl_job_opts jo = *hl_job_options(self->job);
+    jo.overrides = ov;
+    jo.noverrides = nov;
+    hl_status s;
+    Py_BEGIN_ALLOW_THREADS
+    s = hl_job_create(&jo, d, &o.job);
+    if (s == HL_OK) {
+        hl_model *first = NULL; /* the first load brings in a netlist's plug-ins */
+        s = hl_job_load(o.job, NULL, 0, d, &first, NULL);
+        hl_model_destroy(first);
+    }
+    if (s == HL_OK)
+        s = hl_measured_read_with_limits(data, &jo.limits, d, &meas);
+    if (s == HL_OK && map) {
+        char *buf = NULL;
+        size_t len = 0;
+        s = hl_measured_slurp(map, hl_limit_get(&jo.limits, HL_LIMIT_MEASURED_SIZE), d, &buf,
+                              &len);
+        if (s == HL_OK)
+            s = hl_measured_apply_map(meas, buf, len, map, d);
+        free(buf);
+    }
+    if (s == HL_OK)
+        s = hl_dx_bind(meas, &o, d);
+    if (s == HL_OK)
+        s = hl_dx_run(meas, &o, outdir, &res, d);
+    Py_END_ALLOW_THREADS
+    job_unlock(self);
+    PyObject *r = NULL;
+    if (s != HL_OK) {
+        raise_status(s, d, 0);
+    } else {
+        PyObject *figs = PyList_New(0);
+        for (size_t i = 0; figs && i < res.nfigures; i++) {
+            const hl_dx_figure *f = &res.figures[i];
+            PyObject *fd = Py_BuildValue(
+                "{s:s,s:s,s:s,s:N,s:N,s:N,s:N,s:N,s:N}", "var", f->var, "unit", f->unit,
+                "stem", f->stem, "time", copy_array(f->t, f->n), "measured",
+                copy_array(f->measured, f->n), "before", copy_array(f->before, f->n), "after",
+                copy_array(f->after, f->n), "residual_before", copy_array(f->res_before, f->n),
+                "residual_after", copy_array(f->res_after, f->n));
+            if (!fd || PyList_Append(figs, fd) < 0)
+                Py_CLEAR(figs);
+            Py_XDECREF(fd);
+        }
+        if (figs)
+            r = Py_BuildValue("(isld N)", res.verdict, res.summary, res.nsims, res.wall, figs);
+    }
+    hl_dx_result_free(&res);
+    hl_measured_free(meas);
+    hl_job_destroy(o.job);
+    hl_diag_destroy(d);
+    free(ov);
+    Py_XDECREF(otuple);
+    return r;
+}
+
 /* --------------------------------------------------------------- module level ---- */
 
 static PyObject *mod_version(PyObject *self, PyObject *noargs)
@@ -1041,6 +1269,8 @@ static PyMethodDef module_methods[] = {
     {"register_errors", register_errors, METH_VARARGS,
      "register_errors({status name: class}, default class)"},
     {"version", mod_version, METH_NOARGS, "the library's version"},
+    {"batch", (PyCFunction)(void (*)(void))mod_batch, METH_VARARGS | METH_KEYWORDS,
+     "batch(plan, out_dir, jobs, timeout, redo_failed, plugins, limits) -> summary path"},
     {NULL, NULL, 0, NULL},
 };
 
