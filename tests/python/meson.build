@@ -6,6 +6,7 @@ py_test_env = environment()
 py_test_env.set('PYTHONPATH', meson.project_build_root() / 'tools' / 'python' + ':' +
                 python_pkg_dir)
 py_test_env.set('HOPLITE_ROOT', meson.project_source_root())
+py_test_env.set('HOPLITE_BUILD_ROOT', meson.project_build_root())
 py_test_env.set('HOPLITE_CLI', hoplite_exe.full_path())
 py_test_env.set('HOPLITE_PLUGIN', pump_logic_plugin.full_path())
 py_test_env.set('MPLBACKEND', 'Agg')
@@ -19,12 +20,13 @@ if py_sanitized
     check : true).stdout().strip())
   py_runner = [find_program('sanitized.sh'), python3.full_path()]
 endif
-foreach t : ['api', 'identical', 'threads', 'memory', 'interrupt', 'examples', 'batch_diagnose']
+foreach t : ['api', 'identical', 'threads', 'memory', 'interrupt', 'examples', 'batch_diagnose',
+            'installed']
   test('python/' + t, py_runner[0],
     args : py_runner.length() > 1 ? [py_runner[1], '-m', 'pytest', '-q', '-rs', '-p',
                                      'no:cacheprovider', files('test_' + t + '.py')]
                                   : ['-m', 'pytest', '-q', '-rs', '-p', 'no:cacheprovider',
                                      files('test_' + t + '.py')],
     env : py_test_env, depends : [hoplite_ext, hoplite_exe, pump_logic_plugin],
-    suite : 'python', timeout : 600, is_parallel : t != 'threads')
+    suite : 'python', timeout : 600, is_parallel : t not in ['threads', 'installed'])
 endforeach
