@@ -80,9 +80,9 @@ def test_text_and_netlist(step_model, tmp_path):
     assert text.startswith("<?xml") and "laminar_orifice" in text
     m = hoplite.load(text, name="from text")
     a, b = m.run(), step_model.run()
-    assert a.info["hash"] == b.info["hash"]
+    assert a.hash == b.hash
     step_model.to_netlist(tmp_path / "copy.xml")
-    assert hoplite.load(tmp_path / "copy.xml").run().info["hash"] == b.info["hash"]
+    assert hoplite.load(tmp_path / "copy.xml").run().hash == b.hash
 
 
 def test_import_hmf(tmp_path):
@@ -93,7 +93,7 @@ def test_import_hmf(tmp_path):
     assert text == out.read_text()
     a = hoplite.load(hmf).run()
     b = hoplite.load(text).run()
-    assert a.info["hash"] == b.info["hash"]
+    assert a.hash == b.hash
 
 
 # -------------------------------------------------------------------------- errors ---

@@ -33,10 +33,10 @@ def test_installed_package(tmp_path):
     lib = [ln for ln in ldd.splitlines() if "libhoplite.so.0" in ln]
     assert lib and str(stage) in lib[0], ldd
     code = ("import hoplite, sys; r = hoplite.load(sys.argv[1]).run(); "
-            "print(hoplite.__file__); print(hoplite._hoplite.__file__); print(r.info['hash'])")
+            "print(hoplite.__file__); print(hoplite._hoplite.__file__); print(r.hash)")
     p = subprocess.run([sys.executable, "-c", code, STEP], env=env, cwd=tmp_path,
                        capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     init, ext, h = p.stdout.split()
     assert init == inits[0] and ext == exts[0]
-    assert int(h) == hoplite.load(STEP).run().info["hash"]
+    assert int(h) == hoplite.load(STEP).run().hash

@@ -49,7 +49,7 @@ def attempt(models):
     par_wall = time.perf_counter() - w0
     cores = (time.process_time() - c0) / par_wall
     for s, o in zip(serial, out):
-        assert o[0].complete and o[0].info["hash"] == s[0].info["hash"]
+        assert o[0].complete and o[0].hash == s[0].hash
     (a0, a1), (b0, b1) = out[0][3], out[1][3]
     overlap = (min(a1, b1) - max(a0, b0)) / min(a1 - a0, b1 - b0)
     return ser_wall, par_wall, [s[1] for s in serial], [o[1] for o in out], cores, overlap
@@ -82,12 +82,12 @@ def test_two_threads_faster_than_serial():
 def test_same_model_from_two_threads():
     """One Model used by two threads: the calls wait for each other, results unchanged."""
     m = hoplite.load(SERVO)
-    ref = m.run().info["hash"]
+    ref = m.run().hash
     hashes = []
 
     def work():
         for _ in range(3):
-            hashes.append(m.run().info["hash"])
+            hashes.append(m.run().hash)
     ts = [threading.Thread(target=work) for _ in range(2)]
     for t in ts:
         t.start()

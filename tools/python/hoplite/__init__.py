@@ -165,7 +165,7 @@ class Model:
 
     def _compile(self):
         if self._compiled is None:
-            run, _ = self._job.run(self._override_list(), run=False)
+            run, _, _ = self._job.run(self._override_list(), run=False)
             self._compiled = Results(run)
         return self._compiled
 
@@ -243,8 +243,8 @@ class Model:
             raise ValueError("interrupt: 'raise' or 'return', not %r" % (interrupt,))
         if isinstance(log, str):
             log = [log]
-        run, exc = self._job.run(self._override_list(), stop, step, samples, log, threads,
-                                 True, interruptible)
+        run, exc, status = self._job.run(self._override_list(), stop, step, samples, log,
+                                         threads, True, interruptible)
         res = Results(run)
         if exc is not None:
             if isinstance(exc, KeyboardInterrupt):
@@ -252,7 +252,7 @@ class Model:
                     return res
                 raise Interrupted(res) from exc
             raise exc
-        if run.info()["status"] != "HL_OK":
+        if status != "HL_OK":
             try:
                 run.raise_error()
             except Error as e:
@@ -274,11 +274,32 @@ class Results:
 
     def __init__(self, run):
         self._run = run
-        self.info = run.info()
-        self._vars = run.variables()
-        self._index = {n: i for i, (n, _) in enumerate(self._vars)}
+        self._info = None
+        self._vars = None
+        self._index = None
         self._cache = {}
         self._time = None
+
+    @property
+    def info(self):
+        """What the run was: model, start, stop, step, samples, steps_done, steps_total,
+        time (reached, s), threads, complete, interrupted, status, ncomponents, and the
+        wall time of each library call (load_s, init_s, run_s; wall_s: the stepping)."""
+        if self._info is None:
+            self._info = self._run.info()
+        return self._info
+
+    @property
+    def hash(self):
+        """hl_results_hash: FNV-1a over the bytes of time and every value (for
+        determinism checks: equal runs, equal hashes)."""
+        return self._run.hash()
+
+    def _variables(self):
+        if self._vars is None:
+            self._vars = self._run.variables()
+            self._index = {n: i for i, (n, _) in enumerate(self._vars)}
+        return self._vars
 
     @property
     def time(self):
@@ -290,12 +311,12 @@ class Results:
     @property
     def names(self):
         """The logged variables' full names, in the results' order."""
-        return [n for n, _ in self._vars]
+        return [n for n, _ in self._variables()]
 
     @property
     def units(self):
         """{name: SI unit} of the logged variables ("" for none)."""
-        return dict(self._vars)
+        return dict(self._variables())
 
     @property
     def complete(self):
@@ -317,6 +338,7 @@ class Results:
             return self.time
         a = self._cache.get(name)
         if a is None:
+            self._variables()
             i = self._index.get(name)
             if i is None:
                 import difflib
@@ -338,13 +360,14 @@ class Results:
         return y0 + (y1 - y0) * a
 
     def __contains__(self, name):
+        self._variables()
         return name in self._index
 
     def keys(self):
         return self.names
 
     def __len__(self):
-        return len(self._vars)
+        return len(self._variables())
 
     def to_pandas(self):
         """A pandas DataFrame indexed by time, one column per variable (needs pandas)."""

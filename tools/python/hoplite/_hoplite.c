@@ -659,7 +659,7 @@ static int check_signals(void *vctx, const hl_progress *p)
 }
 
 /* Job.run(overrides=(), stop=None, step=None, samples=None, log=None, threads=None,
- *         run=True, interruptible=True) -> (Run, exception or None)
+ *         run=True, interruptible=True) -> (Run, exception or None, status name)
  * overrides: (name, value, where) triples applied after the job's. Loads a fresh model,
  * compiles it and (run=True) runs it. A load or compile failure raises; a run that fails or
  * is interrupted returns the Run (its status says which) and the exception a signal handler
@@ -807,8 +807,7 @@ static PyObject *Job_run(JobObject *self, PyObject *args, PyObject *kw)
         Py_DECREF(r);
         return NULL;
     }
-    PyObject *res = Py_BuildValue("(NN)", r, exc ? exc : Py_NewRef(Py_None));
-    return res;
+    return Py_BuildValue("(NNs)", r, exc ? exc : Py_NewRef(Py_None), hl_status_name(s));
 fail:
     free(ov);
     Py_XDECREF(otuple);
@@ -926,7 +925,7 @@ static PyObject *Run_info(RunObject *self, PyObject *noargs)
         return NULL;
     const hl_sim_settings *st = hl_model_settings_c(self->m);
     return Py_BuildValue(
-        "{s:s,s:d,s:d,s:d,s:l,s:l,s:l,s:d,s:i,s:O,s:O,s:s,s:d,s:d,s:d,s:d,s:K,s:n}", "model",
+        "{s:s,s:d,s:d,s:d,s:l,s:l,s:l,s:d,s:i,s:O,s:O,s:s,s:d,s:d,s:d,s:d,s:n}", "model",
         hl_model_name(self->m), "start", st->start, "stop", st->stop, "step", st->step,
         "samples", st->samples, "steps_done", hl_model_steps_done(self->m), "steps_total",
         hl_model_steps_total(self->m), "time", hl_model_time(self->m), "threads",
@@ -934,8 +933,18 @@ static PyObject *Run_info(RunObject *self, PyObject *noargs)
         hl_model_complete(self->m) ? Py_True : Py_False, "interrupted",
         self->interrupted ? Py_True : Py_False, "status", hl_status_name(self->status),
         "load_s", self->load_s, "init_s", self->init_s, "run_s", self->run_s, "wall_s",
-        hl_model_wall_seconds(self->m), "hash", hl_results_hash(self->m), "ncomponents",
+        hl_model_wall_seconds(self->m), "ncomponents",
         (Py_ssize_t)hl_model_ncomponents(self->m));
+}
+
+/* Run.hash(): hl_results_hash of the results (FNV-1a over time and values), for
+ * determinism checks; reads every sample. */
+static PyObject *Run_hash(RunObject *self, PyObject *noargs)
+{
+    (void)noargs;
+    if (!run_has_model(self))
+        return NULL;
+    return PyLong_FromUnsignedLongLong(hl_results_hash(self->m));
 }
 
 /* Run.write(path, format): the results file the command line writes (hl_results_write_json
@@ -982,6 +991,7 @@ static PyMethodDef Run_methods[] = {
     {"messages", (PyCFunction)Run_messages, METH_NOARGS, "[Message]"},
     {"raise_error", (PyCFunction)Run_raise_error, METH_NOARGS, "raise the run's failure"},
     {"info", (PyCFunction)Run_info, METH_NOARGS, "settings, steps, timings"},
+    {"hash", (PyCFunction)Run_hash, METH_NOARGS, "hl_results_hash"},
     {"write", (PyCFunction)Run_write, METH_VARARGS, "write(path, 'json' or 'csv')"},
     {NULL, NULL, 0, NULL},
 };
