@@ -14,11 +14,11 @@
    ~10 ms on the main thread): run_s of the Load Sensing System over 300 s (300,000
    steps), interruptible on and off, medians of 7 each, alternating.
 3. Loading the Load Sensing System .hmf from Python no slower than from the CLI:
-   hoplite.load(path) (job, registry, import), and load + check() (the model compiled),
+   hoplite.load(path) (job, registry, import), and load + check() (checked as `hoplite
+   check` checks it),
    in-process, medians of N/100 (at least 11); against `hoplite check model.hmf` as a
    whole process (posix_spawn to wait4, which includes starting the program; /bin/true is
-   printed for what starting any program costs), and the same in-process from the CLI's
-   point of view is `hoplite check`'s own load + compile.
+   printed for what starting any program costs).
 The load average is printed: on a shared machine the wall times are noisy.
 """
 import os

@@ -159,9 +159,11 @@ class Model:
         return [(k, v[0], v[1]) for k, v in self._overrides.items()]
 
     def check(self):
-        """Compile the model with its overrides (parameters, nodes, sorting), run nothing;
-        raise the errors. Returns the messages (warnings, notes)."""
-        return self._compile().messages
+        """Check the model with its overrides as ``hoplite check`` does (parameters, nodes,
+        sorting, buffers; hl_model_check_opts), run nothing; raise the errors. Returns the
+        messages (warnings, notes)."""
+        run, _, _ = self._job.run(self._override_list(), run=False, check_only=True)
+        return run.messages()
 
     def _compile(self):
         if self._compiled is None:

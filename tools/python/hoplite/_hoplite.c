@@ -659,20 +659,23 @@ static int check_signals(void *vctx, const hl_progress *p)
 }
 
 /* Job.run(overrides=(), stop=None, step=None, samples=None, log=None, threads=None,
- *         run=True, interruptible=True) -> (Run, exception or None, status name)
+ *         run=True, interruptible=True, check_only=False)
+ *   -> (Run, exception or None, status name)
  * overrides: (name, value, where) triples applied after the job's. Loads a fresh model,
- * compiles it and (run=True) runs it. A load or compile failure raises; a run that fails or
+ * compiles it and (run=True) runs it; check_only: checks it as `hoplite check` does
+ * (hl_model_check_opts), keeping nothing compiled. A load or compile failure raises; a run that fails or
  * is interrupted returns the Run (its status says which) and the exception a signal handler
  * raised (KeyboardInterrupt), which the caller decides on. */
 static PyObject *Job_run(JobObject *self, PyObject *args, PyObject *kw)
 {
     static char *kwlist[] = {"overrides", "stop", "step", "samples", "log", "threads", "run",
-                             "interruptible", NULL};
+                             "interruptible", "check_only", NULL};
     PyObject *overrides = NULL, *stop = Py_None, *step = Py_None, *samples = Py_None,
              *log = Py_None, *threads = Py_None;
-    int do_run = 1, interruptible = 1;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|OOOOOOpp", kwlist, &overrides, &stop, &step,
-                                     &samples, &log, &threads, &do_run, &interruptible))
+    int do_run = 1, interruptible = 1, check_only = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|OOOOOOppp", kwlist, &overrides, &stop, &step,
+                                     &samples, &log, &threads, &do_run, &interruptible,
+                                     &check_only))
         return NULL;
     hl_job_load_opts lo = hl_job_load_opts_default();
     if (stop != Py_None) {
@@ -778,8 +781,13 @@ static PyObject *Job_run(JobObject *self, PyObject *args, PyObject *kw)
         hl_run_opts ro = hl_job_run_opts(self->job);
         if (nthreads >= 0)
             ro.threads = (int)nthreads;
-        s = hl_model_init(r->m, &ro);
-        r->compiled = s == HL_OK;
+        if (check_only) {
+            s = hl_model_check_opts(r->m, &ro);
+            do_run = 0;
+        } else {
+            s = hl_model_init(r->m, &ro);
+            r->compiled = s == HL_OK;
+        }
     }
     double t2 = hl_clock_seconds(), t3 = t2;
     if (s == HL_OK && do_run) {
