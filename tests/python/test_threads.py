@@ -20,7 +20,7 @@ from conftest import SANITIZED, SHARED
 LSS = os.path.join(SHARED, "load-sensing-system", "model.hmf")
 SERVO = os.path.join(SHARED, "position-servo", "model.hmf")
 # about half a second each on this machine's cores (the files' own runs are 30 and 3 s)
-STOPS = {LSS: 600.0, SERVO: 90.0} if not SANITIZED else {LSS: 30.0, SERVO: 3.0}
+STOPS = {LSS: 600.0, SERVO: 90.0}
 
 
 def timed_run(m, stop):
