@@ -14,7 +14,7 @@ import hoplite
 from conftest import SHARED
 
 LSS = os.path.join(SHARED, "load-sensing-system", "model.hmf")
-LONG = 1e5  # s: minutes of computing, never reached
+LONG = 1e4  # s: about 10 s of computing (ends the test should the signal be missed)
 
 
 def sigint_after(delay):
