@@ -101,21 +101,40 @@ static PyObject *message_new(const hl_msg *m)
     return o;
 }
 
+/* A list of n items, item(ctx, i) each (a new reference); NULL with the error set when one
+ * fails. Every list the binding returns is made so. */
+typedef PyObject *(*item_fn)(const void *ctx, size_t i);
+
+static PyObject *list_of(size_t n, item_fn item, const void *ctx)
+{
+    PyObject *l = PyList_New((Py_ssize_t)n);
+    for (size_t i = 0; l && i < n; i++) {
+        PyObject *o = item(ctx, i);
+        if (!o)
+            Py_CLEAR(l);
+        else
+            PyList_SET_ITEM(l, (Py_ssize_t)i, o);
+    }
+    return l;
+}
+
 /* The messages of d from index `from` on, as a list of Message. */
+typedef struct msg_range {
+    const hl_diag *d;
+    size_t from;
+} msg_range;
+
+static PyObject *message_item(const void *ctx, size_t i)
+{
+    const msg_range *r = ctx;
+    return message_new(hl_diag_get(r->d, r->from + i));
+}
+
 static PyObject *messages_list(const hl_diag *d, size_t from)
 {
     size_t n = d ? hl_diag_count(d) : 0;
-    PyObject *l = PyList_New(0);
-    for (size_t i = from; l && i < n; i++) {
-        PyObject *m = message_new(hl_diag_get(d, i));
-        if (!m || PyList_Append(l, m) < 0) {
-            Py_XDECREF(m);
-            Py_DECREF(l);
-            return NULL;
-        }
-        Py_DECREF(m);
-    }
-    return l;
+    msg_range r = {d, from};
+    return list_of(n > from ? n - from : 0, message_item, &r);
 }
 
 /* Raise the error class of status s (the first error message's, when there is one) with
@@ -245,6 +264,73 @@ static int limits_from(PyObject *dict, hl_limits *l)
             return 0;
         }
     }
+    return 1;
+}
+
+/* The overrides the Python layer passes, a sequence of (name, value, where) str triples,
+ * as hl_override records (*out, caller frees) pointing into *tuple, which holds the
+ * strings while the GIL is released. */
+static int overrides_from(PyObject *seq, PyObject **tuple, hl_override **out, size_t *n)
+{
+    *tuple = NULL;
+    *out = NULL;
+    *n = 0;
+    if (!seq || seq == Py_None)
+        return 1;
+    PyObject *t = PySequence_Tuple(seq);
+    if (!t)
+        return 0;
+    size_t k = (size_t)PyTuple_GET_SIZE(t);
+    hl_override *ov = calloc(k + 1, sizeof *ov);
+    if (!ov) {
+        Py_DECREF(t);
+        PyErr_NoMemory();
+        return 0;
+    }
+    for (size_t i = 0; i < k; i++) {
+        PyObject *e = PyTuple_GET_ITEM(t, (Py_ssize_t)i);
+        const char *where = NULL;
+        if (!PyTuple_Check(e) || !PyArg_ParseTuple(e, "sss", &ov[i].name, &ov[i].value,
+                                                   &where)) {
+            if (!PyErr_Occurred())
+                PyErr_SetString(PyExc_TypeError, "overrides: (name, value, where) triples");
+            free(ov);
+            Py_DECREF(t);
+            return 0;
+        }
+        ov[i].where = hl_where_file(where, 0);
+    }
+    *tuple = t;
+    *out = ov;
+    *n = k;
+    return 1;
+}
+
+/* An optional whole number or number argument (None: *out and *given unchanged). 0 on
+ * error. */
+static int opt_long(PyObject *o, long *out, int *given)
+{
+    if (o == Py_None)
+        return 1;
+    long v = PyLong_AsLong(o);
+    if (v == -1 && PyErr_Occurred())
+        return 0;
+    *out = v;
+    if (given)
+        *given = 1;
+    return 1;
+}
+
+static int opt_double(PyObject *o, double *out, int *given)
+{
+    if (o == Py_None)
+        return 1;
+    double v = PyFloat_AsDouble(o);
+    if (v == -1.0 && PyErr_Occurred())
+        return 0;
+    *out = v;
+    if (given)
+        *given = 1;
     return 1;
 }
 
@@ -499,25 +585,23 @@ static PyObject *param_dict(const hl_param_def *p)
                          (p->flags & HL_PAR_INPUT) ? Py_True : Py_False);
 }
 
+static PyObject *port_item(const void *ctx, size_t i)
+{
+    return port_dict(&((const hl_type *)ctx)->ports[i]);
+}
+
+static PyObject *param_item(const void *ctx, size_t i)
+{
+    return param_dict(&((const hl_type *)ctx)->params[i]);
+}
+
 static PyObject *type_dict(const hl_registry *reg, const hl_type *t)
 {
     static const char *const kinds[] = {"S", "C", "Q"};
-    PyObject *ports = PyList_New(0), *params = PyList_New(0);
-    for (int i = 0; ports && i < t->nports; i++) {
-        PyObject *p = port_dict(&t->ports[i]);
-        if (!p || PyList_Append(ports, p) < 0)
-            Py_CLEAR(ports);
-        Py_XDECREF(p);
-    }
-    for (int i = 0; params && i < t->nparams; i++) {
-        PyObject *p = param_dict(&t->params[i]);
-        if (!p || PyList_Append(params, p) < 0)
-            Py_CLEAR(params);
-        Py_XDECREF(p);
-    }
-    if (!ports || !params) {
+    PyObject *ports = list_of((size_t)t->nports, port_item, t);
+    PyObject *params = ports ? list_of((size_t)t->nparams, param_item, t) : NULL;
+    if (!params) {
         Py_XDECREF(ports);
-        Py_XDECREF(params);
         return NULL;
     }
     return Py_BuildValue("{s:s,s:s,s:z,s:z,s:z,s:N,s:N}", "name", t->name, "kind",
@@ -526,20 +610,19 @@ static PyObject *type_dict(const hl_registry *reg, const hl_type *t)
                          ports, "parameters", params);
 }
 
+static PyObject *registry_item(const void *ctx, size_t i)
+{
+    const hl_registry *reg = ctx;
+    return type_dict(reg, hl_registry_at(reg, i));
+}
+
 /* Job.types(): the registry (built-in types, plug-ins), in name order, as dicts. */
 static PyObject *Job_types(JobObject *self, PyObject *noargs)
 {
     (void)noargs;
     job_lock(self);
     const hl_registry *reg = hl_job_registry(self->job);
-    size_t n = hl_registry_count(reg);
-    PyObject *out = PyList_New(0);
-    for (size_t i = 0; out && i < n; i++) {
-        PyObject *t = type_dict(reg, hl_registry_at(reg, i));
-        if (!t || PyList_Append(out, t) < 0)
-            Py_CLEAR(out);
-        Py_XDECREF(t);
-    }
+    PyObject *out = list_of(hl_registry_count(reg), registry_item, reg);
     job_unlock(self);
     return out;
 }
@@ -678,35 +761,19 @@ static PyObject *Job_run(JobObject *self, PyObject *args, PyObject *kw)
                                      &check_only))
         return NULL;
     hl_job_load_opts lo = hl_job_load_opts_default();
-    if (stop != Py_None) {
-        lo.has_stop = 1;
-        if ((lo.stop = PyFloat_AsDouble(stop)) == -1.0 && PyErr_Occurred())
-            return NULL;
-    }
-    if (step != Py_None) {
-        lo.has_step = 1;
-        if ((lo.step = PyFloat_AsDouble(step)) == -1.0 && PyErr_Occurred())
-            return NULL;
-        if (!(lo.step > 0.0) || !isfinite(lo.step))
-            return PyErr_Format(PyExc_ValueError, "step: expected a time step > 0 s, got %g",
-                                lo.step);
-    }
-    if (samples != Py_None) {
-        lo.has_samples = 1;
-        if ((lo.samples = PyLong_AsLong(samples)) == -1 && PyErr_Occurred())
-            return NULL;
-        if (lo.samples < 1)
-            return PyErr_Format(PyExc_ValueError, "samples: expected a whole number >= 1, "
-                                "got %ld", lo.samples);
-    }
     long nthreads = -1;
-    if (threads != Py_None) {
-        if ((nthreads = PyLong_AsLong(threads)) == -1 && PyErr_Occurred())
-            return NULL;
-        if (nthreads < 0 || nthreads > 4096)
-            return PyErr_Format(PyExc_ValueError, "threads: expected a whole number from 0 "
-                                "(one per core) to 4096, got %ld", nthreads);
-    }
+    if (!opt_double(stop, &lo.stop, &lo.has_stop) || !opt_double(step, &lo.step, &lo.has_step) ||
+        !opt_long(samples, &lo.samples, &lo.has_samples) || !opt_long(threads, &nthreads, NULL))
+        return NULL;
+    if (lo.has_step && (!(lo.step > 0.0) || !isfinite(lo.step)))
+        return PyErr_Format(PyExc_ValueError, "step: expected a time step > 0 s, got %g",
+                            lo.step);
+    if (lo.has_samples && lo.samples < 1)
+        return PyErr_Format(PyExc_ValueError, "samples: expected a whole number >= 1, got %ld",
+                            lo.samples);
+    if (threads != Py_None && (nthreads < 0 || nthreads > 4096))
+        return PyErr_Format(PyExc_ValueError, "threads: expected a whole number from 0 "
+                            "(one per core) to 4096, got %ld", nthreads);
     PyObject *ltuple = NULL;
     const char **larr = NULL;
     size_t nl = 0;
@@ -716,32 +783,11 @@ static PyObject *Job_run(JobObject *self, PyObject *args, PyObject *kw)
     lo.nlogs = nl;
     lo.logs_where = hl_where_file("log=", 0);
 
-    /* the overrides: a tuple of (name, value, where) str triples */
     PyObject *otuple = NULL;
     hl_override *ov = NULL;
     size_t nov = 0;
-    if (overrides && overrides != Py_None) {
-        otuple = PySequence_Tuple(overrides);
-        if (!otuple)
-            goto fail;
-        nov = (size_t)PyTuple_GET_SIZE(otuple);
-        ov = calloc(nov + 1, sizeof *ov);
-        if (!ov) {
-            PyErr_NoMemory();
-            goto fail;
-        }
-        for (size_t i = 0; i < nov; i++) {
-            PyObject *t = PyTuple_GET_ITEM(otuple, (Py_ssize_t)i);
-            const char *where = NULL;
-            if (!PyTuple_Check(t) ||
-                !PyArg_ParseTuple(t, "sss", &ov[i].name, &ov[i].value, &where)) {
-                if (!PyErr_Occurred())
-                    PyErr_SetString(PyExc_TypeError, "overrides: (name, value, where) triples");
-                goto fail;
-            }
-            ov[i].where = hl_where_file(where, 0);
-        }
-    }
+    if (!overrides_from(overrides, &otuple, &ov, &nov))
+        goto fail;
     lo.overrides = ov;
     lo.noverrides = nov;
 
@@ -871,23 +917,27 @@ static PyObject *Run_values(RunObject *self, PyObject *arg)
     return view(self, hl_results_values(self->m, (size_t)i), hl_results_nsamples(self->m));
 }
 
+static PyObject *variable_item(const void *ctx, size_t i)
+{
+    const hl_model *m = ctx;
+    return Py_BuildValue("(ss)", hl_results_name(m, i), hl_results_unit(m, i));
+}
+
+static PyObject *parameter_item(const void *ctx, size_t i)
+{
+    const hl_model *m = ctx;
+    const char *u = hl_model_param_unit(m, i);
+    return Py_BuildValue("(sdsz)", hl_model_param_name(m, i), hl_model_param_value(m, i),
+                         u ? u : "", hl_model_param_text(m, i));
+}
+
 /* Run.variables(): [(name, unit)] of the logged variables, in the results' order. */
 static PyObject *Run_variables(RunObject *self, PyObject *noargs)
 {
     (void)noargs;
     if (!run_has_model(self))
         return NULL;
-    size_t n = hl_results_nvars(self->m);
-    PyObject *l = PyList_New((Py_ssize_t)n);
-    for (size_t i = 0; l && i < n; i++) {
-        PyObject *t = Py_BuildValue("(ss)", hl_results_name(self->m, i),
-                                    hl_results_unit(self->m, i));
-        if (!t)
-            Py_CLEAR(l);
-        else
-            PyList_SET_ITEM(l, (Py_ssize_t)i, t);
-    }
-    return l;
+    return list_of(hl_results_nvars(self->m), variable_item, self->m);
 }
 
 /* Run.parameters(): [(name, value SI, unit, text or None)] of the compiled model. */
@@ -896,19 +946,7 @@ static PyObject *Run_parameters(RunObject *self, PyObject *noargs)
     (void)noargs;
     if (!run_has_model(self))
         return NULL;
-    size_t n = hl_model_nparams(self->m);
-    PyObject *l = PyList_New((Py_ssize_t)n);
-    for (size_t i = 0; l && i < n; i++) {
-        const char *u = hl_model_param_unit(self->m, i);
-        PyObject *t = Py_BuildValue("(sdsz)", hl_model_param_name(self->m, i),
-                                    hl_model_param_value(self->m, i), u ? u : "",
-                                    hl_model_param_text(self->m, i));
-        if (!t)
-            Py_CLEAR(l);
-        else
-            PyList_SET_ITEM(l, (Py_ssize_t)i, t);
-    }
-    return l;
+    return list_of(hl_model_nparams(self->m), parameter_item, self->m);
 }
 
 /* Run.messages(): every message of the load, the compile and the run. */
@@ -1107,29 +1145,6 @@ static PyObject *mod_batch(PyObject *self, PyObject *args, PyObject *kw)
     return r;
 }
 
-/* An optional whole number or number argument (None: *out unchanged). 0 on error. */
-static int opt_long(PyObject *o, long *out)
-{
-    if (o == Py_None)
-        return 1;
-    long v = PyLong_AsLong(o);
-    if (v == -1 && PyErr_Occurred())
-        return 0;
-    *out = v;
-    return 1;
-}
-
-static int opt_double(PyObject *o, double *out)
-{
-    if (o == Py_None)
-        return 1;
-    double v = PyFloat_AsDouble(o);
-    if (v == -1.0 && PyErr_Occurred())
-        return 0;
-    *out = v;
-    return 1;
-}
-
 /* n doubles as a new numpy array (a copy: the figures are freed with the result). */
 static PyObject *copy_array(const double *v, size_t n)
 {
@@ -1166,9 +1181,9 @@ static PyObject *Job_diagnose(JobObject *self, PyObject *args, PyObject *kw)
     o.seed = seed;
     o.no_holdout = no_holdout;
     long n_starts = o.starts, n_fit = o.nfit, n_rounds = o.max_rounds;
-    if (!opt_long(budget, &o.budget) || !opt_long(starts, &n_starts) ||
-        !opt_long(fit, &n_fit) || !opt_long(rounds, &n_rounds) ||
-        !opt_double(max_delay, &o.max_delay) || !opt_double(tolerance, &o.tolerance))
+    if (!opt_long(budget, &o.budget, NULL) || !opt_long(starts, &n_starts, NULL) ||
+        !opt_long(fit, &n_fit, NULL) || !opt_long(rounds, &n_rounds, NULL) ||
+        !opt_double(max_delay, &o.max_delay, NULL) || !opt_double(tolerance, &o.tolerance, NULL))
         return NULL;
     if (n_starts > 100 || n_fit > 1000 || n_rounds > 8)
         return PyErr_Format(PyExc_ValueError, "diagnose: starts 1..100, fit 1..1000, "
@@ -1183,28 +1198,8 @@ static PyObject *Job_diagnose(JobObject *self, PyObject *args, PyObject *kw)
     PyObject *otuple = NULL;
     hl_override *ov = NULL;
     size_t nov = 0;
-    if (overrides && overrides != Py_None) {
-        if (!(otuple = PySequence_Tuple(overrides)))
-            return NULL;
-        nov = (size_t)PyTuple_GET_SIZE(otuple);
-        if (!(ov = calloc(nov + 1, sizeof *ov))) {
-            Py_DECREF(otuple);
-            return PyErr_NoMemory();
-        }
-        for (size_t i = 0; i < nov; i++) {
-            const char *where = NULL;
-            PyObject *t = PyTuple_GET_ITEM(otuple, (Py_ssize_t)i);
-            if (!PyTuple_Check(t) ||
-                !PyArg_ParseTuple(t, "sss", &ov[i].name, &ov[i].value, &where)) {
-                if (!PyErr_Occurred())
-                    PyErr_SetString(PyExc_TypeError, "overrides: (name, value, where) triples");
-                free(ov);
-                Py_DECREF(otuple);
-                return NULL;
-            }
-            ov[i].where = hl_where_file(where, 0);
-        }
-    }
+    if (!overrides_from(overrides, &otuple, &ov, &nov))
+        return NULL;
     hl_diag *d = hl_diag_create();
     if (!d) {
         free(ov);
