@@ -1,4 +1,6 @@
 core_inc = include_directories('include')
+# Each module's private header is its own name in src/ (model.h, compile.h, ...); the
+# public headers are include/hoplite/*.h. src/model.h says who calls whom.
 core_src = files(
   'src/status.c',
   'src/memory.c',
@@ -9,10 +11,20 @@ core_src = files(
   'src/units_known.c',
   'src/expr.c',
   'src/def.c',
+  'src/model.c',
+  # the build of a model (compile.c: the driver; then one file per stage)
   'src/compile.c',
+  'src/layout.c',
+  'src/params.c',
+  'src/nodes.c',
+  'src/order.c',
+  'src/logs.c',
+  # stepping
+  'src/step.c',
+  'src/finite.c',
   'src/run.c',
-  'src/results.c',
   'src/threads.c',
+  'src/results.c',
   'src/comp_api.c',
   'src/version.c',
   'src/ode.c',

@@ -3,7 +3,8 @@
 #include <stdarg.h>
 #include <string.h>
 
-#include "internal.h"
+#include "model.h"
+#include "status.h"
 
 double hl_start(const hl_comp *c, int port, int k, int var)
 {

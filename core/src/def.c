@@ -5,7 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "def.h"
+#include "memory.h"
+#include "model.h"
+#include "registry.h"
 
 /* Grow an array held as (ptr, n) without a capacity field: capacity is the next power of
  * two >= n (at least 4), so growth happens when n is 0 or a power of two. */
@@ -31,7 +34,7 @@ int hl_loc_set(hl_loc *l, hl_where w)
     return !w.file || l->file;
 }
 
-static hl_where loc_where(const hl_loc *l)
+hl_where hl_loc_where(const hl_loc *l)
 {
     return hl_where_file(l->file, l->line);
 }
@@ -100,71 +103,6 @@ void hl_def_system_free(hl_def_system *s)
     free(s->ports);
     free(s->loc.file);
     free(s);
-}
-
-hl_model *hl_model_create(const hl_registry *reg, const char *name, hl_diag *d)
-{
-    hl_model *m = hl_calloc(1, sizeof *m);
-    if (!m)
-        return NULL;
-    m->reg = reg;
-    m->diag = d;
-    m->name = hl_strdup(name ? name : "model");
-    m->root = hl_calloc(1, sizeof *m->root);
-    if (!m->name || !m->root) {
-        hl_model_destroy(m);
-        return NULL;
-    }
-    m->root->name = hl_strdup(m->name);
-    m->set.start = 0.0;
-    m->set.stop = 1.0;
-    m->set.step = 1e-3;
-    m->set.samples = 1024;
-    m->set.log_start = 0.0;
-    m->fail_lock_ok = pthread_mutex_init(&m->fail_lock, NULL) == 0;
-    return m;
-}
-
-void hl_model_destroy(hl_model *m)
-{
-    if (!m)
-        return;
-    hl_model_finish(m);
-    hl_model_free_compiled(m);
-    free(m->name);
-    free(m->source);
-    hl_def_system_free(m->root);
-    for (size_t i = 0; i < m->nlogs; i++) {
-        free(m->logs[i].var);
-        free(m->logs[i].loc.file);
-    }
-    free(m->logs);
-    for (size_t i = 0; i < m->nplugins; i++) {
-        free(m->plugins[i].path);
-        free(m->plugins[i].loc.file);
-    }
-    free(m->plugins);
-    hl_map_free(&m->defnames);
-    if (m->fail_lock_ok)
-        pthread_mutex_destroy(&m->fail_lock);
-    free(m);
-}
-
-const hl_registry *hl_model_registry(const hl_model *m) { return m->reg; }
-hl_diag *hl_model_diag(const hl_model *m) { return m->diag; }
-const char *hl_model_name(const hl_model *m) { return m->name; }
-hl_def_system *hl_model_root(hl_model *m) { return m->root; }
-const hl_def_system *hl_model_root_c(const hl_model *m) { return m->root; }
-hl_sim_settings *hl_model_settings(hl_model *m) { return &m->set; }
-const hl_sim_settings *hl_model_settings_c(const hl_model *m) { return &m->set; }
-const char *hl_model_source(const hl_model *m) { return m->source; }
-
-void hl_model_set_source(hl_model *m, const char *file)
-{
-    free(m->source);
-    m->source = file ? hl_strdup(file) : NULL;
-    free(m->root->source);
-    m->root->source = file ? hl_strdup(file) : NULL;
 }
 
 static hl_status check_state(hl_model *m, hl_where loc)
@@ -340,7 +278,6 @@ hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name, const 
                 if (i < nn)
                     names[i] = t->params[i].name;
             }
-            extern const char *hl_suggest_among(const char *, const char *const *, size_t);
             const char *sug = hl_suggest_among(name, names, (size_t)nn);
             w.variable = name;
             return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
@@ -654,9 +591,3 @@ hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc)
     return hl_model_override(m, name, v, loc);
 }
 
-/* used by compile.c for messages */
-hl_where hl_loc_where(const hl_loc *l);
-hl_where hl_loc_where(const hl_loc *l)
-{
-    return loc_where(l);
-}

@@ -2,7 +2,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "model.h"
 
 long hl_model_variable_find(const hl_model *m, const char *name)
 {

@@ -22,7 +22,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include <hoplite/alloc.h>
+
+#include "expr.h"
 
 enum { EXPR_MAX_DEPTH = 200 };
 

@@ -11,8 +11,8 @@
 #include <string.h>
 #include <strings.h>
 
-/* core/src/registry.c: the closest of names by edit distance, or NULL when none is close. */
-const char *hl_suggest_among(const char *name, const char *const *names, size_t n);
+#include "registry.h"
+
 
 /* One row per hl_limit_id, in its order. `off` is the field's offset in hl_limits; `is_int`
  * says the field is an int (the two depths), else a size_t. */

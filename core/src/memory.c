@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "memory.h"
 
 /* Fault injection state, per thread (hoplite/alloc.h): fail_at = 0 is off; else the
  * allocation numbered fail_at (1-based, counted since hl_alloc_fail_at) fails, and with

@@ -1,7 +1,7 @@
 /* hoplite — node domain tables (the metadata rows of node.h). */
 #include <string.h>
 
-#include "internal.h"
+#include <hoplite/node.h>
 
 static const hl_var_info hyd_vars[] = {
     {"q", "m^3/s", HL_ROLE_FLOW, 0.0, "flow, positive out of the Q component into the C one"},

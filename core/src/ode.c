@@ -26,7 +26,8 @@
 
 #include <hoplite/ode.h>
 
-#include "internal.h"
+#include <hoplite/alloc.h>
+#include <hoplite/hoplite.h>
 
 struct hl_ode {
     hl_comp *comp;

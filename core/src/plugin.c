@@ -27,14 +27,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "internal.h"
+#include <hoplite/plugin.h>
+
+#include "memory.h"
+#include "registry.h"
 
 /* ELF identification and header fields read by check 2 (System V ABI, "ELF Header"). */
 enum { ELF_EI_CLASS = 4, ELF_EI_DATA = 5, ELF_E_TYPE = 16, ELF_HEADER_MIN = 18 };
 enum { ELF_DATA_LSB = 1, ELF_DATA_MSB = 2 };
 enum { ELF_ET_REL = 1, ELF_ET_EXEC = 2, ELF_ET_DYN = 3, ELF_ET_CORE = 4 };
 
-void hl_plugin_close_handle(void *handle)
+/* How the registry closes a library it keeps (hl_registry_keep_plugin). */
+static void close_handle(void *handle)
 {
     if (handle)
         dlclose(handle);
@@ -173,7 +177,7 @@ hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_di
     if (s == HL_OK)
         s = hl_registry_claim(r, mark, path);
     if (s == HL_OK)
-        s = hl_registry_keep_plugin(r, h, path);
+        s = hl_registry_keep_plugin(r, h, close_handle, path);
     if (s != HL_OK) {
         hl_registry_rollback(r, mark);
         dlclose(h);

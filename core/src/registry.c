@@ -4,9 +4,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <hoplite/plugin.h>
 #include <hoplite/util.h>
 
-#include "internal.h"
+#include "expr.h"
+#include "memory.h"
+#include "registry.h"
+#include "units.h"
 
 typedef struct {
     const hl_type *type;
@@ -14,9 +18,10 @@ typedef struct {
     unsigned long seq; /* registration order (hl_registry_mark) */
 } reg_entry;
 
-/* A plug-in library kept open for the registry's life (plugin.c). */
+/* A plug-in library kept open for the registry's life (plugin.c), and how to close it. */
 typedef struct {
     void *handle;
+    void (*close)(void *handle);
     char *path;
 } reg_plugin;
 
@@ -52,7 +57,7 @@ void hl_registry_destroy(hl_registry *r)
     /* The type tables live in the libraries: close them only after dropping the tables,
      * last loaded first. */
     for (size_t i = r->nlibs; i-- > 0;) {
-        hl_plugin_close_handle(r->libs[i].handle);
+        r->libs[i].close(r->libs[i].handle);
         free(r->libs[i].path);
     }
     free(r->libs);
@@ -91,7 +96,8 @@ hl_status hl_registry_claim(hl_registry *r, unsigned long mark, const char *orig
     return HL_OK;
 }
 
-hl_status hl_registry_keep_plugin(hl_registry *r, void *handle, const char *path)
+hl_status hl_registry_keep_plugin(hl_registry *r, void *handle, void (*close)(void *),
+                                  const char *path)
 {
     if (!hl_grow(&r->libs, &r->caplibs, r->nlibs, sizeof *r->libs))
         return HL_ERR_NOMEM;
@@ -99,6 +105,7 @@ hl_status hl_registry_keep_plugin(hl_registry *r, void *handle, const char *path
     if (!p)
         return HL_ERR_NOMEM;
     r->libs[r->nlibs].handle = handle;
+    r->libs[r->nlibs].close = close;
     r->libs[r->nlibs].path = p;
     r->nlibs++;
     return HL_OK;
@@ -316,7 +323,6 @@ const hl_type *hl_registry_at(const hl_registry *r, size_t i)
     return i < r->n ? r->e[i].type : NULL;
 }
 
-const char *hl_suggest_among(const char *name, const char *const *names, size_t n);
 const char *hl_suggest_among(const char *name, const char *const *names, size_t n)
 {
     return hl_suggest(name, names, n, NULL);

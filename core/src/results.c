@@ -2,7 +2,7 @@
 #include <math.h>
 #include <string.h>
 
-#include "internal.h"
+#include "model.h"
 
 long hl_model_steps_total(const hl_model *m) { return m->nsteps; }
 long hl_model_steps_done(const hl_model *m) { return m->step_no; }

@@ -5,7 +5,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include <hoplite/status.h>
+
+#include "memory.h"
+#include "status.h"
 
 static const struct {
     const char *name;

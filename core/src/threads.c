@@ -16,7 +16,9 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
-#include "internal.h"
+#include "finite.h"
+#include "step.h"
+#include "threads.h"
 
 enum { SPIN_ITERATIONS = 4000 };
 
@@ -90,24 +92,13 @@ struct hl_pool {
     barrier bar;
 };
 
-static hl_status run_range(hl_comp *const *list, size_t lo, size_t hi, double t)
-{
-    for (size_t i = lo; i < hi; i++) {
-        hl_comp *c = list[i];
-        hl_status s = c->type->step(c, t);
-        if (s != HL_OK)
-            return s;
-    }
-    return HL_OK;
-}
-
 static void do_share(worker *w)
 {
     hl_pool *p = w->pool;
     hl_sys *top = p->m->top;
-    hl_status s = run_range(top->c, w->c_lo, w->c_hi, p->t);
+    hl_status s = hl_run_list(top->c + w->c_lo, w->c_hi - w->c_lo, p->t);
     barrier_wait(&p->bar);
-    hl_status s2 = run_range(top->q, w->q_lo, w->q_hi, p->t);
+    hl_status s2 = hl_run_list(top->q + w->q_lo, w->q_hi - w->q_lo, p->t);
     if (w->status == HL_OK)
         w->status = s != HL_OK ? s : s2;
     /* each thread checks its share of the nodes, which are mostly those its own

@@ -29,7 +29,10 @@
 #include <string.h>
 #include <udunits2.h>
 
-#include "internal.h"
+#include <hoplite/alloc.h>
+#include <hoplite/component.h>
+
+#include "units.h"
 
 struct hl_units {
     ut_system *sys; /* NULL until a value needs it (or when it failed to load) */
@@ -67,9 +70,6 @@ static void unlock(void)
 {
     pthread_mutex_unlock(&ut_lock);
 }
-
-/* The built-in library's unit strings (units_known.c): valid without asking UDUNITS. */
-int hl_units_known(const char *unit);
 
 /* Read the database now, once (ut_lock held). 0 when it cannot be read. */
 static int loaded(const hl_units *cu)

@@ -6,9 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-int hl_units_known(const char *unit);
-/* The list itself, for the test. */
-const char *const *hl_units_known_list(size_t *n);
+#include "units.h"
 
 /* Sorted by strcmp. */
 static const char *const known[] = {

@@ -1,5 +1,5 @@
 /* hoplite — version. */
-#include "internal.h"
+#include <hoplite/version.h>
 
 const char *hl_version(void)
 {

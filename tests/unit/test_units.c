@@ -8,7 +8,7 @@
 
 #include "testkit.h"
 
-/* kernel-internal (core/src/internal.h, units_known.c) */
+/* kernel-internal (core/src/units.h, registry.h) */
 typedef struct hl_units hl_units;
 const hl_units *hl_registry_units(const hl_registry *r);
 int hl_units_loaded(const hl_units *u);

@@ -1,0 +1,204 @@
+/* hoplite — the variables and logs stages of the build (logs.h). */
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "def.h"
+#include "layout.h"
+#include "logs.h"
+#include "memory.h"
+#include "nodes.h"
+#include "registry.h"
+
+static hl_status add_var(hl_model *m, char *name, const char *unit, double *ptr, int deflog,
+                         size_t writer)
+{
+    if (!name)
+        return HL_ERR_NOMEM;
+    if (!hl_grow(&m->vars, &m->capvars, m->nvars, sizeof *m->vars)) {
+        free(name);
+        return HL_ERR_NOMEM;
+    }
+    hl_var_entry *v = &m->vars[m->nvars++];
+    v->name = name;
+    v->unit = unit ? unit : "";
+    v->ptr = ptr;
+    v->default_log = deflog;
+    v->writer = writer;
+    return HL_OK;
+}
+
+hl_status hl_stage_vars(compile_ctx *cc)
+{
+    hl_model *m = cc->m;
+    conn_ctx *x = cc->x;
+    for (size_t e = 0; e < x->n; e++) {
+        element *el = &x->el[e];
+        if (el->kind == EL_COMP) {
+            hl_comp *c = el->comp;
+            int dom = port_domain(c, el->port);
+            const hl_domain_info *di = hl_domain_get((hl_domain)dom);
+            char base[400];
+            hl_el_name(el, base, sizeof base);
+            double *node = &m->nodes[el->node];
+            if (dom == HL_DOMAIN_SIGNAL) {
+                int out = port_dir(c, el->port) == HL_DIR_OUT;
+                const char *unit = el->port < c->type->nports ? c->type->ports[el->port].unit
+                                                              : c->type->params[c->priv->input_param[el->port]].unit;
+                if (!out && !c->port_count[el->port])
+                    continue; /* an unconnected input is not a model variable */
+                if (add_var(m, hl_strdup(base), unit, node, out, c->priv->index) != HL_OK)
+                    return HL_ERR_NOMEM;
+                continue;
+            }
+            int read = (port_flags(c, el->port) & HL_PORT_READ) != 0;
+            for (int v = 0; v < di->nvars; v++) {
+                hl_var_role r = di->vars[v].role;
+                int deflog = !read && (r == HL_ROLE_FLOW || r == HL_ROLE_INTENSITY ||
+                                       r == HL_ROLE_POSITION);
+                if (add_var(m, hl_asprintf("%s.%s", base, di->vars[v].name), di->vars[v].unit,
+                            node + v, deflog, c->priv->index) != HL_OK)
+                    return HL_ERR_NOMEM;
+            }
+        } else if (el->kind == EL_BOUNDARY) {
+            size_t r = uf_find(x->el, e);
+            int dom = x->ta[r].domain;
+            if (dom < 0)
+                continue;
+            char base[400];
+            hl_el_name(el, base, sizeof base);
+            const hl_domain_info *di = hl_domain_get((hl_domain)dom);
+            double *node = &m->nodes[el->node];
+            if (dom == HL_DOMAIN_SIGNAL) {
+                if (add_var(m, hl_strdup(base), "", node, 0, SIZE_MAX) != HL_OK)
+                    return HL_ERR_NOMEM;
+                continue;
+            }
+            for (int v = 0; v < di->nvars; v++)
+                if (add_var(m, hl_asprintf("%s.%s", base, di->vars[v].name), di->vars[v].unit,
+                            node + v, 0, SIZE_MAX) != HL_OK)
+                    return HL_ERR_NOMEM;
+        }
+    }
+    /* keep the table in a stable, readable order: components in load order, ports in
+     * table order (elements were created that way, multi-port connections last) */
+    return HL_OK;
+}
+
+static long nearest_step(double t, double start, double dt)
+{
+    return (long)floor((t - start) / dt + 0.5);
+}
+
+hl_status hl_stage_logs(compile_ctx *cc)
+{
+    hl_model *m = cc->m;
+    hl_map byname = {0};
+    for (size_t i = 0; i < m->nvars; i++)
+        if (hl_map_put(&byname, m->vars[i].name, i) < 0) {
+            hl_map_free(&byname);
+            return HL_ERR_NOMEM;
+        }
+    size_t nlog = 0;
+    size_t *idx = hl_calloc((m->nlogs ? m->nlogs : 0) + m->nvars + 1, sizeof *idx);
+    if (!idx) {
+        hl_map_free(&byname);
+        return HL_ERR_NOMEM;
+    }
+    if (m->nlogs) {
+        for (size_t i = 0; i < m->nlogs; i++) {
+            size_t v;
+            if (!hl_map_get(&byname, m->logs[i].var, &v)) {
+                hl_where w = hl_loc_where(&m->logs[i].loc);
+                w.variable = m->logs[i].var;
+                const char *sug = NULL;
+                {
+                    const char **names = hl_calloc(m->nvars ? m->nvars : 1, sizeof *names);
+                    if (names) {
+                        for (size_t k = 0; k < m->nvars; k++)
+                            names[k] = m->vars[k].name;
+                        sug = hl_suggest_among(m->logs[i].var, names, m->nvars);
+                        free(names);
+                    }
+                }
+                cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                       "cannot log '%s': no such variable%s%s%s (names are "
+                                       "component.port.variable or component.output)",
+                                       m->logs[i].var, sug ? "; did you mean '" : "",
+                                       sug ? sug : "", sug ? "'?" : ""));
+                continue;
+            }
+            int dup = 0;
+            for (size_t k = 0; k < nlog; k++)
+                dup |= idx[k] == v;
+            if (!dup)
+                idx[nlog++] = v;
+        }
+    } else {
+        for (size_t i = 0; i < m->nvars; i++)
+            if (m->vars[i].default_log)
+                idx[nlog++] = i;
+    }
+    hl_map_free(&byname);
+    /* samples (TLM_NOTES, "Log samples") */
+    const hl_sim_settings *st = &m->set;
+    double log_start = st->has_log_start ? st->log_start : st->start;
+    long log_steps = nearest_step(st->stop, log_start, st->step);
+    if (log_steps < 0)
+        log_steps = 0;
+    long slots = st->samples < log_steps + 1 ? st->samples : log_steps + 1;
+    if (slots < 1)
+        slots = 1;
+    size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes
+                                               : hl_limit_get(NULL, HL_LIMIT_MEMORY);
+    /* time, the sample-major rows and the variable-major results */
+    double need = (2.0 * (double)nlog + 1.0) * (double)slots * sizeof(double);
+    if (need > (double)bytes_limit) {
+        free(idx);
+        /* the limit as "1 GiB = 1073741824 bytes", or "20199 bytes (19.7 KiB)" */
+        char needt[HL_LIMIT_TEXT], limt[HL_LIMIT_TEXT], limb[HL_LIMIT_TEXT] = "";
+        hl_limit_format(HL_LIMIT_MEMORY, bytes_limit, limt, sizeof limt);
+        if (strstr(limt, "bytes") == NULL)
+            snprintf(limb, sizeof limb, " = %zu bytes", bytes_limit);
+        return cc_note(cc, hl_diag_error(m->diag, HL_ERR_LIMIT, hl_where_file(m->source, 0),
+                                      "the results would need %s for %zu variables x %ld "
+                                      "samples, more than the results memory limit of %s%s; "
+                                      "%s, or log fewer variables (--log) or fewer samples "
+                                      "(--samples)",
+                                      hl_bytes_format(need, needt, sizeof needt), nlog, slots,
+                                      limt, limb, hl_limit_hint(HL_LIMIT_MEMORY)));
+    }
+    if (m->check_only)
+        slots = 1; /* a check never steps: what the run would need was checked above */
+    m->nslots = (size_t)slots;
+    m->nlog = nlog;
+    m->log_var = idx;
+    m->log_ptr = hl_calloc(nlog ? nlog : 1, sizeof *m->log_ptr);
+    m->log_time = hl_calloc((size_t)slots, sizeof *m->log_time);
+    m->log_values = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_values);
+    m->log_rows = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_rows);
+    m->sample_step = hl_calloc((size_t)slots + 1, sizeof *m->sample_step);
+    if (!m->log_ptr || !m->log_time || !m->log_values || !m->log_rows || !m->sample_step)
+        return HL_ERR_NOMEM;
+    /* Touch every page now: calloc hands out untouched zero pages, and faulting them in
+     * one by one during the run costs more than the logging itself (microseconds each in a
+     * virtual machine). The run then never waits on the memory system's bookkeeping. */
+    memset(m->log_values, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_values);
+    memset(m->log_rows, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_rows);
+    memset(m->log_time, 0, (size_t)slots * sizeof *m->log_time);
+    for (size_t i = 0; i < nlog; i++)
+        m->log_ptr[i] = m->vars[idx[i]].ptr;
+    double interval = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;
+    for (long k = 0; k < slots; k++) {
+        long sidx = nearest_step(log_start + (double)k * interval, st->start, st->step);
+        if (sidx > m->nsteps)
+            sidx = m->nsteps;
+        if (k > 0 && sidx <= m->sample_step[k - 1])
+            sidx = m->sample_step[k - 1] + 1; /* never two samples at one step */
+        m->sample_step[k] = sidx;
+    }
+    m->sample_step[slots] = LONG_MAX;
+    return HL_OK;
+}
