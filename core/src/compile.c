@@ -34,7 +34,8 @@
 
 /* ------------------------------------------------------------------ instances ---------- */
 
-static hl_sys *sys_new(hl_model *m, hl_sys *parent, const hl_def_system *def, const char *path)
+/* A new system of m whose path (in m->names) is `path`. */
+static hl_sys *sys_new(hl_model *m, hl_sys *parent, const hl_def_system *def, char *path)
 {
     hl_sys *s = hl_calloc(1, sizeof *s);
     if (!s)
@@ -47,9 +48,9 @@ static hl_sys *sys_new(hl_model *m, hl_sys *parent, const hl_def_system *def, co
     m->systems[m->nsystems++] = s;
     s->parent = parent;
     s->def = def;
-    s->path = hl_strdup(path);
+    s->path = path;
     s->substeps = 1;
-    return s->path ? s : NULL;
+    return s;
 }
 
 static hl_status instantiate(compile_ctx *cc, hl_sys *sys)
@@ -79,7 +80,7 @@ static hl_status instantiate(compile_ctx *cc, hl_sys *sys)
         }
         c->type = t;
         c->priv = p;
-        c->name = hl_asprintf("%s%s", sys->path, dc->name);
+        c->name = hl_strpool_cat3(&m->names, sys->path, dc->name, "");
         if (!c->name) {
             free(c);
             free(p);
@@ -92,11 +93,8 @@ static hl_status instantiate(compile_ctx *cc, hl_sys *sys)
         m->comps[m->ncomps++] = c;
         sys->items[sys->nitems++] = c;
         if (dc->sub) {
-            char *path = hl_asprintf("%s%s.", sys->path, dc->name);
-            if (!path)
-                return cc_note(cc, HL_ERR_NOMEM);
-            hl_sys *sub = sys_new(m, sys, dc->sub, path);
-            free(path);
+            char *path = hl_strpool_cat3(&m->names, sys->path, dc->name, ".");
+            hl_sys *sub = path ? sys_new(m, sys, dc->sub, path) : NULL;
             if (!sub)
                 return cc_note(cc, HL_ERR_NOMEM);
             sub->self = c;
@@ -164,7 +162,8 @@ static hl_status stage_times(compile_ctx *cc)
 static hl_status stage_instances(compile_ctx *cc)
 {
     hl_model *m = cc->m;
-    hl_sys *top = sys_new(m, NULL, m->root, "");
+    char *path = hl_strpool_cat3(&m->names, "", "", "");
+    hl_sys *top = path ? sys_new(m, NULL, m->root, path) : NULL;
     if (!top)
         return HL_ERR_NOMEM;
     m->top = top;
@@ -277,7 +276,6 @@ void hl_compile_free(hl_model *m)
         free(c->priv->start);
         free(c->priv->input_param);
         free(c->priv);
-        free((char *)c->name);
         if (!m->arena)
             free(c);
     }
@@ -288,7 +286,6 @@ void hl_compile_free(hl_model *m)
     m->arena = NULL;
     for (size_t i = 0; i < m->nsystems; i++) {
         hl_sys *s = m->systems[i];
-        free(s->path);
         free(s->s);
         free(s->c);
         free(s->q);
@@ -308,15 +305,11 @@ void hl_compile_free(hl_model *m)
     free(m->nodes);
     m->nodes = NULL;
     m->nnodevals = 0;
-    for (size_t i = 0; i < m->nvars; i++)
-        free(m->vars[i].name);
     free(m->vars);
     m->vars = NULL;
     m->nvars = m->capvars = 0;
-    for (size_t i = 0; i < m->nparams; i++) {
-        free(m->params[i].name);
+    for (size_t i = 0; i < m->nparams; i++)
         free(m->params[i].unit_owned);
-    }
     free(m->params);
     m->params = NULL;
     m->nparams = m->capparams = 0;
@@ -333,6 +326,7 @@ void hl_compile_free(hl_model *m)
     m->log_time = m->log_values = NULL;
     m->sample_step = NULL;
     m->nlog = m->nslots = m->nsampled = 0;
+    hl_strpool_free(&m->names);
     m->compiled = 0;
     m->complete = 0;
     m->failed = 0;

@@ -1,6 +1,7 @@
 /* hoplite — the model definition tree (model.h, "definition tree"). */
 #include <ctype.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -147,6 +148,29 @@ hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name, cons
     return HL_OK;
 }
 
+/* The key of item `name` of system s in m->defnames: s's address in hex, '/', the name.
+ * In buf when it fits (n bytes), else in a new allocation the caller frees (NULL when out
+ * of memory). Names have no length limit. */
+static char *item_key(const hl_def_system *s, const char *name, char *buf, size_t n)
+{
+    char head[2 * sizeof(uintptr_t) + 2];
+    uintptr_t a = (uintptr_t)s;
+    size_t k = 0;
+    do {
+        head[k++] = "0123456789abcdef"[a & 15u];
+        a >>= 4;
+    } while (a);
+    for (size_t i = 0; i < k / 2; i++) {
+        char t = head[i];
+        head[i] = head[k - 1 - i];
+        head[k - 1 - i] = t;
+    }
+    head[k++] = '/';
+    head[k] = '\0';
+    size_t len = hl_concat3(buf, n, head, name, "");
+    return len < n ? buf : hl_strcat3(head, name, "");
+}
+
 /* A new item named `name` for s (name checked, room made in s->comps), not yet listed:
  * see list_item. *out is the item (NULL when it could not be allocated). */
 static hl_status new_item(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
@@ -157,10 +181,15 @@ static hl_status new_item(hl_model *m, hl_def_system *s, const char *name, hl_wh
                              "invalid component name '%s' (letters, digits, '_' and '-', "
                              "starting with a letter or '_')",
                              name ? name : "");
-    char key[512];
-    snprintf(key, sizeof key, "%p/%s", (void *)s, name);
+    char small[256];
+    char *key = item_key(s, name, small, sizeof small);
+    if (!key)
+        return HL_ERR_NOMEM;
     size_t prev;
-    if (hl_map_get(&m->defnames, key, &prev)) {
+    int dup = hl_map_get(&m->defnames, key, &prev);
+    if (key != small)
+        free(key);
+    if (dup) {
         const hl_def_comp *o = s->comps[prev];
         return hl_diag_error(m->diag, HL_ERR_DUPLICATE, loc,
                              "duplicate name '%s' (first defined at %s:%d)", name,
@@ -182,10 +211,12 @@ static hl_status new_item(hl_model *m, hl_def_system *s, const char *name, hl_wh
  * component without a type or a subsystem without its system. */
 static hl_status list_item(hl_model *m, hl_def_system *s, hl_def_comp *c, hl_status st)
 {
-    char key[512];
-    snprintf(key, sizeof key, "%p/%s", (void *)s, c->name ? c->name : "");
-    if (st == HL_OK && hl_map_put(&m->defnames, key, s->ncomps) < 0)
+    char small[256];
+    char *key = st == HL_OK ? item_key(s, c->name, small, sizeof small) : NULL;
+    if (st == HL_OK && (!key || hl_map_put(&m->defnames, key, s->ncomps) < 0))
         st = HL_ERR_NOMEM;
+    if (key != small)
+        free(key);
     if (st != HL_OK) {
         comp_free(c);
         free(c);
@@ -540,18 +571,19 @@ hl_status hl_model_override(hl_model *m, const char *fullname, const char *value
                                  p, s == m->root ? "the model" : "subsystem ",
                                  s == m->root ? "" : s->name);
         }
-        char head[256];
-        size_t n = (size_t)(dot - p);
-        if (n >= sizeof head)
-            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w, "name too long");
-        memcpy(head, p, n);
-        head[n] = '\0';
+        char *head = hl_strndup(p, (size_t)(dot - p)); /* names have no length limit */
+        if (!head)
+            return HL_ERR_NOMEM;
         hl_def_comp *c = hl_def_find(s, head);
-        if (!c)
-            return hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
-                                 "no component or subsystem '%s'%s%s", head,
-                                 s == m->root ? "" : " in subsystem ",
-                                 s == m->root ? "" : s->name);
+        if (!c) {
+            st = hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                               "no component or subsystem '%s'%s%s", head,
+                               s == m->root ? "" : " in subsystem ",
+                               s == m->root ? "" : s->name);
+            free(head);
+            return st;
+        }
+        free(head);
         const char *rest = dot + 1;
         if (c->sub && strchr(rest, '.')) {
             s = c->sub;
@@ -577,17 +609,17 @@ hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where loc)
     if (!eq || eq == arg)
         return hl_diag_error(m->diag, HL_ERR_USAGE, loc,
                              "'%s' is not of the form NAME=VALUE", arg);
-    char name[512];
     size_t n = (size_t)(eq - arg);
-    if (n >= sizeof name)
-        return hl_diag_error(m->diag, HL_ERR_USAGE, loc, "name too long in '%s'", arg);
-    memcpy(name, arg, n);
-    while (n && name[n - 1] == ' ')
+    while (n && arg[n - 1] == ' ')
         n--;
-    name[n] = '\0';
+    char *name = hl_strndup(arg, n); /* names have no length limit */
+    if (!name)
+        return HL_ERR_NOMEM;
     const char *v = eq + 1;
     while (*v == ' ')
         v++;
-    return hl_model_override(m, name, v, loc);
+    hl_status st = hl_model_override(m, name, v, loc);
+    free(name);
+    return st;
 }
 

@@ -12,15 +12,12 @@
 #include "nodes.h"
 #include "registry.h"
 
+/* name: in m->names (NULL: it could not be made). */
 static hl_status add_var(hl_model *m, char *name, const char *unit, double *ptr, int deflog,
                          size_t writer)
 {
-    if (!name)
+    if (!name || !hl_grow(&m->vars, &m->capvars, m->nvars, sizeof *m->vars))
         return HL_ERR_NOMEM;
-    if (!hl_grow(&m->vars, &m->capvars, m->nvars, sizeof *m->vars)) {
-        free(name);
-        return HL_ERR_NOMEM;
-    }
     hl_var_entry *v = &m->vars[m->nvars++];
     v->name = name;
     v->unit = unit ? unit : "";
@@ -30,61 +27,87 @@ static hl_status add_var(hl_model *m, char *name, const char *unit, double *ptr,
     return HL_OK;
 }
 
+/* A scratch buffer for endpoint names, as long as the longest name needs. */
+typedef struct name_buf {
+    char *s;
+    size_t cap;
+} name_buf;
+
+/* The name of endpoint el (hl_el_name) in b, whatever its length; NULL when out of memory. */
+static const char *el_name_in(name_buf *b, const element *el)
+{
+    size_t n = hl_el_name(el, b->s, b->cap);
+    if (n < b->cap)
+        return b->s;
+    char *s = hl_realloc(b->s, 2 * n + 1);
+    if (!s)
+        return NULL;
+    b->s = s;
+    b->cap = 2 * n + 1;
+    hl_el_name(el, b->s, b->cap);
+    return b->s;
+}
+
+/* The variables of one endpoint: a signal's value is named after the endpoint (unit
+ * sig_unit), a power port's variables "endpoint.var" (p, q, ... of its domain). deflog:
+ * logged when no <log> is given (a power port: its flow, intensity and position). */
+static hl_status endpoint_vars(hl_model *m, const element *el, int dom, const char *base,
+                               const char *sig_unit, int deflog, size_t writer)
+{
+    double *node = &m->nodes[el->node];
+    if (!base)
+        return HL_ERR_NOMEM;
+    if (dom == HL_DOMAIN_SIGNAL)
+        return add_var(m, hl_strpool_cat3(&m->names, base, "", ""), sig_unit, node, deflog,
+                       writer);
+    hl_status st = HL_OK;
+    const hl_domain_info *di = hl_domain_get((hl_domain)dom);
+    for (int v = 0; v < di->nvars && st == HL_OK; v++) {
+        hl_var_role r = di->vars[v].role;
+        int d = deflog && (r == HL_ROLE_FLOW || r == HL_ROLE_INTENSITY ||
+                           r == HL_ROLE_POSITION);
+        st = add_var(m, hl_strpool_cat3(&m->names, base, ".", di->vars[v].name),
+                     di->vars[v].unit, node + v, d, writer);
+    }
+    return st;
+}
+
 hl_status hl_stage_vars(compile_ctx *cc)
 {
     hl_model *m = cc->m;
     conn_ctx *x = cc->x;
-    for (size_t e = 0; e < x->n; e++) {
+    name_buf nb = {NULL, 0};
+    hl_status st = HL_OK;
+    for (size_t e = 0; e < x->n && st == HL_OK; e++) {
         element *el = &x->el[e];
         if (el->kind == EL_COMP) {
             hl_comp *c = el->comp;
             int dom = port_domain(c, el->port);
-            const hl_domain_info *di = hl_domain_get((hl_domain)dom);
-            char base[400];
-            hl_el_name(el, base, sizeof base);
-            double *node = &m->nodes[el->node];
+            const char *unit = NULL;
+            int deflog;
             if (dom == HL_DOMAIN_SIGNAL) {
                 int out = port_dir(c, el->port) == HL_DIR_OUT;
-                const char *unit = el->port < c->type->nports ? c->type->ports[el->port].unit
-                                                              : c->type->params[c->priv->input_param[el->port]].unit;
                 if (!out && !c->port_count[el->port])
                     continue; /* an unconnected input is not a model variable */
-                if (add_var(m, hl_strdup(base), unit, node, out, c->priv->index) != HL_OK)
-                    return HL_ERR_NOMEM;
-                continue;
+                unit = el->port < c->type->nports
+                           ? c->type->ports[el->port].unit
+                           : c->type->params[c->priv->input_param[el->port]].unit;
+                deflog = out;
+            } else {
+                deflog = (port_flags(c, el->port) & HL_PORT_READ) == 0;
             }
-            int read = (port_flags(c, el->port) & HL_PORT_READ) != 0;
-            for (int v = 0; v < di->nvars; v++) {
-                hl_var_role r = di->vars[v].role;
-                int deflog = !read && (r == HL_ROLE_FLOW || r == HL_ROLE_INTENSITY ||
-                                       r == HL_ROLE_POSITION);
-                if (add_var(m, hl_asprintf("%s.%s", base, di->vars[v].name), di->vars[v].unit,
-                            node + v, deflog, c->priv->index) != HL_OK)
-                    return HL_ERR_NOMEM;
-            }
+            st = endpoint_vars(m, el, dom, el_name_in(&nb, el), unit, deflog, c->priv->index);
         } else if (el->kind == EL_BOUNDARY) {
-            size_t r = uf_find(x->el, e);
-            int dom = x->ta[r].domain;
+            int dom = x->ta[uf_find(x->el, e)].domain;
             if (dom < 0)
                 continue;
-            char base[400];
-            hl_el_name(el, base, sizeof base);
-            const hl_domain_info *di = hl_domain_get((hl_domain)dom);
-            double *node = &m->nodes[el->node];
-            if (dom == HL_DOMAIN_SIGNAL) {
-                if (add_var(m, hl_strdup(base), "", node, 0, SIZE_MAX) != HL_OK)
-                    return HL_ERR_NOMEM;
-                continue;
-            }
-            for (int v = 0; v < di->nvars; v++)
-                if (add_var(m, hl_asprintf("%s.%s", base, di->vars[v].name), di->vars[v].unit,
-                            node + v, 0, SIZE_MAX) != HL_OK)
-                    return HL_ERR_NOMEM;
+            st = endpoint_vars(m, el, dom, el_name_in(&nb, el), "", 0, SIZE_MAX);
         }
     }
-    /* keep the table in a stable, readable order: components in load order, ports in
-     * table order (elements were created that way, multi-port connections last) */
-    return HL_OK;
+    free(nb.s);
+    /* the table is in a stable, readable order: components in load order, ports in table
+     * order (elements were created that way, multi-port connections last) */
+    return st;
 }
 
 static long nearest_step(double t, double start, double dt)
@@ -92,56 +115,63 @@ static long nearest_step(double t, double start, double dt)
     return (long)floor((t - start) / dt + 0.5);
 }
 
-hl_status hl_stage_logs(compile_ctx *cc)
+/* The variables named by <log>, in their order, each once, into idx (*nlog of them); an
+ * unknown name is reported with the closest known one. */
+static hl_status log_requests(compile_ctx *cc, size_t *idx, size_t *nlog)
 {
     hl_model *m = cc->m;
     hl_map byname = {0};
-    for (size_t i = 0; i < m->nvars; i++)
-        if (hl_map_put(&byname, m->vars[i].name, i) < 0) {
-            hl_map_free(&byname);
-            return HL_ERR_NOMEM;
+    unsigned char *taken = hl_calloc(m->nvars ? m->nvars : 1, 1);
+    const char **names = NULL; /* every variable's name, for suggestions (made when needed) */
+    hl_status st = taken ? HL_OK : HL_ERR_NOMEM;
+    for (size_t i = 0; i < m->nvars && st == HL_OK; i++)
+        if (hl_map_put(&byname, m->vars[i].name, i) < 0)
+            st = HL_ERR_NOMEM;
+    for (size_t i = 0; i < m->nlogs && st == HL_OK; i++) {
+        size_t v;
+        if (!hl_map_get(&byname, m->logs[i].var, &v)) {
+            hl_where w = hl_loc_where(&m->logs[i].loc);
+            w.variable = m->logs[i].var;
+            if (!names && (names = hl_calloc(m->nvars ? m->nvars : 1, sizeof *names)))
+                for (size_t k = 0; k < m->nvars; k++)
+                    names[k] = m->vars[k].name;
+            const char *sug = names ? hl_suggest_among(m->logs[i].var, names, m->nvars) : NULL;
+            cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                      "cannot log '%s': no such variable%s%s%s (names are "
+                                      "component.port.variable or component.output)",
+                                      m->logs[i].var, sug ? "; did you mean '" : "",
+                                      sug ? sug : "", sug ? "'?" : ""));
+            continue;
         }
+        if (!taken[v]) {
+            taken[v] = 1;
+            idx[(*nlog)++] = v;
+        }
+    }
+    free(names);
+    free(taken);
+    hl_map_free(&byname);
+    return st;
+}
+
+hl_status hl_stage_logs(compile_ctx *cc)
+{
+    hl_model *m = cc->m;
     size_t nlog = 0;
     size_t *idx = hl_calloc((m->nlogs ? m->nlogs : 0) + m->nvars + 1, sizeof *idx);
-    if (!idx) {
-        hl_map_free(&byname);
+    if (!idx)
         return HL_ERR_NOMEM;
-    }
     if (m->nlogs) {
-        for (size_t i = 0; i < m->nlogs; i++) {
-            size_t v;
-            if (!hl_map_get(&byname, m->logs[i].var, &v)) {
-                hl_where w = hl_loc_where(&m->logs[i].loc);
-                w.variable = m->logs[i].var;
-                const char *sug = NULL;
-                {
-                    const char **names = hl_calloc(m->nvars ? m->nvars : 1, sizeof *names);
-                    if (names) {
-                        for (size_t k = 0; k < m->nvars; k++)
-                            names[k] = m->vars[k].name;
-                        sug = hl_suggest_among(m->logs[i].var, names, m->nvars);
-                        free(names);
-                    }
-                }
-                cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
-                                       "cannot log '%s': no such variable%s%s%s (names are "
-                                       "component.port.variable or component.output)",
-                                       m->logs[i].var, sug ? "; did you mean '" : "",
-                                       sug ? sug : "", sug ? "'?" : ""));
-                continue;
-            }
-            int dup = 0;
-            for (size_t k = 0; k < nlog; k++)
-                dup |= idx[k] == v;
-            if (!dup)
-                idx[nlog++] = v;
+        hl_status s = log_requests(cc, idx, &nlog);
+        if (s != HL_OK) {
+            free(idx);
+            return s;
         }
     } else {
         for (size_t i = 0; i < m->nvars; i++)
             if (m->vars[i].default_log)
                 idx[nlog++] = i;
     }
-    hl_map_free(&byname);
     /* samples (TLM_NOTES, "Log samples") */
     const hl_sim_settings *st = &m->set;
     double log_start = st->has_log_start ? st->log_start : st->start;

@@ -99,6 +99,74 @@ char *hl_asprintf(const char *fmt, ...)
     return r;
 }
 
+size_t hl_concat3(char *buf, size_t n, const char *a, const char *b, const char *c)
+{
+    const char *part[3] = {a, b, c};
+    size_t total = 0;
+    for (int i = 0; i < 3; i++) {
+        size_t len = strlen(part[i]);
+        if (total < n) {
+            size_t k = len < n - 1 - total ? len : n - 1 - total;
+            memcpy(buf + total, part[i], k);
+            buf[total + k] = '\0';
+        }
+        total += len;
+    }
+    return total;
+}
+
+char *hl_strcat3(const char *a, const char *b, const char *c)
+{
+    size_t n = hl_concat3(NULL, 0, a, b, c) + 1;
+    char *r = hl_malloc(n);
+    if (r)
+        hl_concat3(r, n, a, b, c);
+    return r;
+}
+
+struct hl_strpool_block {
+    struct hl_strpool_block *next;
+    size_t used, cap;
+    char text[];
+};
+
+char *hl_strpool_cat3(hl_strpool *p, const char *a, const char *b, const char *c)
+{
+    size_t n = hl_concat3(NULL, 0, a, b, c) + 1;
+    struct hl_strpool_block *blk = p->head;
+    if (!blk || blk->cap - blk->used < n) {
+        /* a long string gets a block of its own behind the current one, which goes on
+         * serving the short ones */
+        int own = n > HL_STRPOOL_BLOCK / 4;
+        size_t cap = own ? n : HL_STRPOOL_BLOCK;
+        blk = hl_malloc(sizeof *blk + cap);
+        if (!blk)
+            return NULL;
+        blk->used = 0;
+        blk->cap = cap;
+        if (own && p->head) {
+            blk->next = p->head->next;
+            p->head->next = blk;
+        } else {
+            blk->next = p->head;
+            p->head = blk;
+        }
+    }
+    char *r = blk->text + blk->used;
+    hl_concat3(r, n, a, b, c);
+    blk->used += n;
+    return r;
+}
+
+void hl_strpool_free(hl_strpool *p)
+{
+    while (p->head) {
+        struct hl_strpool_block *next = p->head->next;
+        free(p->head);
+        p->head = next;
+    }
+}
+
 int hl_grow(void *arrp, size_t *cap, size_t n, size_t es)
 {
     void **arr = arrp;

@@ -16,6 +16,24 @@ char *hl_asprintf(const char *fmt, ...)
     ;
 char *hl_vasprintf(const char *fmt, va_list ap);
 
+/* a, b and c one after the other into buf[0 .. n-1], cut and NUL-terminated as snprintf
+ * does (buf may be NULL when n is 0); returns the length of the whole. For names, where
+ * "%s%s%s" through snprintf costs a dozen times more. */
+size_t hl_concat3(char *buf, size_t n, const char *a, const char *b, const char *c);
+/* The same in a new allocation; NULL when out of memory. */
+char *hl_strcat3(const char *a, const char *b, const char *c);
+
+/* A pool of strings that live and die together (the names of a compiled model): each is
+ * carved from a block of at least HL_STRPOOL_BLOCK bytes, so that a hundred thousand names
+ * cost a few allocations instead of a hundred thousand. Zero-initialise to create. */
+typedef struct hl_strpool {
+    struct hl_strpool_block *head; /* newest block first */
+} hl_strpool;
+enum { HL_STRPOOL_BLOCK = 64 * 1024 };
+/* a, b and c one after the other in p; NULL when out of memory. */
+char *hl_strpool_cat3(hl_strpool *p, const char *a, const char *b, const char *c);
+void hl_strpool_free(hl_strpool *p);
+
 /* Grow *arr (element size es) so that it holds at least n+1 elements; 0 on failure. */
 int hl_grow(void *arrp, size_t *cap, size_t n, size_t es);
 

@@ -23,6 +23,7 @@
 #include <hoplite/hoplite.h>
 
 #include "map.h"
+#include "memory.h"
 
 /* The most variables a node of any domain has (hoplite/node.h: mechanic and rotational
  * nodes have 6); a component's start values are stored HL_MAX_VARS per slot. */
@@ -107,6 +108,8 @@ struct hl_model {
     /* compiled */
     int compiled;
     hl_run_opts opts;
+    hl_strpool names;      /* every compiled name: components, system paths, variables and
+                              parameters (freed together) */
     hl_comp **comps;       /* every component instance, subsystem items included */
     char *arena;           /* the compacted instances (layout.c), or NULL */
     size_t ncomps, capcomps;

@@ -1,4 +1,5 @@
 /* hoplite — the connection and node stages of the build (nodes.h). */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,11 +15,15 @@ static size_t new_element(conn_ctx *x)
 {
     if (!hl_grow(&x->el, &x->cap, x->n, sizeof *x->el))
         return SIZE_MAX;
-    size_t cap2 = x->cap;
-    tally *nt = hl_realloc(x->ta, cap2 * sizeof *nt);
-    if (!nt)
-        return SIZE_MAX;
-    x->ta = nt;
+    if (x->capta < x->cap) {
+        /* only when el grew: a reallocation to the same size each time copies the whole
+         * array with allocators that always move (AddressSanitizer's) */
+        tally *nt = hl_realloc(x->ta, x->cap * sizeof *nt);
+        if (!nt)
+            return SIZE_MAX;
+        x->ta = nt;
+        x->capta = x->cap;
+    }
     size_t i = x->n++;
     memset(&x->el[i], 0, sizeof x->el[i]);
     x->el[i].parent = i;
@@ -51,17 +56,14 @@ static void tally_comp(conn_ctx *x, size_t i)
     }
 }
 
-void hl_el_name(const element *e, char *buf, size_t n)
+size_t hl_el_name(const element *e, char *buf, size_t n)
 {
-    if (e->kind == EL_COMP) {
-        if (port_flags(e->comp, e->port) & HL_PORT_MULTI)
-            snprintf(buf, n, "%s.%s[%d]", e->comp->name, port_name(e->comp, e->port), e->k + 1);
-        else
-            snprintf(buf, n, "%s.%s", e->comp->name, port_name(e->comp, e->port));
-    } else {
-        const hl_sys *s = e->sys;
-        snprintf(buf, n, "%s%s", s->path, s->def->ports[e->bport].name);
-    }
+    if (e->kind != EL_COMP)
+        return hl_concat3(buf, n, e->sys->path, e->sys->def->ports[e->bport].name, "");
+    if (!(port_flags(e->comp, e->port) & HL_PORT_MULTI))
+        return hl_concat3(buf, n, e->comp->name, ".", port_name(e->comp, e->port));
+    int k = snprintf(buf, n, "%s.%s[%d]", e->comp->name, port_name(e->comp, e->port), e->k + 1);
+    return k > 0 ? (size_t)k : 0;
 }
 
 static const char *kind_letter(const hl_comp *c)
@@ -69,55 +71,84 @@ static const char *kind_letter(const hl_comp *c)
     return c->type->kind == HL_KIND_C ? "C" : c->type->kind == HL_KIND_Q ? "Q" : "S";
 }
 
-/* Resolve an endpoint string within system sys. Multi-ports get a new element. */
+/* prefix followed by name[0 .. n-1] in x->key; NULL when out of memory. */
+static const char *make_key(conn_ctx *x, const char *prefix, const char *name, size_t n)
+{
+    size_t lp = strlen(prefix);
+    if (lp + n + 1 > x->keycap) {
+        size_t cap = 2 * (lp + n + 1);
+        char *k = hl_realloc(x->key, cap);
+        if (!k)
+            return NULL;
+        x->key = k;
+        x->keycap = cap;
+    }
+    memcpy(x->key, prefix, lp);
+    memcpy(x->key + lp, name, n);
+    x->key[lp + n] = '\0';
+    return x->key;
+}
+
+/* The element of boundary port `name` of system s, or SIZE_MAX (*nomem set when the lookup
+ * could not be made). */
+static size_t boundary_port(conn_ctx *x, const hl_sys *s, const char *name, int *nomem)
+{
+    const char *key = make_key(x, s->path, name, strlen(name));
+    size_t p;
+    if (!key) {
+        *nomem = 1;
+        return SIZE_MAX;
+    }
+    return hl_map_get(&x->bports, key, &p) ? x->boundary_el[s->index][p] : SIZE_MAX;
+}
+
+/* Resolve an endpoint string within system sys: one lookup of the component (or subsystem
+ * item) by its full name and, for a subsystem, of its boundary port. Multi-ports get a new
+ * element. */
 static hl_status resolve_endpoint(compile_ctx *cc, conn_ctx *x, hl_sys *sys, const char *text,
                                   const hl_def_connect *dc, size_t *out)
 {
     hl_model *m = cc->m;
     hl_where w = hl_loc_where(&dc->loc);
+    int nomem = 0;
     const char *dot = strchr(text, '.');
     if (!dot) {
-        const hl_def_system *def = sys->def;
-        for (size_t i = 0; i < def->nports; i++) {
-            if (strcmp(def->ports[i].name, text) == 0) {
-                *out = x->boundary_el[sys->index][i];
-                return HL_OK;
-            }
-        }
+        *out = boundary_port(x, sys, text, &nomem);
+        if (*out != SIZE_MAX)
+            return HL_OK;
+        if (nomem)
+            return cc_note(cc, HL_ERR_NOMEM);
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
                                       "'%s' is not of the form component.port%s", text,
                                       sys->self ? ", nor a port of this subsystem" : ""));
     }
-    char cname[256];
     size_t n = (size_t)(dot - text);
-    if (n >= sizeof cname)
-        return cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w, "name too long"));
-    memcpy(cname, text, n);
-    cname[n] = '\0';
     const char *pname = dot + 1;
-    hl_comp *c = NULL;
-    for (size_t i = 0; i < sys->nitems; i++)
-        if (strcmp(sys->items[i]->priv->def->name, cname) == 0)
-            c = sys->items[i];
+    const char *key = make_key(x, sys->path, text, n);
+    if (!key)
+        return cc_note(cc, HL_ERR_NOMEM);
+    size_t ci;
+    hl_comp *c = hl_map_get(&x->items, key, &ci) ? m->comps[ci] : NULL;
     if (!c) {
         const char *names[512];
         size_t nn = sys->nitems < 512 ? sys->nitems : 512;
         for (size_t i = 0; i < nn; i++)
             names[i] = sys->items[i]->priv->def->name;
-        const char *sug = hl_suggest_among(cname, names, nn);
+        char *cname = hl_strndup(text, n);
+        const char *sug = cname ? hl_suggest_among(cname, names, nn) : NULL;
+        free(cname);
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
-                                      "connection to '%s': no component '%s'%s%s%s", text,
-                                      cname, sug ? " (did you mean '" : "", sug ? sug : "",
+                                      "connection to '%s': no component '%.*s'%s%s%s", text,
+                                      (int)(n < INT_MAX ? n : INT_MAX), text,
+                                      sug ? " (did you mean '" : "", sug ? sug : "",
                                       sug ? "'?)" : ""));
     }
     if (c->priv->sub) {
-        hl_sys *sub = c->priv->sub;
-        for (size_t i = 0; i < sub->def->nports; i++) {
-            if (strcmp(sub->def->ports[i].name, pname) == 0) {
-                *out = x->boundary_el[sub->index][i];
-                return HL_OK;
-            }
-        }
+        *out = boundary_port(x, c->priv->sub, pname, &nomem);
+        if (*out != SIZE_MAX)
+            return HL_OK;
+        if (nomem)
+            return cc_note(cc, HL_ERR_NOMEM);
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
                                       "subsystem '%s' has no port '%s'", c->name, pname));
     }
@@ -157,20 +188,22 @@ static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl
     hl_model *m = cc->m;
     size_t ra = uf_find(x->el, a), rb = uf_find(x->el, b);
     hl_where w = hl_loc_where(&dc->loc);
-    char na[300], nb[300];
-    hl_el_name(&x->el[a], na, sizeof na);
-    hl_el_name(&x->el[b], nb, sizeof nb);
-    if (ra == rb) {
-        hl_diag_add(m->diag, HL_ERR_CONNECT, HL_LEVEL_WARNING, w,
-                    "%s and %s are already connected", na, nb);
-        return HL_OK;
-    }
     tally *ta = &x->ta[ra], *tb = &x->ta[rb];
-    if (ta->domain >= 0 && tb->domain >= 0 && ta->domain != tb->domain)
+    int joined = ra == rb;
+    if (joined || (ta->domain >= 0 && tb->domain >= 0 && ta->domain != tb->domain)) {
+        char na[300], nb[300];
+        hl_el_name(&x->el[a], na, sizeof na);
+        hl_el_name(&x->el[b], nb, sizeof nb);
+        if (joined) {
+            hl_diag_add(m->diag, HL_ERR_CONNECT, HL_LEVEL_WARNING, w,
+                        "%s and %s are already connected", na, nb);
+            return HL_OK;
+        }
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_CONNECT, w,
                                       "cannot connect %s (%s) to %s (%s)", na,
                                       hl_domain_get((hl_domain)ta->domain)->name, nb,
                                       hl_domain_get((hl_domain)tb->domain)->name));
+    }
     /* at most one C port, one Q port and one signal writer per node */
     static const char *const clash[3] = {
         "C-C connection: %s and %s are both C (capacitive) ports; a node joins one C and one "
@@ -235,6 +268,8 @@ hl_status hl_stage_connect(compile_ctx *cc)
         return HL_ERR_NOMEM;
     for (size_t i = 0; i < m->ncomps; i++) {
         hl_comp *c = m->comps[i];
+        if (hl_map_put(&x->items, c->name, i) < 0)
+            return HL_ERR_NOMEM;
         if (c->priv->sub)
             continue;
         int np = c->priv->nports_all;
@@ -263,6 +298,10 @@ hl_status hl_stage_connect(compile_ctx *cc)
         if (!x->boundary_el[si])
             return HL_ERR_NOMEM;
         for (size_t p = 0; p < np; p++) {
+            const char *key = make_key(x, s->path, s->def->ports[p].name,
+                                       strlen(s->def->ports[p].name));
+            if (!key || hl_map_put(&x->bports, key, p) < 0)
+                return HL_ERR_NOMEM;
             size_t e = new_element(x);
             if (e == SIZE_MAX)
                 return HL_ERR_NOMEM;
@@ -664,4 +703,7 @@ void hl_conn_free(compile_ctx *cc)
     free(x->boundary_el);
     free(x->el);
     free(x->ta);
+    hl_map_free(&x->items);
+    hl_map_free(&x->bports);
+    free(x->key);
 }

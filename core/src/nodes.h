@@ -33,10 +33,17 @@ typedef struct tally {
 typedef struct conn_ctx {
     element *el;
     tally *ta;
-    size_t n, cap;
+    size_t n, cap; /* elements, and the room for them in el */
+    size_t capta;  /* room in ta */
     /* per component: first element index of each port (multi-ports: list via ports) */
     size_t **port_el;   /* [ncomps][nports_all] element of a single port; multi: SIZE_MAX */
     size_t **boundary_el; /* [nsystems][nports] */
+    /* endpoint names: every component and subsystem item by its full name (index in
+     * m->comps), every boundary port by its system's path and its name ("load.P1": index
+     * in that system's def->ports) */
+    hl_map items, bports;
+    char *key; /* scratch for a lookup key */
+    size_t keycap;
 } conn_ctx;
 
 /* The root of element i's group (path halving). */
@@ -50,8 +57,9 @@ static inline size_t uf_find(element *el, size_t i)
 }
 
 /* The endpoint's name in messages and variable names: "comp.port", "comp.port[k]" for a
- * multi-port connection, "sub.port" for a boundary port. */
-void hl_el_name(const element *e, char *buf, size_t n);
+ * multi-port connection, "sub.port" for a boundary port. Formats into buf as snprintf
+ * does and returns the length of the whole name (buf NULL, n 0: the length only). */
+size_t hl_el_name(const element *e, char *buf, size_t n);
 
 /* Stage: every port's endpoint, and every connect statement joined (checked as it joins:
  * domains, at most one C, one Q and one signal writer per node). Sets cc->x. */

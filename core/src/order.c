@@ -18,42 +18,94 @@ static hl_comp *item_in(hl_comp *c, const hl_sys *s)
     return c;
 }
 
-typedef struct edge_ctx {
-    conn_ctx *x;
-    size_t *writer_el; /* per node offset: element index of the signal writer, or SIZE_MAX */
-} edge_ctx;
+/* The S items each S item depends on: for every signal input of the item (its own, or any
+ * inside it for a subsystem) that has feedthrough, the writer's item in the same system if
+ * that item is in the S group; each once, in the order of the inputs' endpoints. Stored by
+ * component index: the dependencies of m->comps[i] are dep[first[i] .. first[i + 1]). */
+typedef struct deps {
+    size_t *first;
+    hl_comp **dep;
+} deps;
 
-/* Writers an S item depends on: for every signal input of the item (its own, or any inside
- * it for a subsystem), the writer's item in the same system if that item is in the S group. */
-static int item_deps(hl_model *m, edge_ctx *ec, hl_comp *item, hl_sys *s, hl_comp **deps,
-                     int maxdeps)
+typedef struct dep_edge {
+    size_t reader; /* component index of the reading item */
+    hl_comp *writer;
+} dep_edge;
+
+static void deps_free(deps *d)
 {
-    int nd = 0;
-    conn_ctx *x = ec->x;
-    for (size_t e = 0; e < x->n; e++) {
+    free(d->first);
+    free(d->dep);
+    d->first = NULL;
+    d->dep = NULL;
+}
+
+/* One pass over the endpoints (each input is looked at in every system around it, at most
+ * the nesting depth), then the edges bucketed by reader: cost linear in the model. */
+static hl_status find_deps(hl_model *m, conn_ctx *x, const size_t *writer_el, deps *d)
+{
+    dep_edge *edge = NULL;
+    size_t nedge = 0, capedge = 0;
+    size_t *stamp = NULL;
+    d->first = hl_calloc(m->ncomps + 1, sizeof *d->first);
+    hl_status st = d->first ? HL_OK : HL_ERR_NOMEM;
+    for (size_t e = 0; e < x->n && st == HL_OK; e++) {
         element *el = &x->el[e];
-        if (el->kind != EL_COMP || port_domain(el->comp, el->port) != HL_DOMAIN_SIGNAL)
+        if (el->kind != EL_COMP || port_domain(el->comp, el->port) != HL_DOMAIN_SIGNAL ||
+            port_dir(el->comp, el->port) != HL_DIR_IN ||
+            (port_flags(el->comp, el->port) & HL_PORT_NO_FEEDTHROUGH))
             continue;
-        if (port_dir(el->comp, el->port) != HL_DIR_IN)
-            continue;
-        if (item_in(el->comp, s) != item)
-            continue;
-        if (port_flags(el->comp, el->port) & HL_PORT_NO_FEEDTHROUGH)
-            continue;
-        size_t w = ec->writer_el[el->node];
+        size_t w = writer_el[el->node];
         if (w == SIZE_MAX)
             continue;
-        hl_comp *wi = item_in(x->el[w].comp, s);
-        if (!wi || wi == item || wi->priv->group != HL_KIND_S)
-            continue;
-        int dup = 0;
-        for (int k = 0; k < nd; k++)
-            dup |= deps[k] == wi;
-        if (!dup && nd < maxdeps)
-            deps[nd++] = wi;
+        for (hl_sys *s = el->comp->priv->sys; s && st == HL_OK; s = s->parent) {
+            hl_comp *ri = item_in(el->comp, s), *wi = item_in(x->el[w].comp, s);
+            if (!wi || wi == ri || ri->priv->group != HL_KIND_S ||
+                wi->priv->group != HL_KIND_S)
+                continue;
+            if (!hl_grow(&edge, &capedge, nedge, sizeof *edge))
+                st = HL_ERR_NOMEM;
+            else
+                edge[nedge++] = (dep_edge){ri->priv->index, wi};
+        }
     }
-    (void)m;
-    return nd;
+    /* bucket by reader (stable: element order kept), dropping repeats */
+    d->dep = st == HL_OK ? hl_malloc((nedge ? nedge : 1) * sizeof *d->dep) : NULL;
+    stamp = st == HL_OK ? hl_calloc(m->ncomps ? m->ncomps : 1, sizeof *stamp) : NULL;
+    if (st == HL_OK && (!d->dep || !stamp))
+        st = HL_ERR_NOMEM;
+    if (st == HL_OK) {
+        for (size_t k = 0; k < nedge; k++)
+            d->first[edge[k].reader + 1]++;
+        for (size_t i = 0; i < m->ncomps; i++)
+            d->first[i + 1] += d->first[i];
+        size_t *fill = stamp; /* the next free place of each reader, reused as the stamp */
+        for (size_t i = 0; i < m->ncomps; i++)
+            fill[i] = d->first[i];
+        for (size_t k = 0; k < nedge; k++)
+            d->dep[fill[edge[k].reader]++] = edge[k].writer;
+        /* repeats: a writer already listed for this reader (mark = reader index + 1) */
+        for (size_t i = 0; i < m->ncomps; i++)
+            stamp[i] = 0;
+        size_t out = 0;
+        for (size_t i = 0; i < m->ncomps; i++) {
+            size_t lo = d->first[i], hi = d->first[i + 1];
+            d->first[i] = out;
+            for (size_t k = lo; k < hi; k++) {
+                hl_comp *wc = d->dep[k];
+                if (stamp[wc->priv->index] == i + 1)
+                    continue;
+                stamp[wc->priv->index] = i + 1;
+                d->dep[out++] = wc;
+            }
+        }
+        d->first[m->ncomps] = out;
+    }
+    free(edge);
+    free(stamp);
+    if (st != HL_OK)
+        deps_free(d);
+    return st;
 }
 
 static int all_inputs_no_feedthrough(const hl_comp *c)
@@ -70,8 +122,6 @@ static int all_inputs_no_feedthrough(const hl_comp *c)
     return nin > 0 && nin == nnf;
 }
 
-enum { MAX_DEPS = 256 };
-
 static int by_type(const void *a, const void *b)
 {
     const hl_comp *x = *(hl_comp *const *)a, *y = *(hl_comp *const *)b;
@@ -81,120 +131,211 @@ static int by_type(const void *a, const void *b)
     return x->priv->index < y->priv->index ? -1 : x->priv->index > y->priv->index;
 }
 
-
-static hl_status sort_s(compile_ctx *cc, edge_ctx *ec, hl_sys *s)
+/* Name one loop among the S items left unplaced: walk unplaced dependencies from the first
+ * of them until a block repeats. */
+static hl_status report_loop(compile_ctx *cc, const deps *d, hl_sys *s)
 {
-    hl_model *m = cc->m;
+    hl_comp **in = s->s;
+    size_t start = 0;
+    while (in[start]->priv->sort_mark)
+        start++;
+    hl_comp *chain[64];
+    int nc = 0;
+    hl_comp *cur = in[start];
+    char msg[2048] = "";
+    for (;;) {
+        int seen = -1;
+        for (int k = 0; k < nc; k++)
+            if (chain[k] == cur)
+                seen = k;
+        if (seen >= 0 || nc == 64) {
+            size_t len = 0;
+            for (int k = seen < 0 ? 0 : seen; k < nc && len < sizeof msg; k++)
+                len += (size_t)snprintf(msg + len, sizeof msg - len, "%s -> ", chain[k]->name);
+            if (len < sizeof msg)
+                snprintf(msg + len, sizeof msg - len, "%s", cur->name);
+            break;
+        }
+        chain[nc++] = cur;
+        size_t ci = cur->priv->index;
+        hl_comp *next = NULL;
+        for (size_t k = d->first[ci]; k < d->first[ci + 1]; k++)
+            if (!d->dep[k]->priv->sort_mark)
+                next = d->dep[k];
+        if (!next)
+            break;
+        cur = next;
+    }
+    hl_where w = hl_loc_where(&in[start]->priv->def->loc);
+    w.component = in[start]->name;
+    return cc_note(cc, hl_diag_error(cc->m->diag, HL_ERR_LOOP, w,
+                                     "algebraic loop among signal blocks: %s (each block needs "
+                                     "the others' output of the same step; break the loop with "
+                                     "a signal.unit_delay)",
+                                     msg));
+}
+
+/* Hopsan's stable sort of the S group: blocks without feedthrough (unit delays: they read
+ * last step's inputs) first; then sweeps in load order, each placing every block whose S
+ * writers are placed (those placed earlier in the same sweep included), until a sweep
+ * places nothing; blocks never placed are an algebraic loop, reported and appended in load
+ * order.
+ * The same order in linear time: block i is placed in sweep
+ *   sweep(i) = max(1, max over its dependencies d of sweep(d) + (d after i ? 1 : 0))
+ * (unit delays: sweep 0), found in topological order (Kahn), and the blocks go out by sweep,
+ * then load order. pos: scratch of m->ncomps entries. */
+static hl_status sort_s(compile_ctx *cc, const deps *d, hl_sys *s, size_t *pos)
+{
     size_t n = s->ns;
     if (n == 0)
         return HL_OK;
     hl_comp **in = s->s;
     hl_comp **out = hl_calloc(n, sizeof *out);
-    hl_comp ***dep = hl_calloc(n, sizeof *dep);
-    int *ndep = hl_calloc(n, sizeof *ndep);
-    if (!out || !dep || !ndep) {
-        free(out);
-        free(dep);
-        free(ndep);
-        return HL_ERR_NOMEM;
-    }
-    hl_comp *tmp[MAX_DEPS];
-    int lost = 0;
-    for (size_t i = 0; i < n; i++) {
-        in[i]->priv->sort_mark = 0;
-        ndep[i] = item_deps(m, ec, in[i], s, tmp, MAX_DEPS);
-        dep[i] = hl_calloc((size_t)(ndep[i] ? ndep[i] : 1), sizeof **dep);
-        if (dep[i])
-            memcpy(dep[i], tmp, (size_t)ndep[i] * sizeof *tmp);
-        else
-            lost = 1;
-    }
-    if (lost) {
-        for (size_t i = 0; i < n; i++)
-            free(dep[i]);
-        free(dep);
-        free(ndep);
-        free(out);
-        return HL_ERR_NOMEM;
-    }
-    size_t placed = 0;
-    /* blocks without feedthrough (unit delays) first: they read last step's inputs */
+    size_t *sweep = hl_calloc(n, sizeof *sweep);   /* then: the number placed in each sweep */
+    size_t *left = hl_calloc(n, sizeof *left);     /* dependencies not yet placed */
+    size_t *queue = hl_calloc(n, sizeof *queue);   /* blocks ready, in no particular order */
+    size_t *ufirst = hl_calloc(n + 1, sizeof *ufirst); /* users: who depends on block i */
+    size_t nuse = 0;
     for (size_t i = 0; i < n; i++)
-        if (all_inputs_no_feedthrough(in[i])) {
-            in[i]->priv->sort_mark = 1;
-            out[placed++] = in[i];
-        }
-    /* Hopsan's stable sort: sweep in load order, place every block whose S writers are
-     * placed, until a sweep places nothing */
-    int progress = 1;
-    while (progress && placed < n) {
-        progress = 0;
-        for (size_t i = 0; i < n; i++) {
-            if (in[i]->priv->sort_mark)
-                continue;
-            int ready = 1;
-            for (int k = 0; k < ndep[i] && ready; k++)
-                ready = dep[i][k]->priv->sort_mark;
-            if (ready) {
-                in[i]->priv->sort_mark = 1;
-                out[placed++] = in[i];
-                progress = 1;
-            }
-        }
-    }
+        nuse += d->first[in[i]->priv->index + 1] - d->first[in[i]->priv->index];
+    size_t *user = hl_calloc(nuse ? nuse : 1, sizeof *user);
     hl_status st = HL_OK;
-    if (placed < n) {
-        /* name one loop: walk unplaced dependencies until a block repeats */
-        size_t start = 0;
-        while (in[start]->priv->sort_mark)
-            start++;
-        hl_comp *chain[64];
-        int nc = 0;
-        hl_comp *cur = in[start];
-        char msg[2048] = "";
-        for (;;) {
-            int seen = -1;
-            for (int k = 0; k < nc; k++)
-                if (chain[k] == cur)
-                    seen = k;
-            if (seen >= 0 || nc == 64) {
-                size_t len = 0;
-                for (int k = seen < 0 ? 0 : seen; k < nc && len < sizeof msg; k++)
-                    len += (size_t)snprintf(msg + len, sizeof msg - len, "%s -> ", chain[k]->name);
-                if (len < sizeof msg)
-                    snprintf(msg + len, sizeof msg - len, "%s", cur->name);
-                break;
-            }
-            chain[nc++] = cur;
-            size_t ci = 0;
-            while (in[ci] != cur)
-                ci++;
-            hl_comp *next = NULL;
-            for (int k = 0; k < ndep[ci]; k++)
-                if (!dep[ci][k]->priv->sort_mark)
-                    next = dep[ci][k];
-            if (!next)
-                break;
-            cur = next;
+    if (!out || !sweep || !left || !queue || !ufirst || !user)
+        st = HL_ERR_NOMEM;
+    if (st == HL_OK) {
+        for (size_t i = 0; i < n; i++) {
+            pos[in[i]->priv->index] = i;
+            in[i]->priv->sort_mark = 0;
         }
-        hl_where w = hl_loc_where(&in[start]->priv->def->loc);
-        w.component = in[start]->name;
-        st = cc_note(cc, hl_diag_error(m->diag, HL_ERR_LOOP, w,
-                                    "algebraic loop among signal blocks: %s (each block needs "
-                                    "the others' output of the same step; break the loop with "
-                                    "a signal.unit_delay)",
-                                    msg));
+        /* users of each block, from the dependencies of the others (unit delays are placed
+         * first whatever they read: their dependencies do not count) */
+        for (size_t i = 0; i < n; i++) {
+            size_t ci = in[i]->priv->index;
+            if (all_inputs_no_feedthrough(in[i]))
+                continue;
+            left[i] = d->first[ci + 1] - d->first[ci];
+            for (size_t k = d->first[ci]; k < d->first[ci + 1]; k++)
+                ufirst[pos[d->dep[k]->priv->index] + 1]++;
+        }
         for (size_t i = 0; i < n; i++)
-            if (!in[i]->priv->sort_mark)
-                out[placed++] = in[i];
+            ufirst[i + 1] += ufirst[i];
+        size_t *fill = queue; /* the next free place of each block's users, for now */
+        for (size_t i = 0; i < n; i++)
+            fill[i] = ufirst[i];
+        for (size_t i = 0; i < n; i++) {
+            size_t ci = in[i]->priv->index;
+            if (all_inputs_no_feedthrough(in[i]))
+                continue;
+            for (size_t k = d->first[ci]; k < d->first[ci + 1]; k++)
+                user[fill[pos[d->dep[k]->priv->index]]++] = i;
+        }
+        size_t nq = 0;
+        for (size_t i = 0; i < n; i++)
+            if (left[i] == 0) {
+                queue[nq++] = i;
+                sweep[i] = all_inputs_no_feedthrough(in[i]) ? 0 : 1;
+            }
+        size_t maxsweep = 0;
+        for (size_t h = 0; h < nq; h++) {
+            size_t i = queue[h];
+            in[i]->priv->sort_mark = 1;
+            maxsweep = sweep[i] > maxsweep ? sweep[i] : maxsweep;
+            for (size_t k = ufirst[i]; k < ufirst[i + 1]; k++) {
+                size_t u = user[k];
+                size_t su = sweep[i] + (i > u);
+                if (su > sweep[u])
+                    sweep[u] = su;
+                if (--left[u] == 0) {
+                    if (sweep[u] < 1)
+                        sweep[u] = 1;
+                    queue[nq++] = u;
+                }
+            }
+        }
+        /* out: by sweep, then load order (a counting sort over the placed blocks), then the
+         * blocks of the loop */
+        size_t *at = hl_calloc(maxsweep + 2, sizeof *at);
+        if (!at) {
+            st = HL_ERR_NOMEM;
+        } else {
+            for (size_t i = 0; i < n; i++)
+                if (in[i]->priv->sort_mark)
+                    at[sweep[i] + 1]++;
+            for (size_t k = 0; k <= maxsweep; k++)
+                at[k + 1] += at[k];
+            size_t placed = at[maxsweep + 1];
+            for (size_t i = 0; i < n; i++)
+                if (in[i]->priv->sort_mark)
+                    out[at[sweep[i]]++] = in[i];
+            free(at);
+            if (placed < n) {
+                st = report_loop(cc, d, s);
+                for (size_t i = 0; i < n; i++)
+                    if (!in[i]->priv->sort_mark)
+                        out[placed++] = in[i];
+            }
+            memcpy(s->s, out, n * sizeof *out);
+        }
     }
-    memcpy(s->s, out, n * sizeof *out);
-    for (size_t i = 0; i < n; i++)
-        free(dep[i]);
-    free(dep);
-    free(ndep);
     free(out);
+    free(sweep);
+    free(left);
+    free(queue);
+    free(ufirst);
+    free(user);
     return st;
+}
+
+/* Whether the signal input el reads through a latch: a signal written by a C (Q) item and
+ * read by another C (Q) item of the same system is read through a copy made before the
+ * group runs, i.e. one step old, which keeps results independent of order and thread
+ * count. 1 and the system (the lowest holding both) and group when it does. */
+static int latched(const conn_ctx *x, const size_t *writer_el, const element *el,
+                   hl_sys **sys, hl_kind *group)
+{
+    if (el->kind != EL_COMP || port_domain(el->comp, el->port) != HL_DOMAIN_SIGNAL ||
+        port_dir(el->comp, el->port) != HL_DIR_IN)
+        return 0;
+    size_t w = writer_el[el->node];
+    if (w == SIZE_MAX)
+        return 0;
+    hl_comp *reader = el->comp, *writer = x->el[w].comp;
+    /* find the lowest common system and the items there */
+    hl_sys *s = reader->priv->sys;
+    hl_comp *ri = NULL, *wi = NULL;
+    for (; s; s = s->parent) {
+        ri = item_in(reader, s);
+        wi = item_in(writer, s);
+        if (ri && wi)
+            break;
+    }
+    if (!s || ri == wi || ri->priv->group != wi->priv->group || ri->priv->group == HL_KIND_S)
+        return 0;
+    *sys = s;
+    *group = ri->priv->group;
+    return 1;
+}
+
+/* The latch arrays of every system, for the nlatch_c, nlatch_q counted; the counts go back
+ * to 0 for filling. */
+static hl_status latch_arrays(hl_model *m)
+{
+    for (size_t i = 0; i < m->nsystems; i++) {
+        hl_sys *s = m->systems[i];
+        if (s->nlatch_c) {
+            s->latch_src_c = hl_calloc(s->nlatch_c, sizeof *s->latch_src_c);
+            s->latch_dst_c = hl_calloc(s->nlatch_c, sizeof *s->latch_dst_c);
+        }
+        if (s->nlatch_q) {
+            s->latch_src_q = hl_calloc(s->nlatch_q, sizeof *s->latch_src_q);
+            s->latch_dst_q = hl_calloc(s->nlatch_q, sizeof *s->latch_dst_q);
+        }
+        if ((s->nlatch_c && (!s->latch_src_c || !s->latch_dst_c)) ||
+            (s->nlatch_q && (!s->latch_src_q || !s->latch_dst_q)))
+            return HL_ERR_NOMEM;
+        s->nlatch_c = s->nlatch_q = 0;
+    }
+    return HL_OK;
 }
 
 hl_status hl_stage_order(compile_ctx *cc)
@@ -206,18 +347,24 @@ hl_status hl_stage_order(compile_ctx *cc)
         if (!c->priv->sub)
             c->priv->group = c->type->kind;
     }
-    edge_ctx ec = {x, hl_malloc((m->nnodevals ? m->nnodevals : 1) * sizeof(size_t))};
-    if (!ec.writer_el)
+    /* per node offset: the element of its signal writer, or SIZE_MAX */
+    size_t *writer_el = hl_malloc((m->nnodevals ? m->nnodevals : 1) * sizeof(size_t));
+    size_t *pos = hl_malloc((m->ncomps ? m->ncomps : 1) * sizeof *pos);
+    deps d = {NULL, NULL};
+    if (!writer_el || !pos) {
+        free(writer_el);
+        free(pos);
         return HL_ERR_NOMEM;
+    }
     for (size_t i = 0; i < m->nnodevals; i++)
-        ec.writer_el[i] = SIZE_MAX;
+        writer_el[i] = SIZE_MAX;
     for (size_t e = 0; e < x->n; e++) {
         element *el = &x->el[e];
         if (el->kind == EL_COMP && port_domain(el->comp, el->port) == HL_DOMAIN_SIGNAL &&
             port_dir(el->comp, el->port) == HL_DIR_OUT)
-            ec.writer_el[el->node] = e;
+            writer_el[el->node] = e;
     }
-    hl_status st = HL_OK;
+    hl_status st = find_deps(m, x, writer_el, &d);
     for (size_t si = 0; si < m->nsystems && st != HL_ERR_NOMEM; si++) {
         hl_sys *s = m->systems[si];
         size_t n = s->nitems;
@@ -236,7 +383,7 @@ hl_status hl_stage_order(compile_ctx *cc)
             case HL_KIND_Q: s->q[s->nq++] = c; break;
             }
         }
-        if (sort_s(cc, &ec, s) == HL_ERR_NOMEM)
+        if (sort_s(cc, &d, s, pos) == HL_ERR_NOMEM)
             st = HL_ERR_NOMEM;
         /* Stepping order within the C and within the Q group: by type name, then load
          * order. The order within a group changes no result (the latches below make every
@@ -246,59 +393,36 @@ hl_status hl_stage_order(compile_ctx *cc)
         qsort(s->c, s->nc, sizeof *s->c, by_type);
         qsort(s->q, s->nq, sizeof *s->q, by_type);
     }
-    /* latches: a signal written by a C (Q) item and read by another C (Q) item of the same
-     * system is read through a copy made before the group runs, i.e. one step old. This
-     * keeps results independent of order and thread count. */
-    for (size_t e = 0; e < x->n && st == HL_OK; e++) {
-        element *el = &x->el[e];
-        if (el->kind != EL_COMP || port_domain(el->comp, el->port) != HL_DOMAIN_SIGNAL ||
-            port_dir(el->comp, el->port) != HL_DIR_IN)
-            continue;
-        size_t w = ec.writer_el[el->node];
-        if (w == SIZE_MAX)
-            continue;
-        hl_comp *reader = el->comp, *writer = x->el[w].comp;
-        /* find the lowest common system and the items there */
-        hl_sys *s = reader->priv->sys;
-        hl_comp *ri = NULL, *wi = NULL;
-        for (; s; s = s->parent) {
-            ri = item_in(reader, s);
-            wi = item_in(writer, s);
-            if (ri && wi)
+    /* latches: counted, then made (one allocation per system and group) */
+    for (int pass = 0; pass < 2 && st == HL_OK; pass++) {
+        if (pass == 1)
+            st = latch_arrays(m);
+        for (size_t e = 0; e < x->n && st == HL_OK; e++) {
+            hl_sys *s;
+            hl_kind g;
+            if (!latched(x, writer_el, &x->el[e], &s, &g))
+                continue;
+            size_t *nl = g == HL_KIND_C ? &s->nlatch_c : &s->nlatch_q;
+            if (pass == 0) {
+                (*nl)++;
+                continue;
+            }
+            element *el = &x->el[e];
+            double *cell = hl_calloc(1, sizeof *cell);
+            if (!cell) {
+                st = HL_ERR_NOMEM;
                 break;
+            }
+            double *src = &m->nodes[el->node];
+            *cell = *src;
+            el->comp->node[el->comp->port_first[el->port]] = cell;
+            (g == HL_KIND_C ? s->latch_src_c : s->latch_src_q)[*nl] = src;
+            (g == HL_KIND_C ? s->latch_dst_c : s->latch_dst_q)[*nl] = cell;
+            (*nl)++;
         }
-        if (!s || ri == wi || ri->priv->group != wi->priv->group || ri->priv->group == HL_KIND_S)
-            continue;
-        double *cell = hl_calloc(1, sizeof *cell);
-        if (!cell) {
-            st = HL_ERR_NOMEM;
-            break;
-        }
-        double *src = &m->nodes[el->node];
-        *cell = *src;
-        int slot = reader->port_first[el->port];
-        reader->node[slot] = cell;
-        double ***srcs = ri->priv->group == HL_KIND_C ? &s->latch_src_c : &s->latch_src_q;
-        double ***dsts = ri->priv->group == HL_KIND_C ? &s->latch_dst_c : &s->latch_dst_q;
-        size_t *nl = ri->priv->group == HL_KIND_C ? &s->nlatch_c : &s->nlatch_q;
-        double **ns_ = hl_realloc(*srcs, (*nl + 1) * sizeof **srcs);
-        if (!ns_) {
-            free(cell);
-            st = HL_ERR_NOMEM;
-            break;
-        }
-        *srcs = ns_;
-        double **nd_ = hl_realloc(*dsts, (*nl + 1) * sizeof **dsts);
-        if (!nd_) {
-            free(cell);
-            st = HL_ERR_NOMEM;
-            break;
-        }
-        *dsts = nd_;
-        (*srcs)[*nl] = src;
-        (*dsts)[*nl] = cell;
-        (*nl)++;
     }
-    free(ec.writer_el);
+    deps_free(&d);
+    free(writer_el);
+    free(pos);
     return st;
 }

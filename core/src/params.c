@@ -159,13 +159,12 @@ static hl_status make_scope(compile_ctx *cc, hl_sys *sys)
     return HL_OK;
 }
 
+/* name: in m->names (NULL: it could not be made). */
 static hl_status add_param_entry(hl_model *m, char *name, double v, const char *unit,
                                  const char *text)
 {
-    if (!hl_grow(&m->params, &m->capparams, m->nparams, sizeof *m->params)) {
-        free(name);
+    if (!hl_grow(&m->params, &m->capparams, m->nparams, sizeof *m->params))
         return HL_ERR_NOMEM;
-    }
     hl_param_entry *e = &m->params[m->nparams++];
     e->name = name;
     e->value = v;
@@ -216,7 +215,7 @@ static hl_status comp_params(compile_ctx *cc, hl_comp *c)
             if (strcmp(dc->params[k].name, pd->name) == 0)
                 set = &dc->params[k];
         c->pin[i] = &c->par[i];
-        char *full = hl_asprintf("%s.%s", c->name, pd->name);
+        char *full = hl_strpool_cat3(&m->names, c->name, ".", pd->name);
         if (pd->flags & HL_PAR_TEXT) {
             c->par[i] = NAN;
             ((const char **)c->text)[i] = set ? set->value : (pd->def_text ? pd->def_text : "");
@@ -229,10 +228,8 @@ static hl_status comp_params(compile_ctx *cc, hl_comp *c)
             hl_where w = hl_loc_where(&set->loc);
             w.component = c->name;
             w.variable = pd->name;
-            if (hl_params_eval(cc, sc, set->value, pd->unit, w, &v) != HL_OK) {
-                free(full);
+            if (hl_params_eval(cc, sc, set->value, pd->unit, w, &v) != HL_OK)
                 continue;
-            }
             if (!(v >= pd->min && v <= pd->max)) {
                 hl_diag_error(m->diag, HL_ERR_RANGE, w,
                               "%s = %g %s is outside its range [%g, %g] %s", pd->name, v,
@@ -269,7 +266,7 @@ hl_status hl_stage_params(compile_ctx *cc)
             char unit[128] = "";
             if (!hl_dim_is_wild(sc->e[k].dim))
                 hl_dim_format(cc->u, sc->e[k].dim, unit, sizeof unit);
-            char *full = hl_asprintf("%s%s", m->systems[i]->path, sc->e[k].name);
+            char *full = hl_strpool_cat3(&m->names, m->systems[i]->path, sc->e[k].name, "");
             if (add_param_entry(m, full, sc->e[k].v, NULL, NULL) != HL_OK)
                 return cc_note(cc, HL_ERR_NOMEM);
             m->params[m->nparams - 1].unit_owned = hl_strdup(unit);

@@ -32,12 +32,32 @@
 #include <hoplite/alloc.h>
 #include <hoplite/component.h>
 
+#include "map.h"
 #include "units.h"
+
+/* A unit string as written in values ("bar", "L/min") or declared by a type ("m^3"), parsed
+ * once: building a model converts every value through one of a few dozen units, and UDUNITS
+ * parses, formats and parses again for each (most of what checking a large model cost). */
+typedef struct unit_entry {
+    ut_unit *unit;         /* the unit */
+    ut_unit *si;           /* its SI-coherent unit (si_of) */
+    cv_converter *to_si;   /* unit -> si */
+    cv_converter *from_si; /* si -> unit */
+} unit_entry;
+
+/* Distinct unit strings kept; later ones are converted the slow way (the cache lives as
+ * long as the registry, and a file can name any number of units). */
+enum { UNIT_CACHE_MAX = 512 };
 
 struct hl_units {
     ut_system *sys; /* NULL until a value needs it (or when it failed to load) */
     ut_unit *one;
     int tried;      /* ut_read_xml was called */
+    /* the unit cache: text -> index in cache[]; guarded by ut_lock (a registry, and so its
+     * unit system, may serve models built on several threads) */
+    hl_map index;
+    unit_entry cache[UNIT_CACHE_MAX];
+    size_t ncache;
 };
 
 /* Every call into UDUNITS-2 is made with this held (above). */
@@ -138,11 +158,17 @@ void hl_units_destroy(hl_units *u)
 {
     if (!u)
         return;
-    if (u->sys) {
-        lock();
-        ut_free_system(u->sys); /* frees `one` too */
-        unlock();
+    lock();
+    for (size_t i = 0; i < u->ncache; i++) {
+        ut_free(u->cache[i].unit);
+        ut_free(u->cache[i].si);
+        cv_free(u->cache[i].to_si);
+        cv_free(u->cache[i].from_si);
     }
+    if (u->sys)
+        ut_free_system(u->sys); /* frees `one` too */
+    unlock();
+    hl_map_free(&u->index);
     free(u);
 }
 
@@ -316,11 +342,65 @@ static double snap_decimal(double v)
     return fabs(r - v) <= 2.0 * ulp ? r : v;
 }
 
+/* The cache entry of `text`, made on first use; NULL when it cannot be (the unit does not
+ * parse, the cache is full, memory ran out: the caller takes the slow way, which reports
+ * what went wrong). ut_lock held. */
+static const unit_entry *cached(hl_units *u, const char *text)
+{
+    size_t i;
+    if (hl_map_get(&u->index, text, &i))
+        return &u->cache[i];
+    if (u->ncache == UNIT_CACHE_MAX)
+        return NULL;
+    unit_entry e = {parse_unit(u, text), NULL, NULL, NULL};
+    e.si = e.unit ? si_of(u, e.unit) : NULL;
+    e.to_si = e.si ? ut_get_converter(e.unit, e.si) : NULL;
+    e.from_si = e.si ? ut_get_converter(e.si, e.unit) : NULL;
+    if (!e.to_si || !e.from_si || hl_map_put(&u->index, text, u->ncache) < 0) {
+        ut_free(e.unit);
+        ut_free(e.si);
+        cv_free(e.to_si);
+        cv_free(e.from_si);
+        return NULL;
+    }
+    u->cache[u->ncache] = e;
+    return &u->cache[u->ncache++];
+}
+
+/* The cached conversion of value in `text` to SI (to_si) or of an SI value of dimension
+ * dim to `text` (dim given): 1 and *out, *si_unit (a copy of the entry's SI unit, for
+ * to_si) when the cache has it, 0 when the caller must take the slow way. ut_lock held. */
+static int convert_cached(const hl_units *uc, const char *text, const ut_unit *dim,
+                          double value, double *out, ut_unit **si_unit)
+{
+    hl_units *u = (hl_units *)uc; /* the cache only: what a conversion returns is the same */
+    const unit_entry *e = cached(u, text);
+    int ok = 0;
+    if (e && !dim) {
+        *si_unit = ut_clone(e->si);
+        ok = *si_unit != NULL;
+        if (ok)
+            *out = cv_convert_double(e->to_si, value);
+    } else if (e && ut_compare(dim, e->si) == 0) {
+        *out = cv_convert_double(e->from_si, value);
+        ok = 1;
+    }
+    return ok;
+}
+
 hl_status hl_units_to_si(const hl_units *u, const char *unit, double value, double *si,
                          hl_dim **dim)
 {
     lock();
     hl_status st = HL_ERR_UNIT;
+    ut_unit *su = NULL;
+    double v;
+    if (convert_cached(u, unit, NULL, value, &v, &su)) {
+        *si = snap_decimal(v);
+        *dim = dim_new(su);
+        unlock();
+        return *dim ? HL_OK : HL_ERR_NOMEM;
+    }
     ut_unit *r = parse_unit(u, unit);
     ut_unit *s = r ? si_of(u, r) : NULL;
     cv_converter *cv = s ? ut_get_converter(r, s) : NULL;
@@ -347,6 +427,12 @@ hl_status hl_units_from_si(const hl_units *u, const hl_dim *dim, double si,
     }
     lock();
     hl_status st = HL_ERR_UNIT;
+    double v;
+    if (convert_cached(u, declared ? declared : "", dim->u, si, &v, NULL)) {
+        unlock();
+        *out = snap_decimal(v);
+        return HL_OK;
+    }
     ut_unit *decl = parse_unit(u, declared ? declared : "");
     cv_converter *cv = decl && same_dim(u, dim->u, decl) ? ut_get_converter(dim->u, decl) : NULL;
     if (decl)

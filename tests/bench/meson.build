@@ -20,3 +20,9 @@ test('bench/batch_smoke', bench_batch,
           meson.project_source_root() / 'tests' / 'batch' / 'models' / 'charge.xml',
           '--runs', '6'],
   depends : hoplite_exe, suite : 'bench')
+#   build/tests/bench/bench_check 1000 10000 100000 [--kind hydraulic|signal|mixed] [--reverse]
+#   `hoplite check` cost per component as the model grows (read + check, from memory);
+#   --netlist N writes the netlist, for timing the command itself
+bench_check = executable('bench_check', 'bench_check.c',
+  include_directories : [testkit_inc], dependencies : [netlist_dep, components_dep])
+test('bench/check_smoke', bench_check, args : ['--reps', '1', '1000'], suite : 'bench')

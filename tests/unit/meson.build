@@ -62,3 +62,12 @@ test_job = executable('test_job', 'test_job.c',
 foreach t : ['chunks_identical', 'stop', 'load_with']
   test('kernel/job_' + t, test_job, args : [t], suite : 'kernel', timeout : 120)
 endforeach
+
+# reading and checking cost no more than linear in the model; names have no length limit
+# (issue 25): every string comparison of hoplite's (static) code is counted
+test_cost = executable('test_cost', 'test_cost.c',
+  include_directories : [testkit_inc], dependencies : [netlist_dep, components_dep],
+  link_args : ['-Wl,--wrap=strcmp'])
+foreach t : ['compares_linear', 'check_100k', 'long_names']
+  test('kernel/cost_' + t, test_cost, args : [t], suite : 'kernel', timeout : 120)
+endforeach
