@@ -40,6 +40,8 @@
 #include <hoplite/files.h>
 
 #include <hoplite/hmf.h>
+
+#include "expand.h"
 #include "paths.h"
 #include "xml_safe.h"
 
@@ -265,6 +267,10 @@ typedef struct imp {
     hl_netlist_limits lim; /* in effect (hl_limits_effective) */
     const char *stack[HMF_STACK]; /* cleaned paths of the files being read */
     int depth;
+    size_t nitems;         /* components and subsystems made so far (limit max_components) */
+    int items_reported;    /* the limit was reported: nothing more is made */
+    int quiet;             /* > 0 while an external file is read only to be counted */
+    nl_count_table counts; /* what each external subsystem file expands to (expand.h) */
 } imp;
 
 /* One system being read. */
@@ -285,7 +291,7 @@ typedef struct sysctx {
 
 static void note(imp *im, hl_status s)
 {
-    if (s == HL_OK)
+    if (s == HL_OK || im->quiet)
         return;
     if (im->first == HL_OK)
         im->first = s;
@@ -301,6 +307,8 @@ static void err(imp *im, hl_status s, const char *file, int line, const char *co
 static void err(imp *im, hl_status s, const char *file, int line, const char *comp,
                 const char *var, const char *fmt, ...)
 {
+    if (im->quiet)
+        return;
     if (im->nerrors < HMF_MAX_PROBLEMS) {
         char text[1024];
         va_list ap;
@@ -612,6 +620,93 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     return doc;
 }
 
+/* ------------------------------------------------------------ instance count ---- */
+
+/* The most components and subsystems a model may have, plus one: what a count stops at. */
+static size_t count_cap(const imp *im)
+{
+    return im->lim.max_components < SIZE_MAX ? im->lim.max_components + 1 : SIZE_MAX;
+}
+
+/* Count one component or subsystem about to be made (at file:line) against
+ * max_components; 0 (reported once) when the model has reached it. */
+static int count_item(imp *im, const char *file, int line)
+{
+    if (im->items_reported)
+        return 0;
+    if (++im->nitems <= im->lim.max_components)
+        return 1;
+    im->items_reported = 1;
+    err(im, HL_ERR_LIMIT, file, line, NULL, NULL,
+        "the model has more than the limit of %zu components and subsystems "
+        "(max_components); %s",
+        im->lim.max_components, hl_limit_hint(HL_LIMIT_COMPONENTS));
+    return 0;
+}
+
+static size_t file_expansion(imp *im, const char *path, int depth);
+
+/* Components and subsystems in the <objects> of system element sysel of file `file`, as
+ * the import would make them (a component that is dropped or fails to map counted too: at
+ * most count_cap()). */
+static size_t system_expansion(imp *im, const char *file, const xmlNode *sysel, int depth)
+{
+    size_t n = 0, cap = count_cap(im);
+    const xmlNode *objs = child(sysel, "objects");
+    for (const xmlNode *o = objs ? objs->children : NULL; o && n < cap; o = o->next) {
+        if (is_el(o, "component")) {
+            n = nl_count_add(n, 1, cap);
+        } else if (is_el(o, "system")) {
+            n = nl_count_add(n, 1, cap);
+            xmlChar *ext = xmlGetNoNsProp(o, (const xmlChar *)"external_path");
+            if (!ext) {
+                n = nl_count_add(n, system_expansion(im, file, o, depth), cap);
+                continue;
+            }
+            char *path = nl_path_resolve(file, (const char *)ext);
+            xmlFree(ext);
+            if (path)
+                n = nl_count_add(n, file_expansion(im, path, depth + 1), cap);
+            free(path);
+        }
+    }
+    return n;
+}
+
+typedef struct count_ctx {
+    imp *im;
+    int depth;
+} count_ctx;
+
+/* nl_count_file's count: read the file quietly and count its <system>. */
+static size_t count_file(void *ctx, const char *path)
+{
+    const count_ctx *c = ctx;
+    size_t n = 0;
+    xmlDocPtr doc = load_doc(c->im, path, NULL, 0);
+    const xmlNode *body = doc ? child(xmlDocGetRootElement(doc), "system") : NULL;
+    if (body)
+        n = system_expansion(c->im, path, body, c->depth);
+    if (doc)
+        xmlFreeDoc(doc);
+    return n;
+}
+
+/* Components and subsystems one instance of the external subsystem file `path` expands
+ * to, its own external files included; each file is read and counted once (im->counts).
+ * A file that cannot be read, or leads back to itself, counts 0: the import proper
+ * reports it. At most count_cap(). */
+static size_t file_expansion(imp *im, const char *path, int depth)
+{
+    if (depth > im->lim.max_subsystem_depth || depth >= HMF_STACK)
+        return 0;
+    count_ctx c = {im, depth};
+    im->quiet++;
+    size_t n = nl_count_file(&im->counts, path, count_file, &c);
+    im->quiet--;
+    return n;
+}
+
 /* ------------------------------------------------------------- components ---- */
 
 static const char *rename_of(const hl_hmf_rename *r, const char *name, double *scale)
@@ -846,6 +941,8 @@ static void read_component(sysctx *sc, const xmlNode *el)
             type, map->hoplite);
         goto done;
     }
+    if (!count_item(im, sc->file, nl_xml_line(el)))
+        goto done;
     hl_def_comp *c = NULL;
     hl_status s = hl_def_add_component(im->m, sc->sys, map->hoplite, mname, where(sc, el), &c);
     note(im, s);
@@ -958,6 +1055,26 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
                 im->lim.max_subsystem_depth, ext, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
             goto done;
         }
+        if (!count_item(im, sc->file, nl_xml_line(el)))
+            goto done;
+        /* the instances the file would add, counted before one is made */
+        size_t more = file_expansion(im, path, im->depth);
+        if (more > im->lim.max_components || im->nitems > im->lim.max_components - more) {
+            if (more >= count_cap(im))
+                err(im, HL_ERR_LIMIT, sc->file, nl_xml_line(el), full, NULL,
+                    "external subsystem '%s' expands to more than the limit of %zu "
+                    "components and subsystems (max_components); %s",
+                    ext, im->lim.max_components, hl_limit_hint(HL_LIMIT_COMPONENTS));
+            else
+                err(im, HL_ERR_LIMIT, sc->file, nl_xml_line(el), full, NULL,
+                    "external subsystem '%s' expands to %zu components and subsystems, "
+                    "which with the %zu before it are more than the limit of %zu "
+                    "(max_components); %s",
+                    ext, more, im->nitems, im->lim.max_components,
+                    hl_limit_hint(HL_LIMIT_COMPONENTS));
+            im->items_reported = 1;
+            goto done;
+        }
         doc = load_doc(im, path, sc->file, nl_xml_line(el));
         if (!doc)
             goto done;
@@ -968,6 +1085,8 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         }
         bodyfile = path;
     }
+    if (!ext && !count_item(im, sc->file, nl_xml_line(el)))
+        goto done;
     hl_def_comp *item = NULL;
     hl_status s = hl_def_add_subsystem(im->m, sc->sys, mname, NULL, where(sc, el), &item);
     note(im, s);
@@ -1398,6 +1517,7 @@ hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
         xmlFreeDoc(doc);
     free(clean);
     freelocale(im.c_locale);
+    nl_count_free(&im.counts);
     hl_status s = im.first;
     if (s == HL_OK && !im.m)
         s = HL_ERR_NOMEM;

@@ -38,6 +38,8 @@
 #include <hoplite/util.h>
 
 #include <hoplite/netlist.h>
+
+#include "expand.h"
 #include "paths.h"
 #include "xml_safe.h"
 
@@ -89,8 +91,11 @@ typedef struct reader {
     hl_status first;    /* status of the first problem, HL_OK while there is none */
     size_t nerrors;
     size_t nitems;      /* components and subsystem items so far (limit max_components) */
-    int items_reported; /* the item limit was reported once */
+    int items_reported; /* the item limit was reported once: nothing more is made */
     int stopped;        /* MAX_PROBLEMS reached and said so */
+    int quiet;          /* > 0 while a subsystem file is read only to be counted: problems
+                           are left to the reading proper, which reports them */
+    nl_count_table counts; /* what each subsystem file expands to (expand.h) */
 } reader;
 
 /* The value of limit id in r's limits as text ("64 MiB"), into buf. */
@@ -118,7 +123,7 @@ typedef enum sys_kind {
 
 static void note(reader *r, hl_status s)
 {
-    if (s == HL_OK)
+    if (s == HL_OK || r->quiet)
         return;
     if (r->first == HL_OK)
         r->first = s;
@@ -129,6 +134,8 @@ static void note(reader *r, hl_status s)
 static void rd_errv(reader *r, hl_status s, const char *file, int line, const char *variable,
                     const char *fmt, va_list ap)
 {
+    if (r->quiet)
+        return;
     if (r->nerrors >= MAX_PROBLEMS) {
         note(r, s);
         return;
@@ -270,6 +277,8 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     while (k > 0 && (text[k - 1] == '\n' || text[k - 1] == '\r' || text[k - 1] == ' '))
         text[--k] = '\0';
     if (warning) {
+        if (ps->r->quiet)
+            return;
         hl_diag_add(ps->r->d, HL_ERR_PARSE, HL_LEVEL_WARNING, hl_where_file(ps->file, e->line),
                     "XML warning: %s", text);
         return;
@@ -700,6 +709,8 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
 static int count_item(const walk *w, const xmlNode *el)
 {
     reader *r = w->r;
+    if (r->items_reported)
+        return 0;
     r->nitems++;
     if (r->nitems <= r->lim.max_components)
         return 1;
@@ -925,6 +936,84 @@ static void clear_edited(hl_def_system *s)
             clear_edited(s->comps[i]->sub);
 }
 
+/* ------------------------------------------------------- counting subsystem files ---- */
+
+/* The most components and subsystem items a model may have, plus one: what a count stops
+ * at (it only has to tell "over the limit"). */
+static size_t count_cap(const reader *r)
+{
+    return r->lim.max_components < SIZE_MAX ? r->lim.max_components + 1 : SIZE_MAX;
+}
+
+static size_t file_expansion(reader *r, const char *path, int depth);
+
+/* Components and subsystem items inside the system element el of a file at base, as the
+ * reading would make them: each <component> and <subsystem> one, a subsystem's file or
+ * inline body what it holds. At most count_cap(). */
+static size_t element_expansion(reader *r, const char *base, const xmlNode *el, int depth)
+{
+    size_t n = 0, cap = count_cap(r);
+    for (const xmlNode *c = el->children; c && n < cap; c = c->next) {
+        if (c->type != XML_ELEMENT_NODE || c->ns)
+            continue;
+        if (strcmp(nm(c), "component") == 0) {
+            n = nl_count_add(n, 1, cap);
+        } else if (strcmp(nm(c), "subsystem") == 0) {
+            n = nl_count_add(n, 1, cap);
+            xmlChar *file = xmlGetNoNsProp(c, (const xmlChar *)"file");
+            if (!file) {
+                n = nl_count_add(n, element_expansion(r, base, c, depth), cap);
+                continue;
+            }
+            char *path = file[0] ? nl_path_resolve(base, (const char *)file) : NULL;
+            xmlFree(file);
+            if (path)
+                n = nl_count_add(n, file_expansion(r, path, depth + 1), cap);
+            free(path);
+        }
+    }
+    return n;
+}
+
+typedef struct count_ctx {
+    reader *r;
+    int depth;
+} count_ctx;
+
+/* nl_count_file's count: read the file quietly and count its <model>. */
+static size_t count_file(void *ctx, const char *path)
+{
+    const count_ctx *c = ctx;
+    char *buf = NULL;
+    size_t len = 0, n = 0;
+    if (!load_file(c->r, path, path, 0, "subsystem file", &buf, &len, NULL))
+        return 0;
+    xmlDocPtr doc = parse_doc(c->r, buf, len, path);
+    free(buf);
+    const xmlNode *root = doc ? xmlDocGetRootElement(doc) : NULL;
+    if (root && !root->ns && strcmp(nm(root), "model") == 0)
+        n = element_expansion(c->r, path, root, c->depth);
+    if (doc)
+        xmlFreeDoc(doc);
+    return n;
+}
+
+/* Components and subsystem items one instance of the subsystem file `path` (depth levels
+ * below the model) expands to, its own subsystem files included; each file is read and
+ * counted once (r->counts), so a file named 2^30 times over costs one reading. A file that
+ * cannot be read, or that leads back to itself, counts 0 here: the reading proper reports
+ * it. At most count_cap(). */
+static size_t file_expansion(reader *r, const char *path, int depth)
+{
+    if (depth > r->lim.max_subsystem_depth)
+        return 0;
+    count_ctx c = {r, depth};
+    r->quiet++;
+    size_t n = nl_count_file(&r->counts, path, count_file, &c);
+    r->quiet--;
+    return n;
+}
+
 /* Read the file of a <subsystem file="..."> into item->sub. */
 static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *file_ref,
                                 const xmlNode *el)
@@ -962,6 +1051,24 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
             free(path);
             return;
         }
+    }
+    /* the instances this file would add, counted before one is made */
+    size_t more = file_expansion(r, path, w->frame->depth + 1);
+    if (more > r->lim.max_components || r->nitems > r->lim.max_components - more) {
+        if (more >= count_cap(r))
+            rd_err(r, HL_ERR_LIMIT, w->file, nl_xml_line(el),
+                   "subsystem file '%s' expands to more than the limit of %zu components "
+                   "and subsystems (max_components); %s",
+                   path, r->lim.max_components, hl_limit_hint(HL_LIMIT_COMPONENTS));
+        else
+            rd_err(r, HL_ERR_LIMIT, w->file, nl_xml_line(el),
+                   "subsystem file '%s' expands to %zu components and subsystems, which with "
+                   "the %zu before it are more than the limit of %zu (max_components); %s",
+                   path, more, r->nitems, r->lim.max_components,
+                   hl_limit_hint(HL_LIMIT_COMPONENTS));
+        r->items_reported = 1;
+        free(path);
+        return;
     }
     char *buf = NULL;
     size_t len = 0;
@@ -1275,6 +1382,7 @@ static void reader_done(reader *r)
 {
     if (r->c_locale)
         freelocale(r->c_locale);
+    nl_count_free(&r->counts);
 }
 
 /* Read the model file `path` with an initialised reader. */

@@ -16,6 +16,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <libxml/parser.h>
@@ -668,6 +669,85 @@ static int test_external_subsystem(void)
     hl_diag_destroy(d);
     free(orig);
     free(m1);
+    tmp_remove(&t);
+    return 0;
+}
+
+/* External subsystem files s0 .. s30, each naming the next twice (s30: one gain), 2^30
+ * instances in 31 small files: refused at once, at the first system of s0 naming s1, with
+ * the file and the limit; the last few files, within the limit, import whole. Counting
+ * also limits a model without external files. */
+static int test_external_bomb(void)
+{
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char path[PATH_MAX + 32], text[1024];
+    for (int i = 0; i <= 30; i++) {
+        if (i < 30)
+            snprintf(text, sizeof text,
+                     "<hopsanmodelfile hmfversion=\"0.4\">\n"
+                     "<system typename=\"Subsystem\" name=\"s%d\"><objects>\n"
+                     "<system name=\"a\" external_path=\"s%d.hmf\"/>\n"
+                     "<system name=\"b\" external_path=\"s%d.hmf\"/>\n"
+                     "</objects></system></hopsanmodelfile>\n",
+                     i, i + 1, i + 1);
+        else
+            snprintf(text, sizeof text,
+                     "<hopsanmodelfile hmfversion=\"0.4\">\n"
+                     "<system typename=\"Subsystem\" name=\"s30\"><objects>\n"
+                     "<component typename=\"SignalGain\" name=\"k\"/>\n"
+                     "</objects></system></hopsanmodelfile>\n");
+        char name[32];
+        snprintf(name, sizeof name, "s%d.hmf", i);
+        tmp_file(&t, name, path, sizeof path);
+        ENSURE(spit(path, text));
+    }
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    ENSURE(reg);
+    hl_model *m = NULL;
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    tmp_file(&t, "s0.hmf", path, sizeof path);
+    ENSURE(hl_hmf_read(reg, path, d, &m, NULL) == HL_ERR_LIMIT && !m);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double dt = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    fprintf(stderr, "2^30 instances in 31 .hmf files refused in %.3f ms\n", 1e3 * dt);
+    /* before: not refused at all (no count); 1.8 GB and still expanding after 40 s */
+    ENSURE(dt < 2.0);
+    ENSURE(hl_diag_errors(d) == 1);
+    ENSURE(tk_diag_has(d, "s0.hmf:3: component 'a': error: external subsystem 's1.hmf' expands "
+                          "to more than the limit of 1000000 components and subsystems "
+                          "(max_components)"));
+    /* s27: 2 items + 2 * s28 (2 + 2 * s29 (2 + 2 * s30 (1))) = 22 instances; with a limit
+     * of 21, a and its 10 are made, then b with its 10 would be 22 */
+    hl_netlist_limits lim = hl_netlist_limits_default();
+    lim.max_components = 21;
+    tmp_file(&t, "s27.hmf", path, sizeof path);
+    hl_diag_clear(d);
+    ENSURE(hl_hmf_read_with_limits(reg, path, &lim, d, &m, NULL) == HL_ERR_LIMIT && !m);
+    ENSURE(tk_diag_has(d, "s27.hmf:4: component 'b': error: external subsystem 's28.hmf' "
+                          "expands to 10 components and subsystems, which with the 12 before "
+                          "it are more than the limit of 21 (max_components)"));
+    lim.max_components = 22;
+    hl_diag_clear(d);
+    ENSURE_OK(hl_hmf_read_with_limits(reg, path, &lim, d, &m, NULL), d);
+    ENSURE(hl_def_find(hl_def_find(hl_model_root_c(m), "a")->sub, "b") != NULL);
+    hl_model_destroy(m);
+    /* components are counted without external files too: s30's one gain fits a limit of
+     * 1; tank_fill.hmf's third component is one too many for 2 */
+    tmp_file(&t, "s30.hmf", path, sizeof path);
+    lim.max_components = 1;
+    hl_diag_clear(d);
+    ENSURE_OK(hl_hmf_read_with_limits(reg, path, &lim, d, &m, NULL), d);
+    hl_model_destroy(m);
+    model_path(path, sizeof path, "tank_fill.hmf");
+    lim.max_components = 2;
+    hl_diag_clear(d);
+    ENSURE(hl_hmf_read_with_limits(reg, path, &lim, d, &m, NULL) == HL_ERR_LIMIT && !m);
+    ENSURE(tk_diag_has(d, "the model has more than the limit of 2 components and subsystems"));
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
     tmp_remove(&t);
     return 0;
 }
@@ -1612,6 +1692,7 @@ static const tk_test tests[] = {
     {"resolve", test_resolve},
     {"netlist_runs_same", test_netlist_runs_same},
     {"nested_subsystem", test_nested_subsystem},
+    {"external_bomb", test_external_bomb},
     {"spread_ports", test_spread_ports},
     {"unconnected_input", test_unconnected_input},
     {"external_subsystem", test_external_subsystem},

@@ -20,7 +20,7 @@ netlist_safety_exe = executable('test_netlist_safety', 'test_netlist_safety.c',
   c_args : netlist_test_args)
 foreach t : ['billion_laughs', 'external_entity', 'external_dtd', 'undeclared_entity',
              'huge_attribute', 'deep_nesting', 'truncated', 'binary', 'empty',
-             'missing_file', 'not_regular', 'file_size_limit', 'component_limit',
+             'missing_file', 'not_regular', 'file_size_limit', 'component_limit', 'include_bomb',
              'element_limit', 'subsystem_depth_limit', 'problem_cap', 'no_stderr']
   test('netlist_safety_' + t, netlist_safety_exe, args : [t], suite : 'netlist')
 endforeach

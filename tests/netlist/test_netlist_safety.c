@@ -274,6 +274,87 @@ static int test_component_limit(void)
     return bad;
 }
 
+/* Files s0 .. s30 in dir, each naming the next twice (s30: one gain): s0 stands for 2^30
+ * instances in 31 files of some 150 bytes. The files are named once more by top.xml, after
+ * `before` gains of its own, as s<first>. */
+static int write_bomb(const char *dir, int first, int before)
+{
+    char path[512], text[512];
+    for (int i = 0; i <= 30; i++) {
+        if (i < 30)
+            snprintf(text, sizeof text,
+                     "<model>\n<subsystem name=\"a\" file=\"s%d.xml\"/>\n"
+                     "<subsystem name=\"b\" file=\"s%d.xml\"/>\n</model>\n",
+                     i + 1, i + 1);
+        else
+            snprintf(text, sizeof text, "<model><component type=\"signal.gain\" name=\"k\"/>"
+                                        "</model>\n");
+        snprintf(path, sizeof path, "%s/s%d.xml", dir, i);
+        if (!nl_write_file(path, text, strlen(text)))
+            return 0;
+    }
+    size_t k = (size_t)snprintf(text, sizeof text, "<model>\n");
+    for (int i = 0; i < before; i++)
+        k += (size_t)snprintf(text + k, sizeof text - k,
+                              "<component type=\"signal.gain\" name=\"g%d\"/>\n", i);
+    snprintf(text + k, sizeof text - k, "<subsystem name=\"s\" file=\"s%d.xml\"/>\n</model>\n",
+             first);
+    snprintf(path, sizeof path, "%s/top.xml", dir);
+    return nl_write_file(path, text, strlen(text));
+}
+
+/* Instances are counted as the files are expanded: a file that would pass the component
+ * limit is refused before one of its instances is made, naming the file and the limit. */
+static int test_include_bomb(void)
+{
+    char dir[256], top[512], s0[512], s1[512], s25[512];
+    ENSURE(nl_tmpdir(dir, sizeof dir));
+    snprintf(top, sizeof top, "%s/top.xml", dir);
+    snprintf(s0, sizeof s0, "%s/s0.xml", dir);
+    snprintf(s1, sizeof s1, "%s/s1.xml", dir);
+    snprintf(s25, sizeof s25, "%s/s25.xml", dir);
+    ENSURE(write_bomb(dir, 25, 10));
+    double t0 = now_s();
+    char want[1024];
+    /* s0's first <subsystem> (line 2) names s1: 2^29 instances, refused at once */
+    snprintf(want, sizeof want,
+             "subsystem file '%s' expands to more than the limit of 1000000 components and "
+             "subsystems (max_components)",
+             s1);
+    int bad = expect(s0, NULL, HL_ERR_LIMIT, 2, want);
+    double dt = now_s() - t0;
+    fprintf(stderr, "2^30 instances in 31 files refused in %.3f ms\n", 1e3 * dt);
+    /* before: refused at the limit after 12.6 s and 500 MB (the 10^6 instances made) */
+    ENSURE(dt < 2.0);
+    /* s25 stands for 94 instances; with top's 10 gains and the item itself, 105 > 100 */
+    hl_netlist_limits lim = hl_netlist_limits_default();
+    lim.max_components = 100;
+    snprintf(want, sizeof want,
+             "subsystem file '%s' expands to 94 components and subsystems, which with the 11 "
+             "before it are more than the limit of 100 (max_components)",
+             s25);
+    bad |= expect(top, &lim, HL_ERR_LIMIT, 12, want);
+    /* within the limit the same files read, each instance made */
+    lim.max_components = 105;
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = nl_test_registry(d);
+    ENSURE(reg);
+    hl_model *m = NULL;
+    ENSURE_OK(hl_netlist_read(reg, top, &lim, d, &m), d);
+    const hl_def_system *s = hl_model_root_c(m)->comps[10]->sub;
+    ENSURE(s && s->ncomps == 2 && s->comps[0]->sub && s->comps[0]->sub->ncomps == 2);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    for (int i = 0; i <= 30; i++) {
+        snprintf(s0, sizeof s0, "%s/s%d.xml", dir, i);
+        unlink(s0);
+    }
+    unlink(top);
+    rmdir(dir);
+    return bad;
+}
+
 static int test_element_limit(void)
 {
     /* basic.xml's 12th element is the <param> of line 18 */
@@ -398,6 +479,7 @@ static const tk_test tests[] = {
     {"not_regular", test_not_regular},
     {"file_size_limit", test_file_size_limit},
     {"component_limit", test_component_limit},
+    {"include_bomb", test_include_bomb},
     {"element_limit", test_element_limit},
     {"subsystem_depth_limit", test_subsystem_depth_limit},
     {"problem_cap", test_problem_cap},
