@@ -2,7 +2,7 @@
 # pressure (components/hydraulic/actuators/). One meson test per test function.
 actuators_tests = [
   'types', 'cyl_velocity', 'cyl_force', 'cyl_end_stops', 'cyl_leakage', 'leak_units',
-  'single', 'cyl_q', 'line_delay', 'hose', 'multi_sources', 'bulk_table', 'bulk_fill',
+  'single', 'cyl_q', 'line_delay', 'hose', 'hose_turbulent', 'multi_sources', 'bulk_table', 'bulk_fill',
 ]
 test_actuators_exe = executable('test_actuators', 'test_actuators.c',
   include_directories : [testkit_inc, fixture_inc], dependencies : [components_dep, m_dep])

@@ -580,6 +580,61 @@ static int test_hose(void)
     return 0;
 }
 
+/* Hose friction in steady flow, on both sides of Re = 2300. A constant flow q through the
+ * hose into an orifice to tank: once the waves and the wall filter have settled (time
+ * constants of 0.19 s here), the filters pass their input and the friction terms of the
+ * two ends add up to the pressure drop of the whole line,
+ *   turbulent (Re = 4*rho*q/(pi*d*eta) > 2300): Blasius, Fanning f = 0.079*Re^-0.25,
+ *     dp = 4*f*(l/d)*rho*v^2/2, v = q/A      (smooth pipe; White, Fluid Mechanics, 6.4)
+ *   laminar: Hagen-Poiseuille, dp = 128*eta*l*q/(pi*d^4).
+ * q = 2e-4 m^3/s (Re 7385) and 5e-5 m^3/s (Re 1846) in a 2 m, 10 mm line of oil
+ * (eta = 0.003 Pa*s): dp = 19231 Pa and 1222 Pa. Tolerance 1e-3: a 5 % change in the
+ * Blasius coefficient is 5 % of the turbulent drop. */
+static int test_hose_turbulent(void)
+{
+    const double rho = 870.0, eta = 0.003, len = 2.0, d = 0.01;
+    const double qs[2] = {2e-4, 5e-5};
+    for (int k = 0; k < 2; k++) {
+        const double q = qs[k], re = 4.0 * rho * q / (M_PI * d * eta);
+        const double v = q / (M_PI * d * d / 4.0);
+        double want;
+        if (re > 2300.0)
+            want = 4.0 * 0.079 * pow(re, -0.25) * (len / d) * rho * v * v / 2.0;
+        else
+            want = 128.0 * eta * len * q / (M_PI * d * d * d * d);
+        fx f;
+        ENSURE(fx_open(&f, "hose_turbulent") == 0);
+        fx_addn(&f, "hydraulic.flow_source", "src");
+        fx_addn(&f, "hydraulic.hose", "h");
+        fx_addn(&f, "hydraulic.laminar_orifice", "o");
+        fx_addn(&f, "hydraulic.tank", "tank");
+        char buf[32];
+        snprintf(buf, sizeof buf, "%.17g", q);
+        fx_setn(&f, "src", "q", buf);
+        fx_setn(&f, "h", "d", "10 mm");
+        fx_setn(&f, "h", "l", "2 m");
+        fx_setn(&f, "h", "eta", "0.003");
+        fx_setn(&f, "o", "Kc", "1e-9");
+        fx_con(&f, "src.P1", "h.P1");
+        fx_con(&f, "h.P2", "o.P1");
+        fx_con(&f, "o.P2", "tank.P1");
+        fx_sim(&f, 0.0, 2.0, 1e-5, 201);
+        ENSURE_OK(fx_run(&f), f.d);
+        const double *p1 = fx_var(&f, "h.P1.p"), *p2 = fx_var(&f, "h.P2.p"),
+                     *q2 = fx_var(&f, "h.P2.q");
+        ENSURE(p1 && p2 && q2);
+        double dp = LAST(&f, p1) - LAST(&f, p2);
+        fprintf(stderr, "figure: hose q = %g m^3/s (Re %.0f, %s): dp = %.9g Pa = %.7f x %.9g "
+                        "Pa; q out = %.9g\n",
+                q, re, re > 2300.0 ? "Blasius" : "Hagen-Poiseuille", dp, dp / want, want,
+                -LAST(&f, q2));
+        ENSURE_REL(-LAST(&f, q2), q, 1e-6); /* settled: what enters leaves */
+        ENSURE_REL(dp, want, 1e-3);
+        fx_close(&f);
+    }
+    return 0;
+}
+
 /* ---------------------------------------------------------------- multi-port C ---- */
 
 /* A multi-port pressure source feeding two orifices into one multi-port tank: each
@@ -786,6 +841,7 @@ static const tk_test tests[] = {
     {"cyl_q", test_cyl_q},
     {"line_delay", test_line_delay},
     {"hose", test_hose},
+    {"hose_turbulent", test_hose_turbulent},
     {"multi_sources", test_multi_sources},
     {"bulk_table", test_bulk_table},
     {"bulk_fill", test_bulk_fill},
