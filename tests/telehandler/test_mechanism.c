@@ -15,6 +15,7 @@
  */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <hoplite/ode.h>
@@ -656,10 +657,13 @@ static int test_ode_failure(void)
 }
 
 /* Two mechanisms stepped on two threads (one SUNContext each) give the same results as
- * on one thread, bit for bit. */
+ * on one thread, bit for bit: every logged variable at every one of 501 samples. */
 static int test_ode_threads(void)
 {
     double res[2][2];
+    size_t nvars[2] = {0, 0}, nsamples[2] = {0, 0};
+    double *values[2] = {NULL, NULL};
+    unsigned long long hash[2] = {0, 0};
     for (int th = 0; th < 2; th++) {
         fx f;
         ENSURE(rig_build(&f, "threads", p1_balance(10e5) - 20e5, 10e5, 4e5, 1) == 0);
@@ -669,7 +673,7 @@ static int test_ode_threads(void)
         fx_set(&f, m2, "m_1", "50 kg");
         fx_set(&f, m2, "phi0_1", "0.3 rad");
         fx_log(&f, "mech2.phi_1");
-        fx_sim(&f, 0.0, 0.5, 1e-4, 11);
+        fx_sim(&f, 0.0, 0.5, 1e-4, 501);
         hl_run_opts o = hl_run_opts_default();
         o.threads = th + 1;
         o.exact_threads = 1;
@@ -680,8 +684,28 @@ static int test_ode_threads(void)
         size_t n = fx_n(&f);
         res[th][0] = fx_var(&f, "mech.phi_1")[n - 1];
         res[th][1] = fx_var(&f, "mech2.phi_1")[n - 1];
+        /* the whole run: every logged variable, every sample (time first) */
+        nvars[th] = hl_results_nvars(f.m);
+        nsamples[th] = n;
+        values[th] = malloc((nvars[th] + 1) * n * sizeof(double));
+        ENSURE(values[th]);
+        memcpy(values[th], hl_results_time(f.m), n * sizeof(double));
+        for (size_t i = 0; i < nvars[th]; i++)
+            memcpy(values[th] + (i + 1) * n, hl_results_values(f.m, i), n * sizeof(double));
+        hash[th] = hl_results_hash(f.m);
         fx_close(&f);
     }
+    ENSURE(nvars[0] == nvars[1] && nsamples[0] == nsamples[1] && nsamples[0] == 501);
+    size_t differ = 0;
+    for (size_t k = 0; k < (nvars[0] + 1) * nsamples[0]; k++)
+        differ += memcmp(&values[0][k], &values[1][k], sizeof(double)) != 0;
+    fprintf(stderr, "figure: %zu variables x %zu samples, %zu values differ between 1 and 2 "
+                    "threads; results hash %016llx, %016llx\n",
+            nvars[0], nsamples[0], differ, hash[0], hash[1]);
+    free(values[0]);
+    free(values[1]);
+    ENSURE(nvars[0] >= 3);
+    ENSURE(differ == 0 && hash[0] == hash[1]);
     /* the free pendulum (no actuator) swings: 0.3 rad start, hinged at its end */
     fprintf(stderr, "figure: phi (1 thread) %.9g, %.9g; (2 threads) %.9g, %.9g\n",
             res[0][0], res[0][1], res[1][0], res[1][1]);
