@@ -916,7 +916,12 @@ static int test_conformance(void)
     if (fx_open(&f, "types"))
         return 1;
     size_t n = hl_registry_count(f.r);
-    ENSURE(n >= 31); /* the types issue 2 lists */
+    /* the built-in library, exactly: a type added or lost must be seen here (and has its
+     * page in docs/components, which test_docs checks against the tables) */
+    enum { LIBRARY_TYPES = 83 };
+    if (n != LIBRARY_TYPES)
+        fprintf(stderr, "the library has %zu types, this test knows %d\n", n, LIBRARY_TYPES);
+    ENSURE(n == LIBRARY_TYPES);
     int bad = 0;
     for (size_t i = 0; i < n; i++) {
         const hl_type *t = hl_registry_at(f.r, i);
