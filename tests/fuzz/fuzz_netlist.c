@@ -1,15 +1,16 @@
 /* Fuzz target: the XML netlist reader (netlist/reader.c) from a memory buffer.
  *
  * Property checked beyond "no crash, no leak, no sanitizer report": a netlist that reads
- * writes back (hl_netlist_write_memory), and what was written reads again with the same
- * number of components, connections and parameters in the root system (docs/netlist.md,
- * "Writing": the writer keeps the definition). A model that reads is then checked
- * (hl_model_check: parameters, units, expressions, nodes, component init), which must
- * return a status, whatever the values.
+ * writes back (hl_netlist_write_memory: whatever the reader accepts, the writer can carry),
+ * and what was written reads again as the same definition tree, field by field
+ * (tests/support/def_compare.h; docs/netlist.md, "Writing": the writer keeps the
+ * definition). A model that reads is then checked (hl_model_check: parameters, units,
+ * expressions, nodes, component init), which must return a status, whatever the values.
  */
 #include <stdlib.h>
 #include <string.h>
 
+#include "def_compare.h"
 #include "fuzz_common.h"
 #include <hoplite/netlist.h>
 
@@ -29,19 +30,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         char *text = NULL;
         size_t len = 0;
         hl_diag *d2 = hl_diag_create();
-        if (d2 && hl_netlist_write_memory(m, &text, &len, d2) == HL_OK) {
-            hl_model *m2 = NULL;
-            /* Subsystem files are written as references relative to the current folder,
-             * the way they were resolved, so the text reads back from here too. */
-            hl_status s2 = hl_netlist_read_memory(reg, text, len, "rewritten.xml", NULL, d2, &m2);
-            if (s2 != HL_OK)
-                fz_fail("a netlist written back does not read again", d2);
-            const hl_def_system *a = hl_model_root_c(m), *b = hl_model_root_c(m2);
-            if (a->ncomps != b->ncomps || a->nconnects != b->nconnects ||
-                a->nparams != b->nparams || a->nports != b->nports)
-                fz_fail("a netlist written back reads as a different model", d2);
-            hl_model_destroy(m2);
-        }
+        if (!d2)
+            fz_fail("out of memory", d);
+        if (hl_netlist_write_memory(m, &text, &len, d2) != HL_OK)
+            fz_fail("a netlist that reads does not write back", d2);
+        hl_model *m2 = NULL;
+        /* Subsystem files are written as references relative to the current folder, the
+         * way they were resolved, so the text reads back from here too. */
+        hl_status s2 = hl_netlist_read_memory(reg, text, len, "rewritten.xml", NULL, d2, &m2);
+        if (s2 != HL_OK)
+            fz_fail("a netlist written back does not read again", d2);
+        if (dc_compare_models(m, m2) != 0)
+            fz_fail("a netlist written back reads as a different model", d2);
+        hl_model_destroy(m2);
         free(text);
         hl_diag_destroy(d2);
         (void)hl_model_check(m);

@@ -34,13 +34,13 @@ fuzz_inc = include_directories('.')
 foreach name, t : fuzz_targets
   replay = executable('fuzz_replay_' + name,
     ['fuzz_' + name + '.c', 'fuzz_replay.c', fuzz_common, t['extra']],
-    include_directories : fuzz_inc, dependencies : t['deps'])
+    include_directories : [fuzz_inc, testkit_inc], dependencies : t['deps'])
   test('fuzz_regressions_' + name, replay,
     args : [meson.current_source_dir() / 'regressions' / name] + t['seeds'],
     suite : 'fuzz')
   if get_option('fuzz')
     executable('fuzz_' + name, ['fuzz_' + name + '.c', fuzz_common, t['extra']],
-      include_directories : fuzz_inc, dependencies : t['deps'],
+      include_directories : [fuzz_inc, testkit_inc], dependencies : t['deps'],
       c_args : ['-fsanitize=fuzzer'], link_args : ['-fsanitize=fuzzer'])
   endif
 endforeach

@@ -3,168 +3,18 @@
  *
  * roundtrip_tree: models/full.xml (every element; a file and an inline subsystem) is read,
  * written, read again; the two definition trees are compared field by field
- * (compare_models below) and writing the second gives byte-identical text. roundtrip_run
- * runs both models and compares hl_results_hash. The other tests cover paths rewritten
- * for a new folder, numbers, escaping, refused values and the atomic file write.
+ * (dc_compare_models, tests/support/def_compare.h) and writing the second gives
+ * byte-identical text. roundtrip_run runs both models and compares hl_results_hash. The
+ * other tests cover paths rewritten for a new folder, numbers, escaping, refused values
+ * and the atomic file write.
  */
 #include <dirent.h>
 #include <stdarg.h>
 
 #include <hoplite/library.h>
+
+#include "def_compare.h"
 #include "nl_support.h"
-
-/* ------------------------------------------------------------ tree comparison ---- */
-
-/* Each check prints where the trees differ ("root/load/params[0].value") and fails. */
-#define DIFF(path, ...)                                                                    \
-    do {                                                                                   \
-        fprintf(stderr, "trees differ at %s: ", path);                                     \
-        fprintf(stderr, __VA_ARGS__);                                                      \
-        fputc('\n', stderr);                                                               \
-        return 1;                                                                          \
-    } while (0)
-
-static int same_str(const char *a, const char *b)
-{
-    return (!a && !b) || (a && b && strcmp(a, b) == 0);
-}
-
-/* Doubles must come back bit for bit (the writer's shortest round-trip form). */
-static int same_dbl(double a, double b)
-{
-    return memcmp(&a, &b, sizeof a) == 0;
-}
-
-#define CMP_STR(path, field, a, b)                                                         \
-    do {                                                                                   \
-        if (!same_str((a), (b)))                                                           \
-            DIFF(path, "%s: '%s' vs '%s'", field, (a) ? (a) : "(null)", (b) ? (b) : "(null)"); \
-    } while (0)
-#define CMP_DBL(path, field, a, b)                                                         \
-    do {                                                                                   \
-        if (!same_dbl((a), (b)))                                                           \
-            DIFF(path, "%s: %.17g vs %.17g", field, (a), (b));                             \
-    } while (0)
-#define CMP_N(path, field, a, b)                                                           \
-    do {                                                                                   \
-        if ((a) != (b))                                                                    \
-            DIFF(path, "%s: %zu vs %zu", field, (size_t)(a), (size_t)(b));                 \
-    } while (0)
-
-/* A path in the tree for messages, truncated if it must be (it is only printed). */
-static void subpath(char *out, size_t n, const char *fmt, ...)
-#if defined(__GNUC__)
-    __attribute__((format(printf, 3, 4)))
-#endif
-    ;
-static void subpath(char *out, size_t n, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(out, n, fmt, ap);
-    va_end(ap);
-}
-
-static int compare_params(const char *path, const char *what, const hl_def_param *a, size_t na,
-                          const hl_def_param *b, size_t nb)
-{
-    CMP_N(path, what, na, nb);
-    for (size_t i = 0; i < na; i++) {
-        char p[512];
-        subpath(p, sizeof p, "%s/%s[%zu]", path, what, i);
-        CMP_STR(p, "name", a[i].name, b[i].name);
-        CMP_STR(p, "value", a[i].value, b[i].value);
-    }
-    return 0;
-}
-
-static int compare_systems(const char *path, const hl_def_system *a, const hl_def_system *b);
-
-static int compare_comp(const char *path, const hl_def_comp *a, const hl_def_comp *b)
-{
-    CMP_STR(path, "type", a->type, b->type);
-    CMP_STR(path, "name", a->name, b->name);
-    if (compare_params(path, "params", a->params, a->nparams, b->params, b->nparams))
-        return 1;
-    CMP_N(path, "nstarts", a->nstarts, b->nstarts);
-    for (size_t i = 0; i < a->nstarts; i++) {
-        char p[512];
-        subpath(p, sizeof p, "%s/starts[%zu]", path, i);
-        CMP_STR(p, "port", a->starts[i].port, b->starts[i].port);
-        CMP_STR(p, "var", a->starts[i].var, b->starts[i].var);
-        CMP_STR(p, "value", a->starts[i].value, b->starts[i].value);
-    }
-    CMP_N(path, "has_xy", a->has_xy, b->has_xy);
-    if (a->has_xy) {
-        CMP_DBL(path, "x", a->x, b->x);
-        CMP_DBL(path, "y", a->y, b->y);
-    }
-    if (!a->sub != !b->sub)
-        DIFF(path, "subsystem on one side only");
-    return a->sub ? compare_systems(path, a->sub, b->sub) : 0;
-}
-
-static int compare_systems(const char *path, const hl_def_system *a, const hl_def_system *b)
-{
-    CMP_STR(path, "name", a->name, b->name);
-    if (!a->file_ref != !b->file_ref)
-        DIFF(path, "file subsystem on one side only");
-    /* A file reference may be spelled differently after a write to another folder; what
-     * must agree is the file it reaches (the reader stores it cleaned and resolved). An
-     * inline system's source is simply the file it was read from, so it is not compared. */
-    if (a->file_ref)
-        CMP_STR(path, "source (resolved file_ref)", a->source, b->source);
-    CMP_DBL(path, "step", a->step, b->step);
-    if (compare_params(path, "parameters", a->params, a->nparams, b->params, b->nparams))
-        return 1;
-    CMP_N(path, "nports", a->nports, b->nports);
-    for (size_t i = 0; i < a->nports; i++) {
-        char p[512];
-        subpath(p, sizeof p, "%s/ports[%zu]", path, i);
-        CMP_STR(p, "name", a->ports[i].name, b->ports[i].name);
-        CMP_N(p, "has_xy", a->ports[i].has_xy, b->ports[i].has_xy);
-        if (a->ports[i].has_xy) {
-            CMP_DBL(p, "x", a->ports[i].x, b->ports[i].x);
-            CMP_DBL(p, "y", a->ports[i].y, b->ports[i].y);
-        }
-    }
-    CMP_N(path, "ncomps", a->ncomps, b->ncomps);
-    for (size_t i = 0; i < a->ncomps; i++) {
-        char p[512];
-        subpath(p, sizeof p, "%s/%s", path, a->comps[i]->name ? a->comps[i]->name : "?");
-        if (compare_comp(p, a->comps[i], b->comps[i]))
-            return 1;
-    }
-    CMP_N(path, "nconnects", a->nconnects, b->nconnects);
-    for (size_t i = 0; i < a->nconnects; i++) {
-        char p[512];
-        subpath(p, sizeof p, "%s/connects[%zu]", path, i);
-        CMP_STR(p, "from", a->connects[i].from, b->connects[i].from);
-        CMP_STR(p, "to", a->connects[i].to, b->connects[i].to);
-    }
-    return 0;
-}
-
-/* 0 when the two definitions are the same model; else prints the first difference. */
-static int compare_models(hl_model *a, hl_model *b)
-{
-    CMP_STR("model", "name", hl_model_name(a), hl_model_name(b));
-    const hl_sim_settings *sa = hl_model_settings(a), *sb = hl_model_settings(b);
-    CMP_DBL("simulation", "start", sa->start, sb->start);
-    CMP_DBL("simulation", "stop", sa->stop, sb->stop);
-    CMP_DBL("simulation", "step", sa->step, sb->step);
-    CMP_N("simulation", "samples", sa->samples, sb->samples);
-    CMP_N("simulation", "has_log_start", sa->has_log_start, sb->has_log_start);
-    if (sa->has_log_start)
-        CMP_DBL("simulation", "log_start", sa->log_start, sb->log_start);
-    CMP_N("model", "nplugins", hl_model_nplugins(a), hl_model_nplugins(b));
-    for (size_t i = 0; i < hl_model_nplugins(a); i++)
-        CMP_STR("plugins", "path", hl_model_plugin(a, i)->path, hl_model_plugin(b, i)->path);
-    CMP_N("model", "nlogs", hl_model_nlogdefs(a), hl_model_nlogdefs(b));
-    for (size_t i = 0; i < hl_model_nlogdefs(a); i++)
-        CMP_STR("logs", "var", hl_model_logdef(a, i)->var, hl_model_logdef(b, i)->var);
-    return compare_systems("root", hl_model_root_c(a), hl_model_root_c(b));
-}
 
 /* ------------------------------------------------------------------- helpers ---- */
 
@@ -199,7 +49,7 @@ static void remove_dir(const char *dir)
         while ((e = readdir(dp)) != NULL) {
             if (strcmp(e->d_name, ".") == 0 || strcmp(e->d_name, "..") == 0)
                 continue;
-            subpath(p, sizeof p, "%s/%s", dir, e->d_name);
+            dc_subpath(p, sizeof p, "%s/%s", dir, e->d_name);
             unlink(p);
         }
         closedir(dp);
@@ -257,7 +107,7 @@ static int test_roundtrip_tree(void)
     hl_model *m1 = NULL, *m2 = NULL;
     if (read_write_read(reg, d, dir, &m1, &m2, out1, sizeof out1))
         return 1;
-    ENSURE(compare_models(m1, m2) == 0);
+    ENSURE(dc_compare_models(m1, m2) == 0);
 
     /* what the comparison relies on is really there */
     const hl_def_system *root = hl_model_root_c(m2);
@@ -400,7 +250,7 @@ static int test_roundtrip_paths(void)
     ENSURE(strstr(text, "<plugin path=\"../models/plugins/libtwo.so\"/>") != NULL);
     ENSURE(strstr(text, "file=\"../models/sub/plugin_sub.xml\"") != NULL);
     ENSURE_OK(hl_netlist_read(reg, out, NULL, d, &m2), d);
-    ENSURE(compare_models(m1, m2) == 0);
+    ENSURE(dc_compare_models(m1, m2) == 0);
     free(text);
 
     /* written next to the original, the references stay as they were written */
@@ -412,7 +262,7 @@ static int test_roundtrip_paths(void)
     ENSURE(strstr(text, "file=\"sub/plugin_sub.xml\"") != NULL);
     ENSURE(strstr(text, "<plugin path=\"plugins/libone.so\"/>") != NULL);
     ENSURE_OK(hl_netlist_read(reg, out, NULL, d, &m2), d);
-    ENSURE(compare_models(m1, m2) == 0);
+    ENSURE(dc_compare_models(m1, m2) == 0);
     free(text);
     hl_model_destroy(m1);
     hl_model_destroy(m2);
@@ -600,7 +450,7 @@ static int test_write_numbers(void)
     ENSURE(strstr(text, "samples=\"123456789\"") != NULL);
     hl_model *m2 = NULL;
     ENSURE_OK(hl_netlist_read_memory(reg, text, len, "numbers.xml", NULL, d, &m2), d);
-    ENSURE(compare_models(m, m2) == 0);
+    ENSURE(dc_compare_models(m, m2) == 0);
     /* -0 keeps its sign */
     ENSURE(signbit(hl_model_root_c(m2)->comps[0]->x));
     free(text);
@@ -631,7 +481,7 @@ static int test_write_escaping(void)
     ENSURE_OK(hl_netlist_read_memory(reg, text, len, "esc.xml", NULL, d, &m2), d);
     ENSURE(strcmp(hl_model_root_c(m2)->params[0].value, value) == 0);
     ENSURE(strcmp(hl_model_name(m2), "esc<&>") == 0);
-    ENSURE(compare_models(m, m2) == 0);
+    ENSURE(dc_compare_models(m, m2) == 0);
     free(text);
     hl_model_destroy(m);
     hl_model_destroy(m2);
