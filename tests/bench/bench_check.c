@@ -130,10 +130,7 @@ int main(int argc, char **argv)
             if (s == HL_OK)
                 s = hl_model_check(m);
             double t2 = now_s();
-            ncomp = 0;
-            if (m)
-                for (size_t i = 0; i < hl_model_root_c(m)->ncomps; i++)
-                    ncomp++;
+            ncomp = m ? hl_model_root_c(m)->ncomps : 0;
             hl_model_destroy(m);
             double t3 = now_s();
             if (s != HL_OK) {
