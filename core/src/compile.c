@@ -315,8 +315,8 @@ void hl_compile_free(hl_model *m)
     m->nparams = m->capparams = 0;
     free(m->log_ptr);
     free(m->log_var);
-    free(m->log_time);
-    free(m->log_values);
+    hl_buffer_free(m->log_time, m->log_bytes);
+    m->log_bytes = 0;
     free(m->log_rows);
     m->log_rows = NULL;
     m->ntransposed = 0;

@@ -183,8 +183,9 @@ hl_status hl_stage_logs(compile_ctx *cc)
         slots = 1;
     size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes
                                                : hl_limit_get(NULL, HL_LIMIT_MEMORY);
-    /* time, the sample-major rows and the variable-major results */
-    double need = (2.0 * (double)nlog + 1.0) * (double)slots * sizeof(double);
+    /* the results: the time and the variable-major values (the ring of sample-major rows
+     * before them is HL_LOG_RING rows, not counted) */
+    double need = ((double)nlog + 1.0) * (double)slots * sizeof(double);
     if (need > (double)bytes_limit) {
         free(idx);
         /* the limit as "1 GiB = 1073741824 bytes", or "20199 bytes (19.7 KiB)" */
@@ -206,18 +207,15 @@ hl_status hl_stage_logs(compile_ctx *cc)
     m->nlog = nlog;
     m->log_var = idx;
     m->log_ptr = hl_calloc(nlog ? nlog : 1, sizeof *m->log_ptr);
-    m->log_time = hl_calloc((size_t)slots, sizeof *m->log_time);
-    m->log_values = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_values);
-    m->log_rows = hl_calloc((nlog ? nlog : 1) * (size_t)slots, sizeof *m->log_rows);
+    /* time and values in one buffer whose pages are in place before the run
+     * (hl_buffer_alloc): faulting them in during the run costs more than the logging */
+    m->log_bytes = ((nlog ? nlog : 1) + 1) * (size_t)slots * sizeof(double);
+    m->log_time = hl_buffer_alloc(m->log_bytes);
+    m->log_values = m->log_time ? m->log_time + slots : NULL;
+    m->log_rows = hl_calloc((nlog ? nlog : 1) * (size_t)HL_LOG_RING, sizeof *m->log_rows);
     m->sample_step = hl_calloc((size_t)slots + 1, sizeof *m->sample_step);
-    if (!m->log_ptr || !m->log_time || !m->log_values || !m->log_rows || !m->sample_step)
+    if (!m->log_ptr || !m->log_time || !m->log_rows || !m->sample_step)
         return HL_ERR_NOMEM;
-    /* Touch every page now: calloc hands out untouched zero pages, and faulting them in
-     * one by one during the run costs more than the logging itself (microseconds each in a
-     * virtual machine). The run then never waits on the memory system's bookkeeping. */
-    memset(m->log_values, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_values);
-    memset(m->log_rows, 0, (nlog ? nlog : 1) * (size_t)slots * sizeof *m->log_rows);
-    memset(m->log_time, 0, (size_t)slots * sizeof *m->log_time);
     for (size_t i = 0; i < nlog; i++)
         m->log_ptr[i] = m->vars[idx[i]].ptr;
     double interval = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;

@@ -4,6 +4,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "memory.h"
 
@@ -53,6 +56,49 @@ void *hl_calloc(size_t n, size_t size)
 void *hl_realloc(void *p, size_t n)
 {
     return fault_now() ? NULL : realloc(p, n ? n : 1);
+}
+
+/* Mapped rather than allocated from this size up (below it the heap's own pages are few,
+ * and mostly touched already). */
+enum { BUFFER_MAP_MIN = 128 * 1024 };
+
+#if defined(__SANITIZE_ADDRESS__) || !defined(__linux__) || !defined(MAP_POPULATE)
+#define BUFFER_MAPPED(n) 0
+#else
+#define BUFFER_MAPPED(n) ((n) >= BUFFER_MAP_MIN)
+#endif
+
+void *hl_buffer_alloc(size_t n)
+{
+    if (!BUFFER_MAPPED(n)) {
+        void *p = hl_calloc(n, 1);
+        /* calloc maps large blocks untouched: touch them now */
+        if (p)
+            memset(p, 0, n ? n : 1);
+        return p;
+    }
+#if defined(__linux__) && defined(MAP_POPULATE)
+    if (fault_now())
+        return NULL;
+    void *p = mmap(NULL, n, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE,
+                   -1, 0);
+    return p == MAP_FAILED ? NULL : p;
+#else
+    return NULL;
+#endif
+}
+
+void hl_buffer_free(void *p, size_t n)
+{
+    if (!p)
+        return;
+    if (!BUFFER_MAPPED(n)) {
+        free(p);
+        return;
+    }
+#if defined(__linux__) && defined(MAP_POPULATE)
+    munmap(p, n);
+#endif
 }
 
 char *hl_strdup(const char *s)

@@ -34,6 +34,17 @@ enum { HL_STRPOOL_BLOCK = 64 * 1024 };
 char *hl_strpool_cat3(hl_strpool *p, const char *a, const char *b, const char *c);
 void hl_strpool_free(hl_strpool *p);
 
+/* A zeroed buffer of n bytes whose pages are all in place before it returns, for the
+ * results buffers that a run writes: a page first touched during the run would cost a page
+ * fault there, and faults are slow (tens of microseconds each in a virtual machine, where
+ * touching 1 MB page by page took 2 ms and mapping it at once 0.2 ms). Large buffers are
+ * mapped with MAP_POPULATE (one call maps and zeroes every page), small ones and those of
+ * a sanitizer build (which checks heap bounds) come from hl_calloc and are touched.
+ * Counted by the fault-injection hook as one allocation. NULL when out of memory. Free with
+ * hl_buffer_free(p, n), n as allocated. */
+void *hl_buffer_alloc(size_t n);
+void hl_buffer_free(void *p, size_t n);
+
 /* Grow *arr (element size es) so that it holds at least n+1 elements; 0 on failure. */
 int hl_grow(void *arrp, size_t *cap, size_t n, size_t es);
 

@@ -29,6 +29,10 @@
  * nodes have 6); a component's start values are stored HL_MAX_VARS per slot. */
 enum { HL_MAX_VARS = 6 };
 
+/* Log samples held sample-major before they are copied into the variable-major results
+ * (model.log_rows): one 32 x 32 tile of the copy, so both sides of it stay in cache. */
+enum { HL_LOG_RING = 32 };
+
 typedef struct hl_sys hl_sys;
 struct hl_scope; /* a system's parameters (params.c) */
 
@@ -127,12 +131,16 @@ struct hl_model {
     size_t nlog;
     double **log_ptr;
     size_t *log_var;       /* index into vars */
-    double *log_time;
+    double *log_time;      /* [nslots], then log_values in the same buffer (hl_buffer_alloc,
+                              log_bytes bytes) */
     double *log_values;    /* [nlog * nslots], variable-major: what the results API returns */
-    double *log_rows;      /* [nslots * nlog], sample-major: what a log sample writes (one
-                              contiguous row, not nlog scattered cache lines) */
+    size_t log_bytes;
+    double *log_rows;      /* [HL_LOG_RING * nlog], sample-major: sample k is row
+                              k % HL_LOG_RING, what a log sample writes (one contiguous row,
+                              not nlog scattered cache lines); copied into log_values every
+                              HL_LOG_RING samples and at the end of every hl_model_step */
     size_t nslots, nsampled;
-    size_t ntransposed;    /* rows already copied into log_values */
+    size_t ntransposed;    /* samples already copied into log_values */
     long *sample_step;     /* step index at which sample k is taken */
 
     /* running */

@@ -17,34 +17,33 @@
 #include "step.h"
 #include "threads.h"
 
+/* Copy the samples logged since the last call from the ring of rows into the
+ * variable-major results, in tiles of HL_LOG_RING variables. Called when the ring is full,
+ * at the end of every hl_model_step and after the start, so the results API always sees
+ * every sample logged. */
+static void transpose_rows(hl_model *m)
+{
+    size_t nlog = m->nlog, ns = m->nslots, k0 = m->ntransposed, k1 = m->nsampled;
+    for (size_t i0 = 0; i0 < nlog; i0 += HL_LOG_RING) {
+        size_t i1 = i0 + HL_LOG_RING < nlog ? i0 + HL_LOG_RING : nlog;
+        for (size_t i = i0; i < i1; i++)
+            for (size_t k = k0; k < k1; k++)
+                m->log_values[i * ns + k] = m->log_rows[(k % HL_LOG_RING) * nlog + i];
+    }
+    m->ntransposed = k1;
+}
+
 static void log_sample(hl_model *m)
 {
     size_t k = m->nsampled;
     m->log_time[k] = m->t;
-    double *row = m->log_rows + k * m->nlog;
+    double *row = m->log_rows + (k % HL_LOG_RING) * m->nlog;
     double *const *src = m->log_ptr;
     for (size_t i = 0; i < m->nlog; i++)
         row[i] = *src[i];
     m->nsampled = k + 1;
-}
-
-/* Copy the rows logged since the last call into the variable-major results, in 32 x 32
- * tiles so that both sides stay in cache. Called at the end of every hl_model_step and
- * after init, so the results API always sees every sample logged. */
-static void transpose_rows(hl_model *m)
-{
-    enum { TILE = 32 };
-    size_t nlog = m->nlog, ns = m->nslots;
-    for (size_t k0 = m->ntransposed; k0 < m->nsampled; k0 += TILE) {
-        size_t k1 = k0 + TILE < m->nsampled ? k0 + TILE : m->nsampled;
-        for (size_t i0 = 0; i0 < nlog; i0 += TILE) {
-            size_t i1 = i0 + TILE < nlog ? i0 + TILE : nlog;
-            for (size_t i = i0; i < i1; i++)
-                for (size_t k = k0; k < k1; k++)
-                    m->log_values[i * ns + k] = m->log_rows[k * nlog + i];
-        }
-    }
-    m->ntransposed = m->nsampled;
+    if (m->nsampled - m->ntransposed == HL_LOG_RING)
+        transpose_rows(m);
 }
 
 hl_status hl_run_start(hl_model *m)

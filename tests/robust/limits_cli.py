@@ -167,15 +167,15 @@ def case_elements(work):
 # ---------------------------------------------------------------- results memory ----
 
 def case_memory(work):
-    # 12 variables x 101 samples: (2 x 12 + 1) x 101 x 8 B = 20200 B
-    needed = "the results would need 20200 bytes (19.7 KiB) for 12 variables x 101 samples"
+    # 12 variables x 101 samples: (12 + 1) x 101 x 8 B = 10504 B
+    needed = "the results would need 10504 bytes (10.3 KiB) for 12 variables x 101 samples"
     expect_limit(work, ["run", MODEL, "-o", "out.json", "--csv", "out.csv",
-                        "--max-memory", "16KiB"],
-                 [needed, "results memory limit of 16 KiB = 16384 bytes",
+                        "--max-memory", "8KiB"],
+                 [needed, "results memory limit of 8 KiB = 8192 bytes",
                   "raise it with --max-memory SIZE"], ["out.json", "out.csv"])
-    expect_limit(work, ["run", MODEL, "-o", "out.json", "--limit", "memory=20199"],
-                 ["memory limit of 20199 bytes (19.7 KiB); raise it"], ["out.json"])
-    expect_ok(work, ["run", MODEL, "-o", "out.json", "--limit", "memory=20200"], ["out.json"])
+    expect_limit(work, ["run", MODEL, "-o", "out.json", "--limit", "memory=10503"],
+                 ["memory limit of 10503 bytes (10.3 KiB); raise it"], ["out.json"])
+    expect_ok(work, ["run", MODEL, "-o", "out.json", "--limit", "memory=10504"], ["out.json"])
     os.unlink(os.path.join(work, "out.json"))
     # the last setting wins; a raised default lets the run go
     expect_ok(work, ["run", MODEL, "-o", "out.json", "--max-memory", "1KiB",
@@ -191,22 +191,22 @@ def case_memory(work):
 
 
 def case_samples(work):
-    # 2e8 samples (a step of 1e-5 s over 2000 s): 12 variables need 40 GB, more than the
+    # 2e8 samples (a step of 1e-5 s over 2000 s): 12 variables need 20.8 GB, more than the
     # default 1 GiB. The run does not start: no results, no step taken.
     args = ["run", MODEL, "-o", "out.json", "--stop", "2000", "--step", "1e-5",
             "--samples", "200000000"]
-    expect_limit(work, args, ["the results would need 40000000000 bytes (37.3 GiB) for 12 "
+    expect_limit(work, args, ["the results would need 20800000000 bytes (19.4 GiB) for 12 "
                               "variables x 200000000 samples",
                               "more than the results memory limit of 1 GiB = 1073741824 bytes",
                               "raise it with --max-memory SIZE"], ["out.json"])
     # the same under --max-memory 16GiB is still too much: the needed and allowed bytes
     expect_limit(work, args + ["--max-memory", "16GiB"],
-                 ["40000000000 bytes", "limit of 16 GiB = 17179869184 bytes"], ["out.json"])
+                 ["20800000000 bytes", "limit of 16 GiB = 17179869184 bytes"], ["out.json"])
 
 
 def case_check_no_alloc(work):
     # `hoplite check` compares what the results would need with the limit but allocates
-    # none of it: 4e6 samples of 12 variables need 800 MB, under the default 1 GiB; the
+    # none of it: 4e6 samples of 12 variables need 416 MB, under the default 1 GiB; the
     # check must pass with its process never near that size. Over the limit it fails.
     import resource
     text = open(MODEL).read()
@@ -224,9 +224,9 @@ def case_check_no_alloc(work):
     expect_exit(work, args, 0, "the check passes", [])
     peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024.0
     if peak_mb > 300 or before / 1024.0 > 300:
-        fail("hoplite check grew to %.0f MB for an 800 MB result" % peak_mb, args, 0, "")
-    print("ok: check of an 800 MB result peaked at %.0f MB" % peak_mb)
-    expect_limit(work, ["check", over], ["the results would need 40000000000 bytes"])
+        fail("hoplite check grew to %.0f MB for a 416 MB result" % peak_mb, args, 0, "")
+    print("ok: check of a 416 MB result peaked at %.0f MB" % peak_mb)
+    expect_limit(work, ["check", over], ["the results would need 20800000000 bytes"])
 
 
 # ---------------------------------------------------------------- other readers ----

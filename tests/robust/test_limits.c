@@ -60,7 +60,7 @@ static int build_sine(fx *f, double stop, double step, long samples)
     return 0;
 }
 
-/* The default limit: 2e8 samples of 2 variables need 8 GB of buffers ((2 x 2 + 1) x 8 B a
+/* The default limit: 2e8 samples of 2 variables need 4.8 GB of buffers ((2 + 1) x 8 B a
  * sample). */
 static int test_results_limit_default(void)
 {
@@ -80,7 +80,7 @@ static int test_results_limit_default(void)
     return 0;
 }
 
-/* A configured limit: 1001 samples x (2 variables x 2 + 1) x 8 B = 40,040 B. */
+/* A configured limit: 1001 samples x (2 variables + 1) x 8 B = 24,024 B. */
 static int test_results_limit_configured(void)
 {
     for (int k = 0; k < 2; k++) {
@@ -88,7 +88,7 @@ static int test_results_limit_configured(void)
         ENSURE(fx_open(&f) == 0);
         ENSURE(build_sine(&f, 1.0, 1e-3, 1001) == 0);
         hl_run_opts o = hl_run_opts_default();
-        o.max_log_bytes = k == 0 ? 40000 : 40040;
+        o.max_log_bytes = k == 0 ? 24023 : 24024;
         hl_status s = hl_model_init(f.m, &o);
         if (k == 0) {
             ENSURE(s == HL_ERR_LIMIT);
