@@ -13,12 +13,19 @@ hoplite_job_lib = static_library('hoplite_job', files('job/job.c'),
 hoplite_job_dep = declare_dependency(link_with : hoplite_job_lib,
   include_directories : tools_job_inc, dependencies : [core_dep, netlist_dep, components_dep])
 
-# Results writers and readers (JSON, CSV).
+# Results writers and readers (JSON, CSV, MAT-files through matio). The powers of five of
+# the shortest number formatting are computed at build time (results/gen_pow5.py).
+matio_dep = dependency('matio')
+pow5_h = custom_target('pow5.h', output : 'pow5.h',
+  input : files('results/gen_pow5.py'),
+  command : [find_program('python3'), '@INPUT@', '@OUTPUT@'])
 hoplite_results_lib = static_library('hoplite_results',
-  files('results/results_stats.c', 'results/results_json.c', 'results/results_csv.c',
+  files('results/results_stats.c', 'results/results_num.c', 'results/results_json.c',
+        'results/results_csv.c', 'results/results_mat.c', 'results/results_write.c',
         'results/results_read.c'),
+  pow5_h,
   include_directories : tools_results_inc,
-  dependencies : [core_dep, cjson_dep])
+  dependencies : [core_dep, cjson_dep, matio_dep, thread_dep])
 hoplite_results_dep = declare_dependency(link_with : hoplite_results_lib,
   include_directories : tools_results_inc, dependencies : [core_dep, cjson_dep])
 
@@ -57,7 +64,7 @@ hoplite_lib = shared_library('hoplite',
   link_whole : [core_lib, components_lib, netlist_lib, hoplite_job_lib, hoplite_results_lib,
                 hoplite_batch_lib, hoplite_diagnose_lib],
   dependencies : [m_dep, thread_dep, dl_dep, xml_dep, cjson_dep, udunits_dep, sundials_dep,
-                  nlopt_dep],
+                  nlopt_dep, matio_dep],
   link_args : symbolic,
   version : meson.project_version(), soversion : '0',
   install : true)

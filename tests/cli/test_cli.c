@@ -891,8 +891,13 @@ CLI_TEST(run_csv)
     ENSURE(doc);
     char *text = slurp(cp, NULL);
     ENSURE(text);
+    /* the comment line: the run id the JSON has, and the completion flag */
+    char idline[128];
+    snprintf(idline, sizeof idline, "# hoplite-results version=1 run_id=%s complete=true \n",
+             cJSON_GetStringValue(jget(jget(doc, "simulation"), "run_id")));
+    ENSURE(strncmp(text, idline, strlen(idline)) == 0);
     char *rows[256];
-    size_t nrows = csv_rows(text, rows, 256);
+    size_t nrows = csv_rows(text + strlen(idline), rows, 256);
     ENSURE(nrows == 2 + 101);
     const cJSON *vars = jget(doc, "variables");
     size_t nv = (size_t)cJSON_GetArraySize(vars);
@@ -1109,13 +1114,21 @@ CLI_TEST(run_deterministic)
     ENSURE_HAS(a, "\"wall_s\":");
     strip_number(a, "wall_s");
     strip_number(b, "wall_s");
+    /* each run has its own id, the same in its JSON and CSV */
+    ENSURE_HAS(a, "\"run_id\":");
+    strip_number(a, "run_id");
+    strip_number(b, "run_id");
     ENSURE(strcmp(a, b) == 0);
     free(a);
     free(b);
     a = slurp(c1, &n1);
     b = slurp(c2, &n2);
     ENSURE(a && b && n1 == n2 && n1 > 1000);
-    ENSURE(memcmp(a, b, n1) == 0);
+    /* the same after the comment line with the run id */
+    char *ra = strchr(a, '\n'), *rb = strchr(b, '\n');
+    ENSURE(ra && rb && ra - a == rb - b && strncmp(a, b, 35) == 0);
+    ENSURE(memcmp(ra, rb, n1 - (size_t)(ra - a)) == 0);
+    ENSURE(strncmp(a, b, (size_t)(ra - a)) != 0);
     free(a);
     free(b);
     return 0;
@@ -1148,6 +1161,8 @@ CLI_TEST(run_threads)
     strip_number(b, "wall_s");
     strip_number(a, "threads");
     strip_number(b, "threads");
+    strip_number(a, "run_id");
+    strip_number(b, "run_id");
     /* Apart from wall time, thread count and the kernel's thread messages, the files are
      * the same text; compare up to "messages". */
     char *ma = strstr(a, "\"messages\":"), *mb = strstr(b, "\"messages\":");
@@ -1206,8 +1221,9 @@ CLI_TEST(output_unwritable)
     path_in(c, "no_such_folder/out.json", jp, sizeof jp);
     proc p;
     RUN(p, "run", mp, "-o", jp);
-    ENSURE_CODE(p, 3);
+    ENSURE_CODE(p, 4); /* an output that cannot be written is not bad input */
     ENSURE_HAS(p.err, "no_such_folder/out.json");
+    ENSURE_HAS(p.err, "No such file or directory");
     proc_free(&p);
     ENSURE(stray_files(c, NULL) == 0);
     return 0;
@@ -1259,7 +1275,8 @@ CLI_TEST(run_nan_midway)
     size_t lines = 0;
     for (const char *s = csv; *s; s++)
         lines += *s == '\n';
-    ENSURE(lines == 2 + (size_t)samples);
+    ENSURE(lines == 3 + (size_t)samples);
+    ENSURE_HAS(csv, " complete=false\n");
     free(csv);
     /* Without output files, the summary says the run is incomplete. */
     RUN(p, "run", mp);

@@ -216,7 +216,7 @@ static int test_out_unwritable(void)
     snprintf(path, sizeof path, "%s/missing/out.json", t.path);
     hl_diag *d = hl_diag_create();
     hl_out_file o;
-    ENSURE(hl_out_open(&o, path, NULL, d) == HL_ERR_IO);
+    ENSURE(hl_out_open(&o, path, NULL, d) == HL_ERR_WRITE);
     ENSURE(hl_diag_errors(d) == 1);
     ENSURE(tk_diag_has(d, "missing/out.json"));
     ENSURE(o.f == NULL);

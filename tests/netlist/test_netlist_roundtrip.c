@@ -560,22 +560,22 @@ static int test_write_atomic(void)
     free(disk);
     free(mem);
 
-    /* a folder that does not exist: HL_ERR_IO naming the path, nothing left behind */
+    /* a folder that does not exist: HL_ERR_WRITE naming the path, nothing left behind */
     char bad[600];
     snprintf(bad, sizeof bad, "%s/missing/b.xml", dir);
     hl_diag_clear(d);
-    ENSURE(hl_netlist_write(m, bad, d) == HL_ERR_IO);
-    ENSURE(nl_find(d, HL_ERR_IO, bad, 0, "No such file or directory") != NULL);
-    ENSURE(nl_find(d, HL_ERR_IO, bad, 0, "cannot create the netlist '") != NULL);
-    /* the target is a folder: the rename fails, the temporary file is removed */
+    ENSURE(hl_netlist_write(m, bad, d) == HL_ERR_WRITE);
+    ENSURE(nl_find(d, HL_ERR_WRITE, bad, 0, "No such file or directory") != NULL);
+    ENSURE(nl_find(d, HL_ERR_WRITE, bad, 0, "cannot write the netlist '") != NULL);
+    /* the target is a folder: refused before anything is written */
     char sub[600];
     snprintf(sub, sizeof sub, "%s/folder", dir);
     ENSURE(mkdir(sub, 0700) == 0);
     char probe[800];
     snprintf(probe, sizeof probe, "%s/x", sub);
     ENSURE(nl_write_file(probe, "x", 1));
-    ENSURE(hl_netlist_write(m, sub, d) == HL_ERR_IO);
-    ENSURE(nl_find(d, HL_ERR_IO, sub, 0, "rename of '") != NULL);
+    ENSURE(hl_netlist_write(m, sub, d) == HL_ERR_WRITE);
+    ENSURE(nl_find(d, HL_ERR_WRITE, sub, 0, "Is a directory") != NULL);
     ENSURE(count_entries(dir, ".tmp.") == 0);
     unlink(probe);
     rmdir(sub);

@@ -314,26 +314,59 @@ static hl_status make_dirs(const char *path, const char *what, hl_diag *d)
     return s;
 }
 
-/* Remove "*.tmp.PID" files a killed batch left (hl_out_open's temporary names). Only done
- * under the folder's lock, so no live batch is writing them. */
-static void remove_stale_temps(const char *dir)
+/* A worker marks the run it is writing with "<state>/<run>.writing.<pid>" (an empty file)
+ * before it writes the run's results and record, and removes the mark after: the temporary
+ * files hl_out_open names "<file>.tmp.<pid>" that a killed worker may leave are then known
+ * exactly. Only those are removed (under the folder's lock, so no live batch is writing
+ * them); any other file in the folders, whatever its name, is never touched. */
+#define WRITING_MARK ".writing."
+
+static char *writing_mark(const batch *b, const char *run, long pid)
 {
-    DIR *dd = opendir(dir);
+    char ext[64];
+    snprintf(ext, sizeof ext, WRITING_MARK "%ld", pid);
+    return join(b->state_dir, run, ext);
+}
+
+static void unlink_joined(const char *dir, const char *run, const char *ext, const char *pid)
+{
+    size_t n = strlen(ext) + strlen(HL_OUT_TMP_MARK) + strlen(pid) + 1;
+    char *tail = hl_malloc(n);
+    if (!tail)
+        return;
+    snprintf(tail, n, "%s%s%s", ext, HL_OUT_TMP_MARK, pid);
+    char *path = join(dir, run, tail);
+    if (path)
+        unlink(path);
+    free(path);
+    free(tail);
+}
+
+static void remove_stale_temps(const batch *b)
+{
+    DIR *dd = opendir(b->state_dir);
     if (!dd)
         return;
     struct dirent *e;
     while ((e = readdir(dd)) != NULL) {
-        const char *t = strstr(e->d_name, ".json.tmp.");
-        if (!t)
+        const char *t = NULL;
+        for (const char *q = strstr(e->d_name, WRITING_MARK); q; q = strstr(q + 1, WRITING_MARK))
+            t = q;
+        if (!t || t == e->d_name)
             continue;
-        const char *digits = t + strlen(".json.tmp.");
-        size_t nd = strspn(digits, "0123456789");
-        if (nd == 0 || digits[nd] != '\0')
+        const char *pid = t + strlen(WRITING_MARK);
+        size_t nd = strspn(pid, "0123456789");
+        if (nd == 0 || pid[nd] != '\0')
             continue;
-        char *path = join(dir, e->d_name, "");
-        if (path)
-            unlink(path);
-        free(path);
+        char *run = hl_strndup(e->d_name, (size_t)(t - e->d_name));
+        char *mark = join(b->state_dir, e->d_name, "");
+        if (run && mark) {
+            unlink_joined(b->out_dir, run, ".json", pid);
+            unlink_joined(b->state_dir, run, ".json", pid);
+            unlink(mark);
+        }
+        free(run);
+        free(mark);
     }
     closedir(dd);
 }
@@ -388,8 +421,7 @@ static hl_status open_output(batch *b, hl_diag *d)
     free(lock);
     if (s != HL_OK)
         return s;
-    remove_stale_temps(b->out_dir);
-    remove_stale_temps(b->state_dir);
+    remove_stale_temps(b);
     return HL_OK;
 }
 
@@ -442,19 +474,12 @@ static char *first_error(const hl_diag *d)
 static hl_status write_results(const char *path, const hl_model *m, const hl_diag *msgs,
                                hl_diag *d)
 {
+    char run_id[HL_RUN_ID_SIZE];
     hl_results_meta meta;
     meta.settings = *hl_model_settings_c(m);
     meta.messages = msgs;
-    hl_out_file o;
-    hl_status s = hl_out_open(&o, path, NULL, d);
-    if (s != HL_OK)
-        return s;
-    s = hl_results_write_json(m, &meta, o.f, d);
-    if (s != HL_OK) {
-        hl_out_abort(&o);
-        return s;
-    }
-    return hl_out_commit(&o, d);
+    meta.run_id = hl_run_id_make(run_id);
+    return hl_results_write(m, &meta, path, NULL, d);
 }
 
 /* One run, in the worker process: load, override, run, write the results, compute the
@@ -486,6 +511,15 @@ static int run_one(batch *b, size_t i)
     hl_status s = load_model(b, (long)i, b->logs, b->nlogs, where, d, &m);
     if (s == HL_OK)
         s = init_serial(b, m);
+    /* the mark of the files this worker may leave (remove_stale_temps) */
+    char *mark = writing_mark(b, name, (long)getpid());
+    int marked = 0;
+    if (mark) {
+        int fd = open(mark, O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
+        marked = fd >= 0;
+        if (fd >= 0)
+            close(fd);
+    }
     if (s == HL_OK) {
         hl_status srun = hl_job_run(m, NULL, NULL);
         /* What a run logged is written even when it failed midway ("complete": false). */
@@ -515,6 +549,9 @@ static int run_one(batch *b, size_t i)
     int code = o.exit_code;
     if (hl_batch_write_record(rec, p, i, b->keys[i], &o, d) != HL_OK)
         code = 3; /* no record: the parent reports the run as not recorded */
+    if (marked)
+        unlink(mark);
+    free(mark);
     if (m)
         hl_model_destroy(m);
     hl_run_outcome_clear(&o);

@@ -29,7 +29,8 @@ enum {
     HL_EXIT_OK = 0,
     HL_EXIT_FAILED = 1, /* the simulation or check failed */
     HL_EXIT_USAGE = 2,  /* wrong usage: unknown option, missing argument, bad number */
-    HL_EXIT_INPUT = 3   /* unreadable or invalid input */
+    HL_EXIT_INPUT = 3,  /* unreadable or invalid input */
+    HL_EXIT_OUTPUT = 4  /* an output file could not be written (disk full, permission) */
 };
 
 /* The options of every command (docs/cli.md, "Options of every command"). */

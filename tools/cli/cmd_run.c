@@ -8,6 +8,7 @@
  */
 #include <limits.h>
 #include <math.h>
+#include <signal.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
@@ -31,11 +32,15 @@ typedef struct run_args {
     int has_stop, has_step, has_samples, has_threads, exact_threads;
     double stop, step;     /* s */
     long samples, threads;
+    int mat_version;       /* --mat-version: 5 or 73, 0 = by size */
+    const char *mat_version_text;
 } run_args;
 
 #define F(x) offsetof(run_args, x)
 static const hl_cli_opt run_opts[] = {
-    {"-o", NULL, HL_OPT_STRING, "FILE", "write the JSON results to FILE ('-': standard output)",
+    {"-o", NULL, HL_OPT_STRING, "FILE",
+     "write the results to FILE ('-': standard output): a MAT-file\n"
+     "when it ends in .mat, CSV in .csv, else JSON",
      F(json_out), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--csv", NULL, HL_OPT_STRING, "FILE", "write the CSV results to FILE ('-': standard output)",
      F(csv_out), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
@@ -60,6 +65,10 @@ static const hl_cli_opt run_opts[] = {
      "use fewer for a small model and says so",
      F(threads), F(has_threads), 0, RUN_MAX_THREADS, 0,
      "expected a whole number from 0 (one per core) to 4096", NULL, NULL, NULL},
+    {"--mat-version", NULL, HL_OPT_STRING, "V",
+     "MAT-file version: 5 (the default) or 7.3 (HDF5; also\n"
+     "chosen by itself for a column over 2 GiB)",
+     F(mat_version_text), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--exact-threads", NULL, HL_OPT_FLAG, NULL,
      "use exactly --threads N even for a small model (tests,\nbenchmarks)", F(exact_threads),
      HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
@@ -67,16 +76,48 @@ static const hl_cli_opt run_opts[] = {
 };
 #undef F
 
+/* SIGINT or SIGTERM while the command runs: the number of the signal. The handler only
+ * sets it; the progress function below hands it to the job layer, which stops the run
+ * after the chunk of steps under way (at most HL_JOB_CHUNK_SECONDS, or one step), and the
+ * results so far are written, marked incomplete. A second signal ends the program at
+ * once (the default action), for a write that cannot finish (a FIFO nobody reads). */
+static volatile sig_atomic_t run_signal;
+
+static void on_signal(int sig)
+{
+    if (run_signal) {
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return;
+    }
+    run_signal = sig;
+}
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    /* no SA_RESTART: an open() of a FIFO nobody reads returns at the first signal */
+    sa.sa_flags = 0;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
 /* The progress line: on a terminal, a run that lasts longer than a second shows percent,
  * simulated time, steps per second and time left on stderr, cleared at the end. */
 typedef struct progress_line {
     double shown; /* wall time of the last line drawn, s; 0: none on screen */
+    int tty;      /* stderr is a terminal: draw the line */
 } progress_line;
 
 static int show_progress(void *ctx, const hl_progress *p)
 {
     progress_line *pl = ctx;
-    if (p->wall > 1.0 && p->wall - pl->shown > 0.25) {
+    if (run_signal)
+        return 1;
+    if (pl->tty && p->wall > 1.0 && p->wall - pl->shown > 0.25) {
         double rate = (double)p->steps_done / p->wall;
         fprintf(stderr, "\r  %5.1f %%  t = %-10.6g s  %.3g steps/s  %.0f s left   ",
                 100.0 * (double)p->steps_done / (double)p->steps_total, p->time, rate,
@@ -130,18 +171,11 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
 }
 
 static hl_status write_output(const char *path, const hl_model *m,
-                              const hl_results_meta *meta, int json, hl_diag *d)
+                              const hl_results_meta *meta, hl_results_format fmt,
+                              const run_args *a, hl_diag *d)
 {
-    hl_out_file o;
-    hl_status s = hl_out_open(&o, path, NULL, d);
-    if (s != HL_OK)
-        return s;
-    s = json ? hl_results_write_json(m, meta, o.f, d) : hl_results_write_csv(m, o.f, d);
-    if (s != HL_OK) {
-        hl_out_abort(&o);
-        return s;
-    }
-    return hl_out_commit(&o, d);
+    hl_write_opts wo = {fmt, a->mat_version};
+    return hl_results_write(m, meta, path, &wo, d);
 }
 
 /* Usage checks between options. 0 after reporting one. */
@@ -160,6 +194,15 @@ static int check_args(const run_args *a)
         if (outs[k] && hl_same_file(outs[k], model))
             return !hl_cli_usage_error(
                 cmd, "the output file '%s' is the model itself; choose another name", outs[k]);
+    if (a->mat_version_text) {
+        if (strcmp(a->mat_version_text, "5") == 0)
+            ((run_args *)a)->mat_version = 5;
+        else if (strcmp(a->mat_version_text, "7.3") == 0)
+            ((run_args *)a)->mat_version = 73;
+        else
+            return !hl_cli_usage_error(cmd, "--mat-version: expected 5 or 7.3, not '%s'",
+                                       a->mat_version_text);
+    }
     if (a->exact_threads && !a->has_threads)
         return !hl_cli_usage_error(cmd, "--exact-threads needs --threads N");
     return 1;
@@ -211,6 +254,7 @@ static int run(const hl_cli *cli, void *vargs)
         o.run.threads = (int)a->threads;
     o.run.exact_threads = a->exact_threads;
 
+    catch_signals();
     hl_status s = hl_job_create(&o, d, &job);
     if (s == HL_OK)
         s = hl_job_load(job, NULL, 0, d, &m, NULL);
@@ -221,26 +265,44 @@ static int run(const hl_cli *cli, void *vargs)
         code = hl_cli_exit_code(s);
         goto done;
     }
-    progress_line pl = {0.0};
-    hl_status srun = hl_job_run(m, isatty(STDERR_FILENO) ? show_progress : NULL, &pl);
+    progress_line pl = {0.0, isatty(STDERR_FILENO)};
+    hl_status srun = hl_job_run(m, show_progress, &pl);
     if (pl.shown > 0.0)
         fprintf(stderr, "\r%70s\r", "");
 
+    char run_id[HL_RUN_ID_SIZE];
     hl_results_meta meta;
     meta.settings = *hl_model_settings(m);
     meta.messages = d;
+    meta.run_id = hl_run_id_make(run_id);
     hl_status sout = HL_OK;
     if (a->json_out)
-        sout = write_output(a->json_out, m, &meta, 1, d);
+        sout = write_output(a->json_out, m, &meta, HL_RESULTS_AUTO, a, d);
     if (a->csv_out) {
-        hl_status sc = write_output(a->csv_out, m, &meta, 0, d);
+        hl_status sc = write_output(a->csv_out, m, &meta, HL_RESULTS_CSV, a, d);
         if (sout == HL_OK)
             sout = sc;
     }
     if (!a->json_out && !a->csv_out)
         print_summary(stdout, m, model, &meta.settings);
     if (fflush(stdout) != 0 && sout == HL_OK)
-        sout = hl_diag_error(d, HL_ERR_IO, hl_where_none(), "cannot write to standard output");
+        sout = hl_diag_error(d, HL_ERR_WRITE, hl_where_none(), "cannot write to standard output");
+    if (srun == HL_ERR_STOPPED && run_signal) {
+        /* one line says where it stopped, instead of the job layer's warning */
+        for (size_t i = 0; i < hl_diag_count(d); i++)
+            if (hl_diag_get(d, i)->status != HL_ERR_STOPPED)
+                hl_cli_print_msg(hl_diag_get(d, i), stderr);
+        const char *outs = a->json_out && a->csv_out ? "the results so far are in both files"
+                           : a->json_out || a->csv_out ? "the results so far are written"
+                                                        : "the summary is of the results so far";
+        fprintf(stderr,
+                "hoplite run: interrupted by %s at t = %.9g s, after %ld of %ld steps; %s, "
+                "marked incomplete\n",
+                run_signal == SIGINT ? "SIGINT" : "SIGTERM", hl_model_time(m),
+                hl_model_steps_done(m), hl_model_steps_total(m), outs);
+        code = sout != HL_OK ? hl_cli_exit_code(sout) : 128 + run_signal;
+        goto done;
+    }
     hl_cli_print_diag(d, stderr);
     code = hl_cli_exit_code(srun != HL_OK ? srun : sout);
 done:

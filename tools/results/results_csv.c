@@ -1,59 +1,110 @@
-/* hoplite CLI — CSV results (docs/cli.md, "CSV results").
+/* hoplite — CSV results (docs/cli.md, "CSV results").
  *
- * Row 1: "time" and the full names of the logged variables; row 2: their SI units ("s"
- * first; a dimensionless signal has an empty unit); then one row per logged sample. Values
- * use %.17g, which reads back to the same double; NaN and Inf print as glibc writes them
- * ("nan", "inf", "-inf"), which common CSV readers accept. Lines end in "\n".
+ * Line 1: "# hoplite-results version=1 run_id=ID complete=true|false" (a comment line, as
+ * numpy, pandas and hoplite's reader skip them); row 1: "time" and the full names of the
+ * logged variables; row 2: their SI units ("s" first; a dimensionless signal has an empty
+ * unit); then one row per logged sample. Numbers are the shortest text that reads back to
+ * the same double (results_num.c); NaN and Inf are "nan", "inf", "-inf". Lines end in
+ * "\n". Written through one 64 KiB buffer, row by row: memory does not grow with the run.
  */
-#include <hoplite/results.h>
-
+#include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include <hoplite/results.h>
+
+#include "results_priv.h"
+
 /* A field, quoted as RFC 4180 asks when it holds a separator, a quote or a line break. */
-static void csv_field(FILE *f, const char *s)
+static void csv_field(hl_wbuf *w, const char *s)
 {
     if (!s)
         s = "";
     if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
+        hl_wb_str(w, s);
         return;
     }
-    fputc('"', f);
+    hl_wb_char(w, '"');
     for (const char *p = s; *p; p++) {
         if (*p == '"')
-            fputc('"', f);
-        fputc(*p, f);
+            hl_wb_char(w, '"');
+        hl_wb_char(w, *p);
     }
-    fputc('"', f);
+    hl_wb_char(w, '"');
 }
 
-hl_status hl_results_write_csv(const hl_model *m, FILE *f, hl_diag *d)
+void hl_csv_head(hl_wbuf *w, const hl_model *m, const hl_results_meta *meta, int complete)
 {
+    size_t nv = hl_results_nvars(m);
+    hl_wb_str(w, "# hoplite-results version=1");
+    if (meta && meta->run_id) {
+        hl_wb_str(w, " run_id=");
+        hl_wb_str(w, meta->run_id);
+    }
+    /* "true " and "false": the same width, so that a streamed file can be marked complete
+     * in place at the end (hl_results_stream) */
+    hl_wb_str(w, complete ? " complete=true \n" : " complete=false\n");
+    hl_wb_str(w, "time");
+    for (size_t i = 0; i < nv; i++) {
+        hl_wb_char(w, ',');
+        csv_field(w, hl_results_name(m, i));
+    }
+    hl_wb_str(w, "\ns");
+    for (size_t i = 0; i < nv; i++) {
+        hl_wb_char(w, ',');
+        csv_field(w, hl_results_unit(m, i));
+    }
+    hl_wb_char(w, '\n');
+}
+
+void hl_csv_rows(hl_wbuf *w, const double *t, const double *const *cols, size_t ncols,
+                 size_t k0, size_t k1)
+{
+    for (size_t k = k0; k < k1 && !w->err; k++) {
+        hl_wb_num(w, t[k], 0);
+        for (size_t i = 0; i < ncols; i++) {
+            hl_wb_char(w, ',');
+            hl_wb_num(w, cols[i][k], 0);
+        }
+        hl_wb_char(w, '\n');
+    }
+}
+
+int hl_results_csv_to(const hl_model *m, const hl_results_meta *meta, FILE *f)
+{
+    hl_wbuf *w = malloc(sizeof *w);
     size_t nv = hl_results_nvars(m), ns = hl_results_nsamples(m);
+    const double **cols = malloc((nv ? nv : 1) * sizeof *cols);
+    if (!w || !cols) {
+        free(w);
+        free(cols);
+        return ENOMEM;
+    }
+    for (size_t i = 0; i < nv; i++)
+        cols[i] = hl_results_values(m, i);
+    w->f = f;
+    w->n = 0;
+    w->err = 0;
+    hl_csv_head(w, m, meta, hl_model_complete(m));
+    hl_csv_rows(w, hl_results_time(m), cols, nv, 0, ns);
+    hl_wb_flush(w);
+    int err = w->err;
+    free(w);
+    free(cols);
+    if (!err && ferror(f))
+        err = EIO;
+    return err;
+}
 
-    fputs("time", f);
-    for (size_t i = 0; i < nv; i++) {
-        fputc(',', f);
-        csv_field(f, hl_results_name(m, i));
-    }
-    fputs("\ns", f);
-    for (size_t i = 0; i < nv; i++) {
-        fputc(',', f);
-        csv_field(f, hl_results_unit(m, i));
-    }
-    fputc('\n', f);
-
-    const double *t = hl_results_time(m);
-    for (size_t k = 0; k < ns; k++) {
-        fprintf(f, "%.17g", t[k]);
-        for (size_t i = 0; i < nv; i++)
-            fprintf(f, ",%.17g", hl_results_values(m, i)[k]);
-        fputc('\n', f);
-        if (ferror(f))
-            break;
-    }
-    if (ferror(f))
-        return hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                             "cannot write the CSV results (write error)");
+hl_status hl_results_write_csv(const hl_model *m, const hl_results_meta *meta, FILE *f,
+                               hl_diag *d)
+{
+    int err = hl_results_csv_to(m, meta, f);
+    if (err == ENOMEM)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                             "out of memory while writing the CSV results");
+    if (err)
+        return hl_diag_error(d, HL_ERR_WRITE, hl_where_none(),
+                             "cannot write the CSV results: %s", strerror(err));
     return HL_OK;
 }

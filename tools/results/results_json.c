@@ -1,99 +1,101 @@
-/* hoplite CLI — the JSON results document (docs/cli.md, "JSON results").
+/* hoplite — the JSON results document (docs/cli.md, "JSON results").
  *
- * The document is streamed: the small objects (simulation, one parameter, one summary row,
- * one message) are built with cJSON and printed unformatted; the long arrays (time, each
- * variable's values) are written number by number, so memory stays one row's worth however
- * long the run. Each top-level member and each variable starts a new line, which keeps
- * diffs of two results files readable.
- *
- * Numbers: cJSON 1.7's own printer tries "%1.15g" and accepts it when it reads back within
- * one DBL_EPSILON (relative), which is not exact: about one value in six of a random sample
- * came back one ulp off (checked with libcjson 1.7.15). So every number here is formatted by
- * hl_json_number() and handed to cJSON as a raw value. The CLI never calls setlocale(), so
- * printf and strtod use the "C" locale's '.' as the decimal point.
+ * Streamed: no document tree. Every byte goes through one 64 KiB buffer (results_priv.h),
+ * every number is the shortest text that reads back to the same double (results_num.c),
+ * strings are escaped here as cJSON escapes them (so files match those cJSON wrote before:
+ * \" \\ \b \f \n \r \t, other control characters \u00xx, other bytes as they are). Memory
+ * is the buffer, whatever the size of the run. Each top-level member and each variable
+ * starts a new line, which keeps diffs of two results files readable. cJSON stays for
+ * reading small documents.
  */
-#include <hoplite/results.h>
-
-#include <cjson/cJSON.h>
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <hoplite/results.h>
+
+#include "results_priv.h"
+
 char *hl_json_number(double x, char *buf, size_t n)
 {
-    if (!isfinite(x)) {
+    char t[HL_NUM_MAX];
+    if (!isfinite(x))
         snprintf(buf, n, "null");
-        return buf;
-    }
-    /* 17 significant digits always round-trip an IEEE double; 15 or 16 often suffice and
-     * read better ("0.1", not "0.10000000000000001"). */
-    for (int prec = 15; prec <= 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, NULL) == x)
-            break;
+    else if (x == 0 && signbit(x))
+        snprintf(buf, n, "-0.0"); /* as the writer: see hl_wb_num */
+    else {
+        hl_num_format(x, t);
+        snprintf(buf, n, "%s", t);
     }
     return buf;
 }
 
-/* Writer state: the stream, and whether anything failed (allocation or write). */
+/* Writer state: the buffer, and the count of NaN/Inf values written as null. */
 typedef struct jw {
-    FILE *f;
-    int nomem;
-    size_t nonfinite; /* NaN/Inf values written as null */
+    hl_wbuf b;
+    size_t nonfinite;
 } jw;
 
-static void jw_number(jw *w, double x)
+static void jw_num(jw *w, double x)
 {
-    char buf[40];
     if (!isfinite(x))
         w->nonfinite++;
-    fputs(hl_json_number(x, buf, sizeof buf), w->f);
+    hl_wb_num(&w->b, x, 1);
 }
 
-/* A JSON string literal, escaped by cJSON. */
-static void jw_string(jw *w, const char *s)
+/* A number that is a consequence of the arrays (summary, message times): not counted. */
+static void jw_num_quiet(jw *w, double x) { hl_wb_num(&w->b, x, 1); }
+
+static void jw_str(jw *w, const char *s)
 {
-    cJSON *item = cJSON_CreateStringReference(s ? s : "");
-    char *text = item ? cJSON_PrintUnformatted(item) : NULL;
-    if (!text) {
-        w->nomem = 1;
-        fputs("\"\"", w->f);
-    } else {
-        fputs(text, w->f);
+    static const char hex[] = "0123456789abcdef";
+    hl_wb_char(&w->b, '"');
+    const char *run = s ? s : "";
+    for (const char *p = run; *p; p++) {
+        unsigned char c = (unsigned char)*p;
+        if (c >= 0x20 && c != '"' && c != '\\')
+            continue;
+        hl_wb_put(&w->b, run, (size_t)(p - run));
+        run = p + 1;
+        char e[6] = {'\\', 0, 0, 0, 0, 0};
+        size_t n = 2;
+        switch (c) {
+        case '"': e[1] = '"'; break;
+        case '\\': e[1] = '\\'; break;
+        case '\b': e[1] = 'b'; break;
+        case '\f': e[1] = 'f'; break;
+        case '\n': e[1] = 'n'; break;
+        case '\r': e[1] = 'r'; break;
+        case '\t': e[1] = 't'; break;
+        default:
+            e[1] = 'u';
+            e[2] = '0';
+            e[3] = '0';
+            e[4] = hex[c >> 4];
+            e[5] = hex[c & 15];
+            n = 6;
+        }
+        hl_wb_put(&w->b, e, n);
     }
-    cJSON_free(text);
-    cJSON_Delete(item);
+    hl_wb_str(&w->b, run);
+    hl_wb_char(&w->b, '"');
 }
 
-/* Print a cJSON value unformatted and free it. */
-static void jw_cjson(jw *w, cJSON *item)
+/* ,"key": (first member without the comma) */
+static void jw_key(jw *w, const char *key, int first)
 {
-    char *text = item ? cJSON_PrintUnformatted(item) : NULL;
-    if (!text) {
-        w->nomem = 1;
-        fputs("null", w->f);
-    } else {
-        fputs(text, w->f);
-    }
-    cJSON_free(text);
-    cJSON_Delete(item);
+    if (!first)
+        hl_wb_char(&w->b, ',');
+    jw_str(w, key);
+    hl_wb_char(&w->b, ':');
 }
 
-/* Add a number member as a raw value formatted by hl_json_number (see the file comment).
- * Counts non-finite values in w. Returns 0 on allocation failure. */
-static int add_num(jw *w, cJSON *obj, const char *key, double x)
-{
-    char buf[40];
-    if (!isfinite(x))
-        w->nonfinite++;
-    return cJSON_AddRawToObject(obj, key, hl_json_number(x, buf, sizeof buf)) != NULL;
-}
-
-static int add_int(cJSON *obj, const char *key, long long v)
+static void jw_int(jw *w, long long v)
 {
     char buf[32];
-    snprintf(buf, sizeof buf, "%lld", v);
-    return cJSON_AddRawToObject(obj, key, buf) != NULL;
+    int n = snprintf(buf, sizeof buf, "%lld", v);
+    hl_wb_put(&w->b, buf, (size_t)n);
 }
 
 static const char *level_name(hl_level l)
@@ -111,131 +113,144 @@ static const char *level_name(hl_level l)
 
 static void write_simulation(jw *w, const hl_model *m, const hl_results_meta *meta)
 {
-    cJSON *o = cJSON_CreateObject();
-    int ok = o != NULL;
-    ok = ok && add_num(w, o, "start", meta->settings.start);
-    ok = ok && add_num(w, o, "stop", meta->settings.stop);
-    ok = ok && add_num(w, o, "step", meta->settings.step);
+    /* start, stop, step are settings: a non-finite one is not a logged value */
+    hl_wb_char(&w->b, '{');
+    jw_key(w, "start", 1);
+    jw_num_quiet(w, meta->settings.start);
+    jw_key(w, "stop", 0);
+    jw_num_quiet(w, meta->settings.stop);
+    jw_key(w, "step", 0);
+    jw_num_quiet(w, meta->settings.step);
     /* steps taken: equals the run's total for a complete run, fewer when it failed. */
-    ok = ok && add_int(o, "steps", (long long)hl_model_steps_done(m));
-    ok = ok && add_int(o, "samples", (long long)hl_results_nsamples(m));
-    ok = ok && add_int(o, "threads", (long long)hl_model_threads_used(m));
-    ok = ok && add_num(w, o, "wall_s", hl_model_wall_seconds(m));
-    ok = ok && cJSON_AddBoolToObject(o, "complete", hl_model_complete(m) ? 1 : 0) != NULL;
-    if (!ok)
-        w->nomem = 1;
-    jw_cjson(w, o);
+    jw_key(w, "steps", 0);
+    jw_int(w, (long long)hl_model_steps_done(m));
+    jw_key(w, "samples", 0);
+    jw_int(w, (long long)hl_results_nsamples(m));
+    jw_key(w, "threads", 0);
+    jw_int(w, (long long)hl_model_threads_used(m));
+    jw_key(w, "wall_s", 0);
+    jw_num_quiet(w, hl_model_wall_seconds(m));
+    jw_key(w, "complete", 0);
+    hl_wb_str(&w->b, hl_model_complete(m) ? "true" : "false");
+    if (meta->run_id) {
+        jw_key(w, "run_id", 0);
+        jw_str(w, meta->run_id);
+    }
+    hl_wb_char(&w->b, '}');
 }
 
 static void write_parameters(jw *w, const hl_model *m)
 {
     size_t n = hl_model_nparams(m);
-    fputs("{", w->f);
+    hl_wb_char(&w->b, '{');
     for (size_t i = 0; i < n; i++) {
-        fputs(i ? ",\n" : "\n", w->f);
-        jw_string(w, hl_model_param_name(m, i));
-        fputc(':', w->f);
-        cJSON *o = cJSON_CreateObject();
-        int ok = o != NULL;
+        hl_wb_str(&w->b, i ? ",\n" : "\n");
+        jw_str(w, hl_model_param_name(m, i));
+        hl_wb_str(&w->b, ":{");
         const char *text = hl_model_param_text(m, i);
         if (text) {
-            ok = ok && cJSON_AddStringToObject(o, "text", text) != NULL;
+            jw_key(w, "text", 1);
+            jw_str(w, text);
         } else {
             const char *unit = hl_model_param_unit(m, i);
-            ok = ok && add_num(w, o, "value", hl_model_param_value(m, i));
-            ok = ok && cJSON_AddStringToObject(o, "unit", unit ? unit : "") != NULL;
+            jw_key(w, "value", 1);
+            jw_num_quiet(w, hl_model_param_value(m, i));
+            jw_key(w, "unit", 0);
+            jw_str(w, unit ? unit : "");
         }
-        if (!ok)
-            w->nomem = 1;
-        jw_cjson(w, o);
+        hl_wb_char(&w->b, '}');
     }
-    fputs(n ? "\n}" : "}", w->f);
+    hl_wb_str(&w->b, n ? "\n}" : "}");
 }
 
 static void write_array(jw *w, const double *v, size_t n)
 {
-    fputc('[', w->f);
+    hl_wb_char(&w->b, '[');
     for (size_t i = 0; i < n; i++) {
         if (i)
-            fputc(',', w->f);
-        jw_number(w, v[i]);
+            hl_wb_char(&w->b, ',');
+        jw_num(w, v[i]);
     }
-    fputc(']', w->f);
+    hl_wb_char(&w->b, ']');
 }
 
 static void write_variables(jw *w, const hl_model *m, size_t ns)
 {
     size_t nv = hl_results_nvars(m);
-    fputs("{", w->f);
+    hl_wb_char(&w->b, '{');
     for (size_t i = 0; i < nv; i++) {
-        fputs(i ? ",\n" : "\n", w->f);
-        jw_string(w, hl_results_name(m, i));
-        fputs(":{\"unit\":", w->f);
-        jw_string(w, hl_results_unit(m, i));
-        fputs(",\"values\":", w->f);
+        hl_wb_str(&w->b, i ? ",\n" : "\n");
+        jw_str(w, hl_results_name(m, i));
+        hl_wb_str(&w->b, ":{\"unit\":");
+        jw_str(w, hl_results_unit(m, i));
+        hl_wb_str(&w->b, ",\"values\":");
         write_array(w, hl_results_values(m, i), ns);
-        fputc('}', w->f);
+        hl_wb_char(&w->b, '}');
     }
-    fputs(nv ? "\n}" : "}", w->f);
+    hl_wb_str(&w->b, nv ? "\n}" : "}");
 }
 
 static void write_summary(jw *w, const hl_model *m, size_t ns)
 {
     size_t nv = hl_results_nvars(m);
-    fputs("{", w->f);
+    hl_wb_char(&w->b, '{');
     for (size_t i = 0; i < nv; i++) {
-        fputs(i ? ",\n" : "\n", w->f);
-        jw_string(w, hl_results_name(m, i));
-        fputc(':', w->f);
+        hl_wb_str(&w->b, i ? ",\n" : "\n");
+        jw_str(w, hl_results_name(m, i));
+        hl_wb_char(&w->b, ':');
         hl_var_stats st = hl_stats_compute(hl_results_values(m, i), ns);
-        cJSON *o = cJSON_CreateObject();
-        /* Summary nulls are a consequence of the values, not extra non-finite values:
-         * count them apart from the arrays (the note below counts array values). */
-        size_t before = w->nonfinite;
-        int ok = o != NULL;
-        ok = ok && add_num(w, o, "min", st.min);
-        ok = ok && add_num(w, o, "max", st.max);
-        ok = ok && add_num(w, o, "final", st.final);
-        ok = ok && add_num(w, o, "mean", st.mean);
-        w->nonfinite = before;
-        if (!ok)
-            w->nomem = 1;
-        jw_cjson(w, o);
+        /* Summary nulls are a consequence of the values, not extra non-finite values. */
+        hl_wb_char(&w->b, '{');
+        jw_key(w, "min", 1);
+        jw_num_quiet(w, st.min);
+        jw_key(w, "max", 0);
+        jw_num_quiet(w, st.max);
+        jw_key(w, "final", 0);
+        jw_num_quiet(w, st.final);
+        jw_key(w, "mean", 0);
+        jw_num_quiet(w, st.mean);
+        hl_wb_char(&w->b, '}');
     }
-    fputs(nv ? "\n}" : "}", w->f);
+    hl_wb_str(&w->b, nv ? "\n}" : "}");
 }
 
-static cJSON *message_object(jw *w, const hl_msg *msg)
+static void write_message(jw *w, const hl_msg *msg)
 {
-    cJSON *o = cJSON_CreateObject();
-    int ok = o != NULL;
-    ok = ok && cJSON_AddStringToObject(o, "level", level_name(msg->level)) != NULL;
-    ok = ok && cJSON_AddStringToObject(o, "text", msg->text ? msg->text : "") != NULL;
-    if (ok && msg->component)
-        ok = cJSON_AddStringToObject(o, "component", msg->component) != NULL;
-    if (ok && msg->variable)
-        ok = cJSON_AddStringToObject(o, "variable", msg->variable) != NULL;
-    if (ok && isfinite(msg->time)) {
-        size_t before = w->nonfinite;
-        ok = add_num(w, o, "time", msg->time);
-        w->nonfinite = before;
+    hl_wb_char(&w->b, '{');
+    jw_key(w, "level", 1);
+    jw_str(w, level_name(msg->level));
+    jw_key(w, "text", 0);
+    jw_str(w, msg->text ? msg->text : "");
+    if (msg->component) {
+        jw_key(w, "component", 0);
+        jw_str(w, msg->component);
     }
-    if (ok && msg->file)
-        ok = cJSON_AddStringToObject(o, "file", msg->file) != NULL;
-    if (ok && msg->line > 0)
-        ok = add_int(o, "line", msg->line);
-    if (!ok)
-        w->nomem = 1;
-    return o;
+    if (msg->variable) {
+        jw_key(w, "variable", 0);
+        jw_str(w, msg->variable);
+    }
+    if (isfinite(msg->time)) {
+        jw_key(w, "time", 0);
+        jw_num_quiet(w, msg->time);
+    }
+    if (msg->file) {
+        jw_key(w, "file", 0);
+        jw_str(w, msg->file);
+    }
+    if (msg->line > 0) {
+        jw_key(w, "line", 0);
+        jw_int(w, msg->line);
+    }
+    hl_wb_char(&w->b, '}');
 }
 
 static void write_messages(jw *w, const hl_diag *d)
 {
     size_t n = d ? hl_diag_count(d) : 0, written = 0;
-    fputc('[', w->f);
+    hl_wb_char(&w->b, '[');
     for (size_t i = 0; i < n; i++) {
-        fputs(written++ ? ",\n" : "\n", w->f);
-        jw_cjson(w, message_object(w, hl_diag_get(d, i)));
+        hl_wb_str(&w->b, written++ ? ",\n" : "\n");
+        write_message(w, hl_diag_get(d, i));
     }
     if (w->nonfinite > 0) {
         char text[200];
@@ -244,49 +259,61 @@ static void write_messages(jw *w, const hl_diag *d)
                  "as null",
                  w->nonfinite, w->nonfinite == 1 ? " is" : "s are",
                  w->nonfinite == 1 ? "it is" : "they are");
-        cJSON *o = cJSON_CreateObject();
-        int ok = o != NULL;
-        ok = ok && cJSON_AddStringToObject(o, "level", "warning") != NULL;
-        ok = ok && cJSON_AddStringToObject(o, "text", text) != NULL;
-        if (!ok)
-            w->nomem = 1;
-        fputs(written++ ? ",\n" : "\n", w->f);
-        jw_cjson(w, o);
+        hl_wb_str(&w->b, written++ ? ",\n" : "\n");
+        hl_msg note = {0};
+        note.level = HL_LEVEL_WARNING;
+        note.text = text;
+        note.time = NAN;
+        write_message(w, &note);
     }
-    fputs(written ? "\n]" : "]", w->f);
+    hl_wb_str(&w->b, written ? "\n]" : "]");
+}
+
+int hl_results_json_to(const hl_model *m, const hl_results_meta *meta, FILE *f)
+{
+    jw *w = malloc(sizeof *w);
+    if (!w)
+        return ENOMEM;
+    w->b.f = f;
+    w->b.n = 0;
+    w->b.err = 0;
+    w->nonfinite = 0;
+    size_t ns = hl_results_nsamples(m);
+
+    hl_wb_str(&w->b, "{\"format\":\"hoplite-results\",\"version\":1,\"model\":");
+    jw_str(w, hl_model_name(m));
+    hl_wb_str(&w->b, ",\"hoplite_version\":");
+    jw_str(w, hl_version());
+    hl_wb_str(&w->b, ",\n\"simulation\":");
+    write_simulation(w, m, meta);
+    hl_wb_str(&w->b, ",\n\"parameters\":");
+    write_parameters(w, m);
+    hl_wb_str(&w->b, ",\n\"time\":");
+    write_array(w, hl_results_time(m), ns);
+    hl_wb_str(&w->b, ",\n\"variables\":");
+    write_variables(w, m, ns);
+    hl_wb_str(&w->b, ",\n\"summary\":");
+    write_summary(w, m, ns);
+    hl_wb_str(&w->b, ",\n\"messages\":");
+    write_messages(w, meta->messages);
+    hl_wb_str(&w->b, "}\n");
+    hl_wb_flush(&w->b);
+    int err = w->b.err;
+    free(w);
+    if (!err && ferror(f))
+        err = EIO;
+    return err;
 }
 
 hl_status hl_results_write_json(const hl_model *m, const hl_results_meta *meta, FILE *f,
                                 hl_diag *d)
 {
-    jw w = {f, 0, 0};
-    size_t ns = hl_results_nsamples(m);
-
-    fputs("{\"format\":\"hoplite-results\",\"version\":1,\"model\":", f);
-    jw_string(&w, hl_model_name(m));
-    fputs(",\"hoplite_version\":", f);
-    jw_string(&w, hl_version());
-    fputs(",\n\"simulation\":", f);
-    write_simulation(&w, m, meta);
-    fputs(",\n\"parameters\":", f);
-    write_parameters(&w, m);
-    /* Only the arrays' non-finite values are counted for the note in "messages". */
-    w.nonfinite = 0;
-    fputs(",\n\"time\":", f);
-    write_array(&w, hl_results_time(m), ns);
-    fputs(",\n\"variables\":", f);
-    write_variables(&w, m, ns);
-    fputs(",\n\"summary\":", f);
-    write_summary(&w, m, ns);
-    fputs(",\n\"messages\":", f);
-    write_messages(&w, meta->messages);
-    fputs("}\n", f);
-
-    if (w.nomem)
+    int err = hl_results_json_to(m, meta, f);
+    if (err == ENOMEM)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
                              "out of memory while writing the JSON results");
-    if (ferror(f))
-        return hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                             "cannot write the JSON results (write error)");
+    if (err)
+        return hl_diag_error(d, HL_ERR_WRITE, hl_where_none(),
+                             "cannot write the JSON results: %s", strerror(err));
     return HL_OK;
 }

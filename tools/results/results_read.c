@@ -1,4 +1,4 @@
-/* hoplite CLI — reading results JSON and CSV back (results_read.h). */
+/* hoplite — reading results JSON, CSV and MAT-files back (results_read.h). */
 #include <hoplite/alloc.h>
 #include <hoplite/results_read.h>
 #include <hoplite/csv.h>
@@ -8,11 +8,16 @@
 #include <cjson/cJSON.h>
 #include <ctype.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "results_priv.h"
 
 /* Results files are read whole; this bounds the memory a wrong file name can cost. */
 #define MAX_FILE_BYTES ((size_t)1 << 30)
@@ -32,6 +37,7 @@ void hl_dataset_free(hl_dataset *ds)
     free(ds->time);
     free(ds->source);
     free(ds->model);
+    free(ds->run_id);
     free(ds);
 }
 
@@ -161,6 +167,11 @@ static hl_status read_json(const char *path, const char *buf, size_t len, hl_dat
     const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "simulation");
     const cJSON *complete = sim ? cJSON_GetObjectItemCaseSensitive(sim, "complete") : NULL;
     ds->complete = complete ? cJSON_IsTrue(complete) : 1;
+    const cJSON *rid = sim ? cJSON_GetObjectItemCaseSensitive(sim, "run_id") : NULL;
+    if (cJSON_IsString(rid) && !(ds->run_id = hl_strdup(rid->valuestring))) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+        goto done;
+    }
     size_t i = 0;
     const cJSON *v;
     cJSON_ArrayForEach(v, vars)
@@ -272,11 +283,45 @@ static int split_header(const char *h, char **name, char **unit)
     return *name != NULL;
 }
 
+/* A comment line of hoplite's CSV ("# hoplite-results version=1 run_id=ID complete=true",
+ * or the "# complete=true" a streamed file to a pipe ends with): its fields into ds.
+ * Other comment lines are skipped. 0 when out of memory. */
+static int csv_comment(const char *p, const char *end, hl_dataset *ds)
+{
+    for (const char *q = p; q < end; q++) {
+        if (end - q > 9 && strncmp(q, "complete=", 9) == 0 && (q == p || q[-1] == ' '))
+            ds->complete = end - q >= 13 && strncmp(q + 9, "true", 4) == 0;
+        if (end - q > 7 && strncmp(q, "run_id=", 7) == 0 && (q == p || q[-1] == ' ')) {
+            size_t n = strcspn(q + 7, " \r\n");
+            if ((size_t)(end - q - 7) < n)
+                n = (size_t)(end - q - 7);
+            free(ds->run_id);
+            if (!(ds->run_id = hl_strndup(q + 7, n)))
+                return 0;
+        }
+    }
+    return 1;
+}
+
 static hl_status read_csv(const char *path, const char *buf, size_t len, hl_dataset *ds,
                           hl_diag *d)
 {
+    /* Comment lines ("#...") before the header; the reader of the rows skips later ones. */
+    ds->complete = 1;
+    int skipped = 0;
+    while (len > 0 && buf[0] == '#') {
+        const char *eol = memchr(buf, '\n', len);
+        const char *end = eol ? eol : buf + len;
+        if (!csv_comment(buf, end, ds))
+            return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+        size_t k = (size_t)(end - buf) + (eol ? 1 : 0);
+        buf += k;
+        len -= k;
+        skipped++;
+    }
     csv c = {0};
     hl_csv_init(&c.s, buf, len, ',');
+    c.s.line += skipped;
     /* Separator: a comma, or a semicolon when the first line has none (European CSV). */
     const char *eol = memchr(buf, '\n', len);
     size_t first = eol ? (size_t)(eol - buf) : len;
@@ -318,6 +363,13 @@ static hl_status read_csv(const char *path, const char *buf, size_t len, hl_data
             break;
         if (r < 0)
             goto bad_record;
+        if (c.fields[0][0] == '#') {
+            /* a comment row (the end mark of a streamed file) */
+            for (size_t i = 0; i < c.nfields; i++)
+                if (!csv_comment(c.fields[i], c.fields[i] + strlen(c.fields[i]), ds))
+                    goto nomem;
+            continue;
+        }
         double probe;
         if (first_data && nrows == 0 && !csv_number(c.fields[0], &probe)) {
             /* The unit row. */
@@ -388,7 +440,6 @@ static hl_status read_csv(const char *path, const char *buf, size_t len, hl_data
             ds->values[j][k] = rows[k * ncols + i];
         j++;
     }
-    ds->complete = 1;
     goto done;
 bad_record:
     if (c.nomem)
@@ -410,13 +461,30 @@ done:
     return s;
 }
 
+/* 1 when path is a regular file of at most MAX_FILE_BYTES that starts as a MAT-file does
+ * ("MATLAB 5.0 MAT-file" or "MATLAB 7.3 MAT-file" text header); never blocks. */
+static int is_mat_file(const char *path)
+{
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0)
+        return 0;
+    struct stat st;
+    char h[6];
+    int yes = fstat(fd, &st) == 0 && S_ISREG(st.st_mode) &&
+              (unsigned long long)st.st_size <= MAX_FILE_BYTES && read(fd, h, 6) == 6 &&
+              memcmp(h, "MATLAB", 6) == 0;
+    close(fd);
+    return yes;
+}
+
 hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d)
 {
     *out = NULL;
     char *buf = NULL;
     size_t len = 0;
-    hl_status s = read_file(path, &buf, &len, d);
-    if (s != HL_OK)
+    hl_status s;
+    int mat = is_mat_file(path);
+    if (!mat && (s = read_file(path, &buf, &len, d)) != HL_OK)
         return s;
     hl_dataset *ds = calloc(1, sizeof *ds);
     if (!ds || !(ds->source = hl_strdup(path))) {
@@ -425,9 +493,11 @@ hl_status hl_dataset_read(const char *path, hl_dataset **out, hl_diag *d)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     }
     const char *p = buf;
-    while (p < buf + len && isspace((unsigned char)*p))
+    while (!mat && p < buf + len && isspace((unsigned char)*p))
         p++;
-    if (p == buf + len)
+    if (mat)
+        s = hl_mat_read(path, ds, d);
+    else if (p == buf + len)
         s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
                           "empty file: no results in it");
     else if (*p == '{')

@@ -63,34 +63,64 @@ HL_API hl_status hl_file_report(hl_diag *d, hl_where w, const char *what, const 
 
 /* --------------------------------------------------------- atomic output files ---- */
 
-/* An output file. For a regular file (or a new one), the data goes to
- * "<file>.tmp.<pid>" in the same folder and is renamed over it only by hl_out_commit()
- * after fflush + fsync, so a reader never sees a half-written file and a failed write
- * leaves an old file untouched. A symbolic link is followed to the file it names (which is
- * replaced; the link stays). A device or FIFO is opened and written in place. The path "-"
- * means standard output. */
+/* An output file (docs/robustness.md, "Outputs"):
+ *   - a regular file (or a new one) is written to "<file>.tmp.<pid>" in the same folder and
+ *     renamed over it only by hl_out_commit() after fflush + fsync, so a reader never sees
+ *     a half-written file and a failed write leaves the old file untouched; the new file
+ *     keeps the old one's permissions (and owner, where the process may set it); a file
+ *     with no write permission is refused, never replaced;
+ *   - a symbolic link is followed to the file it names (which is replaced as above; the
+ *     link stays);
+ *   - a device or FIFO, or a link to one (/dev/null, /dev/stdout), is opened by its path
+ *     and written in place: nothing is ever renamed over it;
+ *   - "-" is standard output.
+ * Every failure names the path and the system's reason and has status HL_ERR_WRITE (exit
+ * code 4), HL_ERR_NOMEM when out of memory. */
+#define HL_OUT_TMP_MARK ".tmp."
 typedef struct hl_out_file {
-    FILE *f;        /* write here between open and commit/abort */
+    FILE *f;        /* write here between open and commit/abort (NULL for hl_out_open_named) */
     char *path;     /* the path as given (owned) */
     char *target;   /* the file replaced: path, or what its symbolic links name (owned) */
     char *tmp;      /* temporary path (owned), NULL when writing in place or to stdout */
     int is_stdout;
-    int in_place;   /* a device or FIFO, written directly */
+    int in_place;   /* a device, FIFO or standard output: written directly */
     const char *what; /* "output file", "netlist": the noun of the messages (static) */
+    char *named;    /* hl_out_open_named: the file the caller writes by name (owned) */
+    /* private */
+    int named_private; /* named is a file of our own in $TMPDIR, copied at commit */
+    int fd;            /* device or FIFO of a by-name writer */
+    struct out_sink *sink;
+    hl_diag *diag;
 } hl_out_file;
 
 /* Open the output file `path`; messages call it `what` ("output file" when NULL). On
- * failure returns HL_ERR_IO (or HL_ERR_NOMEM) with a message naming the path, and the
+ * failure returns HL_ERR_WRITE (or HL_ERR_NOMEM) with a message naming the path, and the
  * struct holds nothing to release. */
 HL_API hl_status hl_out_open(hl_out_file *o, const char *path, const char *what, hl_diag *d);
+/* The same for a writer that opens files by name itself (matio, HDF5): o->f is NULL and
+ * the caller writes the whole file at o->named and closes it before hl_out_commit. For a
+ * device, FIFO or standard output, o->named is a private file in $TMPDIR that the commit
+ * copies there and removes. */
+HL_API hl_status hl_out_open_named(hl_out_file *o, const char *path, const char *what,
+                                   hl_diag *d);
+/* The errno of the first write to o->f that failed, 0 when none has. */
+HL_API int hl_out_error(const hl_out_file *o);
 /* Flush, fsync, close and rename into place. On any failure the temporary file is removed
- * and HL_ERR_IO returned with a message. The struct is released either way. */
+ * and HL_ERR_WRITE returned with a message naming the path and the reason. The struct is
+ * released either way. */
 HL_API hl_status hl_out_commit(hl_out_file *o, hl_diag *d);
 /* Close and remove the temporary file; release the struct. Safe on a zeroed struct. */
 HL_API void hl_out_abort(hl_out_file *o);
 /* Write n bytes of buf as the whole new content of `path` (open, write, commit). */
 HL_API hl_status hl_out_write_all(const char *path, const char *what, const void *buf,
                                   size_t n, hl_diag *d);
+
+/* I/O fault injection for tests (like hl_alloc_fail_at): the n-th output operation from
+ * now on the calling thread (creating a temporary file, one block written, fsync, a mode
+ * change, rename; counted from 1) fails with errno err (EIO when 0); n = 0 turns it off.
+ * hl_io_count() is the number of operations counted since. */
+HL_API void hl_io_fail_at(long n, int err);
+HL_API long hl_io_count(void);
 
 /* Whether two paths name the same existing file (device and inode; "-" names none). */
 HL_API int hl_same_file(const char *a, const char *b);

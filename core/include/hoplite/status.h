@@ -17,7 +17,8 @@ extern "C" {
 #endif
 
 /* X(name, exit-class, default text). exit-class is the CLI exit code the status maps to:
- * 1 simulation/check failed, 2 wrong usage, 3 unreadable or invalid input. */
+ * 1 simulation/check failed, 2 wrong usage, 3 unreadable or invalid input, 4 an output could
+ * not be written (full disk, no permission, a read-only target: the input was fine). */
 #define HL_STATUS_LIST(X)                                                                    \
     X(HL_OK, 0, "ok")                                                                        \
     X(HL_ERR_NOMEM, 1, "out of memory")                                                      \
@@ -40,7 +41,8 @@ extern "C" {
     X(HL_ERR_NUMERIC, 1, "numerical failure during the run")                                 \
     X(HL_ERR_COMPONENT, 1, "component reported a failure")                                   \
     X(HL_ERR_INTERNAL, 1, "internal error")                                                  \
-    X(HL_ERR_STOPPED, 1, "the run was stopped before its stop time")
+    X(HL_ERR_STOPPED, 1, "the run was stopped before its stop time")                        \
+    X(HL_ERR_WRITE, 4, "cannot write an output file")
 
 typedef enum hl_status {
 #define HL_X_ENUM(name, exitc, text) name,
@@ -53,7 +55,7 @@ typedef enum hl_status {
 HL_API const char *hl_status_text(hl_status s);
 /* The short symbolic name ("HL_ERR_UNKNOWN_TYPE"). Never NULL. */
 HL_API const char *hl_status_name(hl_status s);
-/* The command-line exit code class of a status (0, 1, 2 or 3), ARCHITECTURE §4. */
+/* The command-line exit code class of a status (0 to 4), ARCHITECTURE §4. */
 HL_API int hl_status_exit_code(hl_status s);
 
 typedef enum hl_level { HL_LEVEL_INFO, HL_LEVEL_WARNING, HL_LEVEL_ERROR } hl_level;

@@ -1,4 +1,4 @@
-/* hoplite CLI — result writers (JSON, CSV), the run summary, and atomic output files.
+/* hoplite — result writers (JSON, CSV, MAT-files), the run summary, and atomic output files.
  *
  * These functions read a model after hl_model_run() (or after a run that failed midway:
  * what was logged so far is written, marked incomplete). They never print; problems go to
@@ -26,30 +26,68 @@ typedef struct hl_var_stats {
 
 HL_API hl_var_stats hl_stats_compute(const double *v, size_t n);
 
-/* ------------------------------------------------------------------ JSON / CSV ---- */
+/* ------------------------------------------------------------ JSON / CSV / MAT ---- */
+
+/* Length of a run id's text with its NUL: 32 hexadecimal digits. */
+#define HL_RUN_ID_SIZE 33
 
 /* What a results file records about the run besides the model's own data. */
 typedef struct hl_results_meta {
     hl_sim_settings settings; /* start, stop, step as used (s) */
     const hl_diag *messages;  /* every message of the run, written to "messages" */
+    const char *run_id;       /* the id every file of this run carries (hl_run_id_make), or
+                                 NULL for none */
 } hl_results_meta;
+
+/* A new run id into buf (HL_RUN_ID_SIZE bytes): 128 random bits as 32 lowercase hex
+ * digits. The JSON, CSV and MAT-file of one run carry the same one, so files of different
+ * runs side by side (a run killed between writing two of them) are told apart. */
+HL_API char *hl_run_id_make(char *buf);
+
+typedef enum hl_results_format {
+    HL_RESULTS_AUTO = 0, /* by the path's extension: .mat, .csv, else JSON */
+    HL_RESULTS_JSON,
+    HL_RESULTS_CSV,
+    HL_RESULTS_MAT
+} hl_results_format;
+
+HL_API hl_results_format hl_results_format_of(const char *path);
+HL_API const char *hl_results_format_name(hl_results_format f); /* "JSON", "CSV", ... */
+
+typedef struct hl_write_opts {
+    hl_results_format format; /* AUTO: from the extension */
+    int mat_version;          /* 5 or 73 (7.3, HDF5); 0: 5 unless a column would pass
+                                 version 5's 2 GiB per variable */
+} hl_write_opts;
+
+/* Write the results of m to `path` in one format (wo may be NULL: by the extension,
+ * version 5 MAT-files), as an atomic output file (hoplite/files.h: a regular file is
+ * replaced only when complete, links and devices are written through, "-" is standard
+ * output). Failures name the path and the system's reason: HL_ERR_WRITE (exit code 4),
+ * or HL_ERR_NOMEM; an earlier file at `path` is then left as it was. */
+HL_API hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta,
+                                  const char *path, const hl_write_opts *wo, hl_diag *d);
 
 /* Write the results document (docs/cli.md, "JSON results"):
  *   {"format":"hoplite-results","version":1,"model","hoplite_version","simulation",
  *    "parameters","time","variables","summary","messages"}
- * Numbers are written in the shortest form that reads back to the same double (15, 16 or
- * 17 significant digits); NaN and Inf are written as null and a warning saying how many
- * values that concerned is added to "messages". */
+ * to an open stream. Numbers are written in the shortest form that reads back to the same
+ * double; NaN and Inf are written as null and a warning saying how many values that
+ * concerned is added to "messages". A failed write is HL_ERR_WRITE with the system's
+ * reason (hl_results_write also names the file). */
 HL_API hl_status hl_results_write_json(const hl_model *m, const hl_results_meta *meta, FILE *f,
                                        hl_diag *d);
 
-/* Write CSV: a header row of full names ("time" first), a row of SI units ("s" first),
- * then one row per sample; numbers with %.17g (NaN and Inf as "nan", "inf", "-inf").
- * Names containing a comma, a quote or a line break are quoted (RFC 4180). */
-HL_API hl_status hl_results_write_csv(const hl_model *m, FILE *f, hl_diag *d);
+/* Write CSV: a comment line "# hoplite-results version=1 run_id=ID complete=true|false",
+ * a header row of full names ("time" first), a row of SI units ("s" first), then one row
+ * per sample; numbers in the shortest form that reads back (NaN and Inf as "nan", "inf",
+ * "-inf"). Names containing a comma, a quote or a line break are quoted (RFC 4180). */
+HL_API hl_status hl_results_write_csv(const hl_model *m, const hl_results_meta *meta, FILE *f,
+                                      hl_diag *d);
 
 /* Shortest decimal text of x that strtod() reads back to exactly x ("null" for NaN and
- * Inf). buf must hold at least 32 bytes. Returns buf. */
+ * Inf), laid out as printf's %.Pg with P = max(15, digits). buf must hold at least 32
+ * bytes. Returns buf. */
 HL_API char *hl_json_number(double x, char *buf, size_t n);
 
 #endif

@@ -24,10 +24,16 @@ typedef struct hl_dataset {
     char **names;    /* [nvars] full names ("gauge.out") or CSV column headers */
     char **units;    /* [nvars] unit strings, "" when unknown or dimensionless */
     double **values; /* [nvars][n] */
-    int complete;    /* JSON "simulation.complete"; 1 for CSV */
+    int complete;    /* the run reached its stop time: JSON "simulation.complete", CSV
+                        "complete=" of its comment line, MAT hoplite.complete; 1 when the
+                        file does not say (measured data) */
+    char *run_id;    /* the run's id (hl_run_id_make) when the file has one, else NULL */
 } hl_dataset;
 
-/* Read a results file: JSON when its first non-blank byte is '{', else CSV. The CSV form
+/* Read a results file: a MAT-file (version 5 or 7.3) when it starts with MATLAB's header
+ * (hoplite's layout, docs/cli.md; or any MAT-file with a double vector 'time' or 't', its
+ * other vectors of that length as columns without units); JSON when its first non-blank
+ * byte is '{'; else CSV. The CSV form
  * (results_csv.c, and most measured data):
  *   - row 1: column names; the time column is the one named "time" or "t" (any case),
  *     else the first column;

@@ -1,0 +1,25 @@
+# tests/results — results files: every format read back bit-identical by hoplite's reader
+# and by real clients (Python's json and csv, scipy.io.loadmat, h5py), the rules of output
+# files and the I/O-failure walk, interrupted and streamed runs.
+test_outputs = executable('test_outputs', 'test_outputs.c',
+  include_directories : testkit_inc,
+  dependencies : [hoplite_dep],
+  c_args : ['-DCLI_MODELS="@0@"'.format(meson.project_source_root() / 'tests/cli/models')])
+foreach t : ['roundtrip_all_formats', 'roundtrip_incomplete', 'mode_and_read_only',
+             'links_and_devices', 'io_failure_walk']
+  test('results_' + t, test_outputs, args : [t], suite : 'results', timeout : 120)
+endforeach
+
+# Real clients from Debian (python3-scipy, python3-h5py; scripts/install-deps.sh).
+results_py = find_program('/usr/bin/python3', 'python3')
+test('results_clients_chain', results_py,
+  args : [files('clients.py'), hoplite_exe.full_path(),
+          meson.project_source_root() / 'tests/cli/models/chain.xml'],
+  depends : hoplite_exe, suite : 'results', timeout : 120)
+lss = (meson.project_source_root() / '..' / 'shared' / 'hopsan-validation' /
+       'load-sensing-system' / 'model.hmf')
+if import('fs').exists(lss)
+  test('results_clients_load_sensing', results_py,
+    args : [files('clients.py'), hoplite_exe.full_path(), lss],
+    depends : hoplite_exe, suite : 'results', timeout : 300)
+endif

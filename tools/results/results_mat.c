@@ -1,0 +1,539 @@
+/* hoplite — MAT-files (docs/cli.md, "MAT-file results"), written and read through matio.
+ *
+ * Layout (every array a column, n x 1, as MATLAB keeps time series):
+ *   time                  the sample times, s
+ *   <signal>              one double column per logged variable, named by mat_name():
+ *                         gauge.out -> gauge_out (letters, digits, '_'; a letter first;
+ *                         at most 63 characters; a clash gets _2, _3, ...)
+ *   hoplite               a struct of the metadata:
+ *     .format             'hoplite-results'      .version   1
+ *     .hoplite_version    '0.1.0'                .model     the model's name
+ *     .run_id             the id shared by the files of one run
+ *     .complete           logical: the run reached its stop time
+ *     .simulation         struct: start, stop, step (s), steps, samples, threads, wall_s
+ *     .signals            struct: variable, name, unit, each a cell column (nvars x 1):
+ *                         the MATLAB name, the full name, the SI unit ('' dimensionless)
+ *     .parameters         struct: name (cell), value (double column, NaN for a text
+ *                         parameter), unit (cell), text (cell, '' for a number)
+ * Version 5 by default; 7.3 (HDF5) on request, or when one column would pass version 5's
+ * 2 GiB per variable, or for a streamed run (its columns grow as blocks arrive).
+ *
+ * matio reports through a log function of its own, process-wide: it is set once to one that
+ * keeps the last message per thread (nothing is printed), and the messages of a failure
+ * quote it.
+ */
+#include <errno.h>
+#include <math.h>
+#include <matio.h>
+#include <pthread.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <hoplite/results.h>
+#include <hoplite/results_read.h>
+
+#include "results_priv.h"
+
+static _Thread_local char mat_last[256];
+
+static void mat_log(int level, char *message)
+{
+    (void)level;
+    snprintf(mat_last, sizeof mat_last, "%s", message ? message : "");
+}
+
+static pthread_once_t mat_once = PTHREAD_ONCE_INIT;
+static void mat_init_once(void)
+{
+    Mat_LogInitFunc("hoplite", mat_log);
+}
+
+void hl_mat_init(void)
+{
+    pthread_once(&mat_once, mat_init_once);
+    mat_last[0] = '\0';
+}
+
+const char *hl_mat_last_message(void) { return mat_last; }
+
+/* ------------------------------------------------------------------ names ---- */
+
+/* FNV-1a of a string, for the set of names taken. */
+static uint64_t name_hash(const char *s)
+{
+    uint64_t h = 1469598103934665603ull;
+    for (; *s; s++)
+        h = (h ^ (unsigned char)*s) * 1099511628211ull;
+    return h;
+}
+
+typedef struct name_set {
+    char **slot;
+    size_t cap;
+} name_set;
+
+static int set_has(const name_set *t, const char *s)
+{
+    for (size_t i = name_hash(s) & (t->cap - 1);; i = (i + 1) & (t->cap - 1)) {
+        if (!t->slot[i])
+            return 0;
+        if (strcmp(t->slot[i], s) == 0)
+            return 1;
+    }
+}
+
+static void set_add(name_set *t, char *s)
+{
+    size_t i = name_hash(s) & (t->cap - 1);
+    while (t->slot[i])
+        i = (i + 1) & (t->cap - 1);
+    t->slot[i] = s;
+}
+
+char **hl_mat_names(const hl_model *m)
+{
+    size_t nv = hl_results_nvars(m);
+    char **out = calloc(nv ? nv : 1, sizeof *out);
+    name_set t = {NULL, 16};
+    while (t.cap < 2 * (nv + 2))
+        t.cap *= 2;
+    t.slot = calloc(t.cap, sizeof *t.slot);
+    if (!out || !t.slot) {
+        free(out);
+        free(t.slot);
+        return NULL;
+    }
+    /* the fixed variables of the layout */
+    set_add(&t, "time");
+    set_add(&t, "hoplite");
+    for (size_t i = 0; i < nv; i++) {
+        const char *src = hl_results_name(m, i);
+        char base[64];
+        size_t n = 0;
+        if (!((src[0] >= 'a' && src[0] <= 'z') || (src[0] >= 'A' && src[0] <= 'Z')))
+            base[n++] = 'x';
+        for (const char *p = src; *p && n < 56; p++) {
+            char c = *p;
+            int ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+            base[n++] = ok ? c : '_';
+        }
+        base[n] = '\0';
+        char name[64];
+        snprintf(name, sizeof name, "%s", base);
+        for (unsigned k = 2; set_has(&t, name); k++)
+            snprintf(name, sizeof name, "%s_%u", base, k);
+        out[i] = strdup(name);
+        if (!out[i]) {
+            hl_mat_names_free(out, nv);
+            free(t.slot);
+            return NULL;
+        }
+        set_add(&t, out[i]);
+    }
+    free(t.slot);
+    return out;
+}
+
+void hl_mat_names_free(char **names, size_t n)
+{
+    for (size_t i = 0; names && i < n; i++)
+        free(names[i]);
+    free(names);
+}
+
+/* --------------------------------------------------------------- writing ---- */
+
+static matvar_t *mat_string(const char *name, const char *s)
+{
+    size_t dims[2] = {1, strlen(s ? s : "")};
+    return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, (void *)(s ? s : ""), 0);
+}
+
+static matvar_t *mat_scalar(const char *name, double v)
+{
+    size_t dims[2] = {1, 1};
+    return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &v, 0);
+}
+
+static matvar_t *mat_column(const char *name, const double *v, size_t n, int copy)
+{
+    size_t dims[2] = {n, 1};
+    return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, (void *)v,
+                         copy ? 0 : MAT_F_DONT_COPY_DATA);
+}
+
+/* A cell column of n strings s(i, ctx). */
+static matvar_t *mat_cells(const char *name, size_t n, const char *(*s)(size_t, const void *),
+                           const void *ctx)
+{
+    size_t dims[2] = {n, 1};
+    matvar_t *c = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
+    for (size_t i = 0; c && i < n; i++) {
+        matvar_t *e = mat_string(NULL, s(i, ctx));
+        if (!e) {
+            Mat_VarFree(c);
+            return NULL;
+        }
+        Mat_VarSetCell(c, (int)i, e);
+    }
+    return c;
+}
+
+static matvar_t *mat_struct(const char *name, const char **fields, unsigned nf)
+{
+    size_t dims[2] = {1, 1};
+    return Mat_VarCreateStruct(name, 2, dims, fields, nf);
+}
+
+/* Set a field; 0 when v is NULL (out of memory: the struct frees what it has). */
+static int field(matvar_t *st, const char *name, matvar_t *v)
+{
+    if (!v)
+        return 0;
+    Mat_VarSetStructFieldByName(st, name, 0, v);
+    return 1;
+}
+
+typedef struct sig_ctx {
+    const hl_model *m;
+    char *const *mat;
+} sig_ctx;
+
+static const char *sig_var(size_t i, const void *c) { return ((const sig_ctx *)c)->mat[i]; }
+static const char *sig_name(size_t i, const void *c)
+{
+    return hl_results_name(((const sig_ctx *)c)->m, i);
+}
+static const char *sig_unit(size_t i, const void *c)
+{
+    const char *u = hl_results_unit(((const sig_ctx *)c)->m, i);
+    return u ? u : "";
+}
+static const char *par_name(size_t i, const void *c)
+{
+    return hl_model_param_name((const hl_model *)c, i);
+}
+static const char *par_unit(size_t i, const void *c)
+{
+    const hl_model *m = c;
+    return hl_model_param_text(m, i) ? "" : hl_model_param_unit(m, i);
+}
+static const char *par_text(size_t i, const void *c)
+{
+    const char *t = hl_model_param_text((const hl_model *)c, i);
+    return t ? t : "";
+}
+
+/* The "hoplite" struct; NULL when out of memory. */
+static matvar_t *meta_struct(const hl_model *m, const hl_results_meta *meta, char *const *mat,
+                             size_t nsamples, int complete)
+{
+    static const char *top[] = {"format",  "version",  "hoplite_version", "model",
+                                "run_id",  "complete", "simulation",      "signals",
+                                "parameters"};
+    static const char *simf[] = {"start", "stop", "step", "steps", "samples", "threads",
+                                 "wall_s"};
+    static const char *sigf[] = {"variable", "name", "unit"};
+    static const char *parf[] = {"name", "value", "unit", "text"};
+    matvar_t *h = mat_struct("hoplite", top, 9);
+    if (!h)
+        return NULL;
+    int ok = field(h, "format", mat_string(NULL, "hoplite-results"));
+    ok = ok && field(h, "version", mat_scalar(NULL, 1));
+    ok = ok && field(h, "hoplite_version", mat_string(NULL, hl_version()));
+    ok = ok && field(h, "model", mat_string(NULL, hl_model_name(m)));
+    ok = ok && field(h, "run_id", mat_string(NULL, meta->run_id ? meta->run_id : ""));
+    size_t one[2] = {1, 1};
+    unsigned char c = complete != 0;
+    ok = ok && field(h, "complete",
+                     Mat_VarCreate(NULL, MAT_C_UINT8, MAT_T_UINT8, 2, one, &c, MAT_F_LOGICAL));
+    matvar_t *sim = ok ? mat_struct(NULL, simf, 7) : NULL;
+    ok = ok && field(h, "simulation", sim);
+    ok = ok && field(sim, "start", mat_scalar(NULL, meta->settings.start));
+    ok = ok && field(sim, "stop", mat_scalar(NULL, meta->settings.stop));
+    ok = ok && field(sim, "step", mat_scalar(NULL, meta->settings.step));
+    ok = ok && field(sim, "steps", mat_scalar(NULL, (double)hl_model_steps_done(m)));
+    ok = ok && field(sim, "samples", mat_scalar(NULL, (double)nsamples));
+    ok = ok && field(sim, "threads", mat_scalar(NULL, (double)hl_model_threads_used(m)));
+    ok = ok && field(sim, "wall_s", mat_scalar(NULL, hl_model_wall_seconds(m)));
+    size_t nv = hl_results_nvars(m), np = hl_model_nparams(m);
+    sig_ctx sc = {m, mat};
+    matvar_t *sig = ok ? mat_struct(NULL, sigf, 3) : NULL;
+    ok = ok && field(h, "signals", sig);
+    ok = ok && field(sig, "variable", mat_cells(NULL, nv, sig_var, &sc));
+    ok = ok && field(sig, "name", mat_cells(NULL, nv, sig_name, &sc));
+    ok = ok && field(sig, "unit", mat_cells(NULL, nv, sig_unit, &sc));
+    matvar_t *par = ok ? mat_struct(NULL, parf, 4) : NULL;
+    ok = ok && field(h, "parameters", par);
+    double *pv = ok ? malloc((np ? np : 1) * sizeof *pv) : NULL;
+    for (size_t i = 0; pv && i < np; i++)
+        pv[i] = hl_model_param_text(m, i) ? NAN : hl_model_param_value(m, i);
+    ok = ok && pv && field(par, "name", mat_cells(NULL, np, par_name, m));
+    ok = ok && field(par, "value", mat_column(NULL, pv, np, 1));
+    ok = ok && field(par, "unit", mat_cells(NULL, np, par_unit, m));
+    ok = ok && field(par, "text", mat_cells(NULL, np, par_text, m));
+    free(pv);
+    if (!ok) {
+        Mat_VarFree(h);
+        return NULL;
+    }
+    return h;
+}
+
+/* The reason of a matio failure: matio's last message, else errno's text. */
+static const char *mat_reason(int err)
+{
+    if (mat_last[0])
+        return mat_last;
+    return strerror(err ? err : EIO);
+}
+
+int hl_mat_version_for(const hl_model *m, int requested)
+{
+    if (requested == 5 || requested == 73)
+        return requested;
+    /* version 5 counts a variable's bytes in 32 bits; MATLAB stops at 2 GiB */
+    double bytes = (double)hl_results_nsamples(m) * 8.0;
+    return bytes > 2147483647.0 - 65536.0 ? 73 : 5;
+}
+
+hl_status hl_mat_write_file(const hl_model *m, const hl_results_meta *meta, const char *file,
+                            const char *shown, int version, hl_diag *d)
+{
+    hl_mat_init();
+    size_t nv = hl_results_nvars(m), ns = hl_results_nsamples(m);
+    char **names = hl_mat_names(m);
+    if (!names)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                             "out of memory while writing the MAT-file");
+    errno = 0;
+    mat_t *mat = Mat_CreateVer(file, NULL, version == 73 ? MAT_FT_MAT73 : MAT_FT_MAT5);
+    if (!mat) {
+        hl_mat_names_free(names, nv);
+        return hl_diag_error(d, HL_ERR_WRITE, hl_where_file(shown, 0),
+                             "cannot write the MAT-file '%s': %s", shown, mat_reason(errno));
+    }
+    int bad = 0;
+    matvar_t *v = mat_column("time", hl_results_time(m), ns, 0);
+    bad |= !v || Mat_VarWrite(mat, v, MAT_COMPRESSION_NONE) != 0;
+    Mat_VarFree(v);
+    for (size_t i = 0; !bad && i < nv; i++) {
+        v = mat_column(names[i], hl_results_values(m, i), ns, 0);
+        bad |= !v || Mat_VarWrite(mat, v, MAT_COMPRESSION_NONE) != 0;
+        Mat_VarFree(v);
+    }
+    if (!bad) {
+        v = meta_struct(m, meta, names, ns, hl_model_complete(m));
+        bad |= !v || Mat_VarWrite(mat, v, MAT_COMPRESSION_NONE) != 0;
+        Mat_VarFree(v);
+    }
+    int err = errno;
+    bad |= Mat_Close(mat) != 0;
+    hl_mat_names_free(names, nv);
+    if (bad)
+        return hl_diag_error(d, HL_ERR_WRITE, hl_where_file(shown, 0),
+                             "cannot write the MAT-file '%s': %s", shown, mat_reason(err));
+    return HL_OK;
+}
+
+/* --------------------------------------------------------------- reading ---- */
+
+/* The text of a char array (UTF-8 bytes, or UTF-16 units as version 7.3 may keep them),
+ * malloc'd; NULL when v is not text or out of memory. */
+static char *mat_text(const matvar_t *v)
+{
+    if (!v || v->class_type != MAT_C_CHAR || v->rank != 2)
+        return NULL;
+    size_t n = v->dims[0] * v->dims[1];
+    if (v->data_size == 2) {
+        const uint16_t *u = v->data;
+        char *out = malloc(3 * n + 1), *p = out;
+        for (size_t i = 0; out && i < n; i++) {
+            unsigned c = u[i];
+            if (c < 0x80) {
+                *p++ = (char)c;
+            } else if (c < 0x800) {
+                *p++ = (char)(0xC0 | (c >> 6));
+                *p++ = (char)(0x80 | (c & 0x3F));
+            } else {
+                *p++ = (char)(0xE0 | (c >> 12));
+                *p++ = (char)(0x80 | ((c >> 6) & 0x3F));
+                *p++ = (char)(0x80 | (c & 0x3F));
+            }
+        }
+        if (out)
+            *p = '\0';
+        return out;
+    }
+    char *out = malloc(n + 1);
+    if (out) {
+        if (n)
+            memcpy(out, v->data, n);
+        out[n] = '\0';
+    }
+    return out;
+}
+
+/* Element i of a cell column of text, malloc'd, or NULL. */
+static char *cell_text(matvar_t *cell, size_t i)
+{
+    if (!cell || cell->class_type != MAT_C_CELL)
+        return NULL;
+    return mat_text(Mat_VarGetCell(cell, (int)i));
+}
+
+static size_t numel(const matvar_t *v)
+{
+    size_t n = 1;
+    for (int k = 0; k < v->rank; k++)
+        n *= v->dims[k];
+    return n;
+}
+
+/* A real double vector of n elements (any orientation), or 0. */
+static int is_column(const matvar_t *v, size_t n)
+{
+    return v && v->class_type == MAT_C_DOUBLE && !v->isComplex && v->data && numel(v) == n &&
+           (v->rank == 2 && (v->dims[0] == 1 || v->dims[1] == 1));
+}
+
+hl_status hl_mat_read(const char *path, hl_dataset *ds, hl_diag *d)
+{
+    hl_mat_init();
+    hl_where w = hl_where_file(path, 0);
+    mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
+    if (!mat)
+        return hl_diag_error(d, HL_ERR_PARSE, w, "cannot read the MAT-file: %s",
+                             mat_last[0] ? mat_last : "not a MAT-file matio can open");
+    hl_status s = HL_OK;
+    matvar_t *meta = Mat_VarRead(mat, "hoplite");
+    matvar_t *time = Mat_VarRead(mat, "time");
+    if (!time)
+        time = Mat_VarRead(mat, "t");
+    matvar_t *sig = meta ? Mat_VarGetStructFieldByName(meta, "signals", 0) : NULL;
+    matvar_t *vars = sig ? Mat_VarGetStructFieldByName(sig, "variable", 0) : NULL;
+    matvar_t *names = sig ? Mat_VarGetStructFieldByName(sig, "name", 0) : NULL;
+    matvar_t *units = sig ? Mat_VarGetStructFieldByName(sig, "unit", 0) : NULL;
+    if (!time || time->class_type != MAT_C_DOUBLE || time->isComplex || !time->data) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w,
+                          "a MAT-file of results needs a double vector 'time' (or 't')");
+        goto done;
+    }
+    size_t n = numel(time);
+    if (!is_column(time, n)) {
+        s = hl_diag_error(d, HL_ERR_PARSE, w, "'time' is not a vector");
+        goto done;
+    }
+    if (vars && vars->class_type == MAT_C_CELL && names && units) {
+        /* hoplite's layout: the signals table gives each column's variable, name, unit */
+        size_t nv = numel(vars);
+        if (numel(names) != nv || numel(units) != nv) {
+            s = hl_diag_error(d, HL_ERR_PARSE, w,
+                              "hoplite.signals: 'variable', 'name' and 'unit' differ in length");
+            goto done;
+        }
+        ds->n = n;
+        ds->time = malloc((n ? n : 1) * sizeof *ds->time);
+        ds->names = calloc(nv ? nv : 1, sizeof *ds->names);
+        ds->units = calloc(nv ? nv : 1, sizeof *ds->units);
+        ds->values = calloc(nv ? nv : 1, sizeof *ds->values);
+        if (!ds->time || !ds->names || !ds->units || !ds->values)
+            goto nomem;
+        memcpy(ds->time, time->data, n * sizeof *ds->time);
+        for (size_t i = 0; i < nv; i++) {
+            char *var = cell_text(vars, i);
+            ds->names[i] = cell_text(names, i);
+            ds->units[i] = cell_text(units, i);
+            ds->nvars = i + 1;
+            if (!var || !ds->names[i] || !ds->units[i]) {
+                free(var);
+                s = hl_diag_error(d, HL_ERR_PARSE, w,
+                                  "hoplite.signals: entry %zu is not text", i + 1);
+                goto done;
+            }
+            matvar_t *col = Mat_VarRead(mat, var);
+            if (!is_column(col, n)) {
+                s = hl_diag_error(d, HL_ERR_PARSE, w,
+                                  "variable '%s' (%s) is missing or not a double vector of "
+                                  "%zu values (as many as 'time')",
+                                  var, ds->names[i], n);
+                free(var);
+                Mat_VarFree(col);
+                goto done;
+            }
+            free(var);
+            ds->values[i] = malloc((n ? n : 1) * sizeof **ds->values);
+            if (!ds->values[i]) {
+                Mat_VarFree(col);
+                goto nomem;
+            }
+            memcpy(ds->values[i], col->data, n * sizeof **ds->values);
+            Mat_VarFree(col);
+        }
+        char *model = mat_text(Mat_VarGetStructFieldByName(meta, "model", 0));
+        ds->model = model;
+        ds->run_id = mat_text(Mat_VarGetStructFieldByName(meta, "run_id", 0));
+        matvar_t *c = Mat_VarGetStructFieldByName(meta, "complete", 0);
+        ds->complete = 1;
+        if (c && c->data && numel(c) == 1)
+            ds->complete = c->class_type == MAT_C_DOUBLE ? *(const double *)c->data != 0
+                                                         : *(const unsigned char *)c->data != 0;
+        goto done;
+    }
+    /* another program's MAT-file: every other double vector as long as 'time' */
+    ds->n = n;
+    ds->time = malloc((n ? n : 1) * sizeof *ds->time);
+    if (!ds->time)
+        goto nomem;
+    memcpy(ds->time, time->data, n * sizeof *ds->time);
+    Mat_Rewind(mat);
+    matvar_t *info;
+    size_t cap = 0;
+    while ((info = Mat_VarReadNextInfo(mat)) != NULL) {
+        int take = info->name && strcmp(info->name, time->name) != 0 &&
+                   info->class_type == MAT_C_DOUBLE && numel(info) == n;
+        matvar_t *col = take ? Mat_VarRead(mat, info->name) : NULL;
+        if (col && is_column(col, n)) {
+            if (ds->nvars == cap) {
+                size_t nc = cap ? 2 * cap : 16;
+                char **nn = realloc(ds->names, nc * sizeof *nn);
+                if (nn)
+                    ds->names = nn;
+                char **nu = nn ? realloc(ds->units, nc * sizeof *nu) : NULL;
+                if (nu)
+                    ds->units = nu;
+                double **nvv = nu ? realloc(ds->values, nc * sizeof *nvv) : NULL;
+                if (!nvv) {
+                    Mat_VarFree(col);
+                    Mat_VarFree(info);
+                    goto nomem;
+                }
+                ds->values = nvv;
+                cap = nc;
+            }
+            size_t i = ds->nvars;
+            ds->names[i] = strdup(info->name);
+            ds->units[i] = strdup("");
+            ds->values[i] = malloc((n ? n : 1) * sizeof **ds->values);
+            ds->nvars = i + 1;
+            if (!ds->names[i] || !ds->units[i] || !ds->values[i]) {
+                Mat_VarFree(col);
+                Mat_VarFree(info);
+                goto nomem;
+            }
+            memcpy(ds->values[i], col->data, n * sizeof **ds->values);
+        }
+        Mat_VarFree(col);
+        Mat_VarFree(info);
+    }
+    ds->complete = 1;
+    goto done;
+nomem:
+    s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+done:
+    Mat_VarFree(meta);
+    Mat_VarFree(time);
+    Mat_Close(mat);
+    return s;
+}

@@ -1,0 +1,61 @@
+/* hoplite — what the results writers share inside the library (not installed). */
+#ifndef HOPLITE_RESULTS_PRIV_H
+#define HOPLITE_RESULTS_PRIV_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+/* Longest text hl_num_format writes, with its NUL: "-2.2250738585072014e-308". */
+#define HL_NUM_MAX 32
+
+/* Shortest round-trip text of a finite double x into buf (HL_NUM_MAX bytes); its length. */
+size_t hl_num_format(double x, char *buf);
+
+/* Output through a 64 KiB buffer of our own: one fwrite per block rather than a locked
+ * stdio call per character. err is the errno of the first failed write (0: none); after
+ * one, nothing more is written. */
+typedef struct hl_wbuf {
+    FILE *f;
+    size_t n;
+    int err;
+    char buf[1 << 16];
+} hl_wbuf;
+
+void hl_wb_flush(hl_wbuf *w);
+void hl_wb_put(hl_wbuf *w, const char *s, size_t n);
+static inline void hl_wb_str(hl_wbuf *w, const char *s) { hl_wb_put(w, s, __builtin_strlen(s)); }
+static inline void hl_wb_char(hl_wbuf *w, char c)
+{
+    if (w->n == sizeof w->buf)
+        hl_wb_flush(w);
+    w->buf[w->n++] = c;
+}
+/* x in shortest form; NaN and Inf as "null" (json) or "nan", "inf", "-inf" (CSV). */
+void hl_wb_num(hl_wbuf *w, double x, int json);
+
+struct hl_model;
+struct hl_results_meta;
+/* The writers on an open stream: 0, or the errno of the failure (ENOMEM included). */
+int hl_results_json_to(const struct hl_model *m, const struct hl_results_meta *meta, FILE *f);
+int hl_results_csv_to(const struct hl_model *m, const struct hl_results_meta *meta, FILE *f);
+/* CSV pieces, shared with the streamed writer: the comment line and the two header rows;
+ * rows k0..k1-1 of columns cols[i][k] (time t[k] first). */
+void hl_csv_head(hl_wbuf *w, const struct hl_model *m, const struct hl_results_meta *meta,
+                 int complete);
+void hl_csv_rows(hl_wbuf *w, const double *t, const double *const *cols, size_t ncols,
+                 size_t k0, size_t k1);
+
+/* MAT-files (results_mat.c) */
+void hl_mat_init(void);
+const char *hl_mat_last_message(void);
+char **hl_mat_names(const struct hl_model *m); /* MATLAB names of the logged variables */
+void hl_mat_names_free(char **names, size_t n);
+int hl_mat_version_for(const struct hl_model *m, int requested);
+#include <hoplite/status.h>
+hl_status hl_mat_write_file(const struct hl_model *m, const struct hl_results_meta *meta,
+                            const char *file, const char *shown, int version, hl_diag *d);
+struct hl_dataset;
+/* Read a MAT-file (hoplite's layout, or any with a 'time' vector) into ds (results_read). */
+hl_status hl_mat_read(const char *path, struct hl_dataset *ds, hl_diag *d);
+
+#endif
