@@ -18,7 +18,7 @@ hoplite_job_dep = declare_dependency(link_with : hoplite_job_lib,
 matio_dep = dependency('matio')
 pow5_h = custom_target('pow5.h', output : 'pow5.h',
   input : files('results/gen_pow5.py'),
-  command : [find_program('python3'), '@INPUT@', '@OUTPUT@'])
+  command : [python3, '@INPUT@', '@OUTPUT@'])
 hoplite_results_lib = static_library('hoplite_results',
   files('results/results_stats.c', 'results/results_num.c', 'results/results_json.c',
         'results/results_csv.c', 'results/results_mat.c', 'results/results_write.c',

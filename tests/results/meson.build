@@ -11,15 +11,23 @@ foreach t : ['roundtrip_all_formats', 'roundtrip_incomplete', 'mode_and_read_onl
 endforeach
 
 # Real clients from Debian (python3-scipy, python3-h5py; scripts/install-deps.sh).
-results_py = find_program('/usr/bin/python3', 'python3')
-test('results_clients_chain', results_py,
+test('results_clients_chain', python3,
   args : [files('clients.py'), hoplite_exe.full_path(),
           meson.project_source_root() / 'tests/cli/models/chain.xml'],
   depends : hoplite_exe, suite : 'results', timeout : 120)
 lss = (meson.project_source_root() / '..' / 'shared' / 'hopsan-validation' /
        'load-sensing-system' / 'model.hmf')
 if import('fs').exists(lss)
-  test('results_clients_load_sensing', results_py,
+  test('results_clients_load_sensing', python3,
     args : [files('clients.py'), hoplite_exe.full_path(), lss],
     depends : hoplite_exe, suite : 'results', timeout : 300)
 endif
+
+# Interrupted runs: SIGINT and SIGTERM mid-run (and SIGINT with stderr a terminal).
+foreach s : [['int', 'INT', ''], ['term', 'TERM', ''], ['int_tty', 'INT', 'tty']]
+  test('results_interrupt_' + s[0], python3,
+    args : [files('interrupt.py'), hoplite_exe.full_path(),
+            meson.project_source_root() / 'tests/cli/models/chain.xml', s[1]]
+           + (s[2] != '' ? [s[2]] : []),
+    depends : hoplite_exe, suite : 'results', timeout : 120)
+endforeach

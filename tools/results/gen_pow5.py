@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Generate the tables of powers of five used by results_num.c (shortest round-trip
 formatting of doubles, after Ulf Adams, "Ryu: fast float-to-string conversion", PLDI 2018,
 section 3). Python's integers are exact, so the tables are computed, not copied.
