@@ -25,6 +25,7 @@ core_src = files(
   'src/run.c',
   'src/threads.c',
   'src/results.c',
+  'src/inputs.c',
   'src/comp_api.c',
   'src/version.c',
   'src/ode.c',

@@ -424,8 +424,11 @@ static int load_file(reader *r, const char *path, const char *file, int line, co
                      char **out, size_t *len, unsigned long long id[2])
 {
     hl_file_error e;
-    if (hl_file_read_id(path, r->lim.max_file_bytes, out, len, &e, id) == HL_OK)
+    if (hl_file_read_id(path, r->lim.max_file_bytes, out, len, &e, id) == HL_OK) {
+        if (r->m)
+            note(r, hl_model_add_input(r->m, path, what));
         return 1;
+    }
     char lt[HL_LIMIT_TEXT];
     if (e.fail == HL_FILE_TOO_BIG && e.size)
         rd_err(r, HL_ERR_LIMIT, file, line,
@@ -1213,6 +1216,8 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
                 dup = strcmp(hl_model_plugin(r->m, i)->path, path) == 0;
             if (!dup)
                 note(r, hl_def_add_plugin(r->m, path, where_of(w, el)));
+            if (!dup)
+                note(r, hl_model_add_input(r->m, path, "plug-in"));
             if (!dup && r->load)
                 note(r, hl_plugin_load(r->load, path, where_of(w, el), r->d));
             free(path);
@@ -1396,6 +1401,10 @@ static hl_status read_file_root(reader *r, const char *path, hl_model **out)
     file_frame frame = {path, 1, (dev_t)id[0], (ino_t)id[1], 0, NULL};
     hl_status s = read_root(r, buf, len, path, path, &frame, out);
     free(buf);
+    if (s == HL_OK && (s = hl_model_add_input(*out, path, "netlist")) != HL_OK) {
+        hl_model_destroy(*out);
+        *out = NULL;
+    }
     return s;
 }
 

@@ -90,6 +90,7 @@ static hl_status table_init(hl_comp *c)
     char *path = sig_csv_resolve_path(file, hl_comp_source_file(c));
     if (!path)
         return hl_comp_fail(c, HL_ERR_NOMEM, "file", "out of memory");
+    hl_comp_input_file(c, path, "table");
     char *buf = sig_csv_read_file(path);
     if (!buf) {
         int e = errno;

@@ -49,6 +49,7 @@ void hl_model_destroy(hl_model *m)
     hl_compile_free(m);
     free(m->name);
     free(m->source);
+    hl_inputs_free(m->inputs);
     hl_def_system_free(m->root);
     for (size_t i = 0; i < m->nlogs; i++) {
         free(m->logs[i].var);

@@ -101,6 +101,7 @@ struct hl_model {
     hl_diag *diag;
     char *name;
     char *source;
+    struct hl_inputs *inputs; /* the files it was made from (inputs.c) */
     hl_sim_settings set;
     hl_def_system *root;
     hl_def_log *logs;
@@ -160,5 +161,7 @@ struct hl_model {
     int scan_always; /* scan every node value after every step: check_every is 1, or the
                         components raised a floating-point exception flag (run.c) */
 };
+
+void hl_inputs_free(struct hl_inputs *in);
 
 #endif

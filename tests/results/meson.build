@@ -4,8 +4,9 @@
 test_outputs = executable('test_outputs', 'test_outputs.c',
   include_directories : testkit_inc,
   dependencies : [hoplite_dep],
-  c_args : ['-DCLI_MODELS="@0@"'.format(meson.project_source_root() / 'tests/cli/models')])
-foreach t : ['roundtrip_all_formats', 'roundtrip_incomplete', 'mode_and_read_only',
+  c_args : ['-DCLI_MODELS="@0@"'.format(meson.project_source_root() / 'tests/cli/models'),
+            '-DRESULTS_MODELS="@0@"'.format(meson.current_source_dir() / 'models')])
+foreach t : ['refuses_inputs', 'roundtrip_all_formats', 'roundtrip_incomplete', 'mode_and_read_only',
              'links_and_devices', 'io_failure_walk']
   test('results_' + t, test_outputs, args : [t], suite : 'results', timeout : 120)
 endforeach
@@ -31,3 +32,8 @@ foreach s : [['int', 'INT', ''], ['term', 'TERM', ''], ['int_tty', 'INT', 'tty']
            + (s[2] != '' ? [s[2]] : []),
     depends : hoplite_exe, suite : 'results', timeout : 120)
 endforeach
+
+# No output replaces one of the model's inputs (netlist, subsystem file, table, links).
+test('results_refuse_inputs', python3,
+  args : [files('inputs.py'), hoplite_exe.full_path(), meson.current_source_dir() / 'models'],
+  depends : hoplite_exe, suite : 'results', timeout : 60)

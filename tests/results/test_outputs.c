@@ -288,7 +288,34 @@ static int test_io_failure_walk(void)
     return 0;
 }
 
+/* The library refuses to write over an input of the model (here the table it read). */
+static int test_refuses_inputs(void)
+{
+    fixture f;
+    memset(&f, 0, sizeof f);
+    f.d = hl_diag_create();
+    hl_job_opts o = hl_job_opts_default();
+    o.model = RESULTS_MODELS "/inputs.xml";
+    ENSURE_OK(hl_job_create(&o, f.d, &f.job), f.d);
+    ENSURE_OK(hl_job_load(f.job, NULL, 0, f.d, &f.m, NULL), f.d);
+    ENSURE_OK(hl_job_init(f.job, f.m), f.d);
+    ENSURE_OK(hl_job_run(f.m, NULL, NULL), f.d);
+    ENSURE(hl_model_ninputs(f.m) == 3); /* netlist, subsystem file, table */
+    hl_results_meta meta = {*hl_model_settings_c(f.m), f.d, NULL};
+    static const char *const ins[] = {"inputs.xml", "volume.xml", "supply.csv"};
+    for (int k = 0; k < 3; k++) {
+        char path[PATH_MAX];
+        snprintf(path, sizeof path, "%s/%s", RESULTS_MODELS, ins[k]);
+        hl_diag_clear(f.d);
+        ENSURE(hl_results_write(f.m, &meta, path, NULL, f.d) == HL_ERR_USAGE);
+        ENSURE(tk_diag_has(f.d, "one of the model's inputs"));
+    }
+    teardown(&f);
+    return 0;
+}
+
 static const tk_test tests[] = {
+    {"refuses_inputs", test_refuses_inputs},
     {"roundtrip_all_formats", test_roundtrip_all_formats},
     {"roundtrip_incomplete", test_roundtrip_incomplete},
     {"mode_and_read_only", test_mode_and_read_only},

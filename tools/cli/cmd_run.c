@@ -260,6 +260,21 @@ static int run(const hl_cli *cli, void *vargs)
         s = hl_job_load(job, NULL, 0, d, &m, NULL);
     if (s == HL_OK)
         s = hl_job_init(job, m);
+    /* now that every input file is known (netlist, subsystem files, tables, plug-ins):
+     * no output may replace one, refused before the run */
+    const char *files[2] = {a->json_out, a->csv_out};
+    for (int k = 0; s == HL_OK && k < 2; k++) {
+        long in = files[k] ? hl_model_find_input(m, files[k]) : -1;
+        if (in >= 0) {
+            const char *what = NULL, *read = hl_model_input(m, (size_t)in, &what);
+            hl_cli_print_diag(d, stderr);
+            code = hl_cli_usage_error("run",
+                                      "the output file '%s' is one of the model's inputs (the "
+                                      "%s '%s'); choose another name",
+                                      files[k], what, read);
+            goto done;
+        }
+    }
     if (s != HL_OK) {
         hl_cli_print_diag(d, stderr);
         code = hl_cli_exit_code(s);

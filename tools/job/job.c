@@ -240,6 +240,12 @@ hl_status hl_job_load_with(hl_job *j, const hl_job_load_opts *lo, hl_diag *d, hl
         if (s == HL_OK)
             s = so;
     }
+    /* the files it was made from, which no output may replace (a netlist's own files are
+     * recorded by the reader) */
+    if (s == HL_OK && !j->o.model_text)
+        s = hl_model_add_input(m, j->o.model, "model file");
+    for (size_t k = 0; s == HL_OK && k < j->o.nplugins; k++)
+        s = hl_model_add_input(m, j->o.plugins[k], "plug-in");
     const char *const *logs = lo->nlogs > 0 ? lo->logs : j->o.logs;
     size_t nlogs = lo->nlogs > 0 ? lo->nlogs : j->o.nlogs;
     if (s == HL_OK && nlogs > 0) {

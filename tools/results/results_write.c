@@ -79,6 +79,14 @@ hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const
 {
     hl_results_format fmt = wo && wo->format != HL_RESULTS_AUTO ? wo->format
                                                                 : hl_results_format_of(path);
+    long in = hl_model_find_input(m, path);
+    if (in >= 0) {
+        const char *what = NULL, *read = hl_model_input(m, (size_t)in, &what);
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_file(path, 0),
+                             "the output file '%s' is one of the model's inputs (the %s '%s'); "
+                             "choose another name",
+                             path, what, read);
+    }
     hl_out_file o;
     hl_status s;
     if (fmt == HL_RESULTS_MAT) {

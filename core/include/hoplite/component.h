@@ -206,6 +206,10 @@ HL_API const char *hl_text(const hl_comp *c, int param);
  * the component), or NULL when built without a file. */
 HL_API const char *hl_comp_source_file(const hl_comp *c);
 
+/* Record that the component reads the file `path` (a table): one of its model's input
+ * files, which no output may replace (hl_model_add_input). `what`: "table", ... */
+HL_API void hl_comp_input_file(hl_comp *c, const char *path, const char *what);
+
 /* Report a failure from init/step/finish: records a message naming the component, the
  * variable (may be NULL) and the time, and returns s. Thread-safe; may allocate (the
  * run stops after it, so the no-allocation rule of step() does not apply to it). */

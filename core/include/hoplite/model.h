@@ -138,6 +138,19 @@ HL_API const hl_sim_settings *hl_model_settings_c(const hl_model *m);
 HL_API void hl_model_set_source(hl_model *m, const char *file);
 HL_API const char *hl_model_source(const hl_model *m);
 
+/* Input files: what the model was made from (the netlist or Hopsan model, its subsystem
+ * files, the tables its components read, the plug-ins it loaded), recorded by whoever
+ * reads them, so that no output replaces one (hl_results_write refuses such a path). A
+ * file is known by device and inode: another name of it, or a link to it, is the same.
+ * `what` says what it is for messages ("subsystem file", "table", "plug-in"). A path
+ * that names no file is not recorded. HL_ERR_NOMEM is the only failure. */
+HL_API hl_status hl_model_add_input(hl_model *m, const char *path, const char *what);
+HL_API size_t hl_model_ninputs(const hl_model *m);
+/* Input i's path as read (and what it is, when what is not NULL), or NULL. */
+HL_API const char *hl_model_input(const hl_model *m, size_t i, const char **what);
+/* The index of the input that `path` names (the same file), or -1. */
+HL_API long hl_model_find_input(const hl_model *m, const char *path);
+
 /* Building. Each call checks what it can at once (names, known types, duplicate names,
  * known parameters and ports) and records a message with `loc` on failure. */
 HL_API hl_status hl_def_add_param(hl_model *m, hl_def_system *s, const char *name,
