@@ -349,7 +349,10 @@ const hl_cli_cmd hl_cmd_run = {
     "Output files are written atomically (to FILE.tmp.PID, then renamed): a run that\n"
     "fails to load leaves an existing FILE untouched. A run that fails midway (NaN)\n"
     "writes what it logged, marked \"complete\": false, and exits 1. A symbolic link\n"
-    "is followed; a device or FIFO (/dev/stdout) is written in place.",
+    "is followed; a device or FIFO (/dev/stdout) is written in place; an output that\n"
+    "is one of the model's own files is refused. Ctrl-C (SIGINT) or SIGTERM stops the\n"
+    "run: the results so far are written, marked incomplete; exit 130 or 143. A file\n"
+    "that cannot be written exits 4.",
     sizeof(run_args),
     NULL,
     run,
