@@ -15,7 +15,21 @@ hoplite_job_dep = declare_dependency(link_with : hoplite_job_lib,
 
 # Results writers and readers (JSON, CSV, MAT-files through matio). The powers of five of
 # the shortest number formatting are computed at build time (results/gen_pow5.py).
-matio_dep = dependency('matio')
+# matio is loaded with dlopen when a MAT-file is first used (results_mat.c): only its
+# headers at build time, its SONAME read from the library found here.
+matio_full = dependency('matio')
+matio_dep = matio_full.partial_dependency(compile_args : true, includes : true)
+matio_soname = 'libmatio.so.11'
+matio_libdir = matio_full.get_variable(pkgconfig : 'libdir', default_value : '')
+objdump = find_program('objdump', required : false)
+if objdump.found() and matio_libdir != ''
+  r = run_command(objdump, '-p', matio_libdir / 'libmatio.so', check : false)
+  foreach l : r.stdout().split('\n')
+    if l.contains('SONAME')
+      matio_soname = l.split()[-1]
+    endif
+  endforeach
+endif
 pow5_h = custom_target('pow5.h', output : 'pow5.h',
   input : files('results/gen_pow5.py'),
   command : [python3, '@INPUT@', '@OUTPUT@'])
@@ -25,7 +39,8 @@ hoplite_results_lib = static_library('hoplite_results',
         'results/results_read.c'),
   pow5_h,
   include_directories : tools_results_inc,
-  dependencies : [core_dep, cjson_dep, matio_dep, thread_dep])
+  c_args : ['-DHL_MATIO_SONAME="@0@"'.format(matio_soname)],
+  dependencies : [core_dep, cjson_dep, matio_dep, thread_dep, dl_dep])
 hoplite_results_dep = declare_dependency(link_with : hoplite_results_lib,
   include_directories : tools_results_inc, dependencies : [core_dep, cjson_dep])
 
@@ -64,7 +79,7 @@ hoplite_lib = shared_library('hoplite',
   link_whole : [core_lib, components_lib, netlist_lib, hoplite_job_lib, hoplite_results_lib,
                 hoplite_batch_lib, hoplite_diagnose_lib],
   dependencies : [m_dep, thread_dep, dl_dep, xml_dep, cjson_dep, udunits_dep, sundials_dep,
-                  nlopt_dep, matio_dep],
+                  nlopt_dep],
   link_args : symbolic,
   version : meson.project_version(), soversion : '0',
   install : true)

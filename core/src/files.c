@@ -510,7 +510,7 @@ hl_status hl_out_commit(hl_out_file *o, hl_diag *d)
     int e = 0;
     if (o->named) {
         /* the by-name writer has closed its file: make it durable before the rename */
-        if (!o->in_place) {
+        if (!o->in_place && !o->no_sync) {
             int fd = open(o->named, O_RDONLY | O_CLOEXEC);
             if (fd < 0 || io_fault() || fsync(fd) != 0)
                 e = errno;
@@ -538,7 +538,7 @@ hl_status hl_out_commit(hl_out_file *o, hl_diag *d)
         int fd = o->sink ? o->sink->fd : fileno(o->f);
         if (fflush(o->f) != 0 || ferror(o->f))
             e = hl_out_error(o) ? hl_out_error(o) : errno ? errno : EIO;
-        else if (!o->in_place && (io_fault() || fsync(fd) != 0))
+        else if (!o->in_place && !o->no_sync && (io_fault() || fsync(fd) != 0))
             e = errno;
         o->sink = NULL; /* fclose frees it */
         if (fclose(o->f) != 0 && !e)
@@ -562,7 +562,8 @@ hl_status hl_out_commit(hl_out_file *o, hl_diag *d)
                                 : "cannot write the %s '%s': %s; nothing was written",
                         shown, e);
     }
-    sync_parent_dir(o->target);
+    if (!o->no_sync)
+        sync_parent_dir(o->target);
     out_release(o);
     return HL_OK;
 }

@@ -126,11 +126,11 @@ static int roundtrip(const char *model, long steps)
     static const struct {
         const char *name;
         hl_write_opts wo;
-    } outs[] = {{"r.json", {HL_RESULTS_AUTO, 0}},
-                {"r.csv", {HL_RESULTS_AUTO, 0}},
-                {"r5.mat", {HL_RESULTS_AUTO, 5}},
-                {"r73.mat", {HL_RESULTS_AUTO, 73}},
-                {"r.txt", {HL_RESULTS_CSV, 0}}};
+    } outs[] = {{"r.json", {HL_RESULTS_AUTO, 0, 0}},
+                {"r.csv", {HL_RESULTS_AUTO, 0, 0}},
+                {"r5.mat", {HL_RESULTS_AUTO, 5, 0}},
+                {"r73.mat", {HL_RESULTS_AUTO, 73, 0}},
+                {"r.txt", {HL_RESULTS_CSV, 0, 0}}};
     for (size_t k = 0; k < sizeof outs / sizeof outs[0]; k++) {
         char path[PATH_MAX];
         snprintf(path, sizeof path, "%s/%s", f.dir, outs[k].name);
@@ -229,7 +229,7 @@ static int test_links_and_devices(void)
     for (int k = 0; k < 2; k++) {
         const char *p = names[k] ? names[k] : dev;
         ENSURE_OK(hl_results_write(f.m, &meta, p, NULL, f.d), f.d);
-        hl_write_opts mat = {HL_RESULTS_MAT, 0};
+        hl_write_opts mat = {HL_RESULTS_MAT, 0, 0};
         ENSURE_OK(hl_results_write(f.m, &meta, p, &mat, f.d), f.d);
         ENSURE(stat("/dev/null", &st) == 0 && S_ISCHR(st.st_mode));
     }
@@ -254,7 +254,7 @@ static int test_io_failure_walk(void)
         char path[PATH_MAX];
         snprintf(path, sizeof path, "%s/%s", f.dir, names[k]);
         ENSURE(put(path, "earlier results", 0644));
-        hl_write_opts wo = {HL_RESULTS_AUTO, k == 3 ? 73 : 0};
+        hl_write_opts wo = {HL_RESULTS_AUTO, k == 3 ? 73 : 0, 1};
         long n = 1;
         for (;; n++) {
             hl_diag_clear(f.d);

@@ -33,6 +33,7 @@ typedef struct run_args {
     double stop, step;     /* s */
     long samples, threads;
     int mat_version;       /* --mat-version: 5 or 73, 0 = by size */
+    int sync;              /* --sync */
     const char *mat_version_text;
 } run_args;
 
@@ -69,6 +70,10 @@ static const hl_cli_opt run_opts[] = {
      "MAT-file version: 5 (the default) or 7.3 (HDF5; also\n"
      "chosen by itself for a column over 2 GiB)",
      F(mat_version_text), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--sync", NULL, HL_OPT_FLAG, NULL,
+     "fsync each output before it replaces the old file, so that\n"
+     "it survives a power cut too (slower for large results)",
+     F(sync), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--exact-threads", NULL, HL_OPT_FLAG, NULL,
      "use exactly --threads N even for a small model (tests,\nbenchmarks)", F(exact_threads),
      HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
@@ -174,7 +179,7 @@ static hl_status write_output(const char *path, const hl_model *m,
                               const hl_results_meta *meta, hl_results_format fmt,
                               const run_args *a, hl_diag *d)
 {
-    hl_write_opts wo = {fmt, a->mat_version};
+    hl_write_opts wo = {fmt, a->mat_version, a->sync};
     return hl_results_write(m, meta, path, &wo, d);
 }
 

@@ -22,6 +22,7 @@
  * keeps the last message per thread (nothing is printed), and the messages of a failure
  * quote it.
  */
+#include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
 #include <matio.h>
@@ -35,6 +36,44 @@
 
 #include "results_priv.h"
 
+/* matio is loaded when a MAT-file is first written or read (dlopen of its SONAME, as
+ * matio.h of the build declares it): a process that never touches one does not map matio
+ * and HDF5 with its dozens of libraries (they cost 40 ms and 7 MB at start-up). The table
+ * holds every matio function used here; the names below call through it. */
+#ifndef HL_MATIO_SONAME
+#define HL_MATIO_SONAME "libmatio.so.11"
+#endif
+#define HL_MATIO_FUNCS(X)                                                                   \
+    X(Mat_LogInitFunc) X(Mat_CreateVer) X(Mat_Open) X(Mat_Close) X(Mat_Rewind)               \
+    X(Mat_VarCreate) X(Mat_VarCreateStruct) X(Mat_VarFree) X(Mat_VarGetCell)                 \
+    X(Mat_VarGetStructFieldByName) X(Mat_VarRead) X(Mat_VarReadNextInfo) X(Mat_VarSetCell)   \
+    X(Mat_VarSetStructFieldByName) X(Mat_VarWrite) X(Mat_VarWriteAppend)
+
+static struct {
+#define HL_X_PTR(f) __typeof__(&f) p_##f;
+    HL_MATIO_FUNCS(HL_X_PTR)
+#undef HL_X_PTR
+    void *lib;
+    char error[256];
+} mio;
+
+#define Mat_LogInitFunc (*mio.p_Mat_LogInitFunc)
+#define Mat_CreateVer (*mio.p_Mat_CreateVer)
+#define Mat_Open (*mio.p_Mat_Open)
+#define Mat_Close (*mio.p_Mat_Close)
+#define Mat_Rewind (*mio.p_Mat_Rewind)
+#define Mat_VarCreate (*mio.p_Mat_VarCreate)
+#define Mat_VarCreateStruct (*mio.p_Mat_VarCreateStruct)
+#define Mat_VarFree (*mio.p_Mat_VarFree)
+#define Mat_VarGetCell (*mio.p_Mat_VarGetCell)
+#define Mat_VarGetStructFieldByName (*mio.p_Mat_VarGetStructFieldByName)
+#define Mat_VarRead (*mio.p_Mat_VarRead)
+#define Mat_VarReadNextInfo (*mio.p_Mat_VarReadNextInfo)
+#define Mat_VarSetCell (*mio.p_Mat_VarSetCell)
+#define Mat_VarSetStructFieldByName (*mio.p_Mat_VarSetStructFieldByName)
+#define Mat_VarWrite (*mio.p_Mat_VarWrite)
+#define Mat_VarWriteAppend (*mio.p_Mat_VarWriteAppend)
+
 static _Thread_local char mat_last[256];
 
 static void mat_log(int level, char *message)
@@ -46,13 +85,36 @@ static void mat_log(int level, char *message)
 static pthread_once_t mat_once = PTHREAD_ONCE_INIT;
 static void mat_init_once(void)
 {
+    mio.lib = dlopen(HL_MATIO_SONAME, RTLD_NOW | RTLD_LOCAL);
+    if (!mio.lib) {
+        const char *e = dlerror();
+        snprintf(mio.error, sizeof mio.error, "%s", e ? e : "cannot load " HL_MATIO_SONAME);
+        return;
+    }
+    int missing = 0;
+#define HL_X_SYM(f)                                                                         \
+    *(void **)&mio.p_##f = dlsym(mio.lib, #f);                                              \
+    missing |= mio.p_##f == NULL;
+    HL_MATIO_FUNCS(HL_X_SYM)
+#undef HL_X_SYM
+    if (missing) {
+        snprintf(mio.error, sizeof mio.error, "%s lacks a function hoplite needs",
+                 HL_MATIO_SONAME);
+        return;
+    }
     Mat_LogInitFunc("hoplite", mat_log);
 }
 
-void hl_mat_init(void)
+/* 0 when matio is there; else a message (why not) is in the diag list. */
+int hl_mat_init(hl_diag *d, const char *path)
 {
     pthread_once(&mat_once, mat_init_once);
     mat_last[0] = '\0';
+    if (!mio.error[0])
+        return 0;
+    hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
+                  "MAT-files need matio (Debian package libmatio11): %s", mio.error);
+    return -1;
 }
 
 const char *hl_mat_last_message(void) { return mat_last; }
@@ -301,7 +363,8 @@ int hl_mat_version_for(const hl_model *m, int requested)
 hl_status hl_mat_write_file(const hl_model *m, const hl_results_meta *meta, const char *file,
                             const char *shown, int version, hl_diag *d)
 {
-    hl_mat_init();
+    if (hl_mat_init(d, shown))
+        return HL_ERR_IO;
     size_t nv = hl_results_nvars(m), ns = hl_results_nsamples(m);
     char **names = hl_mat_names(m);
     if (!names)
@@ -400,7 +463,8 @@ static int is_column(const matvar_t *v, size_t n)
 
 hl_status hl_mat_read(const char *path, hl_dataset *ds, hl_diag *d)
 {
-    hl_mat_init();
+    if (hl_mat_init(d, path))
+        return HL_ERR_IO;
     hl_where w = hl_where_file(path, 0);
     mat_t *mat = Mat_Open(path, MAT_ACC_RDONLY);
     if (!mat)

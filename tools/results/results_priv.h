@@ -46,12 +46,12 @@ void hl_csv_rows(hl_wbuf *w, const double *t, const double *const *cols, size_t 
                  size_t k0, size_t k1);
 
 /* MAT-files (results_mat.c) */
-void hl_mat_init(void);
 const char *hl_mat_last_message(void);
 char **hl_mat_names(const struct hl_model *m); /* MATLAB names of the logged variables */
 void hl_mat_names_free(char **names, size_t n);
 int hl_mat_version_for(const struct hl_model *m, int requested);
 #include <hoplite/status.h>
+int hl_mat_init(hl_diag *d, const char *path);
 hl_status hl_mat_write_file(const struct hl_model *m, const struct hl_results_meta *meta,
                             const char *file, const char *shown, int version, hl_diag *d);
 struct hl_dataset;

@@ -93,6 +93,7 @@ hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const
         s = hl_out_open_named(&o, path, "MAT-file", d);
         if (s != HL_OK)
             return s;
+        o.no_sync = !(wo && wo->sync);
         int version = hl_mat_version_for(m, wo ? wo->mat_version : 0);
         s = hl_mat_write_file(m, meta, o.named, path, version, d);
         if (s != HL_OK) {
@@ -105,6 +106,7 @@ hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const
     s = hl_out_open(&o, path, what, d);
     if (s != HL_OK)
         return s;
+    o.no_sync = !(wo && wo->sync);
     int err = fmt == HL_RESULTS_CSV ? hl_results_csv_to(m, meta, o.f)
                                     : hl_results_json_to(m, meta, o.f);
     if (err == ENOMEM) {

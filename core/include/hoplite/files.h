@@ -66,7 +66,9 @@ HL_API hl_status hl_file_report(hl_diag *d, hl_where w, const char *what, const 
 /* An output file (docs/robustness.md, "Outputs"):
  *   - a regular file (or a new one) is written to "<file>.tmp.<pid>" in the same folder and
  *     renamed over it only by hl_out_commit() after fflush + fsync, so a reader never sees
- *     a half-written file and a failed write leaves the old file untouched; the new file
+ *     a half-written file and a failed write leaves the old file untouched (no_sync: no
+ *     fsync of the file and its folder: still whole or absent after a kill, but a power
+ *     cut may lose it; writing 8 MB costs 20 ms, its fsync 140 ms here); the new file
  *     keeps the old one's permissions (and owner, where the process may set it); a file
  *     with no write permission is refused, never replaced;
  *   - a symbolic link is followed to the file it names (which is replaced as above; the
@@ -86,6 +88,7 @@ typedef struct hl_out_file {
     int in_place;   /* a device, FIFO or standard output: written directly */
     const char *what; /* "output file", "netlist": the noun of the messages (static) */
     char *named;    /* hl_out_open_named: the file the caller writes by name (owned) */
+    int no_sync;    /* set before the commit: rename without fsync (see below) */
     /* private */
     int named_private; /* named is a file of our own in $TMPDIR, copied at commit */
     int fd;            /* device or FIFO of a by-name writer */

@@ -58,6 +58,11 @@ typedef struct hl_write_opts {
     hl_results_format format; /* AUTO: from the extension */
     int mat_version;          /* 5 or 73 (7.3, HDF5); 0: 5 unless a column would pass
                                  version 5's 2 GiB per variable */
+    int sync;                 /* fsync the file (and its folder) before the rename: it then
+                                 survives a power cut too. Off by default: results can be
+                                 made again, and the fsync of a large file costs far more
+                                 than writing it; a kill never leaves a part of a file
+                                 either way (hoplite/files.h) */
 } hl_write_opts;
 
 /* Write the results of m to `path` in one format (wo may be NULL: by the extension,

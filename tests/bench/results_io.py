@@ -1,0 +1,86 @@
+#!/usr/bin/python3
+"""Benchmark of writing results (issue 18): the Load Sensing System (226 logged variables x
+2048 samples, 463k values) run by `hoplite run` with no output file, then with -o r.json,
+--csv r.csv and -o r.mat (version 5 and 7.3). Not a test: it prints figures.
+
+  /usr/bin/python3 tests/bench/results_io.py [BUILD_DIR] [--runs N] [--shared DIR]
+
+For each case: the median wall time of N runs (default 21) and the CPU time (user +
+system, wait4), the extra over the run without output (the issue's targets: JSON <= 40 ms,
+CSV <= 30 ms, MAT <= 15 ms), and the peak RSS (GNU time, %M) and its extra over the run
+without output: writing must not hold a second copy of the samples (3.7 MB here).
+The load average is printed: on a machine others use, the CPU time is the steadier figure.
+"""
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+
+def measure(argv, runs):
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    walls, cpus, rss = [], [], []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        pid = os.posix_spawn(argv[0], argv, os.environ,
+                             file_actions=[(os.POSIX_SPAWN_DUP2, devnull, 1)])
+        _, status, ru = os.wait4(pid, 0)
+        walls.append(time.perf_counter() - t0)
+        cpus.append(ru.ru_utime + ru.ru_stime)
+        if os.waitstatus_to_exitcode(status) != 0:
+            sys.exit(f"results_io: {' '.join(argv)} exited {status}")
+    for _ in range(3):
+        r = subprocess.run(["/usr/bin/time", "-f", "%M"] + argv, stdout=subprocess.DEVNULL,
+                           stderr=subprocess.PIPE, text=True, check=True)
+        rss.append(int(r.stderr.strip().splitlines()[-1]) / 1024.0)
+    os.close(devnull)
+    return statistics.median(walls), statistics.median(cpus), statistics.median(rss)
+
+
+def main(args):
+    build, runs = "build", 21
+    shared = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
+                          "shared", "hopsan-validation")
+    i = 0
+    while i < len(args):
+        if args[i] == "--runs":
+            runs = int(args[i + 1])
+            i += 2
+        elif args[i] == "--shared":
+            shared = args[i + 1]
+            i += 2
+        else:
+            build = args[i]
+            i += 1
+    hoplite = os.path.abspath(os.path.join(build, "tools", "hoplite"))
+    lss = os.path.join(shared, "load-sensing-system", "model.hmf")
+    tmp = tempfile.mkdtemp(prefix="hoplite-bench-")
+    base = [hoplite, "run", lss]
+    cases = [("no output (summary)", [], None),
+             ("-o r.json", ["-o", os.path.join(tmp, "r.json")], 0.040),
+             ("--csv r.csv", ["--csv", os.path.join(tmp, "r.csv")], 0.030),
+             ("-o r.mat (v5)", ["-o", os.path.join(tmp, "r.mat")], 0.015),
+             ("-o r73.mat (7.3)", ["-o", os.path.join(tmp, "r73.mat"), "--mat-version", "7.3"],
+              None)]
+    la = os.getloadavg()
+    print(f"load average {la[0]:.2f} {la[1]:.2f} {la[2]:.2f}; {runs} runs each, medians")
+    print(f"{'case':22} {'wall s':>8} {'extra ms':>9} {'cpu s':>7} {'extra ms':>9} "
+          f"{'peak MiB':>9} {'extra MiB':>9} {'size MB':>8}  target (extra)")
+    w0 = c0 = r0 = None
+    for name, extra, target in cases:
+        w, c, r = measure(base + extra, runs)
+        if w0 is None:
+            w0, c0, r0 = w, c, r
+        size = os.path.getsize(extra[1]) / 1e6 if extra else 0.0
+        tgt = f"<= {target * 1000:.0f} ms" if target else ""
+        print(f"{name:22} {w:8.4f} {(w - w0) * 1000:9.1f} {c:7.4f} {(c - c0) * 1000:9.1f} "
+              f"{r:9.1f} {r - r0:9.1f} {size:8.2f}  {tgt}")
+    for f in os.listdir(tmp):
+        os.unlink(os.path.join(tmp, f))
+    os.rmdir(tmp)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
