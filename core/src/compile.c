@@ -320,12 +320,12 @@ void hl_compile_free(hl_model *m)
     free(m->log_rows);
     m->log_rows = NULL;
     m->ntransposed = 0;
-    free(m->sample_step);
     m->log_ptr = NULL;
     m->log_var = NULL;
     m->log_time = m->log_values = NULL;
-    m->sample_step = NULL;
     m->nlog = m->nslots = m->nsampled = 0;
+    m->streaming = 0;
+    m->sink_failures = 0;
     hl_strpool_free(&m->names);
     m->compiled = 0;
     m->complete = 0;

@@ -433,6 +433,11 @@ hl_status hl_out_open_named(hl_out_file *o, const char *path, const char *what, 
     return out_open(o, path, what, 1, d);
 }
 
+int hl_out_fd(const hl_out_file *o)
+{
+    return o->sink && !o->in_place ? o->sink->fd : -1;
+}
+
 int hl_out_error(const hl_out_file *o)
 {
     return o->sink ? o->sink->err : 0;

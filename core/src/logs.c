@@ -184,8 +184,13 @@ hl_status hl_stage_logs(compile_ctx *cc)
     size_t bytes_limit = m->opts.max_log_bytes ? m->opts.max_log_bytes
                                                : hl_limit_get(NULL, HL_LIMIT_MEMORY);
     /* the results: the time and the variable-major values (the ring of sample-major rows
-     * before them is HL_LOG_RING rows, not counted) */
+     * before them is HL_LOG_RING rows, not counted); a run streamed to a sink
+     * (hl_results_sink) holds the ring only */
     double need = ((double)nlog + 1.0) * (double)slots * sizeof(double);
+    const hl_results_sink *sink = m->opts.sink;
+    int stream = sink && (!sink->only_if_needed || need > (double)bytes_limit);
+    if (stream)
+        need = ((double)nlog + 1.0) * HL_LOG_RING * sizeof(double);
     if (need > (double)bytes_limit) {
         free(idx);
         /* the limit as "1 GiB = 1073741824 bytes", or "20199 bytes (19.7 KiB)" */
@@ -197,36 +202,33 @@ hl_status hl_stage_logs(compile_ctx *cc)
                                       "the results would need %s for %zu variables x %ld "
                                       "samples, more than the results memory limit of %s%s; "
                                       "%s, or log fewer variables (--log) or fewer samples "
-                                      "(--samples)",
+                                      "(--samples), or stream them to a CSV or MAT-file "
+                                      "(--stream)",
                                       hl_bytes_format(need, needt, sizeof needt), nlog, slots,
                                       limt, limb, hl_limit_hint(HL_LIMIT_MEMORY)));
     }
     if (m->check_only)
         slots = 1; /* a check never steps: what the run would need was checked above */
     m->nslots = (size_t)slots;
+    m->streaming = stream;
     m->nlog = nlog;
     m->log_var = idx;
     m->log_ptr = hl_calloc(nlog ? nlog : 1, sizeof *m->log_ptr);
     /* time and values in one buffer whose pages are in place before the run
-     * (hl_buffer_alloc): faulting them in during the run costs more than the logging */
-    m->log_bytes = ((nlog ? nlog : 1) + 1) * (size_t)slots * sizeof(double);
+     * (hl_buffer_alloc): faulting them in during the run costs more than the logging;
+     * streamed, the times of the ring only */
+    m->log_bytes = stream ? HL_LOG_RING * sizeof(double)
+                          : ((nlog ? nlog : 1) + 1) * (size_t)slots * sizeof(double);
     m->log_time = hl_buffer_alloc(m->log_bytes);
-    m->log_values = m->log_time ? m->log_time + slots : NULL;
+    m->log_values = m->log_time && !stream ? m->log_time + slots : NULL;
     m->log_rows = hl_calloc((nlog ? nlog : 1) * (size_t)HL_LOG_RING, sizeof *m->log_rows);
-    m->sample_step = hl_calloc((size_t)slots + 1, sizeof *m->sample_step);
-    if (!m->log_ptr || !m->log_time || !m->log_rows || !m->sample_step)
+    if (!m->log_ptr || !m->log_time || !m->log_rows)
         return HL_ERR_NOMEM;
     for (size_t i = 0; i < nlog; i++)
         m->log_ptr[i] = m->vars[idx[i]].ptr;
-    double interval = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;
-    for (long k = 0; k < slots; k++) {
-        long sidx = nearest_step(log_start + (double)k * interval, st->start, st->step);
-        if (sidx > m->nsteps)
-            sidx = m->nsteps;
-        if (k > 0 && sidx <= m->sample_step[k - 1])
-            sidx = m->sample_step[k - 1] + 1; /* never two samples at one step */
-        m->sample_step[k] = sidx;
-    }
-    m->sample_step[slots] = LONG_MAX;
+    /* the sample steps are computed as the run goes (run.c): an array of them would be
+     * 8 bytes a sample, 800 MB for a streamed run of 10^8 samples */
+    m->log_t0 = log_start;
+    m->log_every = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;
     return HL_OK;
 }

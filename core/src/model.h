@@ -140,9 +140,16 @@ struct hl_model {
                               k % HL_LOG_RING, what a log sample writes (one contiguous row,
                               not nlog scattered cache lines); copied into log_values every
                               HL_LOG_RING samples and at the end of every hl_model_step */
-    size_t nslots, nsampled;
-    size_t ntransposed;    /* samples already copied into log_values */
-    long *sample_step;     /* step index at which sample k is taken */
+    size_t nslots, nsampled; /* samples of the whole run, samples logged so far */
+    size_t ntransposed;    /* samples already copied into log_values (or to the sink) */
+    /* sample k is taken at the step nearest to log_t0 + k * log_every (s), never two at
+     * one step (run.c, sample_step); next_sample is the step of sample nsampled */
+    double log_t0, log_every;
+    long next_sample;
+    /* streaming to opts.sink (hl_results_sink): log_time is a ring of HL_LOG_RING times
+     * like log_rows, log_values is NULL, and the rows go to the sink instead */
+    int streaming;
+    size_t sink_failures;
 
     /* running */
     long nsteps, step_no;

@@ -14,7 +14,9 @@ size_t hl_model_ncomponents(const hl_model *m) { return m->ncomps; }
 
 size_t hl_results_nsamples(const hl_model *m) { return m->nsampled; }
 size_t hl_results_nslots(const hl_model *m) { return m->nslots; }
-const double *hl_results_time(const hl_model *m) { return m->log_time; }
+const double *hl_results_time(const hl_model *m) { return m->streaming ? NULL : m->log_time; }
+int hl_results_streamed(const hl_model *m) { return m->streaming; }
+size_t hl_results_sink_failures(const hl_model *m) { return m->sink_failures; }
 size_t hl_results_nvars(const hl_model *m) { return m->nlog; }
 
 const char *hl_results_name(const hl_model *m, size_t i)
@@ -29,7 +31,7 @@ const char *hl_results_unit(const hl_model *m, size_t i)
 
 const double *hl_results_values(const hl_model *m, size_t i)
 {
-    return i < m->nlog ? m->log_values + i * m->nslots : NULL;
+    return i < m->nlog && m->log_values ? m->log_values + i * m->nslots : NULL;
 }
 
 long hl_results_find(const hl_model *m, const char *name)
@@ -77,7 +79,7 @@ static unsigned long long fnv_bytes(unsigned long long h, const void *p, size_t 
 unsigned long long hl_results_hash(const hl_model *m)
 {
     unsigned long long h = 1469598103934665603ull;
-    if (!m->log_time)
+    if (!m->log_time || m->streaming)
         return h;
     h = fnv_bytes(h, m->log_time, m->nsampled * sizeof(double));
     for (size_t i = 0; i < m->nlog; i++)

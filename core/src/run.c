@@ -7,6 +7,7 @@
  * Stepping allocates nothing and calls no lookups: the lists and node pointers were
  * resolved at initialise.
  */
+#include <limits.h>
 #include <math.h>
 #include <string.h>
 
@@ -17,13 +18,48 @@
 #include "step.h"
 #include "threads.h"
 
+/* The step of sample k (TLM_NOTES, "Log samples"): the step nearest to its time, at most
+ * the last step, after the step `prev` of sample k - 1 (-1 for the first). */
+static long sample_step(const hl_model *m, size_t k, long prev)
+{
+    if (k >= m->nslots)
+        return LONG_MAX;
+    double t = m->log_t0 + (double)k * m->log_every;
+    long s = (long)floor((t - m->set.start) / m->set.step + 0.5);
+    if (s > m->nsteps)
+        s = m->nsteps;
+    if (k > 0 && s <= prev)
+        s = prev + 1; /* never two samples at one step */
+    return s;
+}
+
+/* Hand the ring's samples k0 .. k1 - 1 to the sink, in one or two runs of rows (the ring
+ * may wrap). */
+static void to_sink(hl_model *m, size_t k0, size_t k1)
+{
+    const hl_results_sink *sk = m->opts.sink;
+    while (k0 < k1) {
+        size_t r = k0 % HL_LOG_RING, n = k1 - k0;
+        if (n > HL_LOG_RING - r)
+            n = HL_LOG_RING - r;
+        if (sk->block(sk->ctx, m, k0, n, m->log_time + r, m->log_rows + r * m->nlog) != 0)
+            m->sink_failures++;
+        k0 += n;
+    }
+}
+
 /* Copy the samples logged since the last call from the ring of rows into the
- * variable-major results, in tiles of HL_LOG_RING variables. Called when the ring is full,
- * at the end of every hl_model_step and after the start, so the results API always sees
- * every sample logged. */
+ * variable-major results, in tiles of HL_LOG_RING variables (or hand them to the sink).
+ * Called when the ring is full, at the end of every hl_model_step and after the start, so
+ * the results API (or the sink) always has every sample logged. */
 static void transpose_rows(hl_model *m)
 {
     size_t nlog = m->nlog, ns = m->nslots, k0 = m->ntransposed, k1 = m->nsampled;
+    if (m->streaming) {
+        to_sink(m, k0, k1);
+        m->ntransposed = k1;
+        return;
+    }
     for (size_t i0 = 0; i0 < nlog; i0 += HL_LOG_RING) {
         size_t i1 = i0 + HL_LOG_RING < nlog ? i0 + HL_LOG_RING : nlog;
         for (size_t i = i0; i < i1; i++)
@@ -36,12 +72,14 @@ static void transpose_rows(hl_model *m)
 static void log_sample(hl_model *m)
 {
     size_t k = m->nsampled;
-    m->log_time[k] = m->t;
+    /* in memory, the times are the results' own array; streamed, a ring as the rows */
+    m->log_time[m->streaming ? k % HL_LOG_RING : k] = m->t;
     double *row = m->log_rows + (k % HL_LOG_RING) * m->nlog;
     double *const *src = m->log_ptr;
     for (size_t i = 0; i < m->nlog; i++)
         row[i] = *src[i];
     m->nsampled = k + 1;
+    m->next_sample = sample_step(m, m->nsampled, m->next_sample);
     if (m->nsampled - m->ntransposed == HL_LOG_RING)
         transpose_rows(m);
 }
@@ -61,7 +99,8 @@ hl_status hl_run_start(hl_model *m)
         m->failed = 1;
         return s;
     }
-    if (m->sample_step[0] == 0)
+    m->next_sample = sample_step(m, 0, -1);
+    if (m->next_sample == 0)
         log_sample(m);
     transpose_rows(m);
     return HL_OK;
@@ -83,7 +122,7 @@ enum { HL_SCAN_EVERY = 32 };
  * them is a scan step (hl_model_step). */
 static long next_event(const hl_model *m, long end, long next_scan)
 {
-    long ev = m->sample_step[m->nsampled];
+    long ev = m->next_sample;
     if (ev > end)
         ev = end;
     if (ev > next_scan)
@@ -119,7 +158,7 @@ hl_status hl_model_step(hl_model *m, long n)
     long end = m->step_no + n;
     if (end > m->nsteps)
         end = m->nsteps;
-    /* step numbers are 1-based, as sample_step's; a scan step is the next event */
+    /* step numbers are 1-based, as next_sample's; a scan step is the next event */
     long next_scan = m->step_no + every;
     long ev = next_event(m, end, next_scan);
     m->stepping = 1;
@@ -149,7 +188,7 @@ hl_status hl_model_step(hl_model *m, long n)
         if (st != HL_OK)
             break;
         if (scan) {
-            if (k == m->sample_step[m->nsampled])
+            if (k == m->next_sample)
                 log_sample(m);
             next_scan = k + every;
             ev = next_event(m, end, next_scan);

@@ -37,3 +37,9 @@ endforeach
 test('results_refuse_inputs', python3,
   args : [files('inputs.py'), hoplite_exe.full_path(), meson.current_source_dir() / 'models'],
   depends : hoplite_exe, suite : 'results', timeout : 60)
+
+# Streamed runs: flat memory, rows identical to a run in memory, SIGINT while streaming.
+test('results_stream', python3,
+  args : [files('stream.py'), hoplite_exe.full_path(),
+          meson.project_source_root() / 'tests/cli/models/chain.xml'],
+  depends : hoplite_exe, suite : 'results', timeout : 600)

@@ -34,6 +34,7 @@ typedef struct run_args {
     long samples, threads;
     int mat_version;       /* --mat-version: 5 or 73, 0 = by size */
     int sync;              /* --sync */
+    int stream;            /* --stream */
     const char *mat_version_text;
 } run_args;
 
@@ -70,6 +71,11 @@ static const hl_cli_opt run_opts[] = {
      "MAT-file version: 5 (the default) or 7.3 (HDF5; also\n"
      "chosen by itself for a column over 2 GiB)",
      F(mat_version_text), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--stream", NULL, HL_OPT_FLAG, NULL,
+     "write the samples to the output (CSV or .mat, 7.3) as the\n"
+     "run makes them, in flat memory (also done by itself when\n"
+     "the results would pass --max-memory)",
+     F(stream), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--sync", NULL, HL_OPT_FLAG, NULL,
      "fsync each output before it replaces the old file, so that\n"
      "it survives a power cut too (slower for large results)",
@@ -115,12 +121,13 @@ static void catch_signals(void)
 typedef struct progress_line {
     double shown; /* wall time of the last line drawn, s; 0: none on screen */
     int tty;      /* stderr is a terminal: draw the line */
+    const hl_results_stream *stream; /* a streamed output: a failed write stops the run */
 } progress_line;
 
 static int show_progress(void *ctx, const hl_progress *p)
 {
     progress_line *pl = ctx;
-    if (run_signal)
+    if (run_signal || (pl->stream && hl_results_stream_failed(pl->stream)))
         return 1;
     if (pl->tty && p->wall > 1.0 && p->wall - pl->shown > 0.25) {
         double rate = (double)p->steps_done / p->wall;
@@ -208,6 +215,17 @@ static int check_args(const run_args *a)
             return !hl_cli_usage_error(cmd, "--mat-version: expected 5 or 7.3, not '%s'",
                                        a->mat_version_text);
     }
+    if (a->stream) {
+        const char *one = a->json_out ? a->json_out : a->csv_out;
+        if (!one || (a->json_out && a->csv_out))
+            return !hl_cli_usage_error(cmd, "--stream writes one output file: -o FILE.csv, "
+                                            "-o FILE.mat or --csv FILE");
+        if (a->json_out && hl_results_format_of(a->json_out) == HL_RESULTS_JSON)
+            return !hl_cli_usage_error(cmd, "--stream: JSON results cannot be streamed; "
+                                            "use a CSV file or a MAT-file (-o FILE.mat)");
+        if (a->mat_version == 5)
+            return !hl_cli_usage_error(cmd, "--stream: a streamed MAT-file is version 7.3");
+    }
     if (a->exact_threads && !a->has_threads)
         return !hl_cli_usage_error(cmd, "--exact-threads needs --threads N");
     return 1;
@@ -226,6 +244,7 @@ static int run(const hl_cli *cli, void *vargs)
     char **logs = hl_cli_split_names(&a->logs, &nlogs);
     hl_job *job = NULL;
     hl_model *m = NULL;
+    hl_results_stream *st = NULL;
     int code = HL_EXIT_FAILED;
     if (!d || !sets || !srcs || !logs) {
         fputs("hoplite run: out of memory\n", stderr);
@@ -259,6 +278,28 @@ static int run(const hl_cli *cli, void *vargs)
         o.run.threads = (int)a->threads;
     o.run.exact_threads = a->exact_threads;
 
+    /* One CSV or MAT-file output may take the samples as the run makes them: always with
+     * --stream, else only when the whole run would not fit in the results memory. */
+    char run_id[HL_RUN_ID_SIZE];
+    hl_results_meta meta = {{0}, d, hl_run_id_make(run_id)};
+    const char *spath = a->csv_out && !a->json_out ? a->csv_out
+                        : a->json_out && !a->csv_out &&
+                                  hl_results_format_of(a->json_out) != HL_RESULTS_JSON
+                            ? a->json_out
+                            : NULL;
+    hl_write_opts swo = {a->csv_out ? HL_RESULTS_CSV : HL_RESULTS_AUTO,
+                         hl_results_format_of(spath) == HL_RESULTS_MAT ? 73 : 0, a->sync};
+    hl_results_sink sink = {0};
+    if (spath && hl_results_stream_open(spath, &swo, &meta, &st, d) != HL_OK) {
+        hl_cli_print_diag(d, stderr);
+        code = HL_EXIT_OUTPUT;
+        goto done;
+    }
+    if (st) {
+        sink = *hl_results_stream_sink(st);
+        sink.only_if_needed = !a->stream;
+        o.run.sink = &sink;
+    }
     catch_signals();
     hl_status s = hl_job_create(&o, d, &job);
     if (s == HL_OK)
@@ -285,23 +326,35 @@ static int run(const hl_cli *cli, void *vargs)
         code = hl_cli_exit_code(s);
         goto done;
     }
-    progress_line pl = {0.0, isatty(STDERR_FILENO)};
+    int streamed = hl_results_streamed(m);
+    if (st && !streamed) {
+        hl_results_stream_abort(st); /* it fits in memory: written at the end */
+        st = NULL;
+    }
+    meta.settings = *hl_model_settings(m);
+    progress_line pl = {0.0, isatty(STDERR_FILENO), st};
     hl_status srun = hl_job_run(m, show_progress, &pl);
     if (pl.shown > 0.0)
         fprintf(stderr, "\r%70s\r", "");
 
-    char run_id[HL_RUN_ID_SIZE];
-    hl_results_meta meta;
-    meta.settings = *hl_model_settings(m);
-    meta.messages = d;
-    meta.run_id = hl_run_id_make(run_id);
     hl_status sout = HL_OK;
-    if (a->json_out)
-        sout = write_output(a->json_out, m, &meta, HL_RESULTS_AUTO, a, d);
-    if (a->csv_out) {
-        hl_status sc = write_output(a->csv_out, m, &meta, HL_RESULTS_CSV, a, d);
-        if (sout == HL_OK)
-            sout = sc;
+    if (streamed) {
+        size_t n = hl_results_stream_samples(st);
+        hl_diag_add(d, HL_OK, HL_LEVEL_INFO, hl_where_none(),
+                    "%zu samples of %zu variables were streamed to '%s' as the run went "
+                    "(memory flat: %zu samples at a time)%s",
+                    n, hl_results_nvars(m), spath, sink.block_samples,
+                    a->stream ? "" : "; the whole run would not fit in --max-memory");
+        sout = hl_results_stream_close(st, m, d);
+        st = NULL;
+    } else {
+        if (a->json_out)
+            sout = write_output(a->json_out, m, &meta, HL_RESULTS_AUTO, a, d);
+        if (a->csv_out) {
+            hl_status sc = write_output(a->csv_out, m, &meta, HL_RESULTS_CSV, a, d);
+            if (sout == HL_OK)
+                sout = sc;
+        }
     }
     if (!a->json_out && !a->csv_out)
         print_summary(stdout, m, model, &meta.settings);
@@ -326,6 +379,7 @@ static int run(const hl_cli *cli, void *vargs)
     hl_cli_print_diag(d, stderr);
     code = hl_cli_exit_code(srun != HL_OK ? srun : sout);
 done:
+    hl_results_stream_abort(st);
     if (m)
         hl_model_destroy(m);
     hl_job_destroy(job);

@@ -601,3 +601,87 @@ done:
     Mat_Close(mat);
     return s;
 }
+
+/* ------------------------------------------------------------- streaming ---- */
+
+/* A version 7.3 MAT-file whose columns grow block by block (results_stream.c). */
+struct hl_mat_stream {
+    mat_t *mat;
+    char **names; /* the MATLAB names of the logged variables */
+    size_t nv;
+};
+
+static void why_of(char *why, size_t n, const char *what)
+{
+    snprintf(why, n, "%s%s%s", what, mat_last[0] ? ": " : "", mat_last);
+}
+
+hl_mat_stream *hl_mat_stream_open(const char *file, const hl_model *m, char *why, size_t n)
+{
+    hl_mat_stream *ms = calloc(1, sizeof *ms);
+    if (!ms) {
+        snprintf(why, n, "out of memory");
+        return NULL;
+    }
+    ms->nv = hl_results_nvars(m);
+    ms->names = hl_mat_names(m);
+    mat_last[0] = '\0';
+    ms->mat = ms->names ? Mat_CreateVer(file, NULL, MAT_FT_MAT73) : NULL;
+    if (!ms->mat) {
+        why_of(why, n, ms->names ? "cannot create the MAT-file" : "out of memory");
+        hl_mat_names_free(ms->names, ms->nv);
+        free(ms);
+        return NULL;
+    }
+    return ms;
+}
+
+int hl_mat_stream_append(hl_mat_stream *ms, size_t col, const double *v, size_t n, char *why,
+                         size_t wn)
+{
+    if (n == 0)
+        return 0;
+    mat_last[0] = '\0';
+    matvar_t *var = mat_column(col == 0 ? "time" : ms->names[col - 1], v, n, 0);
+    int bad = !var || Mat_VarWriteAppend(ms->mat, var, MAT_COMPRESSION_NONE, 1) != 0;
+    Mat_VarFree(var);
+    if (bad)
+        why_of(why, wn, "cannot append to the MAT-file");
+    return bad ? -1 : 0;
+}
+
+int hl_mat_stream_close(hl_mat_stream *ms, const hl_model *m, const hl_results_meta *meta,
+                        size_t nsamples, int complete, char *why, size_t wn)
+{
+    mat_last[0] = '\0';
+    int bad = 0;
+    if (nsamples == 0) {
+        /* no block came: empty columns, so that the layout holds */
+        matvar_t *v = mat_column("time", NULL, 0, 0);
+        bad |= !v || Mat_VarWrite(ms->mat, v, MAT_COMPRESSION_NONE) != 0;
+        Mat_VarFree(v);
+        for (size_t i = 0; !bad && i < ms->nv; i++) {
+            v = mat_column(ms->names[i], NULL, 0, 0);
+            bad |= !v || Mat_VarWrite(ms->mat, v, MAT_COMPRESSION_NONE) != 0;
+            Mat_VarFree(v);
+        }
+    }
+    matvar_t *h = bad ? NULL : meta_struct(m, meta, ms->names, nsamples, complete);
+    bad |= !h || Mat_VarWrite(ms->mat, h, MAT_COMPRESSION_NONE) != 0;
+    Mat_VarFree(h);
+    bad |= Mat_Close(ms->mat) != 0;
+    if (bad)
+        why_of(why, wn, "cannot write the MAT-file");
+    hl_mat_names_free(ms->names, ms->nv);
+    free(ms);
+    return bad ? -1 : 0;
+}
+
+void hl_mat_stream_abort(hl_mat_stream *ms)
+{
+    if (!ms)
+        return;
+    Mat_Close(ms->mat);
+    hl_mat_names_free(ms->names, ms->nv);
+    free(ms);
+}

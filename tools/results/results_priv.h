@@ -54,6 +54,20 @@ int hl_mat_version_for(const struct hl_model *m, int requested);
 int hl_mat_init(hl_diag *d, const char *path);
 hl_status hl_mat_write_file(const struct hl_model *m, const struct hl_results_meta *meta,
                             const char *file, const char *shown, int version, hl_diag *d);
+/* A version 7.3 MAT-file written column block by column block (results_stream.c). On
+ * failure the functions put the reason into why. */
+typedef struct hl_mat_stream hl_mat_stream;
+hl_mat_stream *hl_mat_stream_open(const char *file, const struct hl_model *m, char *why,
+                                  size_t n);
+/* Append n values to column col (0: time, i + 1: logged variable i). */
+int hl_mat_stream_append(hl_mat_stream *ms, size_t col, const double *v, size_t n, char *why,
+                         size_t wn);
+/* The metadata, then close; ms is freed either way. */
+int hl_mat_stream_close(hl_mat_stream *ms, const struct hl_model *m,
+                        const struct hl_results_meta *meta, size_t nsamples, int complete,
+                        char *why, size_t wn);
+void hl_mat_stream_abort(hl_mat_stream *ms);
+
 struct hl_dataset;
 /* Read a MAT-file (hoplite's layout, or any with a 'time' vector) into ds (results_read). */
 hl_status hl_mat_read(const char *path, struct hl_dataset *ds, hl_diag *d);

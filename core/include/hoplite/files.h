@@ -106,6 +106,9 @@ HL_API hl_status hl_out_open(hl_out_file *o, const char *path, const char *what,
  * copies there and removes. */
 HL_API hl_status hl_out_open_named(hl_out_file *o, const char *path, const char *what,
                                    hl_diag *d);
+/* The descriptor of the temporary file under o->f (for pwrite of a header), or -1 when
+ * writing in place or to standard output. */
+HL_API int hl_out_fd(const hl_out_file *o);
 /* The errno of the first write to o->f that failed, 0 when none has. */
 HL_API int hl_out_error(const hl_out_file *o);
 /* Flush, fsync, close and rename into place. On any failure the temporary file is removed

@@ -198,6 +198,24 @@ HL_API hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where lo
 
 /* --------------------------------------------------------------- init and running ---- */
 
+/* A consumer of logged samples as the run makes them (hl_run_opts.sink): with one, the
+ * results buffers hold one block of samples instead of the whole run, so a run of any
+ * length logs in flat memory. The kernel hands each full block, and the last part one in
+ * hl_model_finish, to block(): samples first .. first + n - 1 of the run (0-based), their
+ * times t[k] (s) and values rows[k * nvars + i] (sample-major, SI, the variables in the
+ * order of hl_results_name). The sink does its own I/O; the kernel does none. block()
+ * returns 0, or nonzero after a failure of its own, which the kernel counts in
+ * hl_results_sink_failures (the run goes on: stop it through the job layer). */
+typedef struct hl_results_sink {
+    int (*block)(void *ctx, const hl_model *m, size_t first, size_t n, const double *t,
+                 const double *rows);
+    void *ctx;
+    size_t block_samples; /* samples per block; 0: 4096 */
+    int only_if_needed;   /* nonzero: stream only when the whole run's buffers would pass
+                             max_log_bytes; else buffer as without a sink (the sink is
+                             not called; hl_results_streamed says which) */
+} hl_results_sink;
+
 typedef struct hl_run_opts {
     int threads;       /* requested threads (1 = serial). The kernel may use fewer for a
                           small model, and says so in a message; 0 = the number of cores */
@@ -209,6 +227,8 @@ typedef struct hl_run_opts {
                           logged sample, and at least every 32 steps; N > 0: the same, at
                           least every N steps; 1 scans after every step
                           (docs/robustness.md, "Numerical faults") */
+    const hl_results_sink *sink; /* NULL: the whole run in memory; else see above (the
+                                    sink must outlive the run) */
 } hl_run_opts;
 
 HL_API hl_run_opts hl_run_opts_default(void);
@@ -244,7 +264,13 @@ HL_API double hl_model_wall_seconds(const hl_model *m);
 HL_API size_t hl_model_ncomponents(const hl_model *m);
 
 HL_API size_t hl_results_nsamples(const hl_model *m);  /* samples logged so far */
-HL_API size_t hl_results_nslots(const hl_model *m);    /* samples the run will log */
+HL_API size_t hl_results_nslots(const hl_model *m);
+/* Whether the run streams its samples to a sink (hl_results_sink): then
+ * hl_results_nsamples counts every sample logged, but hl_results_time and
+ * hl_results_values hold none (NULL) and the samples are the sink's. */
+HL_API int hl_results_streamed(const hl_model *m);
+/* Blocks the sink reported failing (0 when none or no sink). */
+HL_API size_t hl_results_sink_failures(const hl_model *m);    /* samples the run will log */
 HL_API const double *hl_results_time(const hl_model *m);
 HL_API size_t hl_results_nvars(const hl_model *m);
 HL_API const char *hl_results_name(const hl_model *m, size_t i); /* full name "valve.PA.p" */

@@ -73,6 +73,33 @@ typedef struct hl_write_opts {
 HL_API hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta,
                                   const char *path, const hl_write_opts *wo, hl_diag *d);
 
+/* Results streamed to one file as the run makes them, for runs whose samples do not fit in
+ * memory (docs/cli.md, "Streamed runs"): CSV, or a MAT-file of version 7.3. Use:
+ *   hl_results_stream_open(path, wo, &meta, &st, d);    before hl_job_init
+ *   opts.run.sink = hl_results_stream_sink(st);         the kernel's results sink
+ *   hl_job_init, hl_job_run ...                         blocks are written as they come
+ *   hl_results_stream_close(st, m, d);                  after the run (any outcome)
+ * The file is an atomic output file: it replaces an earlier one only at the close (a run
+ * stopped or failed midway is written, marked incomplete). meta must outlive the stream.
+ * JSON cannot be streamed (HL_ERR_USAGE), nor a MAT-file of version 5. A write that fails
+ * during the run is seen with hl_results_stream_failed (stop the run then) and reported
+ * by the close, naming the path and the reason. */
+typedef struct hl_results_stream hl_results_stream;
+HL_API hl_status hl_results_stream_open(const char *path, const hl_write_opts *wo,
+                                        const hl_results_meta *meta,
+                                        hl_results_stream **out, hl_diag *d);
+HL_API const hl_results_sink *hl_results_stream_sink(hl_results_stream *s);
+HL_API int hl_results_stream_failed(const hl_results_stream *s);
+/* Samples written so far; the statistics of logged variable i over them. */
+HL_API size_t hl_results_stream_samples(const hl_results_stream *s);
+HL_API hl_var_stats hl_results_stream_stats(const hl_results_stream *s, size_t i);
+/* Finish the file (CSV marked complete when the run was; a MAT-file's metadata), commit
+ * it, free the stream. */
+HL_API hl_status hl_results_stream_close(hl_results_stream *s, const hl_model *m,
+                                         hl_diag *d);
+/* Remove what was written, free the stream (NULL: nothing). */
+HL_API void hl_results_stream_abort(hl_results_stream *s);
+
 /* Write the results document (docs/cli.md, "JSON results"):
  *   {"format":"hoplite-results","version":1,"model","hoplite_version","simulation",
  *    "parameters","time","variables","summary","messages"}
