@@ -43,3 +43,9 @@ test('results_stream', python3,
   args : [files('stream.py'), hoplite_exe.full_path(),
           meson.project_source_root() / 'tests/cli/models/chain.xml'],
   depends : hoplite_exe, suite : 'results', timeout : 600)
+
+# hoplite's own readers: plot takes every format, diagnose takes the CSV results.
+test('results_own_readers', python3,
+  args : [files('own_readers.py'), hoplite_exe.full_path(),
+          meson.project_source_root() / 'tests/diagnose/models/vcm.xml', 'pA.out'],
+  depends : [hoplite_exe, hoplite_draw_lib], suite : 'results', timeout : 300)

@@ -134,6 +134,9 @@ static hl_status ch_push(hl_channel *c, size_t *cap, double t, double v)
 static hl_status parse_body(csv_in *in, csv_row *r, hl_measured *m)
 {
     hl_status s = csv_next(in, r);
+    /* comment lines before the header: hoplite's own CSV results start with one */
+    while (s == HL_OK && r->n > 0 && r->f[0][0] == '#')
+        s = csv_next(in, r);
     if (s != HL_OK)
         return s;
     if (r->n == 0)
