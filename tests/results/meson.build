@@ -49,3 +49,9 @@ test('results_own_readers', python3,
   args : [files('own_readers.py'), hoplite_exe.full_path(),
           meson.project_source_root() / 'tests/diagnose/models/vcm.xml', 'pA.out'],
   depends : [hoplite_exe, hoplite_draw_lib], suite : 'results', timeout : 300)
+
+# Batch: results as MAT-files; only the batch's own marked temporary files are removed.
+test('results_batch_outputs', python3,
+  args : [files('batch_outputs.py'), hoplite_exe.full_path(),
+          meson.project_source_root() / 'examples/step-response/sweep.json'],
+  depends : hoplite_exe, suite : 'results', timeout : 300)

@@ -361,7 +361,7 @@ static void remove_stale_temps(const batch *b)
         char *run = hl_strndup(e->d_name, (size_t)(t - e->d_name));
         char *mark = join(b->state_dir, e->d_name, "");
         if (run && mark) {
-            unlink_joined(b->out_dir, run, ".json", pid);
+            unlink_joined(b->out_dir, run, b->plan.results_ext, pid);
             unlink_joined(b->state_dir, run, ".json", pid);
             unlink(mark);
         }
@@ -384,7 +384,7 @@ static hl_status check_no_overwrite(batch *b, hl_diag *d)
     struct stat plan, model;
     int has_plan = stat(b->plan.path, &plan) == 0, has_model = stat(b->plan.model, &model) == 0;
     for (size_t i = 0; i < b->plan.nruns; i++) {
-        char *res = join(b->out_dir, b->plan.runs[i].name, ".json");
+        char *res = join(b->out_dir, b->plan.runs[i].name, b->plan.results_ext);
         if (!res)
             return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
         int clash = (has_plan && is_file(&plan, res)) || (has_model && is_file(&model, res));
@@ -432,7 +432,7 @@ static void reuse_records(batch *b)
     for (size_t i = 0; i < b->plan.nruns; i++) {
         const char *name = b->plan.runs[i].name;
         char *rec = join(b->state_dir, name, ".json");
-        char *res = join(b->out_dir, name, ".json");
+        char *res = join(b->out_dir, name, b->plan.results_ext);
         hl_run_outcome o;
         memset(&o, 0, sizeof o);
         int ok = rec && res && hl_batch_read_record(rec, &b->plan, i, b->keys[i], &o);
@@ -479,7 +479,8 @@ static hl_status write_results(const char *path, const hl_model *m, const hl_dia
     meta.settings = *hl_model_settings_c(m);
     meta.messages = msgs;
     meta.run_id = hl_run_id_make(run_id);
-    return hl_results_write(m, &meta, path, NULL, d);
+    hl_write_opts wo = {HL_RESULTS_AUTO, 0, 0}; /* by the extension, results_ext */
+    return hl_results_write(m, &meta, path, &wo, d);
 }
 
 /* One run, in the worker process: load, override, run, write the results, compute the
@@ -493,7 +494,7 @@ static int run_one(batch *b, size_t i)
     memset(&o, 0, sizeof o);
     o.metrics = calloc(p->nmetrics + 1, sizeof *o.metrics);
     hl_diag *d = hl_diag_create();
-    char *res = join(b->out_dir, name, ".json");
+    char *res = join(b->out_dir, name, b->plan.results_ext);
     char *rec = join(b->state_dir, name, ".json");
     char *where = where_text(b, "metrics", NULL);
     if (!o.metrics || !d || !res || !rec || !where) {
@@ -614,7 +615,7 @@ static int pool_want(void *ctx, size_t i)
     /* A run done again starts clean: no stale record can pass for its outcome. */
     const char *name = b->plan.runs[i].name;
     char *rec = join(b->state_dir, name, ".json");
-    char *res = join(b->out_dir, name, ".json");
+    char *res = join(b->out_dir, name, b->plan.results_ext);
     if (rec)
         unlink(rec);
     if (res)
@@ -744,6 +745,9 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
         hl_batch_close(b);
         return s;
     }
+    b->plan.results_ext = o->format == HL_RESULTS_CSV   ? ".csv"
+                          : o->format == HL_RESULTS_MAT ? ".mat"
+                                                        : ".json";
     size_t n = b->plan.nruns;
     b->keys = hl_calloc(n ? n : 1, sizeof *b->keys);
     b->outs = hl_calloc(n ? n : 1, sizeof *b->outs);

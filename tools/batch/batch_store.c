@@ -67,6 +67,9 @@ uint64_t hl_batch_base_key(const hl_plan *p, const void *model, size_t nmodel,
     h = hash_str(h, "plugins");
     for (size_t i = 0; i < nplugins; i++)
         h = hash_str(h, plugins[i]);
+    /* another results format is another result (JSON keeps the keys it always had) */
+    if (p->results_ext && strcmp(p->results_ext, ".json") != 0)
+        h = hash_str(hash_str(h, "format"), p->results_ext);
     return h;
 }
 
@@ -163,7 +166,7 @@ static cJSON *run_object(const hl_plan *p, size_t i, const hl_run_outcome *o,
     int done = o->state == HL_RUN_OK || o->state == HL_RUN_FAILED;
     if (ok && done) {
         char file[sizeof ".json" + 256];
-        snprintf(file, sizeof file, "%s.json", r->name);
+        snprintf(file, sizeof file, "%s%s", r->name, p->results_ext ? p->results_ext : ".json");
         ok = cJSON_AddNumberToObject(j, "exit_code", o->exit_code) != NULL &&
              put_str_or_null(j, "message", o->message) && put_num(j, "wall_s", o->wall_s) &&
              put_str_or_null(j, "results", o->has_results ? file : NULL);

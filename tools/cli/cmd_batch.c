@@ -9,6 +9,8 @@
 
 #include <hoplite/batch.h>
 
+#include <hoplite/results.h>
+
 #include "cli.h"
 
 typedef struct batch_args {
@@ -17,6 +19,7 @@ typedef struct batch_args {
     long jobs;
     double timeout;  /* s, per run; 0 = none */
     int redo_failed, list;
+    const char *format; /* --format json|csv|mat */
 } batch_args;
 
 #define F(x) offsetof(batch_args, x)
@@ -31,6 +34,10 @@ static const hl_cli_opt batch_opts[] = {
      "and record it as failed; it is done again next time",
      F(timeout), HL_NOFIELD, 0, HUGE_VAL, HL_OPT_ABOVE_MIN, "expected seconds > 0", NULL, NULL,
      NULL},
+    {"--format", NULL, HL_OPT_STRING, "F",
+     "each run's results as json (the default), csv or mat\n"
+     "(NAME.json, NAME.csv or NAME.mat)",
+     F(format), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--redo-failed", NULL, HL_OPT_FLAG, NULL,
      "do again the runs recorded as failed (default: keep them)", F(redo_failed), HL_NOFIELD, 0,
      0, 0, NULL, NULL, NULL, NULL},
@@ -119,6 +126,17 @@ static int batch(const hl_cli *cli, void *vargs)
     o.jobs = (int)a->jobs;
     o.timeout = a->timeout;
     o.redo_failed = a->redo_failed;
+    if (a->format) {
+        o.format = strcmp(a->format, "json") == 0  ? HL_RESULTS_JSON
+                   : strcmp(a->format, "csv") == 0 ? HL_RESULTS_CSV
+                   : strcmp(a->format, "mat") == 0 ? HL_RESULTS_MAT
+                                                   : -1;
+        if (o.format < 0) {
+            hl_diag_destroy(d);
+            return hl_cli_usage_error("batch", "--format: expected json, csv or mat, not '%s'",
+                                      a->format);
+        }
+    }
     o.limits = cli->limits;
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;

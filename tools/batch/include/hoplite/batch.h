@@ -41,6 +41,8 @@ typedef struct hl_batch_opts {
     hl_limits limits;     /* the readers' limits (plan, model) and the results memory */
     const char *const *plugins; /* plug-ins loaded before the model, in order */
     size_t nplugins;
+    int format;           /* hl_results_format of each run's results: AUTO or JSON
+                             NAME.json, CSV NAME.csv, MAT NAME.mat (docs/batch.md) */
     void *ctx;            /* passed to the callbacks */
     /* A run failed (its message, NULL when none); earlier: it failed in an earlier batch
      * and is kept (not done again without redo_failed). May be NULL. */

@@ -67,6 +67,8 @@ typedef struct hl_plan {
     size_t nruns;
     hl_plan_metric *metrics;
     size_t nmetrics;
+    const char *results_ext; /* the runs' results files: NAME.json (NULL), .csv or .mat,
+                                from hl_batch_opts.format (static text, not freed) */
 } hl_plan;
 
 /* Read and expand a plan file. On failure *p is freed and zeroed and every problem found
