@@ -6,7 +6,7 @@ and kills it with SIGKILL at random points of its life, 50 times for the run and
 import, measured from a first unkilled run. Before each kill the outputs are either absent
 or an old complete file of a different run. After it each output must be absent (when it
 was before), byte-identical to the old file, or complete: JSON that parses with
-"complete": true and the expected number of samples, CSV with the header, units row and
+"complete": true and the expected number of samples, CSV with its comment line (complete=true), the header, units row and
 every sample row of equal width, a netlist that `hoplite check` accepts. Anything else is a
 torn file and fails the test. Temporary files a kill leaves (out.json.tmp.PID: a kill
 cannot be cleaned up after) are counted and reported, not failed; they never have the
@@ -58,6 +58,11 @@ def csv_ok(path, samples):
     if not data.endswith(b"\n"):
         return "does not end with a line end"
     rows = data.decode().split("\n")[:-1]
+    # the comment line first (run id, complete=true: the file is whole)
+    if not rows or not rows[0].startswith("# hoplite-results ") or \
+            "complete=true" not in rows[0]:
+        return "no comment line saying complete=true"
+    rows = rows[1:]
     if len(rows) != samples + 2:
         return "%d rows, expected %d" % (len(rows), samples + 2)
     width = rows[0].count(",")
