@@ -27,7 +27,11 @@
 
 #include "pow5.h"
 
-static inline uint32_t pow5bits(int32_t e) { return (uint32_t)(((uint32_t)e * 1217359u) >> 19) + 1; }
+/* ceil(log2(5^e)) for 1 <= e <= 3528, and 1 for e = 0 */
+static inline uint32_t pow5bits(int32_t e)
+{
+    return (uint32_t)(((uint32_t)e * 1217359u) >> 19) + 1;
+}
 /* floor(log10(2^e)) and floor(log10(5^e)), exact for 0 <= e <= 1650 and 2620 */
 static inline uint32_t log10_pow2(int32_t e) { return ((uint32_t)e * 78913u) >> 18; }
 static inline uint32_t log10_pow5(int32_t e) { return ((uint32_t)e * 732923u) >> 20; }
