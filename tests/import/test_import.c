@@ -1665,7 +1665,9 @@ static int test_cli_import_and_run(void)
     RUN_OK(p, 0, "run", hmf, "--csv", j2);
     proc_free(&p);
     char *a = slurp(j1, NULL), *b = slurp(j2, NULL);
-    ENSURE(a && b && strlen(a) > 1000 && strcmp(a, b) == 0);
+    /* the same after the first line, which carries each run's own id */
+    const char *ra = a ? strchr(a, '\n') : NULL, *rb = b ? strchr(b, '\n') : NULL;
+    ENSURE(ra && rb && strlen(a) > 1000 && strcmp(ra, rb) == 0);
     /* what the dropped sink plotted is logged: both signals that fed it */
     ENSURE(strstr(a, "Meter.Gain.out") && strstr(a, "Pressure_Sensor.out"));
     ENSURE(!strstr(a, "Scope"));

@@ -29,7 +29,8 @@ class Run:
     """The logged results of one run: time and each variable by full hoplite name."""
 
     def __init__(self, text):
-        rows = list(csv.reader(io.StringIO(text)))
+        # hoplite's CSV: a comment line (run id, complete), names, units, then samples
+        rows = [r for r in csv.reader(io.StringIO(text)) if r and not r[0].startswith('#')]
         head = rows[0]
         data = [r for r in rows[2:] if r]  # row 1 holds the units
         self.cols = {}

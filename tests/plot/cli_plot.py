@@ -227,7 +227,7 @@ def t_plot_bad_input(d):
     expect(code == 3 and "missing.json" in err, f"missing: {err}")
     # Unwritable output path.
     code, _, err = run("plot", "results.json", "-o", "no_such_dir/x.png", cwd=d)
-    expect(code == 3 and "no_such_dir/x.png" in err, f"unwritable: {err}")
+    expect(code == 4 and "no_such_dir/x.png" in err, f"unwritable: {err}")
     # Usage errors (exit 2): unknown extension, no -o, bad size, --xy with --panel.
     for args, needle in ((["results.json", "-o", "x.gif"], ".png or .svg"),
                          (["results.json"], "missing -o"),
@@ -267,7 +267,7 @@ def t_render(d):
                        "nope", "-o", "x.png", cwd=d)
     expect(code == 3 and "no subsystem 'nope'" in err, f"bad --system: {err}")
     code, _, err = run("render", STEP_MODEL, "-o", "no_such_dir/x.png", cwd=d)
-    expect(code == 3 and "no_such_dir/x.png" in err, f"unwritable: {err}")
+    expect(code == 4 and "no_such_dir/x.png" in err, f"unwritable: {err}")
     code, _, err = run("render", STEP_MODEL, "-o", "x.jpg", cwd=d)
     expect(code == 2 and ".png or .svg" in err, f"extension: {err}")
     code, _, err = run("render", STEP_MODEL, cwd=d)

@@ -351,7 +351,7 @@ static int test_plot_errors(void)
     /* An unwritable path: nothing is left behind, the message names the path. */
     make_two(&p, 3.7, NULL, NULL);
     hl_diag_clear(d);
-    ENSURE(hl_plot_write(&p.spec, "/nonexistent-dir/x.png", d) == HL_ERR_IO);
+    ENSURE(hl_plot_write(&p.spec, "/nonexistent-dir/x.png", d) == HL_ERR_WRITE);
     ENSURE(tk_diag_has(d, "/nonexistent-dir/x.png"));
     /* Unknown extension. */
     hl_diag_clear(d);

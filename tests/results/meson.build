@@ -44,7 +44,7 @@ test('results_stream', python3,
           meson.project_source_root() / 'tests/cli/models/chain.xml'],
   depends : hoplite_exe, suite : 'results', timeout : 600)
 
-# hoplite's own readers: plot takes every format, diagnose takes the CSV results.
+# hoplite's own readers: plot and diagnose take every format hoplite writes.
 test('results_own_readers', python3,
   args : [files('own_readers.py'), hoplite_exe.full_path(),
           meson.project_source_root() / 'tests/diagnose/models/vcm.xml', 'pA.out'],

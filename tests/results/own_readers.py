@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """hoplite's own readers take what hoplite writes: `hoplite plot` draws a variable from
-results as JSON, CSV, MAT-file 5 and MAT-file 7.3, and `hoplite diagnose` takes hoplite's
-CSV results (with its comment line) as measured data.
+results as JSON, CSV, MAT-file 5 and MAT-file 7.3, and `hoplite diagnose` takes each of
+them as measured data (the model's own results: "nothing significant").
 
 usage: own_readers.py HOPLITE MODEL VARIABLE
 """
@@ -30,10 +30,12 @@ def main():
             svg = path + ".svg"
             run([exe, "plot", path, "--panel", var, "-o", svg])
             assert os.path.getsize(svg) > 1000, path
-        rep = os.path.join(tmp, "dx")
-        p = run([exe, "diagnose", model, files[1], "-o", rep])
-        assert "nothing significant" in p.stdout + p.stderr, p.stdout + p.stderr
-    print("plot read JSON, CSV, MAT 5 and 7.3; diagnose read the CSV results")
+        # the model's own results as measured data: nothing to diagnose, in every format
+        for path in files:
+            rep = path + ".dx"
+            p = run([exe, "diagnose", model, path, "-o", rep])
+            assert "nothing significant" in p.stdout + p.stderr, (path, p.stdout + p.stderr)
+    print("plot and diagnose read JSON, CSV, MAT 5 and 7.3")
 
 
 if __name__ == "__main__":

@@ -377,7 +377,8 @@ static int run(const hl_cli *cli, void *vargs)
         goto done;
     }
     hl_cli_print_diag(d, stderr);
-    code = hl_cli_exit_code(srun != HL_OK ? srun : sout);
+    /* a streamed write that failed stopped the run: the failure is the write's */
+    code = hl_cli_exit_code(sout == HL_ERR_WRITE ? sout : srun != HL_OK ? srun : sout);
 done:
     hl_results_stream_abort(st);
     if (m)

@@ -4,6 +4,7 @@
 
 #include <hoplite/csv.h>
 #include <hoplite/files.h>
+#include <hoplite/results_read.h>
 #include <hoplite/util.h>
 
 #include <errno.h>
@@ -13,6 +14,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* ------------------------------------------------------------------ CSV records ---- */
 
@@ -317,12 +319,84 @@ hl_status hl_measured_read(const char *path, hl_diag *d, hl_measured **out)
     return hl_measured_read_with_limits(path, NULL, d, out);
 }
 
+/* Measured data from hoplite's own results (a MAT-file or results JSON, read by
+ * hl_dataset_read): each column a channel with its unit, time in s; a NaN is no sample.
+ * The size limit of measured data holds for these files too. */
+static hl_status from_results(const char *path, const hl_limits *lim, hl_diag *d,
+                              hl_measured **out)
+{
+    hl_dataset *ds = NULL;
+    hl_status s = hl_dataset_read(path, &ds, d);
+    if (s != HL_OK)
+        return s;
+    hl_measured *m = calloc(1, sizeof *m);
+    if (m) {
+        m->file = hl_strdup(path);
+        m->time_unit = hl_strdup("s");
+        m->lim = hl_limits_effective(lim);
+        m->nch = ds->nvars;
+        m->ch = calloc(ds->nvars ? ds->nvars : 1, sizeof *m->ch);
+    }
+    if (!m || !m->file || !m->time_unit || !m->ch)
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    for (size_t k = 1; s == HL_OK && k < ds->n; k++)
+        if (!(ds->time[k] > ds->time[k - 1]))
+            s = hl_diag_error(d, HL_ERR_RANGE, hl_where_file(path, 0),
+                              "time %.17g (sample %zu) is not after the previous one: time "
+                              "must increase strictly",
+                              ds->time[k], k + 1);
+    for (size_t i = 0; s == HL_OK && i < ds->nvars; i++) {
+        hl_channel *c = &m->ch[i];
+        c->column = hl_strdup(ds->names[i]);
+        c->var = hl_strdup(ds->names[i]);
+        c->unit = hl_strdup(ds->units[i]);
+        size_t cap = 0;
+        if (!c->column || !c->var || !c->unit)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+        for (size_t k = 0; s == HL_OK && k < ds->n; k++)
+            if (!isnan(ds->values[i][k]) && ch_push(c, &cap, ds->time[k], ds->values[i][k]))
+                s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    }
+    if (m)
+        m->nrows = ds->n;
+    hl_dataset_free(ds);
+    if (s != HL_OK) {
+        hl_measured_free(m);
+        return s;
+    }
+    *out = m;
+    return HL_OK;
+}
+
+/* 1 when path starts as a MAT-file or a JSON document does (hoplite's results). */
+static int is_results_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    char h[64];
+    size_t n = fread(h, 1, sizeof h, f);
+    fclose(f);
+    if (n >= 6 && memcmp(h, "MATLAB", 6) == 0)
+        return 1;
+    size_t k = 0;
+    while (k < n && (h[k] == ' ' || h[k] == '\t' || h[k] == '\r' || h[k] == '\n'))
+        k++;
+    return k < n && h[k] == '{';
+}
+
 hl_status hl_measured_read_with_limits(const char *path, const hl_limits *lim, hl_diag *d,
                                        hl_measured **out)
 {
     char *buf;
     size_t len;
     *out = NULL;
+    /* the checks of a reader first (a regular file within the limit), then the format */
+    struct stat st;
+    if (stat(path, &st) == 0 && S_ISREG(st.st_mode) &&
+        (unsigned long long)st.st_size <= hl_limit_get(lim, HL_LIMIT_MEASURED_SIZE) &&
+        is_results_file(path))
+        return from_results(path, lim, d, out);
     hl_status s =
         hl_measured_slurp(path, hl_limit_get(lim, HL_LIMIT_MEASURED_SIZE), d, &buf, &len);
     if (s != HL_OK)

@@ -308,6 +308,9 @@ int hl_results_json_to(const hl_model *m, const hl_results_meta *meta, FILE *f)
 hl_status hl_results_write_json(const hl_model *m, const hl_results_meta *meta, FILE *f,
                                 hl_diag *d)
 {
+    if (hl_results_streamed(m))
+        return hl_diag_error(d, HL_ERR_STATE, hl_where_none(),
+                             "the run streamed its samples; they are not in memory to write");
     int err = hl_results_json_to(m, meta, f);
     if (err == ENOMEM)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),

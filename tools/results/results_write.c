@@ -79,6 +79,10 @@ hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const
 {
     hl_results_format fmt = wo && wo->format != HL_RESULTS_AUTO ? wo->format
                                                                 : hl_results_format_of(path);
+    if (hl_results_streamed(m))
+        return hl_diag_error(d, HL_ERR_STATE, hl_where_file(path, 0),
+                             "the run streamed its samples (hl_results_stream); they are not "
+                             "in memory to write again");
     long in = hl_model_find_input(m, path);
     if (in >= 0) {
         const char *what = NULL, *read = hl_model_input(m, (size_t)in, &what);
