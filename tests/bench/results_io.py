@@ -12,31 +12,17 @@ without output: writing must not hold a second copy of the samples (3.7 MB here)
 The load average is printed: on a machine others use, the CPU time is the steadier figure.
 """
 import os
-import statistics
-import subprocess
 import sys
 import tempfile
-import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import whole_process  # noqa: E402  (the same measurement as the whole-process benchmark)
 
 
 def measure(argv, runs):
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    walls, cpus, rss = [], [], []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        pid = os.posix_spawn(argv[0], argv, os.environ,
-                             file_actions=[(os.POSIX_SPAWN_DUP2, devnull, 1)])
-        _, status, ru = os.wait4(pid, 0)
-        walls.append(time.perf_counter() - t0)
-        cpus.append(ru.ru_utime + ru.ru_stime)
-        if os.waitstatus_to_exitcode(status) != 0:
-            sys.exit(f"results_io: {' '.join(argv)} exited {status}")
-    for _ in range(3):
-        r = subprocess.run(["/usr/bin/time", "-f", "%M"] + argv, stdout=subprocess.DEVNULL,
-                           stderr=subprocess.PIPE, text=True, check=True)
-        rss.append(int(r.stderr.strip().splitlines()[-1]) / 1024.0)
-    os.close(devnull)
-    return statistics.median(walls), statistics.median(cpus), statistics.median(rss)
+    """Median wall, CPU and peak RSS (MiB) of runs starts (whole_process.py's measure)."""
+    wall, rss, _, cpu = whole_process.measure(argv, runs)
+    return wall, cpu, rss
 
 
 def main(args):

@@ -99,15 +99,5 @@ int hl_results_csv_to(const hl_model *m, const hl_results_meta *meta, FILE *f)
 hl_status hl_results_write_csv(const hl_model *m, const hl_results_meta *meta, FILE *f,
                                hl_diag *d)
 {
-    if (hl_results_streamed(m))
-        return hl_diag_error(d, HL_ERR_STATE, hl_where_none(),
-                             "the run streamed its samples; they are not in memory to write");
-    int err = hl_results_csv_to(m, meta, f);
-    if (err == ENOMEM)
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
-                             "out of memory while writing the CSV results");
-    if (err)
-        return hl_diag_error(d, HL_ERR_WRITE, hl_where_none(),
-                             "cannot write the CSV results: %s", strerror(err));
-    return HL_OK;
+    return hl_results_to_stream(m, meta, f, HL_RESULTS_CSV, d);
 }

@@ -181,7 +181,7 @@ char **hl_mat_names(const hl_model *m)
             base[n++] = ok ? c : '_';
         }
         base[n] = '\0';
-        char name[64];
+        char name[80]; /* base (<= 57) + "_" + k: 63 for k < 10^5, MATLAB's limit */
         snprintf(name, sizeof name, "%s", base);
         for (unsigned k = 2; set_has(&t, name); k++)
             snprintf(name, sizeof name, "%s_%u", base, k);

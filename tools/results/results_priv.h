@@ -38,6 +38,10 @@ struct hl_results_meta;
 /* The writers on an open stream: 0, or the errno of the failure (ENOMEM included). */
 int hl_results_json_to(const struct hl_model *m, const struct hl_results_meta *meta, FILE *f);
 int hl_results_csv_to(const struct hl_model *m, const struct hl_results_meta *meta, FILE *f);
+#include <hoplite/results.h>
+/* hl_results_write_json / _csv: the writer on f, its failure worded (no path). */
+hl_status hl_results_to_stream(const struct hl_model *m, const struct hl_results_meta *meta,
+                               FILE *f, hl_results_format fmt, hl_diag *d);
 /* CSV pieces, shared with the streamed writer: the comment line and the two header rows;
  * rows k0..k1-1 of columns cols[i][k] (time t[k] first). */
 void hl_csv_head(hl_wbuf *w, const struct hl_model *m, const struct hl_results_meta *meta,

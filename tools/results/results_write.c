@@ -74,6 +74,24 @@ char *hl_run_id_make(char *buf)
     return buf;
 }
 
+hl_status hl_results_to_stream(const hl_model *m, const hl_results_meta *meta, FILE *f,
+                               hl_results_format fmt, hl_diag *d)
+{
+    const char *what = fmt == HL_RESULTS_CSV ? "CSV" : "JSON";
+    if (hl_results_streamed(m))
+        return hl_diag_error(d, HL_ERR_STATE, hl_where_none(),
+                             "the run streamed its samples; they are not in memory to write");
+    int err = fmt == HL_RESULTS_CSV ? hl_results_csv_to(m, meta, f)
+                                    : hl_results_json_to(m, meta, f);
+    if (err == ENOMEM)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                             "out of memory while writing the %s results", what);
+    if (err)
+        return hl_diag_error(d, HL_ERR_WRITE, hl_where_none(), "cannot write the %s results: %s",
+                             what, strerror(err));
+    return HL_OK;
+}
+
 hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const char *path,
                            const hl_write_opts *wo, hl_diag *d)
 {
