@@ -38,10 +38,29 @@ struct hl_results_stream {
     /* CSV */
     hl_wbuf *w;
     long complete_at; /* offset of "false" in the comment line, -1: none */
-    /* MAT 7.3 */
+    /* MAT 7.3: samples gathered per column and appended MAT_BLOCK at a time (each append
+     * is an HDF5 dataset extension per column: worth doing for many samples at once,
+     * whatever block size the kernel hands) */
     hl_mat_stream *mat;
-    double *col; /* one block of one column */
+    double *cols; /* [(nvars + 1) * MAT_BLOCK]: time, then each variable */
+    size_t ncols_held;
 };
+
+enum { MAT_BLOCK = 4096 };
+
+static int fail(hl_results_stream *s, int err, const char *reason);
+
+/* Append the gathered samples to the MAT-file's columns. 0, or -1 with the reason kept. */
+static int mat_flush(hl_results_stream *s)
+{
+    char why[256];
+    size_t n = s->ncols_held;
+    for (size_t i = 0; n && i <= s->nvars; i++)
+        if (hl_mat_stream_append(s->mat, i, s->cols + i * MAT_BLOCK, n, why, sizeof why) != 0)
+            return fail(s, EIO, why);
+    s->ncols_held = 0;
+    return 0;
+}
 
 static void stats_block(hl_results_stream *s, size_t nv, size_t n, const double *rows)
 {
@@ -92,6 +111,9 @@ static int start(hl_results_stream *s, const hl_model *m)
         return 0;
     }
     char why[256];
+    s->cols = malloc((nv + 1) * MAT_BLOCK * sizeof *s->cols);
+    if (!s->cols)
+        return fail(s, ENOMEM, NULL);
     s->mat = hl_mat_stream_open(s->out.named, m, why, sizeof why);
     if (!s->mat)
         return fail(s, EIO, why);
@@ -124,19 +146,14 @@ static int on_block(void *ctx, const hl_model *m, size_t first, size_t n, const 
             return fail(s, w->err, NULL);
         return 0;
     }
-    /* MAT: one column at a time, appended to its dataset */
-    double *col = realloc(s->col, (n ? n : 1) * sizeof *col);
-    if (!col)
-        return fail(s, ENOMEM, NULL);
-    s->col = col;
-    char why[256];
-    if (hl_mat_stream_append(s->mat, 0, t, n, why, sizeof why) != 0)
-        return fail(s, EIO, why);
-    for (size_t i = 0; i < nv; i++) {
-        for (size_t k = 0; k < n; k++)
-            col[k] = rows[k * nv + i];
-        if (hl_mat_stream_append(s->mat, i + 1, col, n, why, sizeof why) != 0)
-            return fail(s, EIO, why);
+    /* MAT: gathered per column, appended MAT_BLOCK samples at a time */
+    for (size_t k = 0; k < n; k++) {
+        double *c = s->cols + s->ncols_held;
+        c[0] = t[k];
+        for (size_t i = 0; i < nv; i++)
+            c[(i + 1) * MAT_BLOCK] = rows[k * nv + i];
+        if (++s->ncols_held == MAT_BLOCK && mat_flush(s) != 0)
+            return -1;
     }
     return 0;
 }
@@ -213,7 +230,7 @@ hl_var_stats hl_results_stream_stats(const hl_results_stream *s, size_t i)
 static void stream_free(hl_results_stream *s)
 {
     free(s->w);
-    free(s->col);
+    free(s->cols);
     free(s->stats);
     free(s->sum);
     free(s->nfinite);
@@ -241,6 +258,8 @@ hl_status hl_results_stream_close(hl_results_stream *s, const hl_model *m, hl_di
                 fail(s, errno, NULL);
         }
     }
+    if (!s->err && s->fmt == HL_RESULTS_MAT)
+        mat_flush(s);
     if (!s->err && s->fmt == HL_RESULTS_MAT) {
         char why[256];
         if (hl_mat_stream_close(s->mat, m, s->meta, s->nsamples, complete, why, sizeof why) != 0)
