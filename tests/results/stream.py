@@ -60,10 +60,12 @@ def main():
                 v = "".join(chr(c) for c in np.array(f[var[k]]).ravel())
                 col = np.array(f[v]).ravel()
                 assert col.tobytes() == data[:, names.index(n)].tobytes(), n
-        # flat memory: far below the run in memory, which holds every sample twice
-        assert rss_st < rss_mem / 3 and rss_st < 40 * 1024, (rss_st, rss_mem)
-        assert rss_auto < rss_mem / 3, (rss_auto, rss_mem)
-        assert rss_mat < rss_mem / 2, (rss_mat, rss_mem)
+        # flat memory: far below the run in memory (not measured under AddressSanitizer,
+        # whose shadow memory and quarantine are most of any process's size)
+        if "ASAN_OPTIONS" not in os.environ:
+            assert rss_st < rss_mem / 3 and rss_st < 40 * 1024, (rss_st, rss_mem)
+            assert rss_auto < rss_mem / 3, (rss_auto, rss_mem)
+            assert rss_mat < rss_mem / 2, (rss_mat, rss_mem)
         # interrupted while streaming
         p = subprocess.Popen([exe, "run", model, "--stop", "1e4", "--samples", "10000001",
                               "--stream", "--csv", st_csv], stderr=subprocess.PIPE, text=True)
