@@ -399,6 +399,10 @@ class Results:
         """Write the CSV file ``hoplite run --csv`` writes (atomically)."""
         self._run.write(os.fspath(path), "csv")
 
+    def write_mat(self, path):
+        """Write the MAT-file (version 5) ``hoplite run -o FILE.mat`` writes (atomically)."""
+        self._run.write(os.fspath(path), "mat")
+
     def __repr__(self):
         return "<hoplite.Results %s: %d variables, %d samples%s>" % (
             self.info["model"], len(self), len(self.time),

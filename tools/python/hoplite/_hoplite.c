@@ -993,8 +993,8 @@ static PyObject *Run_hash(RunObject *self, PyObject *noargs)
     return PyLong_FromUnsignedLongLong(hl_results_hash(self->m));
 }
 
-/* Run.write(path, format): the results file the command line writes (hl_results_write_json
- * or _csv), atomically; "-" is standard output. */
+/* Run.write(path, format): the results file the command line writes (hl_results_write:
+ * "json", "csv" or "mat"), atomically; "-" is standard output. */
 static PyObject *Run_write(RunObject *self, PyObject *args)
 {
     const char *path, *format;
@@ -1002,27 +1002,25 @@ static PyObject *Run_write(RunObject *self, PyObject *args)
         return NULL;
     if (!run_has_model(self))
         return NULL;
-    int json = strcmp(format, "json") == 0;
-    if (!json && strcmp(format, "csv") != 0)
-        return PyErr_Format(PyExc_ValueError, "format: 'json' or 'csv', not '%s'", format);
+    hl_write_opts wo = {HL_RESULTS_JSON, 0, 0};
+    if (strcmp(format, "csv") == 0)
+        wo.format = HL_RESULTS_CSV;
+    else if (strcmp(format, "mat") == 0)
+        wo.format = HL_RESULTS_MAT;
+    else if (strcmp(format, "json") != 0)
+        return PyErr_Format(PyExc_ValueError, "format: 'json', 'csv' or 'mat', not '%s'",
+                            format);
     hl_diag *d = hl_diag_create();
     if (!d)
         return PyErr_NoMemory();
+    char id[HL_RUN_ID_SIZE];
     hl_results_meta meta;
     meta.settings = *hl_model_settings_c(self->m);
     meta.messages = self->diag;
+    meta.run_id = hl_run_id_make(id);
     hl_status s;
     Py_BEGIN_ALLOW_THREADS
-    hl_out_file o;
-    s = hl_out_open(&o, path, NULL, d);
-    if (s == HL_OK) {
-        s = json ? hl_results_write_json(self->m, &meta, o.f, d)
-                 : hl_results_write_csv(self->m, o.f, d);
-        if (s == HL_OK)
-            s = hl_out_commit(&o, d);
-        else
-            hl_out_abort(&o);
-    }
+    s = hl_results_write(self->m, &meta, path, &wo, d);
     Py_END_ALLOW_THREADS
     PyObject *r = s == HL_OK ? Py_NewRef(Py_None) : raise_status(s, d, 0);
     hl_diag_destroy(d);
