@@ -83,4 +83,5 @@ def test_identical(label, model, sets, plugins, stop, cwd, tmp_path, monkeypatch
     mine = read_json(tmp_path / "py.json")
     for d in (mine, ref):
         d["simulation"].pop("wall_s")
+        assert len(d["simulation"].pop("run_id")) == 32  # each run has its own id
     assert mine == ref
