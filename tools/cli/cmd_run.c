@@ -342,8 +342,8 @@ static int run(const hl_cli *cli, void *vargs)
         size_t n = hl_results_stream_samples(st);
         hl_diag_add(d, HL_OK, HL_LEVEL_INFO, hl_where_none(),
                     "%zu samples of %zu variables were streamed to '%s' as the run went "
-                    "(memory flat: %zu samples at a time)%s",
-                    n, hl_results_nvars(m), spath, sink.block_samples,
+                    "(memory flat)%s",
+                    n, hl_results_nvars(m), spath,
                     a->stream ? "" : "; the whole run would not fit in --max-memory");
         sout = hl_results_stream_close(st, m, d);
         st = NULL;

@@ -199,9 +199,10 @@ HL_API hl_status hl_model_override_arg(hl_model *m, const char *arg, hl_where lo
 /* --------------------------------------------------------------- init and running ---- */
 
 /* A consumer of logged samples as the run makes them (hl_run_opts.sink): with one, the
- * results buffers hold one block of samples instead of the whole run, so a run of any
- * length logs in flat memory. The kernel hands each full block, and the last part one in
- * hl_model_finish, to block(): samples first .. first + n - 1 of the run (0-based), their
+ * results buffers hold the kernel's ring of 32 rows instead of the whole run, so a run of
+ * any length logs in flat memory. The kernel hands the ring's rows when it is full and at
+ * the end of every hl_model_step (in one or two runs where the ring wraps) to block():
+ * samples first .. first + n - 1 of the run (0-based), their
  * times t[k] (s) and values rows[k * nvars + i] (sample-major, SI, the variables in the
  * order of hl_results_name). The sink does its own I/O; the kernel does none. block()
  * returns 0, or nonzero after a failure of its own, which the kernel counts in
@@ -210,7 +211,8 @@ typedef struct hl_results_sink {
     int (*block)(void *ctx, const hl_model *m, size_t first, size_t n, const double *t,
                  const double *rows);
     void *ctx;
-    size_t block_samples; /* samples per block; 0: 4096 */
+    size_t block_samples; /* not used by the kernel, which hands blocks of at most its
+                             ring of 32 rows; for the sink's own gathering */
     int only_if_needed;   /* nonzero: stream only when the whole run's buffers would pass
                              max_log_bytes; else buffer as without a sink (the sink is
                              not called; hl_results_streamed says which) */
