@@ -23,6 +23,7 @@ core_src = files(
   'src/step.c',
   'src/finite.c',
   'src/run.c',
+  'src/physcheck.c',
   'src/threads.c',
   'src/results.c',
   'src/comp_api.c',

@@ -68,6 +68,18 @@ static hl_status spring_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+/* The spring against the heavier of the masses at its ends (me, written by the Q
+ * components in their init): omega = sqrt(k/me). The heavier end, because a fixed end
+ * reports a nominal me of its own (mechanic.fixed_position's me). */
+static int spring_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    double me = fmax(hl_port(c, P1)[HL_MEC_ME], hl_port(c, P2)[HL_MEC_ME]);
+    if (!(me > 0.0))
+        return 0;
+    return hl_step_limit_oscillation(lim, sqrt(hl_pin(c, PAR_K) / me),
+                                     "the period 2*pi*sqrt(me/k) of the spring and its mass");
+}
+
 const hl_type hl_type_mechanic_spring = {
     .name = "mechanic.spring",
     .kind = HL_KIND_C,
@@ -82,4 +94,5 @@ const hl_type hl_type_mechanic_spring = {
     .equations = "Zc = k*dt/(1-alpha); c1' = (1-alpha)*(c2 + 2*Zc*v2) + alpha*c1; "
                  "c2' = (1-alpha)*(c1 + 2*Zc*v1) + alpha*c2; init: c1 = F2 + Zc*v2, "
                  "c2 = F1 + Zc*v1  [Hopsan MechanicTranslationalSpring]",
+    .max_step = spring_max_step,
 };

@@ -50,6 +50,11 @@ static hl_status low_pass_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+static int low_pass_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    return hl_step_limit_lag(lim, 1.0 / c->par[PAR_OMEGA], "the time constant 1/omega");
+}
+
 const hl_type hl_type_signal_low_pass = {
     .name = "signal.low_pass",
     .kind = HL_KIND_S,
@@ -65,4 +70,5 @@ const hl_type hl_type_signal_low_pass = {
                  "(omega*dt - 2)*y_{n-1})/(omega*dt + 2), clamped to [y_min, y_max], the "
                  "clamped value stored; y_{-1} = start value of out, u_{-1} = in at init  "
                  "[Hopsan SignalLP1Filter, FirstOrderTransferFunction]",
+    .max_step = low_pass_max_step,
 };

@@ -54,6 +54,12 @@ static hl_status low_pass_2_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+static int low_pass_2_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    /* the Tustin map puts a pole at z < 0 (ringing) for dt > 2/omega at delta = 1 */
+    return hl_step_limit_lag(lim, 1.0 / c->par[PAR_OMEGA], "the time constant 1/omega");
+}
+
 const hl_type hl_type_signal_low_pass_2 = {
     .name = "signal.low_pass_2",
     .kind = HL_KIND_S,
@@ -69,4 +75,5 @@ const hl_type hl_type_signal_low_pass_2 = {
                  "output beyond [y_min, y_max] is set to the limit with all stored values; "
                  "y_{-1} = y_{-2} = start value of out  [Hopsan SignalLP2Filter, "
                  "SecondOrderTransferFunction]",
+    .max_step = low_pass_2_max_step,
 };

@@ -279,6 +279,9 @@ void hl_compile_free(hl_model *m)
         if (!m->arena)
             free(c);
     }
+    free(m->watch);
+    m->watch = NULL;
+    m->nwatch = 0;
     free(m->comps);
     m->comps = NULL;
     m->ncomps = m->capcomps = 0;

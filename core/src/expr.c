@@ -414,6 +414,21 @@ hl_status hl_expr_eval(const hl_units *u, const char *text, hl_expr_lookup looku
         fail(&ps, HL_ERR_EXPR, "empty value");
         return ps.err;
     }
+    /* "200 bar(g)", "5 bar(a)": a gauge or absolute mark would read as a product with the
+     * unit in parentheses (gram, are), a valid but meaningless dimension */
+    for (const char *q = strchr(text, '('); q; q = strchr(q + 1, '(')) {
+        if (q > text && isalpha((unsigned char)q[-1]) && (q[1] == 'g' || q[1] == 'a') &&
+            q[2] == ')') {
+            ps.p = q;
+            fail(&ps, HL_ERR_UNIT,
+                 q[1] == 'g' ? "'(g)' is not a unit: pressures are absolute in hoplite, so "
+                               "write a gauge pressure with the tank's added, e.g. '200 bar + "
+                               "1 bar' (1 bar: hydraulic.tank's default)"
+                             : "'(a)' is not a unit: pressures are absolute in hoplite already; "
+                               "leave it out");
+            return ps.err;
+        }
+    }
     if (!parse_expr(&ps, &r)) {
         hl_dim_free(r.dim);
         /* Every syntax, unit and lookup failure records its error; a parse that failed

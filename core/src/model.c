@@ -101,6 +101,13 @@ hl_status hl_model_init(hl_model *m, const hl_run_opts *opts)
     hl_status s = hl_compile(m, &o);
     if (s != HL_OK)
         return s;
+    hl_model_check_steps(m);
+    if (hl_model_watch_init(m) != HL_OK) {
+        hl_model_finish(m);
+        m->failed = 1;
+        return hl_diag_error(m->diag, HL_ERR_NOMEM, hl_where_none(),
+                             "out of memory while building the model");
+    }
     s = hl_run_start(m);
     if (s != HL_OK)
         return s;
@@ -143,6 +150,7 @@ hl_status hl_model_check_opts(hl_model *m, const hl_run_opts *opts)
     m->check_only = 0;
     if (s != HL_OK)
         return s;
+    hl_model_check_steps(m);
     hl_model_finish(m);
     hl_compile_free(m);
     return HL_OK;

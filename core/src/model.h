@@ -96,6 +96,12 @@ typedef struct hl_param_entry {
 
 typedef struct hl_pool hl_pool;
 
+/* A component whose states the run watches (hl_type.watch; physcheck.c). */
+typedef struct hl_watch_entry {
+    hl_comp *comp;
+    int warned; /* warned once already */
+} hl_watch_entry;
+
 struct hl_model {
     const hl_registry *reg;
     hl_diag *diag;
@@ -159,6 +165,14 @@ struct hl_model {
                        the memory limit but not allocated */
     int scan_always; /* scan every node value after every step: check_every is 1, or the
                         components raised a floating-point exception flag (run.c) */
+    hl_watch_entry *watch; /* the components with a watch, run at logged samples */
+    size_t nwatch;
 };
+
+/* physcheck.c: the step against each component's declared largest step (warnings), and
+ * the run-time watch of states leaving their range at logged samples. */
+void hl_model_check_steps(hl_model *m);
+hl_status hl_model_watch_init(hl_model *m);
+void hl_model_watch(hl_model *m);
 
 #endif

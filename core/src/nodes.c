@@ -157,15 +157,30 @@ static hl_status resolve_endpoint(compile_ctx *cc, conn_ctx *x, hl_sys *sys, con
         if (strcmp(port_name(c, i), pname) == 0)
             pi = i;
     if (pi < 0) {
-        char list[512] = "";
-        size_t k = 0;
-        for (int i = 0; i < c->priv->nports_all && k < sizeof list; i++)
+        /* the ports, then apart the parameters that are also signal inputs */
+        char list[512] = "", inputs[512] = "";
+        size_t k = 0, ki = 0;
+        for (int i = 0; i < c->type->nports && k < sizeof list; i++)
             k += (size_t)snprintf(list + k, sizeof list - k, "%s%s", i ? ", " : "",
                                   port_name(c, i));
+        for (int i = c->type->nports; i < c->priv->nports_all && ki < sizeof inputs; i++)
+            ki += (size_t)snprintf(inputs + ki, sizeof inputs - ki, "%s%s",
+                                   i > c->type->nports ? ", " : "", port_name(c, i));
+        const char *sug = NULL;
+        {
+            const char *cand[256];
+            size_t nc = 0;
+            for (int i = 0; i < c->priv->nports_all && nc < 256; i++)
+                cand[nc++] = port_name(c, i);
+            sug = hl_suggest_among(pname, cand, nc);
+        }
         w.component = c->name;
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
-                                      "%s has no port '%s'; its ports are: %s", c->type->name,
-                                      pname, list));
+                                      "%s has no port '%s'%s%s%s; its ports are: %s%s%s",
+                                      c->type->name, pname, sug ? " (did you mean '" : "",
+                                      sug ? sug : "", sug ? "'?)" : "", list,
+                                      ki ? "; its parameters that take a signal input: " : "",
+                                      inputs));
     }
     if (port_flags(c, pi) & HL_PORT_MULTI) {
         size_t e = new_element(x);
@@ -181,6 +196,41 @@ static hl_status resolve_endpoint(compile_ctx *cc, conn_ctx *x, hl_sys *sys, con
     }
     *out = x->port_el[c->priv->index][pi];
     return HL_OK;
+}
+
+/* Two Q ports meeting at the node of a C port (cel): name that node, both Q ports and where
+ * the first was connected, and the fix that fits the C component: one connection per port
+ * of a tank or source (its multi-port variant takes any number), else a volume between. */
+static hl_status qq_at_c(hl_model *m, conn_ctx *x, size_t cel, size_t q1, size_t q2, hl_where w)
+{
+    char cn[300], n1[300], n2[300], first[400] = "";
+    if (!x->el[q1].loc) { /* name the port connected earlier first */
+        size_t t = q1;
+        q1 = q2;
+        q2 = t;
+    }
+    hl_el_name(&x->el[cel], cn, sizeof cn);
+    hl_el_name(&x->el[q1], n1, sizeof n1);
+    hl_el_name(&x->el[q2], n2, sizeof n2);
+    if (x->el[q1].loc && x->el[q1].loc->file)
+        snprintf(first, sizeof first, " (connected at %s:%d)", x->el[q1].loc->file,
+                 x->el[q1].loc->line);
+    const hl_comp *c = x->el[cel].comp;
+    const char *type = x->el[cel].kind == EL_COMP ? c->type->name : "";
+    const char *multi = strcmp(type, "hydraulic.tank") == 0              ? "hydraulic.multi_tank"
+                        : strcmp(type, "hydraulic.pressure_source") == 0 ? "hydraulic.multi_pressure_source"
+                                                                         : NULL;
+    if (multi)
+        return hl_diag_error(m->diag, HL_ERR_CONNECT, w,
+                             "%s would join two Q (resistive) ports, %s%s and %s: a %s takes "
+                             "one connection per port. Use %s (its port takes any number of "
+                             "connections) or one %s per connection",
+                             cn, n1, first, n2, type, multi, type);
+    return hl_diag_error(m->diag, HL_ERR_CONNECT, w,
+                         "%s would join two Q (resistive) ports, %s%s and %s: a node joins one C "
+                         "and one Q port (connect them through a C component such as "
+                         "hydraulic.volume_multiport)",
+                         cn, n1, first, n2);
 }
 
 static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl_def_connect *dc)
@@ -219,6 +269,9 @@ static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl
         char c1[300], c2[300];
         hl_el_name(&x->el[ea[k]], c1, sizeof c1);
         hl_el_name(&x->el[eb[k]], c2, sizeof c2);
+        size_t cel = ta->c_el != SIZE_MAX ? ta->c_el : tb->c_el;
+        if (k == 1 && cel != SIZE_MAX)
+            return cc_note(cc, qq_at_c(m, x, cel, ea[k], eb[k], w));
 #if defined(__GNUC__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wformat-nonliteral"

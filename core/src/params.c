@@ -191,6 +191,22 @@ hl_status hl_params_eval(compile_ctx *cc, hl_scope *sc, const char *text, const 
                       "'%s' has the unit %s; expected a value in %s", text, got,
                       unit && *unit ? unit : "1 (dimensionless)");
         cc_note(cc, HL_ERR_UNIT);
+        /* a model parameter used as the value: say also where it is defined */
+        const scope_entry *def = NULL;
+        for (const hl_scope *p = sc; p && !def; p = p->parent)
+            for (size_t i = 0; i < p->n && !def; i++)
+                if (strcmp(p->e[i].name, text) == 0 && p->e[i].loc)
+                    def = &p->e[i];
+        if (def) {
+            hl_where dw = hl_loc_where(def->loc);
+            dw.variable = def->name;
+            char at[300] = "";
+            if (w.file)
+                snprintf(at, sizeof at, " at %s:%d", w.file, w.line);
+            hl_diag_add(cc->m->diag, HL_OK, HL_LEVEL_INFO, dw,
+                        "defined here as '%s' (%s), used%s where a value in %s is expected",
+                        def->value, got, at, unit && *unit ? unit : "1");
+        }
     }
     hl_dim_free(dim);
     return s;

@@ -149,8 +149,11 @@ hl_status hl_model_step(hl_model *m, long n)
         if (st != HL_OK)
             break;
         if (scan) {
-            if (k == m->sample_step[m->nsampled])
+            if (k == m->sample_step[m->nsampled]) {
                 log_sample(m);
+                if (m->nwatch)
+                    hl_model_watch(m);
+            }
             next_scan = k + every;
             ev = next_event(m, end, next_scan);
         }

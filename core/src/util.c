@@ -47,11 +47,28 @@ size_t hl_suggest_default(const char *name, const char *candidate)
     return len < 6 ? 2 : len / 3;
 }
 
+/* Whether cand is name with one connection number "[k]" after a port ("pline.P1[1].p" for
+ * "pline.P1.p"): the name a multi-port's variable has (docs/netlist.md, "Variable names"),
+ * which an edit distance ranks below shorter names ("pline.P3.v"). */
+static int multi_port_form(const char *name, const char *cand)
+{
+    const char *b = strchr(cand, '[');
+    if (!b || (size_t)(b - cand) > strlen(name) || strncmp(name, cand, (size_t)(b - cand)) != 0)
+        return 0;
+    const char *e = b + 1;
+    while (*e >= '0' && *e <= '9')
+        e++;
+    return e > b + 1 && *e == ']' && strcmp(name + (b - cand), e + 1) == 0;
+}
+
 const char *hl_suggest(const char *name, const char *const *names, size_t n,
                        hl_suggest_rule max_dist)
 {
     if (!max_dist)
         max_dist = hl_suggest_default;
+    for (size_t i = 0; i < n; i++)
+        if (multi_port_form(name, names[i]))
+            return names[i];
     const char *best = NULL;
     size_t bestd = (size_t)-1;
     for (size_t i = 0; i < n; i++) {

@@ -25,6 +25,7 @@
  * cyl_leakage, bulk_cylinder).
  */
 #include <math.h>
+#include <stdio.h>
 
 #include <hoplite/component.h>
 
@@ -209,6 +210,45 @@ static hl_status cyl_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+/* The load mass me (from the Q component at P3) on each chamber's oil column at the start
+ * position, omega_i = sqrt(Beta_e*A_i^2/(V_i*me)): the step at which Hopsan's floor of the
+ * chamber volume (cyl_volumes, V_i >= Beta_e*dt^2*A_i^2/(CYL_WFAK*me)) takes over, i.e.
+ * dt <= sqrt(CYL_WFAK)/omega_i, the oscillation rule. Above it the floor enlarges the
+ * chamber to stay stable, so the cylinder is softer than its parameters say. */
+static int cyl_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    const double *m3 = hl_port(c, P3);
+    double me = m3[HL_MEC_ME], x3 = m3[HL_MEC_X], beta = hl_pin(c, PAR_BETA);
+    double a[2] = {hl_pin(c, PAR_A1), hl_pin(c, PAR_A2)};
+    double v[2] = {hl_pin(c, PAR_V1) - a[0] * x3, hl_pin(c, PAR_V2) + a[1] * (hl_pin(c, PAR_SL) + x3)};
+    static const char *const what[2] = {
+        "the period 2*pi*sqrt(me*V1/(Beta_e*A_1^2)) of the load mass me on chamber 1's oil",
+        "the period 2*pi*sqrt(me*V2/(Beta_e*A_2^2)) of the load mass me on chamber 2's oil"};
+    int found = 0;
+    for (int k = 0; k < 2; k++) {
+        hl_step_limit l;
+        if (me > 0.0 && v[k] > 0.0 &&
+            hl_step_limit_oscillation(&l, sqrt(beta * a[k] * a[k] / (v[k] * me)), what[k]) &&
+            (!found || l.max_step < lim->max_step)) {
+            *lim = l;
+            found = 1;
+        }
+    }
+    return found;
+}
+
+/* The piston beyond its stroke [-s_l, 0] by more than 5 % of it: the end stops did not hold. */
+static int cyl_watch(const hl_comp *c, char *msg, size_t n)
+{
+    double x3 = hl_port(c, P3)[HL_MEC_X], sl = hl_pin(c, PAR_SL);
+    double tol = 0.05 * sl + 1e-6;
+    if (x3 >= -sl - tol && x3 <= tol)
+        return 0;
+    snprintf(msg, n, "the piston position P3.x = %.4g m is outside the stroke [%.4g, 0] m",
+             x3, -sl);
+    return 1;
+}
+
 const hl_type hl_type_hydraulic_cylinder = {
     .name = "hydraulic.cylinder",
     .kind = HL_KIND_C,
@@ -227,4 +267,6 @@ const hl_type hl_type_hydraulic_cylinder = {
         "c3 = A_1*ci1 - A_2*ci2 + c_lim, Zx3 = A_1^2*Zc1 + A_2^2*Zc2 + B_p + Z_lim; end stops "
         "k = 0.1*me/dt^2; beta = Beta_e or beta(p) of the previous step  "
         "[Hopsan HydraulicCylinderC]",
+    .max_step = cyl_max_step,
+    .watch = cyl_watch,
 };

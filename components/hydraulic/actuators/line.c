@@ -106,6 +106,19 @@ static void line_finish(hl_comp *c)
     s->buf = NULL;
 }
 
+/* A wave crosses in N + 1 >= 2 steps (line_init), so a wave time below two steps is
+ * lengthened to 2*dt. */
+static int line_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    double T = c->par[PAR_DELTAT];
+    if (!(T > 0.0))
+        return 0;
+    lim->time = T;
+    lim->max_step = 0.5 * T;
+    lim->what = "the wave time deltat, at least two steps (a shorter one becomes 2*dt)";
+    return 1;
+}
+
 const hl_type hl_type_hydraulic_line = {
     .name = "hydraulic.line",
     .kind = HL_KIND_C,
@@ -122,4 +135,5 @@ const hl_type hl_type_hydraulic_line = {
                  "c2(t) = alpha*c2(t-dt) + (1-alpha)*(p1 + Z_c*q1)(t - deltat); Zc = Z_c; "
                  "delay buffer of round(deltat/dt - 1) >= 1 steps plus the TLM step  "
                  "[Hopsan HydraulicTLMlossless]",
+    .max_step = line_max_step,
 };

@@ -63,6 +63,12 @@ static hl_status valve43_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+static int valve43_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    /* the spool's bilinear second-order filter: see signal.low_pass_2 */
+    return hl_step_limit_lag(lim, 1.0 / c->par[V43_OMEGA], "the spool's time constant 1/omega_h");
+}
+
 const hl_type hl_type_hydraulic_valve_43 = {
     .name = "hydraulic.valve_43",
     .kind = HL_KIND_Q,
@@ -75,4 +81,5 @@ const hl_type hl_type_hydraulic_valve_43 = {
     .init = valve43_init,
     .step = valve43_step,
     .equations = V43_EQUATIONS,
+    .max_step = valve43_max_step,
 };

@@ -108,6 +108,11 @@ static hl_status relief_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+static int relief_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    return hl_step_limit_lag(lim, hl_pin(c, PAR_TAO), "the spool's time constant tao");
+}
+
 const hl_type hl_type_hydraulic_relief_valve = {
     .name = "hydraulic.relief_valve",
     .kind = HL_KIND_Q,
@@ -126,4 +131,5 @@ const hl_type hl_type_hydraulic_relief_valve = {
                  "p_h/(b1 + b2), x_prev); x = 1/(1 + s/wc) of xsh, wc = (1 + b2/b1)/tao, "
                  "bilinear, clamped to [0, x_max]; q2 = turbulent flow through Ks = x against "
                  "the lines; q1 = -q2; cavitation guard  [Hopsan HydraulicPressureReliefValve]",
+    .max_step = relief_max_step,
 };

@@ -102,9 +102,27 @@ typedef struct hl_start_def {
 
 typedef struct hl_comp hl_comp;
 
+/* The largest step a component's dynamics can take (docs/checks.md): a type derives it
+ * from its parameters and, for a pair with its neighbours, from what the components at its
+ * ports wrote in init() (the C components' Zc, the Q components' equivalent mass me). */
+typedef struct hl_step_limit {
+    double max_step;  /* s: the step should be at most this */
+    double time;      /* s: the time constant, period or wave time it comes from */
+    const char *what; /* what `time` is and the rule, e.g. "the mass-load period 2*pi*sqrt(m/k),
+                         10 steps per period"; static text */
+} hl_step_limit;
+
 typedef hl_status (*hl_init_fn)(hl_comp *c);
 typedef hl_status (*hl_step_fn)(hl_comp *c, double t);
 typedef void (*hl_finish_fn)(hl_comp *c);
+/* Called by the kernel's check after every init() (the nodes hold every component's start
+ * values and Zc): fill *lim and return 1 when the component limits the step, else 0. Must
+ * not write anything. */
+typedef int (*hl_max_step_fn)(const hl_comp *c, hl_step_limit *lim);
+/* Called at every logged sample (not every step): 1 when a state has left its physical
+ * range (a piston beyond its stroke), with a one-line message in msg naming the variable,
+ * its value and the range; the kernel warns once per component. Must not write anything. */
+typedef int (*hl_watch_fn)(const hl_comp *c, char *msg, size_t n);
 
 typedef struct hl_type {
     const char *name;    /* "domain.snake_case", unique in a registry */
@@ -121,6 +139,8 @@ typedef struct hl_type {
     hl_step_fn step;     /* required */
     hl_finish_fn finish; /* optional */
     const char *equations; /* optional: the equations and their source, for docs/components */
+    hl_max_step_fn max_step; /* optional: the largest step the component can take */
+    hl_watch_fn watch;       /* optional: the run-time check of its states' range */
 } hl_type;
 
 /* Count of a static array, for the nports / nparams fields. */
@@ -228,6 +248,34 @@ HL_API void hl_comp_warn(hl_comp *c, const char *variable, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)))
 #endif
     ;
+
+/* The two rules of the step-size checks (docs/checks.md), for
+ * max_step functions.
+ * An oscillation of angular frequency omega (rad/s; a mass on a spring or on an oil
+ * column, a second-order spool): dt <= sqrt(0.1)/omega, about 20 steps per period. It is
+ * the bound of Hopsan's HydraulicCylinderC, which keeps each chamber volume at least
+ * beta*dt^2*A^2/(0.1*me) so that the load mass me on that oil column stays stable. */
+static inline int hl_step_limit_oscillation(hl_step_limit *lim, double omega, const char *what)
+{
+    if (!(omega > 0.0) || !(omega < 1e300))
+        return 0;
+    lim->time = 6.283185307179586 / omega; /* the period */
+    lim->max_step = 0.31622776601683794 / omega;
+    lim->what = what;
+    return 1;
+}
+/* A first-order lag of time constant tau (s; a spool's lag, a low-pass filter, an orifice
+ * charging a volume): dt <= tau. Its bilinear (Tustin) form rings for dt > 2*tau, and at
+ * dt = tau its pole is 1/3 against exp(-1) = 0.37 of the exact lag. */
+static inline int hl_step_limit_lag(hl_step_limit *lim, double tau, const char *what)
+{
+    if (!(tau > 0.0) || !(tau < 1e300))
+        return 0;
+    lim->time = tau;
+    lim->max_step = tau;
+    lim->what = what;
+    return 1;
+}
 
 /* Index of a port / parameter by name in a type table, or -1. For init() code that wants
  * names rather than enum indices, and for the kernel. */

@@ -19,6 +19,7 @@ HL_API size_t hl_edit_distance(const char *a, const char *b, size_t cap);
 
 /* The candidate closest to `name` among names[0..n) whose distance is at most
  * max_dist(name, candidate) (NULL: the rule of hl_suggest_default), the first of equals;
+ * a multi-port form of the name ("a.P1[1].p" for "a.P1.p") comes before any other;
  * NULL when none is that close. */
 typedef size_t (*hl_suggest_rule)(const char *name, const char *candidate);
 HL_API const char *hl_suggest(const char *name, const char *const *names, size_t n,

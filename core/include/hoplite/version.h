@@ -7,7 +7,7 @@
 #define HL_VERSION_STRING "0.1.0"
 /* Bumped whenever hl_type, hl_comp or any inline accessor of component.h changes layout.
  * A plug-in built against another ABI is refused. */
-#define HL_ABI_VERSION 2
+#define HL_ABI_VERSION 3
 
 #ifdef __cplusplus
 extern "C" {
