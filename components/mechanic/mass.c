@@ -20,6 +20,8 @@
  * rounding error e of x_n stays as an offset of about e*m/(b*T); with x near 10 m and
  * b*T/m = 1e-4 a systematically different rounding drifts by ~3e-7 m/s, which fails the
  * bouncing-ball validation case at the bottom of its late bounces (micrometres).
+ * Gravity (hoplite): with the +x axis inclined by theta above the horizontal, the external
+ * force u = c1 - c2 includes -m*g*sin(theta); theta = 0 (the default) is Hopsan's mass.
  * Limits: when x leaves [x_min, x_max] it is clamped, v = 0, and the filters restart from
  * rest there (x history = x_lim, u history = c1 - c2, v history = 0; Hopsan feeds the v
  * filter's input history with c1 - c2 too, which we keep for identical results).
@@ -38,7 +40,7 @@
 #include "mechanic_types.h"
 
 enum { P1, P2 };
-enum { PAR_M, PAR_B, PAR_K, PAR_XMIN, PAR_XMAX };
+enum { PAR_M, PAR_B, PAR_K, PAR_XMIN, PAR_XMAX, PAR_THETA, PAR_G };
 
 typedef struct {
     double xu1, xu2; /* G_x input history u_{n-1}, u_{n-2}, N */
@@ -46,6 +48,7 @@ typedef struct {
     double vu1;      /* G_v input history w_{n-1}, N */
     double vy1;      /* G_v output history v_{n-1}, m/s */
     double len;      /* L = x1 + x2 at start, m */
+    double fg;       /* gravity along +x, m*g*sin(theta), N (0 on the level) */
     /* the filter coefficients of the last (b, k): the same values and the same two
      * divisions as forming them every step, done again only when b or k changes (b holds
      * the neighbours' Zc, which a volume or a cylinder keeps for many steps) */
@@ -68,6 +71,11 @@ static const hl_param_def params[] = {
      NULL},
     {"x_max", "m", 1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "maximum position of P2 (x)",
      NULL},
+    {"theta", "rad", 0.0, -HUGE_VAL, HUGE_VAL, 0,
+     "inclination of the +x axis (towards P2) above the horizontal: gravity pulls the body "
+     "with m*g*sin(theta) towards P1 (90 deg: x points up); 0 = no gravity (Hopsan)",
+     NULL},
+    {"g", "m/s^2", 9.80665, 0.0, HUGE_VAL, 0, "acceleration of gravity", NULL},
 };
 
 /* At an end stop: hold x at the limit, stop, and restart both filters from rest there. */
@@ -92,10 +100,12 @@ static hl_status mass_init(hl_comp *c)
                             "start velocities disagree: P1.v = %g m/s must be -P2.v = %g m/s",
                             n1[HL_MEC_V], -v2);
     s->len = n1[HL_MEC_X] + x2;
-    s->xu1 = s->xu2 = f1 - f2;
+    s->fg = c->par[PAR_THETA] == 0.0 ? 0.0
+                                      : c->par[PAR_M] * c->par[PAR_G] * sin(c->par[PAR_THETA]);
+    s->xu1 = s->xu2 = f1 - f2 - s->fg;
     s->xy1 = x2;
     s->xy2 = x2 - v2 * c->dt;
-    s->vu1 = f1 - f2 - hl_pin(c, PAR_K) * x2;
+    s->vu1 = f1 - f2 - s->fg - hl_pin(c, PAR_K) * x2;
     s->vy1 = v2;
     s->key_b = NAN; /* no coefficients yet */
     double *w1 = hl_port(c, P1), *w2 = hl_port(c, P2);
@@ -115,7 +125,7 @@ static hl_status mass_step(hl_comp *c, double t)
     const double c1 = n1[HL_MEC_C], zc1 = n1[HL_MEC_ZC];
     const double c2 = n2[HL_MEC_C], zc2 = n2[HL_MEC_ZC];
     const double b = hl_pin(c, PAR_B) + zc1 + zc2;
-    const double u = c1 - c2;
+    const double u = c1 - c2 - s->fg; /* - 0.0 on the level: Hopsan's u, bit for bit */
 
     /* G_x = 1/(m s^2 + b s + k), bilinear. The coefficients and the sum are formed in
      * Hopsan's order (SecondOrderTransferFunction::setDen and ::update): the recursion is
@@ -166,6 +176,14 @@ static hl_status mass_step(hl_comp *c, double t)
     return HL_OK;
 }
 
+/* The step against the body on its own spring k to ground (omega = sqrt(k/m)); springs and
+ * oil columns at the ports check themselves against the mass (me). */
+static int mass_max_step(const hl_comp *c, hl_step_limit *lim)
+{
+    return hl_step_limit_oscillation(lim, sqrt(hl_pin(c, PAR_K) / c->par[PAR_M]),
+                                     "the period 2*pi*sqrt(m/k) of the mass on its spring k");
+}
+
 const hl_type hl_type_mechanic_mass = {
     .name = "mechanic.mass",
     .kind = HL_KIND_Q,
@@ -177,8 +195,9 @@ const hl_type hl_type_mechanic_mass = {
     .state_size = sizeof(mass_state),
     .init = mass_init,
     .step = mass_step,
-    .equations = "m*x'' + (B + Zc1 + Zc2)*x' + k*x = c1 - c2, discretised as Tustin filters "
+    .equations = "m*x'' + (B + Zc1 + Zc2)*x' + k*x = c1 - c2 - m*g*sin(theta), discretised as Tustin filters "
                  "x = (c1-c2)/(m s^2 + (B+Zc1+Zc2) s + k), v = (c1-c2-k*x)/(m s + B+Zc1+Zc2); "
                  "at x_min/x_max: clamp x, v = 0, restart the filters; x2 = x, x1 = L - x, "
                  "v2 = v, v1 = -v, F = c + Zc*v, me = m  [Hopsan MechanicTranslationalMass]",
+    .max_step = mass_max_step,
 };

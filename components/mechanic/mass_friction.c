@@ -21,6 +21,8 @@
  *            else  v_n = ((2 - w0)*v_{n-1} + dt*(ue + U))/(2 + w0),
  *                  x_n = x_{n-1} + dt/2*(v_n + v_{n-1}),  U = ue.
  *   (this is the trapezoidal rule for m*v' + (b + Zc1 + Zc2)*v = m*ue.)
+ * Gravity (hoplite): the +x axis inclined by theta above the horizontal adds -g*sin(theta)
+ * to u (and so to the force that must exceed the static friction); theta = 0 is Hopsan's.
  * Limits: x < x_min: x = x_min, v = max(v, 0), U = 0; then x > x_max: x = x_max,
  * v = min(v, 0), U = 0 (Hopsan's order and restart).
  * Outputs: x2 = x, x1 = L - x, v2 = v, v1 = -v, F1 = c1 + Zc1*v1, F2 = c2 + Zc2*v2, me = m.
@@ -44,13 +46,14 @@
 #include "mechanic_types.h"
 
 enum { P1, P2 };
-enum { PAR_M, PAR_B, PAR_FS, PAR_FK, PAR_XMIN, PAR_XMAX, PAR_FSCALE };
+enum { PAR_M, PAR_B, PAR_FS, PAR_FK, PAR_XMIN, PAR_XMAX, PAR_FSCALE, PAR_THETA, PAR_G };
 
 typedef struct {
     double x;   /* position of P2, m */
     double v;   /* velocity of P2, m/s */
     double u;   /* effective acceleration of the previous step (U), m/s^2 */
     double len; /* L = x1 + x2 at start, m */
+    double ag;  /* gravity along +x, g*sin(theta), m/s^2 (0 on the level) */
     int mode;   /* 0 stuck, +1 sliding towards P2, -1 towards P1 */
 } friction_state;
 
@@ -71,6 +74,11 @@ static const hl_param_def params[] = {
     {"x_max", "m", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "maximum position of P2 (x)", NULL},
     {"f_scale", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
      "factor on f_s and f_k (1 = Hopsan); negative signal values count as 0", NULL},
+    {"theta", "rad", 0.0, -HUGE_VAL, HUGE_VAL, 0,
+     "inclination of the +x axis (towards P2) above the horizontal: gravity pulls the body "
+     "with m*g*sin(theta) towards P1 (90 deg: x points up); 0 = no gravity (Hopsan)",
+     NULL},
+    {"g", "m/s^2", 9.80665, 0.0, HUGE_VAL, 0, "acceleration of gravity", NULL},
 };
 
 /* Friction scale from its (possibly signal-driven) input, never negative. */
@@ -97,10 +105,11 @@ static hl_status friction_init(hl_comp *c)
     s->x = n2[HL_MEC_X];
     s->v = n2[HL_MEC_V];
     s->mode = s->v > 0.0 ? 1 : (s->v < 0.0 ? -1 : 0);
+    s->ag = c->par[PAR_THETA] == 0.0 ? 0.0 : c->par[PAR_G] * sin(c->par[PAR_THETA]);
     /* the C components have written c at init (S, C, then Q), so c1 - c2 is known here */
     s->u = s->mode == 0 ? 0.0
                         : (n1[HL_MEC_C] - n2[HL_MEC_C] -
-                           (double)s->mode * friction_scale(c) * fk) / m;
+                           (double)s->mode * friction_scale(c) * fk) / m - s->ag;
     n1[HL_MEC_ME] = m;
     n2[HL_MEC_ME] = m;
     return HL_OK;
@@ -120,7 +129,7 @@ static hl_status friction_step(hl_comp *c, double t)
     const double uk = scale * fk / m;
     const double us = scale * fmax(hl_pin(c, PAR_FS), fk) / m;
     const double w0 = (hl_pin(c, PAR_B) + zc1 + zc2) * T / m;
-    const double u = (c1 - c2) / m;
+    const double u = (c1 - c2) / m - s->ag; /* - 0.0 on the level: Hopsan's u */
 
     if (s->mode == 0) {
         if (u >= us)
@@ -180,7 +189,7 @@ const hl_type hl_type_mechanic_mass_friction = {
     .init = friction_init,
     .step = friction_step,
     .equations =
-        "m*v' + (b + Zc1 + Zc2)*v = c1 - c2 - F_f, x' = v; stuck while |c1 - c2| < s*f_s "
+        "m*v' + (b + Zc1 + Zc2)*v = c1 - c2 - m*g*sin(theta) - F_f, x' = v; stuck while |c1 - c2| < s*f_s "
         "(s = f_scale), sliding F_f = s*f_k*sign(v); trapezoidal in accelerations u = (c1-c2)/m, "
         "ue = u -+ s*f_k/m, w0 = (b+Zc1+Zc2)*dt/m: v_n = ((2-w0) v_{n-1} + dt (ue_n + "
         "ue_{n-1}))/(2+w0), x_n = x_{n-1} + dt/2 (v_n + v_{n-1}); sticks (v = 0) when the step "

@@ -23,7 +23,7 @@ static int test_types(void)
     ENSURE(fx_open(&f, "types") == 0);
     const hl_registry *r = f.r;
     int bad = 0;
-    bad |= fx_check_type(r, "mechanic.mass", HL_KIND_Q, "P1,P2", "m,B,k,x_min,x_max");
+    bad |= fx_check_type(r, "mechanic.mass", HL_KIND_Q, "P1,P2", "m,B,k,x_min,x_max,theta,g");
     bad |= fx_check_type(r, "mechanic.spring", HL_KIND_C, "P1,P2", "k,alpha");
     bad |= fx_check_type(r, "mechanic.force_source", HL_KIND_C, "P1", "F");
     bad |= fx_check_type(r, "mechanic.fixed_position", HL_KIND_Q, "P1", "m_e");

@@ -42,7 +42,7 @@ static int test_types(void)
     const hl_registry *r = f.r;
     int bad = 0;
     bad |= fx_check_type(r, "mechanic.mass_friction", HL_KIND_Q, "P1,P2",
-                         "m,b,f_s,f_k,x_min,x_max,f_scale");
+                         "m,b,f_s,f_k,x_min,x_max,f_scale,theta,g");
     bad |= fx_check_type(r, "mechanic.free_length_wall", HL_KIND_Q, "Pm1", "B,m_e,stop_pos");
     bad |= fx_check_type(r, "mechanic.lever", HL_KIND_Q, "P1,P2", "L_1,L_2,m,B");
     bad |= fx_check_type(r, "mechanic.velocity_transformer", HL_KIND_Q, "Pm1", "v,x,m_e");
