@@ -41,6 +41,7 @@
 
 #include "expand.h"
 #include "paths.h"
+#include "plugin_path.h"
 #include "xml_safe.h"
 
 
@@ -1204,7 +1205,18 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
     int ok = get_attrs(w, el, A_PLUGIN, &a);
     no_children(w, el);
     if (ok && apply) {
-        char *path = nl_path_resolve(w->base, a.v[0]);
+        char searched[1024];
+        char *written = nl_path_resolve(w->base, a.v[0]);
+        char *path = written ? nl_plugin_find(written, w->base, searched, sizeof searched) : NULL;
+        if (written && path && strcmp(path, written) != 0)
+            hl_diag_add(r->d, HL_OK, HL_LEVEL_INFO, where_of(w, el),
+                        "plug-in '%s' not there; using '%s' (the plug-in search path)", written,
+                        path);
+        else if (path && searched[0] && r->load)
+            hl_diag_add(r->d, HL_OK, HL_LEVEL_INFO, where_of(w, el),
+                        "plug-in '%s' not found there nor in: %s (docs/plugins.md)", written,
+                        searched);
+        free(written);
         if (!path) {
             rd_err(r, HL_ERR_NOMEM, w->file, nl_xml_line(el), "out of memory");
         } else {

@@ -103,6 +103,7 @@ hoplite_exe = executable('hoplite',
   files(
     'cli/main.c',
     'cli/cli.c',
+    'cli/docgen.c',
     'cli/draw_load.c',
     'cli/cmd_run.c',
     'cli/cmd_check.c',
@@ -119,4 +120,5 @@ hoplite_exe = executable('hoplite',
   dependencies : [hoplite_dep, cjson_dep, dl_dep],
   install_rpath : '$ORIGIN/../' + get_option('libdir'),
   install : true)
+subdir('cli')
 subdir('python')

@@ -496,7 +496,7 @@ CLI_TEST(usage_bad_number)
     model_path(c, "flow_volume.xml", mp, sizeof mp);
     path_in(c, "out.json", jp, sizeof jp);
     static const char *const bad[][2] = {
-        {"--stop", "abc"},      {"--stop", "1s"},     {"--stop", "1e999"},
+        {"--stop", "abc"},      {"--stop", "1 bar"},     {"--stop", "1e999"},
         {"--stop", "nan"},      {"--step", "0"},      {"--step", "-1e-3"},
         {"--step", ""},         {"--samples", "1.5"}, {"--samples", "0"},
         {"--samples", "-3"},    {"--threads", "-1"},  {"--threads", "two"},

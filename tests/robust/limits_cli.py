@@ -319,12 +319,12 @@ def case_usage(work):
     # nothing ran, nothing was written
     if os.listdir(work):
         fail("a usage error wrote %s" % os.listdir(work), [], 2, "")
-    # the help lists every limit with its default
-    code = subprocess.run([EXE, "run", "--help"], capture_output=True, text=True)
+    # 'hoplite help limits' lists every limit with its default (each --help points there)
+    code = subprocess.run([EXE, "help", "limits"], capture_output=True, text=True)
     for t in NAMES + ["--max-memory SIZE", "file-size         64 MiB ",
                       "memory            1 GiB  ", "plan-runs         1000000 "]:
         if t not in code.stdout:
-            fail("hoplite run --help does not list %r" % t, ["run", "--help"], 0, code.stdout)
+            fail("hoplite help limits does not list %r" % t, ["help", "limits"], 0, code.stdout)
     print("ok: hoplite run --help lists the limits")
 
 

@@ -49,6 +49,14 @@ void hl_cli_print_problems(const hl_diag *d, FILE *f)
             hl_cli_print_msg(hl_diag_get(d, i), f);
 }
 
+size_t hl_cli_count_warnings(const hl_diag *d)
+{
+    size_t n = 0;
+    for (size_t i = 0; d && i < hl_diag_count(d); i++)
+        n += hl_diag_get(d, i)->level == HL_LEVEL_WARNING;
+    return n;
+}
+
 int hl_cli_exit_code(hl_status s)
 {
     int code = hl_status_exit_code(s);
@@ -270,6 +278,21 @@ static int bad_value(const hl_cli_opt *o, const char *v, const char *cmd)
                               o->flags & HL_OPT_ABOVE_MIN ? ">" : ">=", o->min);
 }
 
+/* A time with a unit ("5 s", "20 ms") in seconds, through the units of the netlists. */
+static int parse_seconds(const char *v, double *x)
+{
+    size_t n = strlen(v);
+    if (n == 0 || strchr(" \t\n\r\f\v", v[0]) || strchr(" \t\n\r\f\v", v[n - 1]))
+        return 0; /* as hl_parse_double: no blanks around the value */
+    hl_diag *d = hl_diag_create();
+    hl_registry *r = d ? hl_registry_create(d) : NULL;
+    int ok = r && hl_registry_quantity(r, v, "s", x, d, hl_where_none()) == HL_OK &&
+             isfinite(*x);
+    hl_registry_destroy(r);
+    hl_diag_destroy(d);
+    return ok;
+}
+
 static int in_range(const hl_cli_opt *o, double x)
 {
     if (o->flags & HL_OPT_ABOVE_MIN ? !(x > o->min) : !(x >= o->min))
@@ -308,7 +331,8 @@ static int take(const hl_cli_opt *o, void *args, const char *v, int nargs, const
     }
     case HL_OPT_DOUBLE: {
         double x;
-        if (!hl_parse_double(v, &x) || !in_range(o, x)) {
+        if ((!hl_parse_double(v, &x) && !((o->flags & HL_OPT_SECONDS) && parse_seconds(v, &x))) ||
+            !in_range(o, x)) {
             bad_value(o, v, cmd);
             return 0;
         }
@@ -397,8 +421,17 @@ int hl_cli_main(const hl_cli_cmd *cmd, const hl_cli *cli, int argc, char **argv)
 
 /* ------------------------------------------------ options of every command ---- */
 
-static void limits_help(FILE *f)
+void hl_cli_limits_help(FILE *f)
 {
+    fputs("Usage: hoplite COMMAND --limit NAME=VALUE ... | --max-memory SIZE\n"
+          "\n"
+          "Every command takes --limit NAME=VALUE (repeatable) and --max-memory SIZE (the\n"
+          "same as --limit memory=SIZE). VALUE: bytes, with an optional suffix KiB, MiB,\n"
+          "GiB, TiB; or a count (docs/robustness.md, \"Limits\"). An input beyond a limit\n"
+          "stops the command (exit 3) with a message naming the option that raises it.\n"
+          "\n"
+          "Limits (NAME, default, what it bounds):\n",
+          f);
     for (int i = 0; i < HL_LIMIT_COUNT; i++) {
         char v[HL_LIMIT_TEXT];
         fprintf(f, "    %-17s %-9s %s\n", hl_limit_name((hl_limit_id)i),
@@ -462,16 +495,19 @@ static const hl_cli_opt common_opts[] = {
      HL_NOFIELD, HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a PATH (a plug-in's .so file)", NULL,
      NULL},
     {"--limit", NULL, HL_OPT_CUSTOM, "NAME=VALUE",
-     "set a resource limit; may be repeated. VALUE: bytes, with\n"
-     "an optional suffix KiB, MiB, GiB, TiB; or a count\n"
-     "(docs/robustness.md, \"Limits\"). NAME, default, what:",
+     "set a resource limit; may be repeated ('hoplite help limits'\nlists the limits, their defaults and values)",
      HL_NOFIELD, HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL,
-     "NAME=VALUE (hoplite --help lists the limits)", take_limit, limits_help},
+     "NAME=VALUE ('hoplite help limits' lists the limits)", take_limit, NULL},
     {"--max-memory", NULL, HL_OPT_CUSTOM, "SIZE", "the same as --limit memory=SIZE", HL_NOFIELD,
      HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a SIZE (bytes, KiB, MiB, GiB)", take_memory,
      NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
+
+const hl_cli_opt *hl_cli_common_opts(void)
+{
+    return common_opts;
+}
 
 void hl_cli_exit_codes_help(FILE *f)
 {

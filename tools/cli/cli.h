@@ -60,7 +60,9 @@ typedef struct hl_cli_list {
 
 enum hl_opt_flags {
     HL_OPT_ABOVE_MIN = 1u << 0, /* a number must be > min, not only >= min */
-    HL_OPT_NONEMPTY = 1u << 1   /* an empty value is refused like a missing one */
+    HL_OPT_NONEMPTY = 1u << 1,  /* an empty value is refused like a missing one */
+    HL_OPT_SECONDS = 1u << 2    /* HL_OPT_DOUBLE: a time, plain seconds or with a unit of
+                                   time ("5 s", "20 ms", "2 min"), as in a netlist */
 };
 
 /* The field offset of an option that has none. */
@@ -121,6 +123,16 @@ int hl_cli_take_common(hl_cli *cli, int *argc, char **argv, int *exit_code);
 void hl_cli_free(hl_cli *cli);
 /* The "Options of every command" and exit-code paragraphs every --help ends with. */
 void hl_cli_exit_codes_help(FILE *f);
+/* 'hoplite help limits': every resource limit, its default and what it bounds. */
+void hl_cli_limits_help(FILE *f);
+/* The options of every command (--plugin, --limit, --max-memory), NULL-terminated: for
+ * the help, shell completion and the man page. */
+const hl_cli_opt *hl_cli_common_opts(void);
+
+/* The bash completion script and the man page (roff), generated from the tables of every
+ * command (docgen.c): 'hoplite --bash-completion', 'hoplite --man'. */
+void hl_cli_bash_completion(FILE *f);
+void hl_cli_man_page(FILE *f);
 
 /* ------------------------------------------------------------------- helpers ---- */
 
@@ -132,6 +144,9 @@ void hl_cli_print_msg(const hl_msg *msg, FILE *f);
 /* Print every message of d (all levels), in order; or only those above info. */
 void hl_cli_print_diag(const hl_diag *d, FILE *f);
 void hl_cli_print_problems(const hl_diag *d, FILE *f);
+
+/* Warnings in d (--strict turns them into a failure). */
+size_t hl_cli_count_warnings(const hl_diag *d);
 
 /* The exit code of a status: its class (hl_status_exit_code), and never 0 for a failure. */
 int hl_cli_exit_code(hl_status s);

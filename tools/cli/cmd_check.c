@@ -11,15 +11,20 @@
 
 typedef struct check_args {
     hl_cli_list pos; /* MODEL */
+    int strict;      /* --strict */
 } check_args;
 
 static const hl_cli_opt check_opts[] = {
+    {"--strict", NULL, HL_OPT_FLAG, NULL,
+     "treat warnings (a step too large for a component, ...) as\nerrors: exit 1 when there are any",
+     offsetof(check_args, strict), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 
 static int check(const hl_cli *cli, void *vargs)
 {
-    const char *model = ((check_args *)vargs)->pos.v[0];
+    const check_args *a = vargs;
+    const char *model = a->pos.v[0];
     hl_diag *d = hl_diag_create();
     if (!d) {
         fputs("hoplite check: out of memory\n", stderr);
@@ -33,10 +38,9 @@ static int check(const hl_cli *cli, void *vargs)
         s = hl_job_load(job, NULL, 0, d, &m, NULL);
     if (s == HL_OK)
         s = hl_job_check(job, m);
-    if (s == HL_OK) {
-        size_t warnings = 0;
-        for (size_t i = 0; i < hl_diag_count(d); i++)
-            warnings += hl_diag_get(d, i)->level == HL_LEVEL_WARNING;
+    size_t warnings = hl_cli_count_warnings(d);
+    int strict_fail = s == HL_OK && a->strict && warnings;
+    if (s == HL_OK && !strict_fail) {
         if (warnings)
             printf("%s: model '%s' checked: no errors, %zu warning%s\n", model,
                    hl_model_name(m), warnings, warnings == 1 ? "" : "s");
@@ -44,11 +48,14 @@ static int check(const hl_cli *cli, void *vargs)
             printf("%s: model '%s' checked: no problems found\n", model, hl_model_name(m));
     }
     hl_cli_print_diag(d, stderr);
+    if (strict_fail)
+        fprintf(stderr, "hoplite check: --strict: %zu warning%s treated as errors\n", warnings,
+                warnings == 1 ? "" : "s");
     if (m)
         hl_model_destroy(m);
     hl_job_destroy(job);
     hl_diag_destroy(d);
-    return hl_cli_exit_code(s);
+    return strict_fail ? HL_EXIT_FAILED : hl_cli_exit_code(s);
 }
 
 const hl_cli_cmd hl_cmd_check = {

@@ -29,6 +29,9 @@ typedef struct run_args {
     hl_cli_list sets;      /* --set NAME=VALUE, in order */
     hl_cli_list logs;      /* --log VAR[,VAR...], in order */
     int has_stop, has_step, has_samples, has_threads, exact_threads;
+    int strict;            /* --strict: warnings are errors */
+    hl_cli_list units;     /* --unit KEY=UNIT: display units of the summary */
+    int gauge;             /* --gauge: pressures of the summary above 1 bar */
     double stop, step;     /* s */
     long samples, threads;
 } run_args;
@@ -44,10 +47,14 @@ static const hl_cli_opt run_opts[] = {
      "--set orifice.Kc=2e-11 or --set 'p_sys=200 bar';\n"
      "may be repeated (applied in order)",
      F(sets), HL_NOFIELD, 0, 0, 0, NULL, NULL, hl_cli_check_assign, NULL},
-    {"--stop", NULL, HL_OPT_DOUBLE, "T", "stop time, s", F(stop), F(has_stop), -HUGE_VAL,
-     HUGE_VAL, 0, "not a number (seconds)", NULL, NULL, NULL},
-    {"--step", NULL, HL_OPT_DOUBLE, "DT", "time step, s (> 0)", F(step), F(has_step), 0,
-     HUGE_VAL, HL_OPT_ABOVE_MIN, "expected a time step > 0 s", NULL, NULL, NULL},
+    {"--stop", NULL, HL_OPT_DOUBLE, "T", "stop time: seconds, or with a unit ('5 s', '2 min')",
+     F(stop), F(has_stop), -HUGE_VAL, HUGE_VAL, HL_OPT_SECONDS,
+     "expected a time: seconds, or with a unit of time (5, '5 s', 5s, '20 ms')", NULL, NULL,
+     NULL},
+    {"--step", NULL, HL_OPT_DOUBLE, "DT", "time step (> 0): seconds, or with a unit ('0.1 ms')",
+     F(step), F(has_step), 0, HUGE_VAL, HL_OPT_ABOVE_MIN | HL_OPT_SECONDS,
+     "expected a time step > 0: seconds, or with a unit of time (1e-4, '0.1 ms')", NULL, NULL,
+     NULL},
     {"--samples", NULL, HL_OPT_LONG, "N", "number of logged samples, first and last included (>= 1)",
      F(samples), F(has_samples), 1, (double)LONG_MAX, 0, "expected a whole number >= 1", NULL,
      NULL, NULL},
@@ -63,6 +70,21 @@ static const hl_cli_opt run_opts[] = {
     {"--exact-threads", NULL, HL_OPT_FLAG, NULL,
      "use exactly --threads N even for a small model (tests,\nbenchmarks)", F(exact_threads),
      HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--unit", NULL, HL_OPT_LIST, "KEY=UNIT",
+     "display unit of the summary: KEY is a variable's full name\n"
+     "(cyl.P1[1].p) or its last part (p, q, x, v, F, out), e.g.\n"
+     "--unit p=bar --unit q=L/min --unit x=mm; repeatable, a full\n"
+     "name wins over a last part",
+     F(units), HL_NOFIELD, 0, 0, 0, NULL, NULL, hl_cli_check_assign, NULL},
+    {"--gauge", NULL, HL_OPT_FLAG, NULL,
+     "show hydraulic pressures (.p) in the summary as gauge\n"
+     "pressures: absolute - 1 bar (the default tank pressure)",
+     F(gauge), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--strict", NULL, HL_OPT_FLAG, NULL,
+     "treat warnings as errors: a warning before the run (a step\n"
+     "too large for a component) runs nothing; one during the run\n"
+     "(a piston beyond its stroke) still writes the results; exit 1",
+     F(strict), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
@@ -98,8 +120,57 @@ static int name_width(const hl_model *m, size_t rows)
     return (int)(w > 200 ? 200 : w);
 }
 
+/* The display unit of variable `name` (SI unit `si`) by the --unit rules: a rule for the
+ * full name wins over one for its last dotted part; NULL: show SI. */
+static const char *display_unit(const run_args *a, const char *name)
+{
+    const char *last = strrchr(name, '.');
+    last = last ? last + 1 : name;
+    const char *by_last = NULL;
+    for (size_t k = 0; k < a->units.n; k++) {
+        const char *r = a->units.v[k], *eq = strchr(r, '=');
+        size_t n = (size_t)(eq - r);
+        if (strlen(name) == n && strncmp(r, name, n) == 0)
+            return eq + 1;
+        if (strlen(last) == n && strncmp(r, last, n) == 0)
+            by_last = eq + 1;
+    }
+    return by_last;
+}
+
+/* Gauge pressures are relative to 1 bar, the default tank pressure (hydraulic.tank p). */
+#define GAUGE_REF_PA 1e5
+
+/* Check every --unit rule against the logged variables it names (their SI unit); 0 after
+ * reporting a rule that names none or a unit of another dimension. */
+static int check_units(const run_args *a, const hl_model *m, hl_registry *reg)
+{
+    for (size_t k = 0; k < a->units.n; k++) {
+        const char *r = a->units.v[k], *eq = strchr(r, '=');
+        size_t hits = 0;
+        for (size_t i = 0; i < hl_results_nvars(m); i++) {
+            const char *name = hl_results_name(m, i), *u = display_unit(a, name);
+            if (u != eq + 1)
+                continue;
+            hits++;
+            double x;
+            if (hl_registry_convert(reg, 1.0, hl_results_unit(m, i), u, &x) != HL_OK) {
+                fprintf(stderr, "hoplite run: --unit %s: cannot show %s (%s) in '%s'\n", r, name,
+                        *hl_results_unit(m, i) ? hl_results_unit(m, i) : "1", u);
+                return 0;
+            }
+        }
+        if (!hits) {
+            fprintf(stderr, "hoplite run: --unit %s: no logged variable is named '%.*s' or ends "
+                    "in '.%.*s'\n", r, (int)(eq - r), r, (int)(eq - r), r);
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static void print_summary(FILE *f, const hl_model *m, const char *path,
-                          const hl_sim_settings *st)
+                          const hl_sim_settings *st, const run_args *a, hl_registry *reg)
 {
     size_t ns = hl_results_nsamples(m), nv = hl_results_nvars(m);
     fprintf(f, "model    %s (%s)\n", hl_model_name(m), path);
@@ -121,9 +192,21 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
     fprintf(f, "\n%-*s  %-10s %15s %15s %15s\n", w, "variable", "unit", "final", "min", "max");
     for (size_t i = 0; i < rows; i++) {
         hl_var_stats s = hl_stats_compute(hl_results_values(m, i), ns);
-        const char *unit = hl_results_unit(m, i);
-        fprintf(f, "%-*s  %-10s %15.7g %15.7g %15.7g\n", w, hl_results_name(m, i),
-                unit && *unit ? unit : "-", s.final, s.min, s.max);
+        const char *name = hl_results_name(m, i), *unit = hl_results_unit(m, i);
+        char shown[64];
+        double v[3] = {s.final, s.min, s.max};
+        size_t len = strlen(name);
+        int gauge = a->gauge && strcmp(unit, "Pa") == 0 && len > 2 &&
+                    strcmp(name + len - 2, ".p") == 0;
+        const char *du = display_unit(a, name);
+        for (int k = 0; k < 3 && (gauge || du); k++) {
+            double si = v[k] - (gauge ? GAUGE_REF_PA : 0.0);
+            if (!du || hl_registry_convert(reg, si, unit, du, &v[k]) != HL_OK)
+                v[k] = si; /* check_units() made sure it converts */
+        }
+        snprintf(shown, sizeof shown, "%s%s", du ? du : (*unit ? unit : "-"),
+                 gauge ? " (g)" : "");
+        fprintf(f, "%-*s  %-10s %15.7g %15.7g %15.7g\n", w, name, shown, v[0], v[1], v[2]);
     }
     if (nv > rows)
         fprintf(f, "\xe2\x80\xa6 %zu more\n", nv - rows);
@@ -141,7 +224,13 @@ static hl_status write_output(const char *path, const hl_model *m,
         hl_out_abort(&o);
         return s;
     }
-    return hl_out_commit(&o, d);
+    s = hl_out_commit(&o, d);
+    /* say what was written (not when it went to standard output: that is the output) */
+    if (s == HL_OK && strcmp(path, "-") != 0)
+        fprintf(stderr, "wrote %s (%s: %zu variables, %zu samples)\n", path,
+                json ? "JSON results" : "CSV results", hl_results_nvars(m),
+                hl_results_nsamples(m));
+    return s;
 }
 
 /* Usage checks between options. 0 after reporting one. */
@@ -221,6 +310,18 @@ static int run(const hl_cli *cli, void *vargs)
         code = hl_cli_exit_code(s);
         goto done;
     }
+    if (!check_units(a, m, hl_job_registry(job))) {
+        code = HL_EXIT_USAGE;
+        goto done;
+    }
+    size_t warned = hl_cli_count_warnings(d);
+    if (a->strict && warned) {
+        hl_cli_print_diag(d, stderr);
+        fprintf(stderr, "hoplite run: --strict: %zu warning%s treated as errors; nothing was run\n",
+                warned, warned == 1 ? "" : "s");
+        code = HL_EXIT_FAILED;
+        goto done;
+    }
     progress_line pl = {0.0};
     hl_status srun = hl_job_run(m, isatty(STDERR_FILENO) ? show_progress : NULL, &pl);
     if (pl.shown > 0.0)
@@ -238,11 +339,15 @@ static int run(const hl_cli *cli, void *vargs)
             sout = sc;
     }
     if (!a->json_out && !a->csv_out)
-        print_summary(stdout, m, model, &meta.settings);
+        print_summary(stdout, m, model, &meta.settings, a, hl_job_registry(job));
     if (fflush(stdout) != 0 && sout == HL_OK)
         sout = hl_diag_error(d, HL_ERR_IO, hl_where_none(), "cannot write to standard output");
     hl_cli_print_diag(d, stderr);
     code = hl_cli_exit_code(srun != HL_OK ? srun : sout);
+    if (code == HL_EXIT_OK && a->strict && hl_cli_count_warnings(d)) {
+        fprintf(stderr, "hoplite run: --strict: warnings during the run treated as errors\n");
+        code = HL_EXIT_FAILED;
+    }
 done:
     if (m)
         hl_model_destroy(m);

@@ -28,7 +28,7 @@ const hl_cli_cmd *hl_cli_find(const char *name)
 static void main_help(FILE *f)
 {
     fputs("Usage: hoplite COMMAND [ARGS...]\n"
-          "       hoplite --version | --help | help [COMMAND]\n"
+          "       hoplite --version | --help | help [COMMAND | limits]\n"
           "\n"
           "hoplite simulates fluid-power and mechatronic systems described by XML\n"
           "netlists, with transmission line modelling (TLM).\n"
@@ -38,9 +38,13 @@ static void main_help(FILE *f)
     for (size_t i = 0; commands[i]; i++)
         fprintf(f, "  %-12s %s\n", commands[i]->name, commands[i]->summary);
     fputs("  help         show this help, or 'help COMMAND' for one command\n"
+          "  help limits  the resource limits of --limit, their defaults\n"
           "\n"
           "Options:\n"
           "  --version    print the version and exit\n"
+          "  --bash-completion, --man\n"
+          "               print the bash completion script or the man page (roff), both\n"
+          "               generated from the option tables; meson install installs them\n"
           "  -h, --help   show this help\n"
           "\n"
           "'hoplite COMMAND --help' describes each command and its options.\n"
@@ -60,6 +64,15 @@ static int dispatch(hl_cli *cli, int argc, char **argv)
         main_help(stdout);
         return HL_EXIT_OK;
     }
+    if (strcmp(name, "--bash-completion") == 0 || strcmp(name, "--man") == 0) {
+        if (argc > 2)
+            return hl_cli_usage_error(NULL, "%s takes no arguments", name);
+        if (name[2] == 'b')
+            hl_cli_bash_completion(stdout);
+        else
+            hl_cli_man_page(stdout);
+        return fflush(stdout) == 0 ? HL_EXIT_OK : HL_EXIT_FAILED;
+    }
     if (strcmp(name, "--version") == 0) {
         printf("hoplite %s\n", hl_version());
         return HL_EXIT_OK;
@@ -71,6 +84,10 @@ static int dispatch(hl_cli *cli, int argc, char **argv)
         }
         if (argc > 3)
             return hl_cli_usage_error("help", "expected at most one COMMAND");
+        if (strcmp(argv[2], "limits") == 0) {
+            hl_cli_limits_help(stdout);
+            return HL_EXIT_OK;
+        }
         const hl_cli_cmd *c = hl_cli_find(argv[2]);
         if (!c)
             return hl_cli_usage_error(NULL, "unknown command '%s'", argv[2]);
