@@ -1,0 +1,375 @@
+#!/usr/bin/python3
+"""Issue 24, "the first hour with hoplite": one case per item, run as a user would.
+
+    first_hour.py HOPLITE SOURCE_ROOT CASE
+
+Each case runs the program on the crane tutorial circuit (examples/crane/model.xml) or on a
+small model of tests/cli/models/ and checks the exit code, the messages and the results.
+"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+EXE, ROOT, CASE = sys.argv[1], sys.argv[2], sys.argv[3]
+CRANE = os.path.join(ROOT, "examples", "crane", "model.xml")
+MODELS = os.path.join(ROOT, "tests", "cli", "models")
+TMP = tempfile.mkdtemp(prefix="first_hour_")
+
+
+def run(*args, code=None):
+    p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=120)
+    if code is not None and p.returncode != code:
+        sys.exit(f"{' '.join(args)}: exit {p.returncode}, expected {code}\n"
+                 f"stdout:\n{p.stdout}\nstderr:\n{p.stderr}")
+    return p
+
+
+def has(text, *needles):
+    for n in needles:
+        if n not in text:
+            sys.exit(f"missing {n!r} in:\n{text}")
+
+
+def lacks(text, *needles):
+    for n in needles:
+        if n in text:
+            sys.exit(f"unexpected {n!r} in:\n{text}")
+
+
+def results(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def final(doc, name):
+    if name not in doc["variables"]:
+        sys.exit(f"no variable {name} in the results")
+    return doc["variables"][name]["values"][-1]
+
+
+def case_step_check():
+    # At the tutorial's step nothing is too large; at 0.1 s the check names each component,
+    # the limit and the step to use, before anything runs.
+    p = run("check", "--strict", CRANE, code=0)
+    lacks(p.stderr, "warning")
+    p = run("run", CRANE, "--step", "0.1", "-o", os.path.join(TMP, "r.json"), code=0)
+    has(p.stderr, "component 'cyl': warning: the step 0.1 s is too large for this "
+        "hydraulic.cylinder", "component 'relief': warning", "component 'valve': warning",
+        "use --step 0.0008 or smaller", "the spool's time constant tao is 0.01 s")
+
+
+def case_watch():
+    # The piston leaves its stroke at the too-large step: one warning, with the time.
+    p = run("run", CRANE, "--step", "0.1", "-o", os.path.join(TMP, "r.json"), code=0)
+    has(p.stderr, "component 'cyl': t=", "outside the stroke [-0.5, 0] m")
+    if p.stderr.count("outside the stroke") != 1:
+        sys.exit("the watch warned more than once:\n" + p.stderr)
+    p = run("run", CRANE, "-o", os.path.join(TMP, "ok.json"), code=0)
+    lacks(p.stderr, "outside the stroke")
+
+
+def case_strict():
+    out = os.path.join(TMP, "strict.json")
+    p = run("run", "--strict", CRANE, "--step", "0.01", "-o", out, code=1)
+    has(p.stderr, "--strict: 2 warnings treated as errors; nothing was run")
+    if os.path.exists(out):
+        sys.exit("--strict wrote results although nothing was to run")
+    p = run("check", "--strict", CRANE, code=0)
+
+
+def case_tank_three():
+    p = run("check", os.path.join(MODELS, "bad_tank_three.xml"), code=3)
+    has(p.stderr, "bad_tank_three.xml:13:", "tank.P1 would join two Q (resistive) ports, "
+        "pump.P1 (connected at", "bad_tank_three.xml:10) and relief.P2",
+        "Use hydraulic.multi_tank", "one hydraulic.tank per connection")
+    lacks(p.stderr, "put a C component")
+
+
+def case_gravity():
+    # theta = 90 deg, nothing holding the body: x(t) = -g*t^2/2, plus the mass's start-up
+    # offset of a force present at start, -a*dt*t/2 (docs/components/mechanic.mass.md,
+    # "Numerical notes"): at t = 1 s, dt = 1e-4 s, x = -4.903325 - 0.000490 m.
+    out = os.path.join(TMP, "fall.json")
+    run("run", os.path.join(MODELS, "fall.xml"), "-o", out, code=0)
+    x = final(results(out), "body.P2.x")
+    g, dt, t = 9.80665, 1e-4, 1.0
+    want = -g * t * t / 2 - g * dt * t / 2
+    if abs(x - want) > 1e-8:
+        sys.exit(f"free fall: x(1 s) = {x}, expected {want}")
+    # theta = 0 (the default) is Hopsan's level mass: it does not move
+    out = os.path.join(TMP, "level.json")
+    run("run", os.path.join(MODELS, "fall.xml"), "--set", "body.theta=0", "-o", out, code=0)
+    if final(results(out), "body.P2.x") != 0:
+        sys.exit("a level mass moved")
+
+
+def case_help_limits():
+    # Each --help has one line about --limit; the table is under 'hoplite help limits'.
+    for cmd in ("run", "check", "plot", "batch"):
+        p = run(cmd, "--help", code=0)
+        has(p.stdout, "'hoplite help limits'")
+        lacks(p.stdout, "file-size", "measured-columns")
+        if len(p.stdout.splitlines()) > 70:
+            sys.exit(f"{cmd} --help is {len(p.stdout.splitlines())} lines")
+    p = run("help", "limits", code=0)
+    has(p.stdout, "file-size", "64 MiB", "measured-columns", "--max-memory SIZE")
+
+
+def case_time_units():
+    # --stop and --step take a unit of time as the netlist does; a wrong one is a usage error.
+    out = os.path.join(TMP, "t.json")
+    run("run", CRANE, "--stop", "5s", "--step", "0.1 ms", "-o", out, code=0)
+    sim = results(out)["simulation"]
+    if sim["stop"] != 5 or sim["step"] != 1e-4:
+        sys.exit(f"--stop 5s --step '0.1 ms' gave {sim}")
+    run("run", CRANE, "--stop", "0.5 min", "--step", "100 us", "-o", out, code=0)
+    sim = results(out)["simulation"]
+    if sim["stop"] != 30 or abs(sim["step"] - 1e-4) > 1e-18:
+        sys.exit(f"--stop '0.5 min' gave {sim}")
+    p = run("run", CRANE, "--stop", "5 bar", code=2)
+    has(p.stderr, "--stop '5 bar': expected a time")
+    p = run("run", CRANE, "--step", "-1 ms", code=2)
+    has(p.stderr, "--step '-1 ms': expected a time step > 0")
+
+
+def case_run_says_written():
+    j, c = os.path.join(TMP, "w.json"), os.path.join(TMP, "w.csv")
+    p = run("run", CRANE, "--stop", "0.1", "-o", j, "--csv", c, code=0)
+    has(p.stderr, f"wrote {j} (JSON results: 6 variables, 1001 samples)",
+        f"wrote {c} (CSV results: 6 variables, 1001 samples)")
+    p = run("run", CRANE, "--stop", "0.1", "-o", "-", code=0)
+    lacks(p.stderr, "wrote")
+
+
+def completions(script, *words):
+    """COMPREPLY of the generated completion for the command line `words` (the last one is
+    the word being completed)."""
+    line = " ".join("'" + w + "'" for w in words)
+    p = subprocess.run(["bash", "-c", f'source "{script}"; COMP_WORDS=("{EXE}" {line}); '
+                        f'COMP_CWORD={len(words)}; _hoplite; printf "%s\\n" "${{COMPREPLY[@]}}"'],
+                       capture_output=True, text=True, timeout=60)
+    if p.returncode != 0:
+        sys.exit(f"bash completion failed: {p.stderr}")
+    return set(p.stdout.split())
+
+
+def help_options(cmd):
+    """Every option name in `hoplite CMD --help` (the generated help of the same table)."""
+    import re
+    text = run(cmd, "--help", code=0).stdout
+    return set(re.findall(r"^  (?:-\w, )?(--?[a-z][\w-]*)", text, re.M))
+
+
+def case_completion():
+    script = os.path.join(TMP, "hoplite.bash")
+    with open(script, "w") as f:
+        f.write(run("--bash-completion", code=0).stdout)
+    got = completions(script, "ru")
+    if got != {"run"}:
+        sys.exit(f"'hoplite ru<TAB>' -> {got}")
+    got = completions(script, "run", "x.xml", "--st")
+    if got != {"--stop", "--step", "--strict"}:
+        sys.exit(f"'hoplite run x.xml --st<TAB>' -> {got}")
+    got = completions(script, "--plugin", "p.so", "components", "hydraulic.volu")
+    if got != {"hydraulic.volume", "hydraulic.volume_multiport"}:
+        sys.exit(f"'hoplite components hydraulic.volu<TAB>' -> {got}")
+    got = completions(script, "help", "li")
+    if got != {"limits"}:
+        sys.exit(f"'hoplite help li<TAB>' -> {got}")
+    for cmd in ("run", "check", "plot", "batch", "render", "diagnose", "synth", "import"):
+        want = help_options(cmd)
+        got = completions(script, cmd, "-")
+        if not want <= got:
+            sys.exit(f"{cmd}: the completion lacks {sorted(want - got)} of its --help")
+
+
+def case_man_page():
+    page = os.path.join(TMP, "hoplite.1")
+    with open(page, "w") as f:
+        f.write(run("--man", code=0).stdout)
+    p = subprocess.run(["man", "--warnings", "-l", page], capture_output=True, text=True,
+                       env=dict(os.environ, MANWIDTH="100", MANPAGER="cat", PAGER="cat"),
+                       timeout=60)
+    if p.returncode != 0 or p.stderr.strip():
+        sys.exit(f"man -l: exit {p.returncode}\n{p.stderr}")
+    text = p.stdout.replace("\u2010\n", "").replace("\u2010", "-")
+    for cmd in ("run", "check", "components", "plot", "batch", "render", "diagnose", "synth"):
+        for o in help_options(cmd):
+            if o not in text:
+                sys.exit(f"the man page lacks {cmd} {o}")
+    has(text, "OPTIONS OF EVERY COMMAND", "--max-memory", "file-size", "EXIT STATUS")
+
+
+def case_installed():
+    # meson install puts the completion and the man page where bash-completion and man look.
+    build = os.environ.get("HOPLITE_BUILD_DIR")
+    if not build:
+        sys.exit("HOPLITE_BUILD_DIR not set")
+    p = subprocess.run(["meson", "introspect", "--installed", build], capture_output=True,
+                       text=True, timeout=60)
+    inst = json.loads(p.stdout)
+    dests = set(inst.values())
+    for want in ("share/bash-completion/completions/hoplite", "share/man/man1/hoplite.1"):
+        if not any(d.endswith(want) for d in dests):
+            sys.exit(f"meson install does not install {want}: {sorted(dests)}")
+
+
+def case_ports_inputs():
+    p = run("check", os.path.join(MODELS, "bad_port_input.xml"), code=3)
+    has(p.stderr, "bad_port_input.xml:10: component 'orifice': error: hydraulic.laminar_orifice "
+        "has no port 'kc' (did you mean 'Kc'?); its ports are: P1, P2; its parameters that "
+        "take a signal input: Kc")
+
+
+def case_gauge_unit():
+    p = run("check", os.path.join(MODELS, "bad_gauge.xml"), code=3)
+    has(p.stderr, "bad_gauge.xml:7: 'p_sys': error: '(g)' is not a unit: pressures are "
+        "absolute", "'200 bar + 1 bar' (1 bar: hydraulic.tank's default)")
+    lacks(p.stderr, "m-1.kg2.s-2")
+
+
+def case_unit_defined():
+    p = run("check", os.path.join(MODELS, "bad_unit_defined.xml"), code=3)
+    has(p.stderr, "bad_unit_defined.xml:11: component 'orifice': 'Kc': error: 'kc' has the unit "
+        "Pa", "bad_unit_defined.xml:6: 'kc': info: defined here as '2 bar' (Pa), used at ")
+
+
+def case_multiport_names():
+    # A multi-port's variables are P1[k]; a name without the number suggests the first.
+    p = run("run", CRANE, "--stop", "0.01", "--log", "cyl.P1.p", code=3)
+    has(p.stderr, "did you mean 'cyl.P1[1].p'?")
+    p = run("run", CRANE, "--stop", "0.01", "--log", "pline.P1.q", code=3)
+    has(p.stderr, "did you mean 'pline.P1[1].q'?")
+    with open(os.path.join(ROOT, "docs", "netlist.md")) as f:
+        has(f.read(), "### Variable names", "`pline.P1[1].p`")
+
+
+def case_crane_lift():
+    # The tutorial's hand check: lifting 2 s at the pump flow D_p*n_p over the piston area,
+    # 10 cm3/rev * 1500 rpm / (pi*(50 mm)^2/4) * 2 s = 0.2546 m; within 1 % (the pump line
+    # gives back V*dp/beta = 7.8 cm3, 4 mm of stroke, as it drops from 200 to 45 bar).
+    import math
+    out = os.path.join(TMP, "crane.json")
+    run("run", CRANE, "-o", out, code=0)
+    doc = results(out)
+    t, x = doc["time"], doc["variables"]["load.P2.x"]["values"]
+    lift = x[min(range(len(t)), key=lambda i: abs(t[i] - 2.5))]
+    want = 10e-6 * 1500 / 60 * 2.0 / (math.pi * 0.05 ** 2 / 4)
+    if abs(lift - want) > 0.01 * want:
+        sys.exit(f"crane lift at 2.5 s: {lift} m, expected {want} m within 1 %")
+    p = doc["variables"]["pline.P1[1].p"]["values"]
+    hold = p[min(range(len(t)), key=lambda i: abs(t[i] - 0.45))]
+    if abs(hold - 201e5) > 5e5:  # blowing off over the relief valve set to 200 bar gauge
+        sys.exit(f"pump line at 0.45 s: {hold} Pa, expected about 201 bar absolute")
+
+
+def case_readme_tour_out():
+    # Every file the README's tour writes goes into out/, not the repository's root.
+    import re
+    with open(os.path.join(ROOT, "README.md")) as f:
+        text = f.read()
+    tour = text[text.index("## Five-minute tour"):]
+    tour = tour[:tour.index("\n## ", 5)]
+    code = "\n".join(l for l in tour.splitlines() if l.startswith("    "))
+    outs = re.findall(r"(?:-o|--csv)\s+(\S+)", code)
+    if len(outs) < 8:
+        sys.exit(f"the tour writes only {outs}?")
+    bad = [o for o in outs if not o.startswith("out/")]
+    if bad:
+        sys.exit(f"the README tour writes outside out/: {bad}")
+
+
+def case_tutorial():
+    # docs/tutorial.md builds examples/crane: its netlist snippets are the example's, and its
+    # figures exist.
+    import re
+    with open(os.path.join(ROOT, "docs", "tutorial.md")) as f:
+        tut = f.read()
+    with open(CRANE) as f:
+        model = f.read()
+    for line in re.findall(r"^<(?:connect|component|param)[^\n]*>$", tut, re.M):
+        if line not in model:
+            sys.exit(f"docs/tutorial.md shows a line the example does not have: {line}")
+    for img in re.findall(r"\]\((images/[^)]+)\)", tut):
+        if not os.path.isfile(os.path.join(ROOT, "docs", img)):
+            sys.exit(f"docs/tutorial.md: missing figure {img}")
+    run("check", "--strict", CRANE, code=0)
+
+
+def case_display_units():
+    # run's summary in display units; --gauge subtracts the default tank pressure, 1 bar.
+    p = run("run", CRANE, "--unit", "p=bar", "--unit", "q=L/min", "--unit", "load.P2.x=mm",
+            code=0)
+    rows = {l.split()[0]: l.split() for l in p.stdout.splitlines() if l.startswith(("load", "pump", "pline"))}
+    if rows["load.P2.x"][1] != "mm" or abs(float(rows["load.P2.x"][4]) - 255.5797) > 0.01:
+        sys.exit(f"load.P2.x in mm: {rows['load.P2.x']}")
+    if rows["pump.P2.q"][1] != "L/min" or abs(float(rows["pump.P2.q"][4]) - 14.85232) > 1e-3:
+        sys.exit(f"pump.P2.q in L/min: {rows['pump.P2.q']}")
+    if rows["pline.P1[1].p"][1] != "bar" or abs(float(rows["pline.P1[1].p"][3]) - 1.0) > 1e-9:
+        sys.exit(f"pline.P1[1].p in bar: {rows['pline.P1[1].p']}")
+    p = run("run", CRANE, "--unit", "p=bar", "--gauge", code=0)
+    row = [l.split() for l in p.stdout.splitlines() if l.startswith("pline.P1[1].p")][0]
+    if row[1:3] != ["bar", "(g)"] or abs(float(row[4])) > 1e-9:
+        sys.exit(f"gauge: {row}")
+    p = run("run", CRANE, "--unit", "p=mm", code=2)
+    has(p.stderr, "--unit p=mm: cannot show pline.P1[1].p (Pa) in 'mm'")
+    p = run("run", CRANE, "--unit", "zz=bar", code=2)
+    has(p.stderr, "--unit zz=bar: no logged variable is named 'zz' or ends in '.zz'")
+
+
+def case_plugin_search():
+    # A netlist's <plugin> not where it names: found beside the netlist, in
+    # HOPLITE_PLUGIN_PATH, in the installed folder or the build tree, in that order.
+    import shutil
+    build = os.environ["HOPLITE_BUILD_DIR"]
+    so = os.path.join(build, "examples", "plugins", "libpump_logic.so")
+    env = dict(os.environ)
+    env.pop("HOPLITE_PLUGIN_PATH", None)
+    # the forklift example names ../plugins/pump-logic/libpump_logic.so, which only the
+    # plug-in's own Makefile builds; the build tree has it
+    fk = os.path.join(ROOT, "examples", "forklift-steering", "model.xml")
+    if not os.path.exists(os.path.join(ROOT, "examples", "plugins", "pump-logic",
+                                       "libpump_logic.so")):
+        p = subprocess.run([EXE, "check", fk], capture_output=True, text=True, env=env,
+                           timeout=120)
+        if p.returncode != 0 or "the plug-in search path" not in p.stderr:
+            sys.exit(f"forklift check: exit {p.returncode}\n{p.stderr}")
+    # a copy of the demo netlist elsewhere, its plug-in in a folder of HOPLITE_PLUGIN_PATH
+    d = os.path.join(TMP, "demo")
+    os.makedirs(os.path.join(d, "plugins"))
+    shutil.copy(os.path.join(ROOT, "examples", "plugins", "pump-logic", "demo.xml"), d)
+    shutil.copy(so, os.path.join(d, "plugins"))
+    env["HOPLITE_PLUGIN_PATH"] = "/nonexistent:" + os.path.join(d, "plugins")
+    p = subprocess.run([EXE, "check", os.path.join(d, "demo.xml")], capture_output=True,
+                       text=True, env=env, timeout=120)
+    if p.returncode != 0:
+        sys.exit(f"check with HOPLITE_PLUGIN_PATH: exit {p.returncode}\n{p.stderr}")
+    has(p.stderr, "using '" + os.path.join(d, "plugins", "libpump_logic.so") + "'")
+    # beside the netlist wins over the search path
+    shutil.copy(so, d)
+    p = subprocess.run([EXE, "check", os.path.join(d, "demo.xml")], capture_output=True,
+                       text=True, env=env, timeout=120)
+    if p.returncode != 0:
+        sys.exit(f"check beside: exit {p.returncode}\n{p.stderr}")
+    lacks(p.stderr, "search path")
+    # nowhere: the message lists where it looked
+    with open(os.path.join(d, "demo.xml")) as f:
+        text = f.read().replace('path="libpump_logic.so"', 'path="libnowhere.so"')
+    with open(os.path.join(d, "nowhere.xml"), "w") as f:
+        f.write(text)
+    env["HOPLITE_PLUGIN_PATH"] = os.path.join(d, "plugins")
+    p = subprocess.run([EXE, "check", os.path.join(d, "nowhere.xml")], capture_output=True,
+                       text=True, env=env, timeout=120)
+    if p.returncode == 0:
+        sys.exit("a missing plug-in was not an error")
+    has(p.stderr, "plug-in '" + os.path.join(d, "libnowhere.so") + "' not found there nor in: "
+        + d + ", " + os.path.join(d, "plugins") + ", ")
+
+
+CASES = {name[5:]: f for name, f in globals().items() if name.startswith("case_")}
+if CASE not in CASES:
+    sys.exit(f"unknown case {CASE}; cases: {', '.join(CASES)}")
+CASES[CASE]()
+print(f"{CASE}: ok")
