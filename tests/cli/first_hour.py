@@ -98,6 +98,27 @@ def case_gravity():
     want = -g * t * t / 2 - g * dt * t / 2
     if abs(x - want) > 1e-8:
         sys.exit(f"free fall: x(1 s) = {x}, expected {want}")
+    # the crane with its weight as theta = 90 deg and with a force source of m*g instead
+    # (what one wrote before): the same load path
+    with open(CRANE) as f:
+        text = f.read()
+    alt = text.replace('<param name="theta" value="90 deg"/>', "").replace(
+        '<component type="mechanic.force_source" name="free_end"/>',
+        '<component type="mechanic.force_source" name="free_end">'
+        '<param name="F" value="500 kg * 9.80665 m/s^2"/></component>')
+    if alt == text:
+        sys.exit("could not make the force-source variant of the crane")
+    alt_path = os.path.join(TMP, "crane_force.xml")
+    with open(alt_path, "w") as f:
+        f.write(alt)
+    a, b = os.path.join(TMP, "theta.json"), os.path.join(TMP, "force.json")
+    run("run", CRANE, "-o", a, code=0)
+    run("run", alt_path, "-o", b, code=0)
+    xa = results(a)["variables"]["load.P2.x"]["values"]
+    xb = results(b)["variables"]["load.P2.x"]["values"]
+    worst = max(abs(p - q) for p, q in zip(xa, xb))
+    if worst > 1e-9:
+        sys.exit(f"gravity by theta and by a force source differ by {worst} m")
     # theta = 0 (the default) is Hopsan's level mass: it does not move
     out = os.path.join(TMP, "level.json")
     run("run", os.path.join(MODELS, "fall.xml"), "--set", "body.theta=0", "-o", out, code=0)
@@ -366,6 +387,24 @@ def case_plugin_search():
         sys.exit("a missing plug-in was not an error")
     has(p.stderr, "plug-in '" + os.path.join(d, "libnowhere.so") + "' not found there nor in: "
         + d + ", " + os.path.join(d, "plugins") + ", ")
+
+
+def case_long_run():
+    # A run that will take long says so within its first second, with an estimate.
+    import time
+    p = subprocess.Popen([EXE, "run", CRANE, "--stop", "1e6", "--samples", "11", "-o",
+                          os.path.join(TMP, "long.json")], stderr=subprocess.PIPE, text=True)
+    t0 = time.monotonic()
+    line = p.stderr.readline()
+    el = time.monotonic() - t0
+    p.kill()
+    p.wait()
+    has(line, "this run will take about ", "(10000000000 steps at ", "Ctrl-C stops it")
+    if el > 5.0:  # 0.2 s of calibration; the machine may be loaded
+        sys.exit(f"the estimate came after {el:.1f} s")
+    # a short run says nothing of the kind
+    p = run("run", CRANE, "--stop", "1", code=0)
+    lacks(p.stderr, "this run will take")
 
 
 CASES = {name[5:]: f for name, f in globals().items() if name.startswith("case_")}

@@ -87,8 +87,8 @@ test('cli_api_same_diagnostics', test_api_diag, args : ['same_diagnostics'], env
 foreach t : ['step_check', 'watch', 'strict', 'tank_three', 'gravity', 'help_limits',
              'time_units', 'run_says_written', 'completion', 'man_page', 'installed',
              'ports_inputs', 'gauge_unit', 'unit_defined', 'multiport_names', 'crane_lift',
-             'readme_tour_out', 'tutorial', 'display_units', 'plugin_search']
-  test('cli_first_hour_' + t, find_program('/usr/bin/python3'),
+             'readme_tour_out', 'tutorial', 'display_units', 'plugin_search', 'long_run']
+  test('cli_first_hour_' + t, python3,
     args : [files('first_hour.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
     env : {'HOPLITE_BUILD_DIR' : meson.project_build_root()},
     depends : [hoplite_exe, hoplite_completion, hoplite_man, pump_logic_plugin],

@@ -89,16 +89,31 @@ static const hl_cli_opt run_opts[] = {
 };
 #undef F
 
-/* The progress line: on a terminal, a run that lasts longer than a second shows percent,
- * simulated time, steps per second and time left on stderr, cleared at the end. */
+/* The progress line: on a terminal, a run that lasts longer than half a second shows
+ * percent, simulated time, steps per second and time left on stderr, cleared at the end.
+ * On a terminal or not, a run whose first 0.2 s say it will take longer than
+ * RUN_LONG_SECONDS is announced once with that estimate. */
+#define RUN_LONG_SECONDS 30.0
 typedef struct progress_line {
     double shown; /* wall time of the last line drawn, s; 0: none on screen */
+    int tty;      /* stderr is a terminal: draw the line */
+    int estimated; /* the estimate was made */
 } progress_line;
 
 static int show_progress(void *ctx, const hl_progress *p)
 {
     progress_line *pl = ctx;
-    if (p->wall > 1.0 && p->wall - pl->shown > 0.25) {
+    if (!pl->estimated && p->wall >= 0.2 && p->steps_done > 0) {
+        pl->estimated = 1;
+        double left = p->wall * (double)(p->steps_total - p->steps_done) / (double)p->steps_done;
+        if (left > RUN_LONG_SECONDS)
+            fprintf(stderr, "%sthis run will take about %.2g %s more (%ld steps at %.3g "
+                    "steps/s); Ctrl-C stops it\n", pl->shown > 0.0 ? "\r" : "",
+                    left > 7200 ? left / 3600 : left > 120 ? left / 60 : left,
+                    left > 7200 ? "h" : left > 120 ? "min" : "s", p->steps_total,
+                    (double)p->steps_done / p->wall);
+    }
+    if (pl->tty && p->wall > 0.5 && p->wall - pl->shown > 0.25) {
         double rate = (double)p->steps_done / p->wall;
         fprintf(stderr, "\r  %5.1f %%  t = %-10.6g s  %.3g steps/s  %.0f s left   ",
                 100.0 * (double)p->steps_done / (double)p->steps_total, p->time, rate,
@@ -322,8 +337,8 @@ static int run(const hl_cli *cli, void *vargs)
         code = HL_EXIT_FAILED;
         goto done;
     }
-    progress_line pl = {0.0};
-    hl_status srun = hl_job_run(m, isatty(STDERR_FILENO) ? show_progress : NULL, &pl);
+    progress_line pl = {0.0, isatty(STDERR_FILENO), 0};
+    hl_status srun = hl_job_run(m, show_progress, &pl);
     if (pl.shown > 0.0)
         fprintf(stderr, "\r%70s\r", "");
 
