@@ -135,7 +135,7 @@ static int name_width(const hl_model *m, size_t rows)
     return (int)(w > 200 ? 200 : w);
 }
 
-/* The display unit of variable `name` (SI unit `si`) by the --unit rules: a rule for the
+/* The display unit of variable `name` by the --unit rules: a rule for the
  * full name wins over one for its last dotted part; NULL: show SI. */
 static const char *display_unit(const run_args *a, const char *name)
 {
