@@ -1208,7 +1208,9 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
         char searched[1024];
         char *written = nl_path_resolve(w->base, a.v[0]);
         char *path = written ? nl_plugin_find(written, w->base, searched, sizeof searched) : NULL;
-        if (written && path && strcmp(path, written) != 0)
+        /* Said when the plug-in is loaded (r->load): a job's later loads of the same
+         * model, which reuse the loaded plug-ins, do not repeat it. */
+        if (written && path && strcmp(path, written) != 0 && r->load)
             hl_diag_add(r->d, HL_OK, HL_LEVEL_INFO, where_of(w, el),
                         "plug-in '%s' not there; using '%s' (the plug-in search path)", written,
                         path);
