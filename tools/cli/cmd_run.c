@@ -30,6 +30,9 @@ typedef struct run_args {
     hl_cli_list sets;      /* --set NAME=VALUE, in order */
     hl_cli_list logs;      /* --log VAR[,VAR...], in order */
     int has_stop, has_step, has_samples, has_threads, exact_threads;
+    int strict;            /* --strict: warnings are errors */
+    hl_cli_list units;     /* --unit KEY=UNIT: display units of the summary */
+    int gauge;             /* --gauge: pressures of the summary above 1 bar */
     double stop, step;     /* s */
     long samples, threads;
     int mat_version;       /* --mat-version: 5 or 73, 0 = by size */
@@ -51,10 +54,14 @@ static const hl_cli_opt run_opts[] = {
      "--set orifice.Kc=2e-11 or --set 'p_sys=200 bar';\n"
      "may be repeated (applied in order)",
      F(sets), HL_NOFIELD, 0, 0, 0, NULL, NULL, hl_cli_check_assign, NULL},
-    {"--stop", NULL, HL_OPT_DOUBLE, "T", "stop time, s", F(stop), F(has_stop), -HUGE_VAL,
-     HUGE_VAL, 0, "not a number (seconds)", NULL, NULL, NULL},
-    {"--step", NULL, HL_OPT_DOUBLE, "DT", "time step, s (> 0)", F(step), F(has_step), 0,
-     HUGE_VAL, HL_OPT_ABOVE_MIN, "expected a time step > 0 s", NULL, NULL, NULL},
+    {"--stop", NULL, HL_OPT_DOUBLE, "T", "stop time: seconds, or with a unit ('5 s', '2 min')",
+     F(stop), F(has_stop), -HUGE_VAL, HUGE_VAL, HL_OPT_SECONDS,
+     "expected a time: seconds, or with a unit of time (5, '5 s', 5s, '20 ms')", NULL, NULL,
+     NULL},
+    {"--step", NULL, HL_OPT_DOUBLE, "DT", "time step (> 0): seconds, or with a unit ('0.1 ms')",
+     F(step), F(has_step), 0, HUGE_VAL, HL_OPT_ABOVE_MIN | HL_OPT_SECONDS,
+     "expected a time step > 0: seconds, or with a unit of time (1e-4, '0.1 ms')", NULL, NULL,
+     NULL},
     {"--samples", NULL, HL_OPT_LONG, "N", "number of logged samples, first and last included (>= 1)",
      F(samples), F(has_samples), 1, (double)LONG_MAX, 0, "expected a whole number >= 1", NULL,
      NULL, NULL},
@@ -83,6 +90,21 @@ static const hl_cli_opt run_opts[] = {
     {"--exact-threads", NULL, HL_OPT_FLAG, NULL,
      "use exactly --threads N even for a small model (tests,\nbenchmarks)", F(exact_threads),
      HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--unit", NULL, HL_OPT_LIST, "KEY=UNIT",
+     "display unit of the summary: KEY is a variable's full name\n"
+     "(cyl.P1[1].p) or its last part (p, q, x, v, F, out), e.g.\n"
+     "--unit p=bar --unit q=L/min --unit x=mm; repeatable, a full\n"
+     "name wins over a last part",
+     F(units), HL_NOFIELD, 0, 0, 0, NULL, NULL, hl_cli_check_assign, NULL},
+    {"--gauge", NULL, HL_OPT_FLAG, NULL,
+     "show hydraulic pressures (.p) in the summary as gauge\n"
+     "pressures: absolute - 1 bar (the default tank pressure)",
+     F(gauge), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--strict", NULL, HL_OPT_FLAG, NULL,
+     "treat warnings as errors: a warning before the run (a step\n"
+     "too large for a component) runs nothing; one during the run\n"
+     "(a piston beyond its stroke) still writes the results; exit 1",
+     F(strict), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
@@ -116,11 +138,15 @@ static void catch_signals(void)
     sigaction(SIGTERM, &sa, NULL);
 }
 
-/* The progress line: on a terminal, a run that lasts longer than a second shows percent,
- * simulated time, steps per second and time left on stderr, cleared at the end. */
+/* The progress line: on a terminal, a run that lasts longer than half a second shows
+ * percent, simulated time, steps per second and time left on stderr, cleared at the end.
+ * On a terminal or not, a run whose first 0.2 s say it will take longer than
+ * RUN_LONG_SECONDS is announced once with that estimate. */
+#define RUN_LONG_SECONDS 30.0
 typedef struct progress_line {
     double shown; /* wall time of the last line drawn, s; 0: none on screen */
     int tty;      /* stderr is a terminal: draw the line */
+    int estimated; /* the estimate was made */
     const hl_results_stream *stream; /* a streamed output: a failed write stops the run */
 } progress_line;
 
@@ -129,7 +155,17 @@ static int show_progress(void *ctx, const hl_progress *p)
     progress_line *pl = ctx;
     if (run_signal || (pl->stream && hl_results_stream_failed(pl->stream)))
         return 1;
-    if (pl->tty && p->wall > 1.0 && p->wall - pl->shown > 0.25) {
+    if (!pl->estimated && p->wall >= 0.2 && p->steps_done > 0) {
+        pl->estimated = 1;
+        double left = p->wall * (double)(p->steps_total - p->steps_done) / (double)p->steps_done;
+        if (left > RUN_LONG_SECONDS)
+            fprintf(stderr, "%sthis run will take about %.2g %s more (%ld steps at %.3g "
+                    "steps/s); Ctrl-C stops it\n", pl->shown > 0.0 ? "\r" : "",
+                    left > 7200 ? left / 3600 : left > 120 ? left / 60 : left,
+                    left > 7200 ? "h" : left > 120 ? "min" : "s", p->steps_total,
+                    (double)p->steps_done / p->wall);
+    }
+    if (pl->tty && p->wall > 0.5 && p->wall - pl->shown > 0.25) {
         double rate = (double)p->steps_done / p->wall;
         fprintf(stderr, "\r  %5.1f %%  t = %-10.6g s  %.3g steps/s  %.0f s left   ",
                 100.0 * (double)p->steps_done / (double)p->steps_total, p->time, rate,
@@ -151,8 +187,57 @@ static int name_width(const hl_model *m, size_t rows)
     return (int)(w > 200 ? 200 : w);
 }
 
+/* The display unit of variable `name` by the --unit rules: a rule for the
+ * full name wins over one for its last dotted part; NULL: show SI. */
+static const char *display_unit(const run_args *a, const char *name)
+{
+    const char *last = strrchr(name, '.');
+    last = last ? last + 1 : name;
+    const char *by_last = NULL;
+    for (size_t k = 0; k < a->units.n; k++) {
+        const char *r = a->units.v[k], *eq = strchr(r, '=');
+        size_t n = (size_t)(eq - r);
+        if (strlen(name) == n && strncmp(r, name, n) == 0)
+            return eq + 1;
+        if (strlen(last) == n && strncmp(r, last, n) == 0)
+            by_last = eq + 1;
+    }
+    return by_last;
+}
+
+/* Gauge pressures are relative to 1 bar, the default tank pressure (hydraulic.tank p). */
+#define GAUGE_REF_PA 1e5
+
+/* Check every --unit rule against the logged variables it names (their SI unit); 0 after
+ * reporting a rule that names none or a unit of another dimension. */
+static int check_units(const run_args *a, const hl_model *m, hl_registry *reg)
+{
+    for (size_t k = 0; k < a->units.n; k++) {
+        const char *r = a->units.v[k], *eq = strchr(r, '=');
+        size_t hits = 0;
+        for (size_t i = 0; i < hl_results_nvars(m); i++) {
+            const char *name = hl_results_name(m, i), *u = display_unit(a, name);
+            if (u != eq + 1)
+                continue;
+            hits++;
+            double x;
+            if (hl_registry_convert(reg, 1.0, hl_results_unit(m, i), u, &x) != HL_OK) {
+                fprintf(stderr, "hoplite run: --unit %s: cannot show %s (%s) in '%s'\n", r, name,
+                        *hl_results_unit(m, i) ? hl_results_unit(m, i) : "1", u);
+                return 0;
+            }
+        }
+        if (!hits) {
+            fprintf(stderr, "hoplite run: --unit %s: no logged variable is named '%.*s' or ends "
+                    "in '.%.*s'\n", r, (int)(eq - r), r, (int)(eq - r), r);
+            return 0;
+        }
+    }
+    return 1;
+}
+
 static void print_summary(FILE *f, const hl_model *m, const char *path,
-                          const hl_sim_settings *st)
+                          const hl_sim_settings *st, const run_args *a, hl_registry *reg)
 {
     size_t ns = hl_results_nsamples(m), nv = hl_results_nvars(m);
     fprintf(f, "model    %s (%s)\n", hl_model_name(m), path);
@@ -174,9 +259,21 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
     fprintf(f, "\n%-*s  %-10s %15s %15s %15s\n", w, "variable", "unit", "final", "min", "max");
     for (size_t i = 0; i < rows; i++) {
         hl_var_stats s = hl_stats_compute(hl_results_values(m, i), ns);
-        const char *unit = hl_results_unit(m, i);
-        fprintf(f, "%-*s  %-10s %15.7g %15.7g %15.7g\n", w, hl_results_name(m, i),
-                unit && *unit ? unit : "-", s.final, s.min, s.max);
+        const char *name = hl_results_name(m, i), *unit = hl_results_unit(m, i);
+        char shown[64];
+        double v[3] = {s.final, s.min, s.max};
+        size_t len = strlen(name);
+        int gauge = a->gauge && strcmp(unit, "Pa") == 0 && len > 2 &&
+                    strcmp(name + len - 2, ".p") == 0;
+        const char *du = display_unit(a, name);
+        for (int k = 0; k < 3 && (gauge || du); k++) {
+            double si = v[k] - (gauge ? GAUGE_REF_PA : 0.0);
+            if (!du || hl_registry_convert(reg, si, unit, du, &v[k]) != HL_OK)
+                v[k] = si; /* check_units() made sure it converts */
+        }
+        snprintf(shown, sizeof shown, "%s%s", du ? du : (*unit ? unit : "-"),
+                 gauge ? " (g)" : "");
+        fprintf(f, "%-*s  %-10s %15.7g %15.7g %15.7g\n", w, name, shown, v[0], v[1], v[2]);
     }
     if (nv > rows)
         fprintf(f, "\xe2\x80\xa6 %zu more\n", nv - rows);
@@ -187,7 +284,13 @@ static hl_status write_output(const char *path, const hl_model *m,
                               const run_args *a, hl_diag *d)
 {
     hl_write_opts wo = {fmt, a->mat_version, a->sync};
-    return hl_results_write(m, meta, path, &wo, d);
+    hl_status s = hl_results_write(m, meta, path, &wo, d);
+    /* say what was written (not when it went to standard output: that is the output) */
+    if (s == HL_OK && strcmp(path, "-") != 0)
+        fprintf(stderr, "wrote %s (%s results: %zu variables, %zu samples)\n", path,
+                hl_results_format_name(fmt == HL_RESULTS_AUTO ? hl_results_format_of(path) : fmt),
+                hl_results_nvars(m), hl_results_nsamples(m));
+    return s;
 }
 
 /* Usage checks between options. 0 after reporting one. */
@@ -326,13 +429,25 @@ static int run(const hl_cli *cli, void *vargs)
         code = hl_cli_exit_code(s);
         goto done;
     }
+    if (!check_units(a, m, hl_job_registry(job))) {
+        code = HL_EXIT_USAGE;
+        goto done;
+    }
+    size_t warned = hl_cli_count_warnings(d);
+    if (a->strict && warned) {
+        hl_cli_print_diag(d, stderr);
+        fprintf(stderr, "hoplite run: --strict: %zu warning%s treated as errors; nothing was run\n",
+                warned, warned == 1 ? "" : "s");
+        code = HL_EXIT_FAILED;
+        goto done;
+    }
     int streamed = hl_results_streamed(m);
     if (st && !streamed) {
         hl_results_stream_abort(st); /* it fits in memory: written at the end */
         st = NULL;
     }
     meta.settings = *hl_model_settings(m);
-    progress_line pl = {0.0, isatty(STDERR_FILENO), st};
+    progress_line pl = {.shown = 0.0, .tty = isatty(STDERR_FILENO), .stream = st};
     hl_status srun = hl_job_run(m, show_progress, &pl);
     if (pl.shown > 0.0)
         fprintf(stderr, "\r%70s\r", "");
@@ -357,7 +472,7 @@ static int run(const hl_cli *cli, void *vargs)
         }
     }
     if (!a->json_out && !a->csv_out)
-        print_summary(stdout, m, model, &meta.settings);
+        print_summary(stdout, m, model, &meta.settings, a, hl_job_registry(job));
     if (fflush(stdout) != 0 && sout == HL_OK)
         sout = hl_diag_error(d, HL_ERR_WRITE, hl_where_none(), "cannot write to standard output");
     if (srun == HL_ERR_STOPPED && run_signal) {
@@ -379,6 +494,10 @@ static int run(const hl_cli *cli, void *vargs)
     hl_cli_print_diag(d, stderr);
     /* a streamed write that failed stopped the run: the failure is the write's */
     code = hl_cli_exit_code(sout == HL_ERR_WRITE ? sout : srun != HL_OK ? srun : sout);
+    if (code == HL_EXIT_OK && a->strict && hl_cli_count_warnings(d)) {
+        fprintf(stderr, "hoplite run: --strict: warnings during the run treated as errors\n");
+        code = HL_EXIT_FAILED;
+    }
 done:
     hl_results_stream_abort(st);
     if (m)
