@@ -26,7 +26,7 @@ foreach t : ['mangle', 'import_model', 'resolve', 'netlist_runs_same', 'nested_s
              'bad_malformed_xml', 'bad_not_hopsan', 'bad_entity', 'bad_missing_file',
              'map_table', 'settings',
              'shared_import', 'shared_netlist_same', 'shared_validate', 'shared_run',
-             'validate_tank_fill', 'validate_scaled_fails', 'validate_nan',
+             'validate_tank_fill', 'validate_scaled_fails', 'validate_nan', 'validate_messages_once',
              'validate_inconsistent', 'validate_bad',
              'cli_import_and_run']
   # The validation runs use exactly 2 threads; run alone, they are not starved by other

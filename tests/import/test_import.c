@@ -1204,6 +1204,28 @@ static int test_shared_run(void)
 
 /* -------------------------------------------------------------- the validator ---- */
 
+static size_t occurrences(const char *hay, const char *needle)
+{
+    size_t n = 0;
+    for (const char *q = hay; (q = strstr(q, needle)) != NULL; q += strlen(needle))
+        n++;
+    return n;
+}
+
+/* The run is made three times; a warning of the run (Hopsan's Q-type cylinder test leaves
+ * its stroke in the first millisecond) is said once, not once per run. */
+static int test_validate_messages_once(void)
+{
+    char hvc[PATH_MAX];
+    snprintf(hvc, sizeof hvc, "%s/hydraulic-cylinder-q-test/case.hvc", cases_dir());
+    proc p;
+    RUN_OK(p, 0, "validate", hvc);
+    ENSURE(occurrences(p.err, "is outside the stroke") == 1);
+    ENSURE(strstr(p.out, "identical results"));
+    proc_free(&p);
+    return 0;
+}
+
 static int test_validate_tank_fill(void)
 {
     char hvc[PATH_MAX];
@@ -1716,6 +1738,7 @@ static const tk_test tests[] = {
     {"validate_tank_fill", test_validate_tank_fill},
     {"validate_scaled_fails", test_validate_scaled_fails},
     {"validate_nan", test_validate_nan},
+    {"validate_messages_once", test_validate_messages_once},
     {"validate_inconsistent", test_validate_inconsistent},
     {"validate_bad", test_validate_bad},
     {"cli_import_and_run", test_cli_import_and_run},

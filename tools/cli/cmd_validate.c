@@ -181,8 +181,18 @@ static int validate(const hl_cli *cli, void *vargs)
         hl_job_opts o = hl_cli_job_opts(cli, c.model);
         s = hl_job_create(&o, d, &job);
     }
-    for (int r = 0; r < NRUNS && s == HL_OK; r++)
-        s = do_run(&c, job, RUN_THREADS[r], names, &runs[r], d);
+    /* the repeats' messages are run 1's again (their results are checked to be identical):
+     * kept only when a repeat fails */
+    for (int r = 0; r < NRUNS && s == HL_OK; r++) {
+        hl_diag *dr = r == 0 ? d : hl_diag_create();
+        s = dr ? do_run(&c, job, RUN_THREADS[r], names, &runs[r], dr)
+               : hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        if (dr && dr != d) {
+            if (s != HL_OK && hl_diag_append(d, dr) != HL_OK)
+                s = HL_ERR_NOMEM;
+            hl_diag_destroy(dr);
+        }
+    }
     if (s != HL_OK) {
         hl_cli_print_diag(d, stderr);
         code = hl_cli_exit_code(s);
