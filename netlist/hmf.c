@@ -35,6 +35,7 @@
 #include <unistd.h>
 
 #include <libxml/parser.h>
+#include <libxml/SAX2.h>
 #include <libxml/tree.h>
 #include <hoplite/alloc.h>
 #include <hoplite/files.h>
@@ -528,6 +529,80 @@ static int convert_value(const sysctx *sc, const xmlNode *el, const char *comp,
 
 /* --------------------------------------------------------------- XML files ---- */
 
+/* The tree is built without what the import never reads: the children of every
+ * <hopsangui> but its <pose>, and their text. They are most of a Hopsan file (GUI
+ * coordinates, animation, appearance: 62 % of the Position Servo's bytes), and the tree of
+ * a whole file takes about 13 times its size in memory, each new page of it a page fault
+ * (about 10 us each in a virtual machine). The parser still reads, and checks, all of it. */
+typedef struct gui_filter {
+    nl_xml_guard g; /* first: ctxt->_private points at both */
+    int depth;      /* of the element being read, 1 = the root */
+    int gui;        /* depth of the <hopsangui> being read, 0: none */
+    int skip;       /* depth of the element whose subtree is left out, 0: none */
+} gui_filter;
+
+static gui_filter *filter_of(void *ctx)
+{
+    return ((xmlParserCtxtPtr)ctx)->_private;
+}
+
+static void gui_start(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                      const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
+                      int nb_attributes, int nb_defaulted, const xmlChar **attributes)
+{
+    gui_filter *f = filter_of(ctx);
+    f->depth++;
+    if (f->skip)
+        return;
+    if (f->gui && f->depth == f->gui + 1 && strcmp((const char *)localname, "pose") != 0) {
+        f->skip = f->depth;
+        return;
+    }
+    if (!f->gui && strcmp((const char *)localname, "hopsangui") == 0)
+        f->gui = f->depth;
+    xmlSAX2StartElementNs(ctx, localname, prefix, uri, nb_namespaces, namespaces, nb_attributes,
+                          nb_defaulted, attributes);
+}
+
+static void gui_end(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                    const xmlChar *uri)
+{
+    gui_filter *f = filter_of(ctx);
+    int d = f->depth--;
+    if (f->skip) {
+        if (d == f->skip)
+            f->skip = 0;
+        return;
+    }
+    if (d == f->gui)
+        f->gui = 0;
+    xmlSAX2EndElementNs(ctx, localname, prefix, uri);
+}
+
+static void gui_characters(void *ctx, const xmlChar *ch, int len)
+{
+    if (!filter_of(ctx)->skip)
+        xmlSAX2Characters(ctx, ch, len);
+}
+
+static void gui_cdata(void *ctx, const xmlChar *ch, int len)
+{
+    if (!filter_of(ctx)->skip)
+        xmlSAX2CDataBlock(ctx, ch, len);
+}
+
+static void gui_comment(void *ctx, const xmlChar *text)
+{
+    if (!filter_of(ctx)->skip)
+        xmlSAX2Comment(ctx, text);
+}
+
+static void gui_pi(void *ctx, const xmlChar *target, const xmlChar *data)
+{
+    if (!filter_of(ctx)->skip)
+        xmlSAX2ProcessingInstruction(ctx, target, data);
+}
+
 /* Read and parse one file; NULL after reporting (at file, or at the naming element). */
 static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int from_line)
 {
@@ -566,17 +641,25 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
         free(buf);
         return NULL;
     }
-    nl_xml_guard pf = {0, 0, 0};
-    xmlParserCtxtPtr ctxt = nl_xml_context(&pf);
+    gui_filter gf;
+    memset(&gf, 0, sizeof gf);
+    xmlParserCtxtPtr ctxt = nl_xml_context(&gf.g);
     if (!ctxt) {
         free(buf);
         note(im, HL_ERR_NOMEM);
         return NULL;
     }
+    ctxt->sax->startElementNs = gui_start;
+    ctxt->sax->endElementNs = gui_end;
+    ctxt->sax->characters = gui_characters;
+    ctxt->sax->ignorableWhitespace = gui_characters;
+    ctxt->sax->cdataBlock = gui_cdata;
+    ctxt->sax->comment = gui_comment;
+    ctxt->sax->processingInstruction = gui_pi;
     /* the parser's own error output is silenced and its last error taken from the context */
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, NL_XML_QUIET_OPTIONS);
     int wf = ctxt->wellFormed;
-    int nomem = pf.nomem || ctxt->errNo == XML_ERR_NO_MEMORY ||
+    int nomem = gf.g.nomem || ctxt->errNo == XML_ERR_NO_MEMORY ||
                 ctxt->lastError.code == XML_ERR_NO_MEMORY;
     char msg[300] = "";
     int eline = 1;
@@ -590,7 +673,7 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     ctxt->_private = NULL;
     xmlFreeParserCtxt(ctxt);
     free(buf);
-    if (pf.entity_line || pf.external_dtd) {
+    if (gf.g.entity_line || gf.g.external_dtd) {
         err(im, HL_ERR_PARSE, path, eline, NULL, NULL,
             "entities are not allowed in a Hopsan model read by hoplite");
         if (doc)
