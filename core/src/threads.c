@@ -1,16 +1,33 @@
 /* hoplite — parallel stepping of the C and Q groups.
  *
- * The main thread runs the S group, then all threads (main included) run their share of the
- * C group, meet at a barrier, run their share of the Q group and meet again. Components of
- * one group touch only their own ports (one C and one Q port per node; same-group signal
- * reads go through latches), so the partition cannot change any result: runs are
- * bit-identical for any thread count.
- * The barrier spins briefly (a few microseconds) and then sleeps on a futex, so a thread
- * that shares its core with another process does not burn it.
+ * Each step is run as phases: the C group, then the Q group, then (on a scan step) the
+ * check of the node values. A phase is cut into one share per thread, fixed when the pool
+ * is made (the k-th slice of the group's list, or of the node array). The main thread runs
+ * the S group and the latches, publishes a phase, and then every thread, main included,
+ * claims shares of it, its own first, and runs each share it claims; the next phase is
+ * published when every share of this one is done. Components of one group touch only
+ * their own ports (one C and one Q port per node; same-group signal reads go through
+ * latches), so neither the partition nor which thread runs a share can change a result:
+ * runs are bit-identical for any thread count.
+ *
+ * Claiming instead of a barrier: a thread that is not running (the machine has more
+ * runnable threads than processors, as when tests or other programs share it) holds no
+ * one up, since the threads that run take its share; with a barrier every phase waited for
+ * the scheduler to run every thread, milliseconds each, and a 2-thread run of a small
+ * model took hours on a busy machine. Waiting threads spin briefly (a few microseconds)
+ * and then sleep on a futex, so a thread that shares its core with another process does
+ * not burn it.
+ *
+ * Invariants: phase numbers grow by one per published phase; share k's `claimed` holds the
+ * last phase whose share k was claimed, so a claim is the exchange claimed: ph-1 -> ph,
+ * which fails for a thread that saw an older phase. The phase's parameters (p->cur) are
+ * written before it is published and read only by a thread holding a claim of it; they
+ * cannot change before every share of the phase is done.
  */
 #include <errno.h>
 #include <linux/futex.h>
 #include <stdatomic.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/syscall.h>
@@ -22,21 +39,52 @@
 
 enum { SPIN_ITERATIONS = 4000 };
 
-/* Each field that threads write sits on its own cache line, so that spinning on `gen`
- * does not bounce with the arrivals' writes to `count`. */
-typedef struct barrier {
-    _Alignas(64) atomic_int count;
-    _Alignas(64) atomic_int gen; /* generation: bumps when everyone has arrived */
-    _Alignas(64) atomic_int sleepers; /* threads in (or about to enter) futex_wait */
-    int n;
-} barrier;
+typedef enum phase_kind { PH_C, PH_Q, PH_CHECK } phase_kind;
 
-static void futex_wait(atomic_int *addr, int val)
+/* One share of every phase; each on its own cache line (claimed and written each step). */
+typedef struct share {
+    _Alignas(64) atomic_ulong claimed;
+    size_t c_lo, c_hi, q_lo, q_hi;
+    size_t n_lo, n_hi;  /* the slice of the node array it checks for NaN/Inf */
+    hl_status status_c; /* of this step's C phase, then Q phase */
+    hl_status status_q;
+    int nonfinite;
+    int fpflag;         /* running it raised a flag of HL_FE_NONFINITE */
+} share;
+
+typedef struct phase_args {
+    phase_kind kind;
+    double t;
+} phase_args;
+
+typedef struct worker {
+    _Alignas(64) hl_pool *pool;
+    int id;
+    pthread_t th;
+    int started;
+} worker;
+
+struct hl_pool {
+    hl_model *m;
+    int n; /* threads = shares per phase */
+    share *sh;
+    worker *w;
+    phase_args cur; /* of the published phase */
+    atomic_int quit; /* published as a phase: the workers end (a late worker may still
+                        read it for an earlier phase) */
+    _Alignas(64) atomic_ulong phase; /* last published phase, 0: none yet */
+    _Alignas(64) atomic_uint seq;    /* futex word: bumps with each phase */
+    _Alignas(64) atomic_int sleepers;  /* workers in (or about to enter) futex_wait(seq) */
+    _Alignas(64) atomic_int remaining; /* shares of the phase not done yet */
+    _Alignas(64) atomic_int main_waits; /* the main thread sleeps on remaining */
+};
+
+static void futex_wait(void *addr, int val)
 {
     syscall(SYS_futex, (int *)addr, FUTEX_WAIT_PRIVATE, val, NULL, NULL, 0);
 }
 
-static void futex_wake_all(atomic_int *addr)
+static void futex_wake_all(void *addr)
 {
     syscall(SYS_futex, (int *)addr, FUTEX_WAKE_PRIVATE, 0x7fffffff, NULL, NULL, 0);
 }
@@ -48,65 +96,40 @@ static inline void cpu_relax(void)
 #endif
 }
 
-static void barrier_wait(barrier *b)
+static void run_share(hl_pool *p, int k)
 {
-    int gen = atomic_load_explicit(&b->gen, memory_order_acquire);
-    if (atomic_fetch_add_explicit(&b->count, 1, memory_order_acq_rel) == b->n - 1) {
-        atomic_store_explicit(&b->count, 0, memory_order_relaxed);
-        atomic_fetch_add(&b->gen, 1); /* seq_cst: ordered with the sleepers check below */
-        /* the wake-up is a system call (about a microsecond): only when someone sleeps */
-        if (atomic_load(&b->sleepers) > 0)
-            futex_wake_all(&b->gen);
-        return;
+    share *s = &p->sh[k];
+    hl_sys *top = p->m->top;
+    switch (p->cur.kind) {
+    case PH_C:
+        s->status_c = hl_run_list(top->c + s->c_lo, s->c_hi - s->c_lo, p->cur.t);
+        break;
+    case PH_Q:
+        s->status_q = hl_run_list(top->q + s->q_lo, s->q_hi - s->q_lo, p->cur.t);
+        break;
+    case PH_CHECK:
+        /* the slice of a share is mostly the nodes its own components wrote: one thread
+         * checking everything pulled every node across to its core (half the speed) */
+        s->nonfinite = !hl_nodes_finite(p->m->nodes + s->n_lo, s->n_hi - s->n_lo);
+        break;
     }
-    for (int i = 0; i < SPIN_ITERATIONS; i++) {
-        if (atomic_load_explicit(&b->gen, memory_order_acquire) != gen)
-            return;
-        cpu_relax();
-    }
-    atomic_fetch_add(&b->sleepers, 1);
-    while (atomic_load(&b->gen) == gen)
-        futex_wait(&b->gen, gen);
-    atomic_fetch_sub(&b->sleepers, 1);
+    s->fpflag |= hl_fp_take_flags();
 }
 
-typedef struct worker {
-    _Alignas(64) hl_pool *pool; /* one cache line per worker: status is written each step */
-    int id;
-    size_t c_lo, c_hi, q_lo, q_hi;
-    size_t n_lo, n_hi; /* the share of the node array this thread checks for NaN/Inf */
-    int nonfinite;
-    int fpflag; /* this step raised a flag of HL_FE_NONFINITE on this thread */
-    hl_status status;
-    pthread_t th;
-    int started;
-} worker;
-
-struct hl_pool {
-    hl_model *m;
-    int n;
-    worker *w;
-    double t;
-    int quit;
-    int check; /* check node values this step */
-    barrier bar;
-};
-
-static void do_share(worker *w)
+/* Claim and run the shares of phase ph still free, share `first` first. */
+static void work_phase(hl_pool *p, unsigned long ph, int first)
 {
-    hl_pool *p = w->pool;
-    hl_sys *top = p->m->top;
-    hl_status s = hl_run_list(top->c + w->c_lo, w->c_hi - w->c_lo, p->t);
-    barrier_wait(&p->bar);
-    hl_status s2 = hl_run_list(top->q + w->q_lo, w->q_hi - w->q_lo, p->t);
-    if (w->status == HL_OK)
-        w->status = s != HL_OK ? s : s2;
-    /* each thread checks its share of the nodes, which are mostly those its own
-     * components wrote: a check by one thread of everything would pull every node across
-     * to its core each step (that halved the speed of two threads) */
-    if (p->check)
-        w->nonfinite = !hl_nodes_finite(p->m->nodes + w->n_lo, w->n_hi - w->n_lo);
-    w->fpflag = hl_fp_take_flags();
+    for (int i = 0; i < p->n; i++) {
+        int k = (first + i) % p->n;
+        unsigned long want = ph - 1;
+        if (atomic_load_explicit(&p->sh[k].claimed, memory_order_relaxed) != want ||
+            !atomic_compare_exchange_strong(&p->sh[k].claimed, &want, ph))
+            continue;
+        run_share(p, k);
+        /* seq_cst: ordered with the main thread's main_waits store and remaining load */
+        if (atomic_fetch_sub(&p->remaining, 1) == 1 && atomic_load(&p->main_waits))
+            futex_wake_all(&p->remaining);
+    }
 }
 
 static void *worker_main(void *arg)
@@ -116,15 +139,63 @@ static void *worker_main(void *arg)
 #if HL_FE_NONFINITE
     feclearexcept(HL_FE_NONFINITE);
 #endif
-
+    unsigned long seen = 0;
     for (;;) {
-        barrier_wait(&p->bar); /* start of a step */
-        if (p->quit)
-            break;
-        do_share(w);
-        barrier_wait(&p->bar); /* end of the step */
+        unsigned int s = atomic_load(&p->seq);
+        unsigned long ph = atomic_load_explicit(&p->phase, memory_order_acquire);
+        if (ph != seen) {
+            seen = ph;
+            if (atomic_load_explicit(&p->quit, memory_order_relaxed))
+                break;
+            work_phase(p, ph, w->id);
+            continue;
+        }
+        int moved = 0;
+        for (int i = 0; i < SPIN_ITERATIONS && !moved; i++) {
+            moved = atomic_load_explicit(&p->seq, memory_order_relaxed) != s;
+            cpu_relax();
+        }
+        if (moved)
+            continue;
+        atomic_fetch_add(&p->sleepers, 1);
+        if (atomic_load(&p->seq) == s)
+            futex_wait(&p->seq, (int)s);
+        atomic_fetch_sub(&p->sleepers, 1);
     }
     return NULL;
+}
+
+/* Publish the next phase (its arguments in p->cur already) and wake sleeping workers. */
+static unsigned long publish(hl_pool *p)
+{
+    atomic_store_explicit(&p->remaining, p->n, memory_order_relaxed);
+    unsigned long ph = atomic_load_explicit(&p->phase, memory_order_relaxed) + 1;
+    atomic_store_explicit(&p->phase, ph, memory_order_release);
+    atomic_fetch_add(&p->seq, 1); /* seq_cst: ordered with the sleepers check below */
+    /* the wake-up is a system call (about a microsecond): only when someone sleeps */
+    if (atomic_load(&p->sleepers) > 0)
+        futex_wake_all(&p->seq);
+    return ph;
+}
+
+/* Publish a phase, take part in it, and return when all of its shares are done. */
+static void run_phase(hl_pool *p, phase_kind kind, double t)
+{
+    p->cur.kind = kind;
+    p->cur.t = t;
+    unsigned long ph = publish(p);
+    work_phase(p, ph, 0);
+    for (int i = 0; i < SPIN_ITERATIONS; i++) {
+        if (atomic_load_explicit(&p->remaining, memory_order_acquire) == 0)
+            return;
+        cpu_relax();
+    }
+    /* a share is being run by a thread that lost its processor: sleep until it is done */
+    atomic_store(&p->main_waits, 1);
+    int left;
+    while ((left = atomic_load(&p->remaining)) != 0)
+        futex_wait(&p->remaining, left);
+    atomic_store(&p->main_waits, 0);
 }
 
 static void split(size_t n, int parts, int k, size_t *lo, size_t *hi)
@@ -133,45 +204,61 @@ static void split(size_t n, int parts, int k, size_t *lo, size_t *hi)
     *hi = n * (size_t)(k + 1) / (size_t)parts;
 }
 
+/* End the workers started (w[1 .. n-1] with started set) and free the pool. */
+static void pool_free(hl_pool *p)
+{
+    atomic_store_explicit(&p->quit, 1, memory_order_relaxed); /* the release is publish's */
+    publish(p);
+    for (int k = 1; k < p->n; k++)
+        if (p->w[k].started)
+            pthread_join(p->w[k].th, NULL);
+    free(p->w);
+    free(p->sh);
+    free(p);
+}
+
+static void *alloc_lines(size_t n)
+{
+    size_t bytes = (n + 63) & ~(size_t)63;
+    void *v = aligned_alloc(64, bytes);
+    if (v)
+        memset(v, 0, bytes);
+    return v;
+}
+
 hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out)
 {
-    hl_pool *p = aligned_alloc(64, (sizeof *p + 63) & ~(size_t)63);
+    hl_pool *p = alloc_lines(sizeof *p);
     if (!p)
         return HL_ERR_NOMEM;
-    memset(p, 0, sizeof *p);
     p->m = m;
     p->n = nthreads;
-    size_t wbytes = ((size_t)nthreads * sizeof *p->w + 63) & ~(size_t)63;
-    p->w = aligned_alloc(64, wbytes);
-    if (!p->w) {
+    p->sh = alloc_lines((size_t)nthreads * sizeof *p->sh);
+    p->w = alloc_lines((size_t)nthreads * sizeof *p->w);
+    if (!p->sh || !p->w) {
+        free(p->sh);
+        free(p->w);
         free(p);
         return HL_ERR_NOMEM;
     }
-    memset(p->w, 0, wbytes);
-    atomic_init(&p->bar.count, 0);
-    atomic_init(&p->bar.gen, 0);
-    atomic_init(&p->bar.sleepers, 0);
-    p->bar.n = nthreads;
+    atomic_init(&p->phase, 0);
+    atomic_init(&p->seq, 0);
+    atomic_init(&p->sleepers, 0);
+    atomic_init(&p->remaining, 0);
+    atomic_init(&p->main_waits, 0);
+    atomic_init(&p->quit, 0);
     for (int k = 0; k < nthreads; k++) {
-        worker *w = &p->w[k];
-        w->pool = p;
-        w->id = k;
-        split(m->top->nc, nthreads, k, &w->c_lo, &w->c_hi);
-        split(m->top->nq, nthreads, k, &w->q_lo, &w->q_hi);
-        split(m->nnodevals, nthreads, k, &w->n_lo, &w->n_hi);
+        share *s = &p->sh[k];
+        atomic_init(&s->claimed, 0);
+        split(m->top->nc, nthreads, k, &s->c_lo, &s->c_hi);
+        split(m->top->nq, nthreads, k, &s->q_lo, &s->q_hi);
+        split(m->nnodevals, nthreads, k, &s->n_lo, &s->n_hi);
+        p->w[k].pool = p;
+        p->w[k].id = k;
     }
     for (int k = 1; k < nthreads; k++) {
         if (pthread_create(&p->w[k].th, NULL, worker_main, &p->w[k]) != 0) {
-            /* stop the ones started: they wait at the start barrier with n participants,
-             * so shrink it to those alive plus the main thread */
-            p->bar.n = k;
-            p->quit = 1;
-            if (k > 1)
-                barrier_wait(&p->bar);
-            for (int j = 1; j < k; j++)
-                pthread_join(p->w[j].th, NULL);
-            free(p->w);
-            free(p);
+            pool_free(p);
             return HL_ERR_INTERNAL;
         }
         p->w[k].started = 1;
@@ -182,15 +269,8 @@ hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out)
 
 void hl_pool_destroy(hl_pool *p)
 {
-    if (!p)
-        return;
-    p->quit = 1;
-    barrier_wait(&p->bar);
-    for (int k = 1; k < p->n; k++)
-        if (p->w[k].started)
-            pthread_join(p->w[k].th, NULL);
-    free(p->w);
-    free(p);
+    if (p)
+        pool_free(p);
 }
 
 hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite, int *fpflag)
@@ -198,19 +278,26 @@ hl_status hl_pool_step(hl_pool *p, double t, int check, int *nonfinite, int *fpf
     hl_sys *top = p->m->top;
     /* latches of both groups read values no component of this step has written yet */
     hl_latch_step(&top->latch_item, t);
-    p->t = t;
-    p->check = check;
-    barrier_wait(&p->bar); /* release the workers */
-    do_share(&p->w[0]);
-    barrier_wait(&p->bar); /* all done */
-    *nonfinite = 0;
-    *fpflag = 0;
-    for (int k = 0; k < p->n; k++) {
-        *nonfinite |= check && p->w[k].nonfinite;
-        *fpflag |= p->w[k].fpflag;
-    }
     for (int k = 0; k < p->n; k++)
-        if (p->w[k].status != HL_OK)
-            return p->w[k].status;
+        p->sh[k].fpflag = 0;
+    run_phase(p, PH_C, t);
+    run_phase(p, PH_Q, t);
+    /* after the Q phase: every node of this step written (a check inside the Q phase read
+     * nodes other threads were still writing) */
+    if (check)
+        run_phase(p, PH_CHECK, t);
+    /* the main thread's own flags (the S group's, the latches') count whether or not it
+     * ran a share */
+    *fpflag = hl_fp_take_flags();
+    *nonfinite = 0;
+    for (int k = 0; k < p->n; k++) {
+        *nonfinite |= check && p->sh[k].nonfinite;
+        *fpflag |= p->sh[k].fpflag;
+    }
+    for (int k = 0; k < p->n; k++) {
+        hl_status s = p->sh[k].status_c != HL_OK ? p->sh[k].status_c : p->sh[k].status_q;
+        if (s != HL_OK)
+            return s;
+    }
     return HL_OK;
 }

@@ -5,8 +5,10 @@
 
 #include "model.h"
 
-/* Start nthreads - 1 worker threads for m (the calling thread is the first); each takes a
- * fixed share of the top system's C and Q lists and of the node values. */
+/* Start nthreads - 1 worker threads for m (the calling thread is the first). Each phase of
+ * a step (C group, Q group, node check) is cut into nthreads fixed shares of the top
+ * system's lists (or of the node values), which the threads that are running claim and run
+ * (threads.c). */
 hl_status hl_pool_create(hl_model *m, int nthreads, hl_pool **out);
 void hl_pool_destroy(hl_pool *p);
 /* Run the C group then the Q group of the top system on the pool; returns the first

@@ -1,4 +1,4 @@
-kernel_tests = ['units', 'determinism', 'auto_threads', 'time_and_samples', 'expressions',
+kernel_tests = ['units', 'determinism', 'determinism_one_cpu', 'auto_threads', 'time_and_samples', 'expressions',
   'expression_errors', 'override', 'start_values', 'subsystem', 'subsystem_errors',
   'nan_stops_run', 'nan_flags', 'nan_copied', 'constant_outputs', 'connection_errors',
   'conformance', 'registry_checks']

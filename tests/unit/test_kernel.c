@@ -2,6 +2,7 @@
  * runs and thread counts, subsystems, start values, numerical-failure handling and the
  * conformance of every registered type. */
 #include <fenv.h>
+#include <sched.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -142,6 +143,33 @@ static int test_determinism(void)
     ENSURE(h1 == h2);
     ENSURE(h1 == h3);
     ENSURE(h1 == h4);
+    return 0;
+}
+
+/* On one processor the threads of a pool cannot all run at once: the running thread takes
+ * the others' shares (and sometimes waits for a share whose thread lost the processor in
+ * the middle of it). The results must be the same. (A pool that met at barriers waited
+ * for the scheduler at each: 20,000 steps of Hopsan's bouncing ball on one processor took
+ * 39 s against 0.5 s; a test does not time it.) */
+static int test_determinism_one_cpu(void)
+{
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    cpu_set_t have;
+    ENSURE(sched_getaffinity(0, sizeof have, &have) == 0);
+    int cpu = 0;
+    while (cpu < CPU_SETSIZE && !CPU_ISSET(cpu, &have))
+        cpu++;
+    CPU_SET(cpu, &one);
+    ENSURE(sched_setaffinity(0, sizeof one, &one) == 0);
+    unsigned long long h1, h2, h3;
+    size_t n1, n2, n3;
+    ENSURE(run_chain(40, 1, &h1, &n1) == 0);
+    ENSURE(run_chain(40, 2, &h2, &n2) == 0);
+    ENSURE(run_chain(40, 3, &h3, &n3) == 0);
+    ENSURE(sched_setaffinity(0, sizeof have, &have) == 0);
+    ENSURE(n1 == 501 && n2 == n1 && n3 == n1);
+    ENSURE(h1 == h2 && h1 == h3);
     return 0;
 }
 
@@ -981,6 +1009,7 @@ static int test_registry_checks(void)
 static const tk_test tests[] = {
     {"units", test_units},
     {"determinism", test_determinism},
+    {"determinism_one_cpu", test_determinism_one_cpu},
     {"auto_threads", test_auto_threads},
     {"time_and_samples", test_time_and_samples},
     {"expressions", test_expressions},
