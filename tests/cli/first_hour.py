@@ -191,7 +191,7 @@ def case_completion():
     if got != {"run"}:
         sys.exit(f"'hoplite ru<TAB>' -> {got}")
     got = completions(script, "run", "x.xml", "--st")
-    if got != {"--stop", "--step", "--strict"}:
+    if got != {"--stop", "--step", "--strict", "--stream"}:
         sys.exit(f"'hoplite run x.xml --st<TAB>' -> {got}")
     got = completions(script, "--plugin", "p.so", "components", "hydraulic.volu")
     if got != {"hydraulic.volume", "hydraulic.volume_multiport"}:

@@ -285,8 +285,9 @@ static hl_status write_output(const char *path, const hl_model *m,
 {
     hl_write_opts wo = {fmt, a->mat_version, a->sync};
     hl_status s = hl_results_write(m, meta, path, &wo, d);
-    /* say what was written (not when it went to standard output: that is the output) */
-    if (s == HL_OK && strcmp(path, "-") != 0)
+    /* say what was written (not when it went to standard output: that is the output; nor
+     * after an interrupt, whose one line names the files) */
+    if (s == HL_OK && strcmp(path, "-") != 0 && !run_signal)
         fprintf(stderr, "wrote %s (%s results: %zu variables, %zu samples)\n", path,
                 hl_results_format_name(fmt == HL_RESULTS_AUTO ? hl_results_format_of(path) : fmt),
                 hl_results_nvars(m), hl_results_nsamples(m));
@@ -480,9 +481,15 @@ static int run(const hl_cli *cli, void *vargs)
         for (size_t i = 0; i < hl_diag_count(d); i++)
             if (hl_diag_get(d, i)->status != HL_ERR_STOPPED)
                 hl_cli_print_msg(hl_diag_get(d, i), stderr);
-        const char *outs = a->json_out && a->csv_out ? "the results so far are in both files"
-                           : a->json_out || a->csv_out ? "the results so far are written"
-                                                        : "the summary is of the results so far";
+        char outs[2 * PATH_MAX + 64];
+        if (a->json_out && a->csv_out)
+            snprintf(outs, sizeof outs, "the results so far are in %s and %s", a->json_out,
+                     a->csv_out);
+        else if (a->json_out || a->csv_out)
+            snprintf(outs, sizeof outs, "the results so far are in %s",
+                     a->json_out ? a->json_out : a->csv_out);
+        else
+            snprintf(outs, sizeof outs, "the summary is of the results so far");
         fprintf(stderr,
                 "hoplite run: interrupted by %s at t = %.9g s, after %ld of %ld steps; %s, "
                 "marked incomplete\n",
