@@ -59,7 +59,9 @@ def main():
             out, err = p.communicate(timeout=60)
         took = time.monotonic() - t0
         assert p.returncode == 128 + sig, (p.returncode, err)
-        lines = [l for l in err.splitlines() if l.strip()]
+        # a slow build (sanitizers) may first be told how long the whole run would take
+        lines = [l for l in err.splitlines()
+                 if l.strip() and not l.startswith("this run will take about")]
         assert len(lines) == 1, err
         assert ("interrupted by SIG" + name + " at t = ") in lines[0], lines[0]
         assert "marked incomplete" in lines[0], lines[0]
