@@ -46,6 +46,14 @@ static const char *const ON_OFF[] = {"proportional=0", NULL};
 static const hl_hmf_rename VALVE22_PORTS[] = {{"P1", "PP", 0.0}, {"P2", "PA", 0.0},
                                               {NULL, NULL, 0.0}};
 
+/* Hopsan's SignalSRlatch (componentLibraries/defaultLibrary/Signal/Logic) names its
+ * variables setCond, resetCond, Qstate and notQstate. */
+static const hl_hmf_rename SRLATCH_PORTS[] = {{"setCond", "set", 0.0},
+                                              {"resetCond", "reset", 0.0},
+                                              {"Qstate", "Q", 0.0},
+                                              {"notQstate", "notQ", 0.0},
+                                              {NULL, NULL, 0.0}};
+
 /* A row that only names the two types, and one with more fields (designated). Fields left
  * out are NULL: no renames, nothing ignored. */
 #define ROW(hop, hl) {.hopsan = (hop), .hoplite = (hl)}
@@ -126,6 +134,7 @@ const hl_hmf_type hl_hmf_types[] = {
     ROWX("SignalMin", "signal.min", .spread = IN_SPREAD),
     ROW("SignalTripleRoute", "signal.triple_route"),
     ROW("SignalGreaterThan", "signal.compare"),
+    ROWX("SignalSRlatch", "signal.sr_latch", .ports = SRLATCH_PORTS),
     /* signal: dynamics and nonlinearities */
     ROW("SignalIntegrator2", "signal.integrator"),
     ROW("SignalUnitDelay", "signal.unit_delay"),

@@ -4,8 +4,9 @@
  *   Q_n = lim( lim(S (1 - lim R)) - lim(R (1 - lim S)) + lim(Q_{n-1} lim((1 - lim R)(1 - lim S))) )
  *   notQ_n = 1 - Q_n
  * For 0/1 inputs: set alone turns Q on, reset alone turns it off, neither holds it, both
- * turn it off. Init: Q = its start value (default 0), notQ = 1 - Q; the inputs act from the
- * first step, as in Hopsan.
+ * turn it off. Init: Q and notQ are their own start values (defaults 0 and 1), as Hopsan's
+ * initialize leaves its outputs at their start values (Qstate 0, notQstate 1, set apart);
+ * the inputs act from the first step, as in Hopsan, and notQ = 1 - Q from then on.
  * Check: tests/lib/signal/test_sr_latch.c.
  */
 #include <hoplite/component.h>
@@ -19,6 +20,12 @@ static const hl_port_def ports[] = {
     {"reset", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "off condition (1 = reset)"},
     {"Q", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "logical state"},
     {"notQ", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 - Q"},
+};
+
+/* Hopsan's start values of Qstate and notQstate */
+static const hl_start_def starts[] = {
+    {"Q", "value", 0.0},
+    {"notQ", "value", 1.0},
 };
 
 typedef struct {
@@ -48,7 +55,7 @@ static hl_status latch_init(hl_comp *c)
     latch_state *s = c->state;
     s->q = hl_start(c, Q, 0, HL_SIG_VALUE);
     hl_out(c, Q, s->q);
-    hl_out(c, NOTQ, 1.0 - s->q);
+    hl_out(c, NOTQ, hl_start(c, NOTQ, 0, HL_SIG_VALUE));
     return HL_OK;
 }
 
@@ -60,6 +67,8 @@ const hl_type hl_type_signal_sr_latch = {
     .nports = HL_COUNT(ports),
     .params = NULL,
     .nparams = 0,
+    .starts = starts,
+    .nstarts = HL_COUNT(starts),
     .state_size = sizeof(latch_state),
     .init = latch_init,
     .step = latch_step,

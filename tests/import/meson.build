@@ -20,7 +20,7 @@ import_env.set('HOPLITE_VALIDATION_DIR',
   meson.project_source_root() / '..' / 'shared' / 'hopsan-validation')
 
 foreach t : ['mangle', 'import_model', 'resolve', 'netlist_runs_same', 'nested_subsystem',
-             'spread_ports', 'unconnected_input', 'external_subsystem', 'external_bomb',
+             'spread_ports', 'sr_latch', 'unconnected_input', 'external_subsystem', 'external_bomb',
              'bad_unknown_type', 'bad_missing_port', 'bad_missing_component', 'bad_number',
              'bad_number_name', 'bad_unknown_sysparam', 'bad_unknown_param',
              'bad_malformed_xml', 'bad_not_hopsan', 'bad_entity', 'bad_missing_file',

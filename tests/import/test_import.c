@@ -542,6 +542,75 @@ static int test_unconnected_input(void)
     return 0;
 }
 
+/* Hopsan's SignalSRlatch (setCond, resetCond, Qstate, notQstate) imported as signal.sr_latch:
+ * set by a pulse over 2.2..4.2 ms, held after it, reset by a step at 7.2 ms; notQstate's own
+ * start value (0.25, set apart from Qstate's 0) stands until the first step, as in Hopsan,
+ * then notQ = 1 - Q. */
+static int test_sr_latch(void)
+{
+    static const char text[] =
+        "<?xml version=\"1.0\"?>\n<hopsanmodelfile hmfversion=\"0.4\">\n"
+        " <system typename=\"Subsystem\" name=\"Latch\">\n"
+        "  <simulationtime stop=\"0.01\" start=\"0\" timestep=\"0.001\"/>\n"
+        "  <simulationlogsettings numsamples=\"11\" starttime=\"0\"/>\n"
+        "  <objects>\n"
+        "   <component typename=\"SignalPulse\" name=\"Set\"><parameters>\n"
+        "    <parameter value=\"0\" name=\"y_0#Value\"/>\n"
+        "    <parameter value=\"1\" name=\"y_A#Value\"/>\n"
+        "    <parameter value=\"0.0022\" name=\"t_start#Value\"/>\n"
+        "    <parameter value=\"0.0042\" name=\"t_end#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalStep\" name=\"Reset\"><parameters>\n"
+        "    <parameter value=\"0\" name=\"y_0#Value\"/>\n"
+        "    <parameter value=\"1\" name=\"y_A#Value\"/>\n"
+        "    <parameter value=\"0.0072\" name=\"t_step#Value\"/></parameters></component>\n"
+        "   <component typename=\"SignalSRlatch\" name=\"SR\"><parameters>\n"
+        "    <parameter value=\"0\" name=\"setCond#Value\"/>\n"
+        "    <parameter value=\"0\" name=\"resetCond#Value\"/>\n"
+        "    <parameter value=\"0\" name=\"Qstate#Value\"/>\n"
+        "    <parameter value=\"0.25\" name=\"notQstate#Value\"/></parameters></component>\n"
+        "  </objects>\n  <connections>\n"
+        "   <connect startcomponent=\"Set\" startport=\"out\" endcomponent=\"SR\" "
+        "endport=\"setCond\"/>\n"
+        "   <connect startcomponent=\"Reset\" startport=\"out\" endcomponent=\"SR\" "
+        "endport=\"resetCond\"/>\n"
+        "  </connections>\n </system>\n</hopsanmodelfile>\n";
+    tmpdir t;
+    ENSURE(tmp_make(&t));
+    char p[PATH_MAX + 32];
+    tmp_file(&t, "latch.hmf", p, sizeof p);
+    ENSURE(spit(p, text));
+    hl_diag *d = hl_diag_create();
+    hl_registry *reg = make_registry(d);
+    hl_model *m = NULL;
+    hl_hmf_info *info = NULL;
+    ENSURE_OK(hl_hmf_read(reg, p, d, &m, &info), d);
+    ENSURE_OK(hl_model_init(m, NULL), d);
+    ENSURE_OK(hl_model_run(m), d);
+    long kq = hl_results_find(m, "SR.Q"), kn = hl_results_find(m, "SR.notQ");
+    ENSURE(kq >= 0 && kn >= 0 && hl_results_nsamples(m) == 11);
+    const double *q = hl_results_values(m, (size_t)kq), *nq = hl_results_values(m, (size_t)kn);
+    /* samples at 0, 1, ..., 10 ms: the pulse is on at 2 and 3 ms (signal.pulse tests the
+     * half-step time), the step from 8 ms (t >= t_step) */
+    static const double want_q[11] = {0, 0, 1, 1, 1, 1, 1, 1, 0, 0, 0};
+    for (size_t j = 0; j < 11; j++) {
+        double want_nq = j == 0 ? 0.25 : 1.0 - want_q[j];
+        if (q[j] != want_q[j] || nq[j] != want_nq)
+            fprintf(stderr, "sample %zu: Q %g notQ %g, want %g %g\n", j, q[j], nq[j],
+                    want_q[j], want_nq);
+        ENSURE(q[j] == want_q[j] && nq[j] == want_nq);
+    }
+    char *out = NULL;
+    ENSURE_OK(hl_hmf_resolve(info, "SR#Qstate#Value", &out, d), d);
+    ENSURE(strcmp(out, "SR.Q") == 0);
+    free(out);
+    hl_hmf_info_free(info);
+    hl_model_destroy(m);
+    hl_registry_destroy(reg);
+    hl_diag_destroy(d);
+    tmp_remove(&t);
+    return 0;
+}
+
 /* Hopsan's SignalMax/SignalMin multi-port "in": the first connection goes to in1, the
  * second to in2; a third is an error naming the component. */
 static int test_spread_ports(void)
@@ -1718,6 +1787,7 @@ static const tk_test tests[] = {
     {"nested_subsystem", test_nested_subsystem},
     {"external_bomb", test_external_bomb},
     {"spread_ports", test_spread_ports},
+    {"sr_latch", test_sr_latch},
     {"unconnected_input", test_unconnected_input},
     {"external_subsystem", test_external_subsystem},
     {"bad_unknown_type", test_bad_unknown_type},
