@@ -475,7 +475,8 @@ def case_servo_overlap(work):
 def case_lss_pump_leakage(work):
     """Issue 22's second miss, rebuilt: the Load Sensing System's pressure-controlled pump
     with its leakage coefficient x50 (C_lp 1e-12 -> 5e-11, its own parameter), Hopsan's
-    names, data at the model's step. Not yet named (not registered): see the report."""
+    names, data at the model's step. Not named, so not registered: docs/effects.md, "Known
+    miss" (the residual is discontinuous in C_lp at the pump line's cavitation episodes)."""
     model = os.path.join(HOPSAN, "load-sensing-system", "model.hmf")
     pump = "Variable_Pump_With_Pressure_Control"
     data = os.path.join(work, "lss_leak.csv")
