@@ -6,7 +6,7 @@ pkgs=(meson ninja-build pkg-config gcc cmake
       libxml2-dev libcjson-dev libudunits2-dev udunits-bin libsundials-dev
       libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core libnlopt-dev
       clang libclang-rt-14-dev python3 python3-dev python3-numpy python3-pytest
-      libmatio-dev python3-scipy python3-h5py)
+      libmatio-dev python3-scipy python3-h5py libmicrohttpd-dev chromium)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -122,6 +122,16 @@ pkg.generate(hoplite_draw_lib,
 # The hoplite program (tools/cli/): it links libhoplite only (never OSMesa); its build path
 # build/tools/hoplite is what the tests, scripts and docs run. Installed, it finds the
 # libraries in ../<libdir> from its own folder (a staged or relocated install works).
+# hoplite studio (tools/studio/): the server on libmicrohttpd, and the page's files built
+# into the program by embed_assets.py, so that an installed hoplite serves them as they
+# are in the source tree and the page fetches nothing else.
+microhttpd_dep = dependency('libmicrohttpd')
+studio_web = files('studio/web/index.html', 'studio/web/app.js', 'studio/web/app.css')
+studio_assets = custom_target('studio_assets',
+  input : studio_web,
+  output : 'studio_assets.c',
+  command : [python3, files('studio/embed_assets.py'), '@OUTPUT@', '@INPUT@'])
+
 hoplite_exe = executable('hoplite',
   files(
     'cli/main.c',
@@ -138,9 +148,12 @@ hoplite_exe = executable('hoplite',
     'cli/cmd_render.c',
     'cli/cmd_diagnose.c',
     'cli/cmd_synth.c',
-  ),
-  include_directories : tools_plot_inc, # hoplite/draw_api.h: declarations only
-  dependencies : [hoplite_dep, cjson_dep, dl_dep],
+    'cli/cmd_studio.c',
+    'studio/studio.c',
+  ), studio_assets,
+  include_directories : [tools_plot_inc, # hoplite/draw_api.h: declarations only
+                         include_directories('studio')],
+  dependencies : [hoplite_dep, cjson_dep, dl_dep, microhttpd_dep, thread_dep],
   install_rpath : '$ORIGIN/../' + get_option('libdir'),
   install : true)
 subdir('cli')

@@ -5,11 +5,12 @@
 #include "cli.h"
 
 extern const hl_cli_cmd hl_cmd_run, hl_cmd_check, hl_cmd_components, hl_cmd_import,
-    hl_cmd_validate, hl_cmd_plot, hl_cmd_render, hl_cmd_batch, hl_cmd_diagnose, hl_cmd_synth;
+    hl_cmd_validate, hl_cmd_plot, hl_cmd_render, hl_cmd_batch, hl_cmd_diagnose, hl_cmd_synth, hl_cmd_studio;
 
 static const hl_cli_cmd *const commands[] = {
     &hl_cmd_run,  &hl_cmd_check,  &hl_cmd_components, &hl_cmd_import, &hl_cmd_validate,
-    &hl_cmd_plot, &hl_cmd_render, &hl_cmd_batch,      &hl_cmd_diagnose, &hl_cmd_synth, NULL,
+    &hl_cmd_plot, &hl_cmd_render, &hl_cmd_batch,      &hl_cmd_diagnose, &hl_cmd_synth, &hl_cmd_studio,
+    NULL,
 };
 
 const hl_cli_cmd *const *hl_cli_commands(void)
