@@ -107,7 +107,7 @@ hoplite_draw_lib = shared_library('hoplite-draw',
   files('plot/draw.c', 'plot/draw_gl.c', 'plot/draw_svg.c', 'plot/plot.c', 'plot/render.c',
         'plot/draw_api.c', 'plot/plot_results.c'),
   include_directories : tools_plot_inc,
-  dependencies : [hoplite_dep, osmesa_dep, png_dep, freetype_dep, m_dep],
+  dependencies : [hoplite_dep, osmesa_dep, png_dep, freetype_dep, m_dep, cjson_dep],
   link_args : symbolic,
   version : meson.project_version(), soversion : '0',
   install : true)

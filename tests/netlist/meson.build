@@ -32,3 +32,11 @@ foreach t : ['roundtrip_tree', 'roundtrip_run', 'roundtrip_paths', 'write_number
              'write_escaping', 'write_refuses', 'write_atomic', 'write_edited_subsystems']
   test('netlist_' + t, netlist_roundtrip_exe, args : [t], suite : 'netlist')
 endforeach
+
+# The model and registry documents in JSON (hoplite/netlist_json.h, hoplite studio's).
+netlist_json_exe = executable('test_netlist_json', 'test_netlist_json.c',
+  include_directories : testkit_inc, dependencies : [netlist_dep, components_dep, cjson_dep],
+  c_args : netlist_test_args)
+foreach t : ['json_roundtrip', 'json_edited', 'json_errors', 'json_registry']
+  test('netlist_' + t, netlist_json_exe, args : [t], suite : 'netlist')
+endforeach

@@ -143,7 +143,7 @@ static int check_hint_map(const fixture *f)
 static int test_positions_from_hints(void)
 {
     fixture f;
-    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, NULL, 0}) == 0);
+    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, NULL, 0, 0}) == 0);
     ENSURE(check_hint_map(&f) == 0);
     unload(&f);
     return 0;
@@ -167,7 +167,7 @@ static int test_hmf_positions(void)
     ENSURE(root->ncomps >= 3);
     for (size_t i = 0; i < root->ncomps; i++)
         ENSURE(root->comps[i]->has_xy);
-    hl_render_opts o = {0, 0, NULL, 0};
+    hl_render_opts o = {0, 0, NULL, 0, 0};
     ENSURE_OK(hl_render_draw(f.m, &o, &f.c, &f.boxes, &f.n, f.d), f.d);
     ENSURE(check_hint_map(&f) == 0);
     unload(&f);
@@ -177,7 +177,7 @@ static int test_hmf_positions(void)
 static int test_auto_layout_no_overlap(void)
 {
     fixture f;
-    ENSURE(draw(&f, "circuit_nopos.xml", (hl_render_opts){0, 0, NULL, 0}) == 0);
+    ENSURE(draw(&f, "circuit_nopos.xml", (hl_render_opts){0, 0, NULL, 0, 0}) == 0);
     const hl_render_box *boxes = f.boxes;
     size_t n = f.n;
     ENSURE(n == hl_model_root_c(f.m)->ncomps);
@@ -195,7 +195,7 @@ static int test_auto_layout_no_overlap(void)
     ENSURE(cyl->x + cyl->w < mass->x);
     unload(&f);
     /* The hinted netlist drawn with --auto-layout also separates its boxes. */
-    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, NULL, 1}) == 0);
+    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, NULL, 1, 0}) == 0);
     ENSURE(check_boxes(f.c, f.boxes, f.n, f.d) == 0);
     unload(&f);
     return 0;
@@ -204,7 +204,7 @@ static int test_auto_layout_no_overlap(void)
 static int test_fit_size(void)
 {
     fixture f;
-    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){640, 400, NULL, 0}) == 0);
+    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){640, 400, NULL, 0, 0}) == 0);
     ENSURE(hl_draw_width(f.c) == 640 && hl_draw_height(f.c) == 400);
     ENSURE(check_boxes(f.c, f.boxes, f.n, f.d) == 0);
     unload(&f);
@@ -215,7 +215,7 @@ static int test_svg_names_and_wires(void)
 {
     fixture f;
     ENSURE(load(&f, "circuit.xml") == 0);
-    hl_render_opts o = {0, 0, NULL, 0};
+    hl_render_opts o = {0, 0, NULL, 0, 0};
     char path[PATH_MAX];
     const char *t = getenv("TMPDIR");
     snprintf(path, sizeof path, "%s/hoplite-render-%ld.svg", t && *t ? t : "/tmp",
@@ -256,12 +256,12 @@ static int test_svg_names_and_wires(void)
 static int test_subsystem_inside(void)
 {
     fixture f;
-    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, "meter", 0}) == 0);
+    ENSURE(draw(&f, "circuit.xml", (hl_render_opts){0, 0, "meter", 0, 0}) == 0);
     ENSURE(f.n == 3); /* sens, bar and the boundary port P1 */
     ENSURE(box_named(f.boxes, f.n, "sens") && box_named(f.boxes, f.n, "bar") &&
            box_named(f.boxes, f.n, "P1"));
     ENSURE(check_boxes(f.c, f.boxes, f.n, f.d) == 0);
-    hl_render_opts o = {0, 0, "nope", 0};
+    hl_render_opts o = {0, 0, "nope", 0, 0};
     hl_draw *c = NULL;
     ENSURE(hl_render_draw(f.m, &o, &c, NULL, NULL, f.d) == HL_ERR_UNKNOWN_NAME);
     ENSURE(c == NULL);

@@ -59,6 +59,12 @@ static int studio(const hl_cli *cli, void *vargs)
         fputs("hoplite studio: out of memory\n", stderr);
         return HL_EXIT_FAILED;
     }
+    const hl_draw_api *draw = hl_cli_draw(cli, d);
+    if (!draw) {
+        hl_cli_print_diag(d, stderr);
+        hl_diag_destroy(d);
+        return HL_EXIT_FAILED;
+    }
     /* SIGINT and SIGTERM are taken by sigwait below; the server's threads inherit the mask */
     sigset_t set;
     sigemptyset(&set);
@@ -75,6 +81,7 @@ static int studio(const hl_cli *cli, void *vargs)
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;
     o.limits = cli->limits;
+    o.draw = draw;
     hl_studio *s = NULL;
     hl_status rc = hl_studio_start(&o, d, &s);
     hl_cli_print_diag(d, stderr);

@@ -6,6 +6,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <hoplite/results.h>
@@ -220,4 +221,32 @@ hl_status hl_draw_write_svg(const hl_draw *c, const char *path, hl_diag *d)
         write_item(f, c, &c->items[i]);
     fputs("</svg>\n", f);
     return hl_out_commit(&o, d);
+}
+
+size_t hl_draw_count(const hl_draw *c)
+{
+    return c->nitems;
+}
+
+hl_status hl_draw_svg_items(const hl_draw *c, size_t first, size_t last, char **out,
+                            size_t *len, hl_diag *d)
+{
+    *out = NULL;
+    if (c->nomem)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory while drawing");
+    char *buf = NULL;
+    size_t n = 0;
+    FILE *f = open_memstream(&buf, &n);
+    if (!f)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    for (size_t i = first; i < last && i < c->nitems; i++)
+        write_item(f, c, &c->items[i]);
+    if (fclose(f) != 0 || !buf) {
+        free(buf);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    *out = buf;
+    if (len)
+        *len = n;
+    return HL_OK;
 }

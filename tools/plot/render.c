@@ -6,6 +6,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cjson/cJSON.h>
+
 static const double PI = 3.14159265358979323846;
 
 typedef enum side { S_LEFT, S_RIGHT, S_TOP, S_BOTTOM } side;
@@ -260,7 +262,7 @@ static int add_port(block *b, const char *name, hl_domain dom, hl_dir dir, unsig
 }
 
 /* The ports a block shows (see render.h). */
-static int collect_ports(const hl_registry *reg, const hl_def_system *s, block *b)
+static int collect_ports(const hl_registry *reg, const hl_def_system *s, block *b, int all)
 {
     const hl_def_comp *it = b->item;
     if (!it)
@@ -280,7 +282,7 @@ static int collect_ports(const hl_registry *reg, const hl_def_system *s, block *
         return 1;
     for (int i = 0; i < t->nports; i++) {
         const hl_port_def *pd = &t->ports[i];
-        int show = pd->dir == HL_DIR_POWER || t->kind == HL_KIND_S ||
+        int show = all || pd->dir == HL_DIR_POWER || t->kind == HL_KIND_S ||
                    port_connected(s, it->name, pd->name);
         if (show && !add_port(b, pd->name, pd->domain, pd->dir, pd->flags))
             return 0;
@@ -775,7 +777,7 @@ static void draw_symbol(const layout *L, const block *b)
     }
 }
 
-static void draw_block(const layout *L, const block *b)
+static void draw_block(const layout *L, const block *b, int with_name)
 {
     hl_draw_set_class(L->c, "block");
     draw_symbol(L, b);
@@ -809,9 +811,11 @@ static void draw_block(const layout *L, const block *b)
         }
         hl_draw_text(L->c, tx, ty, p->name, &ts);
     }
-    hl_draw_set_class(L->c, "name");
-    hl_text_style ns = {12.0 * L->sc, INK, HL_ALIGN_CENTER, HL_VALIGN_TOP, 0.0};
-    hl_draw_text(L->c, X(L, b->cx), Y(L, b->cy + b->h / 2 + 4.0), b->name, &ns);
+    if (with_name) {
+        hl_draw_set_class(L->c, "name");
+        hl_text_style ns = {12.0 * L->sc, INK, HL_ALIGN_CENTER, HL_VALIGN_TOP, 0.0};
+        hl_draw_text(L->c, X(L, b->cx), Y(L, b->cy + b->h / 2 + 4.0), b->name, &ns);
+    }
     hl_draw_set_class(L->c, NULL);
 }
 
@@ -951,14 +955,12 @@ static void layout_free(layout *L)
     free(L->b);
 }
 
-hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **out,
-                         hl_render_box **boxes, size_t *nboxes, hl_diag *d)
+/* The blocks of the system o names laid out as the diagram places them: x/y hints kept
+ * (scaled apart) when every item has them, else the automatic layout. meas measures text.
+ * On failure L is freed. */
+static hl_status build_layout(const hl_model *m, const hl_render_opts *o, hl_draw *meas,
+                              layout *L, hl_diag *d)
 {
-    *out = NULL;
-    if (boxes) {
-        *boxes = NULL;
-        *nboxes = 0;
-    }
     const hl_registry *reg = hl_model_registry(m);
     const hl_def_system *sys = find_system(hl_model_root_c(m), o->system);
     if (!sys)
@@ -970,20 +972,13 @@ hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **o
                              "nothing to draw: %s '%s' has no components",
                              o->system ? "subsystem" : "model",
                              o->system ? o->system : hl_model_name(m));
-    /* A measuring canvas for text widths; the real one is made once the size is known. */
-    hl_draw *meas = hl_draw_create(1, 1, WHITE, d);
-    if (!meas)
-        return hl_draw_create_status(d);
-    layout L = {sys, calloc(nitems, sizeof(block)), 0, meas, 1.0, 0.0, 0.0};
-    hl_status st = HL_OK;
-    if (!L.b) {
-        hl_draw_destroy(meas);
+    *L = (layout){sys, calloc(nitems, sizeof(block)), 0, meas, 1.0, 0.0, 0.0};
+    if (!L->b)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
-    }
     int all_xy = !o->auto_layout;
     for (size_t i = 0; i < sys->ncomps; i++) {
         const hl_def_comp *it = sys->comps[i];
-        block *b = &L.b[L.n++];
+        block *b = &L->b[L->n++];
         b->name = it->name;
         b->item = it;
         b->type = it->type ? hl_registry_find(reg, it->type) : NULL;
@@ -991,11 +986,11 @@ hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **o
         b->cx = it->x;
         b->cy = it->y;
         all_xy &= it->has_xy;
-        if (!collect_ports(reg, sys, b))
+        if (!collect_ports(reg, sys, b, o->all_ports))
             goto nomem;
     }
     for (size_t i = 0; o->system && i < sys->nports; i++) {
-        block *b = &L.b[L.n++];
+        block *b = &L->b[L->n++];
         const hl_def_port *p = &sys->ports[i];
         b->name = p->name;
         b->sym = SYM_BOUNDARY;
@@ -1008,12 +1003,37 @@ hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **o
         if (!add_port(b, p->name, dom, dir, 0))
             goto nomem;
     }
-    for (size_t i = 0; i < L.n; i++)
-        shape_block(meas, &L.b[i]);
+    for (size_t i = 0; i < L->n; i++)
+        shape_block(meas, &L->b[i]);
     if (all_xy)
-        layout_hints(&L);
-    else if (!layout_auto(&L))
+        layout_hints(L);
+    else if (!layout_auto(L))
         goto nomem;
+    return HL_OK;
+nomem:
+    layout_free(L);
+    return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+}
+
+hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **out,
+                         hl_render_box **boxes, size_t *nboxes, hl_diag *d)
+{
+    *out = NULL;
+    if (boxes) {
+        *boxes = NULL;
+        *nboxes = 0;
+    }
+    /* A measuring canvas for text widths; the real one is made once the size is known. */
+    hl_draw *meas = hl_draw_create(1, 1, WHITE, d);
+    if (!meas)
+        return hl_draw_create_status(d);
+    layout L;
+    hl_status st = build_layout(m, o, meas, &L, d);
+    if (st != HL_OK) {
+        hl_draw_destroy(meas);
+        return st;
+    }
+    const hl_def_system *sys = L.sys;
 
     /* Extents, with room for names under blocks and a title and legend. */
     double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
@@ -1071,7 +1091,7 @@ hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **o
             draw_wire(&L, &L.b[a], pa, &L.b[b], pb);
     }
     for (size_t i = 0; i < L.n; i++)
-        draw_block(&L, &L.b[i]);
+        draw_block(&L, &L.b[i], 1);
     draw_legend(&L, margin, H - margin - legend_h * 0.3);
     if (boxes) {
         *boxes = malloc(L.n * sizeof **boxes);
@@ -1110,4 +1130,134 @@ hl_status hl_render_write(const hl_model *m, const hl_render_opts *o, const char
         s = hl_draw_write(c, path, d);
     hl_draw_destroy(c);
     return s;
+}
+
+/* ------------------------------------------------------- the studio's symbols ---- */
+
+static const char *const SIDE_NAMES[] = {"left", "right", "top", "bottom"};
+
+/* One block as a JSON object: its place (centre, layout px), size, ports (offsets from the
+ * centre) and its symbol as SVG elements drawn around the origin by draw_block, without
+ * the name. The symbol is drawn on c at the origin (a copy of b centred there). */
+static cJSON *block_json(hl_draw *c, const block *b, hl_diag *d)
+{
+    layout one = {NULL, NULL, 0, c, 1.0, 0.0, 0.0};
+    block at0 = *b;
+    at0.cx = at0.cy = 0.0;
+    size_t first = hl_draw_count(c);
+    draw_block(&one, &at0, 0);
+    char *svg = NULL;
+    if (hl_draw_svg_items(c, first, hl_draw_count(c), &svg, NULL, d) != HL_OK)
+        return NULL;
+    cJSON *o = cJSON_CreateObject(), *ports = cJSON_CreateArray();
+    int ok = o && ports && cJSON_AddStringToObject(o, "name", b->name ? b->name : "") &&
+             cJSON_AddStringToObject(o, "kind", b->item ? "item" : "port") &&
+             cJSON_AddNumberToObject(o, "x", b->cx) && cJSON_AddNumberToObject(o, "y", b->cy) &&
+             cJSON_AddNumberToObject(o, "w", b->w) && cJSON_AddNumberToObject(o, "h", b->h) &&
+             cJSON_AddBoolToObject(o, "from_hints", b->from_hints) &&
+             cJSON_AddStringToObject(o, "svg", svg);
+    free(svg);
+    if (ok)
+        ok = cJSON_AddItemToObject(o, "ports", ports);
+    else
+        cJSON_Delete(ports);
+    for (size_t i = 0; ok && i < b->nports; i++) {
+        const rport *p = &b->ports[i];
+        const hl_domain_info *di = hl_domain_get(p->dom);
+        cJSON *e = cJSON_CreateObject();
+        ok = e && cJSON_AddItemToArray(ports, e) && cJSON_AddStringToObject(e, "name", p->name) &&
+             cJSON_AddNumberToObject(e, "x", p->dx) && cJSON_AddNumberToObject(e, "y", p->dy) &&
+             cJSON_AddStringToObject(e, "side", SIDE_NAMES[p->sd]) &&
+             cJSON_AddStringToObject(e, "domain", di ? di->name : "signal") &&
+             cJSON_AddStringToObject(e, "dir", p->dir == HL_DIR_POWER ? "power"
+                                               : p->dir == HL_DIR_IN  ? "in"
+                                                                      : "out");
+    }
+    if (!ok) {
+        cJSON_Delete(o);
+        hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        return NULL;
+    }
+    return o;
+}
+
+static hl_status json_out(cJSON *root, char **out, size_t *len, hl_diag *d)
+{
+    char *text = root ? cJSON_PrintUnformatted(root) : NULL;
+    cJSON_Delete(root);
+    if (!text)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    *out = text;
+    if (len)
+        *len = strlen(text);
+    return HL_OK;
+}
+
+hl_status hl_render_layout_json(const hl_model *m, const hl_render_opts *o, char **out,
+                                size_t *len, hl_diag *d)
+{
+    *out = NULL;
+    hl_draw *c = hl_draw_create(1, 1, WHITE, d);
+    if (!c)
+        return hl_draw_create_status(d);
+    layout L;
+    hl_status st = build_layout(m, o, c, &L, d);
+    if (st != HL_OK) {
+        hl_draw_destroy(c);
+        return st;
+    }
+    cJSON *root = cJSON_CreateObject(), *blocks = cJSON_CreateArray();
+    int ok = root && blocks && cJSON_AddItemToObject(root, "blocks", blocks);
+    if (!ok)
+        cJSON_Delete(blocks);
+    if (ok && o->system)
+        ok = cJSON_AddStringToObject(root, "system", o->system) != NULL;
+    for (size_t i = 0; ok && i < L.n; i++) {
+        cJSON *b = block_json(c, &L.b[i], d);
+        ok = b && cJSON_AddItemToArray(blocks, b);
+    }
+    layout_free(&L);
+    hl_draw_destroy(c);
+    if (!ok) {
+        cJSON_Delete(root);
+        return hl_diag_errors(d) ? HL_ERR_NOMEM
+                                 : hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                                                 "out of memory");
+    }
+    return json_out(root, out, len, d);
+}
+
+hl_status hl_render_symbols_json(const hl_registry *reg, char **out, size_t *len, hl_diag *d)
+{
+    *out = NULL;
+    hl_draw *c = hl_draw_create(1, 1, WHITE, d);
+    if (!c)
+        return hl_draw_create_status(d);
+    cJSON *root = cJSON_CreateObject(), *types = cJSON_CreateObject();
+    int ok = root && types && cJSON_AddItemToObject(root, "types", types);
+    if (!ok)
+        cJSON_Delete(types);
+    for (size_t i = 0; ok && i < hl_registry_count(reg); i++) {
+        const hl_type *t = hl_registry_at(reg, i);
+        block b;
+        memset(&b, 0, sizeof b);
+        b.name = t->name;
+        b.type = t;
+        b.sym = symbol_of(t->name);
+        for (int k = 0; ok && k < t->nports; k++)
+            ok = add_port(&b, t->ports[k].name, t->ports[k].domain, t->ports[k].dir,
+                          t->ports[k].flags);
+        if (ok) {
+            shape_block(c, &b);
+            cJSON *e = block_json(c, &b, d);
+            ok = e && cJSON_AddItemToObject(types, t->name, e);
+        }
+        free(b.ports);
+    }
+    hl_draw_destroy(c);
+    if (!ok) {
+        cJSON_Delete(root);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    return json_out(root, out, len, d);
 }

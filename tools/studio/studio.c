@@ -70,6 +70,8 @@ struct hl_studio {
     hl_limits limits;
     hl_job *job;          /* its registry: built-in types and the command line's plug-ins */
     char *registry_json;
+    char *symbols_json;   /* every type's symbol, drawn by hoplite render's code */
+    const hl_draw_api *draw;
     pthread_mutex_t lock; /* models are built, read, checked and initialised under it */
     pthread_mutex_t runs_lock;
     pthread_cond_t runs_cond;
@@ -360,6 +362,36 @@ static enum MHD_Result answer_check(hl_studio *s, struct MHD_Connection *c, cons
         hl_model_destroy(m);
     hl_diag_destroy(d);
     return send_json(c, 200, j);
+}
+
+/* POST /api/layout?system=PATH: the blocks of one system of the page's model as hoplite
+ * render lays them out, with every port shown. */
+static enum MHD_Result answer_layout(hl_studio *s, struct MHD_Connection *c, const request *rq)
+{
+    const char *sys = MHD_lookup_connection_value(c, MHD_GET_ARGUMENT_KIND, "system");
+    hl_diag *d = hl_diag_create();
+    hl_model *m = NULL;
+    char *text = NULL;
+    pthread_mutex_lock(&s->lock);
+    hl_status st = model_from_body(s, rq, "model", d, &m);
+    if (st == HL_OK) {
+        hl_render_opts ro;
+        memset(&ro, 0, sizeof ro);
+        ro.system = sys && *sys ? sys : NULL;
+        ro.all_ports = 1;
+        st = s->draw->render_layout_json(m, &ro, &text, NULL, d);
+    }
+    pthread_mutex_unlock(&s->lock);
+    cJSON *j = cJSON_CreateObject();
+    cJSON_AddBoolToObject(j, "ok", st == HL_OK);
+    cJSON_AddItemToObject(j, "messages", messages_json(d));
+    if (st == HL_OK)
+        cJSON_AddItemToObject(j, "layout", cJSON_Parse(text));
+    free(text);
+    if (m)
+        hl_model_destroy(m);
+    hl_diag_destroy(d);
+    return send_json(c, st == HL_OK ? 200 : 422, j);
 }
 
 /* Save: an unchanged model (its document equal to the file's own) leaves the file as it
@@ -825,6 +857,9 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         if (strcmp(url, "/api/registry") == 0)
             return send_buf(c, 200, "application/json", s->registry_json,
                             strlen(s->registry_json), MHD_RESPMEM_PERSISTENT);
+        if (strcmp(url, "/api/symbols") == 0)
+            return send_buf(c, 200, "application/json", s->symbols_json,
+                            strlen(s->symbols_json), MHD_RESPMEM_PERSISTENT);
         if (strcmp(url, "/api/files") == 0)
             return answer_files(s, c);
         if (strcmp(url, "/api/open") == 0)
@@ -858,6 +893,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         return answer_check(s, c, rq);
     if (strcmp(url, "/api/save") == 0)
         return answer_save(s, c, rq);
+    if (strcmp(url, "/api/layout") == 0)
+        return answer_layout(s, c, rq);
     if (strcmp(url, "/api/run") == 0)
         return answer_run(s, c, rq);
     return send_error(c, 404, "%s: no such call", url);
@@ -910,7 +947,12 @@ hl_status hl_studio_start(const hl_studio_opts *o, hl_diag *d, hl_studio **out)
     hl_status st = hl_job_create(&jo, d, &s->job);
     if (st == HL_OK)
         st = hl_registry_to_json(hl_job_registry(s->job), &s->registry_json, NULL, d);
+    s->draw = o->draw;
+    if (st == HL_OK)
+        st = s->draw->render_symbols_json(hl_job_registry(s->job), &s->symbols_json, NULL, d);
     if (st != HL_OK) {
+        free(s->registry_json);
+        free(s->symbols_json);
         hl_job_destroy(s->job);
         free(s);
         return st;
@@ -985,6 +1027,7 @@ void hl_studio_stop(hl_studio *s)
     pthread_mutex_destroy(&s->runs_lock);
     pthread_mutex_destroy(&s->lock);
     free(s->registry_json);
+    free(s->symbols_json);
     hl_job_destroy(s->job);
     free(s);
 }

@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include <hoplite/draw_api.h>
 #include <hoplite/job.h>
 
 typedef struct hl_studio_opts {
@@ -24,6 +25,8 @@ typedef struct hl_studio_opts {
     hl_limits limits;            /* readers and results buffers */
     size_t max_body;             /* bytes of one request body (0: HL_STUDIO_MAX_BODY) */
     int max_runs;                /* runs at once (0: HL_STUDIO_MAX_RUNS) */
+    const hl_draw_api *draw;     /* the drawing library: the symbols and layouts of
+                                    hoplite render (render.h), the same for the page */
 } hl_studio_opts;
 
 #define HL_STUDIO_MAX_BODY ((size_t)16 << 20)

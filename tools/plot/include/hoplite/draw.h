@@ -120,6 +120,13 @@ HL_API hl_status hl_draw_raster(const hl_draw *c, unsigned char **rgba, hl_diag 
 HL_API hl_status hl_draw_write(const hl_draw *c, const char *path, hl_diag *d);
 HL_API hl_status hl_draw_write_png(const hl_draw *c, const char *path, hl_diag *d);
 HL_API hl_status hl_draw_write_svg(const hl_draw *c, const char *path, hl_diag *d);
+/* Number of calls recorded so far (the index the next call gets). */
+HL_API size_t hl_draw_count(const hl_draw *c);
+/* The SVG elements of calls first..last-1 alone, as hl_draw_write_svg writes them (no
+ * <svg> element around them): a malloc'd string (*out, caller frees; len may be NULL). For
+ * pieces of a drawing shown elsewhere (hoplite studio's symbols). */
+HL_API hl_status hl_draw_svg_items(const hl_draw *c, size_t first, size_t last, char **out,
+                                   size_t *len, hl_diag *d);
 /* Parse "WIDTHxHEIGHT" (pixels, each 100..8192) for the commands' --size. 1 on success. */
 HL_API int hl_draw_parse_size(const char *s, int *w, int *h);
 /* 'p' for a .png path, 's' for .svg, 0 otherwise. */

@@ -22,7 +22,7 @@ extern "C" {
 #define HL_DRAW_LIBRARY "libhoplite-draw.so.0"
 /* The entry point's name, and the version of the table below: bumped when it changes. */
 #define HL_DRAW_API_SYMBOL "hl_draw_api_get"
-#define HL_DRAW_API_VERSION 1
+#define HL_DRAW_API_VERSION 2
 
 typedef struct hl_draw_api {
     int version; /* HL_DRAW_API_VERSION of the library */
@@ -33,6 +33,11 @@ typedef struct hl_draw_api {
     int (*format_of)(const char *path);
     hl_status (*plot_results)(const hl_plot_request *r, const hl_registry *reg,
                               const char *path, hl_diag *d);
+    /* version 2: hoplite studio's symbols and layouts (render.h) */
+    hl_status (*render_layout_json)(const hl_model *m, const hl_render_opts *o, char **out,
+                                    size_t *len, hl_diag *d);
+    hl_status (*render_symbols_json)(const hl_registry *reg, char **out, size_t *len,
+                                     hl_diag *d);
 } hl_draw_api;
 
 typedef const hl_draw_api *(*hl_draw_api_fn)(int version);

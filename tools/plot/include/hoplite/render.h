@@ -30,6 +30,8 @@ typedef struct hl_render_opts {
     int width, height;  /* image size, px; 0 = from the layout (then fitted exactly) */
     const char *system; /* subsystem path to draw ("load", "load.inner"), NULL: the model */
     int auto_layout;    /* 1: ignore x/y hints */
+    int all_ports;      /* 1: show every port of each type (hoplite studio), not only the
+                           connected signal ports of components that are not signal blocks */
 } hl_render_opts;
 
 /* Where a block ended up, canvas px (for tests and image maps). */
@@ -45,6 +47,21 @@ typedef struct hl_render_box {
  * HL_ERR_RANGE, with a message), or when the font is missing. */
 HL_API hl_status hl_render_draw(const hl_model *m, const hl_render_opts *o, hl_draw **out,
                                 hl_render_box **boxes, size_t *nboxes, hl_diag *d);
+
+/* The layout of the system o names (o->system, o->auto_layout, o->all_ports; the size is
+ * not used) as JSON, for a program that draws the diagram itself (hoplite studio):
+ *   {"system": "path" (absent for the model), "blocks": [BLOCK]}
+ *   BLOCK = {"name", "kind": "item"|"port", "x", "y" (centre, layout px, y down), "w", "h",
+ *            "from_hints", "svg": the symbol as SVG elements around (0, 0), drawn as this
+ *            diagram draws it without the name, "ports": [{"name", "x", "y" (from the
+ *            centre), "side": "left"|"right"|"top"|"bottom", "domain", "dir"}]}
+ * A malloc'd string in *out (caller frees; len may be NULL). */
+HL_API hl_status hl_render_layout_json(const hl_model *m, const hl_render_opts *o, char **out,
+                                       size_t *len, hl_diag *d);
+/* Every type of reg drawn alone with all its ports, as BLOCKs (above) by type name:
+ *   {"types": {"hydraulic.volume": BLOCK, ...}}  (x, y are 0) */
+HL_API hl_status hl_render_symbols_json(const hl_registry *reg, char **out, size_t *len,
+                                        hl_diag *d);
 
 /* Draw and write (PNG or SVG by the file name's extension, atomically). */
 HL_API hl_status hl_render_write(const hl_model *m, const hl_render_opts *o, const char *path,
