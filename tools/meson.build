@@ -126,7 +126,8 @@ pkg.generate(hoplite_draw_lib,
 # into the program by embed_assets.py, so that an installed hoplite serves them as they
 # are in the source tree and the page fetches nothing else.
 microhttpd_dep = dependency('libmicrohttpd')
-studio_web = files('studio/web/index.html', 'studio/web/app.js', 'studio/web/app.css')
+studio_web = files('studio/web/index.html', 'studio/web/app.js', 'studio/web/app.css',
+                      'studio/web/favicon.svg')
 studio_assets = custom_target('studio_assets',
   input : studio_web,
   output : 'studio_assets.c',

@@ -319,7 +319,7 @@
   <component type="mechanic.spring" name="frame2" x="600" y="400">
     <param name="k" value="2*k_frame"/>
   </component>
-  <component type="mechanic.mass" name="rod2" x="540" y="400">
+  <component type="mechanic.mass" name="rod2" x="540" y="460">
     <param name="m" value="10 kg"/>
     <param name="B" value="0"/>
     <start port="P1" var="x" value="0"/>

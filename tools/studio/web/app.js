@@ -43,6 +43,15 @@ const st = {
 // ------------------------------------------------------------------ server ----
 
 async function api(method, url, body) {
+  pending(1);
+  try { return await request(method, url, body); } finally { pending(-1); }
+}
+// Requests under way, on the body for tests to wait on (data-pending="0": idle).
+function pending(k) {
+  st.pending = (st.pending || 0) + k;
+  document.body.dataset.pending = String(st.pending);
+}
+async function request(method, url, body) {
   const opt = { method, headers: {}, credentials: "same-origin" };
   if (body !== undefined) {
     opt.body = typeof body === "string" ? body : JSON.stringify(body);
@@ -131,6 +140,19 @@ function change(fn) {
   st.marks.clear();
   draw();
   showProps();
+  refreshBlocks();
+}
+
+// The blocks of the shown system again from the server (after a change): a connected
+// parameter input becomes a port of its block, as hoplite render draws it. Positions stay.
+async function refreshBlocks() {
+  const key = sysKey(), lay = layoutOf();
+  const seq = (refreshBlocks.seq = (refreshBlocks.seq || 0) + 1);
+  const r = await api("POST", "/api/layout?system=" + encodeURIComponent(key), st.doc);
+  if (!r.ok || seq !== refreshBlocks.seq || sysKey() !== key) return;
+  tagTypes(r.layout.blocks, curSys());
+  lay.blocks = new Map(r.layout.blocks.map((b) => [b.kind + ":" + b.name, b]));
+  draw();
 }
 function undo() {
   if (!st.undo.length) return;
@@ -167,6 +189,7 @@ async function ensureLayout() {
   if (sys.items.length || sys.ports.length) {
     const r = await api("POST", "/api/layout?system=" + encodeURIComponent(key), st.doc);
     if (r.ok) {
+      tagTypes(r.layout.blocks, sys);
       for (const b of r.layout.blocks) {
         lay.blocks.set(b.kind + ":" + b.name, b);
         lay.pos.set(b.kind + ":" + b.name, { x: b.x, y: b.y });
@@ -184,6 +207,10 @@ async function ensureLayout() {
 }
 
 function layoutOf() { return st.layouts.get(sysKey()); }
+function tagTypes(blocks, sys) {
+  const types = new Map(sys.items.map((i) => [i.name, i.type]));
+  for (const b of blocks) if (b.kind === "item") b.type = types.get(b.name);
+}
 
 // Where a block is drawn (view px): the item's own x/y when it has them, else the layout.
 function posOf(kind, obj) {
@@ -220,12 +247,13 @@ function round2(v) { return Math.round(v * 100) / 100; }
 
 // The symbol block of an item: its type's (all ports), or the layout's for a subsystem.
 function blockOf(kind, obj) {
+  const b = layoutOf().blocks.get(kind + ":" + obj.name);
   if (kind === "item" && obj.type) {
+    if (b && b.type === obj.type) return b;
     const s = st.sym[obj.type];
     if (s) return s;
     return { w: 80, h: 56, svg: "", ports: [] };
   }
-  const b = layoutOf().blocks.get(kind + ":" + obj.name);
   if (b) return b;
   if (kind === "port") return { w: 18, h: 18, svg: "", ports: [{ name: obj.name, x: 0, y: 0,
     side: "left", domain: "hydraulic", dir: "power" }] };
@@ -309,7 +337,7 @@ function draw() {
     const sym = el("g", { class: "sym" }, g);
     sym.innerHTML = b.svg;
     for (const p of b.ports) {
-      const c = el("circle", { class: "port", cx: p.x, cy: p.y, r: 6, fill: "transparent" }, g);
+      const c = el("circle", { class: "pin", cx: p.x, cy: p.y, r: 6, fill: "transparent" }, g);
       c.dataset.end = kind === "item" ? obj.name + "." + p.name : p.name;
       c.dataset.domain = p.domain;
       const t = el("title", {}, c);
@@ -323,6 +351,8 @@ function draw() {
         .map((m) => m.text).join("\n");
     }
   }
+  document.body.dataset.nblocks = String(blocks.length);
+  document.body.dataset.subsystems = sys.items.filter((i) => i.system).map((i) => i.name).join(",");
   crumbs();
 }
 
@@ -495,14 +525,14 @@ function canvasDown(ev) {
   if (ev.button === 1 || (ev.button === 0 && ev.altKey)) return panStart(ev);
   if (ev.button !== 0) return;
   const t = ev.target;
-  if (t.classList.contains("port")) return connectStart(ev, t.dataset.end);
+  if (t.classList.contains("pin")) return connectStart(ev, t.dataset.end);
   const g = t.closest(".blk");
   if (g && g.dataset.kind === "item") return blockDown(ev, g.dataset.name);
   if (g && g.dataset.kind === "port") return blockDown(ev, g.dataset.name, "port");
   if (t.classList.contains("wire")) {
     st.sel.clear();
     st.selWire = +t.dataset.index;
-    draw();
+    showSel();
     showProps();
     return;
   }
@@ -510,6 +540,15 @@ function canvasDown(ev) {
 }
 
 function blockDown(ev, name, kind = "item") {
+  // a second press on the same block soon after the first: a double click (the drawing is
+  // made anew at every press, so the browser's own dblclick does not reach it)
+  const now = performance.now(), last = st.lastDown || {};
+  st.lastDown = { name, t: now };
+  if (kind === "item" && last.name === name && now - last.t < 450) {
+    const it = findItem(name);
+    st.lastDown = {};
+    if (it && it.system) { enter(name); return; }
+  }
   if (kind === "item") {
     if (ev.shiftKey || ev.ctrlKey) {
       if (st.sel.has(name)) st.sel.delete(name); else st.sel.add(name);
@@ -535,14 +574,23 @@ function blockDown(ev, name, kind = "item") {
   const up = () => {
     document.removeEventListener("pointermove", move);
     document.removeEventListener("pointerup", up);
-    if (moved) touchSystems();
-    draw();
-    showProps();
+    if (moved) {
+      touchSystems();
+      draw();
+    }
   };
   document.addEventListener("pointermove", move);
   document.addEventListener("pointerup", up);
-  draw();
+  showSel();
   showProps();
+}
+
+// The selection shown without drawing anew (a click must stay cheap on a big model).
+function showSel() {
+  for (const g of $("blocks").children)
+    g.classList.toggle("sel", g.dataset.kind === "item" && st.sel.has(g.dataset.name));
+  for (const w of $("wires").children) w.classList.toggle("sel", +w.dataset.index === st.selWire);
+  document.body.dataset.selected = [...st.sel].join(",");
 }
 
 function bandStart(ev) {
@@ -613,10 +661,48 @@ function connectStart(ev, from) {
     document.removeEventListener("pointerup", up);
     ghost.setAttribute("d", "");
     const t = document.elementFromPoint(e.clientX, e.clientY);
-    if (t && t.classList.contains("port") && t.dataset.end !== from) tryConnect(from, t.dataset.end);
+    if (t && t.classList.contains("pin") && t.dataset.end !== from) tryConnect(from, t.dataset.end);
+    else if (t && t.closest(".blk") && t.closest(".blk").dataset.kind === "item")
+      chooseInput(from, t.closest(".blk").dataset.name, e.clientX, e.clientY);
   };
   document.addEventListener("pointermove", move);
   document.addEventListener("pointerup", up);
+}
+
+// A wire let go on a block's body: choose which of its ports or parameter inputs (Hopsan's
+// input variables: a connected signal replaces the parameter's value) it goes to.
+function chooseInput(from, name, x, y) {
+  const it = findItem(name);
+  const a = endOf(from);
+  if (!it || !it.type || !a || name === from.split(".")[0]) return;
+  const t = st.types.get(it.type);
+  const opts = t.ports.filter((p) => p.domain === a.domain && (a.domain !== "signal" || p.dir !== a.dir))
+    .map((p) => p.name);
+  if (a.domain === "signal" && a.dir === "out")
+    for (const p of t.params) if (p.input) opts.push(p.name);
+  closeChooser();
+  const box = document.createElement("div");
+  box.id = "chooser";
+  Object.assign(box.style, { left: x + "px", top: y + "px" });
+  const h = document.createElement("div");
+  h.textContent = `${from} to ${name}.`;
+  box.appendChild(h);
+  for (const o of opts) {
+    const b = document.createElement("button");
+    b.textContent = o;
+    b.dataset.port = o;
+    b.onclick = () => { closeChooser(); tryConnect(from, name + "." + o); };
+    box.appendChild(b);
+  }
+  if (!opts.length) h.textContent = `${name} has no ${a.domain} input for ${from}`;
+  document.body.appendChild(box);
+  setTimeout(() => document.addEventListener("pointerdown", closeOutside), 0);
+}
+function closeOutside(e) { if (!e.target.closest("#chooser")) closeChooser(); }
+function closeChooser() {
+  const c = $("chooser");
+  if (c) c.remove();
+  document.removeEventListener("pointerdown", closeOutside);
 }
 
 // The errors of a check, as the set of their lines.
@@ -860,7 +946,8 @@ function systemProps(body) {
   const tb = document.createElement("table");
   body.appendChild(tb);
   if (!st.sys.length) {
-    row(tb, ["name", input(st.doc.name, (v) => change(() => { st.doc.name = v; st.doc.system.name = v; }))]);
+    row(tb, ["name", input(st.doc.name, (v) => change(() => { st.doc.name = v; st.doc.system.name = v; }),
+      { "data-field": "model-name" })]);
     const sim = st.doc.simulation;
     for (const k of ["start", "stop", "step", "samples"])
       row(tb, [k, input(fmtNum(sim[k]), (v) => {
@@ -999,6 +1086,7 @@ async function runModel() {
     addRun(res);
     status(`run ${id} ${p.ok ? "done" : "stopped: " + p.status} (${fmtNum(p.wall)} s)`);
     if (res.messages && res.messages.length) showMessages(res.messages, `run ${id}:`);
+    document.body.dataset.lastSteps = String(p.steps_total);
     document.body.dataset.lastRun = String(id);
     showTab("plot");
   });
@@ -1246,12 +1334,6 @@ async function start() {
   const c = $("canvas");
   c.addEventListener("pointerdown", canvasDown);
   c.addEventListener("wheel", canvasWheel, { passive: false });
-  c.addEventListener("dblclick", (ev) => {
-    const g = ev.target.closest && ev.target.closest(".blk");
-    if (!g || g.dataset.kind !== "item") return;
-    const it = findItem(g.dataset.name);
-    if (it && it.system) enter(it.name);
-  });
   document.addEventListener("keydown", keydown);
   $("undo").onclick = undo;
   $("redo").onclick = redo;
