@@ -435,6 +435,25 @@ cases.plot = async ({ page }) => {
   await page.screenshot({ path: path.join(ART, "plot.png") });
 };
 
+// A parameter sweep from the page: a batch plan, its summary table.
+cases.sweep = async ({ page }) => {
+  await open(page, "&open=step-response/model.xml");
+  await page.waitForFunction(() => document.body.dataset.opened === "step-response/model.xml");
+  await page.click('#tabs button[data-tab="sweep"]');
+  await page.fill("#sw-name", "kc");
+  await page.fill("#sw-values", "5e-12, 1e-11, 2e-11");
+  await page.fill("#sw-var", "gauge.out");
+  await page.click("#sw-run");
+  await page.waitForFunction(() => document.querySelectorAll("#sw-table tr").length === 4, null, { timeout: 60000 });
+  const rows = await page.evaluate(() => [...document.querySelectorAll("#sw-table tr")].map((r) => [...r.children].map((c) => c.textContent)));
+  console.log(JSON.stringify(rows));
+  check(rows.slice(1).every((r) => r[2] === "ok"), "three runs of the sweep, all ok");
+  // the final pressure rises with the orifice (the step is charged faster)
+  const fin = rows.slice(1).map((r) => +r[3]);
+  check(fin[0] < fin[1] && fin[1] < fin[2] && fin[2] < 1e7, "final gauge pressure grows with kc: " + fin.join(" < "));
+  await page.screenshot({ path: path.join(ART, "sweep.png") });
+};
+
 const name = process.argv[2];
 const ctx = await launch();
 let code = 0;

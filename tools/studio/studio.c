@@ -3,6 +3,7 @@
 #include "studio.h"
 
 #include <dirent.h>
+#include <ftw.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
@@ -24,6 +25,7 @@
 #include <cjson/cJSON.h>
 #include <microhttpd.h>
 
+#include <hoplite/batch.h>
 #include <hoplite/files.h>
 #include <hoplite/hmf.h>
 #include <hoplite/netlist.h>
@@ -77,6 +79,9 @@ struct hl_studio {
     pthread_cond_t runs_cond;
     run *runs[KEEP_RUNS];
     unsigned next_id;
+    int sweeping;         /* a sweep goes on (one at a time; its workers take the run slots) */
+    const char *const *plugins;
+    size_t nplugins;
 };
 
 /* ------------------------------------------------------------- responses ---- */
@@ -613,7 +618,8 @@ static enum MHD_Result answer_run(hl_studio *s, struct MHD_Connection *c, const 
         return send_json(c, 422, j);
     }
     pthread_mutex_lock(&s->runs_lock);
-    int busy = 0, slot = run_slot(s, &busy);
+    int busy = 0, slot = s->sweeping ? -1 : run_slot(s, &busy);
+    busy |= s->sweeping;
     if (slot >= 0) {
         r->id = ++s->next_id;
         r->created = hl_clock_seconds();
@@ -777,6 +783,161 @@ static enum MHD_Result answer_results(hl_studio *s, struct MHD_Connection *c)
     return send_json(c, 200, j);
 }
 
+/* ------------------------------------------------------------------- sweeps ---- */
+
+/* Values a sweep from the page may have. */
+#define SWEEP_MAX_VALUES 64
+
+static int rm_entry(const char *path, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb;
+    (void)flag;
+    (void)ftw;
+    return remove(path);
+}
+
+/* POST /api/sweep {"model": DOC, "param": NAME, "values": [V...], "summary": VAR}: a batch
+ * plan (docs/batch.md) of the page's model with one run per value, run by the batch engine
+ * in a private temporary folder (outside the served folder, removed afterwards); the answer
+ * is its summary table: each run's value, state, message and final/min/max of VAR. */
+static enum MHD_Result answer_sweep(hl_studio *s, struct MHD_Connection *c, const request *rq)
+{
+    cJSON *in = cJSON_ParseWithLength(rq->body ? rq->body : "", rq->len);
+    const cJSON *doc = cJSON_GetObjectItemCaseSensitive(in, "model");
+    const cJSON *param = cJSON_GetObjectItemCaseSensitive(in, "param");
+    const cJSON *values = cJSON_GetObjectItemCaseSensitive(in, "values");
+    const cJSON *var = cJSON_GetObjectItemCaseSensitive(in, "summary");
+    int nvals = cJSON_IsArray(values) ? cJSON_GetArraySize(values) : 0;
+    if (!cJSON_IsObject(doc) || !cJSON_IsString(param) || nvals < 1 ||
+        nvals > SWEEP_MAX_VALUES || (var && !cJSON_IsString(var))) {
+        cJSON_Delete(in);
+        return send_error(c, 400, "a sweep needs a model, a parameter and 1 to %d values",
+                          SWEEP_MAX_VALUES);
+    }
+    pthread_mutex_lock(&s->runs_lock);
+    int busy = s->sweeping;
+    for (int i = 0; i < KEEP_RUNS; i++)
+        busy |= s->runs[i] && s->runs[i]->state == RUN_RUNNING;
+    if (!busy)
+        s->sweeping = 1;
+    pthread_mutex_unlock(&s->runs_lock);
+    if (busy) {
+        cJSON_Delete(in);
+        return send_error(c, 429, "a run or a sweep goes on already: wait for it to end");
+    }
+    hl_diag *d = hl_diag_create();
+    char dir[] = "/tmp/hoplite-studio-sweep-XXXXXX";
+    const char *tmp = getenv("TMPDIR");
+    char tdir[PATH_MAX];
+    snprintf(tdir, sizeof tdir, "%s/hoplite-studio-sweep-XXXXXX", tmp && *tmp ? tmp : "/tmp");
+    char *made = mkdtemp(tdir);
+    if (!made)
+        made = mkdtemp(dir);
+    char mpath[PATH_MAX + 16], ppath[PATH_MAX + 16], opath[PATH_MAX + 16];
+    hl_status st = made ? HL_OK
+                        : hl_diag_error(d, HL_ERR_IO, hl_where_none(),
+                                        "cannot make a temporary folder: %s", strerror(errno));
+    hl_model *m = NULL;
+    if (st == HL_OK) {
+        snprintf(mpath, sizeof mpath, "%s/model.xml", made);
+        snprintf(ppath, sizeof ppath, "%s/sweep.json", made);
+        snprintf(opath, sizeof opath, "%s/out", made);
+        char *text = cJSON_PrintUnformatted(doc);
+        pthread_mutex_lock(&s->lock);
+        st = hl_model_from_json(hl_job_registry(s->job), text ? text : "",
+                                text ? strlen(text) : 0, "model", &s->limits.netlist, d, &m);
+        const char *bad = NULL;
+        if (st == HL_OK && !sources_ok(s, hl_model_root_c(m), &bad))
+            st = hl_diag_error(d, HL_ERR_IO, hl_where_none(),
+                               "subsystem file '%s' is outside the served folder", bad);
+        if (st == HL_OK)
+            st = hl_netlist_write(m, mpath, d);
+        pthread_mutex_unlock(&s->lock);
+        free(text);
+    }
+    if (st == HL_OK) {
+        cJSON *plan = cJSON_CreateObject(), *sweeps = cJSON_CreateArray(),
+              *sw = cJSON_CreateObject(), *grid = cJSON_CreateObject(),
+              *metrics = cJSON_CreateArray();
+        cJSON_AddStringToObject(plan, "description", "hoplite studio: a sweep from the page");
+        cJSON_AddStringToObject(plan, "model", "model.xml");
+        cJSON_AddItemToObject(plan, "sweeps", sweeps);
+        cJSON_AddItemToArray(sweeps, sw);
+        cJSON_AddStringToObject(sw, "name", "sweep");
+        cJSON_AddItemToObject(sw, "grid", grid);
+        cJSON_AddItemToObject(grid, param->valuestring, cJSON_Duplicate(values, 1));
+        static const char *const stats[] = {"final", "min", "max"};
+        if (var && *var->valuestring) {
+            cJSON_AddItemToObject(plan, "metrics", metrics);
+            for (int i = 0; i < 3; i++) {
+                cJSON *e = cJSON_CreateObject();
+                cJSON_AddStringToObject(e, "name", stats[i]);
+                cJSON_AddStringToObject(e, "var", var->valuestring);
+                cJSON_AddStringToObject(e, "stat", stats[i]);
+                cJSON_AddItemToArray(metrics, e);
+            }
+        } else {
+            cJSON_Delete(metrics);
+        }
+        char *ptext = cJSON_Print(plan);
+        cJSON_Delete(plan);
+        st = ptext ? hl_out_write_all(ppath, "sweep plan", ptext, strlen(ptext), d)
+                   : HL_ERR_NOMEM;
+        free(ptext);
+    }
+    hl_batch *b = NULL;
+    cJSON *out = cJSON_CreateObject();
+    if (st == HL_OK) {
+        hl_batch_opts bo;
+        memset(&bo, 0, sizeof bo);
+        bo.plan = ppath;
+        bo.out_dir = opath;
+        bo.jobs = s->max_runs;
+        bo.limits = s->limits;
+        bo.plugins = s->plugins;
+        bo.nplugins = s->nplugins;
+        /* the batch forks its workers: no other thread may be inside the library (the
+         * unit system's lock, libxml2) then, so models wait for the sweep to end */
+        pthread_mutex_lock(&s->lock);
+        st = hl_batch_open(&bo, &b, d);
+        hl_status ex = st == HL_OK ? hl_batch_execute(b, d) : st;
+        pthread_mutex_unlock(&s->lock);
+        if (st == HL_OK) {
+            const hl_plan *pl = hl_batch_plan(b);
+            cJSON *runs = cJSON_CreateArray();
+            cJSON_AddItemToObject(out, "runs", runs);
+            for (size_t i = 0; i < pl->nruns; i++) {
+                const hl_run_outcome *oc = hl_batch_outcome(b, i);
+                cJSON *e = cJSON_CreateObject();
+                cJSON_AddItemToArray(runs, e);
+                cJSON_AddStringToObject(e, "name", pl->runs[i].name);
+                cJSON_AddStringToObject(e, "value", pl->runs[i].nsets
+                                                        ? pl->runs[i].sets[0].value : "");
+                cJSON_AddStringToObject(e, "state", oc->state == HL_RUN_OK ? "ok" : "failed");
+                if (oc->message)
+                    cJSON_AddStringToObject(e, "message", oc->message);
+                cJSON_AddNumberToObject(e, "wall_s", oc->wall_s);
+                for (size_t k = 0; k < pl->nmetrics && oc->metrics; k++)
+                    if (isfinite(oc->metrics[k]))
+                        cJSON_AddNumberToObject(e, pl->metrics[k].name, oc->metrics[k]);
+            }
+            cJSON_AddBoolToObject(out, "ok", ex == HL_OK);
+        }
+    }
+    hl_batch_close(b);
+    if (m)
+        hl_model_destroy(m);
+    if (made)
+        nftw(made, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
+    pthread_mutex_lock(&s->runs_lock);
+    s->sweeping = 0;
+    pthread_mutex_unlock(&s->runs_lock);
+    cJSON_AddItemToObject(out, "messages", messages_json(d));
+    hl_diag_destroy(d);
+    cJSON_Delete(in);
+    return send_json(c, st == HL_OK ? 200 : 422, out);
+}
+
 /* --------------------------------------------------------------- dispatch ---- */
 
 static enum MHD_Result answer_static(struct MHD_Connection *c, const char *url)
@@ -895,6 +1056,8 @@ static enum MHD_Result handle(void *cls, struct MHD_Connection *c, const char *u
         return answer_save(s, c, rq);
     if (strcmp(url, "/api/layout") == 0)
         return answer_layout(s, c, rq);
+    if (strcmp(url, "/api/sweep") == 0)
+        return answer_sweep(s, c, rq);
     if (strcmp(url, "/api/run") == 0)
         return answer_run(s, c, rq);
     return send_error(c, 404, "%s: no such call", url);
@@ -948,6 +1111,8 @@ hl_status hl_studio_start(const hl_studio_opts *o, hl_diag *d, hl_studio **out)
     if (st == HL_OK)
         st = hl_registry_to_json(hl_job_registry(s->job), &s->registry_json, NULL, d);
     s->draw = o->draw;
+    s->plugins = o->plugins; /* the command line's: they live as long as the studio */
+    s->nplugins = o->nplugins;
     if (st == HL_OK)
         st = s->draw->render_symbols_json(hl_job_registry(s->job), &s->symbols_json, NULL, d);
     if (st != HL_OK) {
