@@ -11,6 +11,8 @@
 #include <hoplite/netlist.h>
 #include <hoplite/node.h>
 
+#include "edited.h"
+
 /* ------------------------------------------------------------------ writing ---- */
 
 static int add_str(cJSON *o, const char *k, const char *v)
@@ -68,18 +70,6 @@ static cJSON *item_json(const hl_def_comp *c)
     return o;
 }
 
-/* Whether s or a system inside it changed since it was read from its file (as the
- * netlist writer decides between a reference and inline content). */
-static int changed(const hl_def_system *s)
-{
-    if (s->edited)
-        return 1;
-    for (size_t i = 0; i < s->ncomps; i++)
-        if (s->comps[i]->sub && changed(s->comps[i]->sub))
-            return 1;
-    return 0;
-}
-
 static cJSON *system_json(const hl_def_system *s)
 {
     cJSON *o = cJSON_CreateObject();
@@ -90,7 +80,7 @@ static cJSON *system_json(const hl_def_system *s)
         ok = ok && add_num(o, "step", s->step);
     if (s->file_ref)
         ok = ok && add_str(o, "file", s->file_ref) && add_str(o, "source", s->source) &&
-             cJSON_AddBoolToObject(o, "edited", changed(s));
+             cJSON_AddBoolToObject(o, "edited", nl_changed_since_read(s));
     ok = ok && cJSON_AddItemToObject(o, "params", param_list(s->params, s->nparams));
     cJSON *ports = cJSON_CreateArray(), *items = cJSON_CreateArray(),
           *conns = cJSON_CreateArray();

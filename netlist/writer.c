@@ -23,6 +23,7 @@
 #include <hoplite/files.h>
 
 #include <hoplite/netlist.h>
+#include "edited.h"
 #include "paths.h"
 
 typedef struct writer {
@@ -248,14 +249,12 @@ static void write_xy(writer *w, int has_xy, double x, double y, const hl_loc *lo
 
 static void write_system_body(writer *w, const hl_def_system *s, int level);
 
-/* Whether s, or a system inside it, was changed after it was read from its file: then
- * the file no longer holds what the model runs. */
-static int changed_since_read(const hl_def_system *s)
+int nl_changed_since_read(const hl_def_system *s)
 {
     if (s->edited)
         return 1;
     for (size_t i = 0; i < s->ncomps; i++)
-        if (s->comps[i]->sub && changed_since_read(s->comps[i]->sub))
+        if (s->comps[i]->sub && nl_changed_since_read(s->comps[i]->sub))
             return 1;
     return 0;
 }
@@ -268,7 +267,7 @@ static void write_item(writer *w, const hl_def_comp *c, int level)
         /* a file subsystem is written as a reference to its file while the file holds its
          * content; one changed since (an override of a component inside it, a component
          * added by a diagnose effect) is written inline, with its overrides */
-        int by_ref = sub->file_ref && !changed_since_read(sub);
+        int by_ref = sub->file_ref && !nl_changed_since_read(sub);
         puts_(w, "<subsystem");
         attr(w, "name", c->name, &c->loc);
         if (by_ref)

@@ -286,22 +286,25 @@ cases.wrong_unit = async ({ page }) => {
   void field;
 };
 
-// Hopsan's Load Sensing System opens in under a second.
+// Hopsan's Load Sensing System opens in under a second: from choosing it in the list to
+// its diagram painted, by the page's own clock (the driver's round trips to the browser
+// are not what a user waits for; they are printed too).
 cases.lss_open = async ({ page }) => {
   await open(page);
-  const times = [];
+  const inPage = [], driver = [], server = [];
   for (let i = 0; i < 3; i++) {
     await openModel(page, "position-servo/model.hmf");
     const t0 = Date.now();
     await openModel(page, "load-sensing-system/model.hmf");
-    await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r())));
-    times.push(Date.now() - t0);
+    driver.push(Date.now() - t0);
+    inPage.push(Math.round(await page.evaluate(() => +document.body.dataset.openMs)));
+    server.push(Math.round(await page.evaluate(() => +document.body.dataset.serverMs)));
   }
-  const pageMs = await page.evaluate(() => +document.body.dataset.openMs);
-  times.sort((a, b) => a - b);
-  console.log("open LSS, ms:", times.join(", "), "page's own", pageMs);
-  result({ lss_open_ms: times, median: times[1] });
-  check(times[1] < 1000, `the Load Sensing System opens in under 1 s (median ${times[1]} ms)`);
+  const med = (a) => [...a].sort((x, y) => x - y)[1];
+  console.log("open LSS, ms: in the page", inPage.join(", "), "| of it in the server", server.join(", "),
+    "| driver round trip", driver.join(", "));
+  result({ lss_open_ms: inPage, server_ms: server, driver_ms: driver, median: med(inPage) });
+  check(med(inPage) < 1000, `the Load Sensing System opens in under 1 s (median ${med(inPage)} ms)`);
   const boxes = await blockBoxes(page);
   check(overlaps(boxes).length === 0, `LSS: ${boxes.length} blocks, no overlaps`);
   await page.screenshot({ path: path.join(ART, "load-sensing-system.png") });

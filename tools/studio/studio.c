@@ -287,7 +287,7 @@ static hl_status model_from_body(hl_studio *s, const request *rq, const char *na
 
 /* Every file a model's subsystems come from must be under the served folder: the page's
  * document names them ("source"), and the writer and the reader follow them. */
-static int sources_ok(const hl_studio *s, const hl_def_system *sys, const char **bad)
+static int sources_in(const hl_studio *s, const hl_def_system *sys, const char **bad)
 {
     for (size_t i = 0; i < sys->ncomps; i++) {
         const hl_def_system *sub = sys->comps[i]->sub;
@@ -301,10 +301,21 @@ static int sources_ok(const hl_studio *s, const hl_def_system *sys, const char *
                 return 0;
             }
         }
-        if (!sources_ok(s, sub, bad))
+        if (!sources_in(s, sub, bad))
             return 0;
     }
     return 1;
+}
+
+/* sources_in as a status, the file named in d (as coming from `path`, NULL: none). */
+static hl_status check_sources(const hl_studio *s, const hl_model *m, const char *path,
+                               hl_diag *d)
+{
+    const char *bad = NULL;
+    if (sources_in(s, hl_model_root_c(m), &bad))
+        return HL_OK;
+    return hl_diag_error(d, HL_ERR_IO, path ? hl_where_file(path, 0) : hl_where_none(),
+                         "subsystem file '%s' is outside the served folder", bad);
 }
 
 static enum MHD_Result answer_open(hl_studio *s, struct MHD_Connection *c)
@@ -326,12 +337,19 @@ static enum MHD_Result answer_open(hl_studio *s, struct MHD_Connection *c)
     /* a netlist's <plugin> elements are not loaded: plug-ins come from the command line */
     hl_status st = hmf ? hl_hmf_read_with_limits(reg, path, &s->limits.netlist, d, &m, NULL)
                        : hl_netlist_read(reg, path, &s->limits.netlist, d, &m);
-    const char *bad = NULL;
-    if (st == HL_OK && !sources_ok(s, hl_model_root_c(m), &bad))
-        st = hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
-                           "subsystem file '%s' is outside the served folder", bad);
+    if (st == HL_OK)
+        st = check_sources(s, m, path, d);
     if (st == HL_OK)
         st = hl_model_to_json(m, &text, NULL, d);
+    /* the model's own layout with it: the page draws it without asking again */
+    char *layout = NULL;
+    if (st == HL_OK && (hl_model_root_c(m)->ncomps || hl_model_root_c(m)->nports)) {
+        hl_render_opts ro;
+        memset(&ro, 0, sizeof ro);
+        ro.all_ports = 1;
+        if (s->draw->render_layout_json(m, &ro, &layout, NULL, d) != HL_OK)
+            layout = NULL;
+    }
     pthread_mutex_unlock(&s->lock);
     double t1 = hl_clock_seconds();
     cJSON *j = cJSON_CreateObject();
@@ -339,9 +357,11 @@ static enum MHD_Result answer_open(hl_studio *s, struct MHD_Connection *c)
     cJSON_AddItemToObject(j, "messages", messages_json(d));
     cJSON_AddNumberToObject(j, "load_s", t1 - t0);
     if (st == HL_OK) {
-        cJSON *doc = cJSON_Parse(text);
-        cJSON_AddItemToObject(j, "model", doc);
+        cJSON_AddItemToObject(j, "model", cJSON_Parse(text));
+        if (layout)
+            cJSON_AddItemToObject(j, "layout", cJSON_Parse(layout));
     }
+    free(layout);
     free(text);
     if (m)
         hl_model_destroy(m);
@@ -416,10 +436,8 @@ static enum MHD_Result answer_save(hl_studio *s, struct MHD_Connection *c, const
     int unchanged = 0;
     pthread_mutex_lock(&s->lock);
     hl_status st = model_from_body(s, rq, path, d, &m);
-    const char *bad = NULL;
-    if (st == HL_OK && !sources_ok(s, hl_model_root_c(m), &bad))
-        st = hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
-                           "subsystem file '%s' is outside the served folder", bad);
+    if (st == HL_OK)
+        st = check_sources(s, m, path, d);
     for (size_t i = 0; st == HL_OK && i < hl_model_root_c(m)->ncomps; i++) {
         const hl_def_system *sub = hl_model_root_c(m)->comps[i]->sub;
         if (sub && sub->source && hl_same_file(sub->source, path) == 1)
@@ -846,10 +864,8 @@ static enum MHD_Result answer_sweep(hl_studio *s, struct MHD_Connection *c, cons
         pthread_mutex_lock(&s->lock);
         st = hl_model_from_json(hl_job_registry(s->job), text ? text : "",
                                 text ? strlen(text) : 0, "model", &s->limits.netlist, d, &m);
-        const char *bad = NULL;
-        if (st == HL_OK && !sources_ok(s, hl_model_root_c(m), &bad))
-            st = hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                               "subsystem file '%s' is outside the served folder", bad);
+        if (st == HL_OK)
+            st = check_sources(s, m, NULL, d);
         if (st == HL_OK)
             st = hl_netlist_write(m, mpath, d);
         pthread_mutex_unlock(&s->lock);

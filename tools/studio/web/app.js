@@ -181,13 +181,14 @@ function afterHistory() {
 // The blocks of the shown system as hoplite render lays them out (every port shown). A
 // netlist's x/y hints are scaled apart by render; positions the page writes back are
 // divided by the same scale, so that a model saved unchanged keeps its numbers.
-async function ensureLayout() {
+async function ensureLayout(given) {
   const key = sysKey();
   if (st.layouts.has(key)) return;
   const lay = { scale: 1, pos: new Map(), blocks: new Map(), hints: false };
   const sys = curSys();
   if (sys.items.length || sys.ports.length) {
-    const r = await api("POST", "/api/layout?system=" + encodeURIComponent(key), st.doc);
+    const r = given ? { ok: true, layout: given }
+      : await api("POST", "/api/layout?system=" + encodeURIComponent(key), st.doc);
     if (r.ok) {
       tagTypes(r.layout.blocks, sys);
       for (const b of r.layout.blocks) {
@@ -1029,12 +1030,15 @@ async function openFile(path) {
   st.redo = [];
   st.sel.clear();
   st.marks.clear();
-  await ensureLayout();
+  await ensureLayout(r.layout);
   draw();
   fit();
   showProps();
   $("savepath").value = /\.xml$/.test(path) ? path : path.replace(/\.[^.]*$/, "") + ".xml";
+  // until the drawing is on the screen: the frame after the next one has painted it
+  await new Promise((res) => requestAnimationFrame(() => requestAnimationFrame(res)));
   const ms = performance.now() - t0;
+  document.body.dataset.serverMs = (1000 * r.load_s).toFixed(1);
   document.body.dataset.openMs = ms.toFixed(1);
   document.body.dataset.opened = path;
   status(`opened ${path} (${ms.toFixed(0)} ms)`);
