@@ -78,7 +78,9 @@ def results_hash(model, cwd):
     if r.returncode != 0:
         raise AssertionError(f"hoplite run {model}: {r.stderr}")
     d = json.load(open(out))
+    # what differs between two runs of one model: the wall time and the run's own id
     d["simulation"].pop("wall_s", None)
+    d["simulation"].pop("run_id", None)
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
