@@ -5,7 +5,7 @@
 # `run` of each model.hmf and `validate` of each case.hvc), every example (the base model and
 # each scenario or variant its scripts run) and every test model (tests/**/*.xml, *.hmf).
 # Prints one line per run: "<sha256>  <label>". For a run that writes results, the hash is
-# of the results JSON without simulation.wall_s (keys sorted); for one that fails (a bad
+# of the results JSON without simulation.wall_s and .run_id (keys sorted); for one that fails (a bad
 # model, on purpose) or a `validate`, it is of the exit code, standard output and standard
 # error, so that changed diagnostics show too. The build folder's own path (a message names
 # the plug-in it loads) is written as <BUILD>, so two build folders compare. Compare two
@@ -42,6 +42,7 @@ def run(label, args, cwd=root):
         with open(out) as f:
             d = json.load(f)
         d["simulation"].pop("wall_s", None)
+        d["simulation"].pop("run_id", None)  # each run's own (it ties the files of a run)
         h = sha(json.dumps(d, sort_keys=True).encode())
         if p.returncode != 0:
             h = sha(h.encode() + b"exit %d" % p.returncode)
