@@ -272,7 +272,15 @@ typedef struct imp {
     int items_reported;    /* the limit was reported: nothing more is made */
     int quiet;             /* > 0 while an external file is read only to be counted */
     nl_count_table counts; /* what each external subsystem file expands to (expand.h) */
+    char *root;            /* lim.trust without allow_paths: external subsystem and data
+                              files only within this folder tree; else NULL */
 } imp;
+
+/* 1 when paths are confined and `path` lies outside the model's folder tree. */
+static int outside(const imp *im, const char *path)
+{
+    return im->root && !hl_path_inside(im->root, path);
+}
 
 /* One system being read. */
 typedef struct sysctx {
@@ -748,7 +756,7 @@ static size_t system_expansion(imp *im, const char *file, const xmlNode *sysel, 
             }
             char *path = nl_path_resolve(file, (const char *)ext);
             xmlFree(ext);
-            if (path)
+            if (path && !outside(im, path)) /* refused by the reading proper */
                 n = nl_count_add(n, file_expansion(im, path, depth + 1), cap);
             free(path);
         }
@@ -1122,6 +1130,14 @@ static void read_subsystem(sysctx *sc, const xmlNode *el)
         clean = path ? nl_path_clean(path) : NULL;
         if (!clean) {
             note(im, HL_ERR_NOMEM);
+            goto done;
+        }
+        if (outside(im, path)) {
+            err(im, HL_ERR_DENIED, sc->file, nl_xml_line(el), full, NULL,
+                "external subsystem '%s' is outside the model's folder tree '%s': a model "
+                "reads files only within its own folder unless paths are allowed "
+                "(--allow-paths, docs/robustness.md \"Trust\")",
+                ext, im->root);
             goto done;
         }
         for (int i = 0; i < im->depth; i++)
@@ -1558,10 +1574,17 @@ hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
     im.lim = hl_limits_effective(&lim).netlist;
     im.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     im.info = hl_calloc(1, sizeof *im.info);
-    if (!im.c_locale || !im.info) {
+    int confine = im.lim.trust && !im.lim.trust->allow_paths;
+    im.root = confine ? hl_path_real_folder(path) : NULL;
+    if (!im.c_locale || !im.info || (confine && !im.root)) {
+        int e = errno;
         if (im.c_locale)
             freelocale(im.c_locale);
         free(im.info);
+        free(im.root);
+        if (confine && !im.root && e != ENOMEM)
+            return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
+                                 "cannot resolve the folder of '%s': %s", path, strerror(e));
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     }
     xmlDocPtr doc = load_doc(&im, path, NULL, 0);
@@ -1578,6 +1601,8 @@ hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
             note(&im, HL_ERR_NOMEM);
         } else {
             hl_model_set_source(im.m, path);
+            if (im.root && hl_model_confine(im.m, im.root) != HL_OK)
+                note(&im, HL_ERR_NOMEM);
             read_settings(&im, path, sysel);
             sysctx sc;
             memset(&sc, 0, sizeof sc);
@@ -1601,6 +1626,7 @@ hl_status hl_hmf_read_with_limits(const hl_registry *reg, const char *path,
     free(clean);
     freelocale(im.c_locale);
     nl_count_free(&im.counts);
+    free(im.root);
     hl_status s = im.first;
     if (s == HL_OK && !im.m)
         s = HL_ERR_NOMEM;

@@ -97,7 +97,16 @@ typedef struct reader {
     int quiet;          /* > 0 while a subsystem file is read only to be counted: problems
                            are left to the reading proper, which reports them */
     nl_count_table counts; /* what each subsystem file expands to (expand.h) */
+    char *root;         /* lim.trust without allow_paths: subsystem and data files only
+                           within this folder tree (absolute, links resolved); else NULL */
+    char *plugin_dir;   /* lim.trust's plugin_dir, resolved (NULL: none, or unresolvable) */
 } reader;
+
+/* 1 when paths are confined and `path` lies outside the model's folder tree. */
+static int outside(const reader *r, const char *path)
+{
+    return r->root && !hl_path_inside(r->root, path);
+}
 
 /* The value of limit id in r's limits as text ("64 MiB"), into buf. */
 static const char *lim_text(const reader *r, hl_limit_id id, char *buf, size_t n)
@@ -971,7 +980,7 @@ static size_t element_expansion(reader *r, const char *base, const xmlNode *el, 
             }
             char *path = file[0] ? nl_path_resolve(base, (const char *)file) : NULL;
             xmlFree(file);
-            if (path)
+            if (path && !outside(r, path)) /* refused by the reading proper */
                 n = nl_count_add(n, file_expansion(r, path, depth + 1), cap);
             free(path);
         }
@@ -1033,6 +1042,15 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
                "subsystem files are nested deeper than the limit of %d (max_subsystem_depth) "
                "at '%s'; %s",
                r->lim.max_subsystem_depth, path, hl_limit_hint(HL_LIMIT_SUBSYSTEM_DEPTH));
+        free(path);
+        return;
+    }
+    if (outside(r, path)) {
+        rd_err(r, HL_ERR_DENIED, w->file, nl_xml_line(el),
+               "subsystem file '%s' is outside the model's folder tree '%s': a model reads "
+               "files only within its own folder unless paths are allowed (--allow-paths, "
+               "docs/robustness.md \"Trust\")",
+               file_ref, r->root);
         free(path);
         return;
     }
@@ -1199,8 +1217,32 @@ static void read_port(const walk *w, hl_def_system *s, const xmlNode *el)
     attrs_free(&a);
 }
 
+/* Whether a plug-in of path's file name is in the registry (loaded by --plugin, say: it
+ * stands in for the netlist's, as hl_plugin_load does). */
+static int plugin_present(const hl_registry *reg, const char *path)
+{
+    const char *name = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+    for (size_t i = 0; i < hl_registry_nplugins(reg); i++) {
+        const char *have = hl_registry_plugin_path(reg, i);
+        const char *hn = strrchr(have, '/') ? strrchr(have, '/') + 1 : have;
+        if (strcmp(hn, name) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* Whether the trust lets the netlist load the plug-in at path (hl_trust). */
+static int plugin_trusted(const reader *r, const char *path)
+{
+    const hl_trust *t = r->lim.trust;
+    return !t || t->allow_plugins || plugin_present(r->reg, path) ||
+           (r->plugin_dir && hl_path_inside(r->plugin_dir, path));
+}
+
 /* <plugin path>: resolved against the naming file's folder; a plug-in named twice (by the
- * model and a subsystem file, say) is listed once. */
+ * model and a subsystem file, say) is listed once. A plug-in runs native code when it is
+ * loaded, so one the trust does not allow is refused at its element (HL_ERR_DENIED), read
+ * or not, before anything of it is opened. */
 static void read_plugin(const walk *w, const xmlNode *el, int apply)
 {
     reader *r = w->r;
@@ -1228,6 +1270,14 @@ static void read_plugin(const walk *w, const xmlNode *el, int apply)
             int dup = 0;
             for (size_t i = 0; i < hl_model_nplugins(r->m) && !dup; i++)
                 dup = strcmp(hl_model_plugin(r->m, i)->path, path) == 0;
+            if (!dup && r->load && !plugin_trusted(r, path)) {
+                rd_err(r, HL_ERR_DENIED, w->file, nl_xml_line(el),
+                       "plug-in '%s' named by the netlist is not loaded: a plug-in runs native "
+                       "code, and one a netlist names loads only with --allow-plugins, from "
+                       "the plug-in folder (--plugin-dir), or when given as --plugin %s",
+                       a.v[0], path);
+                dup = 1;
+            }
             if (!dup)
                 note(r, hl_def_add_plugin(r->m, path, where_of(w, el)));
             if (!dup)
@@ -1367,6 +1417,8 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
         return r->first;
     }
     hl_def_system *rs = hl_model_root(r->m);
+    if (r->root && hl_model_confine(r->m, r->root) != HL_OK)
+        rd_err(r, HL_ERR_NOMEM, file, 0, "out of memory");
     if (base) {
         hl_model_set_source(r->m, base);
         if (rs && !rs->source)
@@ -1385,6 +1437,36 @@ static hl_status read_root(reader *r, const char *buf, size_t len, const char *f
     return HL_OK;
 }
 
+/* The trust of the limits (hl_trust): the folder tree of `file` (the model file; NULL:
+ * the current directory) when paths are confined, the plug-in folder resolved. 0 when a
+ * folder cannot be resolved, after saying so. */
+static int reader_trust(reader *r, const char *file, const char *shown)
+{
+    const hl_trust *t = r->lim.trust;
+    if (!t)
+        return 1;
+    if (!t->allow_paths) {
+        r->root = hl_path_real_folder(file);
+        if (!r->root) {
+            rd_err(r, errno == ENOMEM ? HL_ERR_NOMEM : HL_ERR_IO, shown, 0,
+                   "cannot resolve the folder of '%s': %s", shown, strerror(errno));
+            return 0;
+        }
+    }
+    if (t->plugin_dir && t->plugin_dir[0]) {
+        /* the folder of "DIR/x" is DIR itself, resolved */
+        size_t n = strlen(t->plugin_dir);
+        char *probe = hl_malloc(n + 3);
+        if (probe) {
+            memcpy(probe, t->plugin_dir, n);
+            memcpy(probe + n, "/x", 3);
+            r->plugin_dir = hl_path_real_folder(probe);
+            free(probe);
+        }
+    }
+    return 1;
+}
+
 static int reader_init(reader *r, const hl_registry *reg, const hl_netlist_limits *limits,
                        hl_diag *d)
 {
@@ -1399,6 +1481,8 @@ static int reader_init(reader *r, const hl_registry *reg, const hl_netlist_limit
 
 static void reader_done(reader *r)
 {
+    free(r->root);
+    free(r->plugin_dir);
     if (r->c_locale)
         freelocale(r->c_locale);
     nl_count_free(&r->counts);
@@ -1438,7 +1522,7 @@ static hl_status read_path(const hl_registry *reg, hl_registry *load, const char
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0),
                              "cannot create a C numeric locale");
     r.load = load;
-    hl_status s = read_file_root(&r, path, out);
+    hl_status s = reader_trust(&r, path, path) ? read_file_root(&r, path, out) : r.first;
     reader_done(&r);
     return s;
 }
@@ -1473,7 +1557,9 @@ hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(name, 0),
                              "cannot create a C numeric locale");
     file_frame frame = {name, 0, 0, 0, 0, NULL};
-    hl_status s = read_root(&r, buf ? buf : "", len, name, NULL, &frame, out);
+    hl_status s = reader_trust(&r, NULL, name)
+                      ? read_root(&r, buf ? buf : "", len, name, NULL, &frame, out)
+                      : r.first;
     reader_done(&r);
     return s;
 }

@@ -90,7 +90,7 @@ try:
     os.mkdir(demo)
     shutil.copy(os.path.join(root, "examples", "plugins", "pump-logic", "demo.xml"), demo)
     shutil.copy(plugin, demo)
-    run("examples/plugins/pump-logic/demo", ["demo.xml"], cwd=demo)
+    run("examples/plugins/pump-logic/demo", ["demo.xml", "--allow-plugins"], cwd=demo)
 
     # the test models (a plug-in type needs the build's plug-in; bad models on purpose)
     tests = sorted(glob.glob("tests/**/*.xml", recursive=True) +

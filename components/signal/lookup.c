@@ -169,7 +169,7 @@ static int point_cmp(const void *a, const void *b)
 
 /* Sort the rows by x when they are not increasing; fail on a repeated x. */
 static hl_status sort_rows(hl_comp *c, sig_csv_xy *t, const char *param, const char *label,
-                           int points)
+                           int points, int quote)
 {
     int sorted = 1;
     for (size_t k = 1; k < t->n && sorted; k++)
@@ -193,11 +193,15 @@ static hl_status sort_rows(hl_comp *c, sig_csv_xy *t, const char *param, const c
                                   "text points %d and %d have the same x %.15g; x must "
                                   "not repeat",
                                   pt[k - 1].line, pt[k].line, pt[k].x);
-            else
+            else if (quote)
                 st = hl_comp_fail(c, HL_ERR_PARSE, param,
                                   "%s:%d: x %.15g repeats the x of line %d; x must not "
                                   "repeat",
                                   label, pt[k].line, pt[k].x, pt[k - 1].line);
+            else
+                st = hl_comp_fail(c, HL_ERR_PARSE, param,
+                                  "%s:%d: x repeats the x of line %d; x must not repeat",
+                                  label, pt[k].line, pt[k - 1].line);
         }
     }
     free(pt);
@@ -234,7 +238,8 @@ static hl_status lookup_init(hl_comp *c)
             st = parse_points(c, buf, &t);
         } else {
             const sig_csv_opts o = {.file_param = "text", .label = "text",
-                                    .skip_lines = (size_t)c->par[PAR_SKIP], .x_name = NULL};
+                                    .skip_lines = (size_t)c->par[PAR_SKIP], .x_name = NULL,
+                                    .quote = 1};
             st = sig_csv_parse(c, buf, &o, &xcol, &ycol, &t);
         }
         free(buf);
@@ -243,9 +248,9 @@ static hl_status lookup_init(hl_comp *c)
             return hl_comp_fail(c, HL_ERR_IO, "filename",
                                 "no table given: set 'text' (\"x:y, x:y, ...\") or "
                                 "'filename' (a CSV file)");
-        path = sig_csv_resolve_path(file, hl_comp_source_file(c));
-        if (!path)
-            return hl_comp_fail(c, HL_ERR_NOMEM, "filename", "out of memory");
+        st = hl_comp_data_file(c, "filename", file, &path);
+        if (st != HL_OK)
+            return st;
         hl_comp_input_file(c, path, "table");
         char *buf = sig_csv_read_file(path);
         if (!buf) {
@@ -263,7 +268,7 @@ static hl_status lookup_init(hl_comp *c)
         free(buf);
     }
     if (st == HL_OK)
-        st = sort_rows(c, &t, param, label, points);
+        st = sort_rows(c, &t, param, label, points, text[0] != '\0');
     free(path);
     if (st != HL_OK) {
         sig_csv_xy_free(&t);

@@ -125,19 +125,6 @@ char *sig_csv_read_file(const char *path)
     return NULL;
 }
 
-char *sig_csv_resolve_path(const char *file, const char *source)
-{
-    const char *slash = source ? strrchr(source, '/') : NULL;
-    size_t dirlen = (file[0] == '/' || !slash) ? 0 : (size_t)(slash - source) + 1;
-    size_t flen = strlen(file);
-    char *p = hl_malloc(dirlen + flen + 1);
-    if (!p)
-        return NULL;
-    memcpy(p, source ? source : "", dirlen);
-    memcpy(p + dirlen, file, flen + 1);
-    return p;
-}
-
 void sig_csv_xy_free(sig_csv_xy *t)
 {
     free(t->xy);
@@ -165,7 +152,8 @@ static long find_column(const sig_csv_col *col, char *const *names, size_t nname
 
 /* Failure message for an unknown column, listing the available ones. */
 static hl_status unknown_column(hl_comp *c, const sig_csv_col *col, const char *label,
-                                int line, char *const *names, size_t nnames, int has_header)
+                                int line, char *const *names, size_t nnames, int has_header,
+                                int quote)
 {
     if (!col->spec)
         return hl_comp_fail(c, HL_ERR_UNKNOWN_NAME, col->param,
@@ -175,7 +163,10 @@ static hl_status unknown_column(hl_comp *c, const sig_csv_col *col, const char *
     char list[512];
     size_t used = 0;
     list[0] = '\0';
-    if (has_header) {
+    if (has_header && !quote) {
+        snprintf(list, sizeof list, "the %zu of the header row, by name or number 1 to %zu",
+                 nnames, nnames);
+    } else if (has_header) {
         for (size_t k = 0; k < nnames && used + 8 < sizeof list; k++) {
             int w = snprintf(list + used, sizeof list - used, "%s%zu '%s'", k ? ", " : "",
                              k + 1, names[k]);
@@ -278,12 +269,14 @@ hl_status sig_csv_parse(hl_comp *c, char *buf, const sig_csv_opts *o, const sig_
             }
             xcol = find_column(x, names, nnames);
             if (xcol < 0) {
-                st = unknown_column(c, x, label, header_line, names, nnames, has_header);
+                st = unknown_column(c, x, label, header_line, names, nnames, has_header,
+                                    o->quote);
                 break;
             }
             ycol = find_column(y, names, nnames);
             if (ycol < 0) {
-                st = unknown_column(c, y, label, header_line, names, nnames, has_header);
+                st = unknown_column(c, y, label, header_line, names, nnames, has_header,
+                                    o->quote);
                 break;
             }
             if (has_header)
@@ -302,21 +295,32 @@ hl_status sig_csv_parse(hl_comp *c, char *buf, const sig_csv_opts *o, const sig_
             break;
         }
         double xval, yval;
-        if (!parse_number(cs.cell[xcol], &xval)) {
+        long bad = !parse_number(cs.cell[xcol], &xval)   ? xcol
+                   : !parse_number(cs.cell[ycol], &yval) ? ycol
+                                                         : -1;
+        if (bad >= 0 && o->quote) {
             st = hl_comp_fail(c, HL_ERR_PARSE, fp, "%s:%d:%ld: '%s' is not a number", label,
-                              lineno, xcol + 1, cs.cell[xcol]);
+                              lineno, bad + 1, cs.cell[bad]);
             break;
         }
-        if (!parse_number(cs.cell[ycol], &yval)) {
-            st = hl_comp_fail(c, HL_ERR_PARSE, fp, "%s:%d:%ld: '%s' is not a number", label,
-                              lineno, ycol + 1, cs.cell[ycol]);
+        if (bad >= 0) {
+            st = hl_comp_fail(c, HL_ERR_PARSE, fp,
+                              "%s:%d:%ld: the cell is not a number (%zu characters)", label,
+                              lineno, bad + 1, strlen(cs.cell[bad]));
             break;
         }
         if (o->x_name && nrows > 0 && !(xval > xy[2 * (nrows - 1)])) {
-            st = hl_comp_fail(c, HL_ERR_PARSE, fp,
-                              "%s:%d: %s %.15g is not greater than %.15g on the row "
-                              "before; the %s column must increase strictly",
-                              label, lineno, o->x_name, xval, xy[2 * (nrows - 1)], o->x_name);
+            if (o->quote)
+                st = hl_comp_fail(c, HL_ERR_PARSE, fp,
+                                  "%s:%d: %s %.15g is not greater than %.15g on the row "
+                                  "before; the %s column must increase strictly",
+                                  label, lineno, o->x_name, xval, xy[2 * (nrows - 1)],
+                                  o->x_name);
+            else
+                st = hl_comp_fail(c, HL_ERR_PARSE, fp,
+                                  "%s:%d: the %s is not greater than on the row before; the "
+                                  "%s column must increase strictly",
+                                  label, lineno, o->x_name, o->x_name);
             break;
         }
         if (nrows == caprows) {

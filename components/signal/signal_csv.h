@@ -44,6 +44,11 @@ typedef struct sig_csv_opts {
     /* When not NULL, x must increase strictly in file order; a row that does not fails
      * with "<label>:<line>: <x_name> X is not greater than Y on the row before; ...". */
     const char *x_name;
+    /* Nonzero when the source is the netlist's own text (a `text` parameter): messages may
+     * quote its cells. A file's content is never quoted (it may be any file the netlist
+     * names: docs/robustness.md, "Trust"): messages give the line, column and what is
+     * wrong there. */
+    int quote;
 } sig_csv_opts;
 
 /* Read a whole regular file, at most SIG_CSV_MAX_BYTES, into a NUL-terminated malloc'd
@@ -51,10 +56,6 @@ typedef struct sig_csv_opts {
  * regular file (a device, a FIFO: never waited on), EFBIG for a file over the limit. */
 #define SIG_CSV_MAX_BYTES ((size_t)256 << 20)
 char *sig_csv_read_file(const char *path);
-
-/* The path to open: `file` as given when absolute or when there is no source file, else
- * joined to the source file's folder. A malloc'd string, or NULL when out of memory. */
-char *sig_csv_resolve_path(const char *file, const char *source);
 
 /* Parse buf (modified in place) and fill out (malloc'd; free with sig_csv_xy_free). On
  * failure returns the status of hl_comp_fail() and leaves out empty. At least one data

@@ -87,9 +87,10 @@ static hl_status table_init(hl_comp *c)
     if (file[0] == '\0')
         return hl_comp_fail(c, HL_ERR_IO, "file", "no file given: set the parameter 'file' "
                                                   "to a CSV file");
-    char *path = sig_csv_resolve_path(file, hl_comp_source_file(c));
-    if (!path)
-        return hl_comp_fail(c, HL_ERR_NOMEM, "file", "out of memory");
+    char *path = NULL;
+    hl_status sp = hl_comp_data_file(c, "file", file, &path);
+    if (sp != HL_OK)
+        return sp;
     hl_comp_input_file(c, path, "table");
     char *buf = sig_csv_read_file(path);
     if (!buf) {

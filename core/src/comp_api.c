@@ -1,7 +1,11 @@
 /* hoplite — services the kernel offers to component functions (component.h). */
 #include <math.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
+
+#include <hoplite/alloc.h>
+#include <hoplite/files.h>
 
 #include "model.h"
 #include "status.h"
@@ -31,6 +35,31 @@ const char *hl_comp_source_file(const hl_comp *c)
 {
     const hl_def_comp *d = c->priv->def;
     return d ? d->loc.file : NULL;
+}
+
+hl_status hl_comp_data_file(hl_comp *c, const char *param, const char *file, char **out)
+{
+    *out = NULL;
+    const char *source = hl_comp_source_file(c);
+    const char *slash = source ? strrchr(source, '/') : NULL;
+    size_t dirlen = (file[0] == '/' || !slash) ? 0 : (size_t)(slash - source) + 1;
+    size_t flen = strlen(file);
+    char *p = hl_malloc(dirlen + flen + 1);
+    if (!p)
+        return hl_comp_fail(c, HL_ERR_NOMEM, param, "out of memory");
+    memcpy(p, source ? source : "", dirlen);
+    memcpy(p + dirlen, file, flen + 1);
+    const char *root = c->priv->model->confine;
+    if (root && !hl_path_inside(root, p)) {
+        free(p);
+        return hl_comp_fail(c, HL_ERR_DENIED, param,
+                            "data file '%s' is outside the model's folder tree '%s': a model "
+                            "reads files only within its own folder unless paths are allowed "
+                            "(--allow-paths, docs/robustness.md \"Trust\")",
+                            file, root);
+    }
+    *out = p;
+    return HL_OK;
 }
 
 void hl_comp_set_constant(hl_comp *c)

@@ -609,3 +609,55 @@ int hl_same_file(const char *a, const char *b)
         return 0;
     return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
+
+/* ------------------------------------------------------------- confinement ---- */
+
+/* realpath() into an hl_malloc'd copy (so that allocation failures are injected like any
+ * other); NULL with errno set. */
+static char *real_path(const char *p)
+{
+    char *r = realpath(p, NULL);
+    if (!r)
+        return NULL;
+    char *c = hl_strdup(r);
+    free(r);
+    if (!c)
+        errno = ENOMEM;
+    return c;
+}
+
+char *hl_path_real_folder(const char *file)
+{
+    const char *slash = file ? strrchr(file, '/') : NULL;
+    if (!slash)
+        return real_path(".");
+    if (slash == file)
+        return real_path("/");
+    char *dir = hl_strndup(file, (size_t)(slash - file));
+    if (!dir) {
+        errno = ENOMEM;
+        return NULL;
+    }
+    char *r = real_path(dir);
+    free(dir);
+    return r;
+}
+
+int hl_path_inside(const char *root, const char *path)
+{
+    if (!root || !path || !*path)
+        return 0;
+    char *real = real_path(path);
+    if (!real && errno == ENOENT)
+        real = hl_path_real_folder(path);
+    if (!real)
+        return 0;
+    size_t n = strlen(root);
+    while (n > 1 && root[n - 1] == '/')
+        n--;
+    /* "/" holds everything; else the root itself or a path continuing it with a '/' */
+    int in = (n == 1 && root[0] == '/') ||
+             (strncmp(real, root, n) == 0 && (real[n] == '\0' || real[n] == '/'));
+    free(real);
+    return in;
+}

@@ -121,6 +121,8 @@ hl_limits hl_limits_effective(const hl_limits *in)
             if (v > 0)
                 field_put(&l, &rows[i], v);
         }
+    if (in)
+        l.netlist.trust = in->netlist.trust; /* not a limit: carried as it is */
     return l;
 }
 

@@ -50,6 +50,7 @@ void hl_model_destroy(hl_model *m)
     free(m->name);
     free(m->source);
     hl_inputs_free(m->inputs);
+    free(m->confine);
     hl_def_system_free(m->root);
     for (size_t i = 0; i < m->nlogs; i++) {
         free(m->logs[i].var);
@@ -83,6 +84,18 @@ void hl_model_set_source(hl_model *m, const char *file)
     free(m->root->source);
     m->root->source = file ? hl_strdup(file) : NULL;
 }
+
+hl_status hl_model_confine(hl_model *m, const char *root)
+{
+    char *c = root ? hl_strdup(root) : NULL;
+    if (root && !c)
+        return hl_diag_error(m->diag, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    free(m->confine);
+    m->confine = c;
+    return HL_OK;
+}
+
+const char *hl_model_confined_to(const hl_model *m) { return m->confine; }
 
 static int ncores(void)
 {

@@ -108,6 +108,7 @@ struct hl_model {
     char *name;
     char *source;
     struct hl_inputs *inputs; /* the files it was made from (inputs.c) */
+    char *confine;   /* hl_model_confine: data files only within this folder tree, or NULL */
     hl_sim_settings set;
     hl_def_system *root;
     hl_def_log *logs;

@@ -128,7 +128,9 @@ hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_di
         return s;
     }
     dlerror();
+    hl_plugin_enter(NULL, path, "load"); /* its constructors run now */
     void *h = dlopen(open_path, RTLD_NOW | RTLD_LOCAL);
+    hl_plugin_enter(NULL, NULL, NULL);
     free(open_path);
     if (!h) {
         const char *why = dlerror();
@@ -154,7 +156,9 @@ hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_di
     hl_plugin_entry_fn entry;
     _Static_assert(sizeof entry == sizeof sym, "function and object pointers differ in size");
     memcpy(&entry, &sym, sizeof entry);
+    hl_plugin_enter(NULL, path, "load");
     const hl_plugin_info *info = entry();
+    hl_plugin_enter(NULL, NULL, NULL);
     if (!info) {
         dlclose(h);
         return plugin_error(d, HL_ERR_TYPE_TABLE, where, path, "its entry point returned NULL");
@@ -173,7 +177,9 @@ hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where, hl_di
                             "its info block has no registration function");
     }
     unsigned long mark = hl_registry_mark(r);
+    hl_plugin_enter(NULL, path, "load");
     s = info->register_types(r, path, d);
+    hl_plugin_enter(NULL, NULL, NULL);
     if (s == HL_OK)
         s = hl_registry_claim(r, mark, path);
     if (s == HL_OK)

@@ -12,11 +12,73 @@
 #include "registry.h"
 #include "units.h"
 
+/* A plug-in's type as the registry gives it out: a copy of the plug-in's table whose
+ * init, step and finish are the guards below, which note on the calling thread which
+ * component of which plug-in runs, for the report of a fatal signal or an exit() inside it
+ * (hl_plugin_running). Built-in types are given out as they are, so the step loop of a
+ * model without plug-ins is what it was. */
+typedef struct reg_guard {
+    hl_type t;          /* first: a component's c->type points here */
+    const hl_type *real; /* the plug-in's own table */
+    const char *origin; /* the entry's origin (the plug-in's path) */
+} reg_guard;
+
 typedef struct {
-    const hl_type *type;
+    const hl_type *type; /* the guard's copy for a plug-in's type */
     char *origin;
     unsigned long seq; /* registration order (hl_registry_mark) */
+    reg_guard *guard;  /* owned; NULL for a built-in type */
 } reg_entry;
+
+/* What the thread runs of a plug-in: written before and cleared after each call into one
+ * (pointers only, so that a signal handler can read them). */
+static _Thread_local struct {
+    const char *component; /* NULL while the plug-in loads */
+    const char *plugin;
+    const char *phase;     /* NULL: not inside a plug-in */
+} running;
+
+const char *hl_plugin_running(const char **component, const char **plugin)
+{
+    if (component)
+        *component = running.component;
+    if (plugin)
+        *plugin = running.plugin;
+    return running.phase;
+}
+
+void hl_plugin_enter(const char *component, const char *plugin, const char *phase)
+{
+    running.component = component;
+    running.plugin = plugin;
+    running.phase = phase;
+}
+
+static hl_status guard_init(hl_comp *c)
+{
+    const reg_guard *g = (const reg_guard *)(const void *)c->type;
+    hl_plugin_enter(c->name, g->origin, "init");
+    hl_status s = g->real->init(c);
+    hl_plugin_enter(NULL, NULL, NULL);
+    return s;
+}
+
+static hl_status guard_step(hl_comp *c, double t)
+{
+    const reg_guard *g = (const reg_guard *)(const void *)c->type;
+    hl_plugin_enter(c->name, g->origin, "step");
+    hl_status s = g->real->step(c, t);
+    hl_plugin_enter(NULL, NULL, NULL);
+    return s;
+}
+
+static void guard_finish(hl_comp *c)
+{
+    const reg_guard *g = (const reg_guard *)(const void *)c->type;
+    hl_plugin_enter(c->name, g->origin, "finish");
+    g->real->finish(c);
+    hl_plugin_enter(NULL, NULL, NULL);
+}
 
 /* A plug-in library kept open for the registry's life (plugin.c), and how to close it. */
 typedef struct {
@@ -51,8 +113,10 @@ void hl_registry_destroy(hl_registry *r)
 {
     if (!r)
         return;
-    for (size_t i = 0; i < r->n; i++)
+    for (size_t i = 0; i < r->n; i++) {
         free(r->e[i].origin);
+        free(r->e[i].guard);
+    }
     free(r->e);
     /* The type tables live in the libraries: close them only after dropping the tables,
      * last loaded first. */
@@ -74,9 +138,10 @@ void hl_registry_rollback(hl_registry *r, unsigned long mark)
 {
     size_t k = 0;
     for (size_t i = 0; i < r->n; i++) {
-        if (r->e[i].seq >= mark)
+        if (r->e[i].seq >= mark) {
             free(r->e[i].origin);
-        else
+            free(r->e[i].guard);
+        } else
             r->e[k++] = r->e[i];
     }
     r->n = k;
@@ -85,13 +150,29 @@ void hl_registry_rollback(hl_registry *r, unsigned long mark)
 hl_status hl_registry_claim(hl_registry *r, unsigned long mark, const char *origin)
 {
     for (size_t i = 0; i < r->n; i++) {
-        if (r->e[i].seq < mark || strcmp(r->e[i].origin, origin) == 0)
+        reg_entry *e = &r->e[i];
+        if (e->seq < mark)
             continue;
-        char *o = hl_strdup(origin);
-        if (!o)
-            return HL_ERR_NOMEM;
-        free(r->e[i].origin);
-        r->e[i].origin = o;
+        if (strcmp(e->origin, origin) != 0) {
+            char *o = hl_strdup(origin);
+            if (!o)
+                return HL_ERR_NOMEM;
+            free(e->origin);
+            e->origin = o;
+        }
+        if (!e->guard) {
+            reg_guard *g = hl_malloc(sizeof *g);
+            if (!g)
+                return HL_ERR_NOMEM;
+            g->t = *e->type;
+            g->real = e->type;
+            g->t.init = guard_init;
+            g->t.step = guard_step;
+            g->t.finish = e->type->finish ? guard_finish : NULL;
+            e->guard = g;
+            e->type = &g->t;
+        }
+        e->guard->origin = e->origin;
     }
     return HL_OK;
 }
@@ -284,6 +365,7 @@ hl_status hl_registry_add(hl_registry *r, const hl_type *t, const char *origin, 
     r->e[pos].type = t;
     r->e[pos].origin = o;
     r->e[pos].seq = r->next_seq++;
+    r->e[pos].guard = NULL;
     r->n++;
     return HL_OK;
 }

@@ -4,7 +4,7 @@
 # Bad plug-ins (bad/*.c), each refused by the loader for its own reason; bad/not_a_library.so
 # is a text file.
 plugin_test_mods = []
-foreach b : ['no_entry', 'wrong_abi', 'duplicate', 'table', 'undefined']
+foreach b : ['no_entry', 'wrong_abi', 'duplicate', 'table', 'undefined', 'crash']
   src = b == 'table' ? 'bad/bad_table.c' : 'bad/' + b + '.c'
   plugin_test_mods += shared_module('bad_' + b, src,
     dependencies : [hoplite_dep],
@@ -36,7 +36,8 @@ endforeach
 # The hoplite program: --plugin and <plugin>, good and bad, and the pump logic's behaviour.
 py = python3
 cli_plugin_cases = ['bad_cli', 'bad_netlist', 'components', 'netlist_order', 'subsystem',
-                    'every_command', 'usage', 'logic_replay']
+                    'every_command', 'usage', 'logic_replay', 'trust', 'trust_check',
+                    'crash']
 foreach t : cli_plugin_cases
   test('plugins/cli_' + t, py, args : [files('test_cli_plugins.py'), t], env : plugin_env,
     depends : plugin_deps, suite : 'plugins', timeout : 60)

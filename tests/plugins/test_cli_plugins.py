@@ -108,7 +108,7 @@ def case_bad_netlist(tmp):
         if os.path.exists(path) and not os.path.exists(local):
             shutil.copy(path, local)
         model = signal_model(tmp, name if os.path.exists(path) else path)
-        p = hoplite("check", model)
+        p = hoplite("check", model, "--allow-plugins")
         ensure(p.returncode == 3, f"<plugin {name}>: exit {p.returncode}: {p.stderr!r}")
         shown = local if os.path.exists(path) else path
         ensure(f"{model}:4: error: plug-in '{shown}'" in p.stderr,
@@ -142,12 +142,12 @@ def case_netlist_order(tmp):
     """A <plugin> after the components that use its type still loads first."""
     shutil.copy(PUMP, os.path.join(tmp, "libpump_logic.so"))
     model = signal_model(tmp, "libpump_logic.so", where="end")
-    p = hoplite("check", model)
+    p = hoplite("check", model, "--allow-plugins")
     ensure(p.returncode == 0, f"exit {p.returncode}: {p.stderr!r}")
     # Run it from another folder: the path is relative to the netlist, not to the cwd.
     other = os.path.join(tmp, "elsewhere")
     os.mkdir(other)
-    p = hoplite("run", model, "-o", "r.json", cwd=other)
+    p = hoplite("run", model, "-o", "r.json", "--allow-plugins", cwd=other)
     ensure(p.returncode == 0, p.stderr)
     ensure(os.path.exists(os.path.join(other, "r.json")), "no results")
     print("ok: <plugin> at the end of the file, run from another folder")
@@ -180,7 +180,8 @@ def case_subsystem(tmp):
   <log var="ctl.logic.out"/>
 </model>
 """)
-    p = hoplite("run", os.path.join(tmp, "top.xml"), "-o", os.path.join(tmp, "r.json"))
+    p = hoplite("run", os.path.join(tmp, "top.xml"), "-o", os.path.join(tmp, "r.json"),
+                "--allow-plugins")
     ensure(p.returncode == 0, f"exit {p.returncode}: {p.stderr!r}")
     res = json.load(open(os.path.join(tmp, "r.json")))
     out = res["variables"]["ctl.logic.out"]["values"]
@@ -226,6 +227,117 @@ def case_every_command(tmp):
     print("ok: every listed command accepts --plugin:", " ".join(listed))
 
 
+def case_trust(tmp):
+    """A plug-in a netlist names runs native code: it loads only with --allow-plugins, from
+    the --plugin-dir folder (or $HOPLITE_TRUSTED_PLUGINS), or when --plugin gives one of the
+    same file name; refused, it is an error at its <plugin> element (exit 3) and nothing of
+    it runs or is written (docs/robustness.md, "Trust")."""
+    shutil.copy(PUMP, os.path.join(tmp, "libpump_logic.so"))
+    model = signal_model(tmp, "libpump_logic.so")
+    out = os.path.join(tmp, "r.json")
+    env = {k: v for k, v in os.environ.items() if k != "HOPLITE_TRUSTED_PLUGINS"}
+    for cmd in (["run", model, "-o", out], ["check", model]):
+        p = subprocess.run([EXE, *cmd], capture_output=True, text=True, timeout=60, env=env)
+        ensure(p.returncode == 3, f"{cmd[0]} without trust: exit {p.returncode} {p.stderr!r}")
+        ensure(f"{model}:4: error: plug-in 'libpump_logic.so' named by the netlist is not "
+               "loaded" in p.stderr and "--allow-plugins" in p.stderr, p.stderr)
+        ensure(not os.path.exists(out), "an output was written")
+    print("ok: refused:", p.stderr.strip().splitlines()[0])
+    trusted = {
+        "--allow-plugins": ["--allow-plugins"],
+        "--plugin-dir": ["--plugin-dir", tmp],
+        "--plugin (same file name)": ["--plugin", PUMP],
+    }
+    for what, extra in trusted.items():
+        p = hoplite("run", model, "-o", out, *extra)
+        ensure(p.returncode == 0 and os.path.exists(out), f"{what}: exit {p.returncode} "
+                                                          f"{p.stderr!r}")
+        os.unlink(out)
+        print("ok: loads with", what)
+    p = subprocess.run([EXE, "run", model, "-o", out], capture_output=True, text=True,
+                       timeout=60, env={**env, "HOPLITE_TRUSTED_PLUGINS": tmp})
+    ensure(p.returncode == 0, f"HOPLITE_TRUSTED_PLUGINS: exit {p.returncode} {p.stderr!r}")
+    # a plug-in folder elsewhere does not cover this one
+    other = os.path.join(tmp, "other")
+    os.mkdir(other)
+    p = hoplite("run", model, "-o", out + "2", "--plugin-dir", other)
+    ensure(p.returncode == 3 and "not loaded" in p.stderr, f"other dir: {p.stderr!r}")
+    # nor does a link inside the folder to a plug-in outside it
+    os.symlink(PUMP, os.path.join(other, "libpump_logic.so"))
+    linked = signal_model(other, "libpump_logic.so")
+    p = hoplite("check", linked, "--plugin-dir", other)
+    ensure(p.returncode == 3 and "not loaded" in p.stderr, f"link: {p.stderr!r}")
+    print("ok: a folder elsewhere, a link out of the folder: refused")
+
+
+def case_trust_check(tmp):
+    """check tells which plug-ins a model loads: refused ones as errors at their elements
+    (every one), allowed ones on standard output."""
+    os.makedirs(os.path.join(tmp, "sub"))
+    shutil.copy(PUMP, os.path.join(tmp, "libpump_logic.so"))
+    crash = bad("bad_crash")
+    shutil.copy(crash, os.path.join(tmp, "sub", "libbad_crash.so"))
+    with open(os.path.join(tmp, "sub", "s.xml"), "w") as f:
+        f.write('<model name="s" version="1">\n  <plugin path="libbad_crash.so"/>\n'
+                '  <component type="signal.constant" name="k"/>\n</model>\n')
+    model = signal_model(tmp, "libpump_logic.so").replace("model.xml", "model.xml")
+    text = open(model).read().replace('<log var="p.out"/>',
+                                      '<subsystem name="s" file="sub/s.xml"/>\n  '
+                                      '<log var="p.out"/>')
+    open(model, "w").write(text)
+    p = hoplite("check", model)
+    ensure(p.returncode == 3, f"exit {p.returncode}")
+    ensure(p.stderr.count("named by the netlist is not loaded") == 2, p.stderr)
+    ensure(f"{os.path.join(tmp, 'sub', 's.xml')}:2: error: plug-in 'libbad_crash.so'" in
+           p.stderr, p.stderr)
+    p = hoplite("check", model, "--allow-plugins")
+    ensure(p.returncode == 0, p.stderr)
+    ensure(f"{model}:4: loads plug-in '{os.path.join(tmp, 'libpump_logic.so')}'" in p.stdout
+           and "loads plug-in '" + os.path.join(tmp, "sub", "libbad_crash.so") + "'"
+           in p.stdout, p.stdout)
+    p = hoplite("check", model, "--plugin", PUMP, "--allow-plugins")
+    ensure(f"loads plug-in '{PUMP}' (--plugin)" in p.stdout, p.stdout)
+    print("ok: check lists", len(p.stdout.splitlines()) - 1, "plug-ins")
+
+
+CRASH_MODEL = """<model name="crash" version="1">
+  <simulation start="0" stop="0.02" step="1e-3" samples="21"/>
+  <component type="signal.constant" name="src"/>
+  <subsystem name="box">
+    <port name="u"/>
+    <component type="{type}" name="bad"/>
+    <connect from="u" to="bad.in"/>
+  </subsystem>
+  <connect from="src.out" to="box.u"/>
+  <log var="src.out"/>
+</model>
+"""
+
+
+def case_crash(tmp):
+    """A plug-in that faults, aborts or calls exit() in init or step: run and check fail
+    (exit 1) with one line naming the signal (or exit()), the plug-in, the component and
+    the phase, and write no results (docs/robustness.md, "Plug-ins that crash")."""
+    crash = bad("bad_crash")
+    cases = [("test.segv_init", "SIGSEGV", "init", ("run", "check")),
+             ("test.segv_step", "SIGSEGV", "step", ("run",)),
+             ("test.abort_step", "SIGABRT", "step", ("run",)),
+             ("test.exit_init", "exit() called", "init", ("run", "check"))]
+    for typ, what, phase, cmds in cases:
+        model = os.path.join(tmp, typ + ".xml")
+        with open(model, "w") as f:
+            f.write(CRASH_MODEL.format(type=typ))
+        out = os.path.join(tmp, typ + ".json")
+        for cmd in cmds:
+            args = [cmd, model, "--plugin", crash] + (["-o", out] if cmd == "run" else [])
+            p = hoplite(*args)
+            ensure(p.returncode == 1, f"{typ} {cmd}: exit {p.returncode} {p.stderr!r}")
+            line = f"plug-in '{crash}', component 'box.bad', in its {phase}"
+            ensure(what in p.stderr and line in p.stderr, f"{typ} {cmd}: {p.stderr!r}")
+            ensure(not os.path.exists(out), f"{typ}: results written")
+        print(f"ok: {typ}: {p.stderr.strip().splitlines()[-1]}")
+
+
 def case_usage(tmp):
     """Usage errors: a missing or empty PATH (exit 2); after '--' the option is the
     command's own argument."""
@@ -262,7 +374,7 @@ def case_logic_replay(tmp):
     for amp, offset, first in (("100 bar", "180 bar", 1), ("-120 bar", "235 bar", 0)):
         model = signal_model(tmp, "libpump_logic.so", amp=amp, offset=offset)
         r = os.path.join(tmp, "r.json")
-        p = hoplite("run", model, "-o", r)
+        p = hoplite("run", model, "-o", r, "--allow-plugins")
         ensure(p.returncode == 0, p.stderr)
         res = json.load(open(r))
         u = res["variables"]["p.out"]["values"]
@@ -278,7 +390,7 @@ def case_logic_replay(tmp):
         print(f"ok: sine {amp} around {offset}: {switches} switches, initial {y[0]}, "
               "all steps match the rule")
     model = signal_model(tmp, "libpump_logic.so")
-    p = hoplite("run", model, "--set", "logic.p_low=240 bar")
+    p = hoplite("run", model, "--set", "logic.p_low=240 bar", "--allow-plugins")
     ensure(p.returncode == 3 and "component 'logic'" in p.stderr and "p_low" in p.stderr,
            f"p_low > p_high: exit {p.returncode}, {p.stderr!r}")
     print("ok: p_low >= p_high refused:", p.stderr.strip().splitlines()[-1])

@@ -61,7 +61,9 @@ def switch_pressures(res, rising):
 
 
 def run_demo(hoplite, user, extra, out):
-    p = sh([hoplite, "run", os.path.join(user, "demo.xml"), "-o", out, *extra])
+    # the demo names its plug-in (<plugin>): a user allows it, as docs/plugins.md says
+    p = sh([hoplite, "run", os.path.join(user, "demo.xml"), "-o", out, "--allow-plugins",
+            *extra])
     with open(out) as f:
         return json.load(f), p.stderr
 

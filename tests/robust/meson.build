@@ -42,3 +42,12 @@ foreach t : ['file_size', 'xml_depth', 'attr_size', 'subsystem_depth', 'componen
             meson.project_source_root(), t],
     depends : hoplite_exe, suite : 'robust', timeout : 120)
 endforeach
+
+# Trust (docs/robustness.md, "Trust"): data and subsystem files outside the model's folder
+# tree are refused unless --allow-paths; no message quotes a data file (trust_cli.py). The
+# plug-in side is tests/plugins (cli_trust, cli_trust_check, cli_crash).
+foreach t : ['data', 'subsystem', 'quote']
+  test('trust_cli_' + t, robust_py,
+    args : [meson.current_source_dir() / 'trust_cli.py', hoplite_exe.full_path(), t],
+    depends : hoplite_exe, suite : 'robust', timeout : 120)
+endforeach

@@ -683,9 +683,13 @@ static int table_fails(const char *file, const char *column, hl_status want,
         fx_close(&f);
         return 1;
     }
+    /* a needle "!TEXT": no message may contain TEXT (a data file's content is never
+     * quoted: docs/robustness.md, "Trust") */
     for (const char *const *nd = needles; *nd; nd++) {
-        if (!tk_diag_has(f.d, *nd)) {
-            fprintf(stderr, "%s: no message contains '%s'\n", label, *nd);
+        int absent = (*nd)[0] == '!';
+        if (tk_diag_has(f.d, *nd + absent) == absent) {
+            fprintf(stderr, "%s: %s message contains '%s'\n", label, absent ? "a" : "no",
+                    *nd + absent);
             tk_print_diag(f.d);
             fx_close(&f);
             return 1;
@@ -724,7 +728,7 @@ static int test_table_bad_number(void)
     snprintf(path, sizeof path, "%s/bad.csv", td.dir);
     ENSURE(write_text(path, "time,pos\ns,m\n0,1\n0.1,2\n0.2,2..5\n0.3,4\n"));
     snprintf(where, sizeof where, "%s:5:2", path);
-    const char *needles[] = {where, "2..5", NULL};
+    const char *needles[] = {where, "not a number (4 characters)", "!2..5", NULL};
     int r = table_fails(path, "pos", HL_ERR_PARSE, needles, "table_bad_number");
     tmp_remove(&td);
     return r;
@@ -738,7 +742,7 @@ static int test_table_time_order(void)
     snprintf(path, sizeof path, "%s/order.csv", td.dir);
     ENSURE(write_text(path, "time,pos\n0,1\n0.1,2\n0.3,3\n0.3,4\n0.5,5\n"));
     snprintf(where, sizeof where, "%s:5:", path);
-    const char *needles[] = {where, "increase", NULL};
+    const char *needles[] = {where, "increase", "!0.3", NULL};
     int r = table_fails(path, "pos", HL_ERR_PARSE, needles, "table_time_order");
     tmp_remove(&td);
     return r;
@@ -752,7 +756,8 @@ static int test_table_unknown_column(void)
     snprintf(path, sizeof path, "%s/trace.csv", td.dir);
     ENSURE(write_text(path, trace_csv));
     snprintf(where, sizeof where, "%s:1:", path);
-    const char *needles[] = {where, "'velocity'", "'time'", "'pos'", "'force'", NULL};
+    const char *needles[] = {where, "'velocity'", "the 3 of the header row", "!'time'",
+                             "!'pos'", "!'force'", NULL};
     int r = table_fails(path, "velocity", HL_ERR_UNKNOWN_NAME, needles,
                         "table_unknown_column");
     tmp_remove(&td);

@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -150,6 +151,9 @@ hl_job_opts hl_cli_job_opts(const hl_cli *cli, const char *model)
     o.limits = cli->limits;
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;
+    o.allow_plugins = cli->allow_plugins;
+    o.allow_paths = cli->allow_paths;
+    o.plugin_dir = cli->plugin_dir;
     return o;
 }
 
@@ -494,6 +498,20 @@ static const hl_cli_opt common_opts[] = {
      "anything else; may be repeated (docs/plugins.md)",
      HL_NOFIELD, HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a PATH (a plug-in's .so file)", NULL,
      NULL},
+    {"--allow-plugins", NULL, HL_OPT_FLAG, NULL,
+     "load the plug-ins the model's netlists name (<plugin>): they\n"
+     "run native code; without it only --plugin and --plugin-dir\n"
+     "ones load (docs/robustness.md, \"Trust\")",
+     offsetof(hl_cli, allow_plugins), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--plugin-dir", NULL, HL_OPT_STRING, "DIR",
+     "load the plug-ins a netlist names from within the folder DIR\n"
+     "(default: $HOPLITE_TRUSTED_PLUGINS)",
+     offsetof(hl_cli, plugin_dir), HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a folder", NULL,
+     NULL},
+    {"--allow-paths", NULL, HL_OPT_FLAG, NULL,
+     "let the model read subsystem and data files outside its own\n"
+     "folder tree",
+     offsetof(hl_cli, allow_paths), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--limit", NULL, HL_OPT_CUSTOM, "NAME=VALUE",
      "set a resource limit; may be repeated ('hoplite help limits'\nlists the limits, their defaults and values)",
      HL_NOFIELD, HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL,
@@ -527,6 +545,9 @@ void hl_cli_exit_codes_help(FILE *f)
 int hl_cli_take_common(hl_cli *cli, int *argc, char **argv, int *exit_code)
 {
     cli->argv0 = argv[0];
+    const char *env_dir = getenv("HOPLITE_TRUSTED_PLUGINS");
+    if (env_dir && *env_dir && !cli->plugin_dir)
+        cli->plugin_dir = env_dir;
     int k = 1, done = 0;
     for (int i = 1; i < *argc; i++) {
         if (done || strcmp(argv[i], "--") == 0) {
@@ -543,9 +564,17 @@ int hl_cli_take_common(hl_cli *cli, int *argc, char **argv, int *exit_code)
             argv[k++] = argv[i];
             continue;
         }
+        if (o->kind == HL_OPT_FLAG) {
+            *(int *)(void *)((char *)cli + o->field) = 1;
+            continue;
+        }
         if (r < 0 || !*v) {
             *exit_code = missing_value(o, NULL);
             return 0;
+        }
+        if (o->kind == HL_OPT_STRING) {
+            *(const char **)(void *)((char *)cli + o->field) = v;
+            continue;
         }
         if (o->take) {
             if (!o->take(cli, o, v, NULL)) {

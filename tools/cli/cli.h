@@ -38,8 +38,16 @@ typedef struct hl_cli {
     hl_limits limits;      /* --limit NAME=VALUE, --max-memory SIZE; 0 fields: defaults */
     const char **plugins;  /* --plugin PATH, in order (argv's strings) */
     size_t nplugins;
+    int allow_plugins;     /* --allow-plugins: load the plug-ins a netlist names */
+    int allow_paths;       /* --allow-paths: subsystem and data files outside the model's
+                              folder tree */
+    const char *plugin_dir; /* --plugin-dir DIR, else $HOPLITE_TRUSTED_PLUGINS, else NULL */
     const char *argv0;     /* the program as started */
 } hl_cli;
+
+/* Report a fatal signal or an exit() inside a plug-in, naming it and its component, and
+ * make either a failure (exit code 1) (guard.c). Once, at the start of main(). */
+void hl_cli_guard_install(void);
 
 /* ------------------------------------------------------------ the option tables ---- */
 

@@ -38,6 +38,15 @@ static int check(const hl_cli *cli, void *vargs)
         s = hl_job_load(job, NULL, 0, d, &m, NULL);
     if (s == HL_OK)
         s = hl_job_check(job, m);
+    /* the plug-ins opening the model loads (those refused are errors of the load, one at
+     * each <plugin> element, so every one the model names is told either way) */
+    for (size_t i = 0; job && i < o.nplugins; i++)
+        printf("%s: loads plug-in '%s' (--plugin)\n", model, o.plugins[i]);
+    for (size_t i = 0; m && i < hl_model_nplugins(m); i++) {
+        const hl_def_plugin *p = hl_model_plugin(m, i);
+        printf("%s:%d: loads plug-in '%s'\n", p->loc.file ? p->loc.file : model, p->loc.line,
+               p->path);
+    }
     size_t warnings = hl_cli_count_warnings(d);
     int strict_fail = s == HL_OK && a->strict && warnings;
     if (s == HL_OK && !strict_fail) {
@@ -67,7 +76,10 @@ const hl_cli_cmd hl_cmd_check = {
     "power node), parameters (units, expressions, ranges), subsystems, log\n"
     "requests, signal ordering, and each component's initialisation. Nothing is\n"
     "run and nothing is written. Every problem found is printed to standard error,\n"
-    "one per line, with the file and line, component or variable it concerns.",
+    "one per line, with the file and line, component or variable it concerns.\n"
+    "Standard output lists the plug-ins the model loads: --plugin ones, and\n"
+    "those its netlists name (which load only with --allow-plugins or from the\n"
+    "--plugin-dir folder; one refused is an error at its <plugin> element).",
     check_opts,
     1,
     1,

@@ -108,6 +108,7 @@ int main(int argc, char **argv)
     hl_cli cli;
     memset(&cli, 0, sizeof cli);
     int code = HL_EXIT_OK;
+    hl_cli_guard_install();
     if (hl_cli_take_common(&cli, &argc, argv, &code))
         code = dispatch(&cli, argc, argv);
     hl_cli_free(&cli);

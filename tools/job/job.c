@@ -16,6 +16,7 @@ struct hl_job {
     hl_job_opts o;      /* the copy; its strings and arrays are the job's own */
     hl_registry *reg;
     int loaded;         /* a load has loaded the netlist's plug-ins into reg */
+    hl_trust trust;     /* of the options: given to every reader */
     char **strings;     /* every string of the copy, freed with the job */
     size_t nstrings;
     char *text;         /* the copy of o.model_text (its length: o.model_text_len) */
@@ -78,6 +79,10 @@ static int copy_opts(hl_job *j, const hl_job_opts *o)
     j->o = *o;
     j->o.model = keep(j, o->model, &ok);
     j->o.plugins = keep_list(j, o->plugins, o->nplugins, &ok);
+    j->o.plugin_dir = keep(j, o->plugin_dir, &ok);
+    j->trust.allow_plugins = o->allow_plugins;
+    j->trust.plugin_dir = j->o.plugin_dir;
+    j->trust.allow_paths = o->allow_paths;
     j->o.logs = keep_list(j, o->logs, o->nlogs, &ok);
     j->o.logs_where = keep_where(j, o->logs_where, &ok);
     if (o->model_text) {
@@ -192,7 +197,9 @@ hl_status hl_job_load(hl_job *j, const hl_override *extra, size_t nextra, hl_dia
 static hl_status read_model(hl_job *j, hl_diag *d, hl_model **m, hl_hmf_info **info)
 {
     const char *path = j->o.model;
-    const hl_netlist_limits *lim = &j->o.limits.netlist;
+    hl_netlist_limits trusted = j->o.limits.netlist;
+    trusted.trust = &j->trust;
+    const hl_netlist_limits *lim = &trusted;
     if (j->o.model_text)
         return hl_netlist_read_memory(j->reg, j->o.model_text, j->o.model_text_len, path, lim,
                                       d, m);
@@ -203,8 +210,9 @@ static hl_status read_model(hl_job *j, hl_diag *d, hl_model **m, hl_hmf_info **i
     if (j->loaded)
         /* the netlist's plug-ins are in the registry since the first load: read only */
         return hl_netlist_read(j->reg, path, lim, d, m);
-    j->loaded = 1;
-    return hl_netlist_read_with_plugins(j->reg, path, lim, d, m);
+    hl_status s = hl_netlist_read_with_plugins(j->reg, path, lim, d, m);
+    j->loaded = s == HL_OK;
+    return s;
 }
 
 hl_status hl_job_load_with(hl_job *j, const hl_job_load_opts *lo, hl_diag *d, hl_model **out,

@@ -230,6 +230,15 @@ HL_API const char *hl_comp_source_file(const hl_comp *c);
  * files, which no output may replace (hl_model_add_input). `what`: "table", ... */
 HL_API void hl_comp_input_file(hl_comp *c, const char *path, const char *what);
 
+/* The data file a parameter names (`param`: its name, for messages; `file`: its text),
+ * resolved against the folder of hl_comp_source_file (an absolute path stays as it is),
+ * into *out (malloc'd, caller frees). When the model is confined (hl_model_confine) and the
+ * file lies outside that folder tree, it is refused: HL_ERR_DENIED with a message naming
+ * the component, the parameter and the path as written. Read the file with hl_file_read
+ * (files.h), and quote none of its content in messages: a line and column, and what is
+ * wrong there. Returns HL_OK, HL_ERR_DENIED or HL_ERR_NOMEM (each with its message). */
+HL_API hl_status hl_comp_data_file(hl_comp *c, const char *param, const char *file, char **out);
+
 /* Report a failure from init/step/finish: records a message naming the component, the
  * variable (may be NULL) and the time, and returns s. Thread-safe; may allocate (the
  * run stops after it, so the no-allocation rule of step() does not apply to it). */

@@ -128,6 +128,19 @@ HL_API hl_status hl_out_write_all(const char *path, const char *what, const void
 HL_API void hl_io_fail_at(long n, int err);
 HL_API long hl_io_count(void);
 
+/* ------------------------------------------------------------- confinement ---- */
+
+/* The folder of `file` with every symbolic link resolved ("a/b.xml" -> "/abs/a"); the
+ * current directory for NULL or a name without a folder. malloc'd, NULL when the folder
+ * cannot be resolved (errno says why). */
+HL_API char *hl_path_real_folder(const char *file);
+/* Whether `path` (relative to the current directory, or absolute) lies within the folder
+ * tree `root` (as hl_path_real_folder gives it): 1 inside, 0 outside. Symbolic links are
+ * resolved, so a link inside the tree to a file outside it is outside; a file that does not
+ * exist is judged by its folder (so that its reader can say it is missing), and one whose
+ * folder does not exist either is outside. */
+HL_API int hl_path_inside(const char *root, const char *path);
+
 /* Whether two paths name the same existing file (device and inode; "-" names none). */
 HL_API int hl_same_file(const char *a, const char *b);
 

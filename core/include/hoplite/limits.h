@@ -21,6 +21,19 @@
 extern "C" {
 #endif
 
+/* What opening a model may load and read beyond the model file itself (docs/robustness.md,
+ * "Trust"): the readers of netlists and Hopsan models follow it when their limits carry
+ * one (hl_netlist_limits.trust), and the job layer always gives one (hl_job_opts). A zero
+ * record is the safe policy: no plug-in a netlist names is loaded (one loaded before under
+ * the same file name, as by --plugin, stands in for it), and subsystem and data files
+ * (tables, lookups) are read only within the folder tree of the model file (for a model
+ * read from memory: the current directory's). */
+typedef struct hl_trust {
+    int allow_plugins;      /* load every plug-in a netlist names (<plugin path>) */
+    const char *plugin_dir; /* also load those within this folder tree; NULL: none */
+    int allow_paths;        /* subsystem and data files anywhere */
+} hl_trust;
+
 /* Limits of the XML netlist reader (netlist/netlist.h); hl_netlist_limits_default() gives
  * the defaults. The .hmf importer uses max_file_bytes and max_subsystem_depth. */
 typedef struct hl_netlist_limits {
@@ -31,6 +44,9 @@ typedef struct hl_netlist_limits {
     size_t max_components;  /* components and subsystem items, whole model, default 1,000,000 */
     size_t max_elements;    /* XML elements of one file, default 4,000,000 (bounds the memory
                                of libxml2's tree: about 120 bytes an element) */
+    const hl_trust *trust;  /* what the model may load and read beyond its file; NULL:
+                               everything (the library readers' default, for a caller that
+                               chose its files; hl_job passes its options' policy) */
 } hl_netlist_limits;
 
 typedef struct hl_limits {

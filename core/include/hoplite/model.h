@@ -137,6 +137,13 @@ HL_API const hl_sim_settings *hl_model_settings_c(const hl_model *m);
 /* Source file of the model (for messages and relative paths), may be NULL. */
 HL_API void hl_model_set_source(hl_model *m, const char *file);
 HL_API const char *hl_model_source(const hl_model *m);
+/* Confine the data files the model's components read (a file a parameter names:
+ * signal.table, signal.lookup) to the folder tree `root` (absolute, links resolved:
+ * hl_path_real_folder of the model file); NULL: anywhere (the default). Copied; readers
+ * given an hl_trust without allow_paths set it (docs/robustness.md, "Trust"). */
+HL_API hl_status hl_model_confine(hl_model *m, const char *root);
+/* The folder tree data files are confined to, or NULL. */
+HL_API const char *hl_model_confined_to(const hl_model *m);
 
 /* Input files: what the model was made from (the netlist or Hopsan model, its subsystem
  * files, the tables its components read, the plug-ins it loaded), recorded by whoever

@@ -100,6 +100,16 @@ HL_API hl_status hl_plugin_load(hl_registry *r, const char *path, hl_where where
 HL_API size_t hl_registry_nplugins(const hl_registry *r);
 HL_API const char *hl_registry_plugin_path(const hl_registry *r, size_t i);
 
+/* The plug-in code the calling thread is inside, if any: while the kernel runs a plug-in
+ * type's init, step or finish, or a plug-in's entry point and registration function, the
+ * result is that phase ("init", "step", "finish", "load"), *component the component's full
+ * name (NULL while loading) and *plugin the plug-in's path (either pointer may be NULL);
+ * otherwise NULL. It reads thread-local pointers only, so that the handler of a fatal
+ * signal (or an atexit function) may call it to name the plug-in that crashed or exited:
+ * the hoplite program does (docs/robustness.md, "Plug-ins that crash"). The bookkeeping
+ * costs the calls into plug-ins a store or two; built-in types are called as before. */
+HL_API const char *hl_plugin_running(const char **component, const char **plugin);
+
 #ifdef __cplusplus
 }
 #endif

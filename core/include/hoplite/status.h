@@ -41,8 +41,9 @@ extern "C" {
     X(HL_ERR_NUMERIC, 1, "numerical failure during the run")                                 \
     X(HL_ERR_COMPONENT, 1, "component reported a failure")                                   \
     X(HL_ERR_INTERNAL, 1, "internal error")                                                  \
-    X(HL_ERR_STOPPED, 1, "the run was stopped before its stop time")                        \
-    X(HL_ERR_WRITE, 4, "cannot write an output file")
+    X(HL_ERR_STOPPED, 1, "the run was stopped before its stop time")                         \
+    X(HL_ERR_WRITE, 4, "cannot write an output file")                                         \
+    X(HL_ERR_DENIED, 3, "not allowed without the user's consent")
 
 typedef enum hl_status {
 #define HL_X_ENUM(name, exitc, text) name,

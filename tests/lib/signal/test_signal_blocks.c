@@ -1044,8 +1044,9 @@ static int lookup_fails(const char *text, const char *file, const char *outid, h
     sim(&f, 0.0, 0.01);
     hl_status st = fx_run(&f);
     int bad = st != s;
+    /* "!TEXT": no message may contain TEXT (a file's content is never quoted) */
     for (const char *const *n = needles; *n; n++)
-        bad |= !tk_diag_has(f.d, *n);
+        bad |= tk_diag_has(f.d, *n + (**n == '!')) == (**n == '!');
     char msg[1024] = "";
     if (hl_diag_count(f.d) > 0)
         hl_msg_format(hl_diag_get(f.d, 0), msg, sizeof msg);
@@ -1066,15 +1067,22 @@ static int test_lookup_errors(void)
     snprintf(missing, sizeof missing, "%s/none.csv", td.dir);
     ENSURE(write_text(bad_num, "x,y\n-,-\n0,1\n1,2\n2,2..5\n"));
     ENSURE(write_text(dup, "0,1\n2,3\n1,2\n# c\n2,4\n"));
-    snprintf(where1, sizeof where1, "%s:5:2: '2..5' is not a number", bad_num);
-    snprintf(where2, sizeof where2, "%s:5: x 2 repeats the x of line 2", dup);
+    snprintf(where1, sizeof where1, "%s:5:2: the cell is not a number (4 characters)",
+             bad_num);
+    snprintf(where2, sizeof where2, "%s:5: x repeats the x of line 2", dup);
     int bad = 0;
     {
-        const char *n[] = {where1, NULL};
+        const char *n[] = {where1, "!2..5", NULL};
         bad += lookup_fails(NULL, bad_num, NULL, HL_ERR_PARSE, n, "bad number");
     }
     {
-        const char *n[] = {where2, NULL};
+        /* the netlist's own text may be quoted */
+        const char *n[] = {"text:3:2: '2..5' is not a number", NULL};
+        bad += lookup_fails("0,1\n1,2\n2,2..5\n", NULL, NULL, HL_ERR_PARSE, n,
+                            "bad number in text");
+    }
+    {
+        const char *n[] = {where2, "!x 2 ", NULL};
         bad += lookup_fails(NULL, dup, NULL, HL_ERR_PARSE, n, "repeated x");
     }
     {
@@ -1099,7 +1107,7 @@ static int test_lookup_errors(void)
     }
     const char *files[] = {"bad.csv", "dup.csv", NULL};
     tmp_remove(&td, files);
-    fprintf(stderr, "lookup_errors: 7 cases, %d wrong\n", bad);
+    fprintf(stderr, "lookup_errors: 8 cases, %d wrong\n", bad);
     ENSURE(bad == 0);
     return 0;
 }

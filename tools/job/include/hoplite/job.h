@@ -53,8 +53,17 @@ typedef struct hl_job_opts {
     const char *model;          /* the model file: netlist, or Hopsan model (.hmf) */
     hl_limits limits;           /* limits of every reader and of the results buffers (a field
                                    0 takes its default; hoplite/limits.h) */
-    const char *const *plugins; /* plug-ins loaded into the registry first, in order */
+    const char *const *plugins; /* plug-ins loaded into the registry first, in order: always
+                                   loaded (the caller chose them) */
     size_t nplugins;
+    /* Trust (docs/robustness.md, "Trust"): what opening the model may load and read beyond
+     * the model file. All 0 (the default) is the safe policy: a plug-in a netlist names is
+     * refused (HL_ERR_DENIED at its <plugin> element) unless one of the same file name is
+     * in `plugins`, and subsystem and data files (tables, lookups) outside the model file's
+     * folder tree are refused (HL_ERR_DENIED, naming the path). */
+    int allow_plugins;          /* load every plug-in a netlist names (--allow-plugins) */
+    const char *plugin_dir;     /* load those within this folder tree (--plugin-dir) */
+    int allow_paths;            /* read subsystem and data files anywhere (--allow-paths) */
     hl_run_opts run;            /* threads, exact_threads, check_every; a max_log_bytes of 0
                                    takes limits' memory limit */
     int has_stop, has_step, has_samples; /* which settings replace the model file's */
@@ -69,8 +78,9 @@ typedef struct hl_job_opts {
     const char *model_text;     /* a netlist's text to read instead of a file (NULL: read
                                    `model`); `model` then names it in messages (NULL:
                                    "<memory>") and relative paths in it are relative to the
-                                   current directory; copied. <plugin> elements of the text
-                                   are not loaded: pass the plug-ins in `plugins` */
+                                   current directory (its folder tree is the one files are
+                                   confined to); copied. <plugin> elements of the text are
+                                   not loaded: pass the plug-ins in `plugins` */
     size_t model_text_len;      /* bytes of model_text */
 } hl_job_opts;
 

@@ -1,0 +1,56 @@
+/* A plug-in that misbehaves the ways native code can (docs/robustness.md, "Plug-ins that
+ * crash"): each type copies in to out like the others of bad/, but one of its functions
+ * dereferences a null pointer, aborts, or ends the process with exit(0). The hoplite
+ * program must report each one naming the plug-in and the component, and fail (exit 1). */
+#include <stdlib.h>
+
+#include "table.h"
+
+/* A null pointer the compiler cannot see through, so that the fault really happens. */
+static int *volatile nowhere;
+
+static hl_status segv_init(hl_comp *c)
+{
+    *nowhere = 1;
+    return copy_init(c);
+}
+
+static hl_status segv_step(hl_comp *c, double t)
+{
+    if (t > 0.005)
+        *nowhere = 1;
+    return copy_step(c, t);
+}
+
+static hl_status abort_step(hl_comp *c, double t)
+{
+    if (t > 0.005)
+        abort();
+    return copy_step(c, t);
+}
+
+static hl_status exit_init(hl_comp *c)
+{
+    (void)c;
+    exit(0);
+}
+
+static const hl_type segv_init_type = {
+    .name = "test.segv_init", .kind = HL_KIND_S, .summary = "faults in init",
+    .ports = copy_ports, .nports = HL_COUNT(copy_ports), .init = segv_init, .step = copy_step,
+};
+static const hl_type segv_step_type = COPY_TYPE("test.segv_step", "faults in step", segv_step);
+static const hl_type abort_step_type = COPY_TYPE("test.abort_step", "aborts in step", abort_step);
+static const hl_type exit_init_type = {
+    .name = "test.exit_init", .kind = HL_KIND_S, .summary = "calls exit(0) in init",
+    .ports = copy_ports, .nports = HL_COUNT(copy_ports), .init = exit_init, .step = copy_step,
+};
+
+static hl_status crash_register(hl_registry *r, const char *origin, hl_diag *d)
+{
+    static const hl_type *const all[] = {&segv_init_type, &segv_step_type, &abort_step_type,
+                                         &exit_init_type, NULL};
+    return hl_registry_add_all(r, all, origin, d);
+}
+
+HL_PLUGIN_DEFINE("crash", crash_register)
