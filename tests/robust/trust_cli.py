@@ -154,7 +154,7 @@ def case_subsystem(tmp):
 
 def case_quote(tmp):
     secrets = write(os.path.join(tmp, "secrets"),
-                    f"{SECRET}=abc\nuser:{SECRET}x:19000:0\n{SECRET},{SECRET}y\n")
+                    f"0,0\n1,{SECRET}=abc\nuser:{SECRET}x:19000:0\n{SECRET},{SECRET}y\n")
     model_dir = os.path.join(tmp, "model")
     for skip in range(4):
         m = table_model(model_dir, secrets, skip=skip)
