@@ -216,6 +216,30 @@ def test_plugin_errors(tmp_path):
     assert str(tmp_path / "libnone.so") in str(ei.value)
 
 
+def test_trust(tmp_path):
+    """The trust of the command line (docs/robustness.md, "Trust"): a data file outside the
+    model's folder tree only with allow_paths, a netlist's plug-in only with allow_plugins."""
+    (tmp_path / "d.csv").write_text("time,y\n0,1\n1,2\n")
+    (tmp_path / "m").mkdir()
+    model = tmp_path / "m" / "model.xml"
+    model.write_text('<model name="t" version="1">\n'
+                     '  <simulation start="0" stop="0.01" step="1e-3" samples="11"/>\n'
+                     '  <component type="signal.table" name="trace">\n'
+                     '    <param name="file" value="../d.csv"/>\n'
+                     '    <param name="column" value="y"/>\n  </component>\n'
+                     '  <log var="trace.out"/>\n</model>\n')
+    with pytest.raises(hoplite.ModelError, match="outside the model's folder tree"):
+        hoplite.load(model).run()
+    assert hoplite.load(model, allow_paths=True).run()["trace.out"][0] == 1.0
+    with_plugin = tmp_path / "m" / "p.xml"
+    with_plugin.write_text('<model name="p" version="1">\n'
+                           '  <plugin path="libx.so"/>\n</model>\n')
+    with pytest.raises(hoplite.ModelError, match="--allow-plugins"):
+        hoplite.load(with_plugin)
+    with pytest.raises(hoplite.Error, match="cannot read it"):
+        hoplite.load(with_plugin, allow_plugins=True)
+
+
 def test_failure_midway_keeps_results(monkeypatch):
     monkeypatch.chdir(ROOT)
     path = os.path.join("tests", "cli", "models", "nan_divide.xml")

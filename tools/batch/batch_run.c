@@ -763,6 +763,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     jo.limits = o->limits;
     jo.plugins = o->plugins;
     jo.nplugins = o->nplugins;
+    jo.trust = o->trust;
     jo.has_stop = b->plan.has_stop;
     jo.stop = b->plan.stop;
     jo.has_step = b->plan.has_step;

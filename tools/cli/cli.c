@@ -151,9 +151,7 @@ hl_job_opts hl_cli_job_opts(const hl_cli *cli, const char *model)
     o.limits = cli->limits;
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;
-    o.allow_plugins = cli->allow_plugins;
-    o.allow_paths = cli->allow_paths;
-    o.plugin_dir = cli->plugin_dir;
+    o.trust = cli->trust;
     return o;
 }
 
@@ -502,16 +500,16 @@ static const hl_cli_opt common_opts[] = {
      "load the plug-ins the model's netlists name (<plugin>): they\n"
      "run native code; without it only --plugin and --plugin-dir\n"
      "ones load (docs/robustness.md, \"Trust\")",
-     offsetof(hl_cli, allow_plugins), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+     offsetof(hl_cli, trust.allow_plugins), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--plugin-dir", NULL, HL_OPT_STRING, "DIR",
      "load the plug-ins a netlist names from within the folder DIR\n"
      "(default: $HOPLITE_TRUSTED_PLUGINS)",
-     offsetof(hl_cli, plugin_dir), HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a folder", NULL,
+     offsetof(hl_cli, trust.plugin_dir), HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL, "a folder", NULL,
      NULL},
     {"--allow-paths", NULL, HL_OPT_FLAG, NULL,
      "let the model read subsystem and data files outside its own\n"
      "folder tree",
-     offsetof(hl_cli, allow_paths), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+     offsetof(hl_cli, trust.allow_paths), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
     {"--limit", NULL, HL_OPT_CUSTOM, "NAME=VALUE",
      "set a resource limit; may be repeated ('hoplite help limits'\nlists the limits, their defaults and values)",
      HL_NOFIELD, HL_NOFIELD, 0, 0, HL_OPT_NONEMPTY, NULL,
@@ -546,8 +544,8 @@ int hl_cli_take_common(hl_cli *cli, int *argc, char **argv, int *exit_code)
 {
     cli->argv0 = argv[0];
     const char *env_dir = getenv("HOPLITE_TRUSTED_PLUGINS");
-    if (env_dir && *env_dir && !cli->plugin_dir)
-        cli->plugin_dir = env_dir;
+    if (env_dir && *env_dir && !cli->trust.plugin_dir)
+        cli->trust.plugin_dir = env_dir;
     int k = 1, done = 0;
     for (int i = 1; i < *argc; i++) {
         if (done || strcmp(argv[i], "--") == 0) {

@@ -38,10 +38,8 @@ typedef struct hl_cli {
     hl_limits limits;      /* --limit NAME=VALUE, --max-memory SIZE; 0 fields: defaults */
     const char **plugins;  /* --plugin PATH, in order (argv's strings) */
     size_t nplugins;
-    int allow_plugins;     /* --allow-plugins: load the plug-ins a netlist names */
-    int allow_paths;       /* --allow-paths: subsystem and data files outside the model's
-                              folder tree */
-    const char *plugin_dir; /* --plugin-dir DIR, else $HOPLITE_TRUSTED_PLUGINS, else NULL */
+    hl_trust trust;        /* --allow-plugins, --allow-paths, --plugin-dir DIR (else
+                              $HOPLITE_TRUSTED_PLUGINS) */
     const char *argv0;     /* the program as started */
 } hl_cli;
 

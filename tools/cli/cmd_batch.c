@@ -140,6 +140,7 @@ static int batch(const hl_cli *cli, void *vargs)
     o.limits = cli->limits;
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;
+    o.trust = cli->trust;
     o.ctx = &view;
     o.on_failed = on_failed;
     o.on_progress = on_progress;

@@ -16,7 +16,6 @@ struct hl_job {
     hl_job_opts o;      /* the copy; its strings and arrays are the job's own */
     hl_registry *reg;
     int loaded;         /* a load has loaded the netlist's plug-ins into reg */
-    hl_trust trust;     /* of the options: given to every reader */
     char **strings;     /* every string of the copy, freed with the job */
     size_t nstrings;
     char *text;         /* the copy of o.model_text (its length: o.model_text_len) */
@@ -79,10 +78,7 @@ static int copy_opts(hl_job *j, const hl_job_opts *o)
     j->o = *o;
     j->o.model = keep(j, o->model, &ok);
     j->o.plugins = keep_list(j, o->plugins, o->nplugins, &ok);
-    j->o.plugin_dir = keep(j, o->plugin_dir, &ok);
-    j->trust.allow_plugins = o->allow_plugins;
-    j->trust.plugin_dir = j->o.plugin_dir;
-    j->trust.allow_paths = o->allow_paths;
+    j->o.trust.plugin_dir = keep(j, o->trust.plugin_dir, &ok);
     j->o.logs = keep_list(j, o->logs, o->nlogs, &ok);
     j->o.logs_where = keep_where(j, o->logs_where, &ok);
     if (o->model_text) {
@@ -198,7 +194,7 @@ static hl_status read_model(hl_job *j, hl_diag *d, hl_model **m, hl_hmf_info **i
 {
     const char *path = j->o.model;
     hl_netlist_limits trusted = j->o.limits.netlist;
-    trusted.trust = &j->trust;
+    trusted.trust = &j->o.trust;
     const hl_netlist_limits *lim = &trusted;
     if (j->o.model_text)
         return hl_netlist_read_memory(j->reg, j->o.model_text, j->o.model_text_len, path, lim,

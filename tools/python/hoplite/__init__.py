@@ -81,22 +81,28 @@ def _value_text(value):
     return repr(f)
 
 
-def load(path_or_xml, plugins=(), limits=None, name=None):
+def load(path_or_xml, plugins=(), limits=None, name=None, allow_plugins=False,
+         allow_paths=False, plugin_dir=None):
     """Load a model: a netlist file, a Hopsan model (``.hmf``), or a netlist's text (a
     string starting with ``<``; ``name`` then names it in messages, and relative paths in
     it are relative to the current directory).
 
-    plugins: component plug-ins (paths) loaded first, in order; a netlist's own
-    <plugin> elements load with it. limits: {"file-size": bytes or "256MiB", "memory":
-    "4GiB", ...}, the command line's ``--limit`` names. Raises ModelError (and its
-    subclasses), FileError or LimitError with the file and line of the first error."""
+    plugins: component plug-ins (paths) loaded first, in order. A netlist's own <plugin>
+    elements load only with allow_plugins=True or from within plugin_dir (they run native
+    code); subsystem and data files outside the model's folder tree are read only with
+    allow_paths=True (docs/robustness.md, "Trust"). limits: {"file-size": bytes or
+    "256MiB", "memory": "4GiB", ...}, the command line's ``--limit`` names. Raises
+    ModelError (and its subclasses), FileError or LimitError with the file and line of the
+    first error."""
     plugins = [os.fspath(p) for p in plugins]
+    trust = dict(allow_plugins=bool(allow_plugins), allow_paths=bool(allow_paths),
+                 plugin_dir=os.fspath(plugin_dir) if plugin_dir is not None else None)
     if _looks_like_xml(path_or_xml):
-        job = _hoplite.Job(name or "<memory>", path_or_xml, plugins, limits)
+        job = _hoplite.Job(name or "<memory>", path_or_xml, plugins, limits, **trust)
         source = None
     else:
         source = os.fspath(path_or_xml)
-        job = _hoplite.Job(source, None, plugins, limits)
+        job = _hoplite.Job(source, None, plugins, limits, **trust)
     m = Model(job, source)
     m._plugins, m._limits = plugins, limits
     m.load_messages = job.load()

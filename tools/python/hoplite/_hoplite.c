@@ -380,16 +380,21 @@ static void Job_dealloc(JobObject *j)
     Py_TYPE(j)->tp_free((PyObject *)j);
 }
 
-/* Job(model=None, text=None, plugins=(), limits=None): model is the file (or, with text,
- * the name messages give the text); None and no text: a job for the registry only. */
+/* Job(model=None, text=None, plugins=(), limits=None, allow_plugins=False,
+ * allow_paths=False, plugin_dir=None): model is the file (or, with text, the name messages
+ * give the text); None and no text: a job for the registry only. The last three are the
+ * job's trust (hl_job_opts.trust). */
 static int Job_init(JobObject *self, PyObject *args, PyObject *kw)
 {
-    static char *kwlist[] = {"model", "text", "plugins", "limits", NULL};
-    const char *model = NULL, *text = NULL;
+    static char *kwlist[] = {"model",         "text",        "plugins",    "limits",
+                             "allow_plugins", "allow_paths", "plugin_dir", NULL};
+    const char *model = NULL, *text = NULL, *plugin_dir = NULL;
     Py_ssize_t text_len = 0;
     PyObject *plugins = NULL, *limits = NULL;
-    if (!PyArg_ParseTupleAndKeywords(args, kw, "|zz#OO", kwlist, &model, &text, &text_len,
-                                     &plugins, &limits))
+    int allow_plugins = 0, allow_paths = 0;
+    if (!PyArg_ParseTupleAndKeywords(args, kw, "|zz#OOppz", kwlist, &model, &text, &text_len,
+                                     &plugins, &limits, &allow_plugins, &allow_paths,
+                                     &plugin_dir))
         return -1;
     if (self->job) {
         PyErr_SetString(PyExc_RuntimeError, "Job.__init__ called twice");
@@ -408,6 +413,9 @@ static int Job_init(JobObject *self, PyObject *args, PyObject *kw)
     o.model_text_len = (size_t)text_len;
     o.plugins = parr;
     o.nplugins = np;
+    o.trust.allow_plugins = allow_plugins;
+    o.trust.allow_paths = allow_paths;
+    o.trust.plugin_dir = plugin_dir;
     self->lock = PyThread_allocate_lock();
     self->diag = hl_diag_create();
     self->def_diag = hl_diag_create();

@@ -97,4 +97,5 @@ CLASSES = {
     "HL_ERR_COMPONENT": SimulationError,
     "HL_ERR_INTERNAL": Error,
     "HL_ERR_STOPPED": SimulationError,
+    "HL_ERR_DENIED": ModelError,  # a plug-in or file the trust does not allow
 }

@@ -43,6 +43,7 @@ typedef struct hl_batch_opts {
     size_t nplugins;
     int format;           /* hl_results_format of each run's results: AUTO or JSON
                              NAME.json, CSV NAME.csv, MAT NAME.mat (docs/batch.md) */
+    hl_trust trust;       /* what the model may load and read (hl_job_opts.trust) */
     void *ctx;            /* passed to the callbacks */
     /* A run failed (its message, NULL when none); earlier: it failed in an earlier batch
      * and is kept (not done again without redo_failed). May be NULL. */

@@ -56,14 +56,13 @@ typedef struct hl_job_opts {
     const char *const *plugins; /* plug-ins loaded into the registry first, in order: always
                                    loaded (the caller chose them) */
     size_t nplugins;
-    /* Trust (docs/robustness.md, "Trust"): what opening the model may load and read beyond
-     * the model file. All 0 (the default) is the safe policy: a plug-in a netlist names is
-     * refused (HL_ERR_DENIED at its <plugin> element) unless one of the same file name is
-     * in `plugins`, and subsystem and data files (tables, lookups) outside the model file's
-     * folder tree are refused (HL_ERR_DENIED, naming the path). */
-    int allow_plugins;          /* load every plug-in a netlist names (--allow-plugins) */
-    const char *plugin_dir;     /* load those within this folder tree (--plugin-dir) */
-    int allow_paths;            /* read subsystem and data files anywhere (--allow-paths) */
+    /* Trust (docs/robustness.md, "Trust"; hoplite/limits.h): what opening the model may load
+     * and read beyond the model file. Zero (the default) is the safe policy: a plug-in a
+     * netlist names is refused (HL_ERR_DENIED at its <plugin> element) unless one of the
+     * same file name is in `plugins`, and subsystem and data files (tables, lookups)
+     * outside the model file's folder tree are refused (HL_ERR_DENIED, naming the path).
+     * The command line's --allow-plugins, --plugin-dir DIR and --allow-paths set it. */
+    hl_trust trust;
     hl_run_opts run;            /* threads, exact_threads, check_every; a max_log_bytes of 0
                                    takes limits' memory limit */
     int has_stop, has_step, has_samples; /* which settings replace the model file's */
