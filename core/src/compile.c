@@ -175,6 +175,8 @@ static hl_status stage_instances(compile_ctx *cc)
 static hl_status stage_init(compile_ctx *cc)
 {
     hl_model *m = cc->m;
+    if (m->opts.no_init)
+        return HL_OK;
     m->t = m->set.start;
     hl_status s = hl_sys_init(m->top);
     return s != HL_OK ? cc_note(cc, s) : HL_OK;

@@ -14,7 +14,7 @@
 
 hl_run_opts hl_run_opts_default(void)
 {
-    hl_run_opts o = {1, 0, 0, 0, NULL};
+    hl_run_opts o = {1, 0, 0, 0, NULL, 0};
     return o;
 }
 

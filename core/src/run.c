@@ -139,9 +139,13 @@ static long next_event(const hl_model *m, long end, long next_scan)
  * flags. */
 hl_status hl_model_step(hl_model *m, long n)
 {
-    if (!m->compiled || m->failed || m->finished)
+    if (!m->compiled || m->failed || m->finished || m->opts.no_init)
         return hl_diag_error(m->diag, HL_ERR_STATE, hl_where_none(),
-                             m->failed ? "the run has failed" : "the model is not initialised");
+                             m->failed    ? "the run has failed"
+                             : m->compiled && m->opts.no_init
+                                 ? "the model was built without initialising its components "
+                                   "(hl_run_opts.no_init): it cannot be run"
+                                 : "the model is not initialised");
     double t0 = now_s();
     hl_sys *top = m->top;
     const double dt = top->dt;

@@ -16,12 +16,15 @@ batch_env = environment()
 batch_env.set('HOPLITE_EXE', hoplite_exe.full_path())
 batch_env.set('HOPLITE_BATCH_MODELS', meson.current_source_dir() / 'models')
 batch_env.set('HOPLITE_PUMP_LOGIC', pump_logic_plugin.full_path())
+# tests/plugins/bad/crash.c, the last of the bad test plug-ins
+batch_env.set('HOPLITE_CRASH_PLUGIN', plugin_test_mods[-1].full_path())
 foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'diverging_run',
              'timeout', 'plugin', 'bad_unknown_parameter', 'bad_unknown_component_parameter',
              'bad_value', 'bad_empty_sweep', 'bad_json', 'bad_missing_model',
              'bad_metric_variable', 'bad_threshold_unit', 'bad_output_unwritable',
-             'bad_overwrite', 'locked_output', 'list', 'usage']
+             'bad_overwrite', 'locked_output', 'list', 'usage', 'check_crash',
+             'check_hang']
   test('batch_' + t, test_batch, args : [t], env : batch_env,
-    depends : [hoplite_exe, pump_logic_plugin],
+    depends : [hoplite_exe, pump_logic_plugin] + plugin_test_mods,
     suite : 'batch', timeout : 120)
 endforeach

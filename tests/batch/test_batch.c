@@ -20,6 +20,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <hoplite/util.h>
+
 #include "testkit.h"
 
 /* ------------------------------------------------------------------- harness ---- */
@@ -578,6 +580,66 @@ static int test_plugin(void)
     return pass();
 }
 
+/* A model whose one component is of the crash plug-in's type `type` (tests/plugins/bad). */
+static int write_crash_model(const char *type)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             "<model name=\"crash\" version=\"1\">\n"
+             "  <simulation start=\"0\" stop=\"0.01\" step=\"1e-3\" samples=\"11\"/>\n"
+             "  <component type=\"signal.constant\" name=\"src\"/>\n"
+             "  <component type=\"%s\" name=\"bad\"/>\n"
+             "  <connect from=\"src.out\" to=\"bad.in\"/>\n"
+             "  <log var=\"src.out\"/>\n"
+             "</model>\n",
+             type);
+    return write_file("crash.xml", text) &&
+           write_plan("plan.json", "{\"model\": \"crash.xml\", \"variants\": "
+                                   "[{\"name\": \"a\"}, {\"name\": \"b\"}]}");
+}
+
+/* A plug-in that crashes in init crashes the plan check too: that takes only the check's
+ * worker (a warning says so), and each run then fails in its own worker, recorded. */
+static int test_check_crash(void)
+{
+    ENSURE(fresh());
+    const char *so = getenv("HOPLITE_CRASH_PLUGIN");
+    ENSURE(so && *so);
+    ENSURE(write_crash_model("test.segv_init"));
+    proc p;
+    RUN(p, "--plugin", so, "batch", "plan.json", "--jobs", "2");
+    ENSURE_CODE(p, 1);
+    ENSURE_HAS(p.err, "checking the runs' overrides did not finish: the worker process "
+                      "exited with code 1");
+    ENSURE_HAS(p.err, "SIGSEGV (invalid memory access) in plug-in");
+    cJSON *s = read_json("plan-results/summary.json");
+    ENSURE(s && num(s, "failed") == 2);
+    cJSON_Delete(s);
+    proc_free(&p);
+    return pass();
+}
+
+/* A plug-in that hangs in init: --timeout bounds the plan check as it bounds each run. */
+static int test_check_hang(void)
+{
+    ENSURE(fresh());
+    const char *so = getenv("HOPLITE_CRASH_PLUGIN");
+    ENSURE(so && *so);
+    ENSURE(write_crash_model("test.hang_init"));
+    proc p;
+    double t0 = hl_clock_seconds();
+    RUN(p, "--plugin", so, "batch", "plan.json", "--jobs", "2", "--timeout", "0.5");
+    double took = hl_clock_seconds() - t0;
+    ENSURE_CODE(p, 1);
+    ENSURE_HAS(p.err, "checking the runs' overrides did not finish: timed out: stopped "
+                      "after 0.5 s (--timeout)");
+    ENSURE_HAS(p.err, "run 'a' failed: timed out");
+    fprintf(stderr, "check_hang: the batch took %.2f s\n", took);
+    ENSURE(took < 30.0);
+    proc_free(&p);
+    return pass();
+}
+
 /* A bad plan: exit 3, messages containing `n1` and `n2`, no output folder. */
 static int expect_bad(const char *plan, const char *n1, const char *n2)
 {
@@ -771,6 +833,8 @@ static const tk_test tests[] = {
     {"diverging_run", test_diverging_run},
     {"timeout", test_timeout},
     {"plugin", test_plugin},
+    {"check_crash", test_check_crash},
+    {"check_hang", test_check_hang},
     {"bad_unknown_parameter", test_bad_unknown_parameter},
     {"bad_unknown_component_parameter", test_bad_unknown_component_parameter},
     {"bad_value", test_bad_value},

@@ -170,9 +170,18 @@ static hl_status init_serial(const batch *b, hl_model *m)
     return hl_model_init(m, &o);
 }
 
-/* Compile the base model with the plan's settings and log list; the final log list is what
- * that logs plus the metrics' variables not among them. Then convert the thresholds into
- * their variables' SI units. */
+/* Build the base model with the plan's settings and log list, without initialising its
+ * components (their code runs first in the plan check's worker, check_runs_isolated); the
+ * final log list is what that logs plus the metrics' variables not among them. Then convert
+ * the thresholds into their variables' SI units. */
+static hl_status build_uninit(const batch *b, hl_model *m)
+{
+    hl_run_opts o = hl_job_run_opts(b->job);
+    o.threads = 1;
+    o.no_init = 1;
+    return hl_model_init(m, &o);
+}
+
 static hl_status prepare_logs(batch *b, hl_diag *d)
 {
     hl_plan *p = &b->plan;
@@ -181,7 +190,7 @@ static hl_status prepare_logs(batch *b, hl_diag *d)
     hl_status s = where ? load_model(b, -1, p->logs, p->nlogs, where, d, &m) : HL_ERR_NOMEM;
     free(where);
     if (s == HL_OK)
-        s = init_serial(b, m);
+        s = build_uninit(b, m);
     if (s != HL_OK)
         goto done;
     size_t nv = hl_results_nvars(m);
@@ -211,7 +220,7 @@ static hl_status prepare_logs(batch *b, hl_diag *d)
         s = where ? load_model(b, -1, b->logs, b->nlogs, where, d, &m) : HL_ERR_NOMEM;
         free(where);
         if (s == HL_OK)
-            s = init_serial(b, m);
+            s = build_uninit(b, m);
         if (s != HL_OK)
             goto done;
     }
@@ -279,6 +288,143 @@ static hl_status check_runs(batch *b, hl_diag *d)
         hl_diag_add(d, first, HL_LEVEL_INFO, hl_where_file(b->plan.path, 0),
                     "stopped checking after %d runs with errors", BATCH_MAX_REPORTED);
     return first;
+}
+
+/* The plan check in a worker process of its own (hl_workers, one task), so that a plug-in
+ * that crashes, exits or hangs in a component's initialisation takes only the worker, and
+ * --timeout bounds it as it bounds a run (docs/batch.md). The worker sends back the
+ * check's status and messages, packed as: the status (int); then per message the level,
+ * status and line (int each), the time (double), and the file, component, variable and
+ * text, each a flag byte (1: present) and a NUL-terminated string. Messages that do not fit
+ * the result are dropped; the status always fits. */
+#define CHECK_RESULT_MAX ((size_t)1 << 20)
+
+typedef struct check_ctx {
+    batch *b;
+    hl_diag *d;   /* the caller's list: the check's messages go here */
+    hl_status s;  /* the check's status, or why there is none */
+} check_ctx;
+
+static int pack(hl_task_out *out, const void *p, size_t n)
+{
+    if (out->n + n > out->cap)
+        return 0;
+    memcpy((char *)out->data + out->n, p, n);
+    out->n += n;
+    return 1;
+}
+
+static int pack_str(hl_task_out *out, const char *s)
+{
+    unsigned char has = s != NULL;
+    return pack(out, &has, 1) && (!s || pack(out, s, strlen(s) + 1));
+}
+
+static int check_task(void *ctx, size_t i, hl_task_out *out)
+{
+    (void)i;
+    check_ctx *c = ctx;
+    hl_diag *rd = hl_diag_create();
+    int st = rd ? (int)check_runs(c->b, rd) : (int)HL_ERR_NOMEM;
+    pack(out, &st, sizeof st);
+    for (size_t k = 0; rd && k < hl_diag_count(rd); k++) {
+        const hl_msg *m = hl_diag_get(rd, k);
+        size_t mark = out->n;
+        int head[3] = {(int)m->level, (int)m->status, m->line};
+        if (!pack(out, head, sizeof head) || !pack(out, &m->time, sizeof m->time) ||
+            !pack_str(out, m->file) || !pack_str(out, m->component) ||
+            !pack_str(out, m->variable) || !pack_str(out, m->text)) {
+            out->n = mark;
+            break;
+        }
+    }
+    hl_diag_destroy(rd);
+    return 0;
+}
+
+/* The next packed string (NULL when absent), or 0 when the bytes end first. */
+static int unpack_str(const char **p, const char *end, const char **s)
+{
+    if (*p >= end)
+        return 0;
+    int has = **p;
+    (*p)++;
+    *s = NULL;
+    if (!has)
+        return 1;
+    const char *nul = memchr(*p, '\0', (size_t)(end - *p));
+    if (!nul)
+        return 0;
+    *s = *p;
+    *p = nul + 1;
+    return 1;
+}
+
+static void check_end(void *ctx, const hl_task_end *e)
+{
+    check_ctx *c = ctx;
+    const char *p = e->result, *end = p ? p + e->nresult : NULL;
+    int st;
+    if (!e->started) {
+        c->s = hl_diag_error(c->d, HL_ERR_IO, hl_where_file(c->b->plan.path, 0),
+                             "cannot start a worker process to check the plan: %s",
+                             strerror(e->err));
+        return;
+    }
+    if (e->timed_out || !e->exited || e->code != 0 || !p || e->nresult < sizeof st) {
+        /* A component's initialisation crashed, exited or hung (a plug-in's, as a rule):
+         * as for a run whose components refuse to initialise, that is not a plan error;
+         * the runs go on, each in its own worker, and are recorded as they end. */
+        char why[160];
+        if (e->timed_out)
+            snprintf(why, sizeof why, "timed out: stopped after %.6g s (--timeout)",
+                     c->b->o.timeout);
+        else if (e->signal)
+            snprintf(why, sizeof why, "the worker process was killed by signal %d (%s)",
+                     e->signal, strsignal(e->signal));
+        else
+            snprintf(why, sizeof why, "the worker process exited with code %d", e->code);
+        hl_diag_add(c->d, HL_OK, HL_LEVEL_WARNING, hl_where_file(c->b->plan.path, 0),
+                    "checking the runs' overrides did not finish: %s, in a component's "
+                    "initialisation; the runs go on, each in its own worker, and are "
+                    "recorded as they end",
+                    why);
+        c->s = HL_OK;
+        return;
+    }
+    memcpy(&st, p, sizeof st);
+    p += sizeof st;
+    c->s = st >= 0 && st < HL_STATUS_COUNT ? (hl_status)st : HL_ERR_INTERNAL;
+    while (p < end) {
+        int head[3];
+        double t;
+        const char *file, *comp, *var, *text;
+        if ((size_t)(end - p) < sizeof head + sizeof t)
+            break;
+        memcpy(head, p, sizeof head);
+        memcpy(&t, p + sizeof head, sizeof t);
+        p += sizeof head + sizeof t;
+        if (!unpack_str(&p, end, &file) || !unpack_str(&p, end, &comp) ||
+            !unpack_str(&p, end, &var) || !unpack_str(&p, end, &text))
+            break;
+        hl_where w = {file, head[2], comp, var, t};
+        hl_level lvl = head[0] == HL_LEVEL_ERROR     ? HL_LEVEL_ERROR
+                       : head[0] == HL_LEVEL_WARNING ? HL_LEVEL_WARNING
+                                                     : HL_LEVEL_INFO;
+        hl_status ms = head[1] >= 0 && head[1] < HL_STATUS_COUNT ? (hl_status)head[1]
+                                                                  : HL_ERR_INTERNAL;
+        hl_diag_add(c->d, ms, lvl, w, "%s", text ? text : "");
+    }
+}
+
+/* check_runs in a worker (above); its status, its messages in d. */
+static hl_status check_runs_isolated(batch *b, hl_diag *d)
+{
+    check_ctx c = {b, d, HL_OK};
+    hl_workers w = {1, b->o.timeout, 0, CHECK_RESULT_MAX, &c, NULL, check_task, check_end,
+                    NULL};
+    hl_status s = hl_workers_run(&w, 1, d);
+    return s != HL_OK ? s : c.s;
 }
 
 /* ------------------------------------------------------------- output folder ---- */
@@ -774,7 +920,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     if (s == HL_OK)
         s = prepare_logs(b, d);
     if (s == HL_OK)
-        s = check_runs(b, d);
+        s = check_runs_isolated(b, d);
     if (s == HL_OK)
         s = make_keys(b, d);
     if (s != HL_OK) {

@@ -238,6 +238,10 @@ typedef struct hl_run_opts {
                           (docs/robustness.md, "Numerical faults") */
     const hl_results_sink *sink; /* NULL: the whole run in memory; else see above (the
                                     sink must outlive the run) */
+    int no_init;       /* nonzero: build the model (variables, units, logs) without calling
+                          any component's init; it cannot be run. For a caller that needs
+                          the variables before it lets components' code run, in a worker
+                          process (the batch's plan check) */
 } hl_run_opts;
 
 HL_API hl_run_opts hl_run_opts_default(void);

@@ -1,8 +1,9 @@
 /* A plug-in that misbehaves the ways native code can (docs/robustness.md, "Plug-ins that
  * crash"): each type copies in to out like the others of bad/, but one of its functions
- * dereferences a null pointer, aborts, or ends the process with exit(0). The hoplite
+ * dereferences a null pointer, aborts, hangs, or ends the process with exit(0). The hoplite
  * program must report each one naming the plug-in and the component, and fail (exit 1). */
 #include <stdlib.h>
+#include <unistd.h>
 
 #include "table.h"
 
@@ -29,6 +30,13 @@ static hl_status abort_step(hl_comp *c, double t)
     return copy_step(c, t);
 }
 
+static hl_status hang_init(hl_comp *c)
+{
+    while (c)
+        pause();
+    return HL_OK;
+}
+
 static hl_status exit_init(hl_comp *c)
 {
     (void)c;
@@ -41,6 +49,10 @@ static const hl_type segv_init_type = {
 };
 static const hl_type segv_step_type = COPY_TYPE("test.segv_step", "faults in step", segv_step);
 static const hl_type abort_step_type = COPY_TYPE("test.abort_step", "aborts in step", abort_step);
+static const hl_type hang_init_type = {
+    .name = "test.hang_init", .kind = HL_KIND_S, .summary = "never returns from init",
+    .ports = copy_ports, .nports = HL_COUNT(copy_ports), .init = hang_init, .step = copy_step,
+};
 static const hl_type exit_init_type = {
     .name = "test.exit_init", .kind = HL_KIND_S, .summary = "calls exit(0) in init",
     .ports = copy_ports, .nports = HL_COUNT(copy_ports), .init = exit_init, .step = copy_step,
@@ -49,7 +61,7 @@ static const hl_type exit_init_type = {
 static hl_status crash_register(hl_registry *r, const char *origin, hl_diag *d)
 {
     static const hl_type *const all[] = {&segv_init_type, &segv_step_type, &abort_step_type,
-                                         &exit_init_type, NULL};
+                                         &exit_init_type, &hang_init_type, NULL};
     return hl_registry_add_all(r, all, origin, d);
 }
 
