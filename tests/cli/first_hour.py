@@ -342,7 +342,8 @@ def case_display_units():
 
 def case_plugin_search():
     # A netlist's <plugin> not where it names: found beside the netlist, in
-    # HOPLITE_PLUGIN_PATH, in the installed folder or the build tree, in that order.
+    # HOPLITE_PLUGIN_PATH, in the installed folder or the build tree, in that order
+    # (loaded, wherever found, only when allowed: --allow-plugins).
     import shutil
     build = os.environ["HOPLITE_BUILD_DIR"]
     so = os.path.join(build, "examples", "plugins", "libpump_logic.so")
@@ -353,7 +354,7 @@ def case_plugin_search():
     fk = os.path.join(ROOT, "examples", "forklift-steering", "model.xml")
     if not os.path.exists(os.path.join(ROOT, "examples", "plugins", "pump-logic",
                                        "libpump_logic.so")):
-        p = subprocess.run([EXE, "check", fk], capture_output=True, text=True, env=env,
+        p = subprocess.run([EXE, "check", "--allow-plugins", fk], capture_output=True, text=True, env=env,
                            timeout=120)
         if p.returncode != 0 or "the plug-in search path" not in p.stderr:
             sys.exit(f"forklift check: exit {p.returncode}\n{p.stderr}")
@@ -363,14 +364,14 @@ def case_plugin_search():
     shutil.copy(os.path.join(ROOT, "examples", "plugins", "pump-logic", "demo.xml"), d)
     shutil.copy(so, os.path.join(d, "plugins"))
     env["HOPLITE_PLUGIN_PATH"] = "/nonexistent:" + os.path.join(d, "plugins")
-    p = subprocess.run([EXE, "check", os.path.join(d, "demo.xml")], capture_output=True,
+    p = subprocess.run([EXE, "check", "--allow-plugins", os.path.join(d, "demo.xml")], capture_output=True,
                        text=True, env=env, timeout=120)
     if p.returncode != 0:
         sys.exit(f"check with HOPLITE_PLUGIN_PATH: exit {p.returncode}\n{p.stderr}")
     has(p.stderr, "using '" + os.path.join(d, "plugins", "libpump_logic.so") + "'")
     # beside the netlist wins over the search path
     shutil.copy(so, d)
-    p = subprocess.run([EXE, "check", os.path.join(d, "demo.xml")], capture_output=True,
+    p = subprocess.run([EXE, "check", "--allow-plugins", os.path.join(d, "demo.xml")], capture_output=True,
                        text=True, env=env, timeout=120)
     if p.returncode != 0:
         sys.exit(f"check beside: exit {p.returncode}\n{p.stderr}")
@@ -381,7 +382,7 @@ def case_plugin_search():
     with open(os.path.join(d, "nowhere.xml"), "w") as f:
         f.write(text)
     env["HOPLITE_PLUGIN_PATH"] = os.path.join(d, "plugins")
-    p = subprocess.run([EXE, "check", os.path.join(d, "nowhere.xml")], capture_output=True,
+    p = subprocess.run([EXE, "check", "--allow-plugins", os.path.join(d, "nowhere.xml")], capture_output=True,
                        text=True, env=env, timeout=120)
     if p.returncode == 0:
         sys.exit("a missing plug-in was not an error")
