@@ -119,9 +119,29 @@ static hl_status stage_times(compile_ctx *cc)
                                       "invalid simulation times: start %g, stop %g, step %g "
                                       "(need step > 0 and stop >= start)",
                                       st->start, st->stop, st->step));
-    double nsteps = floor((st->stop - st->start) / st->step + 0.5);
+    /* The time advances by adding the step (run.c): where a double cannot tell t + step
+     * from t, the run would take every step at the same time. */
+    double tmax = fmax(fabs(st->start), fabs(st->stop));
+    if (st->stop > st->start &&
+        (st->start + st->step == st->start || st->stop + st->step == st->stop))
+        return cc_note(cc, hl_diag_error(m->diag, HL_ERR_RANGE, w,
+                                      "the step %g s cannot advance the time at t = %g s: "
+                                      "t + step = t in double precision (doubles there are "
+                                      "%g s apart); take a larger step or start the run "
+                                      "nearer t = 0",
+                                      st->step, tmax, nextafter(tmax, INFINITY) - tmax));
+    double exact = (st->stop - st->start) / st->step;
+    double nsteps = floor(exact + 0.5);
     if (nsteps > 1e15)
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_LIMIT, w, "too many steps (%g)", nsteps));
+    /* a stop that is not a whole number of steps (beyond rounding) ends at the nearest
+     * whole one: say which */
+    if (fabs(exact - nsteps) > 1e-6)
+        hl_diag_add(m->diag, HL_OK, HL_LEVEL_WARNING, w,
+                    "the run from %g s to %g s is not a whole number of steps of %g s (%.9g "
+                    "steps): it takes %.0f steps and ends at t = %.15g s",
+                    st->start, st->stop, st->step, exact, nsteps,
+                    st->start + nsteps * st->step);
     if (st->samples < 1)
         return cc_note(cc, hl_diag_error(m->diag, HL_ERR_RANGE, w,
                                       "samples must be at least 1 (got %ld)", st->samples));

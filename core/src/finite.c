@@ -88,6 +88,14 @@ hl_status hl_model_check_finite(hl_model *m)
     const hl_comp *c = best && best->writer != SIZE_MAX ? m->comps[best->writer] : NULL;
     w.component = c ? c->name : NULL;
     w.variable = best ? best->name : NULL;
+    /* at step 0 (the initialisation's values) there is nothing to keep: no sample was
+     * logged and the model does not initialise, so nothing is written */
+    if (m->step_no == 0)
+        return hl_diag_error(m->diag, HL_ERR_NUMERIC, w,
+                             "the value is %s after the initialisation (step 0); nothing was "
+                             "run and no results are written (check the parameters of '%s' "
+                             "and its neighbours)",
+                             isnan(m->nodes[bad]) ? "NaN" : "infinite", c ? c->name : "?");
     return hl_diag_error(m->diag, HL_ERR_NUMERIC, w,
                          "the value became %s at step %ld; the run stopped (results up to "
                          "here are kept; check the parameters of '%s' and its neighbours, or "

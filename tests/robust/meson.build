@@ -51,3 +51,13 @@ foreach t : ['data', 'subsystem', 'quote']
     args : [meson.current_source_dir() / 'trust_cli.py', hoplite_exe.full_path(), t],
     depends : hoplite_exe, suite : 'robust', timeout : 120)
 endforeach
+
+# Results right or refused: time that cannot advance, a stop between steps, Inf at step 0,
+# "\u0000" and overflow in a plan, diagnose's zero overlap and non-finite scales
+# (edges_cli.py).
+foreach t : ['time_stuck', 'not_whole', 'inf_step0', 'plan_json', 'diagnose']
+  test('edges_cli_' + t, robust_py,
+    args : [meson.current_source_dir() / 'edges_cli.py', hoplite_exe.full_path(),
+            meson.project_source_root(), t],
+    depends : hoplite_exe, suite : 'robust', timeout : 300)
+endforeach

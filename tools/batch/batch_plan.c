@@ -921,6 +921,48 @@ static void error_at(pctx *c, const char *text, size_t len, const char *pos)
     c->status = HL_ERR_PARSE;
 }
 
+/* What cJSON would take silently, refused at its line: a "\u0000" escape (the C string
+ * cJSON makes ends there, so a path or name would be cut short) and a number that is not
+ * finite as a double (1e999 becomes infinity, which a plan cannot mean and which JSON
+ * writes back as null). 0 after reporting. */
+static int scan_text(pctx *c, const char *text, size_t len)
+{
+    int line = 1, in_string = 0, ok = 1;
+    for (size_t i = 0; i < len; i++) {
+        char ch = text[i];
+        if (ch == '\n') {
+            line++;
+        } else if (in_string && ch == '\\' && i + 1 < len) {
+            if (text[i + 1] == 'u' && i + 5 < len && strncmp(text + i + 2, "0000", 4) == 0) {
+                hl_diag_error(c->d, HL_ERR_PARSE, hl_where_file(c->path, line),
+                              "a string holds \"\\u0000\" (a NUL character): names, paths "
+                              "and values cannot contain it");
+                ok = 0;
+            }
+            i++; /* the escaped character */
+        } else if (ch == '"') {
+            in_string = !in_string;
+        } else if (!in_string && (ch == '-' || (ch >= '0' && ch <= '9'))) {
+            char *end = NULL;
+            double v = strtod(text + i, &end);
+            if (end > text + i) {
+                if (!isfinite(v)) {
+                    hl_diag_error(c->d, HL_ERR_RANGE, hl_where_file(c->path, line),
+                                  "the number '%.*s' is out of the range of a double "
+                                  "(about 1.8e308)",
+                                  (int)((end - (text + i)) < 40 ? end - (text + i) : 40),
+                                  text + i);
+                    ok = 0;
+                }
+                i = (size_t)(end - text) - 1;
+            }
+        }
+    }
+    if (!ok && c->status == HL_OK)
+        c->status = HL_ERR_PARSE;
+    return ok;
+}
+
 hl_status hl_plan_parse(const char *text, size_t len, const char *path, hl_plan *p,
                         hl_diag *d)
 {
@@ -937,6 +979,10 @@ hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *pa
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     if (memchr(text, '\0', len)) {
         perr(&c, HL_ERR_PARSE, "the plan contains a NUL byte; it is not a JSON text file");
+        hl_plan_free(p);
+        return c.status;
+    }
+    if (!scan_text(&c, text, len)) {
         hl_plan_free(p);
         return c.status;
     }

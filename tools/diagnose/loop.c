@@ -902,6 +902,21 @@ static hl_status run_rounds(dx_ctx *x, dx_cand *cands, size_t ncand, dx_round *r
         if (nr == 0) {
             *before = rounds[0].base;
             memcpy(sim0, sim1, nsim * sizeof *sim0);
+            /* nothing compared (the data fall between or beside the run's samples once
+             * aligned, as with a time column in the wrong unit): "nothing significant"
+             * over no samples would be a result it did not compute */
+            if (before->n_train + before->n_held <= 0) {
+                const hl_channel *mc = x->ch[0].mc;
+                s = hl_diag_error(x->d, HL_ERR_RANGE,
+                                  hl_where_file(hl_job_options(o->job)->model, 0),
+                                  "no sample of the measured data can be compared with the "
+                                  "run (the data span %g..%g s, the run %g..%g s): check the "
+                                  "time column and its unit in the units row",
+                                  mc->n ? mc->t[0] : NAN, mc->n ? mc->t[mc->n - 1] : NAN,
+                                  x->grid[0], x->grid[x->ngrid - 1]);
+                nr++;
+                break;
+            }
         }
         nr++;
         if (w < 0 || x->nacc >= DX_MAXACC)

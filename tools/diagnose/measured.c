@@ -536,9 +536,26 @@ hl_status hl_measured_bind(hl_measured *m, const hl_registry *reg, hl_unit_of_fn
                 first = s;
             continue;
         }
+        /* a unit whose scale overflows (or a value it scales past a double's range) would
+         * make infinite or NaN samples: refused, never fitted */
+        size_t bad = c->n;
         for (size_t k = 0; k < c->n; k++) {
             c->v[k] = a * c->v[k] + b;
             c->t[k] = ta * c->t[k] + tb;
+            if (bad == c->n && !(isfinite(c->v[k]) && isfinite(c->t[k])))
+                bad = k;
+        }
+        if (bad < c->n) {
+            w.line = 2;
+            hl_status s = hl_diag_error(d, HL_ERR_RANGE, w,
+                                        "column '%s': sample %zu is not finite once converted "
+                                        "to SI (unit '%s' to '%s', time unit '%s' to 's'): the "
+                                        "unit's scale is out of a double's range",
+                                        c->column, bad + 1, c->unit[0] ? c->unit : si,
+                                        si[0] ? si : "1", m->time_unit[0] ? m->time_unit : "s");
+            if (first == HL_OK)
+                first = s;
+            continue;
         }
         /* A gap: neighbours further apart than 5 times the median spacing. */
         double *dt = malloc((c->n - 1) * sizeof *dt);
