@@ -560,6 +560,16 @@ static void gui_start(void *ctx, const xmlChar *localname, const xmlChar *prefix
 {
     gui_filter *f = filter_of(ctx);
     f->depth++;
+    f->g.elements++;
+    /* the bounds of nl_xml_bound (xml_safe.h), before the tree can grow */
+    if (f->depth > f->g.max_depth || f->g.elements > f->g.max_elements) {
+        if (f->depth > f->g.max_depth)
+            f->g.depth_line = nl_xml_sax_line(ctx);
+        else
+            f->g.count_line = nl_xml_sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
     if (f->skip)
         return;
     if (f->gui && f->depth == f->gui + 1 && strcmp((const char *)localname, "pose") != 0) {
@@ -664,6 +674,11 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     ctxt->sax->cdataBlock = gui_cdata;
     ctxt->sax->comment = gui_comment;
     ctxt->sax->processingInstruction = gui_pi;
+    /* the netlist's element nesting and count bounds, checked as the elements arrive
+     * (gui_start); a Hopsan model's attributes, such as its GUI data, are bounded by the
+     * file size only */
+    gf.g.max_depth = im->lim.max_depth;
+    gf.g.max_elements = im->lim.max_elements;
     /* the parser's own error output is silenced and its last error taken from the context */
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)n, path, NULL, NL_XML_QUIET_OPTIONS);
     int wf = ctxt->wellFormed;
@@ -684,6 +699,19 @@ static xmlDocPtr load_doc(imp *im, const char *path, const char *from_file, int 
     if (gf.g.entity_line || gf.g.external_dtd) {
         err(im, HL_ERR_PARSE, path, eline, NULL, NULL,
             "entities are not allowed in a Hopsan model read by hoplite");
+        if (doc)
+            xmlFreeDoc(doc);
+        return NULL;
+    }
+    if (gf.g.depth_line || gf.g.count_line) {
+        if (gf.g.depth_line)
+            err(im, HL_ERR_LIMIT, path, gf.g.depth_line, NULL, NULL,
+                "elements are nested deeper than the limit of %d levels (max_depth); %s",
+                im->lim.max_depth, hl_limit_hint(HL_LIMIT_XML_DEPTH));
+        else
+            err(im, HL_ERR_LIMIT, path, gf.g.count_line, NULL, NULL,
+                "the file has more than the limit of %zu elements (max_elements); %s",
+                im->lim.max_elements, hl_limit_hint(HL_LIMIT_ELEMENTS));
         if (doc)
             xmlFreeDoc(doc);
         return NULL;

@@ -307,7 +307,8 @@ hl_status hl_hvc_read(const char *path, const hl_limits *lim, hl_hvc *c, hl_diag
         freelocale(h.loc);
         return s;
     }
-    nl_xml_guard g = {0, 0, 0};
+    nl_xml_guard g;
+    memset(&g, 0, sizeof g);
     xmlParserCtxtPtr ctxt = len <= (size_t)INT32_MAX ? nl_xml_context(&g) : NULL;
     if (!ctxt) {
         free(buf);

@@ -251,13 +251,6 @@ typedef struct parse_state {
     const char *file;
     int messages;        /* libxml2 messages recorded */
     int xml_errors;      /* of which errors */
-    int depth_line;      /* first element beyond max_depth, 0: none */
-    int attr_line;       /* first attribute longer than max_attr_bytes, 0: none */
-    size_t attr_len;
-    char attr_name[64];
-    int count_line;      /* element beyond max_elements, 0: none */
-    int depth;
-    size_t elements;
 } parse_state;
 
 static parse_state *state_of(void *ctx)
@@ -296,47 +289,6 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     rd_err(ps->r, HL_ERR_PARSE, ps->file, e->line, "malformed XML: %s", text);
 }
 
-static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
-                             const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
-                             int nb_attributes, int nb_defaulted, const xmlChar **attributes)
-{
-    parse_state *ps = state_of(ctx);
-    ps->depth++;
-    ps->elements++;
-    if (ps->depth > ps->r->lim.max_depth) {
-        ps->depth_line = nl_xml_sax_line(ctx);
-        xmlStopParser(ctx);
-        return;
-    }
-    if (ps->elements > ps->r->lim.max_elements) {
-        ps->count_line = nl_xml_sax_line(ctx);
-        xmlStopParser(ctx);
-        return;
-    }
-    /* attributes: nb_attributes 5-tuples (localname, prefix, URI, value, end). */
-    for (int i = 0; i < nb_attributes; i++) {
-        const xmlChar *const *a = attributes + 5 * i;
-        size_t len = (size_t)(a[4] - a[3]);
-        if (len > ps->r->lim.max_attr_bytes) {
-            ps->attr_line = nl_xml_sax_line(ctx);
-            ps->attr_len = len;
-            snprintf(ps->attr_name, sizeof ps->attr_name, "%s", (const char *)a[0]);
-            xmlStopParser(ctx);
-            return;
-        }
-    }
-    xmlSAX2StartElementNs(ctx, localname, prefix, uri, nb_namespaces, namespaces, nb_attributes,
-                          nb_defaulted, attributes);
-}
-
-static void on_end_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
-                           const xmlChar *uri)
-{
-    parse_state *ps = state_of(ctx);
-    ps->depth--;
-    xmlSAX2EndElementNs(ctx, localname, prefix, uri);
-}
-
 /* Parse one document; NULL (problems reported) on failure. */
 static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *file)
 {
@@ -363,8 +315,10 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
     /* the reader reports libxml2's messages itself, and bounds depth, count and
      * attribute length as the elements arrive */
     ctxt->sax->serror = on_xml_error;
-    ctxt->sax->startElementNs = on_start_element;
-    ctxt->sax->endElementNs = on_end_element;
+    ps.g.max_depth = r->lim.max_depth;
+    ps.g.max_elements = r->lim.max_elements;
+    ps.g.max_attr_bytes = r->lim.max_attr_bytes;
+    nl_xml_bound(ctxt);
     xmlDocPtr doc = xmlCtxtReadMemory(ctxt, buf, (int)len, file, NULL, NL_XML_OPTIONS);
     int well_formed = ctxt->wellFormed;
     ctxt->_private = NULL;
@@ -382,24 +336,24 @@ static xmlDocPtr parse_doc(reader *r, const char *buf, size_t len, const char *f
                "external DTDs are not allowed: remove the SYSTEM/PUBLIC part of <!DOCTYPE>");
         bad = 1;
     }
-    if (ps.depth_line) {
-        rd_err(r, HL_ERR_LIMIT, file, ps.depth_line,
+    if (ps.g.depth_line) {
+        rd_err(r, HL_ERR_LIMIT, file, ps.g.depth_line,
                "elements are nested deeper than the limit of %d levels (max_depth); %s",
                r->lim.max_depth, hl_limit_hint(HL_LIMIT_XML_DEPTH));
         bad = 1;
     }
-    if (ps.count_line) {
-        rd_err(r, HL_ERR_LIMIT, file, ps.count_line,
+    if (ps.g.count_line) {
+        rd_err(r, HL_ERR_LIMIT, file, ps.g.count_line,
                "the file has more than the limit of %zu elements (max_elements); %s",
                r->lim.max_elements, hl_limit_hint(HL_LIMIT_ELEMENTS));
         bad = 1;
     }
-    if (ps.attr_line) {
+    if (ps.g.attr_line) {
         char lt[HL_LIMIT_TEXT];
-        rd_err_var(r, HL_ERR_LIMIT, file, ps.attr_line, ps.attr_name,
+        rd_err_var(r, HL_ERR_LIMIT, file, ps.g.attr_line, ps.g.attr_name,
                    "attribute '%s' is %zu bytes long, more than the limit of %s "
                    "(max_attr_bytes); %s",
-                   ps.attr_name, ps.attr_len, lim_text(r, HL_LIMIT_ATTR_SIZE, lt, sizeof lt),
+                   ps.g.attr_name, ps.g.attr_len, lim_text(r, HL_LIMIT_ATTR_SIZE, lt, sizeof lt),
                    hl_limit_hint(HL_LIMIT_ATTR_SIZE));
         bad = 1;
     }

@@ -3,6 +3,7 @@
 
 #include <limits.h>
 #include <pthread.h>
+#include <stdio.h>
 
 #include <libxml/SAX2.h>
 
@@ -78,6 +79,52 @@ static void on_xml_error(void *ctx, nl_xml_error *e)
     nl_xml_guard *g = guard_of(ctx);
     if (g && e && e->code == XML_ERR_NO_MEMORY)
         g->nomem = 1;
+}
+
+static void on_start_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                             const xmlChar *uri, int nb_namespaces, const xmlChar **namespaces,
+                             int nb_attributes, int nb_defaulted, const xmlChar **attributes)
+{
+    nl_xml_guard *g = guard_of(ctx);
+    g->depth++;
+    g->elements++;
+    if (g->depth > g->max_depth) {
+        g->depth_line = nl_xml_sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    if (g->elements > g->max_elements) {
+        g->count_line = nl_xml_sax_line(ctx);
+        xmlStopParser(ctx);
+        return;
+    }
+    /* attributes: nb_attributes 5-tuples (localname, prefix, URI, value, end). */
+    for (int i = 0; i < nb_attributes; i++) {
+        const xmlChar *const *a = attributes + 5 * i;
+        size_t len = (size_t)(a[4] - a[3]);
+        if (len > g->max_attr_bytes) {
+            g->attr_line = nl_xml_sax_line(ctx);
+            g->attr_len = len;
+            snprintf(g->attr_name, sizeof g->attr_name, "%s", (const char *)a[0]);
+            xmlStopParser(ctx);
+            return;
+        }
+    }
+    xmlSAX2StartElementNs(ctx, localname, prefix, uri, nb_namespaces, namespaces, nb_attributes,
+                          nb_defaulted, attributes);
+}
+
+static void on_end_element(void *ctx, const xmlChar *localname, const xmlChar *prefix,
+                           const xmlChar *uri)
+{
+    guard_of(ctx)->depth--;
+    xmlSAX2EndElementNs(ctx, localname, prefix, uri);
+}
+
+void nl_xml_bound(xmlParserCtxtPtr ctxt)
+{
+    ctxt->sax->startElementNs = on_start_element;
+    ctxt->sax->endElementNs = on_end_element;
 }
 
 xmlParserCtxtPtr nl_xml_context(nl_xml_guard *g)

@@ -27,6 +27,16 @@ typedef struct nl_xml_guard {
     int entity_line;  /* line of the first entity declaration or reference, 0: none */
     int external_dtd; /* line of a <!DOCTYPE> naming an external DTD, 0: none */
     int nomem;        /* libxml2 reported running out of memory */
+    /* bounds of nl_xml_bound (hl_netlist_limits: max_depth, max_elements, max_attr_bytes),
+     * set by the caller; what they stopped at: the line of the first element nested too
+     * deep, past the element count, or with too long an attribute (its name and length) */
+    int max_depth;
+    size_t max_elements, max_attr_bytes;
+    int depth_line, count_line, attr_line;
+    size_t attr_len;
+    char attr_name[64];
+    int depth;        /* while parsing */
+    size_t elements;
 } nl_xml_guard;
 
 /* The parse options: NONET and BIG_LINES (true line numbers past 65535), nothing else. */
@@ -40,6 +50,11 @@ typedef struct nl_xml_guard {
  * further SAX hooks (elements, its own serror) before xmlCtxtReadMemory. NULL when out of
  * memory. Free with xmlFreeParserCtxt. */
 xmlParserCtxtPtr nl_xml_context(nl_xml_guard *g);
+
+/* Bound the document by the guard's max_ fields as its elements arrive, before the tree can
+ * grow: the first element past a bound stops the parser and its line is recorded in the
+ * guard (depth_line, count_line, attr_line). After nl_xml_context, before the read. */
+void nl_xml_bound(xmlParserCtxtPtr ctxt);
 
 /* The line of the SAX event being handled (1 when unknown). */
 int nl_xml_sax_line(void *ctx);

@@ -476,6 +476,44 @@ static int test_changed_run_redone(void)
     return pass();
 }
 
+/* Bytes of a results file changed in place (same size): its record's checksum no longer
+ * matches, so the run is done again instead of being reused. */
+static int test_changed_results_redone(void)
+{
+    ENSURE(fresh());
+    static const char *const a =
+        "{\"model\": \"@M/charge.xml\", \"settings\": {\"stop\": 0.1},\n"
+        " \"variants\": [{\"name\": \"one\", \"set\": {\"kc\": 1e-11}},\n"
+        "              {\"name\": \"two\", \"set\": {\"kc\": 2e-11}}]}\n";
+    proc p;
+    ENSURE(write_plan("plan.json", a));
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    /* overwrite one byte of two.json in place: a digit of its first number */
+    int fd = open("plan-results/two.json", O_RDWR);
+    ENSURE(fd >= 0);
+    char buf[4096];
+    ssize_t n = read(fd, buf, sizeof buf);
+    ENSURE(n > 0);
+    ssize_t at = -1;
+    for (ssize_t k = 0; k < n && at < 0; k++)
+        if (buf[k] >= '1' && buf[k] <= '8')
+            at = k;
+    ENSURE(at >= 0);
+    char c = (char)(buf[at] + 1);
+    ENSURE(pwrite(fd, &c, 1, at) == 1);
+    close(fd);
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.err, "2 passed, 0 failed (1 done before)");
+    cJSON *r = read_json("plan-results/two.json");
+    ENSURE(r);
+    cJSON_Delete(r);
+    proc_free(&p);
+    return pass();
+}
+
 static const char *const divide_plan =
     "{\"model\": \"@M/divide.xml\",\n"
     " \"sweeps\": [{\"name\": \"d\", \"grid\": {\"dip\": [0, 0.5, 1]}}],\n"
@@ -834,6 +872,7 @@ static const tk_test tests[] = {
     {"timeout", test_timeout},
     {"plugin", test_plugin},
     {"check_crash", test_check_crash},
+    {"changed_results_redone", test_changed_results_redone},
     {"check_hang", test_check_hang},
     {"bad_unknown_parameter", test_bad_unknown_parameter},
     {"bad_unknown_component_parameter", test_bad_unknown_component_parameter},

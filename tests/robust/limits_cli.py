@@ -112,6 +112,10 @@ def case_xml_depth(work):
     expect_limit(work, ["check", deep], ["nested deeper than the limit of 64 levels",
                                          "--limit xml-depth=N"])
     expect_ok(work, ["check", deep, "--limit", "xml-depth=100"])
+    # a Hopsan model is bounded the same way, as its elements arrive
+    expect_limit(work, ["check", HMF, "--limit", "xml-depth=3"],
+                 ["nested deeper than the limit of 3 levels", "--limit xml-depth=N"])
+    expect_ok(work, ["check", HMF])
 
 
 def case_attr_size(work):
@@ -161,6 +165,8 @@ def case_components(work):
 
 def case_elements(work):
     expect_limit(work, ["check", MODEL, "--limit", "elements=5"],
+                 ["more than the limit of 5 elements", "raise it with --limit elements=N"])
+    expect_limit(work, ["check", HMF, "--limit", "elements=5"],
                  ["more than the limit of 5 elements", "raise it with --limit elements=N"])
 
 

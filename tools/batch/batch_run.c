@@ -572,7 +572,7 @@ static hl_status open_output(batch *b, hl_diag *d)
 }
 
 /* Take the runs whose record carries their current key (and whose results file is there,
- * of the recorded size) as done. */
+ * of the recorded size and checksum) as done. */
 static void reuse_records(batch *b)
 {
     for (size_t i = 0; i < b->plan.nruns; i++) {
@@ -585,8 +585,12 @@ static void reuse_records(batch *b)
         if (ok && o.state == HL_RUN_FAILED && b->o.redo_failed)
             ok = 0;
         struct stat st;
+        char hash[17];
+        long long bytes = -1;
         if (ok && o.has_results)
-            ok = stat(res, &st) == 0 && (long long)st.st_size == o.results_bytes;
+            ok = stat(res, &st) == 0 && (long long)st.st_size == o.results_bytes &&
+                 hl_batch_hash_file(res, hash, &bytes) && bytes == o.results_bytes &&
+                 strcmp(hash, o.results_hash) == 0;
         if (ok) {
             o.reused = 1;
             hl_run_outcome_clear(&b->outs[i]);
@@ -671,10 +675,10 @@ static int run_one(batch *b, size_t i)
         hl_status srun = hl_job_run(m, NULL, NULL);
         /* What a run logged is written even when it failed midway ("complete": false). */
         hl_status sout = write_results(res, m, d, d);
-        struct stat st;
-        if (sout == HL_OK && stat(res, &st) == 0) {
+        long long bytes = 0;
+        if (sout == HL_OK && hl_batch_hash_file(res, o.results_hash, &bytes)) {
             o.has_results = 1;
-            o.results_bytes = (long long)st.st_size;
+            o.results_bytes = bytes;
         }
         if (srun == HL_OK && sout == HL_OK)
             for (size_t k = 0; k < p->nmetrics; k++) {

@@ -4,14 +4,50 @@
 #include <hoplite/files.h>
 
 #include <cjson/cJSON.h>
+#include <fcntl.h>
+#include <inttypes.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <hoplite/results.h>
 
 /* Largest run record read back (a record is well under a kilobyte per metric). */
 #define RECORD_MAX_BYTES ((size_t)4 * 1024 * 1024)
+
+int hl_batch_hash_file(const char *path, char out[17], long long *bytes)
+{
+    /* O_NONBLOCK: a FIFO put where the results were is refused, not waited on */
+    int fd = open(path, O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0)
+        return 0;
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        return 0;
+    }
+    uint64_t h = HL_FNV_OFFSET;
+    long long n = 0;
+    char buf[65536];
+    for (;;) {
+        ssize_t got = read(fd, buf, sizeof buf);
+        if (got < 0) {
+            close(fd);
+            return 0;
+        }
+        if (got == 0)
+            break;
+        h = hl_fnv1a(h, buf, (size_t)got);
+        n += got;
+    }
+    close(fd);
+    snprintf(out, 17, "%016" PRIx64, h);
+    *bytes = n;
+    return 1;
+}
 
 void hl_run_outcome_clear(hl_run_outcome *o)
 {
@@ -171,7 +207,8 @@ static cJSON *run_object(const hl_plan *p, size_t i, const hl_run_outcome *o,
              put_str_or_null(j, "message", o->message) && put_num(j, "wall_s", o->wall_s) &&
              put_str_or_null(j, "results", o->has_results ? file : NULL);
         if (ok && key)
-            ok = cJSON_AddNumberToObject(j, "results_bytes", (double)o->results_bytes) != NULL;
+            ok = cJSON_AddNumberToObject(j, "results_bytes", (double)o->results_bytes) != NULL &&
+                 cJSON_AddStringToObject(j, "results_fnv1a64", o->results_hash) != NULL;
         if (ok && !key)
             ok = cJSON_AddBoolToObject(j, "reused", o->reused) != NULL;
         cJSON *m = ok ? metrics_object(p, o) : NULL;
@@ -292,11 +329,13 @@ int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const cha
     const cJSON *msg = cJSON_GetObjectItemCaseSensitive(doc, "message");
     const cJSON *res = cJSON_GetObjectItemCaseSensitive(doc, "results");
     const cJSON *mets = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
+    const cJSON *hash = cJSON_GetObjectItemCaseSensitive(doc, "results_fnv1a64");
     int ok = is_str(doc, "format", "hoplite-batch-run") && is_str(doc, "key", key) &&
              is_str(doc, "name", p->runs[i].name) && get_num(doc, "exit_code", &code) &&
              get_num(doc, "wall_s", &r.wall_s) && get_num(doc, "results_bytes", &bytes) &&
              (cJSON_IsNull(msg) || cJSON_IsString(msg)) &&
-             (cJSON_IsNull(res) || cJSON_IsString(res)) && cJSON_IsObject(mets);
+             (cJSON_IsNull(res) || cJSON_IsString(res)) && cJSON_IsObject(mets) &&
+             cJSON_IsString(hash) && strlen(hash->valuestring) < sizeof r.results_hash;
     if (ok && is_str(doc, "status", "ok"))
         r.state = HL_RUN_OK;
     else if (ok && is_str(doc, "status", "failed"))
@@ -307,6 +346,7 @@ int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const cha
         r.exit_code = (int)code;
         r.has_results = cJSON_IsString(res);
         r.results_bytes = (long long)bytes;
+        snprintf(r.results_hash, sizeof r.results_hash, "%s", hash->valuestring);
         r.recorded = 1;
         r.metrics = calloc(p->nmetrics + 1, sizeof *r.metrics);
         ok = r.metrics != NULL;

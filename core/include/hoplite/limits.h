@@ -35,7 +35,7 @@ typedef struct hl_trust {
 } hl_trust;
 
 /* Limits of the XML netlist reader (netlist/netlist.h); hl_netlist_limits_default() gives
- * the defaults. The .hmf importer uses max_file_bytes and max_subsystem_depth. */
+ * the defaults. The .hmf importer uses all but max_attr_bytes. */
 typedef struct hl_netlist_limits {
     size_t max_file_bytes;  /* one file (model or subsystem), default 64 MiB */
     int max_depth;          /* XML element nesting, default 64 */

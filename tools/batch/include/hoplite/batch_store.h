@@ -34,6 +34,8 @@ typedef struct hl_run_outcome {
     double wall_s;            /* load + run + write, s */
     int has_results;          /* a results file was written (also for a run failed midway) */
     long long results_bytes;  /* its size, checked when the record is reused */
+    char results_hash[17];    /* FNV-1a 64 of its bytes, hex (hl_batch_hash_file): checked
+                                 too, so that bytes changed in place are not reused */
     double *metrics;          /* owned; one per plan metric, NaN when undefined */
     int reused;               /* taken from an earlier batch's record */
     int recorded;             /* the worker wrote its record (not a crash or timeout) */
@@ -45,6 +47,11 @@ HL_API void hl_run_outcome_clear(hl_run_outcome *o);
  * HL_FNV_OFFSET). */
 #define HL_FNV_OFFSET 0xcbf29ce484222325ULL
 HL_API uint64_t hl_fnv1a(uint64_t h, const void *data, size_t n);
+/* The FNV-1a 64 of a regular file's bytes as 16 hex digits into out, and its size into
+ * *bytes, read in blocks (a results file may be large). 0 when it is not a regular file or
+ * cannot be read. A checksum against accidents (a file overwritten, truncated, edited), not
+ * against someone who means to forge one. */
+HL_API int hl_batch_hash_file(const char *path, char out[17], long long *bytes);
 
 /* The part of every run's key shared by the whole plan: the model file's bytes, the
  * settings, the final log list, the metrics and the plug-in paths. */
