@@ -491,7 +491,9 @@ static int test_changed_results_redone(void)
     ENSURE_CODE(p, 0);
     proc_free(&p);
     /* overwrite one byte of two.json in place: a digit of its first number */
-    int fd = open("plan-results/two.json", O_RDWR);
+    char two[PATH_MAX + 64];
+    in_dir("plan-results/two.json", two, sizeof two);
+    int fd = open(two, O_RDWR);
     ENSURE(fd >= 0);
     char buf[4096];
     ssize_t n = read(fd, buf, sizeof buf);

@@ -24,7 +24,9 @@ mkdir -p "$work"
 # accumulator charged to 230 bar as in the example's test-6 runs (forklift.py).
 /usr/bin/python3 "$here/fkdiag.py" model "$here/../model.xml" "$work/model.xml" --stop "$stop" \
     --samples "$(( ${stop%.*} * 50 + 1 ))" --scenario "$here/../scenarios/test6.csv"
-common=(--set "p_acc0=230 bar" --plugin "$plugin")
+# the written model reads the example's scenario table, outside its work folder: allowed
+# (docs/robustness.md, "Trust")
+common=(--set "p_acc0=230 bar" --plugin "$plugin" --allow-paths)
 channels=valve.PA.p,valve.PB.p,acc.P1.p,geom.theta
 
 # "Measured" data: the valve's P-A/P-B overlap -2 um (the example's leakage fault,
