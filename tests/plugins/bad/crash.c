@@ -1,25 +1,26 @@
 /* A plug-in that misbehaves the ways native code can (docs/robustness.md, "Plug-ins that
  * crash"): each type copies in to out like the others of bad/, but one of its functions
- * dereferences a null pointer, aborts, hangs, or ends the process with exit(0). The hoplite
+ * faults (SIGSEGV), aborts, hangs, or ends the process with exit(0). The hoplite
  * program must report each one naming the plug-in and the component, and fail (exit 1). */
+#include <signal.h>
 #include <stdlib.h>
 #include <unistd.h>
 
 #include "table.h"
 
-/* A null pointer the compiler cannot see through, so that the fault really happens. */
-static int *volatile nowhere;
-
+/* The fault is raised, not made by a null store: a store through a null pointer is
+ * undefined behaviour, which the sanitizer build reports (and stops at) before any fault;
+ * the signal is what a real fault delivers. */
 static hl_status segv_init(hl_comp *c)
 {
-    *nowhere = 1;
+    raise(SIGSEGV);
     return copy_init(c);
 }
 
 static hl_status segv_step(hl_comp *c, double t)
 {
     if (t > 0.005)
-        *nowhere = 1;
+        raise(SIGSEGV);
     return copy_step(c, t);
 }
 
