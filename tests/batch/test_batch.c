@@ -20,6 +20,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <hoplite/util.h>
+
 #include "testkit.h"
 
 /* ------------------------------------------------------------------- harness ---- */
@@ -474,6 +476,46 @@ static int test_changed_run_redone(void)
     return pass();
 }
 
+/* Bytes of a results file changed in place (same size): its record's checksum no longer
+ * matches, so the run is done again instead of being reused. */
+static int test_changed_results_redone(void)
+{
+    ENSURE(fresh());
+    static const char *const a =
+        "{\"model\": \"@M/charge.xml\", \"settings\": {\"stop\": 0.1},\n"
+        " \"variants\": [{\"name\": \"one\", \"set\": {\"kc\": 1e-11}},\n"
+        "              {\"name\": \"two\", \"set\": {\"kc\": 2e-11}}]}\n";
+    proc p;
+    ENSURE(write_plan("plan.json", a));
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    /* overwrite one byte of two.json in place: a digit of its first number */
+    char two[PATH_MAX + 64];
+    in_dir("plan-results/two.json", two, sizeof two);
+    int fd = open(two, O_RDWR);
+    ENSURE(fd >= 0);
+    char buf[4096];
+    ssize_t n = read(fd, buf, sizeof buf);
+    ENSURE(n > 0);
+    ssize_t at = -1;
+    for (ssize_t k = 0; k < n && at < 0; k++)
+        if (buf[k] >= '1' && buf[k] <= '8')
+            at = k;
+    ENSURE(at >= 0);
+    char c = (char)(buf[at] + 1);
+    ENSURE(pwrite(fd, &c, 1, at) == 1);
+    close(fd);
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.err, "2 passed, 0 failed (1 done before)");
+    cJSON *r = read_json("plan-results/two.json");
+    ENSURE(r);
+    cJSON_Delete(r);
+    proc_free(&p);
+    return pass();
+}
+
 static const char *const divide_plan =
     "{\"model\": \"@M/divide.xml\",\n"
     " \"sweeps\": [{\"name\": \"d\", \"grid\": {\"dip\": [0, 0.5, 1]}}],\n"
@@ -574,6 +616,66 @@ static int test_plugin(void)
     ENSURE_CODE(p, 3);
     ENSURE_HAS(p.err, "unknown component type 'forklift.pump_logic'");
     ENSURE(!exists("without"));
+    proc_free(&p);
+    return pass();
+}
+
+/* A model whose one component is of the crash plug-in's type `type` (tests/plugins/bad). */
+static int write_crash_model(const char *type)
+{
+    char text[1024];
+    snprintf(text, sizeof text,
+             "<model name=\"crash\" version=\"1\">\n"
+             "  <simulation start=\"0\" stop=\"0.01\" step=\"1e-3\" samples=\"11\"/>\n"
+             "  <component type=\"signal.constant\" name=\"src\"/>\n"
+             "  <component type=\"%s\" name=\"bad\"/>\n"
+             "  <connect from=\"src.out\" to=\"bad.in\"/>\n"
+             "  <log var=\"src.out\"/>\n"
+             "</model>\n",
+             type);
+    return write_file("crash.xml", text) &&
+           write_plan("plan.json", "{\"model\": \"crash.xml\", \"variants\": "
+                                   "[{\"name\": \"a\"}, {\"name\": \"b\"}]}");
+}
+
+/* A plug-in that crashes in init crashes the plan check too: that takes only the check's
+ * worker (a warning says so), and each run then fails in its own worker, recorded. */
+static int test_check_crash(void)
+{
+    ENSURE(fresh());
+    const char *so = getenv("HOPLITE_CRASH_PLUGIN");
+    ENSURE(so && *so);
+    ENSURE(write_crash_model("test.segv_init"));
+    proc p;
+    RUN(p, "--plugin", so, "batch", "plan.json", "--jobs", "2");
+    ENSURE_CODE(p, 1);
+    ENSURE_HAS(p.err, "checking the runs' overrides did not finish: the worker process "
+                      "exited with code 1");
+    ENSURE_HAS(p.err, "SIGSEGV (invalid memory access) in plug-in");
+    cJSON *s = read_json("plan-results/summary.json");
+    ENSURE(s && num(s, "failed") == 2);
+    cJSON_Delete(s);
+    proc_free(&p);
+    return pass();
+}
+
+/* A plug-in that hangs in init: --timeout bounds the plan check as it bounds each run. */
+static int test_check_hang(void)
+{
+    ENSURE(fresh());
+    const char *so = getenv("HOPLITE_CRASH_PLUGIN");
+    ENSURE(so && *so);
+    ENSURE(write_crash_model("test.hang_init"));
+    proc p;
+    double t0 = hl_clock_seconds();
+    RUN(p, "--plugin", so, "batch", "plan.json", "--jobs", "2", "--timeout", "0.5");
+    double took = hl_clock_seconds() - t0;
+    ENSURE_CODE(p, 1);
+    ENSURE_HAS(p.err, "checking the runs' overrides did not finish: timed out: stopped "
+                      "after 0.5 s (--timeout)");
+    ENSURE_HAS(p.err, "run 'a' failed: timed out");
+    fprintf(stderr, "check_hang: the batch took %.2f s\n", took);
+    ENSURE(took < 30.0);
     proc_free(&p);
     return pass();
 }
@@ -771,6 +873,9 @@ static const tk_test tests[] = {
     {"diverging_run", test_diverging_run},
     {"timeout", test_timeout},
     {"plugin", test_plugin},
+    {"check_crash", test_check_crash},
+    {"changed_results_redone", test_changed_results_redone},
+    {"check_hang", test_check_hang},
     {"bad_unknown_parameter", test_bad_unknown_parameter},
     {"bad_unknown_component_parameter", test_bad_unknown_component_parameter},
     {"bad_value", test_bad_value},

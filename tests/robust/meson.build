@@ -42,3 +42,22 @@ foreach t : ['file_size', 'xml_depth', 'attr_size', 'subsystem_depth', 'componen
             meson.project_source_root(), t],
     depends : hoplite_exe, suite : 'robust', timeout : 120)
 endforeach
+
+# Trust (docs/robustness.md, "Trust"): data and subsystem files outside the model's folder
+# tree are refused unless --allow-paths; no message quotes a data file (trust_cli.py). The
+# plug-in side is tests/plugins (cli_trust, cli_trust_check, cli_crash).
+foreach t : ['data', 'subsystem', 'quote']
+  test('trust_cli_' + t, robust_py,
+    args : [meson.current_source_dir() / 'trust_cli.py', hoplite_exe.full_path(), t],
+    depends : hoplite_exe, suite : 'robust', timeout : 120)
+endforeach
+
+# Results right or refused: time that cannot advance, a stop between steps, Inf at step 0,
+# "\u0000" and overflow in a plan, diagnose's zero overlap and non-finite scales
+# (edges_cli.py).
+foreach t : ['time_stuck', 'not_whole', 'inf_step0', 'plan_json', 'diagnose']
+  test('edges_cli_' + t, robust_py,
+    args : [meson.current_source_dir() / 'edges_cli.py', hoplite_exe.full_path(),
+            meson.project_source_root(), t],
+    depends : hoplite_exe, suite : 'robust', timeout : 300)
+endforeach

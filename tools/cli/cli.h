@@ -38,8 +38,14 @@ typedef struct hl_cli {
     hl_limits limits;      /* --limit NAME=VALUE, --max-memory SIZE; 0 fields: defaults */
     const char **plugins;  /* --plugin PATH, in order (argv's strings) */
     size_t nplugins;
+    hl_trust trust;        /* --allow-plugins, --allow-paths, --plugin-dir DIR (else
+                              $HOPLITE_TRUSTED_PLUGINS) */
     const char *argv0;     /* the program as started */
 } hl_cli;
+
+/* Report a fatal signal or an exit() inside a plug-in, naming it and its component, and
+ * make either a failure (exit code 1) (guard.c). Once, at the start of main(). */
+void hl_cli_guard_install(void);
 
 /* ------------------------------------------------------------ the option tables ---- */
 
