@@ -1,5 +1,6 @@
-/* hoplite — the worker pool (hoplite/workers.h): one forked process per task, results
- * through pipes, waiting with poll(). */
+/* hoplite — the worker pool (hoplite/workers.h): one forked process per task (reuse: per
+ * worker, sent task after task over a socket), results through pipes, waiting with
+ * poll(). */
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -9,7 +10,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <stdint.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,7 +22,8 @@
 
 typedef struct slot {
     pid_t pid;       /* 0: free */
-    int fd;          /* read end of the worker's pipe, -1 once at its end */
+    int fd;          /* read end of the worker's pipe (reuse: its socket), -1 once closed */
+    int busy;        /* a task was given to it and has not ended */
     size_t task;
     double started;  /* hl_clock_seconds() */
     int timed_out;
@@ -51,8 +55,48 @@ static int write_all(int fd, const void *buf, size_t n)
     return 0;
 }
 
-/* The worker: close what belongs to the caller and the other workers, run the task, send
- * the result, end. Never returns. */
+/* reuse: what a worker sends after each task, followed by `n` bytes of result. */
+typedef struct msg_head {
+    uint64_t task;
+    int32_t code;
+    uint32_t n;
+} msg_head;
+
+static int read_all(int fd, void *buf, size_t n)
+{
+    char *p = buf;
+    while (n > 0) {
+        ssize_t r = read(fd, p, n);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            return -1;
+        p += r;
+        n -= (size_t)r;
+    }
+    return 0;
+}
+
+/* reuse: run task i, send its head and result, then read the next task's index; end when
+ * the caller closes its end. */
+static int serve(const hl_workers *w, size_t i, int fd, hl_task_out *out)
+{
+    for (;;) {
+        out->n = 0;
+        int code = w->task(w->ctx, i, out);
+        size_t n = out->n < out->cap ? out->n : out->cap;
+        msg_head h = {i, code, (uint32_t)n};
+        if (write_all(fd, &h, sizeof h) != 0 || (n > 0 && write_all(fd, out->data, n) != 0))
+            return 1;
+        uint64_t next;
+        if (read_all(fd, &next, sizeof next) != 0)
+            return 0;
+        i = (size_t)next;
+    }
+}
+
+/* The worker: close what belongs to the caller and the other workers, run task i (reuse:
+ * and then those it is sent), send the result, end. Never returns. */
 static void worker(const hl_workers *w, size_t i, int fd, const slot *slots, int jobs,
                    pid_t parent)
 {
@@ -65,19 +109,55 @@ static void worker(const hl_workers *w, size_t i, int fd, const slot *slots, int
         _exit(1);
     hl_task_out out = {NULL, w->result_max, 0};
     out.data = hl_malloc(w->result_max ? w->result_max : 1);
-    int code = out.data ? w->task(w->ctx, i, &out) : 1;
-    if (out.data && out.n > 0 && write_all(fd, out.data, out.n < out.cap ? out.n : out.cap) != 0)
-        code = code ? code : 1;
+    int code = 1;
+    if (out.data && w->reuse)
+        code = serve(w, i, fd, &out);
+    else if (out.data) {
+        code = w->task(w->ctx, i, &out);
+        if (out.n > 0 && write_all(fd, out.data, out.n < out.cap ? out.n : out.cap) != 0)
+            code = code ? code : 1;
+    }
     close(fd);
     /* _exit: the caller's exit-time destructors and stdio buffers are not the worker's */
     _exit(code);
 }
 
-/* Start task i in slot s. 0 when fork or pipe failed (errno set). */
+static void begin_task(slot *s, size_t i)
+{
+    s->busy = 1;
+    s->task = i;
+    s->started = hl_clock_seconds();
+    s->timed_out = 0;
+    s->n = 0;
+}
+
+/* reuse: send task i to the idle worker of s. 0 when it is gone (its end is then seen). */
+static int send_task(slot *s, size_t i)
+{
+    uint64_t v = i;
+    const char *p = (const char *)&v;
+    size_t n = sizeof v;
+    while (n > 0) {
+        /* MSG_NOSIGNAL: a worker that died is seen at its socket's end, not by SIGPIPE */
+        ssize_t r = send(s->fd, p, n, MSG_NOSIGNAL);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            return 0;
+        p += r;
+        n -= (size_t)r;
+    }
+    begin_task(s, i);
+    return 1;
+}
+
+/* Start a worker for task i in slot s. 0 when fork, pipe or socketpair failed (errno
+ * set). */
 static int start(const hl_workers *w, slot *slots, int jobs, slot *s, size_t i, pid_t parent)
 {
     int p[2];
-    if (pipe(p) != 0)
+    /* reuse: one socket both ways (send() can then fail without SIGPIPE) */
+    if ((w->reuse ? socketpair(AF_UNIX, SOCK_STREAM, 0, p) : pipe(p)) != 0)
         return 0;
     fflush(stdout);
     fflush(stderr);
@@ -99,10 +179,7 @@ static int start(const hl_workers *w, slot *slots, int jobs, slot *s, size_t i, 
     (void)fcntl(p[0], F_SETFL, O_NONBLOCK);
     s->pid = pid;
     s->fd = p[0];
-    s->task = i;
-    s->started = hl_clock_seconds();
-    s->timed_out = 0;
-    s->n = 0;
+    begin_task(s, i);
     return 1;
 }
 
@@ -138,7 +215,34 @@ static int drain(slot *s, size_t max)
     }
 }
 
-/* The worker of s has closed its pipe: wait for it and report its end. */
+/* reuse: the head and result of the task of s are all in its buffer: report the task's
+ * end and leave the worker idle. 0 while not. */
+static int take_result(const hl_workers *w, slot *s)
+{
+    msg_head h;
+    if (!s->busy || s->n < sizeof h)
+        return 0;
+    memcpy(&h, s->buf, sizeof h);
+    if (s->n < sizeof h + h.n)
+        return 0;
+    hl_task_end e;
+    memset(&e, 0, sizeof e);
+    e.task = s->task;
+    e.started = 1;
+    e.exited = 1;
+    e.code = h.code;
+    e.result = s->buf + sizeof h;
+    e.nresult = h.n;
+    e.wall = hl_clock_seconds() - s->started;
+    s->busy = 0;
+    s->n = 0;
+    if (w->on_end)
+        w->on_end(w->ctx, &e);
+    return 1;
+}
+
+/* The worker of s has closed its pipe: wait for it and report its end (reuse: that of the
+ * task it had, if any). */
 static void finish(const hl_workers *w, slot *s)
 {
     int ws = 0;
@@ -152,14 +256,28 @@ static void finish(const hl_workers *w, slot *s)
     e.code = e.exited ? WEXITSTATUS(ws) : -1;
     e.signal = WIFSIGNALED(ws) ? WTERMSIG(ws) : 0;
     e.timed_out = s->timed_out;
-    e.result = s->buf;
-    e.nresult = s->n;
+    /* reuse: what came of the task before the end is not its result */
+    e.result = w->reuse ? NULL : s->buf;
+    e.nresult = w->reuse ? 0 : s->n;
     e.wall = hl_clock_seconds() - s->started;
+    int report = s->busy || !w->reuse;
     close(s->fd);
     s->fd = -1;
     s->pid = 0;
-    if (w->on_end)
+    s->busy = 0;
+    if (report && w->on_end)
         w->on_end(w->ctx, &e);
+}
+
+/* reuse: no task is left for the idle worker of s: close its socket (it ends) and wait. */
+static void retire(slot *s)
+{
+    close(s->fd);
+    s->fd = -1;
+    int ws;
+    while (waitpid(s->pid, &ws, 0) < 0 && errno == EINTR)
+        ;
+    s->pid = 0;
 }
 
 hl_status hl_workers_run(const hl_workers *w, size_t n, hl_diag *d)
@@ -183,12 +301,23 @@ hl_status hl_workers_run(const hl_workers *w, size_t n, hl_diag *d)
     for (;;) {
         /* start what fits */
         for (int k = 0; !stop && k < jobs && next < n; k++) {
-            if (slots[k].pid != 0)
+            if (slots[k].pid != 0 && slots[k].busy)
                 continue;
             while (next < n && w->want && !w->want(w->ctx, next))
                 next++;
             if (next >= n)
                 break;
+            if (slots[k].pid != 0) {
+                /* reuse: an idle worker; one that is gone is seen at its end */
+                if (send_task(&slots[k], next)) {
+                    running++;
+                    next++;
+                } else {
+                    begin_task(&slots[k], next++); /* reported as ended with it */
+                    running++;
+                }
+                continue;
+            }
             if (!start(w, slots, jobs, &slots[k], next, parent)) {
                 if (running > 0)
                     break; /* out of processes: wait for one to end, then try again */
@@ -205,6 +334,10 @@ hl_status hl_workers_run(const hl_workers *w, size_t n, hl_diag *d)
             running++;
             next++;
         }
+        /* reuse: idle workers with nothing left to do end */
+        for (int k = 0; w->reuse && (next >= n || stop) && k < jobs; k++)
+            if (slots[k].pid != 0 && !slots[k].busy)
+                retire(&slots[k]);
         if (running == 0 && (next >= n || stop))
             break;
         /* wait for a pipe, at most until the next tick or timeout */
@@ -215,7 +348,7 @@ hl_status hl_workers_run(const hl_workers *w, size_t n, hl_diag *d)
         for (int k = 0; k < jobs; k++) {
             if (slots[k].pid == 0)
                 continue;
-            if (w->timeout > 0 && !slots[k].timed_out)
+            if (w->timeout > 0 && slots[k].busy && !slots[k].timed_out)
                 wait = fmin(wait, fmax(0.0, slots[k].started + w->timeout - now));
             pfd[np].fd = slots[k].fd;
             pfd[np].events = POLLIN;
@@ -231,17 +364,24 @@ hl_status hl_workers_run(const hl_workers *w, size_t n, hl_diag *d)
             if (slots[k].pid == 0)
                 continue;
             short ev = pfd[q++].revents;
-            if ((ev & (POLLIN | POLLHUP | POLLERR | POLLNVAL)) &&
-                drain(&slots[k], w->result_max)) {
-                finish(w, &slots[k]);
+            if (!(ev & (POLLIN | POLLHUP | POLLERR | POLLNVAL)))
+                continue;
+            /* reuse: a result is a head and at most result_max bytes */
+            int at_end = drain(&slots[k], w->result_max + (w->reuse ? sizeof(msg_head) : 0));
+            if (w->reuse && take_result(w, &slots[k])) {
                 running--;
+                ended = 1;
+            }
+            if (at_end) {
+                running -= slots[k].busy;
+                finish(w, &slots[k]);
                 ended = 1;
             }
         }
         now = hl_clock_seconds();
         for (int k = 0; w->timeout > 0 && k < jobs; k++) {
             slot *s = &slots[k];
-            if (s->pid > 0 && !s->timed_out && now - s->started > w->timeout) {
+            if (s->pid > 0 && s->busy && !s->timed_out && now - s->started > w->timeout) {
                 kill(s->pid, SIGKILL);
                 s->timed_out = 1;
             }

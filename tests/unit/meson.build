@@ -36,6 +36,13 @@ foreach t : ['read', 'out_link', 'out_device_fifo', 'suggest']
   test('core/' + t, test_files, args : [t], suite : 'kernel')
 endforeach
 
+# the worker pool of batch and diagnose (hoplite/workers.h): a process per task, and reuse
+test_workers = executable('test_workers', 'test_workers.c',
+  include_directories : [testkit_inc], dependencies : [core_dep])
+foreach t : ['one_per_task', 'reuse']
+  test('core/workers_' + t, test_workers, args : [t], suite : 'kernel', timeout : 60)
+endforeach
+
 # the unit system reads its database on first need; the built-in library's unit strings
 test_units = executable('test_units', 'test_units.c',
   include_directories : [testkit_inc], dependencies : [netlist_dep, components_dep],

@@ -46,6 +46,7 @@ struct hl_batch {
     size_t nlogs;
     char (*keys)[17];
     hl_run_outcome *outs;
+    hl_summary *summary; /* summary.json's entries, rendered once per change */
     int lock_fd;
     int jobs;
     double t0;
@@ -445,6 +446,7 @@ static void reuse_records(batch *b)
             o.reused = 1;
             hl_run_outcome_clear(&b->outs[i]);
             b->outs[i] = o;
+            hl_summary_changed(b->summary, i);
         } else {
             hl_run_outcome_clear(&o);
         }
@@ -483,9 +485,11 @@ static hl_status write_results(const char *path, const hl_model *m, const hl_dia
     return hl_results_write(m, &meta, path, &wo, d);
 }
 
-/* One run, in the worker process: load, override, run, write the results, compute the
- * metrics, write the record. Returns the process exit code. */
-static int run_one(batch *b, size_t i)
+/* One run, in the worker: load, override, run, write the results, compute the metrics,
+ * write the record; the outcome in o (cleared by the caller). Returns the worker's exit
+ * code: the run's, or 3 when its record could not be written (the batch then reports the
+ * run as not recorded). */
+static int run_one(batch *b, size_t i, hl_run_outcome *out)
 {
     double t0 = hl_clock_seconds();
     const hl_plan *p = &b->plan;
@@ -550,12 +554,14 @@ static int run_one(batch *b, size_t i)
     int code = o.exit_code;
     if (hl_batch_write_record(rec, p, i, b->keys[i], &o, d) != HL_OK)
         code = 3; /* no record: the parent reports the run as not recorded */
+    else
+        o.recorded = 1;
     if (marked)
         unlink(mark);
     free(mark);
     if (m)
         hl_model_destroy(m);
-    hl_run_outcome_clear(&o);
+    *out = o;
     hl_diag_destroy(d);
     free(res);
     free(rec);
@@ -603,7 +609,7 @@ static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
 static hl_status write_summary(batch *b, int finished, hl_diag *d)
 {
     hl_batch_info info = {b->out_dir, b->jobs, hl_clock_seconds() - b->t0, finished};
-    return hl_batch_write_summary(b->summary_path, &b->plan, b->outs, &info, d);
+    return hl_summary_write(b->summary, b->summary_path, b->outs, &info, d);
 }
 
 /* The pool: a run is to be done when it has no outcome yet. */
@@ -623,24 +629,31 @@ static int pool_want(void *ctx, size_t i)
     free(rec);
     free(res);
     b->outs[i].state = HL_RUN_RUNNING;
+    hl_summary_changed(b->summary, i);
     return 1;
 }
 
+/* In the worker: the run, its outcome packed for the batch when it was recorded. */
 static int pool_task(void *ctx, size_t i, hl_task_out *out)
 {
-    (void)out;
-    return run_one(ctx, i);
+    batch *b = ctx;
+    hl_run_outcome o;
+    int code = run_one(b, i, &o);
+    out->n = o.recorded ? hl_run_outcome_pack(&o, b->plan.nmetrics, out->data, out->cap) : 0;
+    hl_run_outcome_clear(&o);
+    return code;
 }
 
-/* The worker of run e->task has ended: take its record, or say why there is none. */
+/* The worker of run e->task has ended: take the outcome it sent (that of its record), or
+ * say why there is none. */
 static void pool_end(void *ctx, const hl_task_end *e)
 {
     batch *b = ctx;
     size_t i = e->task;
     hl_run_outcome o;
     memset(&o, 0, sizeof o);
-    char *rec = join(b->state_dir, b->plan.runs[i].name, ".json");
-    if (e->started && rec && hl_batch_read_record(rec, &b->plan, i, b->keys[i], &o)) {
+    if (e->started && e->exited &&
+        hl_run_outcome_unpack(e->result, e->nresult, b->plan.nmetrics, &o)) {
         hl_run_outcome_clear(&b->outs[i]);
         b->outs[i] = o;
     } else {
@@ -659,7 +672,7 @@ static void pool_end(void *ctx, const hl_task_end *e)
                      e->code);
         fail_unrecorded(b, i, msg, e->wall);
     }
-    free(rec);
+    hl_summary_changed(b->summary, i);
     if (e->started)
         b->finished_now++;
     count_outcome(b, i);
@@ -697,6 +710,7 @@ void hl_batch_close(hl_batch *b)
     for (size_t i = 0; b->outs && i < b->plan.nruns; i++)
         hl_run_outcome_clear(&b->outs[i]);
     free(b->outs);
+    hl_summary_destroy(b->summary);
     for (size_t i = 0; i < b->nlogs; i++)
         free(b->logs[i]);
     free(b->logs);
@@ -754,7 +768,8 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     b->out_dir = o->out_dir ? hl_strdup(o->out_dir) : default_out_dir(o->plan);
     b->state_dir = b->out_dir ? join(b->out_dir, HL_BATCH_STATE_DIR, "") : NULL;
     b->summary_path = b->out_dir ? join(b->out_dir, "summary", ".json") : NULL;
-    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path) {
+    b->summary = hl_summary_create(&b->plan);
+    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     }
@@ -838,8 +853,16 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
     b->summary_status = HL_OK;
     s = write_summary(b, 0, d);
     if (s == HL_OK) {
-        hl_workers w = {b->jobs, b->o.timeout, PROGRESS_INTERVAL, 0, b,
-                        pool_want, pool_task, pool_end, pool_tick};
+        hl_workers w = {b->jobs,
+                        b->o.timeout,
+                        PROGRESS_INTERVAL,
+                        hl_run_outcome_pack_max(b->plan.nmetrics),
+                        b,
+                        pool_want,
+                        pool_task,
+                        pool_end,
+                        pool_tick,
+                        1};
         s = hl_workers_run(&w, b->plan.nruns, d);
     }
     hl_status sw = write_summary(b, 1, d);

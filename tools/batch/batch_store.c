@@ -207,9 +207,77 @@ hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
     return write_doc(path, run_object(p, i, o, key), d);
 }
 
-hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
-                                 const hl_run_outcome *outs, const hl_batch_info *info,
-                                 hl_diag *d)
+/* summary.json is the document below with each run's entry rendered once per change of its
+ * outcome (a batch of many runs rewrites it often): cJSON_Print of one run object, its
+ * lines shifted by the two tabs of its depth in the whole document (cJSON indents an
+ * object's members by its depth: root 1, "runs" array 2, a run 3), joined by ", " as
+ * cJSON joins array items, so the file is byte for byte what printing the whole document
+ * would give. */
+struct hl_summary {
+    const hl_plan *p;
+    char **text; /* per run: its entry, NULL when to be rendered */
+};
+
+hl_summary *hl_summary_create(const hl_plan *p)
+{
+    hl_summary *s = hl_calloc(1, sizeof *s);
+    if (s && !(s->text = hl_calloc(p->nruns ? p->nruns : 1, sizeof *s->text))) {
+        free(s);
+        s = NULL;
+    }
+    if (s)
+        s->p = p;
+    return s;
+}
+
+void hl_summary_destroy(hl_summary *s)
+{
+    if (!s)
+        return;
+    for (size_t i = 0; i < s->p->nruns; i++)
+        free(s->text[i]);
+    free(s->text);
+    free(s);
+}
+
+void hl_summary_changed(hl_summary *s, size_t i)
+{
+    if (i < s->p->nruns) {
+        free(s->text[i]);
+        s->text[i] = NULL;
+    }
+}
+
+/* Run i's entry at its depth in the document; NULL when out of memory. */
+static char *render_run(const hl_plan *p, size_t i, const hl_run_outcome *o)
+{
+    cJSON *j = run_object(p, i, o, NULL);
+    char *t = j ? cJSON_Print(j) : NULL;
+    cJSON_Delete(j);
+    if (!t)
+        return NULL;
+    size_t n = 0, lines = 0;
+    for (; t[n]; n++)
+        lines += t[n] == '\n';
+    char *r = hl_malloc(n + 2 * lines + 1);
+    if (r) {
+        char *q = r;
+        for (size_t k = 0; k < n; k++) {
+            *q++ = t[k];
+            if (t[k] == '\n') {
+                *q++ = '\t';
+                *q++ = '\t';
+            }
+        }
+        *q = '\0';
+    }
+    cJSON_free(t);
+    return r;
+}
+
+/* The document's members before "runs", printed with "runs": [] last. */
+static char *summary_head(const hl_plan *p, const hl_run_outcome *outs,
+                          const hl_batch_info *info)
 {
     size_t passed = 0, failed = 0, reused = 0;
     for (size_t i = 0; i < p->nruns; i++) {
@@ -241,17 +309,134 @@ hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
         cJSON *s = cJSON_CreateString(p->metrics[k].name);
         ok = s && cJSON_AddItemToArray(names, s);
     }
-    cJSON *runs = ok ? cJSON_AddArrayToObject(doc, "runs") : NULL;
-    ok = ok && runs;
-    for (size_t i = 0; ok && i < p->nruns; i++) {
-        cJSON *r = run_object(p, i, &outs[i], NULL);
-        ok = r && cJSON_AddItemToArray(runs, r);
-    }
-    if (!ok) {
-        cJSON_Delete(doc);
+    ok = ok && cJSON_AddArrayToObject(doc, "runs") != NULL;
+    char *t = ok ? cJSON_Print(doc) : NULL;
+    cJSON_Delete(doc);
+    return t;
+}
+
+hl_status hl_summary_write(hl_summary *sm, const char *path, const hl_run_outcome *outs,
+                           const hl_batch_info *info, hl_diag *d)
+{
+    const hl_plan *p = sm->p;
+    for (size_t i = 0; i < p->nruns; i++)
+        if (!sm->text[i] && !(sm->text[i] = render_run(p, i, &outs[i])))
+            return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    char *head = summary_head(p, outs, info);
+    /* it ends with "[]\n}": the runs go between the brackets */
+    size_t n = head ? strlen(head) : 0;
+    if (!head || n < 4 || strcmp(head + n - 4, "[]\n}") != 0) {
+        cJSON_free(head);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     }
-    return write_doc(path, doc, d);
+    hl_out_file f;
+    hl_status s = hl_out_open(&f, path, NULL, d);
+    if (s == HL_OK) {
+        fwrite(head, 1, n - 3, f.f);
+        for (size_t i = 0; i < p->nruns; i++) {
+            if (i > 0)
+                fputs(", ", f.f);
+            fputs(sm->text[i], f.f);
+        }
+        fputs("]\n}\n", f.f);
+        s = hl_out_commit(&f, d);
+    }
+    cJSON_free(head);
+    return s;
+}
+
+hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
+                                 const hl_run_outcome *outs, const hl_batch_info *info,
+                                 hl_diag *d)
+{
+    hl_summary *sm = hl_summary_create(p);
+    if (!sm)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
+    hl_status s = hl_summary_write(sm, path, outs, info, d);
+    hl_summary_destroy(sm);
+    return s;
+}
+
+/* --------------------------------------------------------- packed outcomes ---- */
+
+/* A run's outcome as bytes, from a worker to the batch (a pipe, an MPI message): fixed
+ * fields, the metrics, then the message; in the machine's own byte order (the workers of
+ * one batch run one build of hoplite). */
+#define PACK_MAGIC 0x686c6f31u /* "hlo1" */
+#define PACK_NO_MESSAGE 0xffffffffu
+
+typedef struct pack_head {
+    uint32_t magic, state;
+    int32_t exit_code, has_results;
+    int64_t results_bytes;
+    double wall_s;
+    uint32_t nmetrics, nmessage;
+} pack_head;
+
+size_t hl_run_outcome_pack_max(size_t nmetrics)
+{
+    return sizeof(pack_head) + nmetrics * sizeof(double) + 4096;
+}
+
+size_t hl_run_outcome_pack(const hl_run_outcome *o, size_t nmetrics, void *buf, size_t cap)
+{
+    size_t nmsg = o->message ? strlen(o->message) : 0;
+    size_t fixed = sizeof(pack_head) + nmetrics * sizeof(double);
+    if (fixed > cap)
+        return 0;
+    if (nmsg > cap - fixed)
+        nmsg = cap - fixed; /* a message longer than the buffer: its start */
+    pack_head h = {PACK_MAGIC,
+                   (uint32_t)o->state,
+                   o->exit_code,
+                   o->has_results,
+                   o->results_bytes,
+                   o->wall_s,
+                   (uint32_t)nmetrics,
+                   o->message ? (uint32_t)nmsg : PACK_NO_MESSAGE};
+    char *b = buf;
+    memcpy(b, &h, sizeof h);
+    for (size_t k = 0; k < nmetrics; k++) {
+        double x = o->metrics ? o->metrics[k] : NAN;
+        memcpy(b + sizeof h + k * sizeof x, &x, sizeof x);
+    }
+    if (nmsg > 0)
+        memcpy(b + fixed, o->message, nmsg);
+    return fixed + nmsg;
+}
+
+int hl_run_outcome_unpack(const void *buf, size_t n, size_t nmetrics, hl_run_outcome *o)
+{
+    pack_head h;
+    if (n < sizeof h)
+        return 0;
+    memcpy(&h, buf, sizeof h);
+    size_t fixed = sizeof h + nmetrics * sizeof(double);
+    size_t nmsg = h.nmessage == PACK_NO_MESSAGE ? 0 : h.nmessage;
+    if (h.magic != PACK_MAGIC || h.nmetrics != nmetrics || n != fixed + nmsg ||
+        (h.state != HL_RUN_OK && h.state != HL_RUN_FAILED))
+        return 0;
+    hl_run_outcome r;
+    memset(&r, 0, sizeof r);
+    r.state = (hl_run_state)h.state;
+    r.exit_code = h.exit_code;
+    r.has_results = h.has_results != 0;
+    r.results_bytes = h.results_bytes;
+    r.wall_s = h.wall_s;
+    r.recorded = 1;
+    r.metrics = hl_calloc(nmetrics + 1, sizeof *r.metrics);
+    if (r.metrics)
+        memcpy(r.metrics, (const char *)buf + sizeof h, nmetrics * sizeof(double));
+    if (r.metrics && h.nmessage != PACK_NO_MESSAGE && (r.message = hl_malloc(nmsg + 1))) {
+        memcpy(r.message, (const char *)buf + fixed, nmsg);
+        r.message[nmsg] = '\0';
+    }
+    if (!r.metrics || (h.nmessage != PACK_NO_MESSAGE && !r.message)) {
+        hl_run_outcome_clear(&r);
+        return 0;
+    }
+    *o = r;
+    return 1;
 }
 
 /* ------------------------------------------------------------------- reading ---- */

@@ -98,7 +98,7 @@ static void run_tasks(dx_ctx *x, task_fn fn, void *arg, size_t n, size_t nout, d
     if (done) {
         task_set t = {x, fn, arg, nout, outs, done, 0, n, what};
         hl_workers w = {jobs, 0.0, 0.0, nout * sizeof(double), &t, NULL, pool_task, pool_end,
-                        NULL};
+                        NULL, 0};
         (void)hl_workers_run(&w, n, NULL);
     }
     for (size_t i = 0; i < n; i++)

@@ -9,6 +9,15 @@
  * caller (PR_SET_PDEATHSIG), so a killed batch leaves no run going on behind it. The pool
  * uses no signal handler and no process-wide state: it waits on the pipes (poll).
  *
+ * With `reuse`, a worker process is not one task's but does task after task: the caller
+ * sends it the next task's index when it has sent the last result, and starts a new worker
+ * only when one died (a crash, a kill, a timeout: that task is reported as before, the
+ * tasks after it go on in the new worker). A task then starts from the caller's state when
+ * its worker was forked plus whatever the worker's earlier tasks left in it, so reuse is
+ * for tasks that change nothing they do not clean up; it saves a fork(), the copy-on-write
+ * faults that follow it in both processes and the first-use costs (lazy binding, caches)
+ * per task.
+ *
  * fork() copies only the calling thread: call hl_workers_run from a process whose other
  * threads (if any) hold no lock a task needs. Workers end with _exit(): they flush
  * nothing they inherited (the pool flushes stdout and stderr before forking).
@@ -61,6 +70,7 @@ typedef struct hl_workers {
     /* In the caller, after task ends and at least every `tick` s; nonzero stops starting
      * new tasks (those running are waited for). May be NULL. */
     int (*on_tick)(void *ctx);
+    int reuse;         /* a worker does task after task (above); 0: a process per task */
 } hl_workers;
 
 /* Run tasks 0..n-1 on the pool, in order of their index, at most w->jobs at a time.

@@ -76,4 +76,24 @@ HL_API hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
                                         const hl_run_outcome *outs, const hl_batch_info *info,
                                         hl_diag *d);
 
+/* The same, for a batch that rewrites it as runs complete: each run's entry is rendered
+ * again only after hl_summary_changed (the plan must outlive the hl_summary). */
+typedef struct hl_summary hl_summary;
+HL_API hl_summary *hl_summary_create(const hl_plan *p);
+HL_API void hl_summary_destroy(hl_summary *s);
+HL_API void hl_summary_changed(hl_summary *s, size_t i);
+HL_API hl_status hl_summary_write(hl_summary *s, const char *path, const hl_run_outcome *outs,
+                                  const hl_batch_info *info, hl_diag *d);
+
+/* A run's outcome as bytes, from where it ran to the batch (a worker's pipe, an MPI
+ * message): hl_run_outcome_pack writes it to buf and returns its size (0 when cap cannot
+ * hold even its fixed part; a message too long for cap is cut); hl_run_outcome_unpack
+ * reads it back (1; o filled, recorded = 1) or refuses anything else (0). */
+HL_API size_t hl_run_outcome_pack_max(size_t nmetrics); /* a cap that cuts no message
+                                                          * shorter than 4 KiB */
+HL_API size_t hl_run_outcome_pack(const hl_run_outcome *o, size_t nmetrics, void *buf,
+                                  size_t cap);
+HL_API int hl_run_outcome_unpack(const void *buf, size_t n, size_t nmetrics,
+                                 hl_run_outcome *o);
+
 #endif
