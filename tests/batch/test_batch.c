@@ -764,6 +764,184 @@ static int test_usage(void)
     return pass();
 }
 
+
+/* ------------------------------------------------------------------ shards ---- */
+
+/* 13 runs: shards of 4 take 4, 3, 3, 3. */
+static const char *const shard_plan =
+    "{\"model\": \"@M/charge.xml\", \"settings\": {\"stop\": 0.1, \"samples\": 101},\n"
+    " \"variants\": [{\"name\": \"base\"}],\n"
+    " \"sweeps\": [{\"name\": \"u\", \"random\": {\"kc\": {\"min\": 1e-11, \"max\": 4e-11},\n"
+    "   \"volume\": {\"min\": 0.5, \"max\": 2, \"unit\": \"L\"}}, \"samples\": 12, \"seed\": 3}],\n"
+    " \"metrics\": [{\"name\": \"t63\", \"var\": \"gauge.out\", \"stat\": \"time_to\",\n"
+    "               \"threshold\": \"" P63 "\"}, {\"var\": \"gauge.out\", \"stat\": \"max\"}]}\n";
+
+/* A summary without what differs between two batches of the same runs: the wall times,
+ * the number of jobs and the output folder's name. */
+static cJSON *comparable_summary(const char *name)
+{
+    cJSON *s = read_json(name);
+    if (!s)
+        return NULL;
+    cJSON_DeleteItemFromObjectCaseSensitive(s, "wall_s");
+    cJSON_DeleteItemFromObjectCaseSensitive(s, "jobs");
+    cJSON_DeleteItemFromObjectCaseSensitive(s, "output");
+    cJSON *runs = cJSON_GetObjectItemCaseSensitive(s, "runs");
+    cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+        cJSON_DeleteItemFromObjectCaseSensitive(r, "wall_s");
+    return s;
+}
+
+/* Start hoplite with args in the test folder, its messages to file `err` there. */
+static pid_t spawn_to(const char *const *args, const char *err)
+{
+    const char *argv[32];
+    size_t n = 0;
+    argv[n++] = exe;
+    for (size_t i = 0; args[i] && n < 31; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
+    fflush(stderr);
+    pid_t pid = fork();
+    if (pid == 0) {
+        int fe = chdir(dir) == 0 ? open(err, O_WRONLY | O_CREAT | O_TRUNC, 0644) : -1;
+        if (fe < 0 || dup2(fe, 1) < 0 || dup2(fe, 2) < 0)
+            _exit(126);
+        execv(exe, (char *const *)argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+static int test_shards_merge(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", shard_plan));
+    RUN(p, "batch", "plan.json", "-o", "whole", "--jobs", "2");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    /* The four shards at once on one folder. */
+    pid_t pids[4];
+    for (int k = 0; k < 4; k++) {
+        char shard[16], err[32];
+        snprintf(shard, sizeof shard, "%d/4", k + 1);
+        snprintf(err, sizeof err, "shard%d.txt", k + 1);
+        const char *const args[] = {"batch", "plan.json", "-o", "out", "--shard", shard,
+                                    "--jobs", "1", NULL};
+        ENSURE((pids[k] = spawn_to(args, err)) > 0);
+    }
+    for (int k = 0; k < 4; k++) {
+        int st = 0;
+        ENSURE(waitpid(pids[k], &st, 0) == pids[k]);
+        ENSURE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    }
+    /* Each shard's summary holds its share, in plan order: run i in shard i % 4 + 1. */
+    for (int k = 0; k < 4; k++) {
+        char name[64];
+        snprintf(name, sizeof name, "out/summary-%d-of-4.json", k + 1);
+        cJSON *s = read_json(name);
+        ENSURE(s);
+        int want = k == 0 ? 4 : 3;
+        ENSURE(num(s, "total") == want && num(s, "passed") == want);
+        const cJSON *first = cJSON_GetArrayItem(get(s, "runs"), 0);
+        const char *want_first[4] = {"base", "u-01", "u-02", "u-03"};
+        ENSURE(first && strcmp(str(first, "name"), want_first[k]) == 0);
+        cJSON_Delete(s);
+    }
+    ENSURE(!exists("out/summary.json"));
+    RUN(p, "batch", "--merge", "out");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.err, "4 shards merged into out/summary.json");
+    proc_free(&p);
+    cJSON *a = comparable_summary("whole/summary.json"), *b = comparable_summary("out/summary.json");
+    ENSURE(a && b);
+    ENSURE(num(b, "total") == 13 && cJSON_IsTrue(get(b, "complete")));
+    ENSURE(cJSON_Compare(a, b, 1));
+    cJSON_Delete(a);
+    cJSON_Delete(b);
+    /* A shard again: all its runs are done already. */
+    RUN(p, "batch", "plan.json", "-o", "out", "--shard", "2/4");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.err, "3 runs: 3 passed, 0 failed (3 done before)");
+    proc_free(&p);
+    return pass();
+}
+
+static int test_merge_errors(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", shard_plan));
+    RUN(p, "batch", "plan.json", "-o", "out", "--shard", "1/3");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "batch", "plan.json", "-o", "out", "--shard", "3/3");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "batch", "--merge", "out");
+    ENSURE_CODE(p, 3);
+    ENSURE_HAS(p.err, "shard 2 of 3 has no summary (summary-2-of-3.json)");
+    ENSURE(!exists("out/summary.json"));
+    proc_free(&p);
+    RUN(p, "batch", "plan.json", "-o", "out", "--shard", "2/4");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "batch", "--merge", "out");
+    ENSURE_CODE(p, 3);
+    ENSURE_HAS(p.err, "shard summaries of");
+    proc_free(&p);
+    RUN(p, "batch", "--merge", "nosuch");
+    ENSURE_CODE(p, 3);
+    proc_free(&p);
+    RUN(p, "batch", "plan.json", "--shard", "5/4");
+    ENSURE_CODE(p, 2);
+    ENSURE_HAS(p.err, "--shard '5/4'");
+    proc_free(&p);
+    RUN(p, "batch", "plan.json", "--merge", "out");
+    ENSURE_CODE(p, 2);
+    proc_free(&p);
+    return pass();
+}
+
+/* --slurm's script, run as Slurm would run its array tasks (SLURM_ARRAY_TASK_ID 1..N). */
+static int test_slurm_script(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", shard_plan));
+    /* the script names the plan by its absolute path, and so does its summary */
+    char plan[PATH_MAX + 64];
+    in_dir("plan.json", plan, sizeof plan);
+    RUN(p, "batch", plan, "-o", "whole");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "batch", "plan.json", "-o", "out", "--slurm", "--shards", "3", "--jobs", "2");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.out, "#!/bin/sh\n");
+    ENSURE_HAS(p.out, "#SBATCH --array=1-3\n");
+    ENSURE_HAS(p.out, "#SBATCH --cpus-per-task=2\n");
+    ENSURE_HAS(p.out, "--shard \"$SLURM_ARRAY_TASK_ID/3\"");
+    ENSURE(!exists("out"));
+    ENSURE(write_file("job.sh", p.out));
+    proc_free(&p);
+    for (int k = 1; k <= 3; k++) {
+        char cmd[PATH_MAX + 128];
+        snprintf(cmd, sizeof cmd, "cd '%s' && SLURM_ARRAY_TASK_ID=%d sh job.sh 2>/dev/null", dir,
+                 k);
+        ENSURE(system(cmd) == 0);
+    }
+    RUN(p, "batch", "--merge", "out");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    cJSON *a = comparable_summary("whole/summary.json"), *b = comparable_summary("out/summary.json");
+    ENSURE(a && b && cJSON_Compare(a, b, 1));
+    cJSON_Delete(a);
+    cJSON_Delete(b);
+    return pass();
+}
+
 static const tk_test tests[] = {
     {"grid_physics", test_grid_physics},
     {"resume_after_kill", test_resume_after_kill},
@@ -784,6 +962,9 @@ static const tk_test tests[] = {
     {"locked_output", test_locked_output},
     {"list", test_list},
     {"usage", test_usage},
+    {"shards_merge", test_shards_merge},
+    {"merge_errors", test_merge_errors},
+    {"slurm_script", test_slurm_script},
     {NULL, NULL},
 };
 

@@ -17,6 +17,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include <hoplite/alloc.h>
 #include <hoplite/batch.h>
 #include <hoplite/files.h>
@@ -47,7 +49,9 @@ struct hl_batch {
     char (*keys)[17];
     hl_run_outcome *outs;
     hl_summary *summary; /* summary.json's entries, rendered once per change */
-    int lock_fd;
+    int lock_fd, shard_lock_fd;
+    char **own_names; /* a shard's run names, sorted (whose stale files it may remove) */
+    size_t nown;
     int jobs;
     double t0;
     size_t finished_now; /* runs completed by this batch */
@@ -67,6 +71,16 @@ static char *join(const char *dir, const char *name, const char *ext)
     if (s)
         snprintf(s, n, "%s/%s%s", dir, name, ext);
     return s;
+}
+
+static int owns(const batch *b, size_t i)
+{
+    return b->o.nshards <= 0 || (int)(i % (size_t)b->o.nshards) == b->o.shard - 1;
+}
+
+static int cmp_str(const void *a, const void *c)
+{
+    return strcmp(*(char *const *)a, *(char *const *)c);
 }
 
 /* "dir/plan.json" -> "dir/plan-results" */
@@ -315,11 +329,20 @@ static hl_status make_dirs(const char *path, const char *what, hl_diag *d)
     return s;
 }
 
+/* A run named `name` is the batch's to clean up after: always, but for a shard only one of
+ * its own runs (the other shards may be writing theirs). */
+static int owns_name(const batch *b, const char *name)
+{
+    return b->o.nshards <= 0 ||
+           bsearch(&name, b->own_names, b->nown, sizeof *b->own_names, cmp_str) != NULL;
+}
+
 /* A worker marks the run it is writing with "<state>/<run>.writing.<pid>" (an empty file)
  * before it writes the run's results and record, and removes the mark after: the temporary
  * files hl_out_open names "<file>.tmp.<pid>" that a killed worker may leave are then known
  * exactly. Only those are removed (under the folder's lock, so no live batch is writing
- * them); any other file in the folders, whatever its name, is never touched. */
+ * them; a shard: only its own runs', under its share's lock); any other file in the
+ * folders, whatever its name, is never touched. */
 #define WRITING_MARK ".writing."
 
 static char *writing_mark(const batch *b, const char *run, long pid)
@@ -361,7 +384,7 @@ static void remove_stale_temps(const batch *b)
             continue;
         char *run = hl_strndup(e->d_name, (size_t)(t - e->d_name));
         char *mark = join(b->state_dir, e->d_name, "");
-        if (run && mark) {
+        if (run && mark && owns_name(b, run)) {
             unlink_joined(b->out_dir, run, b->plan.results_ext, pid);
             unlink_joined(b->state_dir, run, ".json", pid);
             unlink(mark);
@@ -399,6 +422,34 @@ static hl_status check_no_overwrite(batch *b, hl_diag *d)
     return HL_OK;
 }
 
+/* Open DIR/NAME and flock it (LOCK_EX or LOCK_SH), without waiting; messages name the
+ * output folder `what`. */
+static hl_status batch_lock(const char *dir, const char *what, int how, const char *name,
+                               int *fd, hl_diag *d)
+{
+    char *lock = join(dir, name, "");
+    if (!lock)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    hl_status s = HL_OK;
+    *fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (*fd < 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                          "cannot write in the output folder ('%s': %s)", lock, strerror(errno));
+    else if (flock(*fd, how | LOCK_NB) != 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                          errno != EWOULDBLOCK ? "cannot lock the output folder: %s"
+                          : how == LOCK_SH
+                              ? "a 'hoplite batch' of the whole plan is writing to this "
+                                "output folder"
+                          : strcmp(name, "lock") != 0
+                              ? "another 'hoplite batch' of this shard is writing to this "
+                                "output folder"
+                              : "another 'hoplite batch' is writing to this output folder",
+                          strerror(errno));
+    free(lock);
+    return s;
+}
+
 static hl_status open_output(batch *b, hl_diag *d)
 {
     hl_status s = check_no_overwrite(b, d);
@@ -406,20 +457,16 @@ static hl_status open_output(batch *b, hl_diag *d)
         s = make_dirs(b->state_dir, b->out_dir, d);
     if (s != HL_OK)
         return s;
-    char *lock = join(b->state_dir, "lock", "");
-    if (!lock)
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
-    b->lock_fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (b->lock_fd < 0)
-        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
-                          "cannot write in the output folder ('%s': %s)", lock, strerror(errno));
-    else if (flock(b->lock_fd, LOCK_EX | LOCK_NB) != 0)
-        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
-                          errno == EWOULDBLOCK
-                              ? "another 'hoplite batch' is writing to this output folder"
-                              : "cannot lock the output folder: %s",
-                          strerror(errno));
-    free(lock);
+    /* A whole batch locks the folder; a shard shares that lock with the other shards and
+     * locks its own share. */
+    int shard = b->o.nshards > 0;
+    s = batch_lock(b->state_dir, b->out_dir, shard ? LOCK_SH : LOCK_EX, "lock", &b->lock_fd,
+                      d);
+    if (s == HL_OK && shard) {
+        char name[64];
+        snprintf(name, sizeof name, "lock-%d-of-%d", b->o.shard, b->o.nshards);
+        s = batch_lock(b->state_dir, b->out_dir, LOCK_EX, name, &b->shard_lock_fd, d);
+    }
     if (s != HL_OK)
         return s;
     remove_stale_temps(b);
@@ -431,6 +478,8 @@ static hl_status open_output(batch *b, hl_diag *d)
 static void reuse_records(batch *b)
 {
     for (size_t i = 0; i < b->plan.nruns; i++) {
+        if (!owns(b, i))
+            continue;
         const char *name = b->plan.runs[i].name;
         char *rec = join(b->state_dir, name, ".json");
         char *res = join(b->out_dir, name, b->plan.results_ext);
@@ -608,7 +657,8 @@ static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
 
 static hl_status write_summary(batch *b, int finished, hl_diag *d)
 {
-    hl_batch_info info = {b->out_dir, b->jobs, hl_clock_seconds() - b->t0, finished};
+    hl_batch_info info = {b->out_dir,   b->jobs,        hl_clock_seconds() - b->t0,
+                          finished,     b->o.shard,     b->o.nshards};
     return hl_summary_write(b->summary, b->summary_path, b->outs, &info, d);
 }
 
@@ -616,7 +666,7 @@ static hl_status write_summary(batch *b, int finished, hl_diag *d)
 static int pool_want(void *ctx, size_t i)
 {
     batch *b = ctx;
-    if (b->outs[i].state != HL_RUN_PENDING)
+    if (b->outs[i].state != HL_RUN_PENDING || !owns(b, i))
         return 0;
     /* A run done again starts clean: no stale record can pass for its outcome. */
     const char *name = b->plan.runs[i].name;
@@ -722,6 +772,9 @@ void hl_batch_close(hl_batch *b)
     hl_job_destroy(b->job);
     if (b->lock_fd >= 0)
         close(b->lock_fd);
+    if (b->shard_lock_fd >= 0)
+        close(b->shard_lock_fd);
+    free(b->own_names);
     free(b);
 }
 
@@ -753,6 +806,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     b->o = *o;
     b->lock_fd = -1;
+    b->shard_lock_fd = -1;
     b->t0 = hl_clock_seconds();
     hl_status s = hl_plan_read_with_limits(o->plan, &o->limits, &b->plan, d);
     if (s != HL_OK) {
@@ -767,9 +821,25 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     b->outs = hl_calloc(n ? n : 1, sizeof *b->outs);
     b->out_dir = o->out_dir ? hl_strdup(o->out_dir) : default_out_dir(o->plan);
     b->state_dir = b->out_dir ? join(b->out_dir, HL_BATCH_STATE_DIR, "") : NULL;
-    b->summary_path = b->out_dir ? join(b->out_dir, "summary", ".json") : NULL;
+    char summary[64] = "summary";
+    if (o->nshards > 0)
+        snprintf(summary, sizeof summary, "summary-%d-of-%d", o->shard, o->nshards);
+    b->summary_path = b->out_dir ? join(b->out_dir, summary, ".json") : NULL;
     b->summary = hl_summary_create(&b->plan);
-    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary) {
+    if (o->nshards > 0 && (o->shard < 1 || o->shard > o->nshards)) {
+        hl_batch_close(b);
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                             "shard %d of %d: expected a shard from 1 to %d", o->shard,
+                             o->nshards, o->nshards);
+    }
+    b->own_names = hl_calloc(n ? n : 1, sizeof *b->own_names);
+    for (size_t i = 0; b->own_names && o->nshards > 0 && i < n; i++)
+        if (owns(b, i))
+            b->own_names[b->nown++] = b->plan.runs[i].name;
+    if (b->own_names)
+        qsort(b->own_names, b->nown, sizeof *b->own_names, cmp_str);
+    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary ||
+        !b->own_names) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     }
@@ -819,6 +889,11 @@ const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i)
     return i < b->plan.nruns ? &b->outs[i] : NULL;
 }
 
+int hl_batch_owns(const hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && owns(b, i);
+}
+
 void hl_batch_reuse(hl_batch *b)
 {
     reuse_records(b);
@@ -831,8 +906,9 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
     if (s != HL_OK)
         return s;
     reuse_records(b);
-    size_t reused = 0;
+    size_t reused = 0, mine = 0;
     for (size_t i = 0; i < b->plan.nruns; i++) {
+        mine += owns(b, i);
         reused += b->outs[i].reused;
         b->ndone += b->outs[i].reused;
         if (b->outs[i].reused && b->outs[i].state == HL_RUN_FAILED) {
@@ -844,8 +920,8 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
     b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
     if (b->jobs > BATCH_MAX_JOBS)
         b->jobs = BATCH_MAX_JOBS;
-    if ((size_t)b->jobs > b->plan.nruns - reused)
-        b->jobs = b->plan.nruns - reused > 0 ? (int)(b->plan.nruns - reused) : 1;
+    if ((size_t)b->jobs > mine - reused)
+        b->jobs = mine - reused > 0 ? (int)(mine - reused) : 1;
     b->d = d;
     b->last_summary = -1.0;
     b->summary_gap = SUMMARY_MIN_INTERVAL;
@@ -870,5 +946,234 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
     b->d = NULL;
     if (s == HL_OK)
         s = b->summary_status != HL_OK ? b->summary_status : sw;
+    return s;
+}
+
+/* ------------------------------------------------------------------ merging ---- */
+
+/* Every number of the tree as hl_json_number writes it (cJSON's own printer may round the
+ * last digit): the merged summary then reads as one batch's would, byte for byte. */
+static int exact_numbers(cJSON *j)
+{
+    for (cJSON *c = j ? j->child : NULL; c; c = c->next) {
+        if (cJSON_IsNumber(c)) {
+            char buf[40];
+            cJSON *raw = cJSON_CreateRaw(hl_json_number(c->valuedouble, buf, sizeof buf));
+            if (!raw)
+                return 0;
+            /* the member's key goes with it (ReplaceItemViaPointer keeps the new one's) */
+            raw->string = c->string;
+            raw->type |= c->type & cJSON_StringIsConst;
+            c->string = NULL;
+            if (!cJSON_ReplaceItemViaPointer(j, c, raw))
+                return 0;
+            c = raw;
+        } else if (!exact_numbers(c))
+            return 0;
+    }
+    return 1;
+}
+
+/* A shard summary's name: "summary-K-of-N.json" -> K, N. */
+static int shard_name(const char *name, int *k, int *n)
+{
+    int a = 0, c = 0, used = 0;
+    if (sscanf(name, "summary-%d-of-%d.json%n", &a, &c, &used) != 2 || name[used] != '\0' ||
+        c < 1 || a < 1 || a > c)
+        return 0;
+    char canon[64];
+    snprintf(canon, sizeof canon, "summary-%d-of-%d.json", a, c);
+    if (strcmp(canon, name) != 0) /* no "summary-01-of-4.json" */
+        return 0;
+    *k = a;
+    *n = c;
+    return 1;
+}
+
+static double num_of(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* The members that must agree between shards of one plan. */
+static int same_plan(const cJSON *a, const cJSON *b)
+{
+    static const char *const keys[] = {"format", "version", "hoplite_version", "plan",
+                                       "model", "output", "metrics"};
+    for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+        const cJSON *x = cJSON_GetObjectItemCaseSensitive(a, keys[k]);
+        const cJSON *y = cJSON_GetObjectItemCaseSensitive(b, keys[k]);
+        if (!x || !y || !cJSON_Compare(x, y, 1))
+            return 0;
+    }
+    return 1;
+}
+
+/* Read the shard summaries of dir: docs[K-1] for K = 1..N. */
+static hl_status read_shards(const char *dir, const hl_limits *lim, cJSON ***out, int *nout,
+                             hl_diag *d)
+{
+    *out = NULL;
+    *nout = 0;
+    DIR *dd = opendir(dir);
+    if (!dd)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(dir, 0), "cannot open the folder: %s",
+                             strerror(errno));
+    int n = 0;
+    cJSON **docs = NULL;
+    hl_status s = HL_OK;
+    struct dirent *e;
+    while (s == HL_OK && (e = readdir(dd)) != NULL) {
+        int k, c;
+        if (!shard_name(e->d_name, &k, &c))
+            continue;
+        if (n == 0) {
+            n = c;
+            docs = hl_calloc((size_t)n, sizeof *docs);
+            if (!docs) {
+                s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+                break;
+            }
+        } else if (c != n) {
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shard summaries of %d and of %d shards: merge the shards of one "
+                              "batch (remove the others' summary-K-of-N.json)",
+                              n, c);
+            break;
+        }
+        char *path = join(dir, e->d_name, "");
+        char *text = NULL;
+        size_t len = 0;
+        hl_file_error fe;
+        if (!path || hl_file_read(path, hl_limit_get(lim, HL_LIMIT_MEMORY), &text, &len, &fe) !=
+                         HL_OK)
+            s = hl_diag_error(d, HL_ERR_IO, hl_where_file(path ? path : dir, 0),
+                              "cannot read the shard summary: %s",
+                              fe.err ? strerror(fe.err) : "not a regular file, or too large");
+        else if (!(docs[k - 1] = cJSON_ParseWithLength(text, len)) ||
+                 !cJSON_IsString(cJSON_GetObjectItemCaseSensitive(docs[k - 1], "shard")) ||
+                 !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(docs[k - 1], "runs")))
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                              "not a shard summary of hoplite batch");
+        free(text);
+        free(path);
+    }
+    closedir(dd);
+    for (int k = 0; s == HL_OK && k < n; k++)
+        if (!docs[k])
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shard %d of %d has no summary (summary-%d-of-%d.json): run it, "
+                              "then merge",
+                              k + 1, n, k + 1, n);
+    if (s == HL_OK && n == 0)
+        s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                          "no shard summaries (summary-K-of-N.json) to merge");
+    for (int k = 1; s == HL_OK && k < n; k++)
+        if (!same_plan(docs[0], docs[k]))
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shards 1 and %d of %d are of different plans, models, metrics "
+                              "or versions of hoplite",
+                              k + 1, n);
+    if (s != HL_OK) {
+        for (int k = 0; docs && k < n; k++)
+            cJSON_Delete(docs[k]);
+        free(docs);
+        return s;
+    }
+    *out = docs;
+    *nout = n;
+    return HL_OK;
+}
+
+hl_status hl_batch_merge(const char *out_dir, const hl_limits *limits, int *nshards,
+                         hl_diag *d)
+{
+    *nshards = 0;
+    char *state = join(out_dir, HL_BATCH_STATE_DIR, "");
+    char *path = join(out_dir, "summary", ".json");
+    if (!state || !path) {
+        free(state);
+        free(path);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    int lock = -1, n = 0;
+    cJSON **docs = NULL;
+    hl_status s = batch_lock(state, out_dir, LOCK_EX, "lock", &lock, d);
+    if (s == HL_OK)
+        s = read_shards(out_dir, limits, &docs, &n, d);
+    cJSON *merged = NULL;
+    if (s == HL_OK) {
+        /* runs: run i of the plan is entry i / n of shard i % n + 1 */
+        size_t total = 0, count[5] = {0, 0, 0, 0, 0};
+        static const char *const sums[5] = {"done", "passed", "failed", "pending", "reused"};
+        double jobs = 0, wall = 0;
+        for (int k = 0; k < n; k++) {
+            total += (size_t)cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(docs[k], "runs"));
+            for (int q = 0; q < 5; q++)
+                count[q] += (size_t)num_of(docs[k], sums[q]);
+            jobs += num_of(docs[k], "jobs");
+            wall = fmax(wall, num_of(docs[k], "wall_s"));
+        }
+        for (int k = 0; s == HL_OK && k < n; k++) {
+            size_t want = total / (size_t)n + ((size_t)k < total % (size_t)n);
+            size_t got = (size_t)cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(docs[k], "runs"));
+            if (got != want)
+                s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(out_dir, 0),
+                                  "shard %d of %d lists %zu runs, not the %zu of its share of "
+                                  "%zu",
+                                  k + 1, n, got, want, total);
+        }
+        merged = s == HL_OK ? cJSON_Duplicate(docs[0], 1) : NULL;
+        cJSON *runs = merged ? cJSON_CreateArray() : NULL;
+        int ok = s != HL_OK || runs != NULL;
+        for (size_t i = 0; ok && runs && i < total; i++) {
+            cJSON *from = cJSON_GetObjectItemCaseSensitive(docs[i % (size_t)n], "runs");
+            cJSON *r = cJSON_Duplicate(cJSON_GetArrayItem(from, (int)(i / (size_t)n)), 1);
+            ok = r && cJSON_AddItemToArray(runs, r);
+        }
+        if (ok && merged) {
+            cJSON_DeleteItemFromObjectCaseSensitive(merged, "shard");
+            ok = cJSON_ReplaceItemInObjectCaseSensitive(merged, "runs", runs);
+            runs = NULL;
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(
+                           merged, "complete", cJSON_CreateBool(count[0] == total));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "total",
+                                                              cJSON_CreateNumber((double)total));
+            for (int q = 0; ok && q < 5; q++)
+                ok = cJSON_ReplaceItemInObjectCaseSensitive(merged, sums[q],
+                                                            cJSON_CreateNumber((double)count[q]));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "jobs",
+                                                              cJSON_CreateNumber(jobs));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "wall_s",
+                                                              cJSON_CreateNumber(wall));
+            ok = ok && exact_numbers(merged);
+        }
+        cJSON_Delete(runs);
+        if (s == HL_OK && !ok)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    if (s == HL_OK) {
+        char *text = cJSON_Print(merged);
+        hl_out_file f;
+        if (!text)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        else if ((s = hl_out_open(&f, path, NULL, d)) == HL_OK) {
+            fputs(text, f.f);
+            fputc('\n', f.f);
+            s = hl_out_commit(&f, d);
+        }
+        cJSON_free(text);
+    }
+    if (s == HL_OK)
+        *nshards = n;
+    cJSON_Delete(merged);
+    for (int k = 0; docs && k < n; k++)
+        cJSON_Delete(docs[k]);
+    free(docs);
+    if (lock >= 0)
+        close(lock);
+    free(state);
+    free(path);
     return s;
 }

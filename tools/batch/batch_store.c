@@ -275,12 +275,21 @@ static char *render_run(const hl_plan *p, size_t i, const hl_run_outcome *o)
     return r;
 }
 
+/* Run i is in the summary: every run, or a shard's. */
+static int in_summary(const hl_batch_info *info, size_t i)
+{
+    return info->nshards <= 0 || (int)(i % (size_t)info->nshards) == info->shard - 1;
+}
+
 /* The document's members before "runs", printed with "runs": [] last. */
 static char *summary_head(const hl_plan *p, const hl_run_outcome *outs,
                           const hl_batch_info *info)
 {
-    size_t passed = 0, failed = 0, reused = 0;
+    size_t passed = 0, failed = 0, reused = 0, total = 0;
     for (size_t i = 0; i < p->nruns; i++) {
+        if (!in_summary(info, i))
+            continue;
+        total++;
         passed += outs[i].state == HL_RUN_OK;
         failed += outs[i].state == HL_RUN_FAILED;
         reused += outs[i].reused;
@@ -294,12 +303,17 @@ static char *summary_head(const hl_plan *p, const hl_run_outcome *outs,
     ok = ok && cJSON_AddStringToObject(doc, "plan", p->path) != NULL;
     ok = ok && cJSON_AddStringToObject(doc, "model", p->model) != NULL;
     ok = ok && cJSON_AddStringToObject(doc, "output", info->out_dir) != NULL;
-    ok = ok && cJSON_AddBoolToObject(doc, "complete", done == p->nruns) != NULL;
-    ok = ok && cJSON_AddNumberToObject(doc, "total", (double)p->nruns) != NULL;
+    if (ok && info->nshards > 0) {
+        char sh[48];
+        snprintf(sh, sizeof sh, "%d/%d", info->shard, info->nshards);
+        ok = cJSON_AddStringToObject(doc, "shard", sh) != NULL;
+    }
+    ok = ok && cJSON_AddBoolToObject(doc, "complete", done == total) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "total", (double)total) != NULL;
     ok = ok && cJSON_AddNumberToObject(doc, "done", (double)done) != NULL;
     ok = ok && cJSON_AddNumberToObject(doc, "passed", (double)passed) != NULL;
     ok = ok && cJSON_AddNumberToObject(doc, "failed", (double)failed) != NULL;
-    ok = ok && cJSON_AddNumberToObject(doc, "pending", (double)(p->nruns - done)) != NULL;
+    ok = ok && cJSON_AddNumberToObject(doc, "pending", (double)(total - done)) != NULL;
     ok = ok && cJSON_AddNumberToObject(doc, "reused", (double)reused) != NULL;
     ok = ok && cJSON_AddNumberToObject(doc, "jobs", info->jobs) != NULL;
     ok = ok && put_num(doc, "wall_s", info->wall_s);
@@ -320,7 +334,7 @@ hl_status hl_summary_write(hl_summary *sm, const char *path, const hl_run_outcom
 {
     const hl_plan *p = sm->p;
     for (size_t i = 0; i < p->nruns; i++)
-        if (!sm->text[i] && !(sm->text[i] = render_run(p, i, &outs[i])))
+        if (in_summary(info, i) && !sm->text[i] && !(sm->text[i] = render_run(p, i, &outs[i])))
             return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     char *head = summary_head(p, outs, info);
     /* it ends with "[]\n}": the runs go between the brackets */
@@ -333,8 +347,10 @@ hl_status hl_summary_write(hl_summary *sm, const char *path, const hl_run_outcom
     hl_status s = hl_out_open(&f, path, NULL, d);
     if (s == HL_OK) {
         fwrite(head, 1, n - 3, f.f);
-        for (size_t i = 0; i < p->nruns; i++) {
-            if (i > 0)
+        for (size_t i = 0, k = 0; i < p->nruns; i++) {
+            if (!in_summary(info, i))
+                continue;
+            if (k++ > 0)
                 fputs(", ", f.f);
             fputs(sm->text[i], f.f);
         }

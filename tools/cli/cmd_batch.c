@@ -20,7 +20,27 @@ typedef struct batch_args {
     double timeout;  /* s, per run; 0 = none */
     int redo_failed, list;
     const char *format; /* --format json|csv|mat */
+    int shard, nshards; /* --shard K/N */
+    const char *merge;  /* --merge DIR */
+    int slurm;          /* --slurm: print an sbatch array script */
+    long shards;        /* --shards N of the script */
 } batch_args;
+
+/* --shard K/N */
+static int take_shard(void *args, const hl_cli_opt *o, const char *value, const char *cmd)
+{
+    batch_args *a = args;
+    int k = 0, n = 0, used = 0;
+    if (sscanf(value, "%d/%d%n", &k, &n, &used) != 2 || value[used] != '\0' || n < 1 ||
+        n > 100000 || k < 1 || k > n)
+        return hl_cli_usage_error(cmd, "%s '%s': expected K/N, a shard K from 1 to N "
+                                       "(N up to 100000)",
+                                  o->name, value),
+               0;
+    a->shard = k;
+    a->nshards = n;
+    return 1;
+}
 
 #define F(x) offsetof(batch_args, x)
 static const hl_cli_opt batch_opts[] = {
@@ -44,6 +64,20 @@ static const hl_cli_opt batch_opts[] = {
     {"--list", NULL, HL_OPT_FLAG, NULL,
      "check the plan and list its runs (done or to do); run nothing", F(list), HL_NOFIELD, 0, 0,
      0, NULL, NULL, NULL, NULL},
+    {"--shard", NULL, HL_OPT_CUSTOM, "K/N",
+     "do only shard K of N: the runs i (plan order, from 0) with\n"
+     "i mod N = K-1; writes DIR/summary-K-of-N.json",
+     0, HL_NOFIELD, 0, 0, 0, NULL, "K/N (a shard K from 1 to N)", take_shard, NULL},
+    {"--merge", NULL, HL_OPT_STRING, "DIR",
+     "join the shard summaries of DIR into DIR/summary.json (no PLAN)", F(merge), HL_NOFIELD,
+     0, 0, HL_OPT_NONEMPTY, NULL, "a folder (empty)", NULL, NULL},
+    {"--slurm", NULL, HL_OPT_FLAG, NULL,
+     "print a Slurm sbatch script: an array job of the shards\n"
+     "(--shards N), each running --shard K/N; run nothing",
+     F(slurm), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--shards", NULL, HL_OPT_LONG, "N",
+     "--slurm: the number of shards (default: one per 100 runs)", F(shards), HL_NOFIELD, 1,
+     100000, 0, "expected a whole number from 1 to 100000", NULL, NULL, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
@@ -98,6 +132,8 @@ static void list_runs(const hl_batch *b)
 {
     const hl_plan *plan = hl_batch_plan(b);
     for (size_t i = 0; i < plan->nruns; i++) {
+        if (!hl_batch_owns(b, i))
+            continue;
         const hl_plan_run *r = &plan->runs[i];
         const hl_run_outcome *o = hl_batch_outcome(b, i);
         printf("%s\t%s", r->name,
@@ -110,9 +146,119 @@ static void list_runs(const hl_batch *b)
     }
 }
 
+/* A word for the shell, in single quotes. */
+static void put_quoted(const char *s)
+{
+    putchar('\'');
+    for (; *s; s++)
+        if (*s == '\'')
+            fputs("'\\''", stdout);
+        else
+            putchar(*s);
+    putchar('\'');
+}
+
+/* An absolute path for the script: realpath of what exists, else the working folder and p. */
+static char *absolute(const char *p)
+{
+    char *r = realpath(p, NULL);
+    if (r || p[0] == '/')
+        return r ? r : strdup(p);
+    char *cwd = getcwd(NULL, 0);
+    size_t n = (cwd ? strlen(cwd) : 0) + strlen(p) + 2;
+    r = cwd ? malloc(n) : NULL;
+    if (r)
+        snprintf(r, n, "%s/%s", cwd, p);
+    free(cwd);
+    return r;
+}
+
+/* --slurm: an sbatch script of an array job, task K running shard K of N; the merge runs
+ * after the array (a job of its own, --dependency=afterany). */
+static int print_slurm(const hl_cli *cli, const batch_args *a, const hl_batch *b)
+{
+    const hl_plan *plan = hl_batch_plan(b);
+    long n = a->shards > 0 ? a->shards : (long)((plan->nruns + 99) / 100);
+    if (n > (long)plan->nruns)
+        n = (long)plan->nruns;
+    if (n < 1)
+        n = 1;
+    char *exe = realpath("/proc/self/exe", NULL);
+    char *planp = absolute(plan->path), *out = absolute(hl_batch_out_dir(b));
+    if (!exe || !planp || !out) {
+        free(exe);
+        free(planp);
+        free(out);
+        fputs("hoplite batch: cannot make the paths of the script absolute\n", stderr);
+        return HL_EXIT_INPUT;
+    }
+    printf("#!/bin/sh\n"
+           "# hoplite batch of %s as a Slurm array job: %zu runs in %ld shards.\n"
+           "#   sbatch THIS_SCRIPT                      runs the shards (array tasks 1-%ld)\n"
+           "#   sbatch --dependency=afterany:JOBID --wrap \"%s batch --merge %s\"\n"
+           "# then joins their summaries into summary.json (or run that line by hand).\n"
+           "# A shard exits 1 when one of its runs failed; submitting again redoes only\n"
+           "# what is not done.\n",
+           plan->path, plan->nruns, n, n, exe, out);
+    printf("#SBATCH --job-name=hoplite-batch\n#SBATCH --array=1-%ld\n", n);
+    printf("#SBATCH --cpus-per-task=%ld\n", a->jobs > 0 ? a->jobs : 1);
+    printf("#SBATCH --output=hoplite-batch-%%A_%%a.out\n");
+    fputs("exec ", stdout);
+    put_quoted(exe);
+    fputs(" batch ", stdout);
+    put_quoted(planp);
+    fputs(" -o ", stdout);
+    put_quoted(out);
+    printf(" --shard \"$SLURM_ARRAY_TASK_ID/%ld\" --jobs \"${SLURM_CPUS_PER_TASK:-1}\"", n);
+    if (a->timeout > 0)
+        printf(" --timeout %.17g", a->timeout);
+    if (a->redo_failed)
+        fputs(" --redo-failed", stdout);
+    for (size_t k = 0; k < cli->nplugins; k++) {
+        char *pl = absolute(cli->plugins[k]);
+        fputs(" --plugin ", stdout);
+        put_quoted(pl ? pl : cli->plugins[k]);
+        free(pl);
+    }
+    putchar('\n');
+    free(exe);
+    free(planp);
+    free(out);
+    return fflush(stdout) == 0 ? HL_EXIT_OK : HL_EXIT_INPUT;
+}
+
+static int merge(const hl_cli *cli, const batch_args *a)
+{
+    hl_diag *d = hl_diag_create();
+    if (!d) {
+        fputs("hoplite batch: out of memory\n", stderr);
+        return HL_EXIT_FAILED;
+    }
+    int n = 0;
+    hl_status s = hl_batch_merge(a->merge, &cli->limits, &n, d);
+    hl_cli_print_diag(d, stderr);
+    hl_diag_destroy(d);
+    if (s != HL_OK)
+        return hl_cli_exit_code(s);
+    fprintf(stderr, "hoplite batch: %d shards merged into %s/summary.json\n", n, a->merge);
+    return HL_EXIT_OK;
+}
+
 static int batch(const hl_cli *cli, void *vargs)
 {
     const batch_args *a = vargs;
+    if (a->merge) {
+        if (a->pos.n > 0 || a->shard || a->slurm || a->list || a->out)
+            return hl_cli_usage_error("batch", "--merge DIR takes no PLAN, -o, --shard, "
+                                               "--slurm or --list");
+        return merge(cli, a);
+    }
+    if (a->pos.n == 0)
+        return hl_cli_usage_error("batch", "missing PLAN (a batch plan, .json)");
+    if (a->slurm && a->shard)
+        return hl_cli_usage_error("batch", "--slurm writes the shards' --shard itself");
+    if (a->shards && !a->slurm)
+        return hl_cli_usage_error("batch", "--shards N is for --slurm (a shard: --shard K/N)");
     hl_diag *d = hl_diag_create();
     if (!d) {
         fputs("hoplite batch: out of memory\n", stderr);
@@ -137,6 +283,8 @@ static int batch(const hl_cli *cli, void *vargs)
                                       a->format);
         }
     }
+    o.shard = a->shard;
+    o.nshards = a->nshards;
     o.limits = cli->limits;
     o.plugins = cli->plugins;
     o.nplugins = cli->nplugins;
@@ -151,6 +299,8 @@ static int batch(const hl_cli *cli, void *vargs)
     int code;
     if (s != HL_OK) {
         code = hl_cli_exit_code(s);
+    } else if (a->slurm) {
+        code = print_slurm(cli, a, b);
     } else if (a->list) {
         hl_batch_reuse(b);
         list_runs(b);
@@ -160,8 +310,11 @@ static int batch(const hl_cli *cli, void *vargs)
         clear_line(&view);
         hl_cli_print_diag(d, stderr);
         const hl_plan *plan = hl_batch_plan(b);
-        size_t passed = 0, failed = 0, reused = 0;
+        size_t passed = 0, failed = 0, reused = 0, mine = 0;
         for (size_t i = 0; i < plan->nruns; i++) {
+            if (!hl_batch_owns(b, i))
+                continue;
+            mine++;
             const hl_run_outcome *r = hl_batch_outcome(b, i);
             passed += r->state == HL_RUN_OK;
             failed += r->state == HL_RUN_FAILED;
@@ -171,11 +324,11 @@ static int batch(const hl_cli *cli, void *vargs)
             fprintf(stderr,
                     "hoplite batch: %zu runs: %zu passed, %zu failed (%zu done before); "
                     "summary in %s\n",
-                    plan->nruns, passed, failed, reused, hl_batch_summary_path(b));
+                    mine, passed, failed, reused, hl_batch_summary_path(b));
         if (s != HL_OK)
             code = hl_cli_exit_code(s);
         else
-            code = failed > 0 || passed != plan->nruns ? HL_EXIT_FAILED : HL_EXIT_OK;
+            code = failed > 0 || passed != mine ? HL_EXIT_FAILED : HL_EXIT_OK;
     }
     hl_batch_close(b);
     hl_diag_destroy(d);
@@ -193,9 +346,12 @@ const hl_cli_cmd hl_cmd_batch = {
     "status, message, wall time and metrics, and is rewritten as runs complete.\n"
     "Running the same plan again skips the runs already done (same model, settings\n"
     "and overrides) and does the others, so an interrupted batch loses nothing.\n"
-    "A failed run is recorded with its message and does not stop the batch.",
+    "A failed run is recorded with its message and does not stop the batch.\n"
+    "On many machines: --shard K/N does one share of the runs (shards may run at\n"
+    "once on one output folder), --slurm prints a Slurm array script of the shards,\n"
+    "and 'hoplite batch --merge DIR' joins their summaries into DIR/summary.json.",
     batch_opts,
-    1,
+    0, /* PLAN, but none with --merge */
     1,
     offsetof(batch_args, pos),
     "missing PLAN (a batch plan, .json)",

@@ -38,6 +38,11 @@ typedef struct hl_batch_opts {
     int jobs;             /* worker processes at a time; 0: one per processor */
     double timeout;       /* s a run may take (wall clock); 0: no limit */
     int redo_failed;      /* do again the runs recorded as failed */
+    /* A share of the plan (a Slurm array task, a machine): with nshards > 0, only the runs
+     * i (0-based, plan order) with i % nshards == shard - 1, shard 1..nshards. Shards of
+     * one count share the output folder (results, records) and may run at once; each
+     * writes summary-SHARD-of-NSHARDS.json, which hl_batch_merge joins into summary.json. */
+    int shard, nshards;
     hl_limits limits;     /* the readers' limits (plan, model) and the results memory */
     const char *const *plugins; /* plug-ins loaded before the model, in order */
     size_t nplugins;
@@ -70,6 +75,15 @@ HL_API const char *hl_batch_summary_path(const hl_batch *b);
 HL_API void hl_batch_reuse(hl_batch *b);
 /* The outcome of run i: state pending, running, ok or failed, with its message. */
 HL_API const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i);
+/* Run i is this batch's (always, but for a shard: hl_batch_opts.shard). */
+HL_API int hl_batch_owns(const hl_batch *b, size_t i);
+
+/* Join the shard summaries in out_dir (summary-K-of-N.json, K = 1..N, every one there, of
+ * one plan) into out_dir/summary.json: what one batch of the whole plan writes, runs in
+ * plan order, counts summed (jobs: the shards' sum; wall_s: the longest shard's). Takes
+ * the folder's lock, so not while a shard still runs. *nshards: N. */
+HL_API hl_status hl_batch_merge(const char *out_dir, const hl_limits *limits, int *nshards,
+                                hl_diag *d);
 
 /* Open the output folder and run every run not done yet (above). Returns HL_OK when every
  * run has an outcome (failed runs included: see hl_batch_outcome), or the failure that

@@ -68,6 +68,7 @@ typedef struct hl_batch_info {
     int jobs;
     double wall_s; /* this invocation so far */
     int finished;  /* the scheduler has stopped (every run has an outcome, or it gave up) */
+    int shard, nshards; /* a shard's summary (nshards > 0): its runs only */
 } hl_batch_info;
 
 /* Write summary.json (atomically): the batch's counts and every run with its overrides,
