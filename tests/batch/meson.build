@@ -26,3 +26,14 @@ foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'divergi
     depends : [hoplite_exe, pump_logic_plugin],
     suite : 'batch', timeout : 120)
 endforeach
+
+# A real Slurm: munged, slurmctld and slurmd (Debian's munge, slurmctld, slurmd,
+# slurm-client) started by the script on this node, the --slurm script submitted as an
+# array of 4 shards, the merged summary compared with a local batch's. About 10 s; needs
+# root and the daemons (skipped without them), so only with -Dlong_tests=true.
+if get_option('long_tests')
+  test('batch_slurm_daemons', find_program('bash'),
+    args : [files('slurm_daemons.sh'), hoplite_exe.full_path(),
+            meson.current_source_dir() / 'models' / 'charge.xml'],
+    depends : hoplite_exe, suite : 'batch', timeout : 300)
+endif
