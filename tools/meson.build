@@ -145,3 +145,13 @@ hoplite_exe = executable('hoplite',
   install : true)
 subdir('cli')
 subdir('python')
+
+# hoplite-mpi (tools/mpi/): a batch plan over the ranks of an MPI job. Built only when an
+# MPI (Debian: openmpi-bin, libopenmpi-dev) is found; the hoplite program never links it.
+mpi_dep = dependency('mpi', language : 'c', required : false)
+if mpi_dep.found()
+  hoplite_mpi_exe = executable('hoplite-mpi', files('mpi/hoplite_mpi.c'),
+    dependencies : [hoplite_dep, mpi_dep, m_dep],
+    install_rpath : '$ORIGIN/../' + get_option('libdir'),
+    install : true)
+endif

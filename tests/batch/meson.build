@@ -27,6 +27,19 @@ foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'divergi
     suite : 'batch', timeout : 120)
 endforeach
 
+# hoplite-mpi under mpirun --oversubscribe -n 3 (when an MPI was found): run by run the
+# local batch's results; resuming after the whole job is killed; a rank killed midway.
+mpirun = find_program('mpirun', required : false)
+if mpi_dep.found() and mpirun.found()
+  foreach t : ['identical', 'resume_after_kill', 'rank_killed']
+    test('batch_mpi_' + t, python3,
+      args : [files('test_mpi.py'), hoplite_exe.full_path(), hoplite_mpi_exe.full_path(),
+              meson.current_source_dir() / 'models', t],
+      depends : [hoplite_exe, hoplite_mpi_exe], suite : 'batch', timeout : 180,
+      is_parallel : false)
+  endforeach
+endif
+
 # A real Slurm: munged, slurmctld and slurmd (Debian's munge, slurmctld, slurmd,
 # slurm-client) started by the script on this node, the --slurm script submitted as an
 # array of 4 shards, the merged summary compared with a local batch's. About 10 s; needs

@@ -51,6 +51,8 @@ struct hl_batch {
     hl_summary *summary; /* summary.json's entries, rendered once per change */
     int lock_fd, shard_lock_fd;
     char **own_names; /* a shard's run names, sorted (whose stale files it may remove) */
+    unsigned char *lost; /* per run: running when an earlier batch here ended, no record */
+    size_t nlost;
     size_t nown;
     int jobs;
     double t0;
@@ -504,6 +506,43 @@ static void reuse_records(batch *b)
     }
 }
 
+/* The runs the summary of an earlier batch on this folder left "running" (it ended, was
+ * killed, or lost a rank, with them under way) and that have no record now: lost, and
+ * done again. Only as exact as that summary was current (it is rewritten at most ten
+ * times a second); a summary that cannot be read says nothing. */
+static void find_lost(batch *b)
+{
+    char *text = NULL;
+    size_t len = 0;
+    if (hl_file_read(b->summary_path, hl_limit_get(&b->o.limits, HL_LIMIT_MEMORY), &text, &len,
+                     NULL) != HL_OK)
+        return;
+    cJSON *doc = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(doc, "runs");
+    const cJSON *r;
+    /* the summary lists the runs in plan order: walk both, matching names */
+    size_t i = 0;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *name = cJSON_GetObjectItemCaseSensitive(r, "name");
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+        if (!cJSON_IsString(name) || !cJSON_IsString(st))
+            continue;
+        while (i < b->plan.nruns && strcmp(b->plan.runs[i].name, name->valuestring) != 0)
+            i++;
+        if (i >= b->plan.nruns)
+            break;
+        if (strcmp(st->valuestring, "running") == 0 && b->outs[i].state == HL_RUN_PENDING &&
+            owns(b, i)) {
+            b->lost[i] = 1;
+            b->nlost++;
+        }
+        i++;
+    }
+    cJSON_Delete(doc);
+}
+
 /* ------------------------------------------------------------------- workers ---- */
 
 /* The first error of d as one line, or NULL. */
@@ -696,9 +735,8 @@ static int pool_task(void *ctx, size_t i, hl_task_out *out)
 
 /* The worker of run e->task has ended: take the outcome it sent (that of its record), or
  * say why there is none. */
-static void pool_end(void *ctx, const hl_task_end *e)
+static void take_end(batch *b, const hl_task_end *e, const char *lost)
 {
-    batch *b = ctx;
     size_t i = e->task;
     hl_run_outcome o;
     memset(&o, 0, sizeof o);
@@ -708,7 +746,9 @@ static void pool_end(void *ctx, const hl_task_end *e)
         b->outs[i] = o;
     } else {
         char msg[256];
-        if (!e->started)
+        if (lost)
+            snprintf(msg, sizeof msg, "%s", lost);
+        else if (!e->started)
             snprintf(msg, sizeof msg, "cannot start a worker process: %s", strerror(e->err));
         else if (e->timed_out)
             snprintf(msg, sizeof msg, "timed out: stopped after %.6g s (--timeout)",
@@ -727,6 +767,11 @@ static void pool_end(void *ctx, const hl_task_end *e)
         b->finished_now++;
     count_outcome(b, i);
     b->dirty = 1;
+}
+
+static void pool_end(void *ctx, const hl_task_end *e)
+{
+    take_end(ctx, e, NULL);
 }
 
 /* summary.json is rewritten after runs complete, but not more often than every
@@ -775,6 +820,7 @@ void hl_batch_close(hl_batch *b)
     if (b->shard_lock_fd >= 0)
         close(b->shard_lock_fd);
     free(b->own_names);
+    free(b->lost);
     free(b);
 }
 
@@ -833,13 +879,14 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
                              o->nshards, o->nshards);
     }
     b->own_names = hl_calloc(n ? n : 1, sizeof *b->own_names);
+    b->lost = hl_calloc(n ? n : 1, 1);
     for (size_t i = 0; b->own_names && o->nshards > 0 && i < n; i++)
         if (owns(b, i))
             b->own_names[b->nown++] = b->plan.runs[i].name;
     if (b->own_names)
         qsort(b->own_names, b->nown, sizeof *b->own_names, cmp_str);
     if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary ||
-        !b->own_names) {
+        !b->own_names || !b->lost) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     }
@@ -857,7 +904,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     s = hl_job_create(&jo, d, &b->job);
     if (s == HL_OK)
         s = prepare_logs(b, d);
-    if (s == HL_OK)
+    if (s == HL_OK && !o->skip_run_checks)
         s = check_runs(b, d);
     if (s == HL_OK)
         s = make_keys(b, d);
@@ -894,18 +941,29 @@ int hl_batch_owns(const hl_batch *b, size_t i)
     return i < b->plan.nruns && owns(b, i);
 }
 
+int hl_batch_was_lost(const hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && b->lost[i];
+}
+
+size_t hl_batch_lost_count(const hl_batch *b)
+{
+    return b->nlost;
+}
+
 void hl_batch_reuse(hl_batch *b)
 {
     reuse_records(b);
 }
 
-hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
+hl_status hl_batch_begin(hl_batch *b, int jobs, hl_diag *d)
 {
     b->t0 = hl_clock_seconds();
     hl_status s = open_output(b, d);
     if (s != HL_OK)
         return s;
     reuse_records(b);
+    find_lost(b);
     size_t reused = 0, mine = 0;
     for (size_t i = 0; i < b->plan.nruns; i++) {
         mine += owns(b, i);
@@ -917,22 +975,87 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
                 b->o.on_failed(b->o.ctx, b->plan.runs[i].name, b->outs[i].message, 1);
         }
     }
-    b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
-    if (b->jobs > BATCH_MAX_JOBS)
-        b->jobs = BATCH_MAX_JOBS;
-    if ((size_t)b->jobs > mine - reused)
-        b->jobs = mine - reused > 0 ? (int)(mine - reused) : 1;
+    b->jobs = jobs;
+    if (b->jobs <= 0) {
+        b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
+        if (b->jobs > BATCH_MAX_JOBS)
+            b->jobs = BATCH_MAX_JOBS;
+        if ((size_t)b->jobs > mine - reused)
+            b->jobs = mine - reused > 0 ? (int)(mine - reused) : 1;
+    }
     b->d = d;
     b->last_summary = -1.0;
     b->summary_gap = SUMMARY_MIN_INTERVAL;
     b->last_progress = -1.0;
     b->summary_status = HL_OK;
-    s = write_summary(b, 0, d);
+    return write_summary(b, 0, d);
+}
+
+int hl_batch_want(hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && pool_want(b, i);
+}
+
+size_t hl_batch_result_max(const hl_batch *b)
+{
+    return hl_run_outcome_pack_max(b->plan.nmetrics);
+}
+
+size_t hl_batch_run(hl_batch *b, size_t i, void *buf, size_t cap)
+{
+    hl_task_out out = {buf, cap, 0};
+    (void)pool_task(b, i, &out);
+    return out.n;
+}
+
+void hl_batch_ended(hl_batch *b, size_t i, const void *result, size_t n, const char *lost,
+                    double wall)
+{
+    hl_task_end e;
+    memset(&e, 0, sizeof e);
+    e.task = i;
+    e.started = 1;
+    e.exited = lost == NULL;
+    e.result = result;
+    e.nresult = n;
+    e.wall = wall;
+    take_end(b, &e, lost);
+}
+
+int hl_batch_tick(hl_batch *b)
+{
+    return pool_tick(b);
+}
+
+double hl_batch_cost(const hl_batch *b, size_t i)
+{
+    if (i >= b->plan.nruns)
+        return NAN;
+    char *rec = join(b->state_dir, b->plan.runs[i].name, ".json");
+    hl_run_outcome o;
+    memset(&o, 0, sizeof o);
+    double t = rec && hl_batch_read_record(rec, &b->plan, i, NULL, &o) ? o.wall_s : NAN;
+    hl_run_outcome_clear(&o);
+    free(rec);
+    return t;
+}
+
+hl_status hl_batch_end(hl_batch *b, hl_diag *d)
+{
+    hl_status sw = write_summary(b, 1, d);
+    progress(b);
+    b->d = NULL;
+    return b->summary_status != HL_OK ? b->summary_status : sw;
+}
+
+hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
+{
+    hl_status s = hl_batch_begin(b, 0, d);
     if (s == HL_OK) {
         hl_workers w = {b->jobs,
                         b->o.timeout,
                         PROGRESS_INTERVAL,
-                        hl_run_outcome_pack_max(b->plan.nmetrics),
+                        hl_batch_result_max(b),
                         b,
                         pool_want,
                         pool_task,
@@ -941,12 +1064,8 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
                         1};
         s = hl_workers_run(&w, b->plan.nruns, d);
     }
-    hl_status sw = write_summary(b, 1, d);
-    progress(b);
-    b->d = NULL;
-    if (s == HL_OK)
-        s = b->summary_status != HL_OK ? b->summary_status : sw;
-    return s;
+    hl_status se = b->d ? hl_batch_end(b, d) : HL_OK;
+    return s != HL_OK ? s : se;
 }
 
 /* ------------------------------------------------------------------ merging ---- */

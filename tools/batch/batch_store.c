@@ -493,7 +493,7 @@ int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const cha
     const cJSON *msg = cJSON_GetObjectItemCaseSensitive(doc, "message");
     const cJSON *res = cJSON_GetObjectItemCaseSensitive(doc, "results");
     const cJSON *mets = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
-    int ok = is_str(doc, "format", "hoplite-batch-run") && is_str(doc, "key", key) &&
+    int ok = is_str(doc, "format", "hoplite-batch-run") && (!key || is_str(doc, "key", key)) &&
              is_str(doc, "name", p->runs[i].name) && get_num(doc, "exit_code", &code) &&
              get_num(doc, "wall_s", &r.wall_s) && get_num(doc, "results_bytes", &bytes) &&
              (cJSON_IsNull(msg) || cJSON_IsString(msg)) &&

@@ -320,6 +320,15 @@ static int batch(const hl_cli *cli, void *vargs)
             failed += r->state == HL_RUN_FAILED;
             reused += r->reused;
         }
+        if (hl_batch_lost_count(b) > 0) {
+            fprintf(stderr, "hoplite batch: %zu runs were lost by an earlier batch (under way "
+                            "when it was killed), done again:",
+                    hl_batch_lost_count(b));
+            for (size_t i = 0; i < plan->nruns; i++)
+                if (hl_batch_was_lost(b, i))
+                    fprintf(stderr, " %s", plan->runs[i].name);
+            fputc('\n', stderr);
+        }
         if (s == HL_OK || passed + failed > 0)
             fprintf(stderr,
                     "hoplite batch: %zu runs: %zu passed, %zu failed (%zu done before); "

@@ -43,6 +43,9 @@ typedef struct hl_batch_opts {
      * one count share the output folder (results, records) and may run at once; each
      * writes summary-SHARD-of-NSHARDS.json, which hl_batch_merge joins into summary.json. */
     int shard, nshards;
+    /* Leave out the check of every run's overrides (hl_batch_open): the runs were checked
+     * by another process of the same batch (hoplite-mpi's rank 0). */
+    int skip_run_checks;
     hl_limits limits;     /* the readers' limits (plan, model) and the results memory */
     const char *const *plugins; /* plug-ins loaded before the model, in order */
     size_t nplugins;
@@ -77,6 +80,38 @@ HL_API void hl_batch_reuse(hl_batch *b);
 HL_API const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i);
 /* Run i is this batch's (always, but for a shard: hl_batch_opts.shard). */
 HL_API int hl_batch_owns(const hl_batch *b, size_t i);
+/* After hl_batch_execute or hl_batch_begin: run i was lost by an earlier batch on the
+ * folder (its summary.json said "running": it was under way when that batch was killed or
+ * lost a worker or rank) and has no record; it is done again. */
+HL_API int hl_batch_was_lost(const hl_batch *b, size_t i);
+HL_API size_t hl_batch_lost_count(const hl_batch *b);
+
+/* The engine's steps, for a scheduler of its own (hoplite-mpi: rank 0 hands runs to other
+ * processes, which run them in-process). hl_batch_execute is begin, the local worker pool
+ * calling want / run / ended / tick, and end.
+ *   hl_batch_begin: open the output folder, take the runs already done, write the first
+ *     summary; `jobs` is what the summary says (0: as hl_batch_execute would).
+ *   hl_batch_want: run i is to be done now (not done, this batch's); its stale results
+ *     and record are removed and it shows as running. Call it once per run handed out.
+ *   hl_batch_run, where the run is made (any process that opened the same plan): load,
+ *     run, write the results and the record; returns the outcome packed into buf (at most
+ *     cap bytes; hl_batch_result_max is enough), 0 when the record could not be written.
+ *   hl_batch_ended, in the scheduler: the run's packed outcome (n bytes), or lost != NULL:
+ *     no outcome came, lost says why (the run is recorded as failed in this batch's
+ *     summary, and done again by the next).
+ *   hl_batch_tick: rewrite the summary and report progress when due; call it often.
+ *   hl_batch_end: the last summary. */
+HL_API hl_status hl_batch_begin(hl_batch *b, int jobs, hl_diag *d);
+HL_API int hl_batch_want(hl_batch *b, size_t i);
+HL_API size_t hl_batch_result_max(const hl_batch *b);
+HL_API size_t hl_batch_run(hl_batch *b, size_t i, void *buf, size_t cap);
+HL_API void hl_batch_ended(hl_batch *b, size_t i, const void *result, size_t n,
+                           const char *lost, double wall);
+HL_API int hl_batch_tick(hl_batch *b);
+/* What run i is expected to take, s: the wall time an earlier batch recorded for it (with
+ * any key: the model or plan may have changed since), NaN when none did. */
+HL_API double hl_batch_cost(const hl_batch *b, size_t i);
+HL_API hl_status hl_batch_end(hl_batch *b, hl_diag *d);
 
 /* Join the shard summaries in out_dir (summary-K-of-N.json, K = 1..N, every one there, of
  * one plan) into out_dir/summary.json: what one batch of the whole plan writes, runs in

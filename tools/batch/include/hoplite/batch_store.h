@@ -57,8 +57,8 @@ HL_API void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out
 /* Write the record of run i to `path` (atomically). */
 HL_API hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
                                        const char *key, const hl_run_outcome *o, hl_diag *d);
-/* Read the record of run i: 1 when it exists, parses, names run i, carries `key` and says
- * "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
+/* Read the record of run i: 1 when it exists, parses, names run i, carries `key` (NULL: any
+ * key) and says "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
 HL_API int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
                                 hl_run_outcome *o);
 
