@@ -7,6 +7,7 @@
  * removed when it passes and kept (its path printed) when it fails.
  */
 #include <cjson/cJSON.h>
+#include <hoplite/results.h>
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -765,6 +766,39 @@ static int test_usage(void)
 }
 
 
+
+/* summary.csv: a row per run, the overrides with their unit in the header, the metrics
+ * with theirs, the numbers as summary.json has them. */
+static int test_summary_csv(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", grid_plan));
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    char path[PATH_MAX + 64];
+    in_dir("plan-results/summary.csv", path, sizeof path);
+    char *csv = slurp(path);
+    ENSURE(csv);
+    ENSURE_HAS(csv, "name,group,status,exit_code,volume [L],kc,t63 [s],max(gauge.out) [Pa],"
+                    "wall_s [s],message\n");
+    cJSON *s = read_json("plan-results/summary.json");
+    ENSURE(s);
+    /* g-5: volume 1 L, kc 2e-11; its t63 exactly as summary.json writes it */
+    char t63[40], want[160];
+    hl_json_number(num(get(run_entry(s, "g-5"), "metrics"), "t63"), t63, sizeof t63);
+    snprintf(want, sizeof want, "\ng-5,g,ok,0,1,2e-11,%s,", t63);
+    ENSURE_HAS(csv, want);
+    int lines = 0;
+    for (const char *c = csv; *c; c++)
+        lines += *c == '\n';
+    ENSURE(lines == 7); /* the header and 6 runs */
+    cJSON_Delete(s);
+    free(csv);
+    return pass();
+}
+
 /* ------------------------------------------------------------------ shards ---- */
 
 /* 13 runs: shards of 4 take 4, 3, 3, 3. */
@@ -861,6 +895,7 @@ static int test_shards_merge(void)
     ENSURE(cJSON_Compare(a, b, 1));
     cJSON_Delete(a);
     cJSON_Delete(b);
+    ENSURE(exists("out/summary.csv") && !exists("out/summary-1-of-4.csv"));
     /* A shard again: all its runs are done already. */
     RUN(p, "batch", "plan.json", "-o", "out", "--shard", "2/4");
     ENSURE_CODE(p, 0);
@@ -962,6 +997,7 @@ static const tk_test tests[] = {
     {"locked_output", test_locked_output},
     {"list", test_list},
     {"usage", test_usage},
+    {"summary_csv", test_summary_csv},
     {"shards_merge", test_shards_merge},
     {"merge_errors", test_merge_errors},
     {"slurm_script", test_slurm_script},

@@ -45,6 +45,7 @@ struct hl_batch {
     hl_job *job;
     char *out_dir, *state_dir, *summary_path;
     char **logs;       /* the log list every run uses (model's or plan's, plus metrics') */
+    char **metric_units; /* per metric, its SI unit ("" for none) */
     size_t nlogs;
     char (*keys)[17];
     hl_run_outcome *outs;
@@ -231,6 +232,20 @@ static hl_status prepare_logs(batch *b, hl_diag *d)
             s = init_serial(b, m);
         if (s != HL_OK)
             goto done;
+    }
+    b->metric_units = hl_calloc(p->nmetrics + 1, sizeof *b->metric_units);
+    for (size_t k = 0; b->metric_units && k < p->nmetrics; k++) {
+        hl_plan_metric *mt = &p->metrics[k];
+        long vi = hl_results_find(m, mt->var);
+        int time = mt->stat == HL_METRIC_TIME_TO || mt->stat == HL_METRIC_TIME_OF_MAX ||
+                   mt->stat == HL_METRIC_TIME_OF_MIN;
+        b->metric_units[k] = hl_strdup(time ? "s" : vi >= 0 ? hl_results_unit(m, (size_t)vi) : "");
+        if (!b->metric_units[k])
+            s = HL_ERR_NOMEM;
+    }
+    if (!b->metric_units || s != HL_OK) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        goto done;
     }
     for (size_t k = 0; k < p->nmetrics; k++) {
         hl_plan_metric *mt = &p->metrics[k];
@@ -696,8 +711,9 @@ static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
 
 static hl_status write_summary(batch *b, int finished, hl_diag *d)
 {
-    hl_batch_info info = {b->out_dir,   b->jobs,        hl_clock_seconds() - b->t0,
-                          finished,     b->o.shard,     b->o.nshards};
+    hl_batch_info info = {b->out_dir,  b->jobs,    hl_clock_seconds() - b->t0,
+                          finished,    b->o.shard, b->o.nshards,
+                          (const char *const *)b->metric_units};
     return hl_summary_write(b->summary, b->summary_path, b->outs, &info, d);
 }
 
@@ -809,6 +825,9 @@ void hl_batch_close(hl_batch *b)
     for (size_t i = 0; i < b->nlogs; i++)
         free(b->logs[i]);
     free(b->logs);
+    for (size_t k = 0; b->metric_units && k < b->plan.nmetrics; k++)
+        free(b->metric_units[k]);
+    free(b->metric_units);
     free(b->keys);
     free(b->out_dir);
     free(b->state_dir);
@@ -1040,9 +1059,24 @@ double hl_batch_cost(const hl_batch *b, size_t i)
     return t;
 }
 
+/* summary.csv beside summary.json, from it (a shard writes none: its merge does). */
+static hl_status write_csv(const batch *b, const char *summary_json, hl_diag *d)
+{
+    char *csv = hl_strdup(summary_json);
+    size_t n = csv ? strlen(csv) : 0;
+    if (!csv || n < 5)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    memcpy(csv + n - 5, ".csv", 5); /* summary.json -> summary.csv */
+    hl_status s = hl_batch_write_csv(summary_json, csv, &b->o.limits, d);
+    free(csv);
+    return s;
+}
+
 hl_status hl_batch_end(hl_batch *b, hl_diag *d)
 {
     hl_status sw = write_summary(b, 1, d);
+    if (sw == HL_OK && b->o.nshards <= 0)
+        sw = write_csv(b, b->summary_path, d);
     progress(b);
     b->d = NULL;
     return b->summary_status != HL_OK ? b->summary_status : sw;
@@ -1283,6 +1317,12 @@ hl_status hl_batch_merge(const char *out_dir, const hl_limits *limits, int *nsha
             s = hl_out_commit(&f, d);
         }
         cJSON_free(text);
+    }
+    if (s == HL_OK) {
+        batch tmp;
+        memset(&tmp, 0, sizeof tmp);
+        tmp.o.limits = *limits;
+        s = write_csv(&tmp, path, d);
     }
     if (s == HL_OK)
         *nshards = n;

@@ -323,6 +323,12 @@ static char *summary_head(const hl_plan *p, const hl_run_outcome *outs,
         cJSON *s = cJSON_CreateString(p->metrics[k].name);
         ok = s && cJSON_AddItemToArray(names, s);
     }
+    cJSON *units = ok && info->metric_units ? cJSON_AddArrayToObject(doc, "metric_units") : NULL;
+    ok = ok && (units || !info->metric_units);
+    for (size_t k = 0; ok && units && k < p->nmetrics; k++) {
+        cJSON *s = cJSON_CreateString(info->metric_units[k]);
+        ok = s && cJSON_AddItemToArray(units, s);
+    }
     ok = ok && cJSON_AddArrayToObject(doc, "runs") != NULL;
     char *t = ok ? cJSON_Print(doc) : NULL;
     cJSON_Delete(doc);
@@ -370,6 +376,191 @@ hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     hl_status s = hl_summary_write(sm, path, outs, info, d);
     hl_summary_destroy(sm);
+    return s;
+}
+
+/* ---------------------------------------------------------------- summary.csv ---- */
+
+/* A CSV field (RFC 4180): quoted when it holds a comma, a quote or a line break. */
+static void csv_field(FILE *f, const char *s)
+{
+    if (!s[strcspn(s, ",\"\r\n")]) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+/* "0.5 L" -> number "0.5", unit "L"; "1e-11" -> unit "". 0 when not a number (an
+ * expression, "p_sys/2"). */
+static int split_value(const char *v, char *num, size_t nnum, const char **unit)
+{
+    char *end = NULL;
+    (void)strtod(v, &end);
+    if (end == v || (size_t)(end - v) >= nnum)
+        return 0;
+    memcpy(num, v, (size_t)(end - v));
+    num[end - v] = '\0';
+    while (*end == ' ')
+        end++;
+    *unit = end;
+    return *end == '\0' || strspn(end, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789^*/()-._ ") == strlen(end);
+}
+
+/* One overridden parameter's column: its name and the unit all its values have (NULL:
+ * they differ, or one is not a number: the values as written). */
+typedef struct csv_col {
+    const char *name;
+    const char *unit;
+    int plain;
+} csv_col;
+
+/* A number of the summary as it was written (cJSON reads it back exactly; hl_json_number
+ * writes it again the same), empty for null. */
+static void csv_number(FILE *f, const cJSON *v)
+{
+    char buf[40];
+    if (cJSON_IsNumber(v))
+        fputs(hl_json_number(v->valuedouble, buf, sizeof buf), f);
+}
+
+static hl_status write_csv_doc(const cJSON *doc, const char *csv, hl_diag *d)
+{
+    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(doc, "runs");
+    const cJSON *metrics = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
+    const cJSON *units = cJSON_GetObjectItemCaseSensitive(doc, "metric_units");
+    int nruns = cJSON_GetArraySize(runs);
+    /* the columns: each overridden name once, in the order first met */
+    size_t ncols = 0, cap = 0;
+    csv_col *cols = NULL;
+    const cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *ov;
+        cJSON_ArrayForEach(ov, cJSON_GetObjectItemCaseSensitive(r, "overrides"))
+        {
+            if (!cJSON_IsString(ov))
+                continue;
+            size_t k = 0;
+            while (k < ncols && strcmp(cols[k].name, ov->string) != 0)
+                k++;
+            char num[64];
+            const char *unit = NULL;
+            int plain = split_value(ov->valuestring, num, sizeof num, &unit);
+            if (k == ncols) {
+                if (ncols == cap) {
+                    cap = cap ? 2 * cap : 8;
+                    csv_col *nc = hl_realloc(cols, cap * sizeof *cols);
+                    if (!nc) {
+                        free(cols);
+                        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+                    }
+                    cols = nc;
+                }
+                cols[ncols++] = (csv_col){ov->string, plain ? unit : NULL, plain};
+            } else if (cols[k].plain && (!plain || strcmp(cols[k].unit, unit) != 0)) {
+                cols[k].plain = 0;
+            }
+        }
+    }
+    hl_out_file f;
+    hl_status s = hl_out_open(&f, csv, NULL, d);
+    if (s != HL_OK) {
+        free(cols);
+        return s;
+    }
+    fputs("name,group,status,exit_code", f.f);
+    char head[512];
+    for (size_t k = 0; k < ncols; k++) {
+        if (cols[k].plain && cols[k].unit[0])
+            snprintf(head, sizeof head, "%s [%s]", cols[k].name, cols[k].unit);
+        else
+            snprintf(head, sizeof head, "%s", cols[k].name);
+        fputc(',', f.f);
+        csv_field(f.f, head);
+    }
+    int nm = cJSON_GetArraySize(metrics);
+    for (int k = 0; k < nm; k++) {
+        const cJSON *m = cJSON_GetArrayItem(metrics, k), *u = cJSON_GetArrayItem(units, k);
+        if (!cJSON_IsString(m))
+            continue;
+        if (cJSON_IsString(u) && u->valuestring[0])
+            snprintf(head, sizeof head, "%s [%s]", m->valuestring, u->valuestring);
+        else
+            snprintf(head, sizeof head, "%s", m->valuestring);
+        fputc(',', f.f);
+        csv_field(f.f, head);
+    }
+    fputs(",wall_s [s],message\n", f.f);
+    for (int i = 0; i < nruns; i++) {
+        r = cJSON_GetArrayItem(runs, i);
+        const cJSON *ov = cJSON_GetObjectItemCaseSensitive(r, "overrides");
+        static const char *const first[3] = {"name", "group", "status"};
+        for (int q = 0; q < 3; q++) {
+            const cJSON *v = cJSON_GetObjectItemCaseSensitive(r, first[q]);
+            if (q > 0)
+                fputc(',', f.f);
+            csv_field(f.f, cJSON_IsString(v) ? v->valuestring : "");
+        }
+        fputc(',', f.f);
+        csv_number(f.f, cJSON_GetObjectItemCaseSensitive(r, "exit_code"));
+        for (size_t k = 0; k < ncols; k++) {
+            const cJSON *v = cJSON_GetObjectItemCaseSensitive(ov, cols[k].name);
+            fputc(',', f.f);
+            char num[64];
+            const char *unit;
+            if (!cJSON_IsString(v))
+                continue;
+            if (cols[k].plain && split_value(v->valuestring, num, sizeof num, &unit))
+                fputs(num, f.f);
+            else
+                csv_field(f.f, v->valuestring);
+        }
+        const cJSON *mv = cJSON_GetObjectItemCaseSensitive(r, "metrics");
+        for (int k = 0; k < nm; k++) {
+            const cJSON *m = cJSON_GetArrayItem(metrics, k);
+            fputc(',', f.f);
+            if (cJSON_IsString(m))
+                csv_number(f.f, cJSON_GetObjectItemCaseSensitive(mv, m->valuestring));
+        }
+        fputc(',', f.f);
+        csv_number(f.f, cJSON_GetObjectItemCaseSensitive(r, "wall_s"));
+        fputc(',', f.f);
+        const cJSON *msg = cJSON_GetObjectItemCaseSensitive(r, "message");
+        csv_field(f.f, cJSON_IsString(msg) ? msg->valuestring : "");
+        fputc('\n', f.f);
+    }
+    free(cols);
+    return hl_out_commit(&f, d);
+}
+
+hl_status hl_batch_write_csv(const char *summary_json, const char *csv, const hl_limits *limits,
+                             hl_diag *d)
+{
+    char *text = NULL;
+    size_t len = 0;
+    hl_file_error fe;
+    if (hl_file_read(summary_json, hl_limit_get(limits, HL_LIMIT_MEMORY), &text, &len, &fe) !=
+        HL_OK)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(summary_json, 0),
+                             "cannot read the summary: %s",
+                             fe.err ? strerror(fe.err) : "not a regular file, or too large");
+    cJSON *doc = cJSON_ParseWithLength(text, len);
+    free(text);
+    if (!doc || !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(doc, "runs"))) {
+        cJSON_Delete(doc);
+        return hl_diag_error(d, HL_ERR_PARSE, hl_where_file(summary_json, 0),
+                             "not a summary of hoplite batch");
+    }
+    hl_status s = write_csv_doc(doc, csv, d);
+    cJSON_Delete(doc);
     return s;
 }
 

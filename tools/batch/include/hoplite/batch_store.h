@@ -69,6 +69,7 @@ typedef struct hl_batch_info {
     double wall_s; /* this invocation so far */
     int finished;  /* the scheduler has stopped (every run has an outcome, or it gave up) */
     int shard, nshards; /* a shard's summary (nshards > 0): its runs only */
+    const char *const *metric_units; /* per plan metric, its SI unit ("" none); may be NULL */
 } hl_batch_info;
 
 /* Write summary.json (atomically): the batch's counts and every run with its overrides,
@@ -85,6 +86,13 @@ HL_API void hl_summary_destroy(hl_summary *s);
 HL_API void hl_summary_changed(hl_summary *s, size_t i);
 HL_API hl_status hl_summary_write(hl_summary *s, const char *path, const hl_run_outcome *outs,
                                   const hl_batch_info *info, hl_diag *d);
+
+/* summary.csv from summary.json (atomically; docs/batch.md "summary.csv"): a row per run
+ * with its name, group, status, exit code, one column per overridden parameter (the
+ * number, with its unit in the header when every run's value has the same one; else the
+ * value as written), one per metric (with its unit), its wall time and message. */
+HL_API hl_status hl_batch_write_csv(const char *summary_json, const char *csv,
+                                    const hl_limits *limits, hl_diag *d);
 
 /* A run's outcome as bytes, from where it ran to the batch (a worker's pipe, an MPI
  * message): hl_run_outcome_pack writes it to buf and returns its size (0 when cap cannot
