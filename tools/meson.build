@@ -47,7 +47,8 @@ hoplite_results_dep = declare_dependency(link_with : hoplite_results_lib,
 
 # Batch plans, the run store and the engine.
 hoplite_batch_lib = static_library('hoplite_batch',
-  files('batch/batch_plan.c', 'batch/batch_store.c', 'batch/batch_run.c'),
+  files('batch/batch_plan.c', 'batch/batch_store.c', 'batch/batch_run.c',
+        'batch/batch_sens.c'),
   include_directories : tools_batch_inc,
   dependencies : [core_dep, cjson_dep, m_dep, hoplite_results_dep, hoplite_job_dep])
 hoplite_batch_dep = declare_dependency(link_with : hoplite_batch_lib,

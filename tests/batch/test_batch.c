@@ -799,6 +799,44 @@ static int test_summary_csv(void)
     return pass();
 }
 
+
+/* Morris on the step response with a model parameter nothing uses: its mu* is 0 (every
+ * move of it leaves the runs identical), the volume's and the orifice's are not. */
+static int test_morris_report(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json",
+                      "{\"model\": \"@M/charge_unused.xml\", \"settings\": {\"stop\": 0.3,"
+                      " \"samples\": 301},\n"
+                      " \"sweeps\": [{\"name\": \"m\", \"morris\": {\n"
+                      "   \"kc\": {\"min\": 1e-11, \"max\": 4e-11},\n"
+                      "   \"volume\": {\"min\": 0.5, \"max\": 2, \"unit\": \"L\"},\n"
+                      "   \"unused\": {\"min\": 0, \"max\": 100}}, \"samples\": 4, \"seed\": 8}],\n"
+                      " \"metrics\": [{\"name\": \"t63\", \"var\": \"gauge.out\", \"stat\":"
+                      " \"time_to\", \"threshold\": \"" P63 "\"}]}\n"));
+    RUN(p, "batch", "plan.json", "--jobs", "2");
+    ENSURE_CODE(p, 0);
+    ENSURE_HAS(p.err, "16 runs: 16 passed");
+    ENSURE_HAS(p.err, "sensitivity indices in plan-results/sensitivity.txt");
+    proc_free(&p);
+    cJSON *s = read_json("plan-results/sensitivity.json");
+    ENSURE(s);
+    const cJSON *sw = cJSON_GetArrayItem(get(s, "sweeps"), 0);
+    ENSURE(sw && strcmp(str(sw, "method"), "morris") == 0 && num(sw, "runs") == 16);
+    const cJSON *t63 = get(get(sw, "metrics"), "t63");
+    const cJSON *mus = get(t63, "mu_star");
+    fprintf(stderr, "  mu*: kc %g s, volume %g s, unused %g s\n", num(mus, "kc"),
+            num(mus, "volume"), num(mus, "unused"));
+    ENSURE(num(mus, "unused") == 0.0);
+    ENSURE(num(mus, "kc") > 0.01 && num(mus, "volume") > 0.01);
+    /* a bigger orifice charges faster, a bigger volume slower */
+    ENSURE(num(get(t63, "mu"), "kc") < 0 && num(get(t63, "mu"), "volume") > 0);
+    ENSURE(exists("plan-results/sensitivity.txt"));
+    cJSON_Delete(s);
+    return pass();
+}
+
 /* ------------------------------------------------------------------ shards ---- */
 
 /* 13 runs: shards of 4 take 4, 3, 3, 3. */
@@ -998,6 +1036,7 @@ static const tk_test tests[] = {
     {"list", test_list},
     {"usage", test_usage},
     {"summary_csv", test_summary_csv},
+    {"morris_report", test_morris_report},
     {"shards_merge", test_shards_merge},
     {"merge_errors", test_merge_errors},
     {"slurm_script", test_slurm_script},

@@ -294,6 +294,114 @@ static int test_keys(void)
     return 0;
 }
 
+
+/* Ishigami's function (Ishigami and Homma 1990), a = 7, b = 0.1, on [-pi, pi]^3, and its
+ * Sobol indices in closed form (Sobol' and Levitan 1999): V = a^2/8 + b pi^4/5 +
+ * b^2 pi^8/18 + 1/2, V1 = (1 + b pi^4/5)^2 / 2, V2 = a^2/8, V3 = 0, V13 = 8 b^2 pi^8/225. */
+#define ISHI_A 7.0
+#define ISHI_B 0.1
+
+static double ishigami(double x1, double x2, double x3)
+{
+    return sin(x1) + ISHI_A * sin(x2) * sin(x2) + ISHI_B * pow(x3, 4) * sin(x1);
+}
+
+/* The plan's own runs (names, override values as written) evaluated, the indices of
+ * hl_sens_sobol against the analytic ones. N = 2^15 base points (163840 runs): the
+ * estimators' standard errors there are below 0.01 (Saltelli 2010, fig. 1). */
+static int test_sobol_ishigami(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_plan p;
+    hl_limits lim = hl_limits_default();
+    const char *text =
+        "{\"model\": \"m.xml\", \"sweeps\": [{\"name\": \"s\", \"sobol\": {"
+        " \"x1\": {\"min\": -3.141592653589793, \"max\": 3.141592653589793},"
+        " \"x2\": {\"min\": -3.141592653589793, \"max\": 3.141592653589793},"
+        " \"x3\": {\"min\": -3.141592653589793, \"max\": 3.141592653589793}},"
+        " \"samples\": 32768, \"seed\": 2024}]}";
+    ENSURE_OK(hl_plan_parse_with_limits(text, strlen(text), "dir/plan.json", &lim, &p, d), d);
+    const size_t n = 32768, k = 3;
+    ENSURE(p.nruns == n * (k + 2) && p.nsens == 1);
+    ENSURE(p.sens[0].method == HL_SENS_SOBOL && p.sens[0].first_run == 0 &&
+           p.sens[0].samples == n && p.sens[0].nruns == p.nruns);
+    ENSURE(strcmp(p.runs[0].name, "s-000001") == 0);
+    double *y = malloc(p.nruns * sizeof *y);
+    ENSURE(y);
+    for (size_t j = 0; j < p.nruns; j++) {
+        const hl_plan_run *r = &p.runs[j];
+        y[j] = ishigami(strtod(value_of(r, "x1"), NULL), strtod(value_of(r, "x2"), NULL),
+                        strtod(value_of(r, "x3"), NULL));
+    }
+    double s1[3], st[3];
+    ENSURE(hl_sens_sobol(k, n, y, s1, st));
+    const double pi4 = pow(M_PI, 4), pi8 = pow(M_PI, 8);
+    const double v = ISHI_A * ISHI_A / 8 + ISHI_B * pi4 / 5 + ISHI_B * ISHI_B * pi8 / 18 + 0.5;
+    const double v1 = 0.5 * pow(1 + ISHI_B * pi4 / 5, 2), v2 = ISHI_A * ISHI_A / 8;
+    const double v13 = 8 * ISHI_B * ISHI_B * pi8 / 225;
+    const double want_s1[3] = {v1 / v, v2 / v, 0.0};
+    const double want_st[3] = {(v1 + v13) / v, v2 / v, v13 / v};
+    for (size_t i = 0; i < k; i++) {
+        fprintf(stderr, "  x%zu: S1 %.4f (analytic %.4f)  ST %.4f (analytic %.4f)\n", i + 1,
+                s1[i], want_s1[i], st[i], want_st[i]);
+        ENSURE_NEAR(s1[i], want_s1[i], 0.02);
+        ENSURE_NEAR(st[i], want_st[i], 0.02);
+    }
+    free(y);
+    hl_plan_free(&p);
+    hl_diag_destroy(d);
+    return 0;
+}
+
+/* Morris on y = x1 + x2^2 (x3 has no effect), in unit coordinates: every elementary effect
+ * of x1 is 1, every one of x3 is 0. */
+static int test_morris_no_effect(void)
+{
+    hl_diag *d = hl_diag_create();
+    hl_plan p;
+    ENSURE_OK(parse("{\"model\": \"m.xml\", \"sweeps\": [{\"name\": \"m\", \"morris\": {"
+                    " \"x1\": {\"min\": 0, \"max\": 1}, \"x2\": {\"min\": 0, \"max\": 1},"
+                    " \"x3\": {\"min\": 10, \"max\": 20}}, \"samples\": 20, \"seed\": 5,"
+                    " \"levels\": 6}]}",
+                    &p, d),
+              d);
+    const size_t r = 20, k = 3;
+    ENSURE(p.nruns == r * (k + 1) && p.nsens == 1 && p.sens[0].levels == 6);
+    double *y = malloc(p.nruns * sizeof *y);
+    ENSURE(y);
+    for (size_t j = 0; j < p.nruns; j++) {
+        double x1 = strtod(value_of(&p.runs[j], "x1"), NULL);
+        double x2 = strtod(value_of(&p.runs[j], "x2"), NULL);
+        y[j] = x1 + x2 * x2;
+    }
+    double mu[3], mus[3], sg[3];
+    ENSURE(hl_sens_morris(k, r, p.sens[0].u, y, mu, mus, sg));
+    for (size_t i = 0; i < k; i++)
+        fprintf(stderr, "  x%zu: mu %.6g  mu* %.6g  sigma %.6g\n", i + 1, mu[i], mus[i], sg[i]);
+    ENSURE_NEAR(mu[0], 1.0, 1e-12);
+    ENSURE_NEAR(mus[0], 1.0, 1e-12);
+    ENSURE_NEAR(sg[0], 0.0, 1e-9);
+    ENSURE(mus[1] > 0.1 && sg[1] > 0.0);
+    ENSURE(mus[2] == 0.0 && mu[2] == 0.0);
+    /* each trajectory moves each parameter once by D = p / (2 (p - 1)) = 0.6 */
+    for (size_t t = 0; t < r; t++)
+        for (size_t m = 0; m < k; m++) {
+            const double *a = p.sens[0].u + (t * (k + 1) + m) * k, *b = a + k;
+            int moved = 0;
+            for (size_t i = 0; i < k; i++)
+                if (a[i] != b[i]) {
+                    moved++;
+                    ENSURE_NEAR(fabs(b[i] - a[i]), 0.6, 1e-12);
+                    ENSURE(b[i] >= 0.0 && b[i] <= 1.0);
+                }
+            ENSURE(moved == 1);
+        }
+    free(y);
+    hl_plan_free(&p);
+    hl_diag_destroy(d);
+    return 0;
+}
+
 static const tk_test tests[] = {
     {"grid_order_and_names", test_grid_order_and_names},
     {"lhs_strata", test_lhs_strata},
@@ -301,6 +409,8 @@ static const tk_test tests[] = {
     {"bad_plans", test_bad_plans},
     {"metrics", test_metrics},
     {"keys", test_keys},
+    {"sobol_ishigami", test_sobol_ishigami},
+    {"morris_no_effect", test_morris_no_effect},
     {NULL, NULL},
 };
 

@@ -645,11 +645,50 @@ static double *sample_cube(size_t n, size_t nax, int lhs, uint64_t seed)
     return u;
 }
 
+/* Keep a sensitivity sweep's design for its report (hl_plan.sens); 1 when u is taken. */
+static int add_sens(pctx *c, const char *name, int sobol, const axis *ax, size_t k, size_t n,
+                    int levels, size_t first, size_t nrows, double *u)
+{
+    hl_plan *p = c->p;
+    hl_plan_sens *ns = realloc(p->sens, (p->nsens + 1) * sizeof *ns);
+    if (!ns) {
+        nomem(c);
+        return 0;
+    }
+    p->sens = ns;
+    hl_plan_sens *e = &p->sens[p->nsens];
+    memset(e, 0, sizeof *e);
+    e->name = hl_strdup(name);
+    e->params = calloc(k + 1, sizeof *e->params);
+    for (size_t i = 0; e->params && i < k; i++)
+        if (!(e->params[i] = hl_strdup(ax[i].name))) {
+            for (size_t j = 0; j < i; j++)
+                free(e->params[j]);
+            free(e->params);
+            e->params = NULL;
+        }
+    if (!e->name || !e->params) {
+        free(e->name);
+        nomem(c);
+        return 0;
+    }
+    e->method = sobol ? HL_SENS_SOBOL : HL_SENS_MORRIS;
+    e->nparams = k;
+    e->samples = n;
+    e->levels = sobol ? 0 : levels;
+    e->first_run = first;
+    e->nruns = nrows;
+    e->u = u;
+    p->nsens++;
+    return 1;
+}
+
 static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common)
 {
-    static const char *const allowed[] = {"name", "set", "grid", "lhs", "random",
-                                          "samples", "seed", NULL};
-    static const char *const kinds[] = {"grid", "lhs", "random"};
+    static const char *const allowed[] = {"name", "set", "grid", "lhs", "random", "sobol",
+                                          "morris", "samples", "seed", "levels", NULL};
+    /* 0 grid, 1 Latin hypercube, 2 uniform random, 3 Sobol (Saltelli), 4 Morris */
+    static const char *const kinds[] = {"grid", "lhs", "random", "sobol", "morris"};
     char where[64];
     snprintf(where, sizeof where, "sweeps[%zu]", k);
     if (!check_members(c, sw, where, allowed))
@@ -670,7 +709,7 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
     }
     int kind = -1, nkinds = 0;
     const cJSON *params = NULL;
-    for (int i = 0; i < 3; i++) {
+    for (int i = 0; i < 5; i++) {
         const cJSON *v = cJSON_GetObjectItemCaseSensitive(sw, kinds[i]);
         if (v) {
             kind = i;
@@ -679,7 +718,8 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
         }
     }
     if (nkinds != 1) {
-        perr(c, HL_ERR_PARSE, "%s: expected exactly one of \"grid\", \"lhs\", \"random\"",
+        perr(c, HL_ERR_PARSE, "%s: expected exactly one of \"grid\", \"lhs\", \"random\", "
+             "\"sobol\", \"morris\"",
              where);
         return;
     }
@@ -695,16 +735,35 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
     const cJSON *seed = cJSON_GetObjectItemCaseSensitive(sw, "seed");
     double nsamp = 0, seedv = 0;
     if (kind == 0 && (samples || seed)) {
-        perr(c, HL_ERR_PARSE, "%s: \"samples\" and \"seed\" belong to \"lhs\" and \"random\" "
-             "sweeps; a grid runs every combination of its values", where);
+        perr(c, HL_ERR_PARSE, "%s: \"samples\" and \"seed\" belong to sampled sweeps; a grid "
+             "runs every combination of its values", where);
         return;
+    }
+    const cJSON *levels = cJSON_GetObjectItemCaseSensitive(sw, "levels");
+    double nlev = 4;
+    if (levels && kind != 4) {
+        perr(c, HL_ERR_PARSE, "%s: \"levels\" belongs to \"morris\" sweeps", where);
+        return;
+    }
+    if (levels) {
+        char w[96];
+        snprintf(w, sizeof w, "%s.levels", where);
+        if (!whole_number(c, levels, w, 2, 1000, &nlev))
+            return;
+        if ((long)nlev % 2 != 0) {
+            perr(c, HL_ERR_PARSE, "%s: expected an even number of levels (4, 6, 8 ...)", w);
+            return;
+        }
     }
     if (kind != 0) {
         if (!samples || !seed) {
             perr(c, HL_ERR_PARSE,
-                 "%s: a %s sweep needs \"samples\" (how many runs) and \"seed\" (a whole "
+                 "%s: a %s sweep needs \"samples\" (%s) and \"seed\" (a whole "
                  "number; the same seed gives the same runs)",
-                 where, kinds[kind]);
+                 where, kinds[kind],
+                 kind == 3   ? "N: N (k + 2) runs for k parameters"
+                 : kind == 4 ? "r, the trajectories: r (k + 1) runs"
+                             : "how many runs");
             return;
         }
         char w[96];
@@ -768,16 +827,29 @@ static void read_sweep(pctx *c, const cJSON *sw, size_t k, const setlist *common
         }
     }
     if (ok) {
+        size_t npar = (size_t)nax;
+        /* runs: a sensitivity sweep makes more than its samples */
+        double per = kind == 3 ? (double)(npar + 2) : kind == 4 ? (double)(npar + 1) : 1.0;
         size_t n = kind == 0 ? total : (size_t)nsamp;
         double *u = NULL;
         char lt[128];
-        if (c->p->nruns + n > c->max_runs)
+        if ((double)c->p->nruns + (double)n * per > (double)c->max_runs)
             perr(c, HL_ERR_LIMIT, "the plan has more runs than %s",
                  runs_limit_text(c, lt, sizeof lt));
-        else if (kind != 0 && !(u = sample_cube(n, (size_t)nax, kind == 1, (uint64_t)seedv)))
+        else if (kind == 1 || kind == 2) {
+            if (!(u = sample_cube(n, npar, kind == 1, (uint64_t)seedv)))
+                nomem(c);
+        } else if (kind == 3 && !(u = hl_sens_sobol_points(npar, n, (uint64_t)seedv)))
             nomem(c);
-        else
-            emit_runs(c, sname, &base, ax, (size_t)nax, kind, n, u);
+        else if (kind == 4 && !(u = hl_sens_morris_points(npar, n, (int)nlev, (uint64_t)seedv)))
+            nomem(c);
+        if (c->status == HL_OK) {
+            size_t first = c->p->nruns, nrows = (size_t)((double)n * per);
+            emit_runs(c, sname, &base, ax, npar, kind == 0 ? 0 : 1, nrows, u);
+            if (kind >= 3 && c->status == HL_OK && add_sens(c, sname, kind == 3, ax, npar, n,
+                                                            (int)nlev, first, nrows, u))
+                u = NULL; /* the plan keeps it */
+        }
         free(u);
     }
     free_sets(base.v, base.n);
@@ -1048,5 +1120,13 @@ void hl_plan_free(hl_plan *p)
         free(p->metrics[i].threshold_text);
     }
     free(p->metrics);
+    for (size_t i = 0; i < p->nsens; i++) {
+        free(p->sens[i].name);
+        for (size_t j = 0; j < p->sens[i].nparams; j++)
+            free(p->sens[i].params[j]);
+        free(p->sens[i].params);
+        free(p->sens[i].u);
+    }
+    free(p->sens);
     memset(p, 0, sizeof *p);
 }

@@ -43,7 +43,7 @@ struct hl_batch {
     hl_batch_opts o;
     hl_plan plan;
     hl_job *job;
-    char *out_dir, *state_dir, *summary_path;
+    char *out_dir, *state_dir, *summary_path, *sens_path;
     char **logs;       /* the log list every run uses (model's or plan's, plus metrics') */
     char **metric_units; /* per metric, its SI unit ("" for none) */
     size_t nlogs;
@@ -832,6 +832,7 @@ void hl_batch_close(hl_batch *b)
     free(b->out_dir);
     free(b->state_dir);
     free(b->summary_path);
+    free(b->sens_path);
     hl_plan_free(&b->plan);
     hl_job_destroy(b->job);
     if (b->lock_fd >= 0)
@@ -891,6 +892,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
         snprintf(summary, sizeof summary, "summary-%d-of-%d", o->shard, o->nshards);
     b->summary_path = b->out_dir ? join(b->out_dir, summary, ".json") : NULL;
     b->summary = hl_summary_create(&b->plan);
+    b->sens_path = b->out_dir ? join(b->out_dir, "sensitivity", ".txt") : NULL;
     if (o->nshards > 0 && (o->shard < 1 || o->shard > o->nshards)) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
@@ -904,7 +906,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
             b->own_names[b->nown++] = b->plan.runs[i].name;
     if (b->own_names)
         qsort(b->own_names, b->nown, sizeof *b->own_names, cmp_str);
-    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary ||
+    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary || !b->sens_path ||
         !b->own_names || !b->lost) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
@@ -1072,11 +1074,134 @@ static hl_status write_csv(const batch *b, const char *summary_json, hl_diag *d)
     return s;
 }
 
+/* ------------------------------------------------------------ sensitivity ---- */
+
+static cJSON *num_object(const hl_plan_sens *e, const double *v)
+{
+    cJSON *o = cJSON_CreateObject();
+    for (size_t i = 0; o && i < e->nparams; i++) {
+        char buf[40];
+        if (!cJSON_AddRawToObject(o, e->params[i], hl_json_number(v[i], buf, sizeof buf))) {
+            cJSON_Delete(o);
+            return NULL;
+        }
+    }
+    return o;
+}
+
+/* One sweep's indices for metric m into o (and the table t); 0 when out of memory. */
+static int sens_metric(const batch *b, const hl_plan_sens *e, size_t m, cJSON *o, FILE *t)
+{
+    size_t k = e->nparams;
+    double *y = hl_malloc(e->nruns * sizeof *y + 1), *v = hl_malloc(3 * k * sizeof *v + 1);
+    if (!y || !v) {
+        free(y);
+        free(v);
+        return 0;
+    }
+    for (size_t j = 0; j < e->nruns; j++) {
+        const hl_run_outcome *out = &b->outs[e->first_run + j];
+        y[j] = out->state == HL_RUN_OK && out->metrics ? out->metrics[m] : NAN;
+    }
+    const char *mname = b->plan.metrics[m].name;
+    int got, ok = 1;
+    fprintf(t, "\n%s, %s sweep '%s' (%zu runs):\n", mname,
+            e->method == HL_SENS_SOBOL ? "Sobol" : "Morris", e->name, e->nruns);
+    if (e->method == HL_SENS_SOBOL) {
+        got = hl_sens_sobol(k, e->samples, y, v, v + k);
+        ok = cJSON_AddItemToObject(o, "S1", num_object(e, v)) &&
+             cJSON_AddItemToObject(o, "ST", num_object(e, v + k));
+        fprintf(t, "  %-24s %10s %10s\n", "parameter", "S1", "ST");
+        for (size_t i = 0; i < k; i++)
+            fprintf(t, "  %-24s %10.4f %10.4f\n", e->params[i], v[i], v[k + i]);
+    } else {
+        got = hl_sens_morris(k, e->samples, e->u, y, v, v + k, v + 2 * k);
+        ok = cJSON_AddItemToObject(o, "mu", num_object(e, v)) &&
+             cJSON_AddItemToObject(o, "mu_star", num_object(e, v + k)) &&
+             cJSON_AddItemToObject(o, "sigma", num_object(e, v + 2 * k));
+        fprintf(t, "  %-24s %12s %12s %12s\n", "parameter", "mu", "mu*", "sigma");
+        for (size_t i = 0; i < k; i++)
+            fprintf(t, "  %-24s %12.6g %12.6g %12.6g\n", e->params[i], v[i], v[k + i],
+                    v[2 * k + i]);
+    }
+    if (!got) {
+        fputs("  (not computed: a run of the sweep failed or has no value of the metric, or "
+              "the metric does not vary)\n",
+              t);
+        ok = ok && cJSON_AddStringToObject(o, "note", "not computed: a run failed, a value is "
+                                                      "undefined, or the metric does not vary");
+    }
+    free(y);
+    free(v);
+    return ok;
+}
+
+/* DIR/sensitivity.json and DIR/sensitivity.txt: each sensitivity sweep's indices for each
+ * metric (docs/batch.md "Sensitivity"). */
+static hl_status write_sensitivity(const batch *b, hl_diag *d)
+{
+    const hl_plan *p = &b->plan;
+    char *jpath = join(b->out_dir, "sensitivity", ".json");
+    char *tpath = join(b->out_dir, "sensitivity", ".txt");
+    cJSON *doc = cJSON_CreateObject(), *sweeps = doc ? cJSON_AddArrayToObject(doc, "sweeps") : NULL;
+    hl_out_file tf;
+    hl_status s = jpath && tpath && sweeps ? hl_out_open(&tf, tpath, NULL, d)
+                                           : hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                                                           "out of memory");
+    int ok = s == HL_OK && cJSON_AddStringToObject(doc, "format", "hoplite-batch-sensitivity") &&
+             cJSON_AddNumberToObject(doc, "version", 1);
+    if (s == HL_OK)
+        fprintf(tf.f, "Sensitivity indices of %s\n", p->path);
+    for (size_t q = 0; ok && q < p->nsens; q++) {
+        const hl_plan_sens *e = &p->sens[q];
+        cJSON *sw = cJSON_CreateObject();
+        ok = sw && cJSON_AddItemToArray(sweeps, sw) && cJSON_AddStringToObject(sw, "name", e->name) &&
+             cJSON_AddStringToObject(sw, "method", e->method == HL_SENS_SOBOL ? "sobol" : "morris") &&
+             cJSON_AddNumberToObject(sw, "samples", (double)e->samples) &&
+             cJSON_AddNumberToObject(sw, "runs", (double)e->nruns);
+        if (ok && e->method == HL_SENS_MORRIS)
+            ok = cJSON_AddNumberToObject(sw, "levels", e->levels) != NULL;
+        cJSON *mets = ok ? cJSON_AddObjectToObject(sw, "metrics") : NULL;
+        ok = ok && mets;
+        for (size_t m = 0; ok && m < p->nmetrics; m++) {
+            cJSON *o = cJSON_AddObjectToObject(mets, p->metrics[m].name);
+            ok = o && sens_metric(b, e, m, o, tf.f);
+        }
+    }
+    if (s == HL_OK && !ok) {
+        hl_out_abort(&tf);
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    } else if (s == HL_OK) {
+        s = hl_out_commit(&tf, d);
+    }
+    char *text = s == HL_OK ? cJSON_Print(doc) : NULL;
+    hl_out_file jf;
+    if (s == HL_OK && !text)
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    if (s == HL_OK && (s = hl_out_open(&jf, jpath, NULL, d)) == HL_OK) {
+        fputs(text, jf.f);
+        fputc('\n', jf.f);
+        s = hl_out_commit(&jf, d);
+    }
+    cJSON_free(text);
+    cJSON_Delete(doc);
+    free(jpath);
+    free(tpath);
+    return s;
+}
+
+const char *hl_batch_sensitivity_path(const hl_batch *b)
+{
+    return b->plan.nsens > 0 && b->o.nshards <= 0 ? b->sens_path : NULL;
+}
+
 hl_status hl_batch_end(hl_batch *b, hl_diag *d)
 {
     hl_status sw = write_summary(b, 1, d);
     if (sw == HL_OK && b->o.nshards <= 0)
         sw = write_csv(b, b->summary_path, d);
+    if (sw == HL_OK && b->o.nshards <= 0 && b->plan.nsens > 0)
+        sw = write_sensitivity(b, d);
     progress(b);
     b->d = NULL;
     return b->summary_status != HL_OK ? b->summary_status : sw;

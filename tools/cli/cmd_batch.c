@@ -334,6 +334,9 @@ static int batch(const hl_cli *cli, void *vargs)
                     "hoplite batch: %zu runs: %zu passed, %zu failed (%zu done before); "
                     "summary in %s\n",
                     mine, passed, failed, reused, hl_batch_summary_path(b));
+        if (s == HL_OK && hl_batch_sensitivity_path(b))
+            fprintf(stderr, "hoplite batch: sensitivity indices in %s\n",
+                    hl_batch_sensitivity_path(b));
         if (s != HL_OK)
             code = hl_cli_exit_code(s);
         else

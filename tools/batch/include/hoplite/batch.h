@@ -71,6 +71,11 @@ HL_API void hl_batch_close(hl_batch *b);
 HL_API const hl_plan *hl_batch_plan(const hl_batch *b);
 HL_API const char *hl_batch_out_dir(const hl_batch *b);
 HL_API const char *hl_batch_summary_path(const hl_batch *b);
+/* DIR/sensitivity.txt, the report of the plan's Sobol and Morris sweeps written when the
+ * batch ends (with sensitivity.json beside it); NULL when the plan has none, or for a
+ * shard (run the whole plan again after the merge: every run is done, the report is
+ * written). */
+HL_API const char *hl_batch_sensitivity_path(const hl_batch *b);
 
 /* Take the runs recorded in the output folder with their current key as done (their
  * outcome is then hl_batch_outcome, reused = 1); without taking the folder's lock, for a

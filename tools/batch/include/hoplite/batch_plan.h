@@ -55,6 +55,21 @@ typedef struct hl_plan_metric {
     int falling;           /* time_to: 1 = downward crossing, 0 = upward (the default) */
 } hl_plan_metric;
 
+/* A sensitivity sweep ("sobol" or "morris"): its runs are first_run .. first_run + nruns - 1
+ * of the plan, made from the unit-cube points u (nruns x nparams, row-major) mapped onto
+ * the parameters' ranges. */
+typedef enum hl_sens_method { HL_SENS_SOBOL, HL_SENS_MORRIS } hl_sens_method;
+typedef struct hl_plan_sens {
+    char *name;           /* the sweep's */
+    hl_sens_method method;
+    size_t nparams;
+    char **params;        /* the parameters, in the plan's order */
+    size_t samples;       /* Sobol: N, the base sample; Morris: r, the trajectories */
+    int levels;           /* Morris: p, the grid's levels (even) */
+    size_t first_run, nruns; /* Sobol: N (k + 2); Morris: r (k + 1) */
+    double *u;
+} hl_plan_sens;
+
 typedef struct hl_plan {
     char *path;       /* the plan file as given */
     char *model;      /* base model: resolved against the plan's folder */
@@ -69,6 +84,8 @@ typedef struct hl_plan {
     size_t nmetrics;
     const char *results_ext; /* the runs' results files: NAME.json (NULL), .csv or .mat,
                                 from hl_batch_opts.format (static text, not freed) */
+    hl_plan_sens *sens; /* the sensitivity sweeps, in plan order */
+    size_t nsens;
 } hl_plan;
 
 /* Read and expand a plan file. On failure *p is freed and zeroed and every problem found
@@ -84,6 +101,30 @@ HL_API hl_status hl_plan_read_with_limits(const char *path, const hl_limits *lim
 HL_API hl_status hl_plan_parse_with_limits(const char *text, size_t len, const char *path,
                                            const hl_limits *lim, hl_plan *p, hl_diag *d);
 HL_API void hl_plan_free(hl_plan *p);
+
+/* Sensitivity analysis (batch_sens.c; docs/batch.md "Sensitivity").
+ *
+ * Sobol indices from Saltelli sampling (Saltelli et al., Comput. Phys. Commun. 181, 2010):
+ * the unit-cube points are two independent uniform samples A and B (N x k; per point, A's
+ * k coordinates then B's, drawn in that order), then for each parameter i the N points
+ * AB_i (A with coordinate i from B): N (k + 2) rows, in the order A, B, AB_1 ... AB_k. */
+HL_API double *hl_sens_sobol_points(size_t k, size_t n, uint64_t seed);
+/* From y over those rows (NaN: a failed run), the first-order indices S_i = E[f(B) (f(AB_i)
+ * - f(A))] / V (Saltelli 2010) and the total ones ST_i = E[(f(A) - f(AB_i))^2] / (2 V)
+ * (Jansen 1999), V the variance of f over A and B. 0 when y has a NaN or V = 0 (S, ST
+ * NaN). */
+HL_API int hl_sens_sobol(size_t k, size_t n, const double *y, double *s1, double *st);
+/* Morris elementary effects (Morris, Technometrics 33, 1991; mu* of Campolongo, Cariboni
+ * and Saltelli, Environ. Model. Softw. 22, 2007): r trajectories on a grid of p levels
+ * (p even), step D = p / (2 (p - 1)); each trajectory is a base point of levels drawn
+ * uniformly, then k moves, one per parameter in a random order, by +D where the
+ * coordinate is below 1/2, else by -D: r (k + 1) rows. */
+HL_API double *hl_sens_morris_points(size_t k, size_t r, int p, uint64_t seed);
+/* Per parameter, over the r effects EE = (y(after) - y(before)) / (coordinate change)
+ * (in units of y per whole range): mu (mean), mu* (mean of |EE|), sigma (standard
+ * deviation, n - 1). 0 when y has a NaN. */
+HL_API int hl_sens_morris(size_t k, size_t r, const double *u, const double *y, double *mu,
+                          double *mustar, double *sigma);
 
 
 HL_API const char *hl_metric_stat_name(hl_metric_stat s);
