@@ -837,6 +837,55 @@ static int test_morris_report(void)
     return pass();
 }
 
+
+static int count_of(const char *hay, const char *needle)
+{
+    int n = 0;
+    for (const char *c = hay; (c = strstr(c, needle)) != NULL; c++)
+        n++;
+    return n;
+}
+
+/* hoplite plot of a batch: the metric against a swept parameter, a line per value of a
+ * second one, named by its value as the plan wrote it; or a dot per run. */
+static int test_plot_sweep(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", grid_plan));
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t63", "--x", "kc", "--by",
+        "volume", "-o", "by.svg");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    char path[PATH_MAX + 64];
+    in_dir("by.svg", path, sizeof path);
+    char *svg = slurp(path);
+    ENSURE(svg);
+    ENSURE_HAS(svg, "volume = 0.5 L");
+    ENSURE_HAS(svg, "volume = 1 L");
+    ENSURE_HAS(svg, "t63 [s]");
+    ENSURE(count_of(svg, "class=\"trace\"") == 2);
+    free(svg);
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t63", "-o", "dots.svg");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    in_dir("dots.svg", path, sizeof path);
+    svg = slurp(path);
+    ENSURE(svg);
+    ENSURE(count_of(svg, "class=\"point\"") == 6); /* a dot per run, x: volume (the first) */
+    ENSURE_HAS(svg, "volume [L]");
+    free(svg);
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t64", "-o", "x.svg");
+    ENSURE_CODE(p, 3);
+    ENSURE_HAS(p.err, "no metric 't64' in the summary");
+    ENSURE(!exists("x.svg"));
+    proc_free(&p);
+    return pass();
+}
+
 /* ------------------------------------------------------------------ shards ---- */
 
 /* 13 runs: shards of 4 take 4, 3, 3, 3. */
@@ -1037,6 +1086,7 @@ static const tk_test tests[] = {
     {"usage", test_usage},
     {"summary_csv", test_summary_csv},
     {"morris_report", test_morris_report},
+    {"plot_sweep", test_plot_sweep},
     {"shards_merge", test_shards_merge},
     {"merge_errors", test_merge_errors},
     {"slurm_script", test_slurm_script},

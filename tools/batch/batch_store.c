@@ -414,6 +414,15 @@ static int split_value(const char *v, char *num, size_t nnum, const char **unit)
                                         "0123456789^*/()-._ ") == strlen(end);
 }
 
+int hl_batch_value_number(const char *v, double *x, const char **unit)
+{
+    char num[64];
+    if (!split_value(v, num, sizeof num, unit))
+        return 0;
+    *x = strtod(num, NULL);
+    return 1;
+}
+
 /* One overridden parameter's column: its name and the unit all its values have (NULL:
  * they differ, or one is not a number: the values as written). */
 typedef struct csv_col {

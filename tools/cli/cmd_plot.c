@@ -7,7 +7,12 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <cjson/cJSON.h>
+#include <math.h>
+
+#include <hoplite/batch_store.h>
 #include <hoplite/draw_api.h>
+#include <hoplite/files.h>
 #include <hoplite/results_read.h>
 
 #include "cli.h"
@@ -21,6 +26,7 @@ typedef struct panel_arg {
 typedef struct plot_args {
     hl_cli_list pos; /* RESULTS... */
     const char *out, *measured, *title, *size, *xy, *xunit, *all_unit;
+    const char *metric, *sweep_x, *by; /* a batch summary: --metric, --x, --by */
     panel_arg panels[HL_PLOT_MAX_PANELS];
     size_t npanels;
     int var_panel;    /* index of the --var panel, -1 if none */
@@ -115,6 +121,15 @@ static const hl_cli_opt plot_opts[] = {
      0, 0, 0, NULL, "a value", NULL, NULL},
     {"--title", NULL, HL_OPT_STRING, "TEXT", "a title above the panels", F(title), HL_NOFIELD, 0,
      0, 0, NULL, "a value", NULL, NULL},
+    {"--metric", NULL, HL_OPT_STRING, "NAME",
+     "RESULTS is a batch's summary.json: plot this metric\nagainst a swept parameter",
+     F(metric), HL_NOFIELD, 0, 0, 0, NULL, "a value", NULL, NULL},
+    {"--x", NULL, HL_OPT_STRING, "PARAM",
+     "--metric: the parameter on the x axis (default: the\nfirst one the runs override)",
+     F(sweep_x), HL_NOFIELD, 0, 0, 0, NULL, "a value", NULL, NULL},
+    {"--by", NULL, HL_OPT_STRING, "PARAM",
+     "--metric: a line per value of PARAM (else a dot per run)", F(by), HL_NOFIELD, 0, 0, 0,
+     NULL, "a value", NULL, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
@@ -144,9 +159,183 @@ static int check_args(const plot_args *a, const hl_draw_api *api, int *w, int *h
     return 1;
 }
 
+/* --------------------------------------------------- a batch's metric, swept ---- */
+
+typedef struct sweep_pt {
+    double x, y;
+    size_t group; /* index of its --by value */
+} sweep_pt;
+
+static int by_group_x(const void *pa, const void *pb)
+{
+    const sweep_pt *a = pa, *b = pb;
+    if (a->group != b->group)
+        return a->group < b->group ? -1 : 1;
+    return (a->x > b->x) - (a->x < b->x);
+}
+
+/* A metric of summary.json against parameter x (a dot per run), or a line per value of
+ * `by` with legends "by = value" as the plan wrote it. Only runs that passed, with a
+ * number for x and the metric. */
+static hl_status plot_sweep(const plot_args *a, const hl_draw_api *api, int w, int h,
+                            hl_diag *d)
+{
+    const char *path = a->pos.v[0];
+    char *text = NULL;
+    size_t len = 0;
+    hl_file_error fe;
+    if (hl_file_read(path, (size_t)1 << 30, &text, &len, &fe) != HL_OK)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot read the summary: %s",
+                             fe.err ? strerror(fe.err) : "not a regular file, or too large");
+    cJSON *doc = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(doc, "format");
+    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(doc, "runs");
+    if (!cJSON_IsString(fmt) || strcmp(fmt->valuestring, "hoplite-batch-summary") != 0 ||
+        !cJSON_IsArray(runs)) {
+        cJSON_Delete(doc);
+        return hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                             "--metric plots a batch's summary.json; this is not one");
+    }
+    /* the metric's unit, and the x parameter (default: the first overridden) */
+    const cJSON *names = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
+    const cJSON *units = cJSON_GetObjectItemCaseSensitive(doc, "metric_units");
+    const char *yunit = NULL;
+    int found = 0;
+    for (int k = 0; k < cJSON_GetArraySize(names); k++) {
+        const cJSON *m = cJSON_GetArrayItem(names, k), *u = cJSON_GetArrayItem(units, k);
+        if (cJSON_IsString(m) && strcmp(m->valuestring, a->metric) == 0) {
+            found = 1;
+            yunit = cJSON_IsString(u) ? u->valuestring : NULL;
+        }
+    }
+    const char *xname = a->sweep_x;
+    const cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *ov = cJSON_GetObjectItemCaseSensitive(r, "overrides");
+        if (!xname && ov && ov->child)
+            xname = ov->child->string;
+    }
+    hl_status s = HL_OK;
+    if (!found)
+        s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(path, 0),
+                          "no metric '%s' in the summary", a->metric);
+    else if (!xname)
+        s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(path, 0),
+                          "the runs override no parameter to plot against");
+    size_t n = (size_t)cJSON_GetArraySize(runs), np = 0, ngroups = 0;
+    sweep_pt *pt = calloc(n + 1, sizeof *pt);
+    const char **groups = calloc(n + 1, sizeof *groups);
+    const char *xunit = NULL;
+    int mixed = 0;
+    if (s == HL_OK && (!pt || !groups))
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    cJSON_ArrayForEach(r, runs)
+    {
+        if (s != HL_OK)
+            break;
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+        const cJSON *ov = cJSON_GetObjectItemCaseSensitive(r, "overrides");
+        const cJSON *xv = cJSON_GetObjectItemCaseSensitive(ov, xname);
+        const cJSON *yv =
+            cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(r, "metrics"),
+                                             a->metric);
+        const cJSON *bv = a->by ? cJSON_GetObjectItemCaseSensitive(ov, a->by) : NULL;
+        double x;
+        const char *unit;
+        if (!cJSON_IsString(st) || strcmp(st->valuestring, "ok") != 0 || !cJSON_IsString(xv) ||
+            !cJSON_IsNumber(yv) || (a->by && !cJSON_IsString(bv)) ||
+            !hl_batch_value_number(xv->valuestring, &x, &unit))
+            continue;
+        if (!xunit)
+            xunit = unit;
+        else if (strcmp(xunit, unit) != 0)
+            mixed = 1;
+        size_t g = 0;
+        /* the --by values, in the order first met (a few: a linear look-up) */
+        while (a->by && g < ngroups && strcmp(groups[g], bv->valuestring) != 0)
+            g++;
+        if (a->by && g == ngroups)
+            groups[ngroups++] = bv->valuestring;
+        pt[np++] = (sweep_pt){x, yv->valuedouble, g};
+    }
+    if (s == HL_OK && mixed)
+        s = hl_diag_error(d, HL_ERR_UNIT, hl_where_file(path, 0),
+                          "the runs give '%s' in different units: plot needs one", xname);
+    if (s == HL_OK && np == 0)
+        s = hl_diag_error(d, HL_ERR_RANGE, hl_where_file(path, 0),
+                          "no run that passed has a number for '%s' and the metric '%s'%s%s",
+                          xname, a->metric, a->by ? " and a value of " : "", a->by ? a->by : "");
+    if (!a->by)
+        ngroups = 1;
+    size_t nser = ngroups;
+    hl_plot_series *ser = s == HL_OK ? calloc(nser, sizeof *ser) : NULL;
+    double *xs = s == HL_OK ? malloc(np * sizeof *xs) : NULL;
+    double *ys = s == HL_OK ? malloc(np * sizeof *ys) : NULL;
+    char **labels = s == HL_OK ? calloc(nser, sizeof *labels) : NULL;
+    if (s == HL_OK && (!ser || !xs || !ys || !labels))
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    if (s == HL_OK) {
+        qsort(pt, np, sizeof *pt, by_group_x);
+        for (size_t k = 0, g = 0; g < nser; g++) {
+            size_t k0 = k;
+            while (k < np && pt[k].group == g) {
+                xs[k] = pt[k].x;
+                ys[k] = pt[k].y;
+                k++;
+            }
+            if (a->by) {
+                size_t ln = strlen(a->by) + strlen(groups[g]) + 4;
+                labels[g] = malloc(ln);
+                if (labels[g])
+                    snprintf(labels[g], ln, "%s = %s", a->by, groups[g]);
+            }
+            ser[g] = (hl_plot_series){labels[g], xs + k0, ys + k0, k - k0, (int)g,
+                                      a->by ? HL_PLOT_LINE : HL_PLOT_POINTS};
+        }
+        hl_plot_panel panel = {a->metric, yunit, ser, nser};
+        hl_plot_spec spec = {w ? w : 900, h ? h : 600, a->title, xname, xunit, &panel, 1};
+        s = api->plot_write(&spec, a->out, d);
+    }
+    for (size_t g = 0; labels && g < nser; g++)
+        free(labels[g]);
+    free(labels);
+    free(ser);
+    free(xs);
+    free(ys);
+    free(pt);
+    free(groups);
+    cJSON_Delete(doc);
+    return s;
+}
+
 static int plot(const hl_cli *cli, void *vargs)
 {
     plot_args *a = vargs;
+    if (a->metric || a->sweep_x || a->by) {
+        if (!a->metric)
+            return hl_cli_usage_error("plot", "--x and --by are for --metric plots of a "
+                                              "batch's summary.json");
+        if (a->pos.n != 1 || a->npanels || a->xy || a->measured)
+            return hl_cli_usage_error("plot", "--metric plots one summary.json: give it "
+                                              "alone, without --var, --panel, --xy, --measured");
+        hl_diag *d = hl_diag_create();
+        const hl_draw_api *api = d ? hl_cli_draw(cli, d) : NULL;
+        int w = 0, h = 0, code;
+        if (!api) {
+            hl_cli_print_diag(d, stderr);
+            code = HL_EXIT_FAILED;
+        } else if (!check_args(a, api, &w, &h)) {
+            code = HL_EXIT_USAGE;
+        } else {
+            hl_status s = plot_sweep(a, api, w, h, d);
+            hl_cli_print_diag(d, stderr);
+            code = hl_cli_exit_code(s);
+        }
+        hl_diag_destroy(d);
+        return code;
+    }
     int code;
     hl_diag *d = hl_diag_create();
     const hl_draw_api *api = d ? hl_cli_draw(cli, d) : NULL;
@@ -219,7 +408,9 @@ const hl_cli_cmd hl_cmd_plot = {
     SIZE_MAX,
     offsetof(plot_args, pos),
     "missing RESULTS (a results file, JSON or CSV)",
-    "Without --var, --panel or --xy every variable is plotted, one panel per unit.",
+    "Without --var, --panel or --xy every variable is plotted, one panel per unit.\n"
+    "With --metric, RESULTS is a batch's summary.json: the metric against a swept\n"
+    "parameter, a dot per run, or a line per value of --by (docs/batch.md).",
     sizeof(plot_args),
     plot_defaults,
     plot,

@@ -158,11 +158,14 @@ static void draw_legend(fig *g, const hl_plot_panel *p, const hl_plot_axes *a,
             continue;
         double ym = y + pad + row * ((double)r + 0.5);
         hl_stroke st = {hl_plot_color(colors[k]), g->lw, 0.0, 0.0};
-        if (s->dashed) {
+        if (s->dashed == HL_PLOT_DASHED) {
             st.dash_on = 3.0 * g->lw;
             st.dash_off = 2.0 * g->lw;
         }
-        hl_draw_line(g->c, x + pad, ym, x + pad + swatch, ym, &st);
+        if (s->dashed == HL_PLOT_POINTS)
+            hl_draw_circle(g->c, x + pad + swatch / 2, ym, g->lw * 2.0, st.color, NULL);
+        else
+            hl_draw_line(g->c, x + pad, ym, x + pad + swatch, ym, &st);
         hl_text_style ts = {fs, INK, HL_ALIGN_LEFT, HL_VALIGN_MIDDLE, 0.0};
         hl_draw_text(g->c, x + 2 * pad + swatch, ym, s->label, &ts);
         r++;
@@ -226,9 +229,17 @@ static void draw_series(fig *g, const hl_plot_series *s, const hl_plot_axes *a, 
 {
     size_t m = map_series(s, a, buf);
     hl_stroke st = {hl_plot_color(color), g->lw, 0.0, 0.0};
-    if (s->dashed) {
+    if (s->dashed == HL_PLOT_DASHED) {
         st.dash_on = 3.0 * g->lw;
         st.dash_off = 2.0 * g->lw;
+    }
+    if (s->dashed == HL_PLOT_POINTS) {
+        hl_draw_set_class(g->c, "point");
+        for (size_t k = 0; k < m; k++)
+            if (isfinite(buf[2 * k]) && isfinite(buf[2 * k + 1]))
+                hl_draw_circle(g->c, buf[2 * k], buf[2 * k + 1], g->lw * 2.0, st.color, NULL);
+        hl_draw_set_class(g->c, NULL);
+        return;
     }
     hl_draw_set_class(g->c, "trace");
     if (m == 1)

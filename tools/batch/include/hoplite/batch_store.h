@@ -91,6 +91,9 @@ HL_API hl_status hl_summary_write(hl_summary *s, const char *path, const hl_run_
  * with its name, group, status, exit code, one column per overridden parameter (the
  * number, with its unit in the header when every run's value has the same one; else the
  * value as written), one per metric (with its unit), its wall time and message. */
+/* An override's value as written, "0.5 L" or "1e-11": its number and the unit after it
+ * ("" for none); 0 for anything else (an expression). */
+HL_API int hl_batch_value_number(const char *v, double *x, const char **unit);
 HL_API hl_status hl_batch_write_csv(const char *summary_json, const char *csv,
                                     const hl_limits *limits, hl_diag *d);
 

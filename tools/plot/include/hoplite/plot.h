@@ -8,7 +8,8 @@
  * axis. Each axis has round tick values (1, 2 or 5 times a power of ten, about one tick per
  * 80 px), light grid lines, and a label "name [unit]". Each panel has a legend placed in
  * the corner where it hides the fewest points. Traces are polylines (one SVG <path> of
- * class "trace" each); non-finite values break a trace. Never prints.
+ * class "trace" each), or dots (HL_PLOT_POINTS: circles of class "point"); non-finite
+ * values break a trace. Never prints.
  */
 #ifndef HOPLITE_TOOLS_PLOT_H
 #define HOPLITE_TOOLS_PLOT_H
@@ -27,8 +28,10 @@ typedef struct hl_plot_series {
     const double *x, *y;  /* n points, display units */
     size_t n;
     int color;            /* palette index (0..9, wraps); -1: next free colour of the panel */
-    int dashed;           /* 1: dashed line (measured data overlaid on simulated) */
+    int dashed;           /* the style: HL_PLOT_LINE, HL_PLOT_DASHED (measured data overlaid
+                             on simulated), HL_PLOT_POINTS (a dot per point, no line) */
 } hl_plot_series;
+enum { HL_PLOT_LINE = 0, HL_PLOT_DASHED = 1, HL_PLOT_POINTS = 2 };
 
 typedef struct hl_plot_panel {
     const char *ylabel;   /* y axis name ("pressure", a variable name) */
