@@ -214,6 +214,8 @@ static int print_slurm(const hl_cli *cli, const batch_args *a, const hl_batch *b
         printf(" --timeout %.17g", a->timeout);
     if (a->redo_failed)
         fputs(" --redo-failed", stdout);
+    if (a->format)
+        printf(" --format %s", a->format);
     for (size_t k = 0; k < cli->nplugins; k++) {
         char *pl = absolute(cli->plugins[k]);
         fputs(" --plugin ", stdout);
