@@ -31,7 +31,7 @@ static int task(void *ctx, size_t i, hl_task_out *out)
 {
     (void)ctx;
     if (i == CRASH)
-        raise(SIGSEGV);
+        raise(SIGABRT); /* not SIGSEGV: AddressSanitizer would catch that one */
     if (i == SLOW)
         sleep(30);
     res r = {i, (uint64_t)i * i, (int64_t)getpid()};
@@ -65,7 +65,7 @@ static int run_pool(int reuse, pool_ctx *c)
     for (size_t i = 0; i < NTASKS; i++) {
         ENSURE(c->ends[i] == 1);
         if (i == CRASH)
-            ENSURE(c->signal[i] == SIGSEGV && !c->ok[i]);
+            ENSURE(c->signal[i] == SIGABRT && !c->ok[i]);
         else if (i == SLOW)
             ENSURE(c->timed_out[i] && c->signal[i] == SIGKILL && !c->ok[i]);
         else
