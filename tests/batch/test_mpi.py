@@ -21,6 +21,10 @@ import time
 HOPLITE, MPI_EXE, MODELS, CASE = sys.argv[1:5]
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
+if "ASAN_OPTIONS" in ENV:
+    # full stacks, so that tests/lsan.supp knows OpenMPI's own allocations by their library
+    # (the fast unwinder loses them in OpenMPI's frames)
+    ENV["ASAN_OPTIONS"] += ":fast_unwind_on_malloc=0"
 
 
 def fail(msg):
