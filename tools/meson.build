@@ -47,7 +47,8 @@ hoplite_results_dep = declare_dependency(link_with : hoplite_results_lib,
 
 # Batch plans, the run store and the engine.
 hoplite_batch_lib = static_library('hoplite_batch',
-  files('batch/batch_plan.c', 'batch/batch_store.c', 'batch/batch_run.c'),
+  files('batch/batch_plan.c', 'batch/batch_store.c', 'batch/batch_run.c',
+        'batch/batch_sens.c'),
   include_directories : tools_batch_inc,
   dependencies : [core_dep, cjson_dep, m_dep, hoplite_results_dep, hoplite_job_dep])
 hoplite_batch_dep = declare_dependency(link_with : hoplite_batch_lib,
@@ -160,3 +161,13 @@ hoplite_exe = executable('hoplite',
   install : true)
 subdir('cli')
 subdir('python')
+
+# hoplite-mpi (tools/mpi/): a batch plan over the ranks of an MPI job. Built only when an
+# MPI (Debian: openmpi-bin, libopenmpi-dev) is found; the hoplite program never links it.
+mpi_dep = dependency('mpi', language : 'c', required : false)
+if mpi_dep.found()
+  hoplite_mpi_exe = executable('hoplite-mpi', files('mpi/hoplite_mpi.c'),
+    dependencies : [hoplite_dep, mpi_dep, m_dep],
+    install_rpath : '$ORIGIN/../' + get_option('libdir'),
+    install : true)
+endif

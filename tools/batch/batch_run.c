@@ -17,6 +17,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include <hoplite/alloc.h>
 #include <hoplite/batch.h>
 #include <hoplite/files.h>
@@ -41,12 +43,18 @@ struct hl_batch {
     hl_batch_opts o;
     hl_plan plan;
     hl_job *job;
-    char *out_dir, *state_dir, *summary_path;
+    char *out_dir, *state_dir, *summary_path, *sens_path;
     char **logs;       /* the log list every run uses (model's or plan's, plus metrics') */
+    char **metric_units; /* per metric, its SI unit ("" for none) */
     size_t nlogs;
     char (*keys)[17];
     hl_run_outcome *outs;
-    int lock_fd;
+    hl_summary *summary; /* summary.json's entries, rendered once per change */
+    int lock_fd, shard_lock_fd;
+    char **own_names; /* a shard's run names, sorted (whose stale files it may remove) */
+    unsigned char *lost; /* per run: running when an earlier batch here ended, no record */
+    size_t nlost;
+    size_t nown;
     int jobs;
     double t0;
     size_t finished_now; /* runs completed by this batch */
@@ -66,6 +74,16 @@ static char *join(const char *dir, const char *name, const char *ext)
     if (s)
         snprintf(s, n, "%s/%s%s", dir, name, ext);
     return s;
+}
+
+static int owns(const batch *b, size_t i)
+{
+    return b->o.nshards <= 0 || (int)(i % (size_t)b->o.nshards) == b->o.shard - 1;
+}
+
+static int cmp_str(const void *a, const void *c)
+{
+    return strcmp(*(char *const *)a, *(char *const *)c);
 }
 
 /* "dir/plan.json" -> "dir/plan-results" */
@@ -223,6 +241,20 @@ static hl_status prepare_logs(batch *b, hl_diag *d)
             s = build_uninit(b, m);
         if (s != HL_OK)
             goto done;
+    }
+    b->metric_units = hl_calloc(p->nmetrics + 1, sizeof *b->metric_units);
+    for (size_t k = 0; b->metric_units && k < p->nmetrics; k++) {
+        hl_plan_metric *mt = &p->metrics[k];
+        long vi = hl_results_find(m, mt->var);
+        int time = mt->stat == HL_METRIC_TIME_TO || mt->stat == HL_METRIC_TIME_OF_MAX ||
+                   mt->stat == HL_METRIC_TIME_OF_MIN;
+        b->metric_units[k] = hl_strdup(time ? "s" : vi >= 0 ? hl_results_unit(m, (size_t)vi) : "");
+        if (!b->metric_units[k])
+            s = HL_ERR_NOMEM;
+    }
+    if (!b->metric_units || s != HL_OK) {
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        goto done;
     }
     for (size_t k = 0; k < p->nmetrics; k++) {
         hl_plan_metric *mt = &p->metrics[k];
@@ -460,11 +492,20 @@ static hl_status make_dirs(const char *path, const char *what, hl_diag *d)
     return s;
 }
 
+/* A run named `name` is the batch's to clean up after: always, but for a shard only one of
+ * its own runs (the other shards may be writing theirs). */
+static int owns_name(const batch *b, const char *name)
+{
+    return b->o.nshards <= 0 ||
+           bsearch(&name, b->own_names, b->nown, sizeof *b->own_names, cmp_str) != NULL;
+}
+
 /* A worker marks the run it is writing with "<state>/<run>.writing.<pid>" (an empty file)
  * before it writes the run's results and record, and removes the mark after: the temporary
  * files hl_out_open names "<file>.tmp.<pid>" that a killed worker may leave are then known
  * exactly. Only those are removed (under the folder's lock, so no live batch is writing
- * them); any other file in the folders, whatever its name, is never touched. */
+ * them; a shard: only its own runs', under its share's lock); any other file in the
+ * folders, whatever its name, is never touched. */
 #define WRITING_MARK ".writing."
 
 static char *writing_mark(const batch *b, const char *run, long pid)
@@ -506,7 +547,7 @@ static void remove_stale_temps(const batch *b)
             continue;
         char *run = hl_strndup(e->d_name, (size_t)(t - e->d_name));
         char *mark = join(b->state_dir, e->d_name, "");
-        if (run && mark) {
+        if (run && mark && owns_name(b, run)) {
             unlink_joined(b->out_dir, run, b->plan.results_ext, pid);
             unlink_joined(b->state_dir, run, ".json", pid);
             unlink(mark);
@@ -544,6 +585,34 @@ static hl_status check_no_overwrite(batch *b, hl_diag *d)
     return HL_OK;
 }
 
+/* Open DIR/NAME and flock it (LOCK_EX or LOCK_SH), without waiting; messages name the
+ * output folder `what`. */
+static hl_status batch_lock(const char *dir, const char *what, int how, const char *name,
+                               int *fd, hl_diag *d)
+{
+    char *lock = join(dir, name, "");
+    if (!lock)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    hl_status s = HL_OK;
+    *fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (*fd < 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                          "cannot write in the output folder ('%s': %s)", lock, strerror(errno));
+    else if (flock(*fd, how | LOCK_NB) != 0)
+        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(what, 0),
+                          errno != EWOULDBLOCK ? "cannot lock the output folder: %s"
+                          : how == LOCK_SH
+                              ? "a 'hoplite batch' of the whole plan is writing to this "
+                                "output folder"
+                          : strcmp(name, "lock") != 0
+                              ? "another 'hoplite batch' of this shard is writing to this "
+                                "output folder"
+                              : "another 'hoplite batch' is writing to this output folder",
+                          strerror(errno));
+    free(lock);
+    return s;
+}
+
 static hl_status open_output(batch *b, hl_diag *d)
 {
     hl_status s = check_no_overwrite(b, d);
@@ -551,20 +620,16 @@ static hl_status open_output(batch *b, hl_diag *d)
         s = make_dirs(b->state_dir, b->out_dir, d);
     if (s != HL_OK)
         return s;
-    char *lock = join(b->state_dir, "lock", "");
-    if (!lock)
-        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
-    b->lock_fd = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (b->lock_fd < 0)
-        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
-                          "cannot write in the output folder ('%s': %s)", lock, strerror(errno));
-    else if (flock(b->lock_fd, LOCK_EX | LOCK_NB) != 0)
-        s = hl_diag_error(d, HL_ERR_IO, hl_where_file(b->out_dir, 0),
-                          errno == EWOULDBLOCK
-                              ? "another 'hoplite batch' is writing to this output folder"
-                              : "cannot lock the output folder: %s",
-                          strerror(errno));
-    free(lock);
+    /* A whole batch locks the folder; a shard shares that lock with the other shards and
+     * locks its own share. */
+    int shard = b->o.nshards > 0;
+    s = batch_lock(b->state_dir, b->out_dir, shard ? LOCK_SH : LOCK_EX, "lock", &b->lock_fd,
+                      d);
+    if (s == HL_OK && shard) {
+        char name[64];
+        snprintf(name, sizeof name, "lock-%d-of-%d", b->o.shard, b->o.nshards);
+        s = batch_lock(b->state_dir, b->out_dir, LOCK_EX, name, &b->shard_lock_fd, d);
+    }
     if (s != HL_OK)
         return s;
     remove_stale_temps(b);
@@ -576,6 +641,8 @@ static hl_status open_output(batch *b, hl_diag *d)
 static void reuse_records(batch *b)
 {
     for (size_t i = 0; i < b->plan.nruns; i++) {
+        if (!owns(b, i))
+            continue;
         const char *name = b->plan.runs[i].name;
         char *rec = join(b->state_dir, name, ".json");
         char *res = join(b->out_dir, name, b->plan.results_ext);
@@ -595,12 +662,50 @@ static void reuse_records(batch *b)
             o.reused = 1;
             hl_run_outcome_clear(&b->outs[i]);
             b->outs[i] = o;
+            hl_summary_changed(b->summary, i);
         } else {
             hl_run_outcome_clear(&o);
         }
         free(rec);
         free(res);
     }
+}
+
+/* The runs the summary of an earlier batch on this folder left "running" (it ended, was
+ * killed, or lost a rank, with them under way) and that have no record now: lost, and
+ * done again. Only as exact as that summary was current (it is rewritten at most ten
+ * times a second); a summary that cannot be read says nothing. */
+static void find_lost(batch *b)
+{
+    char *text = NULL;
+    size_t len = 0;
+    if (hl_file_read(b->summary_path, hl_limit_get(&b->o.limits, HL_LIMIT_MEMORY), &text, &len,
+                     NULL) != HL_OK)
+        return;
+    cJSON *doc = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(doc, "runs");
+    const cJSON *r;
+    /* the summary lists the runs in plan order: walk both, matching names */
+    size_t i = 0;
+    cJSON_ArrayForEach(r, runs)
+    {
+        const cJSON *name = cJSON_GetObjectItemCaseSensitive(r, "name");
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+        if (!cJSON_IsString(name) || !cJSON_IsString(st))
+            continue;
+        while (i < b->plan.nruns && strcmp(b->plan.runs[i].name, name->valuestring) != 0)
+            i++;
+        if (i >= b->plan.nruns)
+            break;
+        if (strcmp(st->valuestring, "running") == 0 && b->outs[i].state == HL_RUN_PENDING &&
+            owns(b, i)) {
+            b->lost[i] = 1;
+            b->nlost++;
+        }
+        i++;
+    }
+    cJSON_Delete(doc);
 }
 
 /* ------------------------------------------------------------------- workers ---- */
@@ -633,9 +738,11 @@ static hl_status write_results(const char *path, const hl_model *m, const hl_dia
     return hl_results_write(m, &meta, path, &wo, d);
 }
 
-/* One run, in the worker process: load, override, run, write the results, compute the
- * metrics, write the record. Returns the process exit code. */
-static int run_one(batch *b, size_t i)
+/* One run, in the worker: load, override, run, write the results, compute the metrics,
+ * write the record; the outcome in o (cleared by the caller). Returns the worker's exit
+ * code: the run's, or 3 when its record could not be written (the batch then reports the
+ * run as not recorded). */
+static int run_one(batch *b, size_t i, hl_run_outcome *out)
 {
     double t0 = hl_clock_seconds();
     const hl_plan *p = &b->plan;
@@ -700,12 +807,14 @@ static int run_one(batch *b, size_t i)
     int code = o.exit_code;
     if (hl_batch_write_record(rec, p, i, b->keys[i], &o, d) != HL_OK)
         code = 3; /* no record: the parent reports the run as not recorded */
+    else
+        o.recorded = 1;
     if (marked)
         unlink(mark);
     free(mark);
     if (m)
         hl_model_destroy(m);
-    hl_run_outcome_clear(&o);
+    *out = o;
     hl_diag_destroy(d);
     free(res);
     free(rec);
@@ -752,15 +861,17 @@ static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
 
 static hl_status write_summary(batch *b, int finished, hl_diag *d)
 {
-    hl_batch_info info = {b->out_dir, b->jobs, hl_clock_seconds() - b->t0, finished};
-    return hl_batch_write_summary(b->summary_path, &b->plan, b->outs, &info, d);
+    hl_batch_info info = {b->out_dir,  b->jobs,    hl_clock_seconds() - b->t0,
+                          finished,    b->o.shard, b->o.nshards,
+                          (const char *const *)b->metric_units};
+    return hl_summary_write(b->summary, b->summary_path, b->outs, &info, d);
 }
 
 /* The pool: a run is to be done when it has no outcome yet. */
 static int pool_want(void *ctx, size_t i)
 {
     batch *b = ctx;
-    if (b->outs[i].state != HL_RUN_PENDING)
+    if (b->outs[i].state != HL_RUN_PENDING || !owns(b, i))
         return 0;
     /* A run done again starts clean: no stale record can pass for its outcome. */
     const char *name = b->plan.runs[i].name;
@@ -773,29 +884,37 @@ static int pool_want(void *ctx, size_t i)
     free(rec);
     free(res);
     b->outs[i].state = HL_RUN_RUNNING;
+    hl_summary_changed(b->summary, i);
     return 1;
 }
 
+/* In the worker: the run, its outcome packed for the batch when it was recorded. */
 static int pool_task(void *ctx, size_t i, hl_task_out *out)
 {
-    (void)out;
-    return run_one(ctx, i);
+    batch *b = ctx;
+    hl_run_outcome o;
+    int code = run_one(b, i, &o);
+    out->n = o.recorded ? hl_run_outcome_pack(&o, b->plan.nmetrics, out->data, out->cap) : 0;
+    hl_run_outcome_clear(&o);
+    return code;
 }
 
-/* The worker of run e->task has ended: take its record, or say why there is none. */
-static void pool_end(void *ctx, const hl_task_end *e)
+/* The worker of run e->task has ended: take the outcome it sent (that of its record), or
+ * say why there is none. */
+static void take_end(batch *b, const hl_task_end *e, const char *lost)
 {
-    batch *b = ctx;
     size_t i = e->task;
     hl_run_outcome o;
     memset(&o, 0, sizeof o);
-    char *rec = join(b->state_dir, b->plan.runs[i].name, ".json");
-    if (e->started && rec && hl_batch_read_record(rec, &b->plan, i, b->keys[i], &o)) {
+    if (e->started && e->exited &&
+        hl_run_outcome_unpack(e->result, e->nresult, b->plan.nmetrics, &o)) {
         hl_run_outcome_clear(&b->outs[i]);
         b->outs[i] = o;
     } else {
         char msg[256];
-        if (!e->started)
+        if (lost)
+            snprintf(msg, sizeof msg, "%s", lost);
+        else if (!e->started)
             snprintf(msg, sizeof msg, "cannot start a worker process: %s", strerror(e->err));
         else if (e->timed_out)
             snprintf(msg, sizeof msg, "timed out: stopped after %.6g s (--timeout)",
@@ -809,11 +928,16 @@ static void pool_end(void *ctx, const hl_task_end *e)
                      e->code);
         fail_unrecorded(b, i, msg, e->wall);
     }
-    free(rec);
+    hl_summary_changed(b->summary, i);
     if (e->started)
         b->finished_now++;
     count_outcome(b, i);
     b->dirty = 1;
+}
+
+static void pool_end(void *ctx, const hl_task_end *e)
+{
+    take_end(ctx, e, NULL);
 }
 
 /* summary.json is rewritten after runs complete, but not more often than every
@@ -847,17 +971,26 @@ void hl_batch_close(hl_batch *b)
     for (size_t i = 0; b->outs && i < b->plan.nruns; i++)
         hl_run_outcome_clear(&b->outs[i]);
     free(b->outs);
+    hl_summary_destroy(b->summary);
     for (size_t i = 0; i < b->nlogs; i++)
         free(b->logs[i]);
     free(b->logs);
+    for (size_t k = 0; b->metric_units && k < b->plan.nmetrics; k++)
+        free(b->metric_units[k]);
+    free(b->metric_units);
     free(b->keys);
     free(b->out_dir);
     free(b->state_dir);
     free(b->summary_path);
+    free(b->sens_path);
     hl_plan_free(&b->plan);
     hl_job_destroy(b->job);
     if (b->lock_fd >= 0)
         close(b->lock_fd);
+    if (b->shard_lock_fd >= 0)
+        close(b->shard_lock_fd);
+    free(b->own_names);
+    free(b->lost);
     free(b);
 }
 
@@ -889,6 +1022,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     b->o = *o;
     b->lock_fd = -1;
+    b->shard_lock_fd = -1;
     b->t0 = hl_clock_seconds();
     hl_status s = hl_plan_read_with_limits(o->plan, &o->limits, &b->plan, d);
     if (s != HL_OK) {
@@ -903,8 +1037,27 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     b->outs = hl_calloc(n ? n : 1, sizeof *b->outs);
     b->out_dir = o->out_dir ? hl_strdup(o->out_dir) : default_out_dir(o->plan);
     b->state_dir = b->out_dir ? join(b->out_dir, HL_BATCH_STATE_DIR, "") : NULL;
-    b->summary_path = b->out_dir ? join(b->out_dir, "summary", ".json") : NULL;
-    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path) {
+    char summary[64] = "summary";
+    if (o->nshards > 0)
+        snprintf(summary, sizeof summary, "summary-%d-of-%d", o->shard, o->nshards);
+    b->summary_path = b->out_dir ? join(b->out_dir, summary, ".json") : NULL;
+    b->summary = hl_summary_create(&b->plan);
+    b->sens_path = b->out_dir ? join(b->out_dir, "sensitivity", ".txt") : NULL;
+    if (o->nshards > 0 && (o->shard < 1 || o->shard > o->nshards)) {
+        hl_batch_close(b);
+        return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
+                             "shard %d of %d: expected a shard from 1 to %d", o->shard,
+                             o->nshards, o->nshards);
+    }
+    b->own_names = hl_calloc(n ? n : 1, sizeof *b->own_names);
+    b->lost = hl_calloc(n ? n : 1, 1);
+    for (size_t i = 0; b->own_names && o->nshards > 0 && i < n; i++)
+        if (owns(b, i))
+            b->own_names[b->nown++] = b->plan.runs[i].name;
+    if (b->own_names)
+        qsort(b->own_names, b->nown, sizeof *b->own_names, cmp_str);
+    if (!b->keys || !b->outs || !b->state_dir || !b->summary_path || !b->summary || !b->sens_path ||
+        !b->own_names || !b->lost) {
         hl_batch_close(b);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     }
@@ -923,7 +1076,7 @@ hl_status hl_batch_open(const hl_batch_opts *o, hl_batch **out, hl_diag *d)
     s = hl_job_create(&jo, d, &b->job);
     if (s == HL_OK)
         s = prepare_logs(b, d);
-    if (s == HL_OK)
+    if (s == HL_OK && !o->skip_run_checks)
         s = check_runs_isolated(b, d);
     if (s == HL_OK)
         s = make_keys(b, d);
@@ -955,20 +1108,37 @@ const hl_run_outcome *hl_batch_outcome(const hl_batch *b, size_t i)
     return i < b->plan.nruns ? &b->outs[i] : NULL;
 }
 
+int hl_batch_owns(const hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && owns(b, i);
+}
+
+int hl_batch_was_lost(const hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && b->lost[i];
+}
+
+size_t hl_batch_lost_count(const hl_batch *b)
+{
+    return b->nlost;
+}
+
 void hl_batch_reuse(hl_batch *b)
 {
     reuse_records(b);
 }
 
-hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
+hl_status hl_batch_begin(hl_batch *b, int jobs, hl_diag *d)
 {
     b->t0 = hl_clock_seconds();
     hl_status s = open_output(b, d);
     if (s != HL_OK)
         return s;
     reuse_records(b);
-    size_t reused = 0;
+    find_lost(b);
+    size_t reused = 0, mine = 0;
     for (size_t i = 0; i < b->plan.nruns; i++) {
+        mine += owns(b, i);
         reused += b->outs[i].reused;
         b->ndone += b->outs[i].reused;
         if (b->outs[i].reused && b->outs[i].state == HL_RUN_FAILED) {
@@ -977,26 +1147,468 @@ hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
                 b->o.on_failed(b->o.ctx, b->plan.runs[i].name, b->outs[i].message, 1);
         }
     }
-    b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
-    if (b->jobs > BATCH_MAX_JOBS)
-        b->jobs = BATCH_MAX_JOBS;
-    if ((size_t)b->jobs > b->plan.nruns - reused)
-        b->jobs = b->plan.nruns - reused > 0 ? (int)(b->plan.nruns - reused) : 1;
+    b->jobs = jobs;
+    if (b->jobs <= 0) {
+        b->jobs = b->o.jobs > 0 ? b->o.jobs : hl_workers_cpus();
+        if (b->jobs > BATCH_MAX_JOBS)
+            b->jobs = BATCH_MAX_JOBS;
+        if ((size_t)b->jobs > mine - reused)
+            b->jobs = mine - reused > 0 ? (int)(mine - reused) : 1;
+    }
     b->d = d;
     b->last_summary = -1.0;
     b->summary_gap = SUMMARY_MIN_INTERVAL;
     b->last_progress = -1.0;
     b->summary_status = HL_OK;
-    s = write_summary(b, 0, d);
-    if (s == HL_OK) {
-        hl_workers w = {b->jobs, b->o.timeout, PROGRESS_INTERVAL, 0, b,
-                        pool_want, pool_task, pool_end, pool_tick};
-        s = hl_workers_run(&w, b->plan.nruns, d);
+    return write_summary(b, 0, d);
+}
+
+int hl_batch_want(hl_batch *b, size_t i)
+{
+    return i < b->plan.nruns && pool_want(b, i);
+}
+
+size_t hl_batch_result_max(const hl_batch *b)
+{
+    return hl_run_outcome_pack_max(b->plan.nmetrics);
+}
+
+size_t hl_batch_run(hl_batch *b, size_t i, void *buf, size_t cap)
+{
+    hl_task_out out = {buf, cap, 0};
+    (void)pool_task(b, i, &out);
+    return out.n;
+}
+
+void hl_batch_ended(hl_batch *b, size_t i, const void *result, size_t n, const char *lost,
+                    double wall)
+{
+    hl_task_end e;
+    memset(&e, 0, sizeof e);
+    e.task = i;
+    e.started = 1;
+    e.exited = lost == NULL;
+    e.result = result;
+    e.nresult = n;
+    e.wall = wall;
+    take_end(b, &e, lost);
+}
+
+int hl_batch_tick(hl_batch *b)
+{
+    return pool_tick(b);
+}
+
+double hl_batch_cost(const hl_batch *b, size_t i)
+{
+    if (i >= b->plan.nruns)
+        return NAN;
+    char *rec = join(b->state_dir, b->plan.runs[i].name, ".json");
+    hl_run_outcome o;
+    memset(&o, 0, sizeof o);
+    double t = rec && hl_batch_read_record(rec, &b->plan, i, NULL, &o) ? o.wall_s : NAN;
+    hl_run_outcome_clear(&o);
+    free(rec);
+    return t;
+}
+
+/* summary.csv beside summary.json, from it (a shard writes none: its merge does). */
+static hl_status write_csv(const batch *b, const char *summary_json, hl_diag *d)
+{
+    char *csv = hl_strdup(summary_json);
+    size_t n = csv ? strlen(csv) : 0;
+    if (!csv || n < 5)
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    memcpy(csv + n - 5, ".csv", 5); /* summary.json -> summary.csv */
+    hl_status s = hl_batch_write_csv(summary_json, csv, &b->o.limits, d);
+    free(csv);
+    return s;
+}
+
+/* ------------------------------------------------------------ sensitivity ---- */
+
+static cJSON *num_object(const hl_plan_sens *e, const double *v)
+{
+    cJSON *o = cJSON_CreateObject();
+    for (size_t i = 0; o && i < e->nparams; i++) {
+        char buf[40];
+        if (!cJSON_AddRawToObject(o, e->params[i], hl_json_number(v[i], buf, sizeof buf))) {
+            cJSON_Delete(o);
+            return NULL;
+        }
     }
+    return o;
+}
+
+/* One sweep's indices for metric m into o (and the table t); 0 when out of memory. */
+static int sens_metric(const batch *b, const hl_plan_sens *e, size_t m, cJSON *o, FILE *t)
+{
+    size_t k = e->nparams;
+    double *y = hl_malloc(e->nruns * sizeof *y + 1), *v = hl_malloc(3 * k * sizeof *v + 1);
+    if (!y || !v) {
+        free(y);
+        free(v);
+        return 0;
+    }
+    for (size_t j = 0; j < e->nruns; j++) {
+        const hl_run_outcome *out = &b->outs[e->first_run + j];
+        y[j] = out->state == HL_RUN_OK && out->metrics ? out->metrics[m] : NAN;
+    }
+    const char *mname = b->plan.metrics[m].name;
+    int got, ok = 1;
+    fprintf(t, "\n%s, %s sweep '%s' (%zu runs):\n", mname,
+            e->method == HL_SENS_SOBOL ? "Sobol" : "Morris", e->name, e->nruns);
+    if (e->method == HL_SENS_SOBOL) {
+        got = hl_sens_sobol(k, e->samples, y, v, v + k);
+        ok = cJSON_AddItemToObject(o, "S1", num_object(e, v)) &&
+             cJSON_AddItemToObject(o, "ST", num_object(e, v + k));
+        fprintf(t, "  %-24s %10s %10s\n", "parameter", "S1", "ST");
+        for (size_t i = 0; i < k; i++)
+            fprintf(t, "  %-24s %10.4f %10.4f\n", e->params[i], v[i], v[k + i]);
+    } else {
+        got = hl_sens_morris(k, e->samples, e->u, y, v, v + k, v + 2 * k);
+        ok = cJSON_AddItemToObject(o, "mu", num_object(e, v)) &&
+             cJSON_AddItemToObject(o, "mu_star", num_object(e, v + k)) &&
+             cJSON_AddItemToObject(o, "sigma", num_object(e, v + 2 * k));
+        fprintf(t, "  %-24s %12s %12s %12s\n", "parameter", "mu", "mu*", "sigma");
+        for (size_t i = 0; i < k; i++)
+            fprintf(t, "  %-24s %12.6g %12.6g %12.6g\n", e->params[i], v[i], v[k + i],
+                    v[2 * k + i]);
+    }
+    if (!got) {
+        fputs("  (not computed: a run of the sweep failed or has no value of the metric, or "
+              "the metric does not vary)\n",
+              t);
+        ok = ok && cJSON_AddStringToObject(o, "note", "not computed: a run failed, a value is "
+                                                      "undefined, or the metric does not vary");
+    }
+    free(y);
+    free(v);
+    return ok;
+}
+
+/* DIR/sensitivity.json and DIR/sensitivity.txt: each sensitivity sweep's indices for each
+ * metric (docs/batch.md "Sensitivity"). */
+static hl_status write_sensitivity(const batch *b, hl_diag *d)
+{
+    const hl_plan *p = &b->plan;
+    char *jpath = join(b->out_dir, "sensitivity", ".json");
+    char *tpath = join(b->out_dir, "sensitivity", ".txt");
+    cJSON *doc = cJSON_CreateObject(), *sweeps = doc ? cJSON_AddArrayToObject(doc, "sweeps") : NULL;
+    hl_out_file tf;
+    hl_status s = jpath && tpath && sweeps ? hl_out_open(&tf, tpath, NULL, d)
+                                           : hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                                                           "out of memory");
+    int ok = s == HL_OK && cJSON_AddStringToObject(doc, "format", "hoplite-batch-sensitivity") &&
+             cJSON_AddNumberToObject(doc, "version", 1);
+    if (s == HL_OK)
+        fprintf(tf.f, "Sensitivity indices of %s\n", p->path);
+    for (size_t q = 0; ok && q < p->nsens; q++) {
+        const hl_plan_sens *e = &p->sens[q];
+        cJSON *sw = cJSON_CreateObject();
+        ok = sw && cJSON_AddItemToArray(sweeps, sw) && cJSON_AddStringToObject(sw, "name", e->name) &&
+             cJSON_AddStringToObject(sw, "method", e->method == HL_SENS_SOBOL ? "sobol" : "morris") &&
+             cJSON_AddNumberToObject(sw, "samples", (double)e->samples) &&
+             cJSON_AddNumberToObject(sw, "runs", (double)e->nruns);
+        if (ok && e->method == HL_SENS_MORRIS)
+            ok = cJSON_AddNumberToObject(sw, "levels", e->levels) != NULL;
+        cJSON *mets = ok ? cJSON_AddObjectToObject(sw, "metrics") : NULL;
+        ok = ok && mets;
+        for (size_t m = 0; ok && m < p->nmetrics; m++) {
+            cJSON *o = cJSON_AddObjectToObject(mets, p->metrics[m].name);
+            ok = o && sens_metric(b, e, m, o, tf.f);
+        }
+    }
+    if (s == HL_OK && !ok) {
+        hl_out_abort(&tf);
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    } else if (s == HL_OK) {
+        s = hl_out_commit(&tf, d);
+    }
+    char *text = s == HL_OK ? cJSON_Print(doc) : NULL;
+    hl_out_file jf;
+    if (s == HL_OK && !text)
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    if (s == HL_OK && (s = hl_out_open(&jf, jpath, NULL, d)) == HL_OK) {
+        fputs(text, jf.f);
+        fputc('\n', jf.f);
+        s = hl_out_commit(&jf, d);
+    }
+    cJSON_free(text);
+    cJSON_Delete(doc);
+    free(jpath);
+    free(tpath);
+    return s;
+}
+
+const char *hl_batch_sensitivity_path(const hl_batch *b)
+{
+    return b->plan.nsens > 0 && b->o.nshards <= 0 ? b->sens_path : NULL;
+}
+
+hl_status hl_batch_end(hl_batch *b, hl_diag *d)
+{
     hl_status sw = write_summary(b, 1, d);
+    if (sw == HL_OK && b->o.nshards <= 0)
+        sw = write_csv(b, b->summary_path, d);
+    if (sw == HL_OK && b->o.nshards <= 0 && b->plan.nsens > 0)
+        sw = write_sensitivity(b, d);
     progress(b);
     b->d = NULL;
+    return b->summary_status != HL_OK ? b->summary_status : sw;
+}
+
+hl_status hl_batch_execute(hl_batch *b, hl_diag *d)
+{
+    hl_status s = hl_batch_begin(b, 0, d);
+    if (s == HL_OK) {
+        hl_workers w = {b->jobs,
+                        b->o.timeout,
+                        PROGRESS_INTERVAL,
+                        hl_batch_result_max(b),
+                        b,
+                        pool_want,
+                        pool_task,
+                        pool_end,
+                        pool_tick,
+                        1};
+        s = hl_workers_run(&w, b->plan.nruns, d);
+    }
+    hl_status se = b->d ? hl_batch_end(b, d) : HL_OK;
+    return s != HL_OK ? s : se;
+}
+
+/* ------------------------------------------------------------------ merging ---- */
+
+/* Every number of the tree as hl_json_number writes it (cJSON's own printer may round the
+ * last digit): the merged summary then reads as one batch's would, byte for byte. */
+static int exact_numbers(cJSON *j)
+{
+    for (cJSON *c = j ? j->child : NULL; c; c = c->next) {
+        if (cJSON_IsNumber(c)) {
+            char buf[40];
+            cJSON *raw = cJSON_CreateRaw(hl_json_number(c->valuedouble, buf, sizeof buf));
+            if (!raw)
+                return 0;
+            /* the member's key goes with it (ReplaceItemViaPointer keeps the new one's) */
+            raw->string = c->string;
+            raw->type |= c->type & cJSON_StringIsConst;
+            c->string = NULL;
+            if (!cJSON_ReplaceItemViaPointer(j, c, raw))
+                return 0;
+            c = raw;
+        } else if (!exact_numbers(c))
+            return 0;
+    }
+    return 1;
+}
+
+/* A shard summary's name: "summary-K-of-N.json" -> K, N. */
+static int shard_name(const char *name, int *k, int *n)
+{
+    int a = 0, c = 0, used = 0;
+    if (sscanf(name, "summary-%d-of-%d.json%n", &a, &c, &used) != 2 || name[used] != '\0' ||
+        c < 1 || a < 1 || a > c)
+        return 0;
+    char canon[64];
+    snprintf(canon, sizeof canon, "summary-%d-of-%d.json", a, c);
+    if (strcmp(canon, name) != 0) /* no "summary-01-of-4.json" */
+        return 0;
+    *k = a;
+    *n = c;
+    return 1;
+}
+
+static double num_of(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    return cJSON_IsNumber(v) ? v->valuedouble : NAN;
+}
+
+/* The members that must agree between shards of one plan. */
+static int same_plan(const cJSON *a, const cJSON *b)
+{
+    static const char *const keys[] = {"format", "version", "hoplite_version", "plan",
+                                       "model", "output", "metrics"};
+    for (size_t k = 0; k < sizeof keys / sizeof *keys; k++) {
+        const cJSON *x = cJSON_GetObjectItemCaseSensitive(a, keys[k]);
+        const cJSON *y = cJSON_GetObjectItemCaseSensitive(b, keys[k]);
+        if (!x || !y || !cJSON_Compare(x, y, 1))
+            return 0;
+    }
+    return 1;
+}
+
+/* Read the shard summaries of dir: docs[K-1] for K = 1..N. */
+static hl_status read_shards(const char *dir, const hl_limits *lim, cJSON ***out, int *nout,
+                             hl_diag *d)
+{
+    *out = NULL;
+    *nout = 0;
+    DIR *dd = opendir(dir);
+    if (!dd)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(dir, 0), "cannot open the folder: %s",
+                             strerror(errno));
+    int n = 0;
+    cJSON **docs = NULL;
+    hl_status s = HL_OK;
+    struct dirent *e;
+    while (s == HL_OK && (e = readdir(dd)) != NULL) {
+        int k, c;
+        if (!shard_name(e->d_name, &k, &c))
+            continue;
+        if (n == 0) {
+            n = c;
+            docs = hl_calloc((size_t)n, sizeof *docs);
+            if (!docs) {
+                s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+                break;
+            }
+        } else if (c != n) {
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shard summaries of %d and of %d shards: merge the shards of one "
+                              "batch (remove the others' summary-K-of-N.json)",
+                              n, c);
+            break;
+        }
+        char *path = join(dir, e->d_name, "");
+        char *text = NULL;
+        size_t len = 0;
+        hl_file_error fe;
+        if (!path || hl_file_read(path, hl_limit_get(lim, HL_LIMIT_MEMORY), &text, &len, &fe) !=
+                         HL_OK)
+            s = hl_diag_error(d, HL_ERR_IO, hl_where_file(path ? path : dir, 0),
+                              "cannot read the shard summary: %s",
+                              fe.err ? strerror(fe.err) : "not a regular file, or too large");
+        else if (!(docs[k - 1] = cJSON_ParseWithLength(text, len)) ||
+                 !cJSON_IsString(cJSON_GetObjectItemCaseSensitive(docs[k - 1], "shard")) ||
+                 !cJSON_IsArray(cJSON_GetObjectItemCaseSensitive(docs[k - 1], "runs")))
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                              "not a shard summary of hoplite batch");
+        free(text);
+        free(path);
+    }
+    closedir(dd);
+    for (int k = 0; s == HL_OK && k < n; k++)
+        if (!docs[k])
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shard %d of %d has no summary (summary-%d-of-%d.json): run it, "
+                              "then merge",
+                              k + 1, n, k + 1, n);
+    if (s == HL_OK && n == 0)
+        s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                          "no shard summaries (summary-K-of-N.json) to merge");
+    for (int k = 1; s == HL_OK && k < n; k++)
+        if (!same_plan(docs[0], docs[k]))
+            s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(dir, 0),
+                              "shards 1 and %d of %d are of different plans, models, metrics "
+                              "or versions of hoplite",
+                              k + 1, n);
+    if (s != HL_OK) {
+        for (int k = 0; docs && k < n; k++)
+            cJSON_Delete(docs[k]);
+        free(docs);
+        return s;
+    }
+    *out = docs;
+    *nout = n;
+    return HL_OK;
+}
+
+hl_status hl_batch_merge(const char *out_dir, const hl_limits *limits, int *nshards,
+                         hl_diag *d)
+{
+    *nshards = 0;
+    char *state = join(out_dir, HL_BATCH_STATE_DIR, "");
+    char *path = join(out_dir, "summary", ".json");
+    if (!state || !path) {
+        free(state);
+        free(path);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    int lock = -1, n = 0;
+    cJSON **docs = NULL;
+    hl_status s = batch_lock(state, out_dir, LOCK_EX, "lock", &lock, d);
     if (s == HL_OK)
-        s = b->summary_status != HL_OK ? b->summary_status : sw;
+        s = read_shards(out_dir, limits, &docs, &n, d);
+    cJSON *merged = NULL;
+    if (s == HL_OK) {
+        /* runs: run i of the plan is entry i / n of shard i % n + 1 */
+        size_t total = 0, count[5] = {0, 0, 0, 0, 0};
+        static const char *const sums[5] = {"done", "passed", "failed", "pending", "reused"};
+        double jobs = 0, wall = 0;
+        for (int k = 0; k < n; k++) {
+            total += (size_t)cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(docs[k], "runs"));
+            for (int q = 0; q < 5; q++)
+                count[q] += (size_t)num_of(docs[k], sums[q]);
+            jobs += num_of(docs[k], "jobs");
+            wall = fmax(wall, num_of(docs[k], "wall_s"));
+        }
+        for (int k = 0; s == HL_OK && k < n; k++) {
+            size_t want = total / (size_t)n + ((size_t)k < total % (size_t)n);
+            size_t got = (size_t)cJSON_GetArraySize(cJSON_GetObjectItemCaseSensitive(docs[k], "runs"));
+            if (got != want)
+                s = hl_diag_error(d, HL_ERR_PARSE, hl_where_file(out_dir, 0),
+                                  "shard %d of %d lists %zu runs, not the %zu of its share of "
+                                  "%zu",
+                                  k + 1, n, got, want, total);
+        }
+        merged = s == HL_OK ? cJSON_Duplicate(docs[0], 1) : NULL;
+        cJSON *runs = merged ? cJSON_CreateArray() : NULL;
+        int ok = s != HL_OK || runs != NULL;
+        for (size_t i = 0; ok && runs && i < total; i++) {
+            cJSON *from = cJSON_GetObjectItemCaseSensitive(docs[i % (size_t)n], "runs");
+            cJSON *r = cJSON_Duplicate(cJSON_GetArrayItem(from, (int)(i / (size_t)n)), 1);
+            ok = r && cJSON_AddItemToArray(runs, r);
+        }
+        if (ok && merged) {
+            cJSON_DeleteItemFromObjectCaseSensitive(merged, "shard");
+            ok = cJSON_ReplaceItemInObjectCaseSensitive(merged, "runs", runs);
+            runs = NULL;
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(
+                           merged, "complete", cJSON_CreateBool(count[0] == total));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "total",
+                                                              cJSON_CreateNumber((double)total));
+            for (int q = 0; ok && q < 5; q++)
+                ok = cJSON_ReplaceItemInObjectCaseSensitive(merged, sums[q],
+                                                            cJSON_CreateNumber((double)count[q]));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "jobs",
+                                                              cJSON_CreateNumber(jobs));
+            ok = ok && cJSON_ReplaceItemInObjectCaseSensitive(merged, "wall_s",
+                                                              cJSON_CreateNumber(wall));
+            ok = ok && exact_numbers(merged);
+        }
+        cJSON_Delete(runs);
+        if (s == HL_OK && !ok)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
+    if (s == HL_OK) {
+        char *text = cJSON_Print(merged);
+        hl_out_file f;
+        if (!text)
+            s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+        else if ((s = hl_out_open(&f, path, NULL, d)) == HL_OK) {
+            fputs(text, f.f);
+            fputc('\n', f.f);
+            s = hl_out_commit(&f, d);
+        }
+        cJSON_free(text);
+    }
+    if (s == HL_OK) {
+        batch tmp;
+        memset(&tmp, 0, sizeof tmp);
+        tmp.o.limits = *limits;
+        s = write_csv(&tmp, path, d);
+    }
+    if (s == HL_OK)
+        *nshards = n;
+    cJSON_Delete(merged);
+    for (int k = 0; docs && k < n; k++)
+        cJSON_Delete(docs[k]);
+    free(docs);
+    if (lock >= 0)
+        close(lock);
+    free(state);
+    free(path);
     return s;
 }

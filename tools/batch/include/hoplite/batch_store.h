@@ -64,8 +64,8 @@ HL_API void hl_batch_run_key(const hl_plan *p, size_t i, uint64_t base, char out
 /* Write the record of run i to `path` (atomically). */
 HL_API hl_status hl_batch_write_record(const char *path, const hl_plan *p, size_t i,
                                        const char *key, const hl_run_outcome *o, hl_diag *d);
-/* Read the record of run i: 1 when it exists, parses, names run i, carries `key` and says
- * "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
+/* Read the record of run i: 1 when it exists, parses, names run i, carries `key` (NULL: any
+ * key) and says "ok" or "failed" (o filled, recorded = 1); 0 otherwise (o untouched). */
 HL_API int hl_batch_read_record(const char *path, const hl_plan *p, size_t i, const char *key,
                                 hl_run_outcome *o);
 
@@ -75,6 +75,8 @@ typedef struct hl_batch_info {
     int jobs;
     double wall_s; /* this invocation so far */
     int finished;  /* the scheduler has stopped (every run has an outcome, or it gave up) */
+    int shard, nshards; /* a shard's summary (nshards > 0): its runs only */
+    const char *const *metric_units; /* per plan metric, its SI unit ("" none); may be NULL */
 } hl_batch_info;
 
 /* Write summary.json (atomically): the batch's counts and every run with its overrides,
@@ -82,5 +84,35 @@ typedef struct hl_batch_info {
 HL_API hl_status hl_batch_write_summary(const char *path, const hl_plan *p,
                                         const hl_run_outcome *outs, const hl_batch_info *info,
                                         hl_diag *d);
+
+/* The same, for a batch that rewrites it as runs complete: each run's entry is rendered
+ * again only after hl_summary_changed (the plan must outlive the hl_summary). */
+typedef struct hl_summary hl_summary;
+HL_API hl_summary *hl_summary_create(const hl_plan *p);
+HL_API void hl_summary_destroy(hl_summary *s);
+HL_API void hl_summary_changed(hl_summary *s, size_t i);
+HL_API hl_status hl_summary_write(hl_summary *s, const char *path, const hl_run_outcome *outs,
+                                  const hl_batch_info *info, hl_diag *d);
+
+/* summary.csv from summary.json (atomically; docs/batch.md "summary.csv"): a row per run
+ * with its name, group, status, exit code, one column per overridden parameter (the
+ * number, with its unit in the header when every run's value has the same one; else the
+ * value as written), one per metric (with its unit), its wall time and message. */
+/* An override's value as written, "0.5 L" or "1e-11": its number and the unit after it
+ * ("" for none); 0 for anything else (an expression). */
+HL_API int hl_batch_value_number(const char *v, double *x, const char **unit);
+HL_API hl_status hl_batch_write_csv(const char *summary_json, const char *csv,
+                                    const hl_limits *limits, hl_diag *d);
+
+/* A run's outcome as bytes, from where it ran to the batch (a worker's pipe, an MPI
+ * message): hl_run_outcome_pack writes it to buf and returns its size (0 when cap cannot
+ * hold even its fixed part; a message too long for cap is cut); hl_run_outcome_unpack
+ * reads it back (1; o filled, recorded = 1) or refuses anything else (0). */
+HL_API size_t hl_run_outcome_pack_max(size_t nmetrics); /* a cap that cuts no message
+                                                          * shorter than 4 KiB */
+HL_API size_t hl_run_outcome_pack(const hl_run_outcome *o, size_t nmetrics, void *buf,
+                                  size_t cap);
+HL_API int hl_run_outcome_unpack(const void *buf, size_t n, size_t nmetrics,
+                                 hl_run_outcome *o);
 
 #endif
