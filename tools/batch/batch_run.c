@@ -453,8 +453,8 @@ static void check_end(void *ctx, const hl_task_end *e)
 static hl_status check_runs_isolated(batch *b, hl_diag *d)
 {
     check_ctx c = {b, d, HL_OK};
-    hl_workers w = {1, b->o.timeout, 0, CHECK_RESULT_MAX, &c, NULL, check_task, check_end,
-                    NULL};
+    hl_workers w = {.jobs = 1, .timeout = b->o.timeout, .result_max = CHECK_RESULT_MAX,
+                    .ctx = &c, .task = check_task, .on_end = check_end};
     hl_status s = hl_workers_run(&w, 1, d);
     return s != HL_OK ? s : c.s;
 }
