@@ -251,3 +251,12 @@ def test_failure_midway_keeps_results(monkeypatch):
     r = e.results
     assert not r.complete and 0 < len(r.time) < r.info["samples"]
     assert "INCOMPLETE" in repr(r)
+
+
+def test_every_status_has_its_class():
+    # each status of hoplite/status.h maps to an exception class (a new one must be added)
+    import re
+    from hoplite import errors
+    with open(os.path.join(ROOT, "core", "include", "hoplite", "status.h")) as f:
+        names = set(re.findall(r"X\((HL_ERR_\w+),", f.read()))
+    assert names and names == set(errors.CLASSES), names ^ set(errors.CLASSES)

@@ -98,4 +98,5 @@ CLASSES = {
     "HL_ERR_INTERNAL": Error,
     "HL_ERR_STOPPED": SimulationError,
     "HL_ERR_DENIED": ModelError,  # a plug-in or file the trust does not allow
+    "HL_ERR_WRITE": FileError,  # an output file could not be written
 }
