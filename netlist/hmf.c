@@ -1758,8 +1758,9 @@ static hl_status resolve_local(const hl_hmf_info *info, const char *prefix, cons
             goto done;
         }
         /* A multi-port's first connection stands for the port (the ports of one multi-port
-         * share the component's state). */
-        if (pd->flags & HL_PORT_MULTI)
+         * share the component's state); a HL_PORT_PLAIN_ONE port connected once, as Hopsan's
+         * single port is, keeps the port's name. */
+        if ((pd->flags & HL_PORT_MULTI) && !(pd->flags & HL_PORT_PLAIN_ONE))
             *out = xasprintf("%s.%s[1].%s", full, hp, hv);
         else
             *out = xasprintf("%s.%s.%s", full, hp, hv);

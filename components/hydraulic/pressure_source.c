@@ -1,10 +1,12 @@
 /* hydraulic.pressure_source — an ideal pressure source (C component).
  *
  * Equations (Hopsan HydraulicPressureSourceC; TLM_NOTES "Components"):
- *   c = p,  Zc = 0,
- * so the Q component at the node sees p whatever flow it draws. p may follow a signal (the
+ *   c_k = p,  Zc_k = 0   at every connection k of P1,
+ * so each Q component connected sees p whatever flow it draws. p may follow a signal (the
  * input port "p"). init() also writes the node pressure, so that the first sample holds p.
- * Check: tests/components/test_hydraulic.c (laminar_dp, sensor_input).
+ * P1 takes any number of connections, one node each (as hydraulic.multi_pressure_source's
+ * MP); with one it is named as a single port, src.P1 (HL_PORT_PLAIN_ONE).
+ * Check: tests/components/test_hydraulic.c (laminar_dp, sensor_input, tank_many).
  */
 #include <math.h>
 
@@ -16,7 +18,8 @@ enum { P1 };
 enum { PAR_P };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet at pressure p"},
+    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI | HL_PORT_PLAIN_ONE, NULL,
+     "outlet at pressure p (any number of connections, one node each)"},
 };
 
 static const hl_param_def params[] = {
@@ -26,15 +29,19 @@ static const hl_param_def params[] = {
 static hl_status psource_step(hl_comp *c, double t)
 {
     (void)t;
-    double *n = hl_port(c, P1);
-    n[HL_HYD_C] = hl_pin(c, PAR_P);
-    n[HL_HYD_ZC] = 0.0;
+    double p = hl_pin(c, PAR_P);
+    for (int k = 0; k < hl_port_n(c, P1); k++) {
+        double *n = hl_port_k(c, P1, k);
+        n[HL_HYD_C] = p;
+        n[HL_HYD_ZC] = 0.0;
+    }
     return HL_OK;
 }
 
 static hl_status psource_init(hl_comp *c)
 {
-    hl_port(c, P1)[HL_HYD_P] = hl_pin(c, PAR_P);
+    for (int k = 0; k < hl_port_n(c, P1); k++)
+        hl_port_k(c, P1, k)[HL_HYD_P] = hl_pin(c, PAR_P);
     if (!hl_pin_live(c, PAR_P))
         hl_comp_set_constant(c); /* c and Zc never change */
     return psource_step(c, 0.0);
@@ -51,5 +58,5 @@ const hl_type hl_type_hydraulic_pressure_source = {
     .state_size = 0,
     .init = psource_init,
     .step = psource_step,
-    .equations = "c = p; Zc = 0  [Hopsan HydraulicPressureSourceC]",
+    .equations = "c_k = p; Zc_k = 0 at every connection k  [Hopsan HydraulicPressureSourceC]",
 };

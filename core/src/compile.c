@@ -304,6 +304,7 @@ void hl_compile_free(hl_model *m)
     free(m->watch);
     m->watch = NULL;
     m->nwatch = 0;
+    hl_model_pwatch_free(m);
     free(m->comps);
     m->comps = NULL;
     m->ncomps = m->capcomps = 0;

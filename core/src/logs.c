@@ -24,6 +24,7 @@ static hl_status add_var(hl_model *m, char *name, const char *unit, double *ptr,
     v->ptr = ptr;
     v->default_log = deflog;
     v->writer = writer;
+    v->pressure = 0;
     return HL_OK;
 }
 
@@ -68,6 +69,8 @@ static hl_status endpoint_vars(hl_model *m, const element *el, int dom, const ch
                            r == HL_ROLE_POSITION);
         st = add_var(m, hl_strpool_cat3(&m->names, base, ".", di->vars[v].name),
                      di->vars[v].unit, node + v, d, writer);
+        if (st == HL_OK && dom == HL_DOMAIN_HYDRAULIC && r == HL_ROLE_INTENSITY)
+            m->vars[m->nvars - 1].pressure = 1;
     }
     return st;
 }

@@ -84,6 +84,7 @@ typedef struct hl_var_entry {
     double *ptr;
     int default_log;   /* logged when no <log> is given */
     size_t writer;     /* index of the component that writes it, or SIZE_MAX */
+    int pressure;      /* a hydraulic node's pressure p (the run-time pressure watch) */
 } hl_var_entry;
 
 typedef struct hl_param_entry {
@@ -101,6 +102,20 @@ typedef struct hl_watch_entry {
     hl_comp *comp;
     int warned; /* warned once already */
 } hl_watch_entry;
+
+/* The pressure watch: every hydraulic node's pressure, once, and the model's pressure
+ * settings (HL_PAR_PRESSURE_SETTING), read at each logged sample. */
+typedef struct hl_pwatch_node {
+    const double *p;  /* the node's pressure, Pa */
+    const char *name; /* the first variable naming it, "pump.P2.p" */
+    size_t writer;    /* the component that writes it (m->comps), or SIZE_MAX */
+    int warned;
+} hl_pwatch_node;
+typedef struct hl_pwatch_set {
+    const double *value; /* the setting, Pa (follows its signal when one is connected) */
+    const hl_comp *comp;
+    const char *param;
+} hl_pwatch_set;
 
 struct hl_model {
     const hl_registry *reg;
@@ -176,6 +191,12 @@ struct hl_model {
                         components raised a floating-point exception flag (run.c) */
     hl_watch_entry *watch; /* the components with a watch, run at logged samples */
     size_t nwatch;
+    hl_pwatch_node *pw_nodes; /* the pressure watch (none without a pressure setting) */
+    size_t npw_nodes;
+    hl_pwatch_set *pw_sets;
+    size_t npw_sets;
+    double pw_max;               /* the highest setting seen so far, Pa */
+    const hl_pwatch_set *pw_top; /* the setting that gave it */
 };
 
 void hl_inputs_free(struct hl_inputs *in);
@@ -184,6 +205,7 @@ void hl_inputs_free(struct hl_inputs *in);
  * the run-time watch of states leaving their range at logged samples. */
 void hl_model_check_steps(hl_model *m);
 hl_status hl_model_watch_init(hl_model *m);
+void hl_model_pwatch_free(hl_model *m);
 void hl_model_watch(hl_model *m);
 
 #endif

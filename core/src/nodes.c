@@ -60,7 +60,8 @@ size_t hl_el_name(const element *e, char *buf, size_t n)
 {
     if (e->kind != EL_COMP)
         return hl_concat3(buf, n, e->sys->path, e->sys->def->ports[e->bport].name, "");
-    if (!(port_flags(e->comp, e->port) & HL_PORT_MULTI))
+    unsigned f = port_flags(e->comp, e->port);
+    if (!(f & HL_PORT_MULTI) || ((f & HL_PORT_PLAIN_ONE) && e->comp->port_count[e->port] <= 1))
         return hl_concat3(buf, n, e->comp->name, ".", port_name(e->comp, e->port));
     int k = snprintf(buf, n, "%s.%s[%d]", e->comp->name, port_name(e->comp, e->port), e->k + 1);
     return k > 0 ? (size_t)k : 0;
@@ -182,7 +183,7 @@ static hl_status resolve_endpoint(compile_ctx *cc, conn_ctx *x, hl_sys *sys, con
                                       ki ? "; its parameters that take a signal input: " : "",
                                       inputs));
     }
-    if (port_flags(c, pi) & HL_PORT_MULTI) {
+    if ((port_flags(c, pi) & HL_PORT_MULTI) && !(port_flags(c, pi) & HL_PORT_PLAIN_ONE)) {
         size_t e = new_element(x);
         if (e == SIZE_MAX)
             return cc_note(cc, HL_ERR_NOMEM);
@@ -194,13 +195,17 @@ static hl_status resolve_endpoint(compile_ctx *cc, conn_ctx *x, hl_sys *sys, con
         *out = e;
         return HL_OK;
     }
+    /* a single port, or the first node of a HL_PORT_PLAIN_ONE port (join() gives it more) */
+    if (port_flags(c, pi) & HL_PORT_PLAIN_ONE && c->port_count[pi] == 0)
+        ((int *)c->port_count)[pi] = 1;
     *out = x->port_el[c->priv->index][pi];
     return HL_OK;
 }
 
 /* Two Q ports meeting at the node of a C port (cel): name that node, both Q ports and where
- * the first was connected, and the fix that fits the C component: one connection per port
- * of a tank or source (its multi-port variant takes any number), else a volume between. */
+ * the first was connected, and the fix that fits the C component: a tank's or source's port
+ * takes any number of connections directly (join() gives each its node, but not one made
+ * through another component's port), else a volume between. */
 static hl_status qq_at_c(hl_model *m, conn_ctx *x, size_t cel, size_t q1, size_t q2, hl_where w)
 {
     char cn[300], n1[300], n2[300], first[400] = "";
@@ -215,22 +220,26 @@ static hl_status qq_at_c(hl_model *m, conn_ctx *x, size_t cel, size_t q1, size_t
     if (x->el[q1].loc && x->el[q1].loc->file)
         snprintf(first, sizeof first, " (connected at %s:%d)", x->el[q1].loc->file,
                  x->el[q1].loc->line);
-    const hl_comp *c = x->el[cel].comp;
-    const char *type = x->el[cel].kind == EL_COMP ? c->type->name : "";
-    const char *multi = strcmp(type, "hydraulic.tank") == 0              ? "hydraulic.multi_tank"
-                        : strcmp(type, "hydraulic.pressure_source") == 0 ? "hydraulic.multi_pressure_source"
-                                                                         : NULL;
-    if (multi)
+    const hl_comp *c = x->el[cel].kind == EL_COMP ? x->el[cel].comp : NULL;
+    const char *type = c ? c->type->name : "";
+    if (c && (port_flags(c, x->el[cel].port) & HL_PORT_MULTI))
         return hl_diag_error(m->diag, HL_ERR_CONNECT, w,
-                             "%s would join two Q (resistive) ports, %s%s and %s: a %s takes "
-                             "one connection per port. Use %s (its port takes any number of "
-                             "connections) or one %s per connection",
-                             cn, n1, first, n2, type, multi, type);
+                             "%s would join two Q (resistive) ports, %s%s and %s: a %s's "
+                             "port takes any number of connections, one node each; connect "
+                             "%s to %s.%s itself",
+                             cn, n1, first, n2, type, n2, c->name, port_name(c, x->el[cel].port));
     return hl_diag_error(m->diag, HL_ERR_CONNECT, w,
                          "%s would join two Q (resistive) ports, %s%s and %s: a node joins one C "
                          "and one Q port (connect them through a C component such as "
                          "hydraulic.volume_multiport)",
                          cn, n1, first, n2);
+}
+
+/* Whether element e is a connection of a HL_PORT_PLAIN_ONE port. */
+static int plain_one(const conn_ctx *x, size_t e)
+{
+    const element *el = &x->el[e];
+    return el->kind == EL_COMP && (port_flags(el->comp, el->port) & HL_PORT_PLAIN_ONE);
 }
 
 static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl_def_connect *dc)
@@ -253,6 +262,24 @@ static hl_status join(compile_ctx *cc, conn_ctx *x, size_t a, size_t b, const hl
                                       "cannot connect %s (%s) to %s (%s)", na,
                                       hl_domain_get((hl_domain)ta->domain)->name, nb,
                                       hl_domain_get((hl_domain)tb->domain)->name));
+    }
+    /* A tank's or source's port (HL_PORT_PLAIN_ONE) whose node has its Q port already: the
+     * connection gets a node of its own, the port's next connection (as at a multi-port).
+     * Read-only ports (sensors) join the port's first node. */
+    if (ta->nq + tb->nq > 1 && ta->nc + tb->nc <= 1) {
+        size_t e = plain_one(x, a) ? a : plain_one(x, b) ? b : SIZE_MAX;
+        if (e != SIZE_MAX) {
+            size_t n = new_element(x);
+            if (n == SIZE_MAX)
+                return cc_note(cc, HL_ERR_NOMEM);
+            hl_comp *c = x->el[e].comp;
+            x->el[n].kind = EL_COMP;
+            x->el[n].comp = c;
+            x->el[n].port = x->el[e].port;
+            x->el[n].k = ((int *)c->port_count)[x->el[e].port]++;
+            tally_comp(x, n);
+            return join(cc, x, n, e == a ? b : a, dc);
+        }
     }
     /* at most one C port, one Q port and one signal writer per node */
     static const char *const clash[3] = {
@@ -314,7 +341,9 @@ hl_status hl_stage_connect(compile_ctx *cc)
 {
     hl_model *m = cc->m;
     conn_ctx *x = cc->x;
-    /* elements of every single (non-multi) port */
+    /* elements of every single (non-multi) port, and of the first connection of a
+     * HL_PORT_PLAIN_ONE multi-port (so that with one connection it is where a single port
+     * would be: same variable names, same order) */
     x->port_el = hl_calloc(m->ncomps ? m->ncomps : 1, sizeof *x->port_el);
     x->boundary_el = hl_calloc(m->nsystems, sizeof *x->boundary_el);
     if (!x->port_el || !x->boundary_el)
@@ -330,7 +359,8 @@ hl_status hl_stage_connect(compile_ctx *cc)
         if (!x->port_el[i])
             return HL_ERR_NOMEM;
         for (int p = 0; p < np; p++) {
-            if (port_flags(c, p) & HL_PORT_MULTI) {
+            unsigned f = port_flags(c, p);
+            if ((f & HL_PORT_MULTI) && !(f & HL_PORT_PLAIN_ONE)) {
                 x->port_el[i][p] = SIZE_MAX;
                 continue;
             }

@@ -36,7 +36,8 @@ typedef struct conn_ctx {
     size_t n, cap; /* elements, and the room for them in el */
     size_t capta;  /* room in ta */
     /* per component: first element index of each port (multi-ports: list via ports) */
-    size_t **port_el;   /* [ncomps][nports_all] element of a single port; multi: SIZE_MAX */
+    size_t **port_el;   /* [ncomps][nports_all] element of a single port and of a
+                           HL_PORT_PLAIN_ONE port's first connection; other multi: SIZE_MAX */
     size_t **boundary_el; /* [nsystems][nports] */
     /* endpoint names: every component and subsystem item by its full name (index in
      * m->comps), every boundary port by its system's path and its name ("load.P1": index

@@ -305,6 +305,8 @@ static hl_status check_table(const hl_registry *r, const hl_type *t, const char 
             BAD("port '%s': only S components have read-only power ports", p->name);
         if ((p->flags & HL_PORT_MULTI) && p->domain == HL_DOMAIN_SIGNAL)
             BAD("signal port '%s' cannot be a multi-port", p->name);
+        if ((p->flags & HL_PORT_PLAIN_ONE) && !(p->flags & HL_PORT_MULTI))
+            BAD("port '%s': HL_PORT_PLAIN_ONE is for multi-ports", p->name);
         if ((p->flags & HL_PORT_NO_FEEDTHROUGH) && p->dir != HL_DIR_IN)
             BAD("port '%s': HL_PORT_NO_FEEDTHROUGH is for signal inputs", p->name);
     }
@@ -326,6 +328,8 @@ static hl_status check_table(const hl_registry *r, const hl_type *t, const char 
         }
         if (!p->unit || !hl_units_valid(r->units, p->unit))
             BAD("parameter '%s' has an unknown unit '%s'", p->name, p->unit ? p->unit : "");
+        if ((p->flags & HL_PAR_PRESSURE_SETTING) && (!p->unit || strcmp(p->unit, "Pa") != 0))
+            BAD("pressure setting '%s' must have the unit Pa", p->name);
         if (!(p->min <= p->def && p->def <= p->max))
             BAD("default of parameter '%s' (%g) is outside its range [%g, %g]", p->name,
                 p->def, p->min, p->max);

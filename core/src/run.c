@@ -194,7 +194,7 @@ hl_status hl_model_step(hl_model *m, long n)
         if (scan) {
             if (k == m->next_sample) {
                 log_sample(m);
-                if (m->nwatch)
+                if (m->nwatch || m->npw_sets)
                     hl_model_watch(m);
             }
             next_scan = k + every;

@@ -12,7 +12,7 @@
   </parameters>
 
   <!-- supply: pump, pump line, relief valve -->
-  <component type="hydraulic.multi_tank" name="tank"/>
+  <component type="hydraulic.tank" name="tank"/>
   <component type="hydraulic.fixed_pump" name="pump">
     <param name="D_p" value="10 cm3/rev"/>
     <param name="n_p" value="1500 rpm"/>
@@ -60,12 +60,12 @@
   </component>
   <component type="mechanic.force_source" name="free_end"/>
 
-  <connect from="tank.MP" to="pump.P1"/>
+  <connect from="tank.P1" to="pump.P1"/>
   <connect from="pump.P2" to="pline.P1"/>
   <connect from="pline.P1" to="relief.P1"/>
-  <connect from="relief.P2" to="tank.MP"/>
+  <connect from="relief.P2" to="tank.P1"/>
   <connect from="pline.P1" to="valve.PP"/>
-  <connect from="valve.PT" to="tank.MP"/>
+  <connect from="valve.PT" to="tank.P1"/>
   <connect from="valve.PA" to="cyl.P1"/>
   <connect from="valve.PB" to="cyl.P2"/>
   <connect from="lift.out" to="command.in1"/>

@@ -66,8 +66,15 @@ def case_watch():
     has(p.stderr, "component 'cyl': t=", "outside the stroke [-0.5, 0] m")
     if p.stderr.count("outside the stroke") != 1:
         sys.exit("the watch warned more than once:\n" + p.stderr)
+    # A pressure far above the relief valve's setting: once per node, with the node's
+    # variable, its value, the setting and the component that writes it.
+    has(p.stderr, "component 'relief': t=0.4 s: warning: the pressure relief.P1.p = 1.197e+08 Pa "
+        "(1197 bar) is more than 5 times the highest pressure setting in the model, "
+        "relief.p_max = 2.01e+07 Pa (201 bar)")
+    if p.stderr.count("the pressure relief.P1.p") != 1:
+        sys.exit("the pressure watch warned more than once for one node:\n" + p.stderr)
     p = run("run", CRANE, "-o", os.path.join(TMP, "ok.json"), code=0)
-    lacks(p.stderr, "outside the stroke")
+    lacks(p.stderr, "outside the stroke", "times the highest pressure setting")
 
 
 def case_strict():
@@ -80,11 +87,45 @@ def case_strict():
 
 
 def case_tank_three():
-    p = run("check", os.path.join(MODELS, "bad_tank_three.xml"), code=3)
-    has(p.stderr, "bad_tank_three.xml:13:", "tank.P1 would join two Q (resistive) ports, "
-        "pump.P1 (connected at", "bad_tank_three.xml:10) and relief.P2",
-        "Use hydraulic.multi_tank", "one hydraulic.tank per connection")
-    lacks(p.stderr, "put a C component")
+    # A tank takes any number of connections: the circuit that used to be refused checks and
+    # runs, each connection on its own node (tank.P1[1], tank.P1[2]).
+    p = run("check", "--strict", os.path.join(MODELS, "tank_three.xml"), code=0)
+    lacks(p.stderr, "Q (resistive)")
+    out = os.path.join(TMP, "tank3.json")
+    run("run", os.path.join(MODELS, "tank_three.xml"), "-o", out, code=0)
+    v = results(out)["variables"]
+    for n in ("tank.P1[1].p", "tank.P1[2].p", "tank.P1[1].q", "tank.P1[2].q"):
+        if n not in v:
+            sys.exit(f"no variable {n}: {sorted(v)}")
+    # A Q port joined to the tank's node through another Q port is still refused, with the
+    # node, both ports, where the first was connected and the fix.
+    p = run("check", os.path.join(MODELS, "bad_tank_through.xml"), code=3)
+    has(p.stderr, "bad_tank_through.xml:15:", "tank.P1 would join two Q (resistive) ports, "
+        "pump.P1 (connected at", "bad_tank_through.xml:12) and relief.P2",
+        "a hydraulic.tank's port takes any number of connections",
+        "connect relief.P2 to tank.P1 itself")
+    lacks(p.stderr, "put a C component", "multi_tank")
+
+
+def case_tank_many():
+    # Three laminar orifices in parallel from one pressure source to one tank: each passes
+    # q = Kc*(p_s - p_t) = Kc*100 bar (Hopsan HydraulicLaminarOrifice, both ends Zc = 0); each
+    # connection's node holds the source's or the tank's pressure; the sensor on the source's
+    # port reads the source's pressure (it joins the port's first node).
+    out = os.path.join(TMP, "many.json")
+    run("run", "--strict", os.path.join(MODELS, "tank_many.xml"), "-o", out, code=0)
+    d = results(out)
+    dp = 101e5 - 1e5
+    for k, kc in ((1, 1e-11), (2, 2e-11), (3, 3e-11)):
+        q = final(d, f"or{k}.P2.q")
+        if abs(q - kc * dp) > 1e-12 * abs(kc * dp) * 10:
+            sys.exit(f"or{k}.P2.q = {q}, expected {kc * dp}")
+        if final(d, f"tank.P1[{k}].q") != q or final(d, f"src.P1[{k}].q") != -q:
+            sys.exit(f"connection {k}: the tank's or the source's node does not carry q")
+        if final(d, f"tank.P1[{k}].p") != 1e5 or final(d, f"src.P1[{k}].p") != 101e5:
+            sys.exit(f"connection {k}: wrong node pressure")
+    if final(d, "ps.out") != 101e5:
+        sys.exit(f"ps.out = {final(d, 'ps.out')}, expected 101e5")
 
 
 def case_gravity():

@@ -111,7 +111,7 @@ BAD_MODELS = {
     "bad_param_cycle": hoplite.ParameterError, "bad_qq": hoplite.ModelError,
     "bad_unconnected": hoplite.ModelError, "bad_undefined_param": hoplite.ParameterError,
     "bad_unit": hoplite.ParameterError, "bad_unknown_port": hoplite.ModelError,
-    "bad_unknown_type": hoplite.ModelError, "bad_tank_three": hoplite.ModelError,
+    "bad_unknown_type": hoplite.ModelError, "bad_tank_through": hoplite.ModelError,
     "bad_unit_defined": hoplite.ParameterError, "bad_gauge": hoplite.ParameterError,
     "bad_port_input": hoplite.ModelError,
 }

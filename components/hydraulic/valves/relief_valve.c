@@ -49,7 +49,8 @@ static const hl_port_def ports[] = {
 };
 
 static const hl_param_def params[] = {
-    {"p_max", "Pa", 2.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT, "opening (cracking) pressure", NULL},
+    {"p_max", "Pa", 2.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT | HL_PAR_PRESSURE_SETTING,
+     "opening (cracking) pressure", NULL},
     {"tao", "s", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT, "time constant of the spool", NULL},
     {"p_h", "Pa", 5.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "hysteresis width", NULL},
     {"k_cs", "m^3/(s*Pa)", 1.0e-8, 1e-300, HUGE_VAL, 0,

@@ -54,8 +54,20 @@ enum hl_port_flags {
     /* A signal input whose value does not reach an output in the same step (unit delay):
      * it adds no ordering edge, so it breaks an algebraic loop. The block runs before all
      * other S blocks and therefore reads its input's value from the previous step. */
-    HL_PORT_NO_FEEDTHROUGH = 1u << 3
+    HL_PORT_NO_FEEDTHROUGH = 1u << 3,
+    /* With HL_PORT_MULTI: a port with one connection is named and ordered as a single port
+     * ("tank.P1.p", not "tank.P1[1].p"); with several they are "tank.P1[k]" as at every
+     * multi-port. A type whose port was single (a tank, a pressure source) takes any number
+     * of connections without renaming the variables of the models that connect it once. */
+    HL_PORT_PLAIN_ONE = 1u << 4
 };
+
+/* The pressure watch's factor over the highest HL_PAR_PRESSURE_SETTING. A relief valve
+ * limits the pressure where it sits; elsewhere a load's inertia or a line's reflected wave
+ * legitimately rises above it: up to 2.2 times in the shared Hopsan validation models
+ * (position-servo's chambers; a line's reflection doubles a pressure step), so 2 would warn
+ * on sound circuits. Five times is beyond what these reach. */
+#define HL_PRESSURE_WATCH_FACTOR 5.0
 
 typedef struct hl_port_def {
     const char *name;    /* "P1", "PA", "in", "out", ... */
@@ -75,7 +87,13 @@ enum hl_param_flags {
      * hl_text(). par[i] is NaN. */
     HL_PAR_TEXT = 1u << 1,
     /* An integer-valued parameter (a count, a flag 0/1): must evaluate to a whole number. */
-    HL_PAR_INTEGER = 1u << 2
+    HL_PAR_INTEGER = 1u << 2,
+    /* An absolute pressure (Pa) the component caps: a relief valve's cracking pressure.
+     * The kernel's run-time watch warns, once per node, for a hydraulic node pressure above
+     * HL_PRESSURE_WATCH_FACTOR times the highest such setting in the model (docs/checks.md).
+     * Not a pressure source's: sources stand for tanks at 1 bar as often as for supplies,
+     * and pumps and loads rise far above them in sound circuits. */
+    HL_PAR_PRESSURE_SETTING = 1u << 3
 };
 
 /* The unit of a parameter that takes any dimension ("100 bar" -> 1e7, "20 mm" -> 0.02). */
