@@ -128,6 +128,44 @@ def case_tank_many():
         sys.exit(f"ps.out = {final(d, 'ps.out')}, expected 101e5")
 
 
+def case_progress_pty():
+    # On a terminal, a run of 1e6 samples shows the progress line while it steps, then says
+    # that it writes the file (which takes seconds), clears both and says what it wrote.
+    import pty
+    import select
+    out = os.path.join(TMP, "big.json")
+    pid, fd = pty.fork()
+    if pid == 0:
+        os.execv(EXE, [EXE, "run", CRANE, "--samples", "1e6", "--stop", "100", "-o", out])
+    data = b""
+    while True:
+        r, _, _ = select.select([fd], [], [], 120)
+        if not r:
+            sys.exit("no output for 120 s")
+        try:
+            chunk = os.read(fd, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        data += chunk
+    _, status = os.waitpid(pid, 0)
+    text = data.decode()
+    if os.waitstatus_to_exitcode(status) != 0:
+        sys.exit(f"exit {status}:\n{text!r}")
+    prog = text.find(" %  t = ")
+    notice = text.find("  writing " + out + " (1000000 samples of 6 variables) ...")
+    wrote = text.find("wrote " + out)
+    if not 0 <= prog < notice < wrote:
+        sys.exit(f"expected the progress line, then the writing notice, then 'wrote':\n{text!r}")
+    # the notice is cleared (overwritten with blanks) before the 'wrote' line
+    if "\r" + " " * 20 not in text[notice:wrote]:
+        sys.exit(f"the writing notice was not cleared:\n{text!r}")
+    # not on a pipe
+    p = run("run", CRANE, "--samples", "1e6", "--stop", "100", "-o", out, code=0)
+    lacks(p.stderr, " %  t = ", "  writing ")
+
+
 def case_gravity():
     # theta = 90 deg, nothing holding the body: x(t) = -g*t^2/2, plus the mass's start-up
     # offset of a force present at start, -a*dt*t/2 (docs/components/mechanic.mass.md,

@@ -342,8 +342,15 @@ static int take(const hl_cli_opt *o, void *args, const char *v, int nargs, const
         break;
     }
     case HL_OPT_LONG: {
-        long x;
-        if (!hl_parse_long(v, &x) || !in_range(o, (double)x)) {
+        /* a whole number, also in exponent form ("--samples 1e6"; exact below 2^53) */
+        long x = 0;
+        double dx;
+        int ok = hl_parse_long(v, &x);
+        if (!ok && hl_parse_double(v, &dx) && dx == floor(dx) && fabs(dx) < 9007199254740992.0) {
+            x = (long)dx;
+            ok = 1;
+        }
+        if (!ok || !in_range(o, (double)x)) {
             bad_value(o, v, cmd);
             return 0;
         }

@@ -279,12 +279,24 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
         fprintf(f, "\xe2\x80\xa6 %zu more\n", nv - rows);
 }
 
+/* Values from which writing the results takes long enough to say so on a terminal: about
+ * 0.4 s at the 2.6e6 values/s measured for JSON with 6 variables and 1e6 samples (issue 24:
+ * the run's progress line was gone and nothing showed while the file was written). */
+#define WRITE_NOTICE_VALUES 1000000.0
+
 static hl_status write_output(const char *path, const hl_model *m,
                               const hl_results_meta *meta, hl_results_format fmt,
-                              const run_args *a, hl_diag *d)
+                              const run_args *a, int tty, hl_diag *d)
 {
     hl_write_opts wo = {fmt, a->mat_version, a->sync};
+    int shown = 0;
+    if (tty && strcmp(path, "-") != 0 &&
+        (double)hl_results_nvars(m) * (double)hl_results_nsamples(m) >= WRITE_NOTICE_VALUES)
+        shown = fprintf(stderr, "  writing %s (%zu samples of %zu variables) ...", path,
+                        hl_results_nsamples(m), hl_results_nvars(m));
     hl_status s = hl_results_write(m, meta, path, &wo, d);
+    if (shown > 0)
+        fprintf(stderr, "\r%*s\r", shown, "");
     /* say what was written (not when it went to standard output: that is the output; nor
      * after an interrupt, whose one line names the files) */
     if (s == HL_OK && strcmp(path, "-") != 0 && !run_signal)
@@ -465,9 +477,9 @@ static int run(const hl_cli *cli, void *vargs)
         st = NULL;
     } else {
         if (a->json_out)
-            sout = write_output(a->json_out, m, &meta, HL_RESULTS_AUTO, a, d);
+            sout = write_output(a->json_out, m, &meta, HL_RESULTS_AUTO, a, pl.tty, d);
         if (a->csv_out) {
-            hl_status sc = write_output(a->csv_out, m, &meta, HL_RESULTS_CSV, a, d);
+            hl_status sc = write_output(a->csv_out, m, &meta, HL_RESULTS_CSV, a, pl.tty, d);
             if (sout == HL_OK)
                 sout = sc;
         }
