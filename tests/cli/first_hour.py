@@ -60,6 +60,20 @@ def case_step_check():
         "use --step 0.0008 or smaller", "the spool's time constant tao is 0.01 s")
 
 
+def case_check_step():
+    # check --step checks at the step run --step would take: the tutorial circuit is fine at
+    # its own step, three components are warned at 0.1 s, one at 1 ms (the cylinder's load).
+    p = run("check", "--strict", CRANE, code=0)
+    p = run("check", "--step", "0.1", CRANE, code=0)
+    has(p.stdout, "checked: no errors, 3 warnings")
+    has(p.stderr, "the step 0.1 s is too large for this hydraulic.cylinder")
+    p = run("check", "--strict", "--step", "1 ms", CRANE, code=1)
+    has(p.stderr, "component 'cyl': warning: the step 0.001 s is too large",
+        "use --step 0.0008 or smaller")
+    lacks(p.stderr, "component 'valve'")
+    run("check", "--step", "0", CRANE, code=2)
+
+
 def case_watch():
     # The piston leaves its stroke at the too-large step: one warning, with the time.
     p = run("run", CRANE, "--step", "0.1", "-o", os.path.join(TMP, "r.json"), code=0)

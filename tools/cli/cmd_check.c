@@ -5,6 +5,7 @@
  * or inconsistent netlist is invalid input (3), a component whose init() refuses its
  * parameters is a failed check (1).
  */
+#include <math.h>
 #include <stddef.h>
 
 #include "cli.h"
@@ -12,12 +13,21 @@
 typedef struct check_args {
     hl_cli_list pos; /* MODEL */
     int strict;      /* --strict */
+    double step;     /* --step, s */
+    int has_step;
 } check_args;
 
 static const hl_cli_opt check_opts[] = {
     {"--strict", NULL, HL_OPT_FLAG, NULL,
      "treat warnings (a step too large for a component, ...) as\nerrors: exit 1 when there are any",
      offsetof(check_args, strict), HL_NOFIELD, 0, 0, 0, NULL, NULL, NULL, NULL},
+    {"--step", NULL, HL_OPT_DOUBLE, "DT",
+     "check at this time step (> 0) instead of the netlist's, as\n'run --step DT' would run: "
+     "seconds, or with a unit ('0.1 ms')",
+     offsetof(check_args, step), offsetof(check_args, has_step), 0, HUGE_VAL,
+     HL_OPT_ABOVE_MIN | HL_OPT_SECONDS,
+     "expected a time step > 0: seconds, or with a unit of time (1e-4, '0.1 ms')", NULL, NULL,
+     NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 
@@ -31,6 +41,8 @@ static int check(const hl_cli *cli, void *vargs)
         return HL_EXIT_FAILED;
     }
     hl_job_opts o = hl_cli_job_opts(cli, model);
+    o.has_step = a->has_step;
+    o.step = a->step;
     hl_job *job = NULL;
     hl_model *m = NULL;
     hl_status s = hl_job_create(&o, d, &job);
