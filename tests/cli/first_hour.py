@@ -395,6 +395,35 @@ def case_readme_tour_out():
         sys.exit(f"the README tour writes outside out/: {bad}")
 
 
+def case_readme_main():
+    # The README's main command runs the forklift's steering with its plug-in (from the
+    # plug-in search path) and plots it: the accumulator reloads between the pump logic's
+    # thresholds, 130 and 230 bar (thesis 3.1; examples/forklift-steering/README.md).
+    with open(os.path.join(ROOT, "README.md")) as f:
+        text = f.read()
+    tour = text[text.index("## Five-minute tour"):]
+    lines = tour.replace("\\\n", " ").splitlines()
+    cmds = [l.split("#")[0].split() for l in lines
+            if "out/forklift" in l and l.strip().startswith("$B")]
+    if len(cmds) != 2 or cmds[0][1] != "run" or cmds[1][1] != "plot":
+        sys.exit(f"the README's main command is not a run and a plot of the forklift: {cmds}")
+    for c in cmds:
+        args = [a.replace("out/", TMP + "/") for a in c[1:]]
+        p = subprocess.run([EXE, *args], capture_output=True, text=True, timeout=300, cwd=ROOT,
+                           env={**os.environ, "HOPLITE_PLUGIN_PATH": os.path.join(
+                               os.environ.get("HOPLITE_BUILD_DIR", ""), "examples", "plugins")})
+        if p.returncode != 0:
+            sys.exit(f"{' '.join(args)}: exit {p.returncode}\n{p.stderr}")
+    acc = results(os.path.join(TMP, "forklift.json"))["variables"]["acc.P1.p"]["values"]
+    late = acc[len(acc) // 4:]  # after the first charge
+    if not (120e5 < min(late) < 140e5 and 220e5 < max(late) < 240e5):
+        sys.exit(f"acc.P1.p from {min(late) / 1e5:.1f} to {max(late) / 1e5:.1f} bar, expected "
+                 "reloads between about 130 and 230 bar")
+    with open(os.path.join(TMP, "forklift.png"), "rb") as f:
+        if f.read(8) != b"\x89PNG\r\n\x1a\n":
+            sys.exit("the plot is not a PNG")
+
+
 def case_tutorial():
     # docs/tutorial.md builds examples/crane: its netlist snippets are the example's, and its
     # figures exist.

@@ -84,7 +84,7 @@ test('cli_api_same_diagnostics', test_api_diag, args : ['same_diagnostics'], env
 
 # Issue 24, the first hour with hoplite: one case per item, on the crane tutorial circuit
 # (examples/crane) and small models here (first_hour.py).
-foreach t : ['step_check', 'watch', 'strict', 'tank_three', 'tank_many', 'progress_pty', 'check_step', 'gravity', 'help_limits',
+foreach t : ['step_check', 'watch', 'strict', 'tank_three', 'tank_many', 'progress_pty', 'check_step', 'readme_main', 'gravity', 'help_limits',
              'time_units', 'run_says_written', 'completion', 'man_page', 'installed',
              'ports_inputs', 'gauge_unit', 'unit_defined', 'multiport_names', 'crane_lift',
              'readme_tour_out', 'tutorial', 'display_units', 'plugin_search', 'long_run']

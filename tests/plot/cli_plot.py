@@ -275,6 +275,61 @@ def t_render(d):
     expect(files(d) == ["a.png", "d.png", "d.svg", "s.png"], f"stray files: {files(d)}")
 
 
+def t_plot_label_overlap(d):
+    """The tutorial's four panels of the crane (two with two variables) at 900x600: each
+    y-axis label stays within its panel's height, so no label runs into its neighbour's
+    (issue 24: "[bar]load.P2.x [mm]"). By the pixels: the dark pixels of the label column
+    (left of the tick labels) lie within the rows of some panel's frame."""
+    crane = os.path.join(os.path.dirname(os.path.dirname(STEP_MODEL)), "crane", "model.xml")
+    code, _, err = run("run", crane, "-o", "crane.json", cwd=d)
+    expect(code == 0, f"run failed: {err}")
+    panels = ["--panel", "load.P2.x", "--unit", "mm",
+              "--panel", "pline.P1[1].p,cyl.P1[1].p", "--unit", "bar",
+              "--panel", "pump.P2.q,relief.P2.q", "--unit", "L/min",
+              "--panel", "valve.xv", "--unit", "mm"]
+    for out in ("p.png", "p.svg"):
+        code, _, err = run("plot", "crane.json", "-o", out, "--size", "900x600", *panels, cwd=d)
+        expect(code == 0, f"plot failed: {err}")
+    # the panels' frames from the SVG (the same layout as the PNG: one font, one measure)
+    import re
+    svg = open(os.path.join(d, "p.svg")).read()
+    spans = [(float(y), float(y) + float(hh)) for y, hh in re.findall(
+        r'<rect class="axis" x="[^"]*" y="([^"]*)" width="[^"]*" height="([^"]*)"', svg)]
+    expect(len(spans) == 4, f"four panel frames: {spans}")
+    w, h, bpp, rows = png_pixels(os.path.join(d, "p.png"))
+    def dark(x, y):
+        px = rows[y][x * bpp:x * bpp + 3]
+        return max(px) < 110
+    # the label column: x < 19 (13 px font, labels at 0.5 font size from the edge)
+    label_rows = sorted({y for y in range(h) for x in range(0, 19) if dark(x, y)})
+    expect(label_rows, "the y-axis labels are drawn")
+    outside = [y for y in label_rows if not any(a <= y <= b for a, b in spans)]
+    expect(len(label_rows) > 4 * 10, f"four labels drawn: {len(label_rows)} rows")
+    expect(not outside, f"label pixels outside every panel (rows {outside[:8]}...), "
+           f"panels {spans}")
+
+
+def t_pump_symbols(d):
+    # ISO 1219-1: a fixed-displacement pump is a circle with the delivery triangle; a
+    # variable one has an arrow across it (a line and its head). Issue 24: the fixed pump
+    # was drawn with a diagonal stroke that read as variable displacement.
+    counts = {}
+    for kind in ("fixed_pump", "variable_pump"):
+        model = os.path.join(d, kind + ".xml")
+        with open(model, "w") as f:
+            f.write('<?xml version="1.0"?>\n<model name="p" version="1">\n'
+                    '  <simulation start="0" stop="0.01" step="1e-4" samples="11"/>\n'
+                    f'  <component type="hydraulic.{kind}" name="pump"/>\n'
+                    '</model>\n')
+        code, _, err = run("render", model, "-o", kind + ".svg", cwd=d)
+        expect(code == 0, f"render {kind}: {err}")
+        svg = open(os.path.join(d, kind + ".svg")).read()
+        counts[kind] = (svg.count("<polygon"), svg.count("<line") + svg.count("<path"))
+    (fp, fl), (vp, vl) = counts["fixed_pump"], counts["variable_pump"]
+    expect(vp == fp + 1 and vl == fl + 1,
+           f"the variable pump has one arrow (line and head) more than the fixed one: {counts}")
+
+
 TESTS = {n[2:]: f for n, f in globals().items() if n.startswith("t_")}
 
 if NAME not in TESTS:

@@ -12,7 +12,8 @@ endforeach
 # The commands, run as a user would (exit codes, messages, files written or not).
 plot_py = python3
 foreach t : ['help', 'plot_png', 'plot_units', 'plot_measured_xy', 'plot_pixels',
-             'plot_bad_input', 'render']
+             'plot_bad_input', 'render', 'pump_symbols',
+             'plot_label_overlap']
   test('plot_cli_' + t, plot_py,
     args : [files('cli_plot.py'), hoplite_exe.full_path(),
             meson.project_source_root() / 'examples' / 'step-response' / 'model.xml',

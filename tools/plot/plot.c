@@ -94,7 +94,7 @@ typedef struct fig {
 static void axis_label_text(char *buf, size_t n, const char *name, const char *unit)
 {
     if (unit && *unit)
-        snprintf(buf, n, "%s [%s]", name ? name : "", unit);
+        snprintf(buf, n, "%s%s[%s]", name ? name : "", name && *name ? " " : "", unit);
     else
         snprintf(buf, n, "%s", name ? name : "");
 }
@@ -403,6 +403,10 @@ hl_status hl_plot_draw(hl_draw *c, const hl_plot_spec *spec, hl_plot_axes *axes,
         }
         char label[512];
         axis_label_text(label, sizeof label, pn->ylabel, pn->yunit);
+        /* A label longer than its panel is tall would run into the neighbours' (issue 24:
+         * "[bar]load.P2.x [mm]"): then only the unit, the names being in the legend. */
+        if (hl_draw_text_width(c, label, g.fs) > a.bottom - a.top)
+            axis_label_text(label, sizeof label, "", pn->yunit);
         hl_text_style yl = {g.fs, INK, HL_ALIGN_CENTER, HL_VALIGN_TOP, 90.0};
         hl_draw_text(c, g.fs * 0.5, 0.5 * (a.top + a.bottom), label, &yl);
         if (p + 1 == spec->npanels) {

@@ -637,7 +637,12 @@ static void draw_symbol(const layout *L, const block *b)
         double tri[6] = {cx, cy - r, cx - r * 0.45, cy - r * 0.25, cx + r * 0.45,
                          cy - r * 0.25};
         hl_draw_polygon(L->c, tri, 3, INK, NULL);
-        hl_draw_line(L->c, cx - r * 1.3, cy + r * 0.9, cx - r * 0.5, cy + r * 0.2, &s);
+        /* ISO 1219-1: an arrow across the circle means variable displacement; a fixed pump
+         * has none */
+        if (b->type && !strstr(b->type->name, "fixed")) {
+            double ku = 1.2 * r / (b->w * L->sc / 2), kv = 1.2 * r / (b->h * L->sc / 2);
+            arrow(L, b, -ku, kv, ku, -kv, &s);
+        }
         break;
     }
     case SYM_SOURCE: {
