@@ -346,7 +346,8 @@ static int take(const hl_cli_opt *o, void *args, const char *v, int nargs, const
         long x = 0;
         double dx;
         int ok = hl_parse_long(v, &x);
-        if (!ok && hl_parse_double(v, &dx) && dx == floor(dx) && fabs(dx) < 9007199254740992.0) {
+        if (!ok && hl_parse_double(v, &dx) && dx > -9007199254740992.0 &&
+            dx < 9007199254740992.0 && dx == (double)(long)dx) { /* no libm: the CLI has none */
             x = (long)dx;
             ok = 1;
         }
