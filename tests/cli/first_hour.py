@@ -150,7 +150,9 @@ def case_progress_pty():
     out = os.path.join(TMP, "big.json")
     pid, fd = pty.fork()
     if pid == 0:
-        os.execv(EXE, [EXE, "run", CRANE, "--samples", "1e6", "--stop", "100", "-o", out])
+        # 1e7 steps: 3 s at the 3.3e6 steps/s of an idle machine, well over the progress
+        # line's 0.5 s (at --stop 100 an idle machine finished before the line showed)
+        os.execv(EXE, [EXE, "run", CRANE, "--samples", "1e6", "--stop", "1000", "-o", out])
     data = b""
     while True:
         r, _, _ = select.select([fd], [], [], 120)
