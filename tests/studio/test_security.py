@@ -252,6 +252,27 @@ def case_plugins(s, d):
            "a plug-in named by the page's document is not loaded")
 
 
+def case_data_files(s, d):
+    # a file a parameter names (signal.table) is read only from under the served folder
+    with open(os.path.join(d, "outside.csv"), "w") as f:
+        f.write("t,y\n0,1\n1,2\n")
+    with open(os.path.join(d, "served", "inside.csv"), "w") as f:
+        f.write("t,y\n0,1\n1,2\n")
+    for path, allowed in [(os.path.join(d, "outside.csv"), False), ("../outside.csv", False),
+                          ("inside.csv", True)]:
+        doc = model_doc(s)
+        doc["system"]["items"].append({"name": "tab", "type": "signal.table",
+                                       "params": [{"name": "file", "value": path}],
+                                       "starts": []})
+        st, j, _ = s.request("POST", "/api/check", body=doc)
+        denied = any(m["status"] == "HL_ERR_DENIED" for m in j["messages"])
+        print(path, "->", st, [m["text"] for m in j["messages"]][:2])
+        if allowed:
+            expect(not denied, f"a table under the served folder ({path}) is read")
+        else:
+            expect(not j["ok"] and denied, f"a table outside the served folder ({path}) is refused")
+
+
 def case_plugins_cli(s, d):
     st, j, _ = s.request("GET", "/api/registry")
     origins = {t["origin"] for t in j["types"]}
@@ -261,7 +282,8 @@ def case_plugins_cli(s, d):
 
 
 CASES = {"token": case_token, "origin": case_origin, "paths": case_paths, "size": case_size,
-         "runs": case_runs, "plugins": case_plugins, "plugins_cli": case_plugins_cli}
+         "runs": case_runs, "plugins": case_plugins, "plugins_cli": case_plugins_cli,
+         "data_files": case_data_files}
 
 
 def main():

@@ -281,8 +281,15 @@ static int ends_with(const char *s, const char *tail)
 static hl_status model_from_body(hl_studio *s, const request *rq, const char *name,
                                  hl_diag *d, hl_model **m)
 {
-    return hl_model_from_json(hl_job_registry(s->job), rq->body ? rq->body : "", rq->len,
-                              name, &s->limits.netlist, d, m);
+    hl_status st = hl_model_from_json(hl_job_registry(s->job), rq->body ? rq->body : "",
+                                      rq->len, name, &s->limits.netlist, d, m);
+    /* the data files its components read (tables, lookups) are under the served folder too */
+    if (st == HL_OK && (st = hl_model_confine(*m, s->root)) != HL_OK) {
+        hl_model_destroy(*m);
+        *m = NULL;
+        hl_diag_error(d, st, hl_where_none(), "out of memory");
+    }
+    return st;
 }
 
 /* Every file a model's subsystems come from must be under the served folder: the page's
