@@ -134,6 +134,16 @@ studio_assets = custom_target('studio_assets',
   output : 'studio_assets.c',
   command : [python3, files('studio/embed_assets.py'), '@OUTPUT@', '@INPUT@'])
 
+# libhoplite-studio.so: the studio's server (libmicrohttpd, which links GnuTLS and ten more
+# libraries) and its page, loaded with dlopen by `hoplite studio` only (studio/studio.h).
+hoplite_studio_lib = shared_library('hoplite-studio',
+  files('studio/studio.c'), studio_assets,
+  include_directories : [tools_plot_inc, include_directories('studio')],
+  dependencies : [hoplite_dep, cjson_dep, microhttpd_dep, thread_dep],
+  link_args : symbolic,
+  version : meson.project_version(), soversion : '0',
+  install : true)
+
 hoplite_exe = executable('hoplite',
   files(
     'cli/main.c',
@@ -152,11 +162,10 @@ hoplite_exe = executable('hoplite',
     'cli/cmd_diagnose.c',
     'cli/cmd_synth.c',
     'cli/cmd_studio.c',
-    'studio/studio.c',
-  ), studio_assets,
+  ),
   include_directories : [tools_plot_inc, # hoplite/draw_api.h: declarations only
                          include_directories('studio')],
-  dependencies : [hoplite_dep, cjson_dep, dl_dep, microhttpd_dep, thread_dep],
+  dependencies : [hoplite_dep, cjson_dep, dl_dep, thread_dep],
   install_rpath : '$ORIGIN/../' + get_option('libdir'),
   install : true)
 subdir('cli')

@@ -21,7 +21,9 @@ MODEL = os.path.join(SRC, "examples", "step-response", "model.xml")
 HMF = os.path.join(SRC, "tests", "import", "models", "tank_fill.hmf")
 HVC = os.path.join(SRC, "tests", "import", "models", "tank_fill.hvc")
 PLAN = os.path.join(SRC, "examples", "step-response", "sweep.json")
-DRAWING = ("libOSMesa", "libLLVM", "libhoplite-draw")
+# and the studio's server (libmicrohttpd, GnuTLS), loaded by `hoplite studio` only
+DRAWING = ("libOSMesa", "libLLVM", "libhoplite-draw", "libhoplite-studio", "libmicrohttpd",
+           "libgnutls")
 
 
 def run(args, env=None, cwd=None):

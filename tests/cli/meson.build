@@ -70,7 +70,7 @@ endforeach
 foreach t : ['no_osmesa', 'missing']
   test('cli_lazy_draw_' + t, python3,
     args : [files('lazy_draw.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
-    depends : [hoplite_exe, hoplite_draw_lib], suite : 'cli', timeout : 120)
+    depends : [hoplite_exe, hoplite_draw_lib, hoplite_studio_lib], suite : 'cli', timeout : 120)
 endforeach
 
 # Bad input through the library: the same diagnostics as through the program, returned to

@@ -9,12 +9,12 @@ studio_env.set('HOPLITE_PUMP_LOGIC', pump_logic_plugin.full_path())
 studio_env.set('PYTHONDONTWRITEBYTECODE', '1')
 foreach t : ['token', 'origin', 'paths', 'size', 'runs', 'plugins', 'plugins_cli', 'data_files']
   test('studio/security_' + t, python3, args : [files('test_security.py'), t],
-    env : studio_env, depends : [hoplite_exe, pump_logic_plugin], suite : 'studio',
+    env : studio_env, depends : [hoplite_exe, hoplite_studio_lib, pump_logic_plugin], suite : 'studio',
     timeout : 60)
 endforeach
 foreach t : ['build_step', 'open_models', 'qq_refused', 'wrong_unit', 'lss_open',
              'responsive', 'editing', 'plot', 'sweep']
   test('studio/browser_' + t, python3, args : [files('test_browser.py'), t],
-    env : studio_env, depends : [hoplite_exe, pump_logic_plugin], suite : 'studio',
+    env : studio_env, depends : [hoplite_exe, hoplite_studio_lib, pump_logic_plugin], suite : 'studio',
     timeout : 300)
 endforeach

@@ -3,6 +3,7 @@
  * Serves FOLDER (or FILE's folder, opening FILE) on 127.0.0.1 and prints the URL with its
  * token; runs until SIGINT or SIGTERM. Plug-ins come only from --plugin.
  */
+#include <dlfcn.h>
 #include <limits.h>
 #include <pthread.h>
 #include <signal.h>
@@ -26,6 +27,37 @@ static const hl_cli_opt studio_opts[] = {
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
+
+
+/* The studio library (studio.h, HL_STUDIO_LIBRARY), found as the drawing library is: by its
+ * SONAME through the program's run path, or HOPLITE_STUDIO_LIBRARY. */
+static const hl_studio_api *studio_api(hl_diag *d)
+{
+    const char *lib = getenv("HOPLITE_STUDIO_LIBRARY");
+    if (!lib || !*lib)
+        lib = HL_STUDIO_LIBRARY;
+    void *h = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+        const char *why = dlerror();
+        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
+                      "cannot load the studio library %s: %s (install hoplite's "
+                      "libhoplite-studio, or set HOPLITE_STUDIO_LIBRARY)",
+                      lib, why ? why : "not found");
+        return NULL;
+    }
+    void *sym = dlsym(h, HL_STUDIO_API_SYMBOL);
+    hl_studio_api_fn get = NULL;
+    _Static_assert(sizeof get == sizeof sym, "function and object pointers differ in size");
+    if (sym)
+        memcpy(&get, &sym, sizeof get);
+    const hl_studio_api *api = get ? get(HL_STUDIO_API_VERSION) : NULL;
+    if (!api)
+        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
+                      "the studio library %s has no %s of version %d: it belongs to another "
+                      "hoplite",
+                      lib, HL_STUDIO_API_SYMBOL, HL_STUDIO_API_VERSION);
+    return api;
+}
 
 static int studio(const hl_cli *cli, void *vargs)
 {
@@ -82,18 +114,19 @@ static int studio(const hl_cli *cli, void *vargs)
     o.nplugins = cli->nplugins;
     o.limits = cli->limits;
     o.draw = draw;
+    const hl_studio_api *api = studio_api(d);
     hl_studio *s = NULL;
-    hl_status rc = hl_studio_start(&o, d, &s);
+    hl_status rc = api ? api->start(&o, d, &s) : HL_ERR_IO;
     hl_cli_print_diag(d, stderr);
     hl_diag_destroy(d);
     if (rc != HL_OK)
         return hl_cli_exit_code(rc);
-    printf("hoplite studio: serving %s\n%s\n", folder, hl_studio_url(s));
+    printf("hoplite studio: serving %s\n%s\n", folder, api->url(s));
     fputs("(open the URL in a browser on this machine; Ctrl-C stops the studio)\n", stdout);
     fflush(stdout);
     int sig = 0;
     sigwait(&set, &sig);
-    hl_studio_stop(s);
+    api->stop(s);
     return HL_EXIT_OK;
 }
 

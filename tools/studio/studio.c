@@ -1219,3 +1219,9 @@ void hl_studio_stop(hl_studio *s)
     hl_job_destroy(s->job);
     free(s);
 }
+
+const hl_studio_api *hl_studio_api_get(int version)
+{
+    static const hl_studio_api api = {hl_studio_start, hl_studio_url, hl_studio_stop};
+    return version == HL_STUDIO_API_VERSION ? &api : NULL;
+}

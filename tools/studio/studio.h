@@ -42,4 +42,20 @@ const char *hl_studio_url(const hl_studio *s);
 /* Stop serving: runs are stopped, threads joined, everything freed. */
 void hl_studio_stop(hl_studio *s);
 
+/* The studio is a library of its own, libhoplite-studio.so.0, which `hoplite studio`
+ * loads with dlopen: libmicrohttpd and what it links (GnuTLS and ten more libraries) are
+ * then mapped by that command only, not by every command (they cost each ~3 ms of
+ * start-up). The program looks up HL_STUDIO_API_SYMBOL, a function that returns the table
+ * below for the version asked (NULL for another). */
+#define HL_STUDIO_LIBRARY "libhoplite-studio.so.0"
+#define HL_STUDIO_API_SYMBOL "hl_studio_api_get"
+#define HL_STUDIO_API_VERSION 1
+typedef struct hl_studio_api {
+    hl_status (*start)(const hl_studio_opts *o, hl_diag *d, hl_studio **out);
+    const char *(*url)(const hl_studio *s);
+    void (*stop)(hl_studio *s);
+} hl_studio_api;
+typedef const hl_studio_api *(*hl_studio_api_fn)(int version);
+HL_API const hl_studio_api *hl_studio_api_get(int version);
+
 #endif
