@@ -104,9 +104,11 @@ static int ncores(void)
 }
 
 /* Fewest components per thread and group for threading to pay. Measured with
- * tests/bench/bench_chain on the 2-core CI machine: a step costs about 4 ns per component
- * and the three barriers of a parallel step about 1.5 us, so two threads break even near
- * 500 components per group and win from 700 (1.9x at 3000). */
+ * tests/bench/bench_chain on the 2-core CI machine, with the pool that met at barriers (the
+ * claimed phases of threads.c replaced it, with the same number of meetings per step): a
+ * step costs about 4 ns per component and the three barriers of a parallel step about
+ * 1.5 us, so two threads break even near 500 components per group and win from 700 (1.9x
+ * at 3000). */
 enum { MIN_COMPONENTS_PER_THREAD = 300 };
 
 hl_status hl_model_init(hl_model *m, const hl_run_opts *opts)
