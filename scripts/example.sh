@@ -17,5 +17,13 @@ for fmt in png svg; do
     -o out/step-response/response.$fmt --title "step response: a 1 to 100 bar step charging a 1 L volume through an orifice" \
     --panel gauge.out --unit bar --panel orifice.P2.q --unit L/min --panel command.out
 done
-echo "results: out/step-response/results.json, out/step-response/results.csv"
-echo "plots:   out/step-response/response.png, out/step-response/response.svg"
+# the mission: the forklift's steering, its accumulator reloaded between about 130 and
+# 230 bar by the pump-logic plug-in its netlist names (--allow-plugins: native code)
+mkdir -p out/forklift
+./build/tools/hoplite run examples/forklift-steering/model.xml --allow-plugins --stop 34 \
+  -o out/forklift/results.json
+./build/tools/hoplite plot out/forklift/results.json -o out/forklift/reload.png \
+  --title "forklift steering: accumulator reload cycle" \
+  --panel geom.theta --unit deg --panel acc.P1.p,pump.P2.p --unit bar --panel logic.out
+echo "results: out/step-response/results.json, out/step-response/results.csv, out/forklift/results.json"
+echo "plots:   out/step-response/response.png, out/step-response/response.svg, out/forklift/reload.png"
