@@ -26,20 +26,7 @@ def measure(argv, runs):
 
 
 def main(args):
-    build, runs = "build", 21
-    shared = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
-                          "shared", "hopsan-validation")
-    i = 0
-    while i < len(args):
-        if args[i] == "--runs":
-            runs = int(args[i + 1])
-            i += 2
-        elif args[i] == "--shared":
-            shared = args[i + 1]
-            i += 2
-        else:
-            build = args[i]
-            i += 1
+    build, runs, shared = whole_process.parse_args(args, "results_io")
     hoplite = os.path.abspath(os.path.join(build, "tools", "hoplite"))
     lss = os.path.join(shared, "load-sensing-system", "model.hmf")
     tmp = tempfile.mkdtemp(prefix="hoplite-bench-")

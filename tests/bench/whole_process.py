@@ -47,7 +47,8 @@ def measure(argv, runs):
     return statistics.median(walls), statistics.median(rss), min(walls), statistics.median(cpus)
 
 
-def main(args):
+def parse_args(args, prog):
+    """[BUILD_DIR] [--runs N] [--shared DIR] of the benchmark scripts: (build, runs, shared)."""
     build, runs = "build", 21
     shared = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..",
                           "shared", "hopsan-validation")
@@ -60,10 +61,15 @@ def main(args):
             shared = args[i + 1]
             i += 2
         elif args[i].startswith("-"):
-            sys.exit(f"whole_process: unknown option {args[i]}")
+            sys.exit(f"{prog}: unknown option {args[i]}")
         else:
             build = args[i]
             i += 1
+    return build, runs, shared
+
+
+def main(args):
+    build, runs, shared = parse_args(args, "whole_process")
     hoplite = os.path.abspath(os.path.join(build, "tools", "hoplite"))
     servo = os.path.join(shared, "position-servo", "model.hmf")
     lss = os.path.join(shared, "load-sensing-system", "model.hmf")

@@ -183,5 +183,13 @@ int hl_cli_check_assign(void *args, const hl_cli_opt *o, const char *value, cons
  * when it cannot be loaded. */
 struct hl_draw_api;
 const struct hl_draw_api *hl_cli_draw(const hl_cli *cli, hl_diag *d);
+/* One of hoplite's libraries loaded only by the commands that need it (draw_load.c): the
+ * file `env` names, else `soname`; `call` turns the address of `symbol` into the API table
+ * of `version` (NULL: another version). NULL after a message that names the library
+ * (`what`: "drawing") and how to get it (`package`, or `env`). */
+typedef const void *(*hl_cli_api_call)(void *sym, int version);
+const void *hl_cli_load_api(const char *env, const char *soname, const char *package,
+                            const char *what, const char *symbol, int version,
+                            hl_cli_api_call call, hl_diag *d);
 
 #endif

@@ -3,7 +3,6 @@
  * Serves FOLDER (or FILE's folder, opening FILE) on 127.0.0.1 and prints the URL with its
  * token; runs until SIGINT or SIGTERM. Plug-ins come only from --plugin.
  */
-#include <dlfcn.h>
 #include <limits.h>
 #include <pthread.h>
 #include <signal.h>
@@ -29,34 +28,20 @@ static const hl_cli_opt studio_opts[] = {
 #undef F
 
 
-/* The studio library (studio.h, HL_STUDIO_LIBRARY), found as the drawing library is: by its
- * SONAME through the program's run path, or HOPLITE_STUDIO_LIBRARY. */
-static const hl_studio_api *studio_api(hl_diag *d)
+static const void *call_studio(void *sym, int version)
 {
-    const char *lib = getenv("HOPLITE_STUDIO_LIBRARY");
-    if (!lib || !*lib)
-        lib = HL_STUDIO_LIBRARY;
-    void *h = dlopen(lib, RTLD_NOW | RTLD_LOCAL);
-    if (!h) {
-        const char *why = dlerror();
-        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                      "cannot load the studio library %s: %s (install hoplite's "
-                      "libhoplite-studio, or set HOPLITE_STUDIO_LIBRARY)",
-                      lib, why ? why : "not found");
-        return NULL;
-    }
-    void *sym = dlsym(h, HL_STUDIO_API_SYMBOL);
     hl_studio_api_fn get = NULL;
     _Static_assert(sizeof get == sizeof sym, "function and object pointers differ in size");
-    if (sym)
-        memcpy(&get, &sym, sizeof get);
-    const hl_studio_api *api = get ? get(HL_STUDIO_API_VERSION) : NULL;
-    if (!api)
-        hl_diag_error(d, HL_ERR_IO, hl_where_none(),
-                      "the studio library %s has no %s of version %d: it belongs to another "
-                      "hoplite",
-                      lib, HL_STUDIO_API_SYMBOL, HL_STUDIO_API_VERSION);
-    return api;
+    memcpy(&get, &sym, sizeof get); /* as hl_cli_draw: dlsym's bits as a function pointer */
+    return get(version);
+}
+
+/* The studio library (studio.h), loaded as the drawing library is. */
+static const hl_studio_api *studio_api(hl_diag *d)
+{
+    return hl_cli_load_api("HOPLITE_STUDIO_LIBRARY", HL_STUDIO_LIBRARY, "libhoplite-studio",
+                           "studio", HL_STUDIO_API_SYMBOL, HL_STUDIO_API_VERSION, call_studio,
+                           d);
 }
 
 static int studio(const hl_cli *cli, void *vargs)
