@@ -64,13 +64,20 @@ def test_two_threads_faster_than_serial():
               f"run serial {cpu_ser[0]:.3f} + {cpu_ser[1]:.3f} s, on threads "
               f"{cpu_par[0]:.3f} + {cpu_par[1]:.3f} s; {cores:.2f} cores used; runs "
               f"overlap {100 * overlap:.0f} %; load {os.getloadavg()[0]:.1f}")
-        # both threads did their whole run's work, at the same time
-        assert all(p > 0.7 * s for p, s in zip(cpu_par, cpu_ser))
+        # the runs happened at the same time (a held GIL would serialise them)
         assert overlap > 0.5, "the two runs did not run at the same time"
-        if best is None or par / ser < best[0]:
+        # each thread's own CPU time is its whole run's work. CPU time is not constant on a
+        # shared machine (a run beside another process's cache traffic costs more: CI saw a
+        # serial LSS run take 0.30 s of CPU and the same run on a thread 0.20 s), so an
+        # attempt whose serial runs were slowed so is retried, not failed; the identical
+        # hashes above already show that both runs did all their steps
+        cpu_ok = all(p > 0.7 * s for p, s in zip(cpu_par, cpu_ser))
+        if cpu_ok and (best is None or par / ser < best[0]):
             best = (par / ser, cores)
-        if best[0] < 0.8 or SANITIZED:
+        if best is not None and (best[0] < 0.8 or SANITIZED):
             break
+    assert best is not None, ("in none of five attempts did both threads use 0.7 x the CPU "
+                              "time of their serial runs")
     if SANITIZED:
         return
     if best[0] >= 0.8 and best[1] < 1.3:
