@@ -43,6 +43,27 @@ static inline double vlv_lowpass_step(vlv_lowpass *f, double u, double dt, doubl
     return y;
 }
 
+/* The same step with its input and coefficient given multiplied by a common factor e > 0:
+ * ue = e*u and ae = e*a. Multiplying the numerator and denominator of vlv_lowpass_step's
+ * update by e gives
+ *   y = (dt*(ue + e*u_prev) - (dt*e - ae)*y_prev) / (dt*e + ae),
+ * so a caller whose u and a share a denominator e (relief_valve.c) skips dividing by it:
+ * one division on the step's dependency chain instead of two. The stored input u = ue/e is
+ * only read by the next step (off the chain). Equal to vlv_lowpass_step(f, ue/e, dt, ae/e)
+ * but for rounding. */
+static inline double vlv_lowpass_step_scaled(vlv_lowpass *f, double ue, double e, double dt,
+                                             double ae, double lo, double hi)
+{
+    double y = (dt * (ue + e * f->u) - (dt * e - ae) * f->y) / (dt * e + ae);
+    if (y >= hi)
+        y = hi;
+    else if (y <= lo)
+        y = lo;
+    f->y = y;
+    f->u = ue / e;
+    return y;
+}
+
 /* Backlash hysteresis of width xh around xs, from the previous output xd (Hopsan
  * ValveHysteresis::getValue): xd is moved just enough to lie in [xs - xh/2, xs + xh/2]. */
 static inline double vlv_hysteresis(double xs, double xh, double xd)
