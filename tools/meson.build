@@ -13,10 +13,12 @@ hoplite_job_lib = static_library('hoplite_job', files('job/job.c'),
 hoplite_job_dep = declare_dependency(link_with : hoplite_job_lib,
   include_directories : tools_job_inc, dependencies : [core_dep, netlist_dep, components_dep])
 
-# Results writers and readers (JSON, CSV, MAT-files through matio). The powers of five of
-# the shortest number formatting are computed at build time (results/gen_pow5.py).
-# matio is loaded with dlopen when a MAT-file is first used (results_mat.c): only its
-# headers at build time, its SONAME read from the library found here.
+# Results writers and readers (JSON, CSV, MAT-files: version 5 written by results_mat5.c,
+# version 7.3 written and every version read through matio). The powers of five of the
+# shortest number formatting are computed at build time (results/gen_pow5.py).
+# matio is loaded with dlopen when a MAT-file is first read or a 7.3 one written
+# (results_mat.c): only its headers at build time, its SONAME read from the library found
+# here.
 matio_full = dependency('matio')
 matio_dep = matio_full.partial_dependency(compile_args : true, includes : true)
 matio_soname = 'libmatio.so.11'
@@ -35,8 +37,8 @@ pow5_h = custom_target('pow5.h', output : 'pow5.h',
   command : [python3, '@INPUT@', '@OUTPUT@'])
 hoplite_results_lib = static_library('hoplite_results',
   files('results/results_stats.c', 'results/results_num.c', 'results/results_json.c',
-        'results/results_csv.c', 'results/results_mat.c', 'results/results_write.c',
-        'results/results_stream.c',
+        'results/results_csv.c', 'results/results_mat.c', 'results/results_mat5.c',
+        'results/results_write.c', 'results/results_stream.c',
         'results/results_read.c'),
   pow5_h,
   include_directories : tools_results_inc,

@@ -55,3 +55,10 @@ test('results_batch_outputs', python3,
   args : [files('batch_outputs.py'), hoplite_exe.full_path(),
           meson.project_source_root() / 'examples/step-response/sweep.json'],
   depends : hoplite_exe, suite : 'results', timeout : 300)
+
+# MAT-file version 5 written by hoplite itself: no matio loaded, read by scipy; MAT-file and
+# CSV through a FIFO.
+test('results_mat5_own_writer', python3,
+  args : [files('mat5.py'), hoplite_exe.full_path(),
+          meson.project_source_root() / 'tests/cli/models/chain.xml'],
+  depends : hoplite_exe, suite : 'results', timeout : 120)

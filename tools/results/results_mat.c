@@ -1,4 +1,5 @@
-/* hoplite — MAT-files (docs/cli.md, "MAT-file results"), written and read through matio.
+/* hoplite — MAT-files (docs/cli.md, "MAT-file results"): version 7.3 written and every
+ * version read through matio; version 5 is written by results_mat5.c.
  *
  * Layout (every array a column, n x 1, as MATLAB keeps time series):
  *   time                  the sample times, s
@@ -105,6 +106,8 @@ static void mat_init_once(void)
     Mat_LogInitFunc("hoplite", mat_log);
 }
 
+#define MAT_MISSING "MAT-files need matio (Debian package libmatio11): %s"
+
 /* 0 when matio is there; else a message (why not) is in the diag list. */
 int hl_mat_init(hl_diag *d, const char *path)
 {
@@ -113,7 +116,7 @@ int hl_mat_init(hl_diag *d, const char *path)
     if (!mio.error[0])
         return 0;
     hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0),
-                  "MAT-files need matio (Debian package libmatio11): %s", mio.error);
+                  MAT_MISSING, mio.error);
     return -1;
 }
 
@@ -206,18 +209,6 @@ void hl_mat_names_free(char **names, size_t n)
 
 /* --------------------------------------------------------------- writing ---- */
 
-static matvar_t *mat_string(const char *name, const char *s)
-{
-    size_t dims[2] = {1, strlen(s ? s : "")};
-    return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, (void *)(s ? s : ""), 0);
-}
-
-static matvar_t *mat_scalar(const char *name, double v)
-{
-    size_t dims[2] = {1, 1};
-    return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, &v, 0);
-}
-
 static matvar_t *mat_column(const char *name, const double *v, size_t n, int copy)
 {
     size_t dims[2] = {n, 1};
@@ -225,122 +216,61 @@ static matvar_t *mat_column(const char *name, const double *v, size_t n, int cop
                          copy ? 0 : MAT_F_DONT_COPY_DATA);
 }
 
-/* A cell column of n strings s(i, ctx). */
-static matvar_t *mat_cells(const char *name, size_t n, const char *(*s)(size_t, const void *),
-                           const void *ctx)
+/* A node of the metadata tree (results_mat5.c) as matio's variable, data copied; NULL when
+ * out of memory. */
+static matvar_t *to_matvar(const hl_mat_node *x, const char *name)
 {
-    size_t dims[2] = {n, 1};
-    matvar_t *c = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
-    for (size_t i = 0; c && i < n; i++) {
-        matvar_t *e = mat_string(NULL, s(i, ctx));
-        if (!e) {
-            Mat_VarFree(c);
-            return NULL;
+    size_t dims[2];
+    hl_mat_node_dims(x, dims);
+    switch (x->kind) {
+    case HL_MAT_DOUBLE:
+        return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, (void *)x->v, 0);
+    case HL_MAT_CHAR:
+        return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UTF8, 2, dims, (void *)x->s, 0);
+    case HL_MAT_LOGICAL:
+        return Mat_VarCreate(name, MAT_C_UINT8, MAT_T_UINT8, 2, dims, (void *)&x->truth,
+                             MAT_F_LOGICAL);
+    case HL_MAT_CELL: {
+        matvar_t *c = Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, NULL, 0);
+        for (size_t i = 0; c && i < x->n; i++) {
+            matvar_t *e = to_matvar(&x->kid[i], NULL);
+            if (!e) {
+                Mat_VarFree(c);
+                return NULL;
+            }
+            Mat_VarSetCell(c, (int)i, e);
         }
-        Mat_VarSetCell(c, (int)i, e);
+        return c;
     }
-    return c;
-}
-
-static matvar_t *mat_struct(const char *name, const char **fields, unsigned nf)
-{
-    size_t dims[2] = {1, 1};
-    return Mat_VarCreateStruct(name, 2, dims, fields, nf);
-}
-
-/* Set a field; 0 when v is NULL (out of memory: the struct frees what it has). */
-static int field(matvar_t *st, const char *name, matvar_t *v)
-{
-    if (!v)
-        return 0;
-    Mat_VarSetStructFieldByName(st, name, 0, v);
-    return 1;
-}
-
-typedef struct sig_ctx {
-    const hl_model *m;
-    char *const *mat;
-} sig_ctx;
-
-static const char *sig_var(size_t i, const void *c) { return ((const sig_ctx *)c)->mat[i]; }
-static const char *sig_name(size_t i, const void *c)
-{
-    return hl_results_name(((const sig_ctx *)c)->m, i);
-}
-static const char *sig_unit(size_t i, const void *c)
-{
-    const char *u = hl_results_unit(((const sig_ctx *)c)->m, i);
-    return u ? u : "";
-}
-static const char *par_name(size_t i, const void *c)
-{
-    return hl_model_param_name((const hl_model *)c, i);
-}
-static const char *par_unit(size_t i, const void *c)
-{
-    const hl_model *m = c;
-    return hl_model_param_text(m, i) ? "" : hl_model_param_unit(m, i);
-}
-static const char *par_text(size_t i, const void *c)
-{
-    const char *t = hl_model_param_text((const hl_model *)c, i);
-    return t ? t : "";
+    case HL_MAT_STRUCT: {
+        const char **fields = malloc((x->n ? x->n : 1) * sizeof *fields);
+        for (size_t i = 0; fields && i < x->n; i++)
+            fields[i] = x->kid[i].name;
+        matvar_t *st = fields ? Mat_VarCreateStruct(name, 2, dims, fields, (unsigned)x->n)
+                              : NULL;
+        free(fields);
+        for (size_t i = 0; st && i < x->n; i++) {
+            matvar_t *v = to_matvar(&x->kid[i], NULL);
+            if (!v) {
+                Mat_VarFree(st);
+                return NULL;
+            }
+            Mat_VarSetStructFieldByName(st, x->kid[i].name, 0, v);
+        }
+        return st;
+    }
+    }
+    return NULL;
 }
 
 /* The "hoplite" struct; NULL when out of memory. */
 static matvar_t *meta_struct(const hl_model *m, const hl_results_meta *meta, char *const *mat,
                              size_t nsamples, int complete)
 {
-    static const char *top[] = {"format",  "version",  "hoplite_version", "model",
-                                "run_id",  "complete", "simulation",      "signals",
-                                "parameters"};
-    static const char *simf[] = {"start", "stop", "step", "steps", "samples", "threads",
-                                 "wall_s"};
-    static const char *sigf[] = {"variable", "name", "unit"};
-    static const char *parf[] = {"name", "value", "unit", "text"};
-    matvar_t *h = mat_struct("hoplite", top, 9);
-    if (!h)
-        return NULL;
-    int ok = field(h, "format", mat_string(NULL, "hoplite-results"));
-    ok = ok && field(h, "version", mat_scalar(NULL, 1));
-    ok = ok && field(h, "hoplite_version", mat_string(NULL, hl_version()));
-    ok = ok && field(h, "model", mat_string(NULL, hl_model_name(m)));
-    ok = ok && field(h, "run_id", mat_string(NULL, meta->run_id ? meta->run_id : ""));
-    size_t one[2] = {1, 1};
-    unsigned char c = complete != 0;
-    ok = ok && field(h, "complete",
-                     Mat_VarCreate(NULL, MAT_C_UINT8, MAT_T_UINT8, 2, one, &c, MAT_F_LOGICAL));
-    matvar_t *sim = ok ? mat_struct(NULL, simf, 7) : NULL;
-    ok = ok && field(h, "simulation", sim);
-    ok = ok && field(sim, "start", mat_scalar(NULL, meta->settings.start));
-    ok = ok && field(sim, "stop", mat_scalar(NULL, meta->settings.stop));
-    ok = ok && field(sim, "step", mat_scalar(NULL, meta->settings.step));
-    ok = ok && field(sim, "steps", mat_scalar(NULL, (double)hl_model_steps_done(m)));
-    ok = ok && field(sim, "samples", mat_scalar(NULL, (double)nsamples));
-    ok = ok && field(sim, "threads", mat_scalar(NULL, (double)hl_model_threads_used(m)));
-    ok = ok && field(sim, "wall_s", mat_scalar(NULL, hl_model_wall_seconds(m)));
-    size_t nv = hl_results_nvars(m), np = hl_model_nparams(m);
-    sig_ctx sc = {m, mat};
-    matvar_t *sig = ok ? mat_struct(NULL, sigf, 3) : NULL;
-    ok = ok && field(h, "signals", sig);
-    ok = ok && field(sig, "variable", mat_cells(NULL, nv, sig_var, &sc));
-    ok = ok && field(sig, "name", mat_cells(NULL, nv, sig_name, &sc));
-    ok = ok && field(sig, "unit", mat_cells(NULL, nv, sig_unit, &sc));
-    matvar_t *par = ok ? mat_struct(NULL, parf, 4) : NULL;
-    ok = ok && field(h, "parameters", par);
-    double *pv = ok ? malloc((np ? np : 1) * sizeof *pv) : NULL;
-    for (size_t i = 0; pv && i < np; i++)
-        pv[i] = hl_model_param_text(m, i) ? NAN : hl_model_param_value(m, i);
-    ok = ok && pv && field(par, "name", mat_cells(NULL, np, par_name, m));
-    ok = ok && field(par, "value", mat_column(NULL, pv, np, 1));
-    ok = ok && field(par, "unit", mat_cells(NULL, np, par_unit, m));
-    ok = ok && field(par, "text", mat_cells(NULL, np, par_text, m));
-    free(pv);
-    if (!ok) {
-        Mat_VarFree(h);
-        return NULL;
-    }
-    return h;
+    hl_mat_node *h = hl_mat_meta(m, meta, mat, nsamples, complete);
+    matvar_t *v = h ? to_matvar(h, "hoplite") : NULL;
+    hl_mat_meta_free(h);
+    return v;
 }
 
 /* The reason of a matio failure: matio's last message, else errno's text. */
@@ -360,8 +290,8 @@ int hl_mat_version_for(const hl_model *m, int requested)
     return bytes > 2147483647.0 - 65536.0 ? 73 : 5;
 }
 
-hl_status hl_mat_write_file(const hl_model *m, const hl_results_meta *meta, const char *file,
-                            const char *shown, int version, hl_diag *d)
+hl_status hl_mat73_write_file(const hl_model *m, const hl_results_meta *meta, const char *file,
+                              const char *shown, hl_diag *d)
 {
     if (hl_mat_init(d, shown))
         return HL_ERR_IO;
@@ -371,7 +301,7 @@ hl_status hl_mat_write_file(const hl_model *m, const hl_results_meta *meta, cons
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
                              "out of memory while writing the MAT-file");
     errno = 0;
-    mat_t *mat = Mat_CreateVer(file, NULL, version == 73 ? MAT_FT_MAT73 : MAT_FT_MAT5);
+    mat_t *mat = Mat_CreateVer(file, NULL, MAT_FT_MAT73);
     if (!mat) {
         hl_mat_names_free(names, nv);
         return hl_diag_error(d, HL_ERR_WRITE, hl_where_file(shown, 0),
@@ -618,6 +548,11 @@ static void why_of(char *why, size_t n, const char *what)
 
 hl_mat_stream *hl_mat_stream_open(const char *file, const hl_model *m, char *why, size_t n)
 {
+    pthread_once(&mat_once, mat_init_once);
+    if (mio.error[0]) {
+        snprintf(why, n, MAT_MISSING, mio.error);
+        return NULL;
+    }
     hl_mat_stream *ms = calloc(1, sizeof *ms);
     if (!ms) {
         snprintf(why, n, "out of memory");

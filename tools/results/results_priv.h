@@ -56,8 +56,9 @@ void hl_mat_names_free(char **names, size_t n);
 int hl_mat_version_for(const struct hl_model *m, int requested);
 #include <hoplite/status.h>
 int hl_mat_init(hl_diag *d, const char *path);
-hl_status hl_mat_write_file(const struct hl_model *m, const struct hl_results_meta *meta,
-                            const char *file, const char *shown, int version, hl_diag *d);
+/* A version 7.3 MAT-file written by name through matio. */
+hl_status hl_mat73_write_file(const struct hl_model *m, const struct hl_results_meta *meta,
+                              const char *file, const char *shown, hl_diag *d);
 /* A version 7.3 MAT-file written column block by column block (results_stream.c). On
  * failure the functions put the reason into why. */
 typedef struct hl_mat_stream hl_mat_stream;
@@ -71,6 +72,32 @@ int hl_mat_stream_close(hl_mat_stream *ms, const struct hl_model *m,
                         const struct hl_results_meta *meta, size_t nsamples, int complete,
                         char *why, size_t wn);
 void hl_mat_stream_abort(hl_mat_stream *ms);
+
+/* The metadata of a MAT-file as a tree (results_mat5.c): written by hoplite's own version 5
+ * writer and, converted to matio's variables, as version 7.3. A node is an array: a double
+ * row (or, `column`, an n x 1 column), a UTF-8 char row, a logical scalar, a cell column or
+ * a 1 x 1 struct whose fields are the kids (each with its field name). */
+typedef enum { HL_MAT_DOUBLE, HL_MAT_CHAR, HL_MAT_LOGICAL, HL_MAT_CELL, HL_MAT_STRUCT } hl_mat_kind;
+typedef struct hl_mat_node {
+    hl_mat_kind kind;
+    const char *name;   /* field name in a struct; NULL in a cell */
+    size_t n;           /* doubles, bytes of text, cells or fields */
+    const double *v;    /* HL_MAT_DOUBLE: n values (not owned unless `own`) */
+    double scalar;      /* a 1 x 1 double keeps its value here (v points to it) */
+    int column;         /* HL_MAT_DOUBLE: n x 1 rather than 1 x n */
+    const char *s;      /* HL_MAT_CHAR (not owned) */
+    unsigned char truth; /* HL_MAT_LOGICAL */
+    struct hl_mat_node *kid; /* HL_MAT_CELL, HL_MAT_STRUCT: n nodes (owned) */
+    void *own;          /* a buffer the node owns (freed with it) */
+} hl_mat_node;
+/* The "hoplite" struct of the layout (results_mat.c); NULL when out of memory. */
+hl_mat_node *hl_mat_meta(const struct hl_model *m, const struct hl_results_meta *meta,
+                         char *const *mat_names, size_t nsamples, int complete);
+void hl_mat_meta_free(hl_mat_node *x);
+/* The MATLAB dimensions of a node. */
+void hl_mat_node_dims(const hl_mat_node *x, size_t dims[2]);
+/* A version 5 MAT-file of the run on f: 0, or the errno of the failure (ENOMEM included). */
+int hl_mat5_write(const struct hl_model *m, const struct hl_results_meta *meta, FILE *f);
 
 struct hl_dataset;
 /* Read a MAT-file (hoplite's layout, or any with a 'time' vector) into ds (results_read). */

@@ -23,6 +23,9 @@
 
 struct hl_results_stream {
     hl_results_format fmt;
+    char *path;   /* the output as given (owned) */
+    int sync;     /* hl_write_opts.sync */
+    int opened;   /* out is open (start): not before the first block, see open */
     hl_out_file out;
     hl_results_sink sink;
     const hl_results_meta *meta;
@@ -91,8 +94,38 @@ static int fail(hl_results_stream *s, int err, const char *reason)
     return -1;
 }
 
+/* Open the output file; 0, or -1 with the reason kept. */
+static int open_out(hl_results_stream *s)
+{
+    hl_diag *d = hl_diag_create();
+    if (!d)
+        return fail(s, ENOMEM, NULL);
+    hl_status st = s->fmt == HL_RESULTS_MAT ? hl_out_open_named(&s->out, s->path, "MAT-file", d)
+                                            : hl_out_open(&s->out, s->path, "CSV results", d);
+    if (st != HL_OK) {
+        size_t n = hl_diag_count(d);
+        fail(s, st == HL_ERR_NOMEM ? ENOMEM : EIO, n ? hl_diag_get(d, n - 1)->text : NULL);
+        hl_diag_destroy(d);
+        return -1;
+    }
+    hl_diag_destroy(d);
+    s->opened = 1;
+    s->out.no_sync = !s->sync;
+    if (s->fmt == HL_RESULTS_CSV) {
+        s->w = malloc(sizeof *s->w);
+        if (!s->w)
+            return fail(s, ENOMEM, NULL);
+        s->w->f = s->out.f;
+        s->w->n = 0;
+        s->w->err = 0;
+    }
+    return 0;
+}
+
 static int start(hl_results_stream *s, const hl_model *m)
 {
+    if (open_out(s) != 0)
+        return -1;
     size_t nv = hl_results_nvars(m);
     s->nvars = nv;
     s->stats = calloc(nv ? nv : 1, sizeof *s->stats);
@@ -172,38 +205,24 @@ hl_status hl_results_stream_open(const char *path, const hl_write_opts *wo,
     if (fmt == HL_RESULTS_MAT && wo && wo->mat_version == 5)
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_file(path, 0),
                              "a streamed MAT-file is version 7.3 (version 5 cannot grow)");
+    /* Nothing is opened yet: the output file is opened by the first block (or the close,
+     * when no sample came). A sink used only if needed (hl_results_sink.only_if_needed) is
+     * dropped when the run fits in memory, and the results are then written at the end:
+     * a FIFO or device opened here would have had an end of file already (its reader
+     * gone, the final write blocked), and matio need not be loaded for a version 5 file
+     * (results_mat5.c). A path that cannot be written is reported at the first block,
+     * which stops the run (hl_results_stream_failed). */
     hl_results_stream *s = calloc(1, sizeof *s);
-    if (!s)
+    if (s)
+        s->path = strdup(path);
+    if (!s || !s->path) {
+        free(s);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    }
     s->fmt = fmt;
     s->meta = meta;
+    s->sync = wo && wo->sync;
     s->complete_at = -1;
-    hl_status st;
-    if (fmt == HL_RESULTS_MAT) {
-        if (hl_mat_init(d, path)) {
-            free(s);
-            return HL_ERR_IO;
-        }
-        st = hl_out_open_named(&s->out, path, "MAT-file", d);
-    } else {
-        st = hl_out_open(&s->out, path, "CSV results", d);
-    }
-    if (st != HL_OK) {
-        free(s);
-        return st;
-    }
-    s->out.no_sync = !(wo && wo->sync);
-    if (fmt == HL_RESULTS_CSV) {
-        s->w = malloc(sizeof *s->w);
-        if (!s->w) {
-            hl_out_abort(&s->out);
-            free(s);
-            return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
-        }
-        s->w->f = s->out.f;
-        s->w->n = 0;
-        s->w->err = 0;
-    }
     s->sink.block = on_block;
     s->sink.ctx = s;
     s->sink.block_samples = 4096;
@@ -229,6 +248,7 @@ hl_var_stats hl_results_stream_stats(const hl_results_stream *s, size_t i)
 
 static void stream_free(hl_results_stream *s)
 {
+    free(s->path);
     free(s->w);
     free(s->cols);
     free(s->stats);
@@ -239,7 +259,7 @@ static void stream_free(hl_results_stream *s)
 
 hl_status hl_results_stream_close(hl_results_stream *s, const hl_model *m, hl_diag *d)
 {
-    const char *path = s->out.path;
+    const char *path = s->path;
     int complete = hl_model_complete(m);
     if (!s->err && !s->started)
         start(s, m); /* no sample came: the header only */
@@ -277,7 +297,8 @@ hl_status hl_results_stream_close(hl_results_stream *s, const hl_model *m, hl_di
                                  "cannot write the streamed results '%s': %s; the file there "
                                  "was left as it was",
                                  path, s->reason);
-        hl_out_abort(&s->out);
+        if (s->opened)
+            hl_out_abort(&s->out);
     } else {
         st = hl_out_commit(&s->out, d);
     }
@@ -291,6 +312,7 @@ void hl_results_stream_abort(hl_results_stream *s)
         return;
     if (s->mat)
         hl_mat_stream_abort(s->mat);
-    hl_out_abort(&s->out);
+    if (s->opened)
+        hl_out_abort(&s->out);
     stream_free(s);
 }

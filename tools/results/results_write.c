@@ -111,26 +111,29 @@ hl_status hl_results_write(const hl_model *m, const hl_results_meta *meta, const
     }
     hl_out_file o;
     hl_status s;
-    if (fmt == HL_RESULTS_MAT) {
+    if (fmt == HL_RESULTS_MAT && hl_mat_version_for(m, wo ? wo->mat_version : 0) == 73) {
+        /* matio writes HDF5 by name */
         s = hl_out_open_named(&o, path, "MAT-file", d);
         if (s != HL_OK)
             return s;
         o.no_sync = !(wo && wo->sync);
-        int version = hl_mat_version_for(m, wo ? wo->mat_version : 0);
-        s = hl_mat_write_file(m, meta, o.named, path, version, d);
+        s = hl_mat73_write_file(m, meta, o.named, path, d);
         if (s != HL_OK) {
             hl_out_abort(&o);
             return s;
         }
         return hl_out_commit(&o, d);
     }
-    const char *what = fmt == HL_RESULTS_CSV ? "CSV results" : "JSON results";
+    const char *what = fmt == HL_RESULTS_CSV   ? "CSV results"
+                       : fmt == HL_RESULTS_MAT ? "MAT-file"
+                                               : "JSON results";
     s = hl_out_open(&o, path, what, d);
     if (s != HL_OK)
         return s;
     o.no_sync = !(wo && wo->sync);
-    int err = fmt == HL_RESULTS_CSV ? hl_results_csv_to(m, meta, o.f)
-                                    : hl_results_json_to(m, meta, o.f);
+    int err = fmt == HL_RESULTS_CSV   ? hl_results_csv_to(m, meta, o.f)
+              : fmt == HL_RESULTS_MAT ? hl_mat5_write(m, meta, o.f)
+                                      : hl_results_json_to(m, meta, o.f);
     if (err == ENOMEM) {
         hl_out_abort(&o);
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
