@@ -23,7 +23,7 @@ foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'divergi
              'bad_value', 'bad_empty_sweep', 'bad_json', 'bad_missing_model',
              'bad_metric_variable', 'bad_threshold_unit', 'bad_output_unwritable',
              'bad_overwrite', 'locked_output', 'list', 'usage', 'check_crash', 'changed_results_redone',
-             'check_hang', 'summary_csv', 'morris_report', 'plot_sweep', 'shards_merge',
+             'check_hang', 'summary_csv', 'morris_report', 'plot_sweep', 'plot_carpet', 'shards_merge',
              'merge_errors', 'slurm_script']
   test('batch_' + t, test_batch, args : [t], env : batch_env,
     depends : [hoplite_exe, pump_logic_plugin] + plugin_test_mods,

@@ -13,6 +13,7 @@
 #include <fcntl.h>
 #include <ftw.h>
 #include <limits.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <sys/file.h>
@@ -988,6 +989,121 @@ static int test_plot_sweep(void)
     return pass();
 }
 
+/* The points (x, y pairs, canvas px) of the k-th <path class="trace"> of an SVG (k from 0),
+ * at most max; *dashed: it has a dash pattern. Returns how many, -1 when there is no k-th. */
+static int svg_trace(const char *svg, int k, double *pts, int max, int *dashed)
+{
+    const char *c = svg;
+    for (int i = 0; i <= k; i++) {
+        c = strstr(c, "<path class=\"trace\"");
+        if (!c)
+            return -1;
+        c++;
+    }
+    const char *end = strchr(c, '>');
+    const char *dd = strstr(c, " d=\"");
+    if (!end || !dd || dd > end)
+        return -1;
+    const char *da = strstr(c, "stroke-dasharray");
+    *dashed = da && da < end;
+    int n = 0;
+    for (const char *q = dd + 4; *q && *q != '"' && n < max;) {
+        if (*q == 'M' || *q == 'L' || *q == ' ') {
+            q++;
+            continue;
+        }
+        char *e1, *e2;
+        double x = strtod(q, &e1), y = strtod(e1, &e2);
+        if (e1 == q || e2 == e1)
+            return -1;
+        pts[2 * n] = x;
+        pts[2 * n + 1] = y;
+        n++;
+        q = e2;
+    }
+    return n;
+}
+
+/* A carpet plot of the 3 (kc) x 2 (volume) grid: a solid line per kc through its two runs,
+ * a dashed line per volume through its three, crossing at the runs (the same canvas
+ * point); each volume line is the kc lines' points shifted by one offset; and the heights
+ * follow t63 = t_step + tau, tau = V / (beta Kc) (docs/batch.md's example): ratios of pixel
+ * differences equal ratios of tau differences, beta cancelling. */
+static int test_plot_carpet(void)
+{
+    ENSURE(fresh());
+    proc p;
+    ENSURE(write_plan("plan.json", grid_plan));
+    RUN(p, "batch", "plan.json");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t63", "--carpet", "kc,volume",
+        "-o", "carpet.svg");
+    ENSURE_CODE(p, 0);
+    proc_free(&p);
+    char path[PATH_MAX + 64];
+    in_dir("carpet.svg", path, sizeof path);
+    char *svg = slurp(path);
+    ENSURE(svg);
+    ENSURE_HAS(svg, "kc = 1e-11");
+    ENSURE_HAS(svg, "kc = 4e-11");
+    ENSURE_HAS(svg, "volume = 0.5 L");
+    ENSURE_HAS(svg, "volume = 1 L");
+    ENSURE_HAS(svg, "t63 [s]");
+    ENSURE(count_of(svg, "class=\"trace\"") == 5);
+    const double kc[3] = {1e-11, 2e-11, 4e-11}, vol[2] = {0.5, 1.0};
+    double node[3][2][2]; /* [kc][volume][x, y] from the kc lines */
+    for (int i = 0; i < 3; i++) {
+        double pts[8];
+        int dashed;
+        ENSURE(svg_trace(svg, i, pts, 4, &dashed) == 2 && !dashed);
+        for (int j = 0; j < 2; j++) {
+            node[i][j][0] = pts[2 * j];
+            node[i][j][1] = pts[2 * j + 1];
+        }
+    }
+    for (int j = 0; j < 2; j++) {
+        double pts[8];
+        int dashed;
+        ENSURE(svg_trace(svg, 3 + j, pts, 4, &dashed) == 3 && dashed);
+        for (int i = 0; i < 3; i++) /* the lines cross at the runs */
+            ENSURE(fabs(pts[2 * i] - node[i][j][0]) < 0.02 &&
+                   fabs(pts[2 * i + 1] - node[i][j][1]) < 0.02);
+    }
+    /* x: kc's offset u(kc) + volume's u(V), each 0 to 1 over its values */
+    double shift = node[0][1][0] - node[0][0][0], unit = shift; /* u(1 L) = 1 */
+    ENSURE(shift > 50);
+    for (int i = 0; i < 3; i++) {
+        ENSURE(fabs(node[i][1][0] - node[i][0][0] - shift) < 0.02);
+        double u = (kc[i] - kc[0]) / (kc[2] - kc[0]);
+        ENSURE(fabs(node[i][0][0] - node[0][0][0] - u * unit) < 0.05);
+    }
+    /* y: t63 against tau (y grows downwards; an affine map, so ratios of differences) */
+    double tau00 = vol[0] / kc[0], dy_ref = node[0][1][1] - node[0][0][1];
+    double dtau_ref = vol[1] / kc[0] - tau00;
+    ENSURE(dy_ref < -50); /* a bigger volume charges slower: higher on the page */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 2; j++) {
+            double want = (vol[j] / kc[i] - tau00) / dtau_ref;
+            double got = (node[i][j][1] - node[0][0][1]) / dy_ref;
+            ENSURE(fabs(got - want) < 0.01);
+        }
+    free(svg);
+    /* two values at least of each, a grid: kc and a parameter no run sets */
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t63", "--carpet", "kc,bulk", "-o",
+        "x.svg");
+    ENSURE_CODE(p, 3);
+    ENSURE_HAS(p.err, "no grid of 'kc' and 'bulk'");
+    ENSURE(!exists("x.svg"));
+    proc_free(&p);
+    RUN(p, "plot", "plan-results/summary.json", "--metric", "t63", "--carpet", "kc", "-o",
+        "x.svg");
+    ENSURE_CODE(p, 2);
+    ENSURE_HAS(p.err, "--carpet wants two parameters");
+    proc_free(&p);
+    return pass();
+}
+
 /* ------------------------------------------------------------------ shards ---- */
 
 /* 13 runs: shards of 4 take 4, 3, 3, 3. */
@@ -1192,6 +1308,7 @@ static const tk_test tests[] = {
     {"summary_csv", test_summary_csv},
     {"morris_report", test_morris_report},
     {"plot_sweep", test_plot_sweep},
+    {"plot_carpet", test_plot_carpet},
     {"shards_merge", test_shards_merge},
     {"merge_errors", test_merge_errors},
     {"slurm_script", test_slurm_script},

@@ -10,6 +10,7 @@
 #include <cjson/cJSON.h>
 #include <math.h>
 
+#include <hoplite/alloc.h>
 #include <hoplite/batch_store.h>
 #include <hoplite/draw_api.h>
 #include <hoplite/files.h>
@@ -27,6 +28,7 @@ typedef struct plot_args {
     hl_cli_list pos; /* RESULTS... */
     const char *out, *measured, *title, *size, *xy, *xunit, *all_unit;
     const char *metric, *sweep_x, *by; /* a batch summary: --metric, --x, --by */
+    const char *carpet;                /* ... or --carpet P1,P2 */
     panel_arg panels[HL_PLOT_MAX_PANELS];
     size_t npanels;
     int var_panel;    /* index of the --var panel, -1 if none */
@@ -80,13 +82,16 @@ static int take_unit(void *args, const hl_cli_opt *o, const char *val, const cha
     return 1;
 }
 
-static int check_xy(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
+/* --xy X,Y and --carpet P1,P2: two names. */
+static int check_pair(void *args, const hl_cli_opt *o, const char *val, const char *cmd)
 {
     (void)args;
-    (void)o;
     const char *c1 = strchr(val, ',');
     if (!c1 || c1 == val || !c1[1] || strchr(c1 + 1, ',')) {
-        hl_cli_usage_error(cmd, "--xy wants two variables, X,Y (got '%s')", val);
+        hl_cli_usage_error(cmd, "%s wants two %s (got '%s')", o->name,
+                           strcmp(o->name, "--xy") == 0 ? "variables, X,Y"
+                                                         : "parameters, P1,P2",
+                           val);
         return 0;
     }
     return 1;
@@ -113,7 +118,7 @@ static const hl_cli_opt plot_opts[] = {
      "'name [unit]' header, else SI)",
      F(measured), HL_NOFIELD, 0, 0, 0, NULL, "a value", NULL, NULL},
     {"--xy", NULL, HL_OPT_STRING, "X,Y", "plot Y against X (one panel); --unit sets Y's unit",
-     F(xy), HL_NOFIELD, 0, 0, 0, NULL, "a value", check_xy, NULL},
+     F(xy), HL_NOFIELD, 0, 0, 0, NULL, "a value", check_pair, NULL},
     {"--xunit", NULL, HL_OPT_STRING, "UNIT", "display unit of X with --xy", F(xunit), HL_NOFIELD,
      0, 0, 0, NULL, "a value", NULL, NULL},
     {"--size", NULL, HL_OPT_STRING, "WxH",
@@ -130,6 +135,10 @@ static const hl_cli_opt plot_opts[] = {
     {"--by", NULL, HL_OPT_STRING, "PARAM",
      "--metric: a line per value of PARAM (else a dot per run)", F(by), HL_NOFIELD, 0, 0, 0,
      NULL, "a value", NULL, NULL},
+    {"--carpet", NULL, HL_OPT_STRING, "P1,P2",
+     "--metric: a carpet plot of a grid over two parameters:\n"
+     "lines of constant P1 and of constant P2",
+     F(carpet), HL_NOFIELD, 0, 0, 0, NULL, "a value", check_pair, NULL},
     {NULL, NULL, HL_OPT_FLAG, NULL, NULL, 0, 0, 0, 0, 0, NULL, NULL, NULL, NULL},
 };
 #undef F
@@ -174,6 +183,39 @@ static int by_group_x(const void *pa, const void *pb)
     return (a->x > b->x) - (a->x < b->x);
 }
 
+/* Read a batch's summary.json (*doc, its "runs" in *runs) and find the metric's unit
+ * (*yunit, NULL for none). */
+static hl_status read_summary(const char *path, const char *metric, cJSON **doc,
+                              const cJSON **runs, const char **yunit, hl_diag *d)
+{
+    char *text = NULL;
+    size_t len = 0;
+    hl_file_error fe;
+    *doc = NULL;
+    if (hl_file_read(path, (size_t)1 << 30, &text, &len, &fe) != HL_OK)
+        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot read the summary: %s",
+                             fe.err ? strerror(fe.err) : "not a regular file, or too large");
+    *doc = cJSON_ParseWithLength(text, len);
+    free(text);
+    const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(*doc, "format");
+    *runs = cJSON_GetObjectItemCaseSensitive(*doc, "runs");
+    if (!cJSON_IsString(fmt) || strcmp(fmt->valuestring, "hoplite-batch-summary") != 0 ||
+        !cJSON_IsArray(*runs))
+        return hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
+                             "--metric plots a batch's summary.json; this is not one");
+    const cJSON *names = cJSON_GetObjectItemCaseSensitive(*doc, "metrics");
+    const cJSON *units = cJSON_GetObjectItemCaseSensitive(*doc, "metric_units");
+    for (int k = 0; k < cJSON_GetArraySize(names); k++) {
+        const cJSON *m = cJSON_GetArrayItem(names, k), *u = cJSON_GetArrayItem(units, k);
+        if (cJSON_IsString(m) && strcmp(m->valuestring, metric) == 0) {
+            *yunit = cJSON_IsString(u) ? u->valuestring : NULL;
+            return HL_OK;
+        }
+    }
+    return hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(path, 0),
+                         "no metric '%s' in the summary", metric);
+}
+
 /* A metric of summary.json against parameter x (a dot per run), or a line per value of
  * `by` with legends "by = value" as the plan wrote it. Only runs that passed, with a
  * number for x and the metric. */
@@ -181,33 +223,13 @@ static hl_status plot_sweep(const plot_args *a, const hl_draw_api *api, int w, i
                             hl_diag *d)
 {
     const char *path = a->pos.v[0];
-    char *text = NULL;
-    size_t len = 0;
-    hl_file_error fe;
-    if (hl_file_read(path, (size_t)1 << 30, &text, &len, &fe) != HL_OK)
-        return hl_diag_error(d, HL_ERR_IO, hl_where_file(path, 0), "cannot read the summary: %s",
-                             fe.err ? strerror(fe.err) : "not a regular file, or too large");
-    cJSON *doc = cJSON_ParseWithLength(text, len);
-    free(text);
-    const cJSON *fmt = cJSON_GetObjectItemCaseSensitive(doc, "format");
-    const cJSON *runs = cJSON_GetObjectItemCaseSensitive(doc, "runs");
-    if (!cJSON_IsString(fmt) || strcmp(fmt->valuestring, "hoplite-batch-summary") != 0 ||
-        !cJSON_IsArray(runs)) {
-        cJSON_Delete(doc);
-        return hl_diag_error(d, HL_ERR_PARSE, hl_where_file(path, 0),
-                             "--metric plots a batch's summary.json; this is not one");
-    }
-    /* the metric's unit, and the x parameter (default: the first overridden) */
-    const cJSON *names = cJSON_GetObjectItemCaseSensitive(doc, "metrics");
-    const cJSON *units = cJSON_GetObjectItemCaseSensitive(doc, "metric_units");
+    cJSON *doc;
+    const cJSON *runs = NULL;
     const char *yunit = NULL;
-    int found = 0;
-    for (int k = 0; k < cJSON_GetArraySize(names); k++) {
-        const cJSON *m = cJSON_GetArrayItem(names, k), *u = cJSON_GetArrayItem(units, k);
-        if (cJSON_IsString(m) && strcmp(m->valuestring, a->metric) == 0) {
-            found = 1;
-            yunit = cJSON_IsString(u) ? u->valuestring : NULL;
-        }
+    hl_status s = read_summary(path, a->metric, &doc, &runs, &yunit, d);
+    if (s != HL_OK) {
+        cJSON_Delete(doc);
+        return s;
     }
     const char *xname = a->sweep_x;
     const cJSON *r;
@@ -217,11 +239,7 @@ static hl_status plot_sweep(const plot_args *a, const hl_draw_api *api, int w, i
         if (!xname && ov && ov->child)
             xname = ov->child->string;
     }
-    hl_status s = HL_OK;
-    if (!found)
-        s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(path, 0),
-                          "no metric '%s' in the summary", a->metric);
-    else if (!xname)
+    if (!xname)
         s = hl_diag_error(d, HL_ERR_UNKNOWN_NAME, hl_where_file(path, 0),
                           "the runs override no parameter to plot against");
     size_t n = (size_t)cJSON_GetArraySize(runs), np = 0, ngroups = 0;
@@ -310,13 +328,210 @@ static hl_status plot_sweep(const plot_args *a, const hl_draw_api *api, int w, i
     return s;
 }
 
+/* ------------------------------------------------------ a grid's carpet plot ---- */
+
+typedef struct carpet_pt {
+    double v[2];          /* the two parameters' values (numbers as written) */
+    const char *text[2];  /* ... as the plan wrote them ("0.5 L") */
+    const char *run;      /* the run's name */
+    double y;             /* the metric */
+    size_t at[2];         /* index of each value among that parameter's distinct values */
+} carpet_pt;
+
+static int carpet_axis; /* the parameter the qsort below orders by (0 or 1) */
+
+static int by_value(const void *pa, const void *pb)
+{
+    const carpet_pt *a = *(const carpet_pt *const *)pa, *b = *(const carpet_pt *const *)pb;
+    int k = carpet_axis;
+    return (a->v[k] > b->v[k]) - (a->v[k] < b->v[k]);
+}
+
+static int by_node(const void *pa, const void *pb)
+{
+    const carpet_pt *a = pa, *b = pb;
+    if (a->at[0] != b->at[0])
+        return a->at[0] < b->at[0] ? -1 : 1;
+    return (a->at[1] > b->at[1]) - (a->at[1] < b->at[1]);
+}
+
+/* Number the distinct values of parameter k over the points (at[k], 0 = smallest) and keep,
+ * per distinct value, its number (val) and its text (text); returns how many there are. */
+static size_t carpet_levels(carpet_pt *pt, size_t np, int k, carpet_pt **tmp, double *val,
+                            const char **text)
+{
+    for (size_t q = 0; q < np; q++)
+        tmp[q] = &pt[q];
+    carpet_axis = k;
+    qsort(tmp, np, sizeof *tmp, by_value);
+    size_t n = 0;
+    for (size_t q = 0; q < np; q++) {
+        if (q == 0 || tmp[q]->v[k] != tmp[q - 1]->v[k]) {
+            val[n] = tmp[q]->v[k];
+            text[n] = tmp[q]->text[k];
+            n++;
+        }
+        tmp[q]->at[k] = n - 1;
+    }
+    return n;
+}
+
+/* A carpet plot of the metric over the grid of two parameters P1 (n1 values) and P2 (n2):
+ * a solid line per value of P1 through its n2 runs, a dashed line per value of P2 through
+ * its n1 runs, so that the lines cross at the runs and draw the metric's surface as a
+ * sheared net. The x axis is the carpet's offset, not a quantity: a run (P1 = a, P2 = b)
+ * sits at x = u(a) + u(b), u scaling each parameter linearly from 0 (its smallest value)
+ * to 1 (its largest), so a line of constant P2 is the metric against P1 shifted right by
+ * u(b). Only runs that passed and override both with numbers; one run per pair; a node
+ * without a run (a failed run) breaks the lines through it. */
+static hl_status plot_carpet(const plot_args *a, const hl_draw_api *api, int w, int h,
+                             hl_diag *d)
+{
+    const char *path = a->pos.v[0];
+    const char *comma = strchr(a->carpet, ',');
+    size_t l1 = (size_t)(comma - a->carpet);
+    char *pname[2] = {malloc(l1 + 1), hl_strdup(comma + 1)};
+    cJSON *doc = NULL;
+    const cJSON *runs = NULL;
+    const char *yunit = NULL;
+    hl_status s = pname[0] && pname[1] ? HL_OK
+                                       : hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                                                       "out of memory");
+    if (s == HL_OK) {
+        memcpy(pname[0], a->carpet, l1);
+        pname[0][l1] = '\0';
+        s = read_summary(path, a->metric, &doc, &runs, &yunit, d);
+    }
+    size_t n = runs ? (size_t)cJSON_GetArraySize(runs) : 0, np = 0;
+    carpet_pt *pt = calloc(n + 1, sizeof *pt);
+    carpet_pt **tmp = calloc(n + 1, sizeof *tmp);
+    double *val[2] = {calloc(n + 1, sizeof(double)), calloc(n + 1, sizeof(double))};
+    const char **text[2] = {calloc(n + 1, sizeof(char *)), calloc(n + 1, sizeof(char *))};
+    const char *unit[2] = {NULL, NULL};
+    if (s == HL_OK && (!pt || !tmp || !val[0] || !val[1] || !text[0] || !text[1]))
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    const cJSON *r;
+    cJSON_ArrayForEach(r, runs)
+    {
+        if (s != HL_OK)
+            break;
+        const cJSON *st = cJSON_GetObjectItemCaseSensitive(r, "status");
+        const cJSON *nm = cJSON_GetObjectItemCaseSensitive(r, "name");
+        const cJSON *ov = cJSON_GetObjectItemCaseSensitive(r, "overrides");
+        const cJSON *yv =
+            cJSON_GetObjectItemCaseSensitive(cJSON_GetObjectItemCaseSensitive(r, "metrics"),
+                                             a->metric);
+        if (!cJSON_IsString(st) || strcmp(st->valuestring, "ok") != 0 || !cJSON_IsNumber(yv) ||
+            !isfinite(yv->valuedouble))
+            continue;
+        carpet_pt q = {{0, 0}, {NULL, NULL}, cJSON_IsString(nm) ? nm->valuestring : "?",
+                       yv->valuedouble, {0, 0}};
+        int ok = 1;
+        for (int k = 0; k < 2 && ok && s == HL_OK; k++) {
+            const cJSON *pv = cJSON_GetObjectItemCaseSensitive(ov, pname[k]);
+            const char *u;
+            ok = cJSON_IsString(pv) && hl_batch_value_number(pv->valuestring, &q.v[k], &u);
+            if (!ok)
+                break;
+            q.text[k] = pv->valuestring;
+            if (!unit[k])
+                unit[k] = u;
+            else if (strcmp(unit[k], u) != 0)
+                s = hl_diag_error(d, HL_ERR_UNIT, hl_where_file(path, 0),
+                                  "the runs give '%s' in different units: a carpet needs one",
+                                  pname[k]);
+        }
+        if (ok && s == HL_OK)
+            pt[np++] = q;
+    }
+    size_t nv[2] = {0, 0};
+    if (s == HL_OK && np > 0) {
+        nv[0] = carpet_levels(pt, np, 0, tmp, val[0], text[0]);
+        nv[1] = carpet_levels(pt, np, 1, tmp, val[1], text[1]);
+        qsort(pt, np, sizeof *pt, by_node);
+        for (size_t q = 1; q < np && s == HL_OK; q++)
+            if (pt[q].at[0] == pt[q - 1].at[0] && pt[q].at[1] == pt[q - 1].at[1])
+                s = hl_diag_error(d, HL_ERR_RANGE, hl_where_file(path, 0),
+                                  "runs '%s' and '%s' both have %s = %s and %s = %s: a carpet "
+                                  "takes one run per pair of values",
+                                  pt[q - 1].run, pt[q].run, pname[0], pt[q].text[0], pname[1],
+                                  pt[q].text[1]);
+    }
+    /* a grid, less some failed runs: at least two values each, half the nodes there */
+    if (s == HL_OK && (nv[0] < 2 || nv[1] < 2 || 2 * np < nv[0] * nv[1]))
+        s = hl_diag_error(d, HL_ERR_RANGE, hl_where_file(path, 0),
+                          "no grid of '%s' and '%s' to draw a carpet of: %zu runs that passed "
+                          "give both and the metric '%s', with %zu values of '%s' and %zu of "
+                          "'%s' (a carpet needs two values each or more, and a run for at "
+                          "least half of the pairs)",
+                          pname[0], pname[1], np, a->metric, nv[0], pname[0], nv[1], pname[1]);
+    size_t n1 = nv[0], n2 = nv[1], nodes = n1 * n2;
+    double *gx = s == HL_OK ? malloc(2 * nodes * sizeof *gx) : NULL; /* by P1 lines */
+    double *gy = s == HL_OK ? malloc(2 * nodes * sizeof *gy) : NULL;
+    hl_plot_series *ser = s == HL_OK ? calloc(n1 + n2, sizeof *ser) : NULL;
+    char **labels = s == HL_OK ? calloc(n1 + n2, sizeof *labels) : NULL;
+    if (s == HL_OK && (!gx || !gy || !ser || !labels))
+        s = hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
+    if (s == HL_OK) {
+        /* node (i, j) of P1's lines at i * n2 + j, of P2's lines at nodes + j * n1 + i */
+        for (size_t k = 0; k < 2 * nodes; k++)
+            gx[k] = gy[k] = NAN;
+        double span0 = val[0][n1 - 1] - val[0][0], span1 = val[1][n2 - 1] - val[1][0];
+        for (size_t q = 0; q < np; q++) {
+            size_t i = pt[q].at[0], j = pt[q].at[1];
+            double x = (val[0][i] - val[0][0]) / span0 + (val[1][j] - val[1][0]) / span1;
+            gx[i * n2 + j] = gx[nodes + j * n1 + i] = x;
+            gy[i * n2 + j] = gy[nodes + j * n1 + i] = pt[q].y;
+        }
+        for (size_t k = 0; k < n1 + n2; k++) {
+            int second = k >= n1;
+            size_t v = second ? k - n1 : k;
+            const char *pn = pname[second], *vt = text[second][v];
+            size_t ln = strlen(pn) + strlen(vt) + 4;
+            labels[k] = malloc(ln);
+            if (labels[k])
+                snprintf(labels[k], ln, "%s = %s", pn, vt);
+            ser[k] = (hl_plot_series){labels[k],
+                                      second ? gx + nodes + v * n1 : gx + v * n2,
+                                      second ? gy + nodes + v * n1 : gy + v * n2,
+                                      second ? n1 : n2, (int)k,
+                                      second ? HL_PLOT_DASHED : HL_PLOT_LINE};
+        }
+        char xlabel[512];
+        snprintf(xlabel, sizeof xlabel,
+                 "carpet offset: %s (0 at %s, 1 at %s) + %s (0 at %s, 1 at %s)", pname[0],
+                 text[0][0], text[0][n1 - 1], pname[1], text[1][0], text[1][n2 - 1]);
+        hl_plot_panel panel = {a->metric, yunit, ser, n1 + n2};
+        hl_plot_spec spec = {w ? w : 900, h ? h : 600, a->title, xlabel, NULL, &panel, 1};
+        s = api->plot_write(&spec, a->out, d);
+    }
+    for (size_t k = 0; labels && k < n1 + n2; k++)
+        free(labels[k]);
+    free(labels);
+    free(ser);
+    free(gx);
+    free(gy);
+    for (int k = 0; k < 2; k++) {
+        free(val[k]);
+        free(text[k]);
+        free(pname[k]);
+    }
+    free(tmp);
+    free(pt);
+    cJSON_Delete(doc);
+    return s;
+}
+
 static int plot(const hl_cli *cli, void *vargs)
 {
     plot_args *a = vargs;
-    if (a->metric || a->sweep_x || a->by) {
+    if (a->metric || a->sweep_x || a->by || a->carpet) {
         if (!a->metric)
-            return hl_cli_usage_error("plot", "--x and --by are for --metric plots of a "
-                                              "batch's summary.json");
+            return hl_cli_usage_error("plot", "--x, --by and --carpet are for --metric plots "
+                                              "of a batch's summary.json");
+        if (a->carpet && (a->sweep_x || a->by))
+            return hl_cli_usage_error("plot", "--carpet P1,P2 names both parameters: give it "
+                                              "without --x and --by");
         if (a->pos.n != 1 || a->npanels || a->xy || a->measured)
             return hl_cli_usage_error("plot", "--metric plots one summary.json: give it "
                                               "alone, without --var, --panel, --xy, --measured");
@@ -329,7 +544,7 @@ static int plot(const hl_cli *cli, void *vargs)
         } else if (!check_args(a, api, &w, &h)) {
             code = HL_EXIT_USAGE;
         } else {
-            hl_status s = plot_sweep(a, api, w, h, d);
+            hl_status s = a->carpet ? plot_carpet(a, api, w, h, d) : plot_sweep(a, api, w, h, d);
             hl_cli_print_diag(d, stderr);
             code = hl_cli_exit_code(s);
         }
@@ -410,7 +625,8 @@ const hl_cli_cmd hl_cmd_plot = {
     "missing RESULTS (a results file, JSON or CSV)",
     "Without --var, --panel or --xy every variable is plotted, one panel per unit.\n"
     "With --metric, RESULTS is a batch's summary.json: the metric against a swept\n"
-    "parameter, a dot per run, or a line per value of --by (docs/batch.md).",
+    "parameter, a dot per run, or a line per value of --by; or --carpet P1,P2: a\n"
+    "carpet plot of a grid, lines of constant P1 and of constant P2 (docs/batch.md).",
     sizeof(plot_args),
     plot_defaults,
     plot,
