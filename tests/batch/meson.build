@@ -31,15 +31,16 @@ foreach t : ['grid_physics', 'resume_after_kill', 'changed_run_redone', 'divergi
 endforeach
 
 # hoplite-mpi under mpirun --oversubscribe -n 3 (when an MPI was found): run by run the
-# local batch's results; resuming after the whole job is killed; a rank killed midway.
+# local batch's results; resuming after the whole job is killed; a rank killed midway;
+# --timeout (with tests/plugins/bad/crash.c, the last of the bad test plug-ins).
 mpirun = find_program('mpirun', required : false)
 if mpi_dep.found() and mpirun.found()
-  foreach t : ['identical', 'resume_after_kill', 'rank_killed']
+  foreach t : ['identical', 'resume_after_kill', 'rank_killed', 'timeout']
     test('batch_mpi_' + t, python3,
       args : [files('test_mpi.py'), hoplite_exe.full_path(), hoplite_mpi_exe.full_path(),
-              meson.current_source_dir() / 'models', t],
-      depends : [hoplite_exe, hoplite_mpi_exe], suite : 'batch', timeout : 180,
-      is_parallel : false)
+              meson.current_source_dir() / 'models', t, plugin_test_mods[-1].full_path()],
+      depends : [hoplite_exe, hoplite_mpi_exe] + plugin_test_mods, suite : 'batch',
+      timeout : 180, is_parallel : false)
   endforeach
 endif
 

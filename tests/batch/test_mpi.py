@@ -7,6 +7,10 @@ CASE resume_after_kill: the whole job (mpirun and every rank) is killed with SIG
   midway; run again, it does only the rest, and ends as the local batch.
 CASE rank_killed: one worker rank is killed with SIGKILL midway; the job ends with an
   error; run again, the lost runs are named and done, and it ends as the local batch.
+CASE timeout (test_mpi.py ... timeout CRASH_PLUGIN): --timeout with runs that pass, one
+  that hangs and one that faults (tests/plugins/bad/crash.c, test.by_input): the hung run
+  is stopped and recorded as timed out, the faulting one as killed, the batch goes on on
+  every rank; summaries and results as the local batch's with the same --timeout.
 """
 import hashlib
 import json
@@ -19,6 +23,7 @@ import tempfile
 import time
 
 HOPLITE, MPI_EXE, MODELS, CASE = sys.argv[1:5]
+PLUGIN = sys.argv[5] if len(sys.argv) > 5 else None
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 if "ASAN_OPTIONS" in ENV:
@@ -44,18 +49,20 @@ def results_hash(path):
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
-def comparable(folder):
+def comparable(folder, no_message=()):
     d = json.load(open(os.path.join(folder, "summary.json")))
     for k in ("wall_s", "jobs", "output", "reused"):
         d.pop(k, None)
     for r in d["runs"]:
         r.pop("wall_s", None)
         r.pop("reused", None)
+        if r["name"] in no_message:
+            r.pop("message", None)
     return d
 
 
-def same_as_local(local, mpi):
-    a, b = comparable(local), comparable(mpi)
+def same_as_local(local, mpi, no_message=()):
+    a, b = comparable(local, no_message), comparable(mpi, no_message)
     if a != b:
         for ra, rb in zip(a["runs"], b["runs"]):
             if ra != rb:
@@ -63,6 +70,8 @@ def same_as_local(local, mpi):
         fail(f"summaries differ: {a} / {b}")
     n = 0
     for r in a["runs"]:
+        if r["results"] is None:
+            continue
         ha = results_hash(os.path.join(local, r["results"]))
         hb = results_hash(os.path.join(mpi, r["results"]))
         if ha != hb:
@@ -108,15 +117,57 @@ PLAN = {
                  "threshold": "6358001.8 Pa"}, {"var": "gauge.out", "stat": "max"}],
 }
 
+# runs by the input of test.by_input: 0 passes, 1 hangs, 2 faults
+BY_INPUT = """<model name="by_input" version="1">
+  <simulation start="0" stop="0.02" step="1e-3" samples="21"/>
+  <component type="signal.constant" name="src"/>
+  <component type="test.by_input" name="bad"/>
+  <connect from="src.out" to="bad.in"/>
+  <log var="bad.out"/>
+</model>
+"""
+FATES = {"a": 0, "b": 0, "hang": 1, "c": 0, "segv": 2, "d": 0, "e": 0}
+TIMEOUT_PLAN = {"model": "by_input.xml",
+                "variants": [{"name": k, "set": {"src.y": v}} for k, v in FATES.items()],
+                "metrics": [{"var": "bad.out", "stat": "final"}]}
+
 tmp = tempfile.mkdtemp(prefix="hoplite-mpi-")
 os.chdir(tmp)
+if CASE == "timeout":
+    open("by_input.xml", "w").write(BY_INPUT)
+    PLAN = TIMEOUT_PLAN
 json.dump(PLAN, open("plan.json", "w"))
-r = subprocess.run([HOPLITE, "batch", "plan.json", "-o", "local", "--jobs", "2"],
-                   capture_output=True, text=True)
-if r.returncode != 0:
-    fail(f"local batch: {r.stderr}")
+local = [HOPLITE, "batch", "plan.json", "-o", "local", "--jobs", "2"]
+if CASE == "timeout":
+    local = [HOPLITE, "--plugin", PLUGIN] + local[1:] + ["--timeout", "1"]
+r = subprocess.run(local, capture_output=True, text=True)
+if r.returncode != (1 if CASE == "timeout" else 0):
+    fail(f"local batch: exit {r.returncode}: {r.stderr}")
 
-if CASE == "identical":
+if CASE == "timeout":
+    t0 = time.time()
+    r = subprocess.run(mpirun(["batch", "plan.json", "-o", "mpi", "--timeout", "1",
+                               "--plugin", PLUGIN]), env=ENV, capture_output=True, text=True,
+                       timeout=120)
+    took = time.time() - t0
+    print(r.stderr.strip())
+    print(f"the job took {took:.1f} s")
+    if r.returncode != 1 or "7 runs: 5 passed, 2 failed (0 done before), 3 ranks" not in r.stderr:
+        fail(f"exit {r.returncode}: {r.stderr}")
+    if "run 'hang' failed: timed out: stopped after 1 s (--timeout)" not in r.stderr:
+        fail("the hung run was not reported as timed out")
+    if "run 'segv' failed: the worker process was killed by signal 11" not in r.stderr:
+        fail("the faulting run was not reported as killed")
+    for name in ("hang", "segv"):
+        if os.path.exists(f"mpi/.hoplite-batch/{name}.json"):
+            fail(f"run {name} was recorded: the next batch would not do it again")
+    if records("mpi") != 5:
+        fail(f"{records('mpi')} records, expected the 5 runs that passed")
+    # hoplite's crash guard (tools/cli/guard.c) turns a plug-in's fault into exit code 1
+    # ("exited with code 1 without recording the run"); hoplite-mpi has none, so the fault
+    # is named: the one message that differs
+    same_as_local("local", "mpi", no_message=("segv",))
+elif CASE == "identical":
     r = subprocess.run(mpirun(["batch", "plan.json", "-o", "mpi"]), env=ENV,
                        capture_output=True, text=True)
     if r.returncode != 0 or "24 runs: 24 passed, 0 failed (0 done before), 3 ranks" not in r.stderr:

@@ -899,6 +899,22 @@ static int pool_task(void *ctx, size_t i, hl_task_out *out)
     return code;
 }
 
+/* Why the worker of a run left no outcome (it did not start, timed out, was killed, or
+ * exited without a record), in msg. */
+static void why_no_outcome(const batch *b, const hl_task_end *e, char *msg, size_t cap)
+{
+    if (!e->started)
+        snprintf(msg, cap, "cannot start a worker process: %s", strerror(e->err));
+    else if (e->timed_out)
+        snprintf(msg, cap, "timed out: stopped after %.6g s (--timeout)", b->o.timeout);
+    else if (e->signal)
+        snprintf(msg, cap, "the worker process was killed by signal %d (%s)", e->signal,
+                 strsignal(e->signal));
+    else
+        snprintf(msg, cap, "the worker process exited with code %d without recording the run",
+                 e->code);
+}
+
 /* The worker of run e->task has ended: take the outcome it sent (that of its record), or
  * say why there is none. */
 static void take_end(batch *b, const hl_task_end *e, const char *lost)
@@ -914,18 +930,8 @@ static void take_end(batch *b, const hl_task_end *e, const char *lost)
         char msg[256];
         if (lost)
             snprintf(msg, sizeof msg, "%s", lost);
-        else if (!e->started)
-            snprintf(msg, sizeof msg, "cannot start a worker process: %s", strerror(e->err));
-        else if (e->timed_out)
-            snprintf(msg, sizeof msg, "timed out: stopped after %.6g s (--timeout)",
-                     b->o.timeout);
-        else if (e->signal)
-            snprintf(msg, sizeof msg, "the worker process was killed by signal %d (%s)",
-                     e->signal, strsignal(e->signal));
         else
-            snprintf(msg, sizeof msg,
-                     "the worker process exited with code %d without recording the run",
-                     e->code);
+            why_no_outcome(b, e, msg, sizeof msg);
         fail_unrecorded(b, i, msg, e->wall);
     }
     hl_summary_changed(b->summary, i);
@@ -1178,6 +1184,53 @@ size_t hl_batch_run(hl_batch *b, size_t i, void *buf, size_t cap)
     hl_task_out out = {buf, cap, 0};
     (void)pool_task(b, i, &out);
     return out.n;
+}
+
+/* hl_batch_run_isolated: the one run on a pool of one worker process. */
+typedef struct isolated {
+    batch *b;
+    size_t run;
+    void *buf;
+    size_t cap, n;
+    char *why;
+    size_t whycap;
+} isolated;
+
+static int isolated_task(void *ctx, size_t k, hl_task_out *out)
+{
+    (void)k;
+    isolated *r = ctx;
+    return pool_task(r->b, r->run, out);
+}
+
+static void isolated_end(void *ctx, const hl_task_end *e)
+{
+    isolated *r = ctx;
+    if (e->started && e->exited && e->nresult > 0 && e->nresult <= r->cap) {
+        memcpy(r->buf, e->result, e->nresult);
+        r->n = e->nresult;
+    } else {
+        why_no_outcome(r->b, e, r->why, r->whycap);
+    }
+}
+
+size_t hl_batch_run_isolated(hl_batch *b, size_t i, void *buf, size_t cap, char *why,
+                             size_t whycap)
+{
+    isolated r = {b, i, buf, cap, 0, why, whycap};
+    if (whycap)
+        why[0] = '\0';
+    hl_workers w = {.jobs = 1, .timeout = b->o.timeout, .result_max = hl_batch_result_max(b),
+                    .ctx = &r, .task = isolated_task, .on_end = isolated_end};
+    hl_diag *d = hl_diag_create();
+    hl_status s = d ? hl_workers_run(&w, 1, d) : HL_ERR_NOMEM;
+    if (s != HL_OK && r.n == 0 && whycap) {
+        char *m = d ? first_error(d) : NULL;
+        snprintf(why, whycap, "cannot start a worker process: %s", m ? m : "out of memory");
+        free(m);
+    }
+    hl_diag_destroy(d);
+    return r.n;
 }
 
 void hl_batch_ended(hl_batch *b, size_t i, const void *result, size_t n, const char *lost,

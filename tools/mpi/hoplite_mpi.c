@@ -1,6 +1,7 @@
 /* hoplite-mpi — a batch plan (docs/batch.md) over the ranks of an MPI job (docs/mpi.md):
  *
- *   mpirun -n N hoplite-mpi batch PLAN.json [-o DIR] [--redo-failed] [--plugin PATH]...
+ *   mpirun -n N hoplite-mpi batch PLAN.json [-o DIR] [--timeout S] [--redo-failed]
+ *                                  [--plugin PATH]...
  *
  * A program of its own, so that hoplite itself never links MPI. Every rank opens the same
  * batch (hoplite/batch.h: the plan, the model, the run keys); rank 0 also checks every run,
@@ -11,7 +12,9 @@
  * keeps summary.json as hoplite batch does. Each worker has up to two runs handed to it
  * (the one it makes and the next), so it never waits for rank 0 between runs. Rank 0 makes
  * no runs itself (it stays free to answer at once, and to hear a stop) unless it is the
- * only rank.
+ * only rank. With --timeout, a rank makes each run in a process of its own
+ * (hl_batch_run_isolated), killed when its time is up, which also keeps a crashing run
+ * from taking the rank.
  *
  * A rank that dies takes the job with it (mpirun ends every rank). Rank 0 is told with
  * SIGTERM before it is killed (OpenMPI: a second later, if it does): it names the runs in
@@ -35,12 +38,17 @@
 #include <hoplite/util.h>
 
 /* Messages: rank 0 -> worker TAG_RUN (a uint64 run index; STOP: no more), worker -> rank 0
- * TAG_DONE (a uint64 run index, then the packed outcome). */
+ * TAG_DONE (a uint64 run index, a byte OUTCOME then the packed outcome, or a byte LOST then
+ * the text of why there is none). */
 #define TAG_RUN 1
 #define TAG_DONE 2
 #define STOP UINT64_MAX
 /* Runs handed to a worker at a time: the one it makes and the next. */
 #define DEPTH 2
+#define OUTCOME 1
+#define LOST 0
+/* The longest why-no-outcome text sent. */
+#define WHY_MAX 256
 
 static volatile sig_atomic_t stop_signal;
 
@@ -52,17 +60,20 @@ static void on_stop(int sig)
 typedef struct args {
     const char *plan, *out;
     int redo_failed;
+    double timeout; /* s per run, 0: none */
     const char **plugins;
     size_t nplugins;
 } args;
 
 static void usage(FILE *f)
 {
-    fputs("Usage: mpirun -n N hoplite-mpi batch PLAN.json [-o DIR] [--redo-failed] "
-          "[--plugin PATH]...\n"
+    fputs("Usage: mpirun -n N hoplite-mpi batch PLAN.json [-o DIR] [--timeout S] "
+          "[--redo-failed] [--plugin PATH]...\n"
           "Run a batch plan (docs/batch.md) over the ranks of an MPI job: rank 0 hands the\n"
           "runs out and keeps DIR/summary.json, the other ranks make them. Output folder,\n"
-          "records, summary and resuming are those of 'hoplite batch' (docs/mpi.md).\n",
+          "records, summary and resuming are those of 'hoplite batch' (docs/mpi.md).\n"
+          "--timeout S: each run in a process of its own, stopped after S s (wall clock) and\n"
+          "recorded as timed out; the batch goes on.\n",
           f);
 }
 
@@ -89,6 +100,17 @@ static int parse(int argc, char **argv, args *a, int rank)
                 a->out = argv[++i];
             else
                 a->plugins[a->nplugins++] = argv[++i];
+        } else if (strcmp(s, "--timeout") == 0) {
+            char *end = NULL;
+            double t = i + 1 < argc ? strtod(argv[i + 1], &end) : NAN;
+            if (!end || end == argv[i + 1] || *end || !(t > 0) || !isfinite(t)) {
+                if (rank == 0)
+                    fprintf(stderr, "hoplite-mpi batch: --timeout '%s': expected seconds > 0\n",
+                            i + 1 < argc ? argv[i + 1] : "");
+                return 2;
+            }
+            a->timeout = t;
+            i++;
         } else if (strcmp(s, "--redo-failed") == 0) {
             a->redo_failed = 1;
         } else if (strcmp(s, "--help") == 0) {
@@ -137,16 +159,44 @@ static void on_failed(void *ctx, const char *run, const char *message, int earli
 
 /* ------------------------------------------------------------------ workers ---- */
 
-static void worker(hl_batch *b)
+/* Make run i here (isolated: in a process of its own, bounded by the timeout) into buf:
+ * OUTCOME and the packed outcome, or LOST and why there is none. Returns the bytes. */
+static size_t make_run(hl_batch *b, int isolate, size_t i, unsigned char *buf, size_t cap)
 {
-    size_t cap = hl_batch_result_max(b);
+    size_t n = 0;
+    char why[WHY_MAX] = "the run left no record (its rank could not write it)";
+    if (isolate)
+        n = hl_batch_run_isolated(b, i, buf + 1, cap - 1, why, sizeof why);
+    else
+        n = hl_batch_run(b, i, buf + 1, cap - 1);
+    if (n > 0) {
+        buf[0] = OUTCOME;
+        return 1 + n;
+    }
+    buf[0] = LOST;
+    n = strlen(why);
+    n = n < cap - 1 ? n : cap - 1;
+    memcpy(buf + 1, why, n);
+    return 1 + n;
+}
+
+/* The size of a buffer for make_run. */
+static size_t run_buf_size(const hl_batch *b)
+{
+    size_t n = hl_batch_result_max(b);
+    return 1 + (n > WHY_MAX ? n : WHY_MAX);
+}
+
+static void worker(hl_batch *b, int isolate)
+{
+    size_t cap = run_buf_size(b);
     unsigned char *buf = malloc(sizeof(uint64_t) + cap);
     for (;;) {
         uint64_t i;
         MPI_Recv(&i, 1, MPI_UINT64_T, 0, TAG_RUN, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (i == STOP)
             break;
-        size_t n = buf ? hl_batch_run(b, (size_t)i, buf + sizeof i, cap) : 0;
+        size_t n = buf ? make_run(b, isolate, (size_t)i, buf + sizeof i, cap) : 0;
         if (buf)
             memcpy(buf, &i, sizeof i);
         else
@@ -156,6 +206,22 @@ static void worker(hl_batch *b)
             buf = NULL;
     }
     free(buf);
+}
+
+/* Give run i's outcome (n bytes of make_run at m; n = 0: none came) to the batch. */
+static void ended(hl_batch *b, size_t i, const unsigned char *m, size_t n, double wall)
+{
+    if (n > 1 && m[0] == OUTCOME) {
+        hl_batch_ended(b, i, m + 1, n - 1, NULL, wall);
+    } else {
+        char why[WHY_MAX + 1] = "the run left no record (its rank could not write it)";
+        if (n > 1) {
+            size_t k = n - 1 < WHY_MAX ? n - 1 : WHY_MAX;
+            memcpy(why, m + 1, k);
+            why[k] = '\0';
+        }
+        hl_batch_ended(b, i, NULL, 0, why, wall);
+    }
 }
 
 /* ------------------------------------------------------------------- rank 0 ---- */
@@ -229,16 +295,12 @@ static void receive(sched *s, const MPI_Status *st, unsigned char *buf, int cap)
         double wall = hl_clock_seconds() - s->sent[j];
         s->slots[j] = SIZE_MAX;
         s->inflight--;
-        if ((size_t)n > sizeof i)
-            hl_batch_ended(s->b, (size_t)i, buf + sizeof i, (size_t)n - sizeof i, NULL, wall);
-        else
-            hl_batch_ended(s->b, (size_t)i, NULL, 0,
-                           "the run left no record (its rank could not write it)", wall);
+        ended(s->b, (size_t)i, buf + sizeof i, (size_t)n - sizeof i, wall);
         return;
     }
 }
 
-static int coordinator(hl_batch *b, int size, hl_diag *d)
+static int coordinator(hl_batch *b, int size, int isolate, hl_diag *d)
 {
     const hl_plan *p = hl_batch_plan(b);
     hl_status st = hl_batch_begin(b, size, d);
@@ -261,7 +323,7 @@ static int coordinator(hl_batch *b, int size, hl_diag *d)
     cost_of = malloc((p->nruns + 1) * sizeof *cost_of);
     s.slots = malloc((size_t)size * DEPTH * sizeof *s.slots);
     s.sent = calloc((size_t)size * DEPTH, sizeof *s.sent);
-    size_t cap = hl_batch_result_max(b) + sizeof(uint64_t);
+    size_t cap = run_buf_size(b) + sizeof(uint64_t);
     unsigned char *buf = malloc(cap);
     if (!s.order || !cost_of || !s.slots || !s.sent || !buf) {
         fputs("hoplite-mpi batch: out of memory\n", stderr);
@@ -293,10 +355,8 @@ static int coordinator(hl_batch *b, int size, hl_diag *d)
             size_t i = take_next(&s);
             if (i != SIZE_MAX) {
                 double t0 = hl_clock_seconds();
-                size_t n = hl_batch_run(b, i, buf, cap);
-                hl_batch_ended(b, i, n ? buf : NULL, n,
-                               n ? NULL : "the run left no record (could not write it)",
-                               hl_clock_seconds() - t0);
+                size_t n = make_run(b, isolate, i, buf, cap);
+                ended(b, i, buf, n, hl_clock_seconds() - t0);
             }
         } else {
             struct timespec ts = {0, 100000}; /* 0.1 ms: rank 0 idles, it does not spin */
@@ -372,6 +432,7 @@ int main(int argc, char **argv)
     o.plan = a.plan;
     o.out_dir = a.out;
     o.redo_failed = a.redo_failed;
+    o.timeout = a.timeout;
     o.limits = hl_limits_default();
     o.plugins = a.plugins;
     o.nplugins = a.nplugins;
@@ -393,9 +454,9 @@ int main(int argc, char **argv)
                   stderr);
         code = ok ? 3 : hl_status_exit_code(s) ? hl_status_exit_code(s) : 3;
     } else if (rank == 0) {
-        code = coordinator(b, size, d);
+        code = coordinator(b, size, a.timeout > 0, d);
     } else {
-        worker(b);
+        worker(b, a.timeout > 0);
         code = 0;
     }
     hl_batch_close(b);

@@ -111,6 +111,14 @@ HL_API hl_status hl_batch_begin(hl_batch *b, int jobs, hl_diag *d);
 HL_API int hl_batch_want(hl_batch *b, size_t i);
 HL_API size_t hl_batch_result_max(const hl_batch *b);
 HL_API size_t hl_batch_run(hl_batch *b, size_t i, void *buf, size_t cap);
+/* hl_batch_run in a worker process of its own (hoplite/workers.h, forked for this run),
+ * bounded by hl_batch_opts.timeout as a run of hl_batch_execute is: a run that crashes,
+ * hangs past the timeout or exits takes only that process. Returns what hl_batch_run
+ * returns, or 0 with why (at most whycap bytes) saying why there is no outcome, as
+ * hl_batch_execute words it ("timed out: stopped after 2 s (--timeout)"); pass it to
+ * hl_batch_ended as `lost`. */
+HL_API size_t hl_batch_run_isolated(hl_batch *b, size_t i, void *buf, size_t cap, char *why,
+                                    size_t whycap);
 HL_API void hl_batch_ended(hl_batch *b, size_t i, const void *result, size_t n,
                            const char *lost, double wall);
 HL_API int hl_batch_tick(hl_batch *b);
