@@ -174,6 +174,22 @@ static int exists(const char *name)
     return stat(p, &st) == 0;
 }
 
+/* Entries of the test folder's subfolder `sub` whose names contain `needle` (-1: no such
+ * folder). */
+static int entries_with(const char *sub, const char *needle)
+{
+    char p[PATH_MAX + 64];
+    in_dir(sub, p, sizeof p);
+    DIR *d = opendir(p);
+    if (!d)
+        return -1;
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d)) != NULL;)
+        n += strstr(e->d_name, needle) != NULL;
+    closedir(d);
+    return n;
+}
+
 /* Parse a JSON file of the test folder (NULL when missing or malformed). */
 static cJSON *read_json(const char *name)
 {
@@ -314,6 +330,10 @@ static int test_grid_physics(void)
     ENSURE_CODE(p, 0);
     ENSURE(strchr(p.err, '\r') == NULL); /* no progress line when stderr is not a tty */
     ENSURE_HAS(p.err, "6 runs: 6 passed, 0 failed");
+    /* the workers' marks are gone with them, and no temporary file is left */
+    ENSURE(entries_with("plan-results/.hoplite-batch", ".writing.") == 0);
+    ENSURE(entries_with("plan-results/.hoplite-batch", ".tmp.") == 0);
+    ENSURE(entries_with("plan-results", ".tmp.") == 0);
     cJSON *s = read_json("plan-results/summary.json");
     ENSURE(s);
     ENSURE(num(s, "total") == 6 && num(s, "passed") == 6 && num(s, "failed") == 0);
@@ -515,6 +535,21 @@ static int test_changed_results_redone(void)
     ENSURE(r);
     cJSON_Delete(r);
     proc_free(&p);
+    /* What a power cut may leave of a record (they are not fsync'd one by one): an empty
+     * file, or its first half. Neither is trusted: the run is done again. */
+    static const char *const recs[2] = {"plan-results/.hoplite-batch/one.json",
+                                        "plan-results/.hoplite-batch/two.json"};
+    for (int k = 0; k < 2; k++) {
+        char rec[PATH_MAX + 64];
+        in_dir(recs[k], rec, sizeof rec);
+        struct stat st;
+        ENSURE(stat(rec, &st) == 0 && st.st_size > 2);
+        ENSURE(truncate(rec, k == 0 ? 0 : st.st_size / 2) == 0);
+        RUN(p, "batch", "plan.json");
+        ENSURE_CODE(p, 0);
+        ENSURE_HAS(p.err, "2 passed, 0 failed (1 done before)");
+        proc_free(&p);
+    }
     return pass();
 }
 
@@ -589,6 +624,8 @@ static int test_timeout(void)
     /* Not recorded: a later batch (with more time) does it again. */
     ENSURE(!exists("plan-results/.hoplite-batch/slow.json"));
     ENSURE(!exists("plan-results/slow.json"));
+    /* the killed worker's mark was removed when the batch ended */
+    ENSURE(entries_with("plan-results/.hoplite-batch", ".writing.") == 0);
     proc_free(&p);
     return pass();
 }

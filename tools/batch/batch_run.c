@@ -64,6 +64,12 @@ struct hl_batch {
     double last_summary, summary_gap, last_progress;
     hl_status summary_status;
     hl_diag *d;
+    /* In a process that makes runs: its writing mark (writing_mark) and the process it is
+     * of (a forked worker inherits none: mark_pid is not its pid); one_shot: the process
+     * makes one run (hl_batch_run_isolated) and removes its mark after it. */
+    char *mark;
+    long mark_pid;
+    int one_shot;
 };
 typedef struct hl_batch batch;
 
@@ -501,11 +507,14 @@ static int owns_name(const batch *b, const char *name)
 }
 
 /* A worker marks the run it is writing with "<state>/<run>.writing.<pid>" (an empty file)
- * before it writes the run's results and record, and removes the mark after: the temporary
- * files hl_out_open names "<file>.tmp.<pid>" that a killed worker may leave are then known
- * exactly. Only those are removed (under the folder's lock, so no live batch is writing
- * them; a shard: only its own runs', under its share's lock); any other file in the
- * folders, whatever its name, is never touched. */
+ * before it writes the run's results and record: the temporary files hl_out_open names
+ * "<file>.tmp.<pid>" that a killed worker may leave are then known exactly. A worker keeps
+ * one mark and renames it to each next run (a rename, where a new file and an unlink each
+ * run cost an inode each); after a run the mark names files that no longer exist, which
+ * is harmless. The marks, and the temporary files they name, are removed when a batch
+ * opens the folder and when it ends with no run under way (under the folder's lock, so no
+ * live batch is writing them; a shard: only its own runs', under its share's lock); any
+ * other file in the folders, whatever its name, is never touched. */
 #define WRITING_MARK ".writing."
 
 static char *writing_mark(const batch *b, const char *run, long pid)
@@ -769,15 +778,27 @@ static int run_one(batch *b, size_t i, hl_run_outcome *out)
     hl_status s = load_model(b, (long)i, b->logs, b->nlogs, where, d, &m);
     if (s == HL_OK)
         s = init_serial(b, m);
-    /* the mark of the files this worker may leave (remove_stale_temps) */
-    char *mark = writing_mark(b, name, (long)getpid());
+    /* the mark of the files this worker may leave (remove_stale_temps): its last one,
+     * renamed, or a new one */
+    long pid = (long)getpid();
+    char *mark = writing_mark(b, name, pid);
+    if (b->mark_pid != pid) {
+        b->mark = NULL; /* the parent's (a fork's copy of the pointer, not ours to free) */
+        b->mark_pid = pid;
+    }
     int marked = 0;
-    if (mark) {
+    if (mark && b->mark && rename(b->mark, mark) == 0) {
+        marked = 1;
+    } else if (mark) {
         int fd = open(mark, O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
         marked = fd >= 0;
         if (fd >= 0)
             close(fd);
     }
+    free(b->mark);
+    b->mark = marked ? mark : NULL;
+    if (!marked)
+        free(mark);
     if (s == HL_OK) {
         hl_status srun = hl_job_run(m, NULL, NULL);
         /* What a run logged is written even when it failed midway ("complete": false). */
@@ -809,9 +830,11 @@ static int run_one(batch *b, size_t i, hl_run_outcome *out)
         code = 3; /* no record: the parent reports the run as not recorded */
     else
         o.recorded = 1;
-    if (marked)
-        unlink(mark);
-    free(mark);
+    if (marked && b->one_shot) {
+        unlink(b->mark);
+        free(b->mark);
+        b->mark = NULL;
+    }
     if (m)
         hl_model_destroy(m);
     *out = o;
@@ -861,6 +884,13 @@ static void fail_unrecorded(batch *b, size_t i, const char *msg, double wall)
 
 static hl_status write_summary(batch *b, int finished, hl_diag *d)
 {
+    /* the records written since the last summary are in place before it lists them (one
+     * fsync for the lot: records are not fsync'd one by one, batch_store.c) */
+    int fd = b->state_dir ? open(b->state_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC) : -1;
+    if (fd >= 0) {
+        (void)fsync(fd);
+        close(fd);
+    }
     hl_batch_info info = {b->out_dir,  b->jobs,    hl_clock_seconds() - b->t0,
                           finished,    b->o.shard, b->o.nshards,
                           (const char *const *)b->metric_units};
@@ -997,6 +1027,8 @@ void hl_batch_close(hl_batch *b)
         close(b->shard_lock_fd);
     free(b->own_names);
     free(b->lost);
+    if (b->mark_pid == (long)getpid())
+        free(b->mark);
     free(b);
 }
 
@@ -1200,6 +1232,7 @@ static int isolated_task(void *ctx, size_t k, hl_task_out *out)
 {
     (void)k;
     isolated *r = ctx;
+    r->b->one_shot = 1; /* in the forked process: it makes this run only */
     return pool_task(r->b, r->run, out);
 }
 
@@ -1401,6 +1434,12 @@ const char *hl_batch_sensitivity_path(const hl_batch *b)
 
 hl_status hl_batch_end(hl_batch *b, hl_diag *d)
 {
+    /* with no run under way no worker writes: the marks go (and what killed workers left) */
+    size_t running = 0;
+    for (size_t i = 0; i < b->plan.nruns; i++)
+        running += b->outs[i].state == HL_RUN_RUNNING;
+    if (running == 0)
+        remove_stale_temps(b);
     hl_status sw = write_summary(b, 1, d);
     if (sw == HL_OK && b->o.nshards <= 0)
         sw = write_csv(b, b->summary_path, d);

@@ -232,6 +232,13 @@ static hl_status write_doc(const char *path, cJSON *doc, hl_diag *d)
     if (s == HL_OK) {
         fputs(text, f.f);
         fputc('\n', f.f);
+        /* Renamed into place without an fsync of its own: a kill leaves the old record or
+         * the whole new one either way, and against a power cut a record is only as good
+         * as the results file it vouches for, which is not fsync'd either (a lost or torn
+         * one fails its check on resuming, and the run is done again). The batch fsyncs
+         * the records' folder once per summary instead (batch_run.c, write_summary). Two
+         * fsyncs a run were a quarter of a small run's cost beyond its simulation. */
+        f.no_sync = 1;
         s = hl_out_commit(&f, d);
     }
     cJSON_free(text);

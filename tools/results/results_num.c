@@ -187,15 +187,44 @@ size_t hl_num_format(double x, char *buf)
     }
     uint64_t digits;
     int32_t e10;
-    shortest(mant, bexp, &digits, &e10);
+    /* A whole number below 2^53 is its own shortest form (the digits, trailing zeros
+     * dropped below): another decimal of fewer digits differs from it by 1 or more, over
+     * half its spacing, so it reads back to another double (Ryu's d2d_small_int). Logged
+     * sources, set points and counts are often such numbers, and take Ryu's slow,
+     * digit-by-digit exact path. */
+    const int32_t sh = 1075 - (int32_t)bexp; /* x = (2^52 + mant) / 2^sh */
+    const uint64_t m2 = (1ull << 52) | mant;
+    if (bexp != 0 && sh >= 0 && sh <= 52 && (m2 & ((1ull << sh) - 1)) == 0) {
+        digits = m2 >> sh;
+        e10 = 0;
+    } else {
+        shortest(mant, bexp, &digits, &e10);
+    }
     while (digits % 10 == 0) {
         digits /= 10;
         e10++;
     }
+    /* the digits, two at a time from the right (half the divisions: a results file is
+     * mostly numbers, and this loop was a third of formatting one) */
+    static const char pairs[201] = "00010203040506070809101112131415161718192021222324"
+                                   "25262728293031323334353637383940414243444546474849"
+                                   "50515253545556575859606162636465666768697071727374"
+                                   "75767778798081828384858687888990919293949596979899";
     char d[20];
     int nd = 0;
-    for (uint64_t v = digits; v; v /= 10)
-        d[19 - nd++] = (char)('0' + v % 10);
+    uint64_t v = digits;
+    while (v >= 100) {
+        const unsigned r = (unsigned)(v % 100);
+        v /= 100;
+        nd += 2;
+        memcpy(d + 20 - nd, pairs + 2 * r, 2);
+    }
+    if (v >= 10) {
+        nd += 2;
+        memcpy(d + 20 - nd, pairs + 2 * v, 2);
+    } else {
+        d[19 - nd++] = (char)('0' + v);
+    }
     const char *dig = d + 20 - nd;
     const int X = e10 + nd - 1; /* decimal exponent of the first digit */
     const int P = nd > 15 ? nd : 15;
