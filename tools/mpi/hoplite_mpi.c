@@ -49,6 +49,9 @@
 #define LOST 0
 /* The longest why-no-outcome text sent. */
 #define WHY_MAX 256
+/* Rank 0's sleeps between probes when idle, s: from, and at most */
+#define IDLE_MIN 100e-6
+#define IDLE_MAX 5e-3
 
 static volatile sig_atomic_t stop_signal;
 
@@ -278,14 +281,16 @@ static void hand_out(sched *s, int r)
     }
 }
 
-static void receive(sched *s, const MPI_Status *st, unsigned char *buf, int cap)
+/* Take a worker's message; returns the run's time from hand-out to outcome, s (0 when
+ * the message was not a run's). */
+static double receive(sched *s, const MPI_Status *st, unsigned char *buf, int cap)
 {
     int n = 0;
     MPI_Get_count(st, MPI_BYTE, &n);
     MPI_Recv(buf, cap, MPI_BYTE, st->MPI_SOURCE, TAG_DONE, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     uint64_t i;
     if (n < (int)sizeof i)
-        return;
+        return 0.0;
     memcpy(&i, buf, sizeof i);
     int r = st->MPI_SOURCE;
     for (int k = 0; k < DEPTH; k++) {
@@ -296,8 +301,9 @@ static void receive(sched *s, const MPI_Status *st, unsigned char *buf, int cap)
         s->slots[j] = SIZE_MAX;
         s->inflight--;
         ended(s->b, (size_t)i, buf + sizeof i, (size_t)n - sizeof i, wall);
-        return;
+        return wall;
     }
+    return 0.0;
 }
 
 static int coordinator(hl_batch *b, int size, int isolate, hl_diag *d)
@@ -343,13 +349,23 @@ static int coordinator(hl_batch *b, int size, int isolate, hl_diag *d)
     }
     for (int r = 1; r < size; r++)
         hand_out(&s, r);
+    /* Rank 0 idles in sleeps between probes, backing off (doubling) while nothing comes,
+     * up to an eighth of the mean time from hand-out to outcome: each worker has DEPTH
+     * runs in hand, so an answer that late still never leaves one waiting, and runs of a
+     * second cost rank 0 some hundreds of wake-ups a second, not ten thousand (a 0.1 ms
+     * poll was as much CPU time as a small run's own, taken from the workers on a busy
+     * machine). */
+    double idle = IDLE_MIN, walls = 0.0;
+    size_t nwalls = 0;
     while (st == HL_OK && !stop_signal && (s.inflight > 0 || s.next < s.norder)) {
         int flag = 0;
         MPI_Status ms;
         MPI_Iprobe(MPI_ANY_SOURCE, TAG_DONE, MPI_COMM_WORLD, &flag, &ms);
         if (flag) {
-            receive(&s, &ms, buf, (int)cap);
+            walls += receive(&s, &ms, buf, (int)cap);
+            nwalls++;
             hand_out(&s, ms.MPI_SOURCE);
+            idle = IDLE_MIN;
         } else if (size == 1 && s.next < s.norder) {
             /* the only rank: make the runs here */
             size_t i = take_next(&s);
@@ -359,8 +375,10 @@ static int coordinator(hl_batch *b, int size, int isolate, hl_diag *d)
                 ended(b, i, buf, n, hl_clock_seconds() - t0);
             }
         } else {
-            struct timespec ts = {0, 100000}; /* 0.1 ms: rank 0 idles, it does not spin */
+            struct timespec ts = {0, (long)(idle * 1e9)};
             nanosleep(&ts, NULL);
+            double cap_s = nwalls ? walls / (double)nwalls / 8.0 : IDLE_MIN;
+            idle = fmin(fmax(2.0 * idle, IDLE_MIN), fmin(fmax(cap_s, IDLE_MIN), IDLE_MAX));
         }
         (void)hl_batch_tick(b);
     }
