@@ -24,7 +24,9 @@ diag_cases = ['matrix_leakage', 'matrix_friction', 'matrix_valve_bulk',
               'hopsan_names', 'servo_hunting', 'servo_friction', 'servo_overlap',
               # every effect hidden by other means than the catalogue's code (issue 22)
               'hidden_valves', 'hidden_cylinder', 'hidden_mass', 'hidden_supply',
-              'hidden_cbv']
+              'hidden_cbv',
+              # issue 22's pump leakage in Hopsan's Load Sensing System, its own candidate
+              'lss_pump_leakage_alone']
 # Under the sanitizers a diagnosis runs ~10x slower; the matrix, negative-control and
 # determinism cases repeat the code paths of the cases kept here, so the sanitizer build
 # runs these (about 3 minutes instead of 10) and the normal build runs them all.

@@ -472,11 +472,10 @@ def case_servo_overlap(work):
     return ok
 
 
-def case_lss_pump_leakage(work):
+def lss_leak_data(work):
     """Issue 22's second miss, rebuilt: the Load Sensing System's pressure-controlled pump
     with its leakage coefficient x50 (C_lp 1e-12 -> 5e-11, its own parameter), Hopsan's
-    names, data at the model's step. Not named, so not registered: docs/effects.md, "Known
-    miss" (the residual is discontinuous in C_lp at the pump line's cavitation episodes)."""
+    names, data at the model's step."""
     model = os.path.join(HOPSAN, "load-sensing-system", "model.hmf")
     pump = "Variable_Pump_With_Pressure_Control"
     data = os.path.join(work, "lss_leak.csv")
@@ -484,7 +483,26 @@ def case_lss_pump_leakage(work):
          "--set", "%s.C_lp=5e-11" % pump, "--log",
          "Position_Sensor#out#Value,Position_Sensor_2#out#Value,%s#P2#Pressure" % pump])
     truth = {"effect": "pump_efficiency", "component": pump, "parameters": {"C_lp": 5e-11}}
+    return model, data, truth
+
+
+def case_lss_pump_leakage(work):
+    """The whole catalogue on the pump-leakage data: not named, so not registered
+    (docs/effects.md, "Known miss": the residual is discontinuous in every parameter that
+    moves the pump line's cavitation episodes, and the candidates that only flip episodes
+    outrank the pump in screening)."""
+    model, data, truth = lss_leak_data(work)
     return judge(work, model, "lss_leak", data, truth, 2)
+
+
+def case_lss_pump_leakage_alone(work):
+    """The pump-leakage data with the pump's own candidate only (--effect): the effect, its
+    screening and its fit name it, C_lp within 20 % and the gap shrinking as the truth's.
+    The residual is discontinuous in C_lp (basins about 1 % wide); with three screening
+    probes the candidate saw no sensitivity at all and was not fitted."""
+    model, data, truth = lss_leak_data(work)
+    return judge(work, model, "lss_leak_alone", data, truth, 2,
+                 ["--effect", "pump_efficiency@" + truth["component"]])
 
 
 def case_matrix_long(work):
@@ -546,6 +564,7 @@ CASES = {
     "servo_friction": case_servo_friction,
     "servo_overlap": case_servo_overlap,
     "lss_pump_leakage": case_lss_pump_leakage,
+    "lss_pump_leakage_alone": case_lss_pump_leakage_alone,
     "hidden_valves": case_hidden(["valve_leakage", "valve_overlap", "spool_rate_limit"]),
     "hidden_cylinder": case_hidden(["cylinder_leakage", "external_leakage_1",
                                     "external_leakage_2", "bulk_modulus"]),

@@ -154,17 +154,19 @@ static int screen_task(dx_ctx *x, void *varg, size_t i, double *out)
     double *sim = malloc((x->nch + x->nreg) * x->ngrid * sizeof *sim);
     if (!sim)
         return -1;
-    static const double probe1[3] = {0.1, 0.5, 0.9};
     static const double probe2[5][2] = {{0.1, 0.1}, {0.5, 0.5}, {0.9, 0.9}, {0.1, 0.9},
                                         {0.9, 0.1}};
-    /* in features (a model that hunts: the residual can change abruptly with a
-     * parameter) one parameter is probed at 17 points, u = (k + 0.5)/17 */
-    int np = c->e->npar == 1 ? (x->features ? 17 : 3) : 5;
+    /* one parameter is probed at 17 points, u = (k + 0.5)/17, in both comparisons: the
+     * residual can change abruptly with a parameter, in features (a model that hunts) and
+     * sample by sample too (Hopsan's Load Sensing System, issue 22: the pump line's
+     * cavitation episodes flip with a 1 % change of the pump's leakage, and three probes
+     * at u = 0.1, 0.5, 0.9 all land beside the narrow basins; docs/effects.md) */
+    int np = c->e->npar == 1 ? 17 : 5;
     double best = HUGE_VAL, bu[2] = {0.5, 0.5};
     for (int k = 0; k < np; k++) {
         double u[2];
         if (c->e->npar == 1) {
-            u[0] = np == 3 ? probe1[k] : (k + 0.5) / np;
+            u[0] = (k + 0.5) / np;
             u[1] = 0;
         } else {
             u[0] = probe2[k][0];
