@@ -3,7 +3,7 @@
  * Equations (Hopsan HydraulicLaminarOrifice; TLM_NOTES "Components"):
  *   q2 = Kc*(c1 - c2) / (1 + Kc*(Zc1 + Zc2)),  q1 = -q2,
  *   p1 = c1 + Zc1*q1,  p2 = c2 + Zc2*q2,
- * with the cavitation guard of hyd_tlm.h. q2 > 0 when the flow goes from P1 to P2 (out of
+ * with the cavitation guard of hoplite/tlm.h. q2 > 0 when the flow goes from P1 to P2 (out of
  * the orifice into whatever C component sits at P2, node.h). Kc may follow a signal (the
  * input port "Kc"), as Hopsan's input variable does; the law uses |Kc|, as Hopsan 2.x does
  * (fabs(Kc)), so a signal that goes negative does not turn the orifice into a pump. Like
@@ -13,10 +13,9 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "hydraulic_types.h"
-
-#include "hyd_tlm.h"
 
 enum { P1, P2 };
 enum { PAR_KC };
@@ -40,7 +39,8 @@ static hl_status laminar_init(hl_comp *c)
 static hl_status laminar_step(hl_comp *c, double t)
 {
     (void)t;
-    hyd_restriction(hyd_laminar_flow, fabs(hl_pin(c, PAR_KC)), hl_port(c, P1), hl_port(c, P2));
+    hl_hyd_restriction(hl_hyd_laminar_flow, fabs(hl_pin(c, PAR_KC)), hl_port(c, P1),
+                       hl_port(c, P2));
     return HL_OK;
 }
 

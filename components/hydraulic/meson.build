@@ -1,5 +1,5 @@
-# components/hydraulic: one file per type; hydraulic_lib.c lists them. hyd_tlm.h holds the
-# shared restriction formulas (header only).
+# components/hydraulic: one file per type; hydraulic_lib.c lists them. The shared restriction
+# formulas are ../include/hoplite/tlm.h (public: plug-ins use them too).
 components_src += files(
   'hydraulic_lib.c',
   'volume.c',

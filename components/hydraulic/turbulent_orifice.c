@@ -7,7 +7,7 @@
  *   q2 =  Ks*(sqrt(c1 - c2 + K^2/4) - K/2)  if c1 > c2, mirrored otherwise,  q1 = -q2,
  *   p1 = c1 + Zc1*q1,  p2 = c2 + Zc2*q2,
  * which is the exact solution of q2 = Ks*sqrt(p1 - p2) with p1 = c1 - Zc1*q2 and
- * p2 = c2 + Zc2*q2; cavitation guard of hyd_tlm.h. A, Cq and rho may follow signals.
+ * p2 = c2 + Zc2*q2; cavitation guard of hoplite/tlm.h. A, Cq and rho may follow signals.
  * Like Hopsan, init() does one step so that the first sample holds the start flow.
  * Default rho: 870 kg/m^3 as TLM_NOTES gives it (Hopsan's table says 890).
  * Check: tests/components/test_hydraulic.c (turbulent_dp, turbulent_series).
@@ -15,10 +15,9 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "hydraulic_types.h"
-
-#include "hyd_tlm.h"
 
 enum { P1, P2 };
 enum { PAR_A, PAR_CQ, PAR_RHO };
@@ -38,7 +37,7 @@ static hl_status turbulent_step(hl_comp *c, double t)
 {
     (void)t;
     double ks = hl_pin(c, PAR_CQ) * fabs(hl_pin(c, PAR_A)) * sqrt(2.0 / hl_pin(c, PAR_RHO));
-    hyd_restriction(hyd_turbulent_flow, ks, hl_port(c, P1), hl_port(c, P2));
+    hl_hyd_restriction(hl_hyd_turbulent_flow, ks, hl_port(c, P1), hl_port(c, P2));
     return HL_OK;
 }
 

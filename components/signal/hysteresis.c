@@ -1,7 +1,7 @@
 /* signal.hysteresis — backlash of width y_h (S component).
  *
- * Equations (Hopsan SignalHysteresis with its ValveHysteresis utility; TLM_NOTES
- * "Signals"), y the output:
+ * Equations (Hopsan SignalHysteresis with its ValveHysteresis utility, hl_hysteresis of
+ * hoplite/tlm.h; TLM_NOTES "Signals"), y the output:
  *   y_n = in_n - y_h/2   if y_{n-1} < in_n - y_h/2
  *   y_n = in_n + y_h/2   if y_{n-1} > in_n + y_h/2
  *   y_n = y_{n-1}        otherwise
@@ -13,6 +13,7 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "signal_types.h"
 
@@ -45,11 +46,7 @@ static hl_status hysteresis_step(hl_comp *c, double t)
 {
     (void)t;
     hysteresis_state *s = c->state;
-    const double u = hl_in(c, IN), h = 0.5 * hl_pin(c, PAR_YH);
-    if (s->y < u - h)
-        s->y = u - h;
-    else if (s->y > u + h)
-        s->y = u + h;
+    s->y = hl_hysteresis(hl_in(c, IN), hl_pin(c, PAR_YH), s->y);
     hl_out(c, OUT, s->y);
     return HL_OK;
 }

@@ -9,7 +9,7 @@
  * multi-port (P1 or P2) plus the piston port and the leakage port:
  *   Zc_i = (N_i + 2)/2 * beta_i*dt / (V_i*(1 - 0.1))
  *   piston flows into the chambers  qi1 = A_1*v3,  qi2 = -A_2*v3
- *   internal leakage 1 -> 2, laminar against both chambers' lines (hyd_tlm.h):
+ *   internal leakage 1 -> 2, laminar against both chambers' lines (hoplite/tlm.h):
  *     q_leak = c_leak*(cl1 - cl2) / (1 + c_leak*(Zc1 + Zc2))   (Zc of the previous step)
  * Rod port (TLM towards the Q component at P3, F3 = c3 + Zx3*v3):
  *   c3  = A_1*ci1 - A_2*ci2 + c_lim,   Zx3 = A_1^2*Zc1 + A_2^2*Zc2 + B_p + Z_lim
@@ -28,11 +28,11 @@
 #include <stdio.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "actuators_types.h"
 #include "bulk_modulus.h"
 #include "cyl_chamber.h"
-#include "hydraulic/hyd_tlm.h"
 
 enum { P1, P2, P3, Q_LEAK };
 enum { PAR_A1, PAR_A2, PAR_SL, PAR_V1, PAR_V2, PAR_BP, PAR_BETA, PAR_CLEAK, PAR_USE_SL,
@@ -173,7 +173,7 @@ static hl_status cyl_step(hl_comp *c, double t)
 
     /* leakage with the impedances of the previous step (still in the nodes) */
     double zc1o = hl_port_k(c, P1, 0)[HL_HYD_ZC], zc2o = hl_port_k(c, P2, 0)[HL_HYD_ZC];
-    double qleak = hyd_laminar_flow(cleak, s->cl1, s->cl2, zc1o + zc2o);
+    double qleak = hl_hyd_laminar_flow(cleak, s->cl1, s->cl2, zc1o + zc2o);
     double qi1 = v3 * a1, qi2 = -v3 * a2;
 
     double beta1 = beta_c, beta2 = beta_c;
@@ -197,11 +197,11 @@ static hl_status cyl_step(hl_comp *c, double t)
 
     double ci1m = s->ci1, ci2m = s->ci2, zc1m = zc1, zc2m = zc2;
     if (cav1) {
-        ci1m = hyd_pos(s->ci1);
+        ci1m = hl_hyd_pos(s->ci1);
         zc1m = 0.0;
     }
     if (cav2) {
-        ci2m = hyd_pos(s->ci2);
+        ci2m = hl_hyd_pos(s->ci2);
         zc2m = 0.0;
     }
     m3[HL_MEC_C] = a1 * ci1m - a2 * ci2m + s->clim;

@@ -24,6 +24,7 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "actuators_types.h"
 
@@ -118,13 +119,9 @@ static hl_status cylq_step(hl_comp *c, double t)
 
     double q1 = -a1 * v3, q2 = a2 * v3;
     double p1 = c1 + zc1 * q1, p2 = c2 + zc2 * q2;
-    if (p1 < 0.0)
-        p1 = 0.0;
-    if (p2 < 0.0)
-        p2 = 0.0;
-    n1[HL_HYD_P] = p1;
+    n1[HL_HYD_P] = hl_hyd_clamp0(p1);
     n1[HL_HYD_Q] = q1;
-    n2[HL_HYD_P] = p2;
+    n2[HL_HYD_P] = hl_hyd_clamp0(p2);
     n2[HL_HYD_Q] = q2;
     m3[HL_MEC_F] = cx3 + zx3 * v3;
     m3[HL_MEC_X] = x3;

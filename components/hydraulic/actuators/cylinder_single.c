@@ -21,11 +21,11 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "actuators_types.h"
 #include "bulk_modulus.h"
 #include "cyl_chamber.h"
-#include "hydraulic/hyd_tlm.h"
 
 enum { P1, P3, Q_LEAK };
 enum { PAR_A1, PAR_A2, PAR_SL, PAR_V1, PAR_BP, PAR_BETA, PAR_CLEAK, PAR_PT, PAR_USE_SL,
@@ -125,7 +125,7 @@ static hl_status cyl1_step(hl_comp *c, double t)
     s->steps++;
 
     double zc1o = hl_port_k(c, P1, 0)[HL_HYD_ZC];
-    double qleak = hyd_laminar_flow(cleak, s->cl1, pt, zc1o);
+    double qleak = hl_hyd_laminar_flow(cleak, s->cl1, pt, zc1o);
     double qi1 = v3 * a1;
     double beta = hl_bulk_beta(&s->bulk, beta_c, cyl_node_pressure(c, P1));
     double zc1 = cyl_zc(hl_port_n(c, P1), beta, cyl1_volume(c, x3, me, beta), dt);
@@ -139,7 +139,7 @@ static hl_status cyl1_step(hl_comp *c, double t)
         s->clim = 0.0;
     double ci1m = s->ci1, zc1m = zc1;
     if (cav) {
-        ci1m = hyd_pos(s->ci1);
+        ci1m = hl_hyd_pos(s->ci1);
         zc1m = 0.0;
     }
     m3[HL_MEC_C] = a1 * ci1m - a2 * pt + s->clim;

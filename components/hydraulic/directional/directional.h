@@ -1,7 +1,7 @@
 /* hoplite — shared formulas of the directional valves (header-only, no global state).
  *
  * Units: positions in m, pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3.
- * The flow laws themselves come from ../hyd_tlm.h (hyd_turbulent_flow); this header adds
+ * The flow laws themselves come from hoplite/tlm.h (hl_hyd_turbulent_flow); this header adds
  * what the spool valves share: Hopsan's second-order spool filter, the rate-limited spool,
  * the multi-path solve with its cavitation guard, and the steady-state flow force.
  */
@@ -11,8 +11,7 @@
 #include <math.h>
 
 #include <hoplite/node.h>
-
-#include "../hyd_tlm.h"
+#include <hoplite/tlm.h>
 
 /* pi; M_PI is not part of ISO C. */
 #define DV_PI 3.14159265358979323846
@@ -135,12 +134,13 @@ enum { DV_MAXPORTS = 4 };
 
 /* Solve npaths turbulent restrictions between nports hydraulic nodes n[] (Hopsan
  * Hydraulic43Valve, Hydraulic32DirectionalValve, Hydraulic42DirectionalValve):
- *   q_path = hyd_turbulent_flow(ks, c_from, c_to, Zc_from + Zc_to)  (exact TLM solution)
+ *   q_path = hl_hyd_turbulent_flow(ks, c_from, c_to, Zc_from + Zc_to)  (exact TLM solution)
  *   q_port = sum(q_path into the port) - sum(q_path out of the port)   (out of the valve > 0)
  *   p_port = c_port + Zc_port*q_port
  * Cavitation guard as Hopsan's valves: if any port pressure comes out negative, that port's
  * c and Zc are taken as zero and all paths are solved again; pressures still negative after
- * that are clamped at 0 (as hyd_restriction() in hyd_tlm.h). Writes q and p of every port. */
+ * that are clamped at 0 (as hl_hyd_restriction() in hoplite/tlm.h). Writes q and p of every
+ * port. */
 static inline void dv_solve(double *const *n, int nports, const dv_path *paths, int npaths)
 {
     double c[DV_MAXPORTS], zc[DV_MAXPORTS], q[DV_MAXPORTS], p[DV_MAXPORTS];
@@ -157,7 +157,7 @@ static inline void dv_solve(double *const *n, int nports, const dv_path *paths, 
             if (paths[k].ks == 0.0)
                 continue;
             int a = paths[k].from, b = paths[k].to;
-            double qk = hyd_turbulent_flow(paths[k].ks, c[a], c[b], zc[a] + zc[b]);
+            double qk = hl_hyd_turbulent_flow(paths[k].ks, c[a], c[b], zc[a] + zc[b]);
             q[a] -= qk;
             q[b] += qk;
         }
@@ -190,7 +190,7 @@ static inline void dv_solve(double *const *n, int nports, const dv_path *paths, 
 static inline double dv_edge4(double ks, double c1, double c2, double zc_sum)
 {
     /* a closed edge carries no flow (the law gives +-0); skipping it saves a square root */
-    return ks == 0.0 ? 0.0 : hyd_turbulent_flow(ks, c1, c2, zc_sum);
+    return ks == 0.0 ? 0.0 : hl_hyd_turbulent_flow(ks, c1, c2, zc_sum);
 }
 
 static inline void dv_solve4(double *const *n, const double *ks)
@@ -227,13 +227,13 @@ static inline void dv_solve4(double *const *n, const double *ks)
     }
     /* a NaN stays NaN through the clamp, for the kernel's check */
     nP[HL_HYD_Q] = qP;
-    nP[HL_HYD_P] = hyd_clamp0(pP);
+    nP[HL_HYD_P] = hl_hyd_clamp0(pP);
     nT[HL_HYD_Q] = qT;
-    nT[HL_HYD_P] = hyd_clamp0(pT);
+    nT[HL_HYD_P] = hl_hyd_clamp0(pT);
     nA[HL_HYD_Q] = qA;
-    nA[HL_HYD_P] = hyd_clamp0(pA);
+    nA[HL_HYD_P] = hl_hyd_clamp0(pA);
     nB[HL_HYD_Q] = qB;
-    nB[HL_HYD_P] = hyd_clamp0(pB);
+    nB[HL_HYD_P] = hl_hyd_clamp0(pB);
 }
 
 /* Steady-state flow force of one metering edge (Merritt, Hydraulic Control Systems, 1967,

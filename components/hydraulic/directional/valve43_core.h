@@ -122,10 +122,10 @@ static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int 
     double x0 = s->xv;
     double pp = n[V43_NP][HL_HYD_P], pt = n[V43_NT][HL_HYD_P];
     double pa = n[V43_NA][HL_HYD_P], pb = n[V43_NB][HL_HYD_P];
-    double fs = -kf[0] * hyd_pos(x0 - x_pa) * fabs(pp - pa)
-                + kf[1] * hyd_pos(-x0 - x_pb) * fabs(pp - pb)
-                + kf[2] * hyd_pos(-x0 - x_at) * fabs(pa - pt)
-                - kf[3] * hyd_pos(x0 - x_bt) * fabs(pb - pt);
+    double fs = -kf[0] * hl_hyd_pos(x0 - x_pa) * fabs(pp - pa)
+                + kf[1] * hl_hyd_pos(-x0 - x_pb) * fabs(pp - pb)
+                + kf[2] * hl_hyd_pos(-x0 - x_at) * fabs(pa - pt)
+                - kf[3] * hl_hyd_pos(x0 - x_bt) * fabs(pb - pt);
 
     double xin = dv_clamp(hl_pin(c, V43_IN), -xvmax, xvmax);
     if (c->par[V43_FF] != 0.0)
@@ -139,8 +139,8 @@ static inline double v43_step(hl_comp *c, v43_state *s, double *const n[4], int 
         xv = dv_tf2_update(&s->tf, xin);
     s->xv = xv;
 
-    const double ks[4] = {kq[0] * hyd_pos(xv - x_pa), kq[1] * hyd_pos(-xv - x_pb),
-                          kq[2] * hyd_pos(-xv - x_at), kq[3] * hyd_pos(xv - x_bt)};
+    const double ks[4] = {kq[0] * hl_hyd_pos(xv - x_pa), kq[1] * hl_hyd_pos(-xv - x_pb),
+                          kq[2] * hl_hyd_pos(-xv - x_at), kq[3] * hl_hyd_pos(xv - x_bt)};
     dv_solve4(n, ks);
     hl_out(c, port_xv, xv);
     hl_out(c, port_fs, fs);

@@ -8,7 +8,7 @@
  *        [0, x_vmax] (Hopsan SecondOrderTransferFunction, directional.h), started at the xv
  *        output's start value
  *   Ks = C_q*f*pi*d*max(xv, 0)*sqrt(2/rho); q = exact turbulent TLM law between PP and PA
- *        (hyd_restriction with hyd_turbulent_flow, hyd_tlm.h: q_PA = q, q_PP = -q,
+ *        (hl_hyd_restriction with hl_hyd_turbulent_flow, hoplite/tlm.h: q_PA = q, q_PP = -q,
  *        p = c + Zc*q, cavitation guard).
  * As both Hopsan types, init() runs one step, so the spool filter is updated once at start.
  * Hopsan's Hydraulic22DirectionalValve names the ports P1, P2 (here PP, PA).
@@ -56,8 +56,8 @@ static hl_status valve22_step(hl_comp *c, double t)
     double xvmax = hl_pin(c, PAR_XVMAX);
     double xv = dv_spool_step(&s->tf, hl_pin(c, PAR_IN), xvmax, c->par[PAR_PROP] != 0.0);
     double ks = dv_edge_ks(hl_pin(c, PAR_CQ), hl_pin(c, PAR_F), hl_pin(c, PAR_D),
-                           hl_pin(c, PAR_RHO), hyd_pos(xv));
-    hyd_restriction(hyd_turbulent_flow, ks, hl_port(c, PP), hl_port(c, PA));
+                           hl_pin(c, PAR_RHO), hl_hyd_pos(xv));
+    hl_hyd_restriction(hl_hyd_turbulent_flow, ks, hl_port(c, PP), hl_port(c, PA));
     hl_out(c, XV, xv);
     return HL_OK;
 }

@@ -7,7 +7,7 @@
  *        [0, x_vmax], started at the xv output's start value (directional.h)
  *   x_PA = max(xv, 0), x_AT = max(x_vmax - xv, 0): at rest A is connected to T, when
  *        switched P to A
- *   Ks = C_q*f*pi*d*x*sqrt(2/rho) per path, exact turbulent TLM law (hyd_tlm.h),
+ *   Ks = C_q*f*pi*d*x*sqrt(2/rho) per path, exact turbulent TLM law (hoplite/tlm.h),
  *   qP = -qPA, qA = qPA - qAT, qT = qAT; p = c + Zc*q; cavitation guard (dv_solve()).
  * Checks: tests/lib/directional/test_directional.c (valve_32).
  */
@@ -68,8 +68,8 @@ static hl_status valve32_step(hl_comp *c, double t)
     /* node order of the solve: 0 = P, 1 = T, 2 = A */
     double *const n[3] = {hl_port(c, PP), hl_port(c, PT), hl_port(c, PA)};
     dv_path paths[2] = {
-        {0, 2, dv_edge_ks(cq, f, d, rho, hyd_pos(xv))},
-        {2, 1, dv_edge_ks(cq, f, d, rho, hyd_pos(xvmax - xv))},
+        {0, 2, dv_edge_ks(cq, f, d, rho, hl_hyd_pos(xv))},
+        {2, 1, dv_edge_ks(cq, f, d, rho, hl_hyd_pos(xvmax - xv))},
     };
     dv_solve(n, 3, paths, 2);
     hl_out(c, XV, xv);

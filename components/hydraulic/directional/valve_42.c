@@ -8,7 +8,7 @@
  *        with the value of in at the start (not at the xv output's start value)
  *   x_PA = x_BT = xv, x_PB = x_AT = x_vmax - xv (both >= 0): at rest P to B and A to T,
  *        switched P to A and B to T
- *   Ks = C_q*f_ij*pi*d*x_ij*sqrt(2/rho) per path, exact turbulent TLM law (hyd_tlm.h),
+ *   Ks = C_q*f_ij*pi*d*x_ij*sqrt(2/rho) per path, exact turbulent TLM law (hoplite/tlm.h),
  *   qP = -qPA - qPB, qA = qPA - qAT, qB = qPB - qBT, qT = qAT + qBT; p = c + Zc*q;
  *   cavitation guard (dv_solve()).
  * Checks: tests/lib/directional/test_directional.c (valve_42).
@@ -78,7 +78,7 @@ static hl_status valve42_step(hl_comp *c, double t)
     double xvmax = hl_pin(c, PAR_XVMAX);
     double xv = dv_spool_step(&s->tf, hl_pin(c, PAR_IN), xvmax, c->par[PAR_PROP] != 0.0);
     double cq = hl_pin(c, PAR_CQ), d = hl_pin(c, PAR_D), rho = hl_pin(c, PAR_RHO);
-    double x_on = hyd_pos(xv), x_off = hyd_pos(xvmax - xv);
+    double x_on = hl_hyd_pos(xv), x_off = hl_hyd_pos(xvmax - xv);
     /* node order of the solve: 0 = P, 1 = T, 2 = A, 3 = B */
     double *const n[4] = {hl_port(c, PP), hl_port(c, PT), hl_port(c, PA), hl_port(c, PB)};
     dv_path paths[4] = {

@@ -10,7 +10,7 @@
  *            (an overlap < 0 is an underlap: that path leaks at the centre position)
  *   each path i->j: Ks = C_q*f_ij*pi*d*x_ij*sqrt(2/rho), solved with the exact turbulent TLM
  *            law q_ij = Ks*(sqrt(c_i - c_j + K^2/4) - K/2), K = Ks*(Zc_i + Zc_j)
- *            (hyd_turbulent_flow, hyd_tlm.h; mirrored for reverse flow)
+ *            (hl_hyd_turbulent_flow, hoplite/tlm.h; mirrored for reverse flow)
  *   ports:   qP = -qPA - qPB, qA = qPA - qAT, qB = qPB - qBT, qT = qAT + qBT (positive out of
  *            the valve, node.h); p = c + Zc*q; cavitation guard of Hopsan's valve (a port
  *            with p < 0 is solved again with c = Zc = 0), see dv_solve() in directional.h.

@@ -5,7 +5,7 @@
  *   q2 = 0                                                        otherwise,
  *   q1 = -q2,  p1 = c1 + Zc1*q1,  p2 = c2 + Zc2*q2,
  * i.e. q = Ks*sqrt(p1 - p2) solved exactly against the TLM lines, forward (P1 -> P2) only.
- * Cavitation guard of hyd_tlm.h; the open/closed test is made again on the guarded c, as
+ * Cavitation guard of hoplite/tlm.h; the open/closed test is made again on the guarded c, as
  * Hopsan does. K_s in (m^3/s)/Pa^0.5 (given as a plain number, as in Hopsan); it may follow
  * a signal. Output x (Hopsan's "position, for animation"): 1 when the valve opens in this
  * step (c1 > c2 before the cavitation guard, as Hopsan sets it), else 0; before the first
@@ -46,7 +46,7 @@ static hl_status check_step(hl_comp *c, double t)
     double *n1 = hl_port(c, P1), *n2 = hl_port(c, P2);
     /* the open test of the law on the unguarded c, which is what Hopsan's x reports */
     hl_out(c, OUT_X, n1[HL_HYD_C] > n2[HL_HYD_C] ? 1.0 : 0.0);
-    hyd_restriction(vlv_check_law, hl_pin(c, PAR_KS), n1, n2);
+    hl_hyd_restriction(vlv_check_law, hl_pin(c, PAR_KS), n1, n2);
     return HL_OK;
 }
 

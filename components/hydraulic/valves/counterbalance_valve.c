@@ -26,7 +26,7 @@
  * Flow: opening area w*x, Ks = Cq*w*x*sqrt(2/rho), and the smooth laminar-turbulent law
  *   q = Ks*dp / (dp^2 + p_tr^2)^(1/4)
  * (laminar below about p_tr, turbulent above) solved against the TLM lines by bracketed
- * Newton, with the cavitation guard of hyd_tlm.h (valves_tlm.h). Pilot port: q = 0,
+ * Newton, with the cavitation guard of hoplite/tlm.h (valves_tlm.h). Pilot port: q = 0,
  * p = max(c, 0).
  * Steady state: with q through the valve, dp solves
  *   dp = p_ref - kappa*p_pil + (k_s + k_ff*dp)*x/A,   q = Cq*w*x*sqrt(2/rho)*dp/(dp^2+p_tr^2)^(1/4),

@@ -9,7 +9,7 @@
  *   xs  = (p1 - p_ref + a_ratio*p_control)/b1                   static target
  *   xsh = hysteresis of width p_h/b1 around xs, from x_prev
  *   x   = 1/(1 + s/wc) of xsh, wc = 1/tao, bilinear, clamped to [0, x_max], starts at 0
- *   q2  = turbulent flow through x solved against the lines (hyd_tlm.h), q1 = -q2;
+ *   q2  = turbulent flow through x solved against the lines (hoplite/tlm.h), q1 = -q2;
  *   pilot port P_CONTROL: q = 0, p = max(c, 0).
  * So the valve is closed while p1 + a_ratio*p_control < p_ref, and the load pressure at
  * which it opens falls by a_ratio for every pascal of pilot pressure. p1 and p_control are
@@ -30,7 +30,7 @@ enum { PAR_PREF, PAR_PH, PAR_ARAT, PAR_TAO, PAR_KCS, PAR_KCF, PAR_QNOM, PAR_PNOM
 typedef struct {
     double cs, cf, xmax;
     double x_prev;
-    vlv_lowpass lp;
+    hl_lowpass lp;
 } ocv_state;
 
 static const hl_port_def ports[] = {
@@ -80,9 +80,9 @@ static hl_status ocv_step(hl_comp *c, double t)
     double p1 = n1[HL_HYD_P];
     double b1 = s->cs + s->cf * (p1 - n2[HL_HYD_P]);
     double xs = (p1 - hl_pin(c, PAR_PREF) + hl_pin(c, PAR_ARAT) * np[HL_HYD_P]) / b1;
-    double xsh = vlv_hysteresis(xs, hl_pin(c, PAR_PH) / b1, s->x_prev);
-    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, 2.0 * c->par[PAR_TAO], 0.0, s->xmax);
-    hyd_restriction(hyd_turbulent_flow, x, n1, n2);
+    double xsh = hl_hysteresis(xs, hl_pin(c, PAR_PH) / b1, s->x_prev);
+    double x = hl_lowpass_step(&s->lp, xsh, c->dt, 2.0 * c->par[PAR_TAO], 0.0, s->xmax);
+    hl_hyd_restriction(hl_hyd_turbulent_flow, x, n1, n2);
     vlv_pilot_port(np);
     s->x_prev = x;
     hl_out(c, XV, x);

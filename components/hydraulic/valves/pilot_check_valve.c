@@ -9,7 +9,7 @@
  *   pilot port: q = 0, p = max(c_pilot, 0);   output x = 1 when open, 0 when closed.
  * phi is the pilot area ratio (pilot piston area / seat area): with the load side at p2
  * and the free side at c1, the pilot opens the valve at p_pilot = p2 + p_f + (p1 - p2)/phi.
- * Cavitation guard of hyd_tlm.h applied to the open valve's law. (Hopsan re-tests only
+ * Cavitation guard of hoplite/tlm.h applied to the open valve's law. (Hopsan re-tests only
  * c1 > c2 after the guard, which stops a pilot-opened reverse flow into a port at vacuum;
  * hoplite keeps the valve open in that case. No validation case reaches that branch.)
  * Default K_s = 2.5e-8 as Hopsan's source; phi and p_f may follow signals.
@@ -55,7 +55,7 @@ static hl_status pcheck_step(hl_comp *c, double t)
     double c1 = n1[HL_HYD_C], c2 = n2[HL_HYD_C], cp = np[HL_HYD_C];
     double phi = hl_pin(c, PAR_PHI), pf = hl_pin(c, PAR_PF);
     int open = (c1 > c2 + pf) || (cp > (c1 - c2) / phi + c2 + pf);
-    hyd_restriction(open ? hyd_turbulent_flow : vlv_closed_law, c->par[PAR_KS], n1, n2);
+    hl_hyd_restriction(open ? hl_hyd_turbulent_flow : vlv_closed_law, c->par[PAR_KS], n1, n2);
     vlv_pilot_port(np);
     hl_out(c, X, open ? 1.0 : 0.0);
     return HL_OK;

@@ -9,7 +9,7 @@
  *   xs  = x_max - (p_open - p_ref - p_close)/b1                  static target
  *   xsh = hysteresis of width p_h/b1 around xs, from x_prev
  *   x   = 1/(1 + s/wc) of xsh, wc = 1/tao, bilinear, clamped to [0, x_max]
- *   q2  = turbulent flow through x solved against the lines (hyd_tlm.h), q1 = -q2;
+ *   q2  = turbulent flow through x solved against the lines (hoplite/tlm.h), q1 = -q2;
  *   pilot ports P_OPEN, P_CLOSE: q = 0, p = max(c, 0).
  * Starts fully open (x = x_max); the output xv holds its start value (default 0) until the
  * first step, as in Hopsan, which does not write it at initialise. In steady state the valve closes in proportion to the
@@ -36,7 +36,7 @@ enum { PAR_PREF, PAR_PH, PAR_TAO, PAR_KCS, PAR_KCF, PAR_QNOM, PAR_PNOM };
 typedef struct {
     double cs, cf, xmax;
     double x_prev;
-    vlv_lowpass lp;
+    hl_lowpass lp;
 } comp_state;
 
 static const hl_port_def ports[] = {
@@ -89,9 +89,9 @@ static hl_status comp_step(hl_comp *c, double t)
     double *no = hl_port(c, P_OPEN), *nc = hl_port(c, P_CLOSE);
     double b1 = s->cs + s->cf * (n1[HL_HYD_P] - n2[HL_HYD_P]);
     double xs = s->xmax - (no[HL_HYD_P] - hl_pin(c, PAR_PREF) - nc[HL_HYD_P]) / b1;
-    double xsh = vlv_hysteresis(xs, hl_pin(c, PAR_PH) / b1, s->x_prev);
-    double x = vlv_lowpass_step(&s->lp, xsh, c->dt, 2.0 * c->par[PAR_TAO], 0.0, s->xmax);
-    hyd_restriction(hyd_turbulent_flow, x, n1, n2);
+    double xsh = hl_hysteresis(xs, hl_pin(c, PAR_PH) / b1, s->x_prev);
+    double x = hl_lowpass_step(&s->lp, xsh, c->dt, 2.0 * c->par[PAR_TAO], 0.0, s->xmax);
+    hl_hyd_restriction(hl_hyd_turbulent_flow, x, n1, n2);
     vlv_pilot_port(no);
     vlv_pilot_port(nc);
     s->x_prev = x;

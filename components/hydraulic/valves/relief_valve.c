@@ -13,14 +13,14 @@
  *   xsh   = hysteresis of width p_h/(b1 + b2) around xs, from x_prev
  *   x     = 1/(1 + s/wc) of xsh, wc = (1 + b2/b1)/tao, bilinear, clamped to [0, x_max]
  *           (evaluated with one division: relief_step)
- *   q2    = turbulent flow through x solved against the lines (hyd_tlm.h), q1 = -q2.
+ *   q2    = turbulent flow through x solved against the lines (hoplite/tlm.h), q1 = -q2.
  * In steady state with Zs*x << sqrt(dp) this is x*(Cs + Cf*dp) = p1 - p_max: closed below
  * the cracking pressure p_max, and above it, at dp = p_nom, q = k_cs*(p1 - p_max) for the
  * spring alone (k_cf -> inf): k_cs and k_cf are the steady-state pressure-flow gradients
  * due to the spring and to the flow forces. b1, b2 and gamma use the previous step's
  * pressures, so the valve lags its node by one step, as Hopsan's does. p_nom is a constant 7e6 Pa in
  * Hopsan's relief valve; here it is a parameter with that default.
- * Cavitation guard of hyd_tlm.h (Hopsan's guard keeps the filtered x of the step).
+ * Cavitation guard of hoplite/tlm.h (Hopsan's guard keeps the filtered x of the step).
  * Check: tests/lib/valves/test_valves.c (relief_crack, relief_line, relief_hopsan).
  */
 #include <math.h>
@@ -37,7 +37,7 @@ enum { PAR_PMAX, PAR_TAO, PAR_PH, PAR_KCS, PAR_KCF, PAR_QNOM, PAR_PNOM };
 typedef struct {
     double cs, cf, xmax; /* constants from k_cs, k_cf, q_nom, p_nom */
     double x_prev;       /* x of the previous step */
-    vlv_lowpass lp;
+    hl_lowpass lp;
 } relief_state;
 
 static const hl_port_def ports[] = {
@@ -105,18 +105,18 @@ static hl_status relief_step(hl_comp *c, double t)
          * b2 = max(b2, 0) is implied. */
         double e = b1 * den + 2.0 * zs * adp;
         double xse = 2.0 * sq * n1[HL_HYD_C] + zs * adp * s->x_prev - pmax * den;
-        double xshe = vlv_hysteresis(xse, ph * den, s->x_prev * e);
+        double xshe = hl_hysteresis(xse, ph * den, s->x_prev * e);
         x = vlv_lowpass_step_scaled(&s->lp, xshe, e, c->dt, 2.0 * tao * b1 * den, 0.0,
                                     s->xmax);
     } else {
         /* den = 0: sqrt|dp| = 0 and Zs*x_prev = 0 (den is a sum of two terms >= 0: Zc >= 0,
          * x in [0, x_max]), so gamma = 1 (Hopsan's guard) and b2 = 0 */
         double rb = 1.0 / b1;
-        double xsh = vlv_hysteresis((n1[HL_HYD_C] - pmax) * rb, ph * rb, s->x_prev);
-        x = vlv_lowpass_step(&s->lp, xsh, c->dt, 2.0 * tao * b1 * rb, 0.0, s->xmax);
+        double xsh = hl_hysteresis((n1[HL_HYD_C] - pmax) * rb, ph * rb, s->x_prev);
+        x = hl_lowpass_step(&s->lp, xsh, c->dt, 2.0 * tao * b1 * rb, 0.0, s->xmax);
     }
 
-    hyd_restriction(hyd_turbulent_flow, x, n1, n2);
+    hl_hyd_restriction(hl_hyd_turbulent_flow, x, n1, n2);
     s->x_prev = x;
     hl_out(c, XV, x);
     return HL_OK;

@@ -17,9 +17,9 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "valves_types.h"
-#include "hydraulic/hyd_tlm.h"
 
 enum { P1, P2, P3, OUT };
 
@@ -55,11 +55,11 @@ static hl_status shuttle_step(hl_comp *c, double t)
                             "the selected inlet and P3 are ideal sources (Zc = 0) at "
                             "different pressures; put a volume or a line at one of them");
     ni[HL_HYD_Q] = -q3;
-    ni[HL_HYD_P] = hyd_clamp0(ni[HL_HYD_C] - ni[HL_HYD_ZC] * q3);
+    ni[HL_HYD_P] = hl_hyd_clamp0(ni[HL_HYD_C] - ni[HL_HYD_ZC] * q3);
     no[HL_HYD_Q] = 0.0;
-    no[HL_HYD_P] = hyd_clamp0(no[HL_HYD_C]);
+    no[HL_HYD_P] = hl_hyd_clamp0(no[HL_HYD_C]);
     n3[HL_HYD_Q] = q3;
-    n3[HL_HYD_P] = hyd_clamp0(n3[HL_HYD_C] + n3[HL_HYD_ZC] * q3);
+    n3[HL_HYD_P] = hl_hyd_clamp0(n3[HL_HYD_C] + n3[HL_HYD_ZC] * q3);
     hl_out(c, OUT, first ? -1.0 : 1.0);
     return HL_OK;
 }

@@ -3,8 +3,8 @@
  *
  * Pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3. Flow coefficients x (Hopsan's
  * "equivalent spool position" of its pressure valves) are turbulent coefficients Ks of
- * q = Ks*sqrt(dp), in (m^3/s)/Pa^0.5. The restriction laws themselves and the cavitation
- * guard are those of ../hyd_tlm.h.
+ * q = Ks*sqrt(dp), in (m^3/s)/Pa^0.5. The restriction laws themselves, the cavitation
+ * guard, the low-pass filter and the hysteresis are those of <hoplite/tlm.h>.
  */
 #ifndef HOPLITE_VALVES_TLM_H
 #define HOPLITE_VALVES_TLM_H
@@ -13,45 +13,21 @@
 
 #include <hoplite/node.h>
 
-#include "../hyd_tlm.h"
+#include <hoplite/tlm.h>
 
 /* Hopsan's nominal pressure drop of its pressure valves (HydraulicPressureReliefValve,
  * HydraulicPressureCompensatingValve: mPnom = 7e6; HydraulicOverCenterValve: p_nom). */
 #define VLV_P_NOM_DEFAULT 7.0e6
 
-/* State of a first-order low-pass 1/(1 + s/wc): the previous input and (clamped) output. */
-typedef struct vlv_lowpass {
-    double u, y;
-} vlv_lowpass;
-
-/* One step of 1/(1 + s/wc) by the bilinear (Tustin) transform, output clamped to [lo, hi];
- * the clamped output and the unclamped input are stored (Hopsan FirstOrderTransferFunction
- * with num = {1, 0}, den = {1, 1/wc}, its update()):
- *   y = (dt*(u + u_prev) - (dt - 2/wc)*y_prev) / (dt + 2/wc).
- * It takes a = 2/wc in s (2*tao for wc = 1/tao), which the callers form without a
- * division; dt in s. a may change from step to step (Hopsan's setNumDen). */
-static inline double vlv_lowpass_step(vlv_lowpass *f, double u, double dt, double a,
-                                      double lo, double hi)
-{
-    double y = (dt * (u + f->u) - (dt - a) * f->y) / (dt + a);
-    if (y >= hi)
-        y = hi;
-    else if (y <= lo)
-        y = lo;
-    f->y = y;
-    f->u = u;
-    return y;
-}
-
-/* The same step with its input and coefficient given multiplied by a common factor e > 0:
- * ue = e*u and ae = e*a. Multiplying the numerator and denominator of vlv_lowpass_step's
- * update by e gives
+/* The low-pass step of hl_lowpass_step (hoplite/tlm.h) with its input and coefficient given
+ * multiplied by a common factor e > 0: ue = e*u and ae = e*a. Multiplying the numerator and
+ * denominator of its update by e gives
  *   y = (dt*(ue + e*u_prev) - (dt*e - ae)*y_prev) / (dt*e + ae),
  * so a caller whose u and a share a denominator e (relief_valve.c) skips dividing by it:
  * one division on the step's dependency chain instead of two. The stored input u = ue/e is
- * only read by the next step (off the chain). Equal to vlv_lowpass_step(f, ue/e, dt, ae/e)
+ * only read by the next step (off the chain). Equal to hl_lowpass_step(f, ue/e, dt, ae/e)
  * but for rounding. */
-static inline double vlv_lowpass_step_scaled(vlv_lowpass *f, double ue, double e, double dt,
+static inline double vlv_lowpass_step_scaled(hl_lowpass *f, double ue, double e, double dt,
                                              double ae, double lo, double hi)
 {
     double y = (dt * (ue + e * f->u) - (dt * e - ae) * f->y) / (dt * e + ae);
@@ -64,26 +40,15 @@ static inline double vlv_lowpass_step_scaled(vlv_lowpass *f, double ue, double e
     return y;
 }
 
-/* Backlash hysteresis of width xh around xs, from the previous output xd (Hopsan
- * ValveHysteresis::getValue): xd is moved just enough to lie in [xs - xh/2, xs + xh/2]. */
-static inline double vlv_hysteresis(double xs, double xh, double xd)
-{
-    if (xd < xs - 0.5 * xh)
-        return xs - 0.5 * xh;
-    if (xd > xs + 0.5 * xh)
-        return xs + 0.5 * xh;
-    return xd;
-}
-
 /* A check valve's law: turbulent flow P1 -> P2 when c1 > c2, none otherwise (Hopsan
- * HydraulicCheckValve). Evaluated again by hyd_restriction()'s cavitation guard with the
+ * HydraulicCheckValve). Evaluated again by hl_hyd_restriction()'s cavitation guard with the
  * vacuum-side c = 0, as Hopsan does. */
 static inline double vlv_check_law(double ks, double c1, double c2, double zc_sum)
 {
-    return c1 > c2 ? hyd_turbulent_flow(ks, c1, c2, zc_sum) : 0.0;
+    return c1 > c2 ? hl_hyd_turbulent_flow(ks, c1, c2, zc_sum) : 0.0;
 }
 
-/* A closed restriction: no flow; used through hyd_restriction() so that p = c with the
+/* A closed restriction: no flow; used through hl_hyd_restriction() so that p = c with the
  * cavitation clamp at p >= 0. */
 static inline double vlv_closed_law(double ks, double c1, double c2, double zc_sum)
 {
@@ -95,14 +60,11 @@ static inline double vlv_closed_law(double ks, double c1, double c2, double zc_s
 }
 
 /* A pilot (signal-like) hydraulic port of a Q component: no flow, p = c clamped at >= 0
- * (Hopsan's P_OPEN, P_CLOSE, P_CONTROL, P_PILOT ports). Explicit test, not fmax(), so a NaN
- * reaches the kernel's check. */
+ * (Hopsan's P_OPEN, P_CLOSE, P_CONTROL, P_PILOT ports); the cavitation clamp keeps a NaN,
+ * so that it reaches the kernel's check. */
 static inline void vlv_pilot_port(double *n)
 {
-    double p = n[HL_HYD_C];
-    if (p < 0.0)
-        p = 0.0;
-    n[HL_HYD_P] = p;
+    n[HL_HYD_P] = hl_hyd_clamp0(n[HL_HYD_C]);
     n[HL_HYD_Q] = 0.0;
 }
 
@@ -126,12 +88,12 @@ static inline double vlv_smooth_dq(double ks, double p_tr, double dp)
  * the root of g(q) = q - f(c1 - c2 - Zs*q), Zs = Zc1 + Zc2, which is unique because g is
  * strictly increasing. Bracketed Newton on [0, f(c1 - c2)] (mirrored for c1 < c2); at most
  * 60 iterations, relative tolerance 1e-13. With p_tr = 0 it is the exact turbulent
- * solution of hyd_tlm.h. */
+ * solution of hoplite/tlm.h. */
 static inline double vlv_smooth_flow(double ks, double p_tr, double c1, double c2,
                                      double zc_sum)
 {
     if (!(p_tr > 0.0))
-        return hyd_turbulent_flow(ks, c1, c2, zc_sum);
+        return hl_hyd_turbulent_flow(ks, c1, c2, zc_sum);
     double dc = c1 - c2;
     double sign = 1.0;
     if (dc < 0.0) {
@@ -158,9 +120,9 @@ static inline double vlv_smooth_flow(double ks, double p_tr, double c1, double c
 }
 
 /* The smooth-law restriction between n1 (P1) and n2 (P2) with the cavitation guard of
- * hyd_restriction() (a port whose pressure comes out negative is solved again with c = Zc
+ * hl_hyd_restriction() (a port whose pressure comes out negative is solved again with c = Zc
  * = 0 there, then p is clamped at >= 0). Writes q and p at both nodes, q2 > 0 for P1 -> P2.
- * (hyd_restriction() takes a one-coefficient law; this law has two, Ks and p_tr.) */
+ * (hl_hyd_restriction() takes a one-coefficient law; this law has two, Ks and p_tr.) */
 static inline void vlv_smooth_restriction(double ks, double p_tr, double *n1, double *n2)
 {
     double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
@@ -180,10 +142,8 @@ static inline void vlv_smooth_restriction(double ks, double p_tr, double *n1, do
         q2 = vlv_smooth_flow(ks, p_tr, c1, c2, zc1 + zc2);
         p1 = c1 - zc1 * q2;
         p2 = c2 + zc2 * q2;
-        if (p1 < 0.0)
-            p1 = 0.0;
-        if (p2 < 0.0)
-            p2 = 0.0;
+        p1 = hl_hyd_clamp0(p1);
+        p2 = hl_hyd_clamp0(p2);
     }
     n1[HL_HYD_Q] = -q2;
     n1[HL_HYD_P] = p1;

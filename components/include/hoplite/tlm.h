@@ -1,11 +1,15 @@
-/* hoplite — shared TLM formulas of hydraulic Q components (header-only, no state).
+/* hoplite — the TLM laws of components, for built-in and plug-in types alike (header only,
+ * no state: a filter's state is a field of the caller's instance state).
  *
- * All pressures in Pa, flows in m^3/s, impedances in Pa*s/m^3. The flow returned is q2,
- * positive from port 1 through the restriction to port 2 (out of the Q component into the
- * C component at P2, node.h); q1 = -q2.
+ * The built-in library includes this header as plug-ins do (docs/plugins.md, "The TLM
+ * laws"), so a plug-in's restriction computes bit for bit what a built-in one does.
+ *
+ * Hydraulic restrictions (hl_hyd_*): pressures in Pa, flows in m^3/s, impedances in
+ * Pa*s/m^3. The flow returned is q2, positive from port 1 through the restriction to
+ * port 2 (out of the Q component into the C component at P2, node.h); q1 = -q2.
  */
-#ifndef HOPLITE_HYD_TLM_H
-#define HOPLITE_HYD_TLM_H
+#ifndef HOPLITE_TLM_H
+#define HOPLITE_TLM_H
 
 #include <math.h>
 #if defined(__SSE2__)
@@ -14,6 +18,10 @@
 
 #include <hoplite/node.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* x > 0 ? x : 0, i.e. max(x, 0) with a NaN giving 0 (as fmax(x, 0.0); fmax() itself is a
  * library call under IEEE semantics, which made it a large part of a spool valve's step).
  * On SSE2 one MAXSD: MAXSD(a, b) is a > b ? a : b, its second operand when they are
@@ -21,7 +29,7 @@
  * does: the same value and flags as the test, without a branch to mispredict. With GCC
  * or Clang on x86-64 the instruction is written directly: the intrinsic first clears the
  * upper half of the register (_mm_set_sd), one more instruction per call. */
-static inline double hyd_pos(double x)
+static inline double hl_hyd_pos(double x)
 {
 #if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
     __asm__("maxsd %1, %0" : "+x"(x) : "x"(0.0));
@@ -35,8 +43,8 @@ static inline double hyd_pos(double x)
 
 /* p < 0 ? 0 : p, the cavitation clamp: a NaN stays NaN (it must reach the kernel's check,
  * not become 0) and -0 stays -0. On SSE2 MAXSD(0, p), which is exactly that (see
- * hyd_pos). */
-static inline double hyd_clamp0(double p)
+ * hl_hyd_pos). */
+static inline double hl_hyd_clamp0(double p)
 {
 #if defined(__SSE2__) && defined(__x86_64__) && defined(__GNUC__)
     double z = 0.0;
@@ -53,7 +61,7 @@ static inline double hyd_clamp0(double p)
  * p2 = c2 + Zc2*q2 (Hopsan HydraulicLaminarOrifice):
  *   q2 = Kc*(c1 - c2) / (1 + Kc*(Zc1 + Zc2)).
  * kc in m^3/(s*Pa) (>= 0), zc_sum = Zc1 + Zc2. */
-static inline double hyd_laminar_flow(double kc, double c1, double c2, double zc_sum)
+static inline double hl_hyd_laminar_flow(double kc, double c1, double c2, double zc_sum)
 {
     /* kc = 0 (a cylinder without leakage): the same +-0 as the formula, no division */
     if (kc == 0.0)
@@ -67,7 +75,7 @@ static inline double hyd_laminar_flow(double kc, double c1, double c2, double zc
  *   q2 =  Ks*(sqrt(c1 - c2 + K^2/4) - K/2)   when c1 > c2,
  *   q2 = -Ks*(sqrt(c2 - c1 + K^2/4) - K/2)   otherwise.
  * ks in m^3/(s*Pa^0.5) (>= 0), zc_sum = Zc1 + Zc2. */
-static inline double hyd_turbulent_flow(double ks, double c1, double c2, double zc_sum)
+static inline double hl_hyd_turbulent_flow(double ks, double c1, double c2, double zc_sum)
 {
     double k = ks * zc_sum;
     double k2 = 0.25 * k * k;
@@ -77,7 +85,7 @@ static inline double hyd_turbulent_flow(double ks, double c1, double c2, double 
 }
 
 /* A flow law of a restriction: q2 from coefficient k, the wave variables and Zc1 + Zc2. */
-typedef double (*hyd_flow_law)(double k, double c1, double c2, double zc_sum);
+typedef double (*hl_hyd_flow_law)(double k, double c1, double c2, double zc_sum);
 
 /* Solve a two-port restriction between hydraulic nodes n1 (P1) and n2 (P2) and write q and
  * p at both: q2 = law(k, ...), q1 = -q2, p = c + Zc*q (node.h).
@@ -85,7 +93,7 @@ typedef double (*hyd_flow_law)(double k, double c1, double c2, double zc_sum);
  * "Common discretisations"): if either pressure comes out negative, that port's c and Zc
  * are taken as zero (the port sees vacuum), the flow is solved again, and both pressures
  * are clamped at >= 0. */
-static inline void hyd_restriction(hyd_flow_law law, double k, double *n1, double *n2)
+static inline void hl_hyd_restriction(hl_hyd_flow_law law, double k, double *n1, double *n2)
 {
     double c1 = n1[HL_HYD_C], zc1 = n1[HL_HYD_ZC];
     double c2 = n2[HL_HYD_C], zc2 = n2[HL_HYD_ZC];
@@ -104,8 +112,8 @@ static inline void hyd_restriction(hyd_flow_law law, double k, double *n1, doubl
         q2 = law(k, c1, c2, zc1 + zc2);
         p1 = c1 - zc1 * q2;
         p2 = c2 + zc2 * q2;
-        p1 = hyd_clamp0(p1);
-        p2 = hyd_clamp0(p2);
+        p1 = hl_hyd_clamp0(p1);
+        p2 = hl_hyd_clamp0(p2);
     }
     n1[HL_HYD_Q] = -q2;
     n1[HL_HYD_P] = p1;
@@ -113,4 +121,43 @@ static inline void hyd_restriction(hyd_flow_law law, double k, double *n1, doubl
     n2[HL_HYD_P] = p2;
 }
 
+/* State of a first-order low-pass 1/(1 + s/wc): the previous input and (clamped) output. */
+typedef struct hl_lowpass {
+    double u, y;
+} hl_lowpass;
+
+/* One step of 1/(1 + s/wc) by the bilinear (Tustin) transform, output clamped to [lo, hi];
+ * the clamped output and the unclamped input are stored (Hopsan FirstOrderTransferFunction
+ * with num = {1, 0}, den = {1, 1/wc}, its update()):
+ *   y = (dt*(u + u_prev) - (dt - 2/wc)*y_prev) / (dt + 2/wc).
+ * It takes a = 2/wc in s (2*tao for wc = 1/tao), which the callers form without a
+ * division; dt in s. a may change from step to step (Hopsan's setNumDen). */
+static inline double hl_lowpass_step(hl_lowpass *f, double u, double dt, double a, double lo,
+                                     double hi)
+{
+    double y = (dt * (u + f->u) - (dt - a) * f->y) / (dt + a);
+    if (y >= hi)
+        y = hi;
+    else if (y <= lo)
+        y = lo;
+    f->y = y;
+    f->u = u;
+    return y;
+}
+
+/* Backlash hysteresis of width xh around xs, from the previous output xd (Hopsan
+ * ValveHysteresis::getValue): xd is moved just enough to lie in [xs - xh/2, xs + xh/2].
+ * Any unit, the same for the three. */
+static inline double hl_hysteresis(double xs, double xh, double xd)
+{
+    if (xd < xs - 0.5 * xh)
+        return xs - 0.5 * xh;
+    if (xd > xs + 0.5 * xh)
+        return xs + 0.5 * xh;
+    return xd;
+}
+
+#ifdef __cplusplus
+}
+#endif
 #endif
