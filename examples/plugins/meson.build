@@ -7,3 +7,7 @@
 pump_logic_plugin = shared_module('pump_logic', files('pump-logic/pump_logic.c'),
   dependencies : [hoplite_dep],
   gnu_symbol_visibility : 'hidden')
+# The Q-component example: a restriction on the TLM laws of <hoplite/tlm.h>.
+rated_orifice_plugin = shared_module('rated_orifice', files('rated-orifice/rated_orifice.c'),
+  dependencies : [hoplite_dep],
+  gnu_symbol_visibility : 'hidden')

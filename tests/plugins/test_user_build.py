@@ -22,12 +22,18 @@ way a user would (issues 5 and 17, "What it must show").
 7. copy examples/embed/ and build it with its Makefile against the installed library; run
    it on examples/step-response with the user's plug-in: it lists the plug-in's type (the
    plug-in loads in the embedding program too) and finds both time constants within 1 %;
-8. the installed program draws (it finds the installed drawing library) and runs.
+8. the installed program draws (it finds the installed drawing library) and runs;
+9. copy examples/plugins/rated-orifice/ (a Q component on the TLM laws of <hoplite/tlm.h>)
+   and build it with its Makefile: the compiler reads hoplite/tlm.h from the staged
+   install and from nowhere else; run its demo.xml with the installed hoplite and check it
+   (examples/plugins/rated-orifice/check.py): its branch equals the built-in turbulent
+   orifice's bit for bit, q = Ks*sqrt(dp) at every sample, the steady state.
 
 Environment: HOPLITE_BUILD_ROOT, HOPLITE_SOURCE_ROOT (tests/plugins/meson.build).
 """
 import filecmp
 import glob
+import importlib.util
 import json
 import os
 import shutil
@@ -40,10 +46,16 @@ from plugtest import Fail, ensure, run_in_tmp  # noqa: E402  (tests/plugins/plug
 SRC = os.environ["HOPLITE_SOURCE_ROOT"]
 BUILD = os.environ["HOPLITE_BUILD_ROOT"]
 EXAMPLE = os.path.join(SRC, "examples", "plugins", "pump-logic")
+ORIFICE = os.path.join(SRC, "examples", "plugins", "rated-orifice")
 BAR = 1e5
 
 sys.path.insert(0, EXAMPLE)
 import check  # noqa: E402  (examples/plugins/pump-logic/check.py)
+
+_spec = importlib.util.spec_from_file_location("orifice_check",
+                                               os.path.join(ORIFICE, "check.py"))
+orifice_check = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(orifice_check)  # examples/plugins/rated-orifice/check.py
 
 
 def sh(args, env=None, cwd=None):
@@ -201,6 +213,23 @@ def main_checks(tmp):
     with open(png, "rb") as f:
         ensure(f.read(8) == b"\x89PNG\r\n\x1a\n", "render wrote no PNG")
     print("installed render: drew", png)
+
+    # 9. a Q component on <hoplite/tlm.h>, built against the installed header only
+    ro = os.path.join(tmp, "user", "rated-orifice")
+    shutil.copytree(ORIFICE, ro, ignore=shutil.ignore_patterns("*.so", "build*",
+                                                               "__pycache__"))
+    # -H: the compiler lists every header it reads, one per line ("." per nesting level)
+    made = sh(["make", "CFLAGS=-O2 -g -H"], env=env, cwd=ro)
+    tlm = [line.lstrip(". ") for line in made.stderr.splitlines()
+           if line.startswith(".") and line.endswith(os.path.join("hoplite", "tlm.h"))]
+    ensure(tlm and all(os.path.realpath(h).startswith(os.path.realpath(stage)) for h in tlm),
+           f"hoplite/tlm.h read from {tlm}, not from the staged install {stage}")
+    out = os.path.join(tmp, "orifice.json")
+    sh([hoplite, "run", os.path.join(ro, "demo.xml"), "-o", out, "--allow-plugins"])
+    with open(out) as f:
+        fails = orifice_check.check(json.load(f))
+    ensure(not fails, "; ".join(fails))
+    print("rated-orifice plug-in: hoplite/tlm.h from", tlm[0])
 
 
 def main():
