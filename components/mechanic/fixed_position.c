@@ -21,12 +21,14 @@ typedef struct {
 } fixed_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "the fixed point"},
+    [P1] = {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "the fixed point"},
 };
+_Static_assert(HL_COUNT(ports) == P1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"m_e", "kg", 1.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at P1", NULL},
+    [PAR_ME] = {"m_e", "kg", 1.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at P1", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_ME + 1, "params[]: one row per parameter index");
 
 static hl_status fixed_step(hl_comp *c, double t)
 {

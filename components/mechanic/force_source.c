@@ -17,12 +17,14 @@ enum { P1 };
 enum { PAR_F };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "point where the force acts"},
+    [P1] = {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "point where the force acts"},
 };
+_Static_assert(HL_COUNT(ports) == P1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"F", "N", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "generated force", NULL},
+    [PAR_F] = {"F", "N", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "generated force", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_F + 1, "params[]: one row per parameter index");
 
 static hl_status fsrc_step(hl_comp *c, double t)
 {

@@ -41,16 +41,18 @@ typedef struct {
 } wall_state;
 
 static const hl_port_def ports[] = {
-    {"Pm1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "the moving point (x > stop_pos free, x = stop_pos held)"},
+    [PM1] = {"Pm1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+             "the moving point (x > stop_pos free, x = stop_pos held)"},
 };
+_Static_assert(HL_COUNT(ports) == PM1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"B", "N*s/m", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "viscous friction of the free point (B + Zc must be > 0)", NULL},
-    {"m_e", "kg", 1.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at Pm1", NULL},
-    {"stop_pos", "m", 0.0, -HUGE_VAL, HUGE_VAL, 0, "position of the stop", NULL},
+    [PAR_B] = {"B", "N*s/m", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT,
+               "viscous friction of the free point (B + Zc must be > 0)", NULL},
+    [PAR_ME] = {"m_e", "kg", 1.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at Pm1", NULL},
+    [PAR_STOP] = {"stop_pos", "m", 0.0, -HUGE_VAL, HUGE_VAL, 0, "position of the stop", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_STOP + 1, "params[]: one row per parameter index");
 
 static hl_status wall_init(hl_comp *c)
 {

@@ -39,19 +39,22 @@ typedef struct {
 } lever_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "input end, L_1 from the pivot (x1 = -x/w, v1 = -v/w)"},
-    {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "output end with the mass, L_1 + L_2 from the pivot (x2 = x, v2 = v)"},
+    [P1] = {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+            "input end, L_1 from the pivot (x1 = -x/w, v1 = -v/w)"},
+    [P2] = {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+            "output end with the mass, L_1 + L_2 from the pivot (x2 = x, v2 = v)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"L_1", "m", 1.0, 1e-12, HUGE_VAL, HL_PAR_INPUT, "distance from the pivot to P1", NULL},
-    {"L_2", "m", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "distance from P1 to P2 (motion ratio w = (L_1 + L_2)/L_1 > 0)", NULL},
-    {"m", "kg", 1.0, 1e-12, HUGE_VAL, HL_PAR_INPUT, "mass at P2", NULL},
-    {"B", "N*s/m", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction at P2", NULL},
+    [PAR_L1] = {"L_1", "m", 1.0, 1e-12, HUGE_VAL, HL_PAR_INPUT, "distance from the pivot to P1",
+                NULL},
+    [PAR_L2] = {"L_2", "m", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "distance from P1 to P2 (motion ratio w = (L_1 + L_2)/L_1 > 0)", NULL},
+    [PAR_M] = {"m", "kg", 1.0, 1e-12, HUGE_VAL, HL_PAR_INPUT, "mass at P2", NULL},
+    [PAR_B] = {"B", "N*s/m", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction at P2", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_B + 1, "params[]: one row per parameter index");
 
 /* Motion ratio w = v2/(-v1); fails (returns 0) unless positive and finite. */
 static int lever_ratio(const hl_comp *c, double *w)

@@ -58,25 +58,29 @@ typedef struct {
 } mass_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 1 (x1 = -x, v1 = -v)"},
-    {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 2 (x2 = x, v2 = v)"},
+    [P1] = {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 1 (x1 = -x, v1 = -v)"},
+    [P2] = {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 2 (x2 = x, v2 = v)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"m", "kg", 100.0, 1e-12, HUGE_VAL, 0, "mass", NULL},
-    {"B", "N*s/m", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction coefficient", NULL},
-    {"k", "N/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "spring coefficient pulling x towards 0",
-     NULL},
-    {"x_min", "m", -1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "minimum position of P2 (x)",
-     NULL},
-    {"x_max", "m", 1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "maximum position of P2 (x)",
-     NULL},
-    {"theta", "rad", 0.0, -HUGE_VAL, HUGE_VAL, 0,
-     "inclination of the +x axis (towards P2) above the horizontal: gravity pulls the body "
-     "with m*g*sin(theta) towards P1 (90 deg: x points up); 0 = no gravity (Hopsan)",
-     NULL},
-    {"g", "m/s^2", 9.80665, 0.0, HUGE_VAL, 0, "acceleration of gravity", NULL},
+    [PAR_M] = {"m", "kg", 100.0, 1e-12, HUGE_VAL, 0, "mass", NULL},
+    [PAR_B] = {"B", "N*s/m", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction coefficient",
+               NULL},
+    [PAR_K] = {"k", "N/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+               "spring coefficient pulling x towards 0", NULL},
+    [PAR_XMIN] = {"x_min", "m", -1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "minimum position of P2 (x)", NULL},
+    [PAR_XMAX] = {"x_max", "m", 1.0e300, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "maximum position of P2 (x)", NULL},
+    [PAR_THETA] =
+        {"theta", "rad", 0.0, -HUGE_VAL, HUGE_VAL, 0,
+         "inclination of the +x axis (towards P2) above the horizontal: gravity pulls the body "
+         "with m*g*sin(theta) towards P1 (90 deg: x points up); 0 = no gravity (Hopsan)",
+         NULL},
+    [PAR_G] = {"g", "m/s^2", 9.80665, 0.0, HUGE_VAL, 0, "acceleration of gravity", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_G + 1, "params[]: one row per parameter index");
 
 /* At an end stop: hold x at the limit, stop, and restart both filters from rest there. */
 static void mass_stop(mass_state *s, double xlim, double u, double *x, double *v)

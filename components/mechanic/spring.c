@@ -21,15 +21,17 @@ enum { P1, P2 };
 enum { PAR_K, PAR_ALPHA };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 1 (v1 > 0 compresses)"},
-    {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 2 (v2 > 0 compresses)"},
+    [P1] = {"P1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 1 (v1 > 0 compresses)"},
+    [P2] = {"P2", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "end 2 (v2 > 0 compresses)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"k", "N/m", 100.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "spring coefficient", NULL},
-    {"alpha", "", 0.0, 0.0, 0.99, 0, "filter coefficient of the wave variables (damping)",
-     NULL},
+    [PAR_K] = {"k", "N/m", 100.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "spring coefficient", NULL},
+    [PAR_ALPHA] = {"alpha", "", 0.0, 0.0, 0.99, 0,
+                   "filter coefficient of the wave variables (damping)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_ALPHA + 1, "params[]: one row per parameter index");
 
 typedef struct {
     double dta; /* dt/(1 - alpha), s: Zc = k*dta, without a division per step */

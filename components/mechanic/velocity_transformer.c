@@ -26,15 +26,17 @@ typedef struct {
 } vt_state;
 
 static const hl_port_def ports[] = {
-    {"Pm1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "the driven point"},
+    [PM1] = {"Pm1", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL, "the driven point"},
 };
+_Static_assert(HL_COUNT(ports) == PM1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"v", "m/s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "generated velocity", NULL},
-    {"x", "m", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "generated position when connected, else the start position", NULL},
-    {"m_e", "kg", 10.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at Pm1", NULL},
+    [PAR_V] = {"v", "m/s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "generated velocity", NULL},
+    [PAR_X] = {"x", "m", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+               "generated position when connected, else the start position", NULL},
+    [PAR_ME] = {"m_e", "kg", 10.0, 0.0, HUGE_VAL, 0, "equivalent mass reported at Pm1", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_ME + 1, "params[]: one row per parameter index");
 
 /* Whether a parameter's signal input is connected (pin[] then points at the signal node). */
 static int input_connected(const hl_comp *c, int par)
