@@ -33,21 +33,23 @@ enum { X, THETA, L1, L2, DL1 };
 enum { PAR_R, PAR_L };
 
 static const hl_port_def ports[] = {
-    {"x", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "m",
-     "extension of cylinder 1 from its length at zero steering angle"},
-    {"theta", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad",
-     "steering angle, > 0 front carriage turned right (cylinder 1 shorter)"},
-    {"L1", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "length of cylinder 1 (right), l + x"},
-    {"L2", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "length of cylinder 2 (left) at theta"},
-    {"dL1", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m/rad",
-     "dL1/dtheta at theta; -r at theta = 0"},
+    [X] = {"x", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "m",
+           "extension of cylinder 1 from its length at zero steering angle"},
+    [THETA] = {"theta", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad",
+               "steering angle, > 0 front carriage turned right (cylinder 1 shorter)"},
+    [L1] = {"L1", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "length of cylinder 1 (right), l + x"},
+    [L2] = {"L2", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "length of cylinder 2 (left) at theta"},
+    [DL1] = {"dL1", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m/rad",
+             "dL1/dtheta at theta; -r at theta = 0"},
 };
+_Static_assert(HL_COUNT(ports) == DL1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"r", "m", 0.2, 1e-6, HUGE_VAL, 0, "radius of the cylinder motion (lateral anchor offset)",
-     NULL},
-    {"l", "m", 0.5, 1e-6, HUGE_VAL, 0, "cylinder length at zero steering angle", NULL},
+    [PAR_R] = {"r", "m", 0.2, 1e-6, HUGE_VAL, 0,
+               "radius of the cylinder motion (lateral anchor offset)", NULL},
+    [PAR_L] = {"l", "m", 0.5, 1e-6, HUGE_VAL, 0, "cylinder length at zero steering angle", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_L + 1, "params[]: one row per parameter index");
 
 static hl_status articulation_step(hl_comp *c, double t)
 {

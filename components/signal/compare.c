@@ -26,17 +26,22 @@ typedef struct {
 } compare_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "y_on above the threshold, else y_off"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "y_on above the threshold, else y_off"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"x_limit", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "threshold", NULL},
-    {"x_h", HL_UNIT_ANY, 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "width of the switching band around x_limit (0: none)", NULL},
-    {"y_on", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "output when on", NULL},
-    {"y_off", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "output when off", NULL},
+    [PAR_XLIMIT] = {"x_limit", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "threshold",
+                    NULL},
+    [PAR_XH] = {"x_h", HL_UNIT_ANY, 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "width of the switching band around x_limit (0: none)", NULL},
+    [PAR_YON] = {"y_on", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "output when on",
+                 NULL},
+    [PAR_YOFF] = {"y_off", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "output when off",
+                  NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_YOFF + 1, "params[]: one row per parameter index");
 
 static hl_status compare_step(hl_comp *c, double t)
 {

@@ -21,12 +21,14 @@ enum { OUT };
 enum { PAR_Y };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the constant value y"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the constant value y"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "constant value", NULL},
+    [PAR_Y] = {"y", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "constant value", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_Y + 1, "params[]: one row per parameter index");
 
 static hl_status constant_init(hl_comp *c)
 {
@@ -43,13 +45,16 @@ static hl_status constant_step(hl_comp *c, double t)
 }
 
 static const hl_port_def input_ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "y, or the value an embedding program set (hl_model_variable_set)"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+             "y, or the value an embedding program set (hl_model_variable_set)"},
 };
+_Static_assert(HL_COUNT(input_ports) == OUT + 1, "input_ports[]: one row per port index");
 
 static const hl_param_def input_params[] = {
-    {"y", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, 0, "value until a program sets it", NULL},
+    [PAR_Y] = {"y", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, 0, "value until a program sets it",
+               NULL},
 };
+_Static_assert(HL_COUNT(input_params) == PAR_Y + 1, "input_params[]: one row per parameter index");
 
 const hl_type hl_type_signal_input = {
     .name = "signal.input",

@@ -20,16 +20,18 @@ enum { IN, OUT };
 enum { PAR_START, PAR_END };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "0 inside the band, in - edge outside"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "0 inside the band, in - edge outside"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"u_dstart", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "start (lower edge) of the dead zone", NULL},
-    {"u_dend", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "end (upper edge) of the dead zone", NULL},
+    [PAR_START] = {"u_dstart", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                   "start (lower edge) of the dead zone", NULL},
+    [PAR_END] = {"u_dend", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                 "end (upper edge) of the dead zone", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_END + 1, "params[]: one row per parameter index");
 
 static hl_status dead_zone_step(hl_comp *c, double t)
 {

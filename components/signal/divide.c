@@ -17,10 +17,11 @@
 enum { IN1, IN2, OUT };
 
 static const hl_port_def ports[] = {
-    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "dividend"},
-    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "divisor (must not be 0 during the run)"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 / in2"},
+    [IN1] = {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "dividend"},
+    [IN2] = {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "divisor (must not be 0 during the run)"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 / in2"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status divide_init(hl_comp *c)
 {

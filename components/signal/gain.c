@@ -15,13 +15,15 @@ enum { IN, OUT };
 enum { PAR_K };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "k * in"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "k * in"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"k", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "gain factor", NULL},
+    [PAR_K] = {"k", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "gain factor", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_K + 1, "params[]: one row per parameter index");
 
 static hl_status gain_step(hl_comp *c, double t)
 {

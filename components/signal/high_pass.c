@@ -19,16 +19,20 @@ enum { IN, OUT };
 enum { PAR_OMEGA, PAR_YMIN, PAR_YMAX };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "high-pass filtered input; starts at the start value of out"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+             "high-pass filtered input; starts at the start value of out"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"omega", "rad/s", 1000.0, 1e-12, HUGE_VAL, 0, "break frequency", NULL},
-    {"y_min", HL_UNIT_ANY, -1.5e300, -HUGE_VAL, HUGE_VAL, 0, "lower output limit", NULL},
-    {"y_max", HL_UNIT_ANY, 1.5e300, -HUGE_VAL, HUGE_VAL, 0, "upper output limit", NULL},
+    [PAR_OMEGA] = {"omega", "rad/s", 1000.0, 1e-12, HUGE_VAL, 0, "break frequency", NULL},
+    [PAR_YMIN] = {"y_min", HL_UNIT_ANY, -1.5e300, -HUGE_VAL, HUGE_VAL, 0, "lower output limit",
+                  NULL},
+    [PAR_YMAX] = {"y_max", HL_UNIT_ANY, 1.5e300, -HUGE_VAL, HUGE_VAL, 0, "upper output limit",
+                  NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_YMAX + 1, "params[]: one row per parameter index");
 
 static hl_status high_pass_init(hl_comp *c)
 {

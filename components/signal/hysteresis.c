@@ -25,14 +25,16 @@ typedef struct {
 } hysteresis_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in with backlash of width y_h"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in with backlash of width y_h"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_h", HL_UNIT_ANY, 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "width of the hysteresis band",
-     NULL},
+    [PAR_YH] = {"y_h", HL_UNIT_ANY, 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "width of the hysteresis band", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_YH + 1, "params[]: one row per parameter index");
 
 static hl_status hysteresis_init(hl_comp *c)
 {

@@ -22,10 +22,11 @@ typedef struct {
 } integrator_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "signal to integrate"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "time integral of in; starts at the start value of out"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "signal to integrate"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+             "time integral of in; starts at the start value of out"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status integrator_init(hl_comp *c)
 {

@@ -43,20 +43,23 @@ typedef struct {
 } lookup_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "table input x"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "y(in), linear, ends held"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "table input x"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "y(in), linear, ends held"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"filename", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "CSV file; relative to the netlist's folder", ""},
-    {"text", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "the table in the netlist: \"x:y, x:y, ...\" or CSV text; wins over filename", ""},
-    {"inid", "", 0.0, 0.0, 1e9, HL_PAR_INTEGER, "column of x (0-based)", NULL},
-    {"outid", "", 1.0, 0.0, 1e9, HL_PAR_INTEGER, "column of y (0-based)", NULL},
-    {"numlineskip", "", 0.0, 0.0, 1e9, HL_PAR_INTEGER,
-     "lines dropped from the top of the file or CSV text", NULL},
+    [PAR_FILENAME] = {"filename", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+                      "CSV file; relative to the netlist's folder", ""},
+    [PAR_TEXT] = {"text", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+                  "the table in the netlist: \"x:y, x:y, ...\" or CSV text; wins over filename",
+                  ""},
+    [PAR_INID] = {"inid", "", 0.0, 0.0, 1e9, HL_PAR_INTEGER, "column of x (0-based)", NULL},
+    [PAR_OUTID] = {"outid", "", 1.0, 0.0, 1e9, HL_PAR_INTEGER, "column of y (0-based)", NULL},
+    [PAR_SKIP] = {"numlineskip", "", 0.0, 0.0, 1e9, HL_PAR_INTEGER,
+                  "lines dropped from the top of the file or CSV text", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_SKIP + 1, "params[]: one row per parameter index");
 
 /* ------------------------------------------------------------------ look-up ---------- */
 

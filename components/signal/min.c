@@ -13,10 +13,11 @@
 enum { IN1, IN2, OUT };
 
 static const hl_port_def ports[] = {
-    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "first input"},
-    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "second input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "min(in1, in2)"},
+    [IN1] = {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "first input"},
+    [IN2] = {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "second input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "min(in1, in2)"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status min_step(hl_comp *c, double t)
 {

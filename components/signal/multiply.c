@@ -15,10 +15,11 @@
 enum { IN1, IN2, OUT };
 
 static const hl_port_def ports[] = {
-    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "first input"},
-    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "second input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 * in2"},
+    [IN1] = {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "first input"},
+    [IN2] = {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "second input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 * in2"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_start_def starts[] = {
     {"in1", "value", 1.0},

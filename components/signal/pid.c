@@ -41,26 +41,29 @@ typedef struct {
 } pid_state;
 
 static const hl_port_def ports[] = {
-    {"yref", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "reference value"},
-    {"y", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "actual (measured) value"},
-    {"dy", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
-     "derivative of the actual value; 0 when unconnected"},
-    {"u", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "control signal, limited to [umin, umax]"},
-    {"Ierr", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "integrated error: yref - y, or 0 while the output saturates"},
-    {"uI", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "integral part of the control signal"},
+    [YREF] = {"yref", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "reference value"},
+    [Y] = {"y", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "actual (measured) value"},
+    [DY] = {"dy", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
+            "derivative of the actual value; 0 when unconnected"},
+    [U] = {"u", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "control signal, limited to [umin, umax]"},
+    [IERR] = {"Ierr", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+              "integrated error: yref - y, or 0 while the output saturates"},
+    [UI] = {"uI", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "integral part of the control signal"},
 };
+_Static_assert(HL_COUNT(ports) == UI + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"Kp", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "proportional gain", NULL},
-    {"KI", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "integral gain", NULL},
-    {"Kd", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "differential gain (on dy)", NULL},
-    {"umin", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "minimum output signal",
-     NULL},
-    {"umax", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "maximum output signal",
-     NULL},
+    [PAR_KP] = {"Kp", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "proportional gain",
+                NULL},
+    [PAR_KI] = {"KI", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "integral gain", NULL},
+    [PAR_KD] = {"Kd", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "differential gain (on dy)", NULL},
+    [PAR_UMIN] = {"umin", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "minimum output signal", NULL},
+    [PAR_UMAX] = {"umax", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "maximum output signal", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_UMAX + 1, "params[]: one row per parameter index");
 
 /* Hopsan's limit() and dxLimit() (HopsanCore AuxiliarySimulationFunctions): the slope is
  * 1e-9, not 0, at and beyond the limits, so that the Jacobian stays regular. */

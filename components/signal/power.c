@@ -18,13 +18,15 @@ enum { IN, OUT };
 enum { PAR_X };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "|in|^x"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "|in|^x"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"x", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "exponent", NULL},
+    [PAR_X] = {"x", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "exponent", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_X + 1, "params[]: one row per parameter index");
 
 static hl_status power_step(hl_comp *c, double t)
 {

@@ -19,15 +19,20 @@ enum { OUT };
 enum { PAR_Y0, PAR_YA, PAR_TSTART, PAR_TEND };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pulse output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pulse output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude of the pulse", NULL},
-    {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse starts", NULL},
-    {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse ends", NULL},
+    [PAR_Y0] = {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "amplitude of the pulse", NULL},
+    [PAR_TSTART] = {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse starts",
+                    NULL},
+    [PAR_TEND] = {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the pulse ends",
+                  NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_TEND + 1, "params[]: one row per parameter index");
 
 static hl_status pulse_init(hl_comp *c)
 {

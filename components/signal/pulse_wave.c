@@ -31,17 +31,21 @@ typedef struct {
 } pulse_state;
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pulse train output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pulse train output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude of the pulses",
-     NULL},
-    {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the train starts", NULL},
-    {"dT", "s", 1.0, 1e-300, HUGE_VAL, HL_PAR_INPUT, "period", NULL},
-    {"D", "", 0.5, 0.0, 1.0, HL_PAR_INPUT, "duty cycle: high fraction of each period", NULL},
+    [PAR_Y0] = {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "amplitude of the pulses", NULL},
+    [PAR_TSTART] = {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the train starts",
+                    NULL},
+    [PAR_DT] = {"dT", "s", 1.0, 1e-300, HUGE_VAL, HL_PAR_INPUT, "period", NULL},
+    [PAR_D] = {"D", "", 0.5, 0.0, 1.0, HL_PAR_INPUT, "duty cycle: high fraction of each period",
+               NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_D + 1, "params[]: one row per parameter index");
 
 static hl_status pulse_wave_init(hl_comp *c)
 {

@@ -25,17 +25,20 @@ typedef struct {
 } rate_limiter_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in, followed at most at the set rates"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in, followed at most at the set rates"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"c_up", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "maximum rise rate (input unit per s); its magnitude is used", NULL},
-    {"c_down", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "maximum fall rate (input unit per s, negative as in Hopsan); its magnitude is used",
-     NULL},
+    [PAR_CUP] = {"c_up", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                 "maximum rise rate (input unit per s); its magnitude is used", NULL},
+    [PAR_CDOWN] =
+        {"c_down", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+         "maximum fall rate (input unit per s, negative as in Hopsan); its magnitude is used",
+         NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_CDOWN + 1, "params[]: one row per parameter index");
 
 static hl_status rate_limiter_init(hl_comp *c)
 {

@@ -18,14 +18,18 @@ enum { IN, OUT };
 enum { PAR_UPPER, PAR_LOWER };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in limited to [y_lower, y_upper]"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in limited to [y_lower, y_upper]"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_upper", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "upper limit", NULL},
-    {"y_lower", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "lower limit", NULL},
+    [PAR_UPPER] = {"y_upper", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "upper limit",
+                   NULL},
+    [PAR_LOWER] = {"y_lower", HL_UNIT_ANY, -1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "lower limit",
+                   NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_LOWER + 1, "params[]: one row per parameter index");
 
 static hl_status saturation_step(hl_comp *c, double t)
 {

@@ -24,18 +24,21 @@ enum { OUT };
 enum { PAR_F, PAR_YA, PAR_YOFFSET, PAR_TSTART };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "sine wave output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "sine wave output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude", NULL},
-    {"y_offset", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "phase offset as a time (Hopsan's meaning): out = y_A*sin(2*pi*f*(t - t_start - y_offset))",
-     NULL},
-    {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "time the wave starts; out = 0 before", NULL},
+    [PAR_F] = {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude", NULL},
+    [PAR_YOFFSET] = {"y_offset", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                     "phase offset as a time (Hopsan's meaning): out = y_A*sin(2*pi*f*(t - t_start "
+                     "- y_offset))",
+                     NULL},
+    [PAR_TSTART] = {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                    "time the wave starts; out = 0 before", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_TSTART + 1, "params[]: one row per parameter index");
 
 static hl_status sine_step(hl_comp *c, double t)
 {

@@ -23,16 +23,19 @@ enum { OUT };
 enum { PAR_TSTART, PAR_TEND, PAR_Y0, PAR_YA };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "soft step output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "soft step output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the step starts", NULL},
-    {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the step ends", NULL},
-    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude (height of the step)",
-     NULL},
+    [PAR_TSTART] = {"t_start", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the step starts",
+                    NULL},
+    [PAR_TEND] = {"t_end", "s", 2.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the step ends", NULL},
+    [PAR_Y0] = {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "amplitude (height of the step)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_YA + 1, "params[]: one row per parameter index");
 
 static hl_status soft_step_init(hl_comp *c)
 {

@@ -24,16 +24,19 @@ enum { OUT };
 enum { PAR_Y0, PAR_YA, PAR_F, PAR_TSTART };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "square wave output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "square wave output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude about the base value",
-     NULL},
-    {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
-    {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the wave starts", NULL},
+    [PAR_Y0] = {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "amplitude about the base value", NULL},
+    [PAR_F] = {"f", "Hz", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "frequency", NULL},
+    [PAR_TSTART] = {"t_start", "s", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time the wave starts",
+                    NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_TSTART + 1, "params[]: one row per parameter index");
 
 static hl_status square_init(hl_comp *c)
 {

@@ -16,11 +16,12 @@
 enum { SET, RESET, Q, NOTQ };
 
 static const hl_port_def ports[] = {
-    {"set", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "on condition (1 = set)"},
-    {"reset", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "off condition (1 = reset)"},
-    {"Q", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "logical state"},
-    {"notQ", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 - Q"},
+    [SET] = {"set", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "on condition (1 = set)"},
+    [RESET] = {"reset", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "off condition (1 = reset)"},
+    [Q] = {"Q", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "logical state"},
+    [NOTQ] = {"notQ", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 - Q"},
 };
+_Static_assert(HL_COUNT(ports) == NOTQ + 1, "ports[]: one row per port index");
 
 /* Hopsan's start values of Qstate and notQstate */
 static const hl_start_def starts[] = {

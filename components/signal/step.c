@@ -19,15 +19,18 @@ enum { OUT };
 enum { PAR_Y0, PAR_YA, PAR_TSTEP };
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "step output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "step output"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "base value (before the step)", NULL},
-    {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "amplitude (height of the step)",
-     NULL},
-    {"t_step", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time of the step", NULL},
+    [PAR_Y0] = {"y_0", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "base value (before the step)", NULL},
+    [PAR_YA] = {"y_A", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "amplitude (height of the step)", NULL},
+    [PAR_TSTEP] = {"t_step", "s", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "time of the step", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_TSTEP + 1, "params[]: one row per parameter index");
 
 static hl_status step_step(hl_comp *c, double t)
 {

@@ -17,16 +17,18 @@ enum { IN1, IN2, CTRL, OUT };
 enum { PAR_XLIMIT };
 
 static const hl_port_def ports[] = {
-    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "passed when ctrl > x_limit"},
-    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "passed otherwise"},
-    {"ctrl", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "control signal"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 or in2"},
+    [IN1] = {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "passed when ctrl > x_limit"},
+    [IN2] = {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "passed otherwise"},
+    [CTRL] = {"ctrl", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "control signal"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "in1 or in2"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"x_limit", HL_UNIT_ANY, 0.5, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "threshold on ctrl above which in1 is passed", NULL},
+    [PAR_XLIMIT] = {"x_limit", HL_UNIT_ANY, 0.5, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                    "threshold on ctrl above which in1 is passed", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_XLIMIT + 1, "params[]: one row per parameter index");
 
 static hl_status switch_step(hl_comp *c, double t)
 {

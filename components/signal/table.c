@@ -40,17 +40,19 @@ typedef struct {
 } table_state;
 
 static const hl_port_def ports[] = {
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the column's value at the current time"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the column's value at the current time"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"file", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "CSV file; relative to the netlist's folder", ""},
-    {"column", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "column to play: header name or 1-based number", "2"},
-    {"time_column", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "time column (s): header name or 1-based number", "1"},
+    [PAR_FILE] = {"file", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+                  "CSV file; relative to the netlist's folder", ""},
+    [PAR_COLUMN] = {"column", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+                    "column to play: header name or 1-based number", "2"},
+    [PAR_TIME_COLUMN] = {"time_column", "", NAN, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+                         "time column (s): header name or 1-based number", "1"},
 };
+_Static_assert(HL_COUNT(params) == PAR_TIME_COLUMN + 1, "params[]: one row per parameter index");
 
 /* ------------------------------------------------------------------ look-up ---------- */
 

@@ -21,18 +21,23 @@ enum { IN, OUT };
 enum { PAR_A1, PAR_A0, PAR_B1, PAR_B0 };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "filtered input; starts at the start value of out"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+             "filtered input; starts at the start value of out"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"a_1", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "numerator coefficient of s", NULL},
-    {"a_0", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "numerator constant coefficient", NULL},
-    {"b_1", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "denominator coefficient of s", NULL},
-    {"b_0", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "denominator constant coefficient",
-     NULL},
+    [PAR_A1] = {"a_1", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "numerator coefficient of s",
+                NULL},
+    [PAR_A0] = {"a_0", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "numerator constant coefficient",
+                NULL},
+    [PAR_B1] = {"b_1", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "denominator coefficient of s",
+                NULL},
+    [PAR_B0] = {"b_0", HL_UNIT_ANY, 1.0, -HUGE_VAL, HUGE_VAL, 0, "denominator constant coefficient",
+                NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_B0 + 1, "params[]: one row per parameter index");
 
 static hl_status transfer_function_init(hl_comp *c)
 {

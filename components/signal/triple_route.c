@@ -19,20 +19,24 @@ enum { IN1, IN2, IN3, ROUTE, OUT };
 enum { PAR_L12, PAR_L23 };
 
 static const hl_port_def ports[] = {
-    {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "passed when route < limit12"},
-    {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
-     "passed when limit12 <= route < limit23"},
-    {"in3", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "passed when route >= limit23"},
-    {"route", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "input selection"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the selected input"},
+    [IN1] = {"in1", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
+             "passed when route < limit12"},
+    [IN2] = {"in2", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
+             "passed when limit12 <= route < limit23"},
+    [IN3] = {"in3", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "",
+             "passed when route >= limit23"},
+    [ROUTE] = {"route", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_OPTIONAL, "", "input selection"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the selected input"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"limit12", HL_UNIT_ANY, 0.5, -HUGE_VAL, HUGE_VAL, 0,
-     "route value between input 1 and input 2", NULL},
-    {"limit23", HL_UNIT_ANY, 1.5, -HUGE_VAL, HUGE_VAL, 0,
-     "route value between input 2 and input 3", NULL},
+    [PAR_L12] = {"limit12", HL_UNIT_ANY, 0.5, -HUGE_VAL, HUGE_VAL, 0,
+                 "route value between input 1 and input 2", NULL},
+    [PAR_L23] = {"limit23", HL_UNIT_ANY, 1.5, -HUGE_VAL, HUGE_VAL, 0,
+                 "route value between input 2 and input 3", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_L23 + 1, "params[]: one row per parameter index");
 
 static hl_status triple_route_step(hl_comp *c, double t)
 {

@@ -17,10 +17,11 @@
 enum { IN, OUT };
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_NO_FEEDTHROUGH, "",
-     "input, read one step late"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the input of the previous step"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, HL_PORT_NO_FEEDTHROUGH, "",
+            "input, read one step late"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the input of the previous step"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status unit_delay_step(hl_comp *c, double t)
 {
