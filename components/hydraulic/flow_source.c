@@ -16,13 +16,15 @@ enum { P1 };
 enum { PAR_Q };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet, q > 0 leaves the source"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet, q > 0 leaves the source"},
 };
+_Static_assert(HL_COUNT(ports) == P1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"q", "m^3/s", 1.0e-3, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "set flow out of the source into the node", NULL},
+    [PAR_Q] = {"q", "m^3/s", 1.0e-3, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+               "set flow out of the source into the node", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_Q + 1, "params[]: one row per parameter index");
 
 static hl_status fsource_step(hl_comp *c, double t)
 {

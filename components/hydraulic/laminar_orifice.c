@@ -21,14 +21,16 @@ enum { P1, P2 };
 enum { PAR_KC };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"Kc", "m^3/(s*Pa)", 1.0e-11, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "pressure-flow coefficient q/(p1 - p2)", NULL},
+    [PAR_KC] = {"Kc", "m^3/(s*Pa)", 1.0e-11, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "pressure-flow coefficient q/(p1 - p2)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_KC + 1, "params[]: one row per parameter index");
 
 static hl_status laminar_init(hl_comp *c)
 {

@@ -14,10 +14,11 @@
 enum { P1, OUT };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_READ | HL_PORT_OPTIONAL, NULL,
-     "node to measure (read only)"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "Pa", "pressure"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_READ | HL_PORT_OPTIONAL, NULL,
+            "node to measure (read only)"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "Pa", "pressure"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status pressure_sensor_step(hl_comp *c, double t)
 {

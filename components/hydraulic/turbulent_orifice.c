@@ -23,15 +23,17 @@ enum { P1, P2 };
 enum { PAR_A, PAR_CQ, PAR_RHO };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"A", "m^2", 1.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT, "opening area", NULL},
-    {"Cq", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow (discharge) coefficient", NULL},
-    {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
+    [PAR_A] = {"A", "m^2", 1.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT, "opening area", NULL},
+    [PAR_CQ] = {"Cq", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow (discharge) coefficient", NULL},
+    [PAR_RHO] = {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_RHO + 1, "params[]: one row per parameter index");
 
 static hl_status turbulent_step(hl_comp *c, double t)
 {

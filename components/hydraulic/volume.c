@@ -34,17 +34,20 @@ typedef struct {
 } volume_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "port 1 (q1 > 0 into the volume)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "port 2 (q2 > 0 into the volume)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "port 1 (q1 > 0 into the volume)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "port 2 (q2 > 0 into the volume)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"V", "m^3", 1.0e-3, 1e-15, HUGE_VAL, 0, "volume", NULL},
-    {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, 0, "effective bulk modulus", NULL},
-    {"alpha", "", 0.1, 0.0, 0.99, HL_PAR_INPUT, "low-pass coefficient of the wave variables",
-     NULL},
-    HL_BULK_PARAM_ROWS,
+    [PAR_V] = {"V", "m^3", 1.0e-3, 1e-15, HUGE_VAL, 0, "volume", NULL},
+    [PAR_BETA] = {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, 0, "effective bulk modulus", NULL},
+    [PAR_ALPHA] = {"alpha", "", 0.1, 0.0, 0.99, HL_PAR_INPUT,
+                   "low-pass coefficient of the wave variables", NULL},
+    [PAR_BULK] = HL_BULK_PARAM_ROWS,
 };
+_Static_assert(HL_COUNT(params) == PAR_BULK + HL_BULK_NPARAMS,
+               "params[]: one row per parameter index");
 
 /* Zc = beta*dt/(V*(1 - alpha)) with beta at pressure p (the constant beta_e when off). */
 static double volume_zc(const hl_comp *c, const volume_state *s, double p, double alpha)

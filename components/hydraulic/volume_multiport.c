@@ -37,17 +37,21 @@ typedef struct {
 } vmp_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
-     "connections to the volume (any number, one node each)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+            "connections to the volume (any number, one node each)"},
 };
+_Static_assert(HL_COUNT(ports) == P1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"V", "m^3", 1.0e-3, 1e-15, HUGE_VAL, HL_PAR_INPUT, "volume", NULL},
-    {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "effective bulk modulus", NULL},
-    {"alpha", "", 0.1, 0.0, 0.99, HL_PAR_INPUT, "low-pass coefficient of the wave variables",
-     NULL},
-    HL_BULK_PARAM_ROWS,
+    [PAR_V] = {"V", "m^3", 1.0e-3, 1e-15, HUGE_VAL, HL_PAR_INPUT, "volume", NULL},
+    [PAR_BETA] = {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "effective bulk modulus",
+                  NULL},
+    [PAR_ALPHA] = {"alpha", "", 0.1, 0.0, 0.99, HL_PAR_INPUT,
+                   "low-pass coefficient of the wave variables", NULL},
+    [PAR_BULK] = HL_BULK_PARAM_ROWS,
 };
+_Static_assert(HL_COUNT(params) == PAR_BULK + HL_BULK_NPARAMS,
+               "params[]: one row per parameter index");
 
 /* Zc from the live parameters; fails (returns a negative value) when they are unusable,
  * which only a signal input can cause, the parameter ranges exclude it. */

@@ -50,28 +50,35 @@ typedef struct {
 } cyl_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
-     "chamber 1 (piston side; pressure extends, x3 -> -s_l)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
-     "chamber 2 (rod side; pressure retracts, x3 -> 0)"},
-    {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "rod (x3 in [-s_l, 0], F3 = c3 + Zx3*v3; needs me from the load)"},
-    {"q_leak", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3/s", "internal leakage flow 1 -> 2"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+            "chamber 1 (piston side; pressure extends, x3 -> -s_l)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+            "chamber 2 (rod side; pressure retracts, x3 -> 0)"},
+    [P3] = {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+            "rod (x3 in [-s_l, 0], F3 = c3 + Zx3*v3; needs me from the load)"},
+    [Q_LEAK] = {"q_leak", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3/s", "internal leakage flow 1 -> 2"},
 };
+_Static_assert(HL_COUNT(ports) == Q_LEAK + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"A_1", "m^2", 0.001, 1e-12, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
-    {"A_2", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2 (annulus)", NULL},
-    {"s_l", "m", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke", NULL},
-    {"V_1", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 1", NULL},
-    {"V_2", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 2", NULL},
-    {"B_p", "N*s/m", 1000.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction", NULL},
-    {"Beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "bulk modulus (use_beta_p = 0)", NULL},
-    {"c_leak", "m^3/(s*Pa)", 1.0e-11, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "internal leakage coefficient, q_leak = c_leak*(p1 - p2)", NULL},
-    {"use_sl", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER, "1: end stops at x3 = 0 and x3 = -s_l", NULL},
-    HL_BULK_PARAM_ROWS,
+    [PAR_A1] = {"A_1", "m^2", 0.001, 1e-12, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
+    [PAR_A2] = {"A_2", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2 (annulus)", NULL},
+    [PAR_SL] = {"s_l", "m", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke", NULL},
+    [PAR_V1] = {"V_1", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 1",
+                NULL},
+    [PAR_V2] = {"V_2", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in chamber 2",
+                NULL},
+    [PAR_BP] = {"B_p", "N*s/m", 1000.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction", NULL},
+    [PAR_BETA] = {"Beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT,
+                  "bulk modulus (use_beta_p = 0)", NULL},
+    [PAR_CLEAK] = {"c_leak", "m^3/(s*Pa)", 1.0e-11, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                   "internal leakage coefficient, q_leak = c_leak*(p1 - p2)", NULL},
+    [PAR_USE_SL] = {"use_sl", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER,
+                    "1: end stops at x3 = 0 and x3 = -s_l", NULL},
+    [PAR_BULK] = HL_BULK_PARAM_ROWS,
 };
+_Static_assert(HL_COUNT(params) == PAR_BULK + HL_BULK_NPARAMS,
+               "params[]: one row per parameter index");
 
 /* Chamber volumes at rod position x3 with the floor for equivalent mass me, m^3. */
 static inline void cyl_volumes(const hl_comp *c, cyl_state *s, double x3, double me,

@@ -37,22 +37,29 @@ typedef struct {
 } cylq_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "chamber 1 (pressure extends, x3 -> s_l)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "chamber 2 (pressure retracts, x3 -> 0)"},
-    {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "rod (x3 in [0, s_l] extension, v3 > 0 extends)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "chamber 1 (pressure extends, x3 -> s_l)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "chamber 2 (pressure retracts, x3 -> 0)"},
+    [P3] = {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+            "rod (x3 in [0, s_l] extension, v3 > 0 extends)"},
 };
+_Static_assert(HL_COUNT(ports) == P3 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"A_1", "m^2", 0.0001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
-    {"A_2", "m^2", 0.0001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2 (annulus)", NULL},
-    {"B_p", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the piston", NULL},
-    {"B_l", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the load", NULL},
-    {"k_l", "N/m", 100.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stiffness of the load (towards x3 = 0)",
-     NULL},
-    {"m_l", "kg", 0.05, 1e-12, HUGE_VAL, 0, "inertia of the load (with the piston)", NULL},
-    {"s_l", "m", 0.01, 0.0, HUGE_VAL, 0, "stroke", NULL},
+    [PAR_A1] = {"A_1", "m^2", 0.0001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
+    [PAR_A2] = {"A_2", "m^2", 0.0001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2 (annulus)", NULL},
+    [PAR_BP] = {"B_p", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the piston",
+                NULL},
+    [PAR_BL] = {"B_l", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the load",
+                NULL},
+    [PAR_KL] = {"k_l", "N/m", 100.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "stiffness of the load (towards x3 = 0)", NULL},
+    [PAR_ML] = {"m_l", "kg", 0.05, 1e-12, HUGE_VAL, 0, "inertia of the load (with the piston)",
+                NULL},
+    [PAR_SL] = {"s_l", "m", 0.01, 0.0, HUGE_VAL, 0, "stroke", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_SL + 1, "params[]: one row per parameter index");
 
 static hl_status cylq_init(hl_comp *c)
 {

@@ -39,27 +39,35 @@ typedef struct {
 } cyl1_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
-     "chamber (piston side; pressure extends, x3 -> -s_l)"},
-    {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "rod (x3 in [-s_l, 0], F3 = c3 + Zx3*v3; needs me from the load)"},
-    {"q_leak", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3/s", "leakage flow to the vented side"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+            "chamber (piston side; pressure extends, x3 -> -s_l)"},
+    [P3] = {"P3", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+            "rod (x3 in [-s_l, 0], F3 = c3 + Zx3*v3; needs me from the load)"},
+    [Q_LEAK] = {"q_leak", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3/s",
+                "leakage flow to the vented side"},
 };
+_Static_assert(HL_COUNT(ports) == Q_LEAK + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"A_1", "m^2", 0.001, 1e-12, HUGE_VAL, HL_PAR_INPUT, "piston area", NULL},
-    {"A_2", "m^2", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "annulus area on the vented rod side (p_t acts on it)", NULL},
-    {"s_l", "m", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke", NULL},
-    {"V_1", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in the chamber", NULL},
-    {"B_p", "N*s/m", 1000.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction", NULL},
-    {"Beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT, "bulk modulus (use_beta_p = 0)", NULL},
-    {"c_leak", "m^3/(s*Pa)", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "leakage coefficient to the vented side, q_leak = c_leak*(p1 - p_t)", NULL},
-    {"p_t", "Pa", 1.0e5, 0.0, HUGE_VAL, 0, "pressure of the vented rod side (tank)", NULL},
-    {"use_sl", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER, "1: end stops at x3 = 0 and x3 = -s_l", NULL},
-    HL_BULK_PARAM_ROWS,
+    [PAR_A1] = {"A_1", "m^2", 0.001, 1e-12, HUGE_VAL, HL_PAR_INPUT, "piston area", NULL},
+    [PAR_A2] = {"A_2", "m^2", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "annulus area on the vented rod side (p_t acts on it)", NULL},
+    [PAR_SL] = {"s_l", "m", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke", NULL},
+    [PAR_V1] = {"V_1", "m^3", 0.0003, 0.0, HUGE_VAL, HL_PAR_INPUT, "dead volume in the chamber",
+                NULL},
+    [PAR_BP] = {"B_p", "N*s/m", 1000.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction", NULL},
+    [PAR_BETA] = {"Beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, HL_PAR_INPUT,
+                  "bulk modulus (use_beta_p = 0)", NULL},
+    [PAR_CLEAK] = {"c_leak", "m^3/(s*Pa)", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                   "leakage coefficient to the vented side, q_leak = c_leak*(p1 - p_t)", NULL},
+    [PAR_PT] = {"p_t", "Pa", 1.0e5, 0.0, HUGE_VAL, 0, "pressure of the vented rod side (tank)",
+                NULL},
+    [PAR_USE_SL] = {"use_sl", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER,
+                    "1: end stops at x3 = 0 and x3 = -s_l", NULL},
+    [PAR_BULK] = HL_BULK_PARAM_ROWS,
 };
+_Static_assert(HL_COUNT(params) == PAR_BULK + HL_BULK_NPARAMS,
+               "params[]: one row per parameter index");
 
 static double cyl1_volume(const hl_comp *c, double x3, double me, double beta)
 {

@@ -66,18 +66,20 @@ typedef struct {
 } hose_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 1 (q1 > 0 into the hose)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 2 (q2 > 0 into the hose)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 1 (q1 > 0 into the hose)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 2 (q2 > 0 into the hose)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
-    {"eta", "Pa*s", 0.03, 0.0, HUGE_VAL, HL_PAR_INPUT, "dynamic oil viscosity", NULL},
-    {"d", "m", 0.03, 1e-9, HUGE_VAL, HL_PAR_INPUT, "line diameter", NULL},
-    {"l", "m", 1.0, 1e-9, HUGE_VAL, HL_PAR_INPUT, "line length", NULL},
-    {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, 0, "bulk modulus (hose and oil)", NULL},
-    {"eta_w", "Pa*s", 0.03, 0.0, HUGE_VAL, 0, "equivalent wall viscosity", NULL},
+    [PAR_RHO] = {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
+    [PAR_ETA] = {"eta", "Pa*s", 0.03, 0.0, HUGE_VAL, HL_PAR_INPUT, "dynamic oil viscosity", NULL},
+    [PAR_D] = {"d", "m", 0.03, 1e-9, HUGE_VAL, HL_PAR_INPUT, "line diameter", NULL},
+    [PAR_L] = {"l", "m", 1.0, 1e-9, HUGE_VAL, HL_PAR_INPUT, "line length", NULL},
+    [PAR_BETA] = {"beta_e", "Pa", 1.0e9, 1.0, HUGE_VAL, 0, "bulk modulus (hose and oil)", NULL},
+    [PAR_ETAW] = {"eta_w", "Pa*s", 0.03, 0.0, HUGE_VAL, 0, "equivalent wall viscosity", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_ETAW + 1, "params[]: one row per parameter index");
 
 /* Friction of flow q: writes the resistance *rl, returns the pressure drop R*q
  * (Hopsan HydraulicHose rq(): laminar below Re = 2300, Blasius above). */

@@ -32,18 +32,20 @@ typedef struct {
 } line_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 1 (q1 > 0 into the line)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 2 (q2 > 0 into the line)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 1 (q1 > 0 into the line)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "end 2 (q2 > 0 into the line)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"alpha", "", 0.0, 0.0, 0.99, HL_PAR_INPUT, "low-pass coefficient of the wave variables",
-     NULL},
-    {"Z_c", "Pa*s/m^3", 1.0e9, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "characteristic impedance (rho*a/A)", NULL},
-    {"deltat", "s", 0.1, 0.0, HUGE_VAL, 0, "time delay of a wave through the line (L/a)",
-     NULL},
+    [PAR_ALPHA] = {"alpha", "", 0.0, 0.0, 0.99, HL_PAR_INPUT,
+                   "low-pass coefficient of the wave variables", NULL},
+    [PAR_ZC] = {"Z_c", "Pa*s/m^3", 1.0e9, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "characteristic impedance (rho*a/A)", NULL},
+    [PAR_DELTAT] = {"deltat", "s", 0.1, 0.0, HUGE_VAL, 0,
+                    "time delay of a wave through the line (L/a)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_DELTAT + 1, "params[]: one row per parameter index");
 
 static hl_status line_init(hl_comp *c)
 {

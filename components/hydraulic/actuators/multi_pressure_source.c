@@ -17,13 +17,15 @@ enum { MP };
 enum { PAR_P };
 
 static const hl_port_def ports[] = {
-    {"MP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
-     "outlets at pressure p (any number, one node each)"},
+    [MP] = {"MP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_MULTI, NULL,
+            "outlets at pressure p (any number, one node each)"},
 };
+_Static_assert(HL_COUNT(ports) == MP + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "set pressure (absolute)", NULL},
+    [PAR_P] = {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "set pressure (absolute)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_P + 1, "params[]: one row per parameter index");
 
 static hl_status mps_step(hl_comp *c, double t)
 {

@@ -57,31 +57,39 @@ typedef struct {
 } pml_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "chamber 1 (pressure pushes to xmax)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "chamber 2 (pressure pushes to xmin)"},
-    {"Pmp", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
-     "load (x in [xmin, xmax], v > 0 towards xmax)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "chamber 1 (pressure pushes to xmax)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "chamber 2 (pressure pushes to xmin)"},
+    [PMP] = {"Pmp", HL_DOMAIN_MECHANIC, HL_DIR_POWER, 0, NULL,
+             "load (x in [xmin, xmax], v > 0 towards xmax)"},
 };
+_Static_assert(HL_COUNT(ports) == PMP + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"A1", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
-    {"A2", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2", NULL},
-    {"SL", "m", 0.5, 0.0, HUGE_VAL, HL_PAR_INPUT, "stroke (informative; the stops are xmin, xmax)",
-     NULL},
-    {"Cip", "m^3/(s*Pa)", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "internal leakage coefficient", NULL},
-    {"bp", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the piston", NULL},
-    {"mL", "kg", 1000.0, 1e-12, HUGE_VAL, HL_PAR_INPUT, "inertia of the load (with the piston)",
-     NULL},
-    {"bL", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the load", NULL},
-    {"fc", "N", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "dry friction (+/-); only with dry_friction = 1, Hopsan ignores it", NULL},
-    {"bfc", "1", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "numerical friction factor (slope bfc*mL/dt below fc); only with dry_friction = 1", NULL},
-    {"xmin", "m", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "lower stroke limit", NULL},
-    {"xmax", "m", 0.5, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "upper stroke limit", NULL},
-    {"dry_friction", "1", 0.0, 0.0, 1.0, 0,
-     "1: apply fc (hoplite extension); 0: as Hopsan, fc and bfc have no effect", NULL},
+    [PAR_A1] = {"A1", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 1", NULL},
+    [PAR_A2] = {"A2", "m^2", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "piston area 2", NULL},
+    [PAR_SL] = {"SL", "m", 0.5, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "stroke (informative; the stops are xmin, xmax)", NULL},
+    [PAR_CIP] = {"Cip", "m^3/(s*Pa)", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                 "internal leakage coefficient", NULL},
+    [PAR_BP] = {"bp", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the piston",
+                NULL},
+    [PAR_ML] = {"mL", "kg", 1000.0, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+                "inertia of the load (with the piston)", NULL},
+    [PAR_BL] = {"bL", "N*s/m", 0.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "viscous friction of the load",
+                NULL},
+    [PAR_FC] = {"fc", "N", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "dry friction (+/-); only with dry_friction = 1, Hopsan ignores it", NULL},
+    [PAR_BFC] = {"bfc", "1", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                 "numerical friction factor (slope bfc*mL/dt below fc); only with dry_friction = 1",
+                 NULL},
+    [PAR_XMIN] = {"xmin", "m", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "lower stroke limit", NULL},
+    [PAR_XMAX] = {"xmax", "m", 0.5, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "upper stroke limit", NULL},
+    [PAR_DRY] = {"dry_friction", "1", 0.0, 0.0, 1.0, 0,
+                 "1: apply fc (hoplite extension); 0: as Hopsan, fc and bfc have no effect", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_DRY + 1, "params[]: one row per parameter index");
 
 /* Hopsan's limit and dxLimit (ComponentUtilities/AuxiliarySimulationFunctions.cpp). */
 static double lim(double x, double lo, double hi)

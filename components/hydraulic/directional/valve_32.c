@@ -26,27 +26,31 @@ typedef struct {
 } v32_state;
 
 static const hl_port_def ports[] = {
-    {"PP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "supply port P"},
-    {"PT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "tank port T"},
-    {"PA", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load port A (to T at rest, to P "
-                                                       "when switched)"},
-    {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool position"},
+    [PP] = {"PP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "supply port P"},
+    [PT] = {"PT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "tank port T"},
+    [PA] = {"PA", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "load port A (to T at rest, to P "
+            "when switched)"},
+    [XV] = {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool position"},
 };
+_Static_assert(HL_COUNT(ports) == XV + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"in", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "command: switched if > 0.5 (on/off) or spool position in m (proportional)", NULL},
-    {"C_q", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow coefficient", NULL},
-    {"rho", "kg/m^3", 890.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
-    {"d", "m", 0.01, 0.0, HUGE_VAL, HL_PAR_INPUT, "spool diameter", NULL},
-    {"f", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "fraction of the spool circumference opening",
-     NULL},
-    {"x_vmax", "m", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT, "maximum spool displacement", NULL},
-    {"omega_h", "rad/s", 100.0, 1e-9, HUGE_VAL, 0, "spool resonance frequency", NULL},
-    {"delta_h", "", 1.0, 0.0, HUGE_VAL, 0, "spool damping factor", NULL},
-    {"proportional", "", 0.0, 0.0, 1.0, HL_PAR_INTEGER,
-     "0 on/off (Hopsan), 1 proportional: in is the spool position", NULL},
+    [PAR_IN] = {"in", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                "command: switched if > 0.5 (on/off) or spool position in m (proportional)", NULL},
+    [PAR_CQ] = {"C_q", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow coefficient", NULL},
+    [PAR_RHO] = {"rho", "kg/m^3", 890.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
+    [PAR_D] = {"d", "m", 0.01, 0.0, HUGE_VAL, HL_PAR_INPUT, "spool diameter", NULL},
+    [PAR_F] = {"f", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+               "fraction of the spool circumference opening", NULL},
+    [PAR_XVMAX] = {"x_vmax", "m", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT, "maximum spool displacement",
+                   NULL},
+    [PAR_OMEGA] = {"omega_h", "rad/s", 100.0, 1e-9, HUGE_VAL, 0, "spool resonance frequency", NULL},
+    [PAR_DELTA] = {"delta_h", "", 1.0, 0.0, HUGE_VAL, 0, "spool damping factor", NULL},
+    [PAR_PROP] = {"proportional", "", 0.0, 0.0, 1.0, HL_PAR_INTEGER,
+                  "0 on/off (Hopsan), 1 proportional: in is the spool position", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_PROP + 1, "params[]: one row per parameter index");
 
 static hl_status valve32_init(hl_comp *c)
 {

@@ -36,18 +36,21 @@
 enum { PP, PT, PA, PB, XV, FS };
 
 static const hl_port_def ports[] = {
-    {"PP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "supply port P"},
-    {"PT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "tank port T"},
-    {"PA", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load port A (P->A for xv > 0)"},
-    {"PB", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load port B (P->B for xv < 0)"},
-    {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool position"},
-    {"F_s", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "N", "steady-state flow force on the spool, "
-                                                   "positive towards +xv"},
+    [PP] = {"PP", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "supply port P"},
+    [PT] = {"PT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "tank port T"},
+    [PA] = {"PA", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load port A (P->A for xv > 0)"},
+    [PB] = {"PB", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load port B (P->B for xv < 0)"},
+    [XV] = {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool position"},
+    [FS] = {"F_s", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "N",
+            "steady-state flow force on the spool, "
+            "positive towards +xv"},
 };
+_Static_assert(HL_COUNT(ports) == FS + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
     V43_PARAM_ROWS(870.0),
 };
+_Static_assert(HL_COUNT(params) == V43_NPARAMS, "params[]: one row per parameter index");
 
 static hl_status valve43_init(hl_comp *c)
 {

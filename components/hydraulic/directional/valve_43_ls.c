@@ -32,10 +32,12 @@ static const hl_port_def ports[] = {
 
 static const hl_param_def params[] = {
     V43_PARAM_ROWS(890.0),
-    {"ls_select", "", 0.0, 0.0, 1.0, HL_PAR_INTEGER,
-     "LS pressure: 0 port on the open side (A if xv >= 0, Hopsan), 1 the higher of A and B",
-     NULL},
+    [PAR_LS_SELECT] = {"ls_select", "", 0.0, 0.0, 1.0, HL_PAR_INTEGER,
+                       "LS pressure: 0 port on the open side (A if xv >= 0, Hopsan), 1 the "
+                       "higher of A and B",
+                       NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_LS_SELECT + 1, "params[]: one row per parameter index");
 
 typedef struct {
     v43_state v;

@@ -41,22 +41,26 @@ typedef struct {
 } acc_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "oil port (q1 < 0 while charging)"},
-    {"pa", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "Pa", "gas pressure"},
-    {"Va", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3", "gas volume V0*(1 - xmp)"},
-    {"xmp", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "state of charge, oil volume / V0"},
-    {"vmp", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "1/s", "rate of xmp"},
-    {"V_oil", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3", "oil volume V0*xmp"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "oil port (q1 < 0 while charging)"},
+    [OUT_PA] = {"pa", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "Pa", "gas pressure"},
+    [OUT_VA] = {"Va", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3", "gas volume V0*(1 - xmp)"},
+    [OUT_X] = {"xmp", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "state of charge, oil volume / V0"},
+    [OUT_V] = {"vmp", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "1/s", "rate of xmp"},
+    [OUT_VOIL] = {"V_oil", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m^3", "oil volume V0*xmp"},
 };
+_Static_assert(HL_COUNT(ports) == OUT_VOIL + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"V0", "m^3", 1.0e-3, 1e-12, HUGE_VAL, HL_PAR_INPUT, "accumulator (gas) volume", NULL},
-    {"Kca", "m^3/(s*Pa)", 1.0e-8, 1e-30, HUGE_VAL, HL_PAR_INPUT, "inlet conductance", NULL},
-    {"kappa", "", 1.2, 1.0, 2.0, HL_PAR_INPUT,
-     "polytropic exponent of the gas (1 isothermal, 1.4 adiabatic)", NULL},
-    {"p0", "Pa", 1.0e7, 1.0, HUGE_VAL, HL_PAR_INPUT, "precharge pressure (gas at V0)", NULL},
+    [PAR_V0] = {"V0", "m^3", 1.0e-3, 1e-12, HUGE_VAL, HL_PAR_INPUT, "accumulator (gas) volume",
+                NULL},
+    [PAR_KCA] = {"Kca", "m^3/(s*Pa)", 1.0e-8, 1e-30, HUGE_VAL, HL_PAR_INPUT, "inlet conductance",
+                 NULL},
+    [PAR_KAPPA] = {"kappa", "", 1.2, 1.0, 2.0, HL_PAR_INPUT,
+                   "polytropic exponent of the gas (1 isothermal, 1.4 adiabatic)", NULL},
+    [PAR_P0] = {"p0", "Pa", 1.0e7, 1.0, HUGE_VAL, HL_PAR_INPUT, "precharge pressure (gas at V0)",
+                NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_P0 + 1, "params[]: one row per parameter index");
 
 /* Hopsan's limit() and dxLimit(): the slope is 1e-9 (not 0) at the limits, so that the
  * Jacobian stays regular. */

@@ -35,21 +35,23 @@ typedef struct {
 } fixed_pump_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
-    {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of n_p"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
+    [OUT_A] = {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of n_p"},
 };
+_Static_assert(HL_COUNT(ports) == OUT_A + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"n_p", "rad/s", 250.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
-    {"D_p", "m^3/rev", 5.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT, "displacement per revolution",
-     NULL},
-    {"C_lp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "leakage coefficient, q_leak = C_lp*(p2 - p1)", NULL},
-    {"eta_v", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
-     "volumetric efficiency table \"dp eta; dp eta; ...\" (dp = p2 - p1 in Pa); empty = 1",
-     ""},
+    [PAR_N] = {"n_p", "rad/s", 250.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
+    [PAR_D] = {"D_p", "m^3/rev", 5.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT, "displacement per revolution",
+               NULL},
+    [PAR_CLP] = {"C_lp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                 "leakage coefficient, q_leak = C_lp*(p2 - p1)", NULL},
+    [PAR_ETA] =
+        {"eta_v", "", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_TEXT,
+         "volumetric efficiency table \"dp eta; dp eta; ...\" (dp = p2 - p1 in Pa); empty = 1", ""},
 };
+_Static_assert(HL_COUNT(params) == PAR_ETA + 1, "params[]: one row per parameter index");
 
 static hl_status fixed_pump_init(hl_comp *c)
 {

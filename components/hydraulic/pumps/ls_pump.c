@@ -89,42 +89,44 @@ typedef struct {
 } ls_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
-    {"PREF", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_OPTIONAL, NULL,
-     "load-sensing (reference) pressure; takes no flow"},
-    {"eps", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "displacement setting q2/qmaxl"},
-    {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of omega_p"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
+    [PREF] = {"PREF", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_OPTIONAL, NULL,
+              "load-sensing (reference) pressure; takes no flow"},
+    [OUT_EPS] = {"eps", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "displacement setting q2/qmaxl"},
+    [OUT_A] = {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of omega_p"},
 };
+_Static_assert(HL_COUNT(ports) == OUT_A + 1, "ports[]: one row per port index");
 
 static const hl_start_def starts[] = {
     {"eps", "value", 1.0},
 };
 
 static const hl_param_def params[] = {
-    {"p_dif", "Pa", 1.0e6, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "pressure margin over PREF (reference pressure difference)", NULL},
-    {"omega_p", "rad/s", 125.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
-    {"q_max", "m^3/s", 0.00125, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "maximum flow at 125 rad/s (full displacement)", NULL},
-    {"l_p", "Pa*s^2/m^3", 7.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "regulator inductance at nominal pressure 7 MPa", NULL},
-    {"r_p", "Pa*s/m^3", 1.0e9, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "regulator static characteristic (pressure droop per flow)", NULL},
-    {"omega_p1", "rad/s", 200.0, 1e-12, HUGE_VAL, HL_PAR_INPUT,
-     "lead frequency of the regulator", NULL},
-    {"C_lp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "leakage coefficient, q_leak = C_lp*(p2 - p1)", NULL},
-    {"tao_v", "s", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT, "time constant of the control valve",
-     NULL},
-    {"t_p", "s", 0.15, 1e-12, HUGE_VAL, HL_PAR_INPUT,
-     "time from minimum to full displacement (at 7 MPa)", NULL},
-    {"t_m", "s", 0.12, 1e-12, HUGE_VAL, HL_PAR_INPUT,
-     "time from full to minimum displacement (at 7 MPa)", NULL},
-    {"q_min", "m^3/s", 0.0, -HUGE_VAL, HUGE_VAL, 0, "minimum flow at 125 rad/s", NULL},
-    {"p_max", "Pa", 1e300, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "absolute pressure limit (cut-off) of the set pressure; 1e300 = off", NULL},
+    [PAR_PDIF] = {"p_dif", "Pa", 1.0e6, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "pressure margin over PREF (reference pressure difference)", NULL},
+    [PAR_OMEGA] = {"omega_p", "rad/s", 125.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
+    [PAR_QMAX] = {"q_max", "m^3/s", 0.00125, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                  "maximum flow at 125 rad/s (full displacement)", NULL},
+    [PAR_LP] = {"l_p", "Pa*s^2/m^3", 7.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "regulator inductance at nominal pressure 7 MPa", NULL},
+    [PAR_RP] = {"r_p", "Pa*s/m^3", 1.0e9, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "regulator static characteristic (pressure droop per flow)", NULL},
+    [PAR_OMEGA1] = {"omega_p1", "rad/s", 200.0, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+                    "lead frequency of the regulator", NULL},
+    [PAR_CLP] = {"C_lp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                 "leakage coefficient, q_leak = C_lp*(p2 - p1)", NULL},
+    [PAR_TAOV] = {"tao_v", "s", 0.001, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                  "time constant of the control valve", NULL},
+    [PAR_TP] = {"t_p", "s", 0.15, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+                "time from minimum to full displacement (at 7 MPa)", NULL},
+    [PAR_TM] = {"t_m", "s", 0.12, 1e-12, HUGE_VAL, HL_PAR_INPUT,
+                "time from full to minimum displacement (at 7 MPa)", NULL},
+    [PAR_QMIN] = {"q_min", "m^3/s", 0.0, -HUGE_VAL, HUGE_VAL, 0, "minimum flow at 125 rad/s", NULL},
+    [PAR_PMAX] = {"p_max", "Pa", 1e300, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                  "absolute pressure limit (cut-off) of the set pressure; 1e300 = off", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_PMAX + 1, "params[]: one row per parameter index");
 
 /* Control error u: the set pressure p_dif + c_ref, capped by p_max, minus c2e. The
  * uncapped form keeps Hopsan's order of operations. */

@@ -21,13 +21,15 @@ enum { P1 };
 enum { PAR_P };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "outlet held at p (q1 > 0 out of the source)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "outlet held at p (q1 > 0 out of the source)"},
 };
+_Static_assert(HL_COUNT(ports) == P1 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "set pressure (absolute)", NULL},
+    [PAR_P] = {"p", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "set pressure (absolute)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_P + 1, "params[]: one row per parameter index");
 
 static hl_status psource_q_init(hl_comp *c)
 {

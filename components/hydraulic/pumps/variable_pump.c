@@ -26,20 +26,23 @@ typedef struct {
 } variable_pump_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
-    {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of omega_p"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "suction port (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "delivery port (q2 > 0 delivered)"},
+    [OUT_A] = {"a", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "rad", "shaft angle, integral of omega_p"},
 };
+_Static_assert(HL_COUNT(ports) == OUT_A + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"eps", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "displacement setting, fraction of D_p (normally -1..1)", NULL},
-    {"omega_p", "rad/s", 50.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "shaft speed", NULL},
-    {"D_p", "m^3/rev", 5.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "full displacement per revolution", NULL},
-    {"K_cp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "leakage coefficient, q_leak = K_cp*(p2 - p1)", NULL},
+    [PAR_EPS] = {"eps", "", 1.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                 "displacement setting, fraction of D_p (normally -1..1)", NULL},
+    [PAR_OMEGA] = {"omega_p", "rad/s", 50.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "shaft speed",
+                   NULL},
+    [PAR_D] = {"D_p", "m^3/rev", 5.0e-5, 0.0, HUGE_VAL, HL_PAR_INPUT,
+               "full displacement per revolution", NULL},
+    [PAR_KCP] = {"K_cp", "m^3/(s*Pa)", 1.0e-12, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                 "leakage coefficient, q_leak = K_cp*(p2 - p1)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_KCP + 1, "params[]: one row per parameter index");
 
 static hl_status variable_pump_init(hl_comp *c)
 {

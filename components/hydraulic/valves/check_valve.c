@@ -24,15 +24,18 @@ enum { P1, P2, OUT_X };
 enum { PAR_KS };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 >= 0, flow P1 -> P2 only)"},
-    {"x", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 while open (c1 > c2), else 0"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "outlet (q2 >= 0, flow P1 -> P2 only)"},
+    [OUT_X] = {"x", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 while open (c1 > c2), else 0"},
 };
+_Static_assert(HL_COUNT(ports) == OUT_X + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"K_s", "", 5.0e-7, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "flow coefficient of the open valve, q = K_s*sqrt(p1 - p2), (m^3/s)/Pa^0.5", NULL},
+    [PAR_KS] = {"K_s", "", 5.0e-7, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                "flow coefficient of the open valve, q = K_s*sqrt(p1 - p2), (m^3/s)/Pa^0.5", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_KS + 1, "params[]: one row per parameter index");
 
 static hl_status check_init(hl_comp *c)
 {

@@ -62,32 +62,34 @@ typedef struct {
 } cb_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load side, inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "outlet (q2 > 0 for flow P1 -> P2)"},
-    {"P_PILOT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_OPTIONAL, NULL,
-     "pilot pressure acting to open the valve (no flow; optional)"},
-    {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool opening x"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "load side, inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
+    [P_PILOT] = {"P_PILOT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, HL_PORT_OPTIONAL, NULL,
+                 "pilot pressure acting to open the valve (no flow; optional)"},
+    [XV] = {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "m", "spool opening x"},
 };
+_Static_assert(HL_COUNT(ports) == XV + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"p_ref", "Pa", 1.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT,
-     "setting: cracking pressure drop with no pilot pressure", NULL},
-    {"kappa", "", 3.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "pilot area ratio", NULL},
-    {"A", "m^2", 1.0e-4, 1e-12, HUGE_VAL, 0, "area the pressures act on", NULL},
-    {"k_s", "N/m", 1.0e5, 1e-9, HUGE_VAL, 0, "spring rate", NULL},
-    {"k_ff", "m", 0.0, 0.0, HUGE_VAL, 0,
-     "flow-force coefficient 2*Cq*w*cos(delta), force per opening per pressure drop (0 = off)",
-     NULL},
-    {"B", "N*s/m", 500.0, 0.0, HUGE_VAL, 0, "viscous damping of the spool", NULL},
-    {"x_max", "m", 2.0e-3, 1e-12, HUGE_VAL, 0, "full opening", NULL},
-    {"w", "m", 1.57e-2, 0.0, HUGE_VAL, 0, "area gradient of the opening (opening area / x)",
-     NULL},
-    {"Cq", "", 0.67, 0.0, HUGE_VAL, 0, "flow coefficient", NULL},
-    {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, 0, "oil density", NULL},
-    {"p_tr", "Pa", 5.0e4, 0.0, HUGE_VAL, 0,
-     "laminar-turbulent transition pressure drop (0 = purely turbulent)", NULL},
+    [PAR_PREF] = {"p_ref", "Pa", 1.0e7, 0.0, HUGE_VAL, HL_PAR_INPUT,
+                  "setting: cracking pressure drop with no pilot pressure", NULL},
+    [PAR_KAPPA] = {"kappa", "", 3.0, 0.0, HUGE_VAL, HL_PAR_INPUT, "pilot area ratio", NULL},
+    [PAR_A] = {"A", "m^2", 1.0e-4, 1e-12, HUGE_VAL, 0, "area the pressures act on", NULL},
+    [PAR_KS] = {"k_s", "N/m", 1.0e5, 1e-9, HUGE_VAL, 0, "spring rate", NULL},
+    [PAR_KFF] =
+        {"k_ff", "m", 0.0, 0.0, HUGE_VAL, 0,
+         "flow-force coefficient 2*Cq*w*cos(delta), force per opening per pressure drop (0 = off)",
+         NULL},
+    [PAR_B] = {"B", "N*s/m", 500.0, 0.0, HUGE_VAL, 0, "viscous damping of the spool", NULL},
+    [PAR_XMAX] = {"x_max", "m", 2.0e-3, 1e-12, HUGE_VAL, 0, "full opening", NULL},
+    [PAR_W] = {"w", "m", 1.57e-2, 0.0, HUGE_VAL, 0,
+               "area gradient of the opening (opening area / x)", NULL},
+    [PAR_CQ] = {"Cq", "", 0.67, 0.0, HUGE_VAL, 0, "flow coefficient", NULL},
+    [PAR_RHO] = {"rho", "kg/m^3", 870.0, 1e-6, HUGE_VAL, 0, "oil density", NULL},
+    [PAR_PTR] = {"p_tr", "Pa", 5.0e4, 0.0, HUGE_VAL, 0,
+                 "laminar-turbulent transition pressure drop (0 = purely turbulent)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_PTR + 1, "params[]: one row per parameter index");
 
 /* What one opening x gives in this step: the flow solved against the lines, the
  * pressures, and the spool position the trapezoidal balance asks for. */

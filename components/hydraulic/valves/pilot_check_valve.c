@@ -27,20 +27,23 @@ enum { P1, P2, P_PILOT, X };
 enum { PAR_PHI, PAR_PF, PAR_KS };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet, free-flow side (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "outlet, load side (q2 > 0 for flow P1 -> P2)"},
-    {"P_PILOT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "pilot pressure (no flow)"},
-    {"x", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 when the valve is open, 0 when closed"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet, free-flow side (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "outlet, load side (q2 > 0 for flow P1 -> P2)"},
+    [P_PILOT] = {"P_PILOT", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "pilot pressure (no flow)"},
+    [X] = {"x", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "1 when the valve is open, 0 when closed"},
 };
+_Static_assert(HL_COUNT(ports) == X + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"phi", "", 3.5, 1e-9, HUGE_VAL, HL_PAR_INPUT, "pilot area ratio (pilot / seat area)",
-     NULL},
-    {"p_f", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "cracking pressure", NULL},
-    {"K_s", "", 2.5e-8, 0.0, HUGE_VAL, 0,
-     "flow coefficient of the open valve, q = K_s*sqrt(|p1 - p2|), (m^3/s)/Pa^0.5", NULL},
+    [PAR_PHI] = {"phi", "", 3.5, 1e-9, HUGE_VAL, HL_PAR_INPUT,
+                 "pilot area ratio (pilot / seat area)", NULL},
+    [PAR_PF] = {"p_f", "Pa", 1.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "cracking pressure", NULL},
+    [PAR_KS] = {"K_s", "", 2.5e-8, 0.0, HUGE_VAL, 0,
+                "flow coefficient of the open valve, q = K_s*sqrt(|p1 - p2|), (m^3/s)/Pa^0.5",
+                NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_KS + 1, "params[]: one row per parameter index");
 
 static hl_status pcheck_init(hl_comp *c)
 {

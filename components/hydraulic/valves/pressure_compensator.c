@@ -40,30 +40,32 @@ typedef struct {
 } comp_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
-    {"P_OPEN", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "pilot pressure acting to close the valve (no flow)"},
-    {"P_CLOSE", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "pilot pressure acting with the spring to open the valve (no flow)"},
-    {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
-     "equivalent spool position: flow coefficient x, (m^3/s)/Pa^0.5"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
+    [P_OPEN] = {"P_OPEN", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+                "pilot pressure acting to close the valve (no flow)"},
+    [P_CLOSE] = {"P_CLOSE", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+                 "pilot pressure acting with the spring to open the valve (no flow)"},
+    [XV] = {"xv", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+            "equivalent spool position: flow coefficient x, (m^3/s)/Pa^0.5"},
 };
+_Static_assert(HL_COUNT(ports) == XV + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"p_ref", "Pa", 2.0e6, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-     "reference pressure difference p_open - p_close (spring setting)", NULL},
-    {"p_h", "Pa", 5.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "hysteresis width", NULL},
-    {"tao", "s", 0.01, 1e-12, HUGE_VAL, 0, "time constant of the spool", NULL},
-    {"k_cs", "m^3/(s*Pa)", 1.0e-8, 1e-300, HUGE_VAL, 0,
-     "steady-state pressure-flow gradient due to the spring", NULL},
-    {"k_cf", "m^3/(s*Pa)", 1.0e-8, 1e-300, HUGE_VAL, 0,
-     "steady-state pressure-flow gradient due to the flow forces", NULL},
-    {"q_nom", "m^3/s", 1.0e-3, 0.0, HUGE_VAL, 0,
-     "flow of the fully open valve at the pressure drop p_nom", NULL},
-    {"p_nom", "Pa", VLV_P_NOM_DEFAULT, 1e-300, HUGE_VAL, 0,
-     "nominal pressure drop (a constant 7e6 Pa in Hopsan)", NULL},
+    [PAR_PREF] = {"p_ref", "Pa", 2.0e6, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
+                  "reference pressure difference p_open - p_close (spring setting)", NULL},
+    [PAR_PH] = {"p_h", "Pa", 5.0e5, 0.0, HUGE_VAL, HL_PAR_INPUT, "hysteresis width", NULL},
+    [PAR_TAO] = {"tao", "s", 0.01, 1e-12, HUGE_VAL, 0, "time constant of the spool", NULL},
+    [PAR_KCS] = {"k_cs", "m^3/(s*Pa)", 1.0e-8, 1e-300, HUGE_VAL, 0,
+                 "steady-state pressure-flow gradient due to the spring", NULL},
+    [PAR_KCF] = {"k_cf", "m^3/(s*Pa)", 1.0e-8, 1e-300, HUGE_VAL, 0,
+                 "steady-state pressure-flow gradient due to the flow forces", NULL},
+    [PAR_QNOM] = {"q_nom", "m^3/s", 1.0e-3, 0.0, HUGE_VAL, 0,
+                  "flow of the fully open valve at the pressure drop p_nom", NULL},
+    [PAR_PNOM] = {"p_nom", "Pa", VLV_P_NOM_DEFAULT, 1e-300, HUGE_VAL, 0,
+                  "nominal pressure drop (a constant 7e6 Pa in Hopsan)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_PNOM + 1, "params[]: one row per parameter index");
 
 static hl_status comp_init(hl_comp *c)
 {

@@ -24,12 +24,13 @@
 enum { P1, P2, P3, OUT };
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet 1"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet 2"},
-    {"P3", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
-     "outlet, joined to the inlet at the higher pressure (q3 > 0 out of the valve)"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "-1 when P1 is selected, +1 when P2"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet 1"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet 2"},
+    [P3] = {"P3", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL,
+            "outlet, joined to the inlet at the higher pressure (q3 > 0 out of the valve)"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "-1 when P1 is selected, +1 when P2"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static hl_status shuttle_init(hl_comp *c)
 {
