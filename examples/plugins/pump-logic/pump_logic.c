@@ -38,18 +38,21 @@ typedef struct {
 } pump_logic_state;
 
 static const hl_port_def ports[] = {
-    {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "Pa", "accumulator pressure (absolute)"},
-    {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pump command: 1 run, 0 stop"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "Pa", "accumulator pressure (absolute)"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pump command: 1 run, 0 stop"},
 };
+_Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"p_low", "Pa", 130e5, 0.0, HUGE_VAL, 0,
-     "pump starts when the pressure falls below this (thesis 3.1: 130 bar)", NULL},
-    {"p_high", "Pa", 230e5, 0.0, HUGE_VAL, 0,
-     "pump stops when the pressure reaches this (thesis 3.1: 230 bar; its Appendix 1 code: "
-     "210 bar)",
-     NULL},
+    [PAR_LOW] = {"p_low", "Pa", 130e5, 0.0, HUGE_VAL, 0,
+                 "pump starts when the pressure falls below this (thesis 3.1: 130 bar)", NULL},
+    [PAR_HIGH] =
+        {"p_high", "Pa", 230e5, 0.0, HUGE_VAL, 0,
+         "pump stops when the pressure reaches this (thesis 3.1: 230 bar; its Appendix 1 code: "
+         "210 bar)",
+         NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_HIGH + 1, "params[]: one row per parameter index");
 
 static hl_status pump_logic_init(hl_comp *c)
 {

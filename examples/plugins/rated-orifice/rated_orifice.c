@@ -28,15 +28,17 @@ typedef struct {
 } rated_orifice_state;
 
 static const hl_port_def ports[] = {
-    {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
-    {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
+    [P1] = {"P1", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "inlet (q1 = -q2)"},
+    [P2] = {"P2", HL_DOMAIN_HYDRAULIC, HL_DIR_POWER, 0, NULL, "outlet (q2 > 0 for flow P1 -> P2)"},
 };
+_Static_assert(HL_COUNT(ports) == P2 + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    {"q_nom", "m^3/s", 1.0e-4, 0.0, HUGE_VAL, 0, "rated flow (default 6 L/min)", NULL},
-    {"dp_nom", "Pa", 180.0e5, 1e-6, HUGE_VAL, 0,
-     "pressure drop at the rated flow (default 180 bar)", NULL},
+    [PAR_QNOM] = {"q_nom", "m^3/s", 1.0e-4, 0.0, HUGE_VAL, 0, "rated flow (default 6 L/min)", NULL},
+    [PAR_DPNOM] = {"dp_nom", "Pa", 180.0e5, 1e-6, HUGE_VAL, 0,
+                   "pressure drop at the rated flow (default 180 bar)", NULL},
 };
+_Static_assert(HL_COUNT(params) == PAR_DPNOM + 1, "params[]: one row per parameter index");
 
 static hl_status rated_orifice_step(hl_comp *c, double t)
 {
