@@ -92,6 +92,12 @@ try:
     shutil.copy(os.path.join(root, "examples", "plugins", "pump-logic", "demo.xml"), demo)
     shutil.copy(plugin, demo)
     run("examples/plugins/pump-logic/demo", ["demo.xml", "--allow-plugins"], cwd=demo)
+    # examples/plugins/rated-orifice/demo.xml: the same, with its own plug-in
+    ro = os.path.join(tmp, "rated-orifice")
+    os.mkdir(ro)
+    shutil.copy(os.path.join(root, "examples", "plugins", "rated-orifice", "demo.xml"), ro)
+    shutil.copy(os.path.join(os.path.dirname(plugin), "librated_orifice.so"), ro)
+    run("examples/plugins/rated-orifice/demo", ["demo.xml", "--allow-plugins"], cwd=ro)
 
     # the test models (a plug-in type needs the build's plug-in; bad models on purpose)
     tests = sorted(glob.glob("tests/**/*.xml", recursive=True) +
