@@ -158,7 +158,17 @@ static hl_status stage_times(compile_ctx *cc)
         if (s->def->step > 0 && s->parent) {
             double ratio = parent_dt / s->def->step;
             double r = floor(ratio + 0.5);
-            if (r < 1 || fabs(ratio - r) > 1e-9 * r) {
+            /* substeps are counted in a long: a ratio past 1e9 (a step far below the
+             * parent's, a model document's 1e-40 s) is refused before the conversion */
+            if (r > 1e9) {
+                hl_where ws = hl_loc_where(&s->self->priv->def->loc);
+                ws.component = s->self->name;
+                cc_note(cc, hl_diag_error(m->diag, HL_ERR_RANGE, ws,
+                                       "subsystem step %g s is more than 1e9 times smaller "
+                                       "than its parent's step %g s",
+                                       s->def->step, parent_dt));
+                r = 1;
+            } else if (r < 1 || fabs(ratio - r) > 1e-9 * r) {
                 hl_where ws = hl_loc_where(&s->self->priv->def->loc);
                 ws.component = s->self->name;
                 cc_note(cc, hl_diag_error(m->diag, HL_ERR_RANGE, ws,

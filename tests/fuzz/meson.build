@@ -16,6 +16,8 @@ fuzz_targets = {
   'netlist_files' : {'deps' : [netlist_dep, components_dep], 'extra' : [],
                      'seeds' : [meson.current_source_dir() / 'seeds/netlist_files',
                                 meson.project_source_root() / 'tests/netlist/models']},
+  'model_json' : {'deps' : [netlist_dep, components_dep], 'extra' : [],
+                  'seeds' : [meson.current_source_dir() / 'seeds/model_json']},
   'hmf' : {'deps' : [netlist_dep, components_dep], 'extra' : [],
            'seeds' : [meson.project_source_root() / 'tests/import/models']},
   'hvc' : {'deps' : [netlist_dep, components_dep], 'extra' : [],

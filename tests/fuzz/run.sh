@@ -2,7 +2,7 @@
 # Build the libFuzzer targets (clang, AddressSanitizer + UndefinedBehaviorSanitizer) in
 # ./build-fuzz and run each for SECONDS (default 60), one after the other.
 #   bash tests/fuzz/run.sh [SECONDS] [TARGET...]
-#   targets: netlist netlist_files hmf hvc signal_csv expr batch_plan measured
+#   targets: netlist netlist_files model_json hmf hvc signal_csv expr batch_plan measured
 # Per target it prints the executions and the crashes found (inputs kept under
 # build-fuzz/artifacts/<target>/; copy one into tests/fuzz/regressions/<target>/ to make it
 # a regression test), and ends with "N passed, N failed" (a target that crashed, or did not
@@ -16,7 +16,7 @@ root=$PWD
 secs=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(netlist netlist_files hmf hvc signal_csv expr batch_plan measured)
+[ ${#targets[@]} -gt 0 ] || targets=(netlist netlist_files model_json hmf hvc signal_csv expr batch_plan measured)
 dir=${FUZZ_BUILD_DIR:-build-fuzz}
 shared=/work/shared/hopsan-validation
 
@@ -26,6 +26,7 @@ seeds() {
   case "$1" in
     netlist) echo tests/netlist/models examples ;;
     netlist_files) echo tests/fuzz/seeds/netlist_files tests/netlist/models ;;
+    model_json) echo tests/fuzz/seeds/model_json ;;
     hmf|hvc) echo tests/import/models; [ -d "$shared" ] && echo "$shared" ;;
     signal_csv) echo tests/fuzz/seeds/signal_csv ;;
     expr) echo tests/fuzz/seeds/expr ;;
