@@ -2,7 +2,7 @@
 # docs/netlist.md describes the format. Public headers in include/hoplite/; paths.h is
 # internal to netlist/ and its tests.
 netlist_inc = include_directories('include')
-netlist_src = files('paths.c', 'plugin_path.c', 'expand.c', 'xml_safe.c', 'reader.c', 'writer.c',
+netlist_src = files('paths.c', 'plugin_path.c', 'expand.c', 'xml_safe.c', 'reader.c', 'writer.c', 'update.c',
   'hmf.c', 'hmf_map.c', 'hvc.c', 'json.c')
 netlist_lib = static_library('hoplite_netlist', netlist_src,
   include_directories : netlist_inc, dependencies : [core_dep, xml_dep, cjson_dep])

@@ -42,6 +42,7 @@
 #include "expand.h"
 #include "paths.h"
 #include "plugin_path.h"
+#include "writer_parts.h"
 #include "xml_safe.h"
 
 
@@ -1513,6 +1514,23 @@ hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf, size_t
     file_frame frame = {name, 0, 0, 0, 0, NULL};
     hl_status s = reader_trust(&r, NULL, name)
                       ? read_root(&r, buf ? buf : "", len, name, NULL, &frame, out)
+                      : r.first;
+    reader_done(&r);
+    return s;
+}
+
+hl_status nl_read_memory_as(const hl_registry *reg, const char *buf, size_t len,
+                            const char *path, const hl_netlist_limits *limits, hl_diag *d,
+                            hl_model **out)
+{
+    *out = NULL;
+    reader r;
+    if (!reader_init(&r, reg, limits, d))
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0),
+                             "cannot create a C numeric locale");
+    file_frame frame = {path, 0, 0, 0, 0, NULL};
+    hl_status s = reader_trust(&r, path, path)
+                      ? read_root(&r, buf, len, path, path, &frame, out)
                       : r.first;
     reader_done(&r);
     return s;

@@ -25,6 +25,7 @@
 #include <hoplite/netlist.h>
 #include "edited.h"
 #include "paths.h"
+#include "writer_parts.h"
 
 typedef struct writer {
     char *buf;
@@ -459,4 +460,87 @@ hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d)
     free(w.buf);
     free(w.out_dir);
     return s;
+}
+
+/* ------------------------------------------------- pieces (writer_parts.h) ---- */
+
+hl_status nl_item_text(const hl_def_comp *c, int level, const char *out_path, hl_diag *d,
+                       char **out)
+{
+    *out = NULL;
+    writer w;
+    memset(&w, 0, sizeof w);
+    w.d = d;
+    w.first = HL_OK;
+    w.out_path = out_path;
+    w.out_dir = nl_path_dir(out_path);
+    w.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    if (!w.out_dir || !w.c_locale) {
+        free(w.out_dir);
+        if (w.c_locale)
+            freelocale(w.c_locale);
+        return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(out_path, 0), "out of memory");
+    }
+    locale_t old = uselocale(w.c_locale);
+    write_item(&w, c, level);
+    uselocale(old);
+    freelocale(w.c_locale);
+    free(w.out_dir);
+    if (w.oom)
+        fail(&w, hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(),
+                               "out of memory writing the netlist"));
+    if (w.first != HL_OK) {
+        free(w.buf);
+        return w.first;
+    }
+    /* without the indentation before it and the newline after it */
+    size_t skip = (size_t)level * 2;
+    size_t n = w.len > skip ? w.len - skip : 0;
+    if (n && w.buf[skip + n - 1] == '\n')
+        n--;
+    memmove(w.buf, w.buf + skip, n);
+    w.buf[n] = '\0';
+    *out = w.buf;
+    return HL_OK;
+}
+
+int nl_double_text(double v, char *out, size_t n)
+{
+    if (!isfinite(v))
+        return 0;
+    writer w;
+    memset(&w, 0, sizeof w);
+    w.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+    if (!w.c_locale)
+        return 0;
+    locale_t old = uselocale(w.c_locale);
+    format_double(&w, v, out, n);
+    uselocale(old);
+    freelocale(w.c_locale);
+    return 1;
+}
+
+int nl_xml_text_ok(const char *v)
+{
+    const unsigned char *p = (const unsigned char *)v;
+    while (*p) {
+        size_t n = xml_char_len(p);
+        if (n == 0)
+            return 0;
+        p += n;
+    }
+    return 1;
+}
+
+char *nl_output_path(const char *out_path, const char *stored, const char *as_written)
+{
+    writer w;
+    memset(&w, 0, sizeof w);
+    w.out_path = out_path;
+    w.out_dir = nl_path_dir(out_path);
+    if (!w.out_dir)
+        return NULL;
+    char *p = path_for_output(&w, stored, as_written);
+    free(w.out_dir);
+    return p;
 }

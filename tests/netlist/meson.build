@@ -40,3 +40,11 @@ netlist_json_exe = executable('test_netlist_json', 'test_netlist_json.c',
 foreach t : ['json_roundtrip', 'json_edited', 'json_errors', 'json_registry']
   test('netlist_' + t, netlist_json_exe, args : [t], suite : 'netlist')
 endforeach
+
+# A model written over its own file in place (hl_netlist_write_over).
+netlist_update_exe = executable('test_netlist_update', 'test_netlist_update.c',
+  include_directories : testkit_inc, dependencies : [netlist_dep, components_dep, cjson_dep],
+  c_args : netlist_test_args + ['-DEXAMPLES_DIR="@0@"'.format(meson.project_source_root() / 'examples')])
+foreach t : ['update_one_param', 'update_edits', 'update_fallback']
+  test('netlist_' + t, netlist_update_exe, args : [t], suite : 'netlist')
+endforeach

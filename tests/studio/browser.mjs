@@ -405,6 +405,18 @@ cases.editing = async ({ page }) => {
   check(overlaps(boxes).length === 0, "no overlaps after editing");
 };
 
+// One parameter changed on the page and saved over the opened file: the Python side checks
+// that the file's diff against the original is that one attribute.
+cases.save_edit = async ({ page }) => {
+  await open(page, "&open=step-response/model.xml");
+  await page.waitForFunction(() => document.body.dataset.opened === "step-response/model.xml");
+  await setParam(page, "orifice", "Kc", "2e-11");
+  await page.fill("#savepath", "step-response/model.xml");
+  await page.click("#save");
+  await page.waitForFunction(() => document.body.dataset.saved === "step-response/model.xml");
+  result({ saved: "step-response/model.xml" });
+};
+
 // Plots: variables, display units, zoom, cursor readout, runs overlaid.
 cases.plot = async ({ page }) => {
   await open(page, "&open=step-response/model.xml");

@@ -8,6 +8,7 @@ fails. Screenshots go to the build folder (tests/studio/artifacts/).
 
 Usage: test_browser.py CASE
 """
+import difflib
 import fcntl
 import hashlib
 import json
@@ -122,6 +123,18 @@ def main():
             if not (st2 == 200 and not j2["written"] and before == after):
                 raise AssertionError(f"saving the unchanged model changed it: {st2} {j2}")
             print("ok: saving the unchanged model leaves the file byte-identical")
+        if case == "save_edit":
+            # the saved file is the original with Kc's one attribute value changed
+            orig = open(os.path.join(SRC, "examples", "step-response", "model.xml")).read()
+            now = open(os.path.join(d, results[0]["saved"])).read()
+            a, b = orig.splitlines(keepends=True), now.splitlines(keepends=True)
+            changed = [(x, y) for x, y in zip(a, b) if x != y]
+            print("".join(difflib.unified_diff(a, b, "original", "saved")))
+            want = ('<param name="Kc" value="kc"/>', '<param name="Kc" value="2e-11"/>')
+            if len(a) != len(b) or len(changed) != 1 or \
+                    changed[0][0].replace(*want) != changed[0][1] or want[0] not in changed[0][0]:
+                raise AssertionError("the save changed more than Kc's value")
+            print("ok: the saved file differs from the original in Kc's value only")
     finally:
         rc = s.stop()
         shutil.rmtree(d, ignore_errors=True)

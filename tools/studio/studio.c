@@ -427,7 +427,8 @@ static enum MHD_Result answer_layout(hl_studio *s, struct MHD_Connection *c, con
 }
 
 /* Save: an unchanged model (its document equal to the file's own) leaves the file as it
- * is, byte for byte; otherwise the netlist writer writes it (atomically). A save over one
+ * is, byte for byte; otherwise the model is written over the file in place, keeping its
+ * comments and layout (hl_netlist_write_over; a new file: the netlist writer), atomically. A save over one
  * of the model's own subsystem files is refused. */
 static enum MHD_Result answer_save(hl_studio *s, struct MHD_Connection *c, const request *rq)
 {
@@ -469,12 +470,14 @@ static enum MHD_Result answer_save(hl_studio *s, struct MHD_Connection *c, const
             hl_model_destroy(old);
         hl_diag_destroy(od);
     }
+    int kept = 0;
     if (st == HL_OK && !unchanged)
-        st = hl_netlist_write(m, path, d);
+        st = hl_netlist_write_over(m, path, &s->limits.netlist, d, &kept);
     pthread_mutex_unlock(&s->lock);
     cJSON *j = cJSON_CreateObject();
     cJSON_AddBoolToObject(j, "ok", st == HL_OK);
     cJSON_AddBoolToObject(j, "written", st == HL_OK && !unchanged);
+    cJSON_AddBoolToObject(j, "kept", kept);
     cJSON_AddStringToObject(j, "path", path);
     cJSON_AddItemToObject(j, "messages", messages_json(d));
     if (m)

@@ -58,6 +58,20 @@ HL_API hl_status hl_netlist_read_memory(const hl_registry *reg, const char *buf,
  * characters, invalid UTF-8, a non-finite number), HL_ERR_IO when the file cannot be
  * written. */
 HL_API hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d);
+/* Write the model over the netlist file `path` it was read from, keeping the rest of the
+ * file: the file's XML tree is edited in place (changed values and positions set, removed
+ * items, parameters, start values, connections and logs taken out, new ones added after
+ * their kind's last element with their neighbours' indentation), so comments, unknown
+ * elements, attribute order and layout stay, and a number whose text still reads as the
+ * model's value ("10 ms") keeps that text (docs/netlist.md, "Writing over a file"). The
+ * edited text is read back as that file and must be the model (it writes as the model
+ * writes); when it is not (a change the edit cannot express, such as items reordered), or
+ * `path` does not hold a netlist libxml2 reads, this is hl_netlist_write. Atomic, as
+ * hl_netlist_write. *kept (may be NULL) is 1 when the file was edited in place. limits
+ * bound the reading of the old file (NULL: defaults). */
+HL_API hl_status hl_netlist_write_over(const hl_model *m, const char *path,
+                                       const hl_netlist_limits *limits, hl_diag *d,
+                                       int *kept);
 /* Write to a malloc'd NUL-terminated string (*out, caller frees; *len its length, len may
  * be NULL). Paths are written relative to the current directory (the way
  * hl_netlist_read_memory reads them). */
