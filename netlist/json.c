@@ -51,6 +51,10 @@ static cJSON *item_json(const hl_def_comp *c)
         ok = ok && add_str(o, "type", c->type);
     if (c->has_xy)
         ok = ok && add_num(o, "x", c->x) && add_num(o, "y", c->y);
+    if (c->rotate)
+        ok = ok && add_num(o, "rotate", c->rotate);
+    if (c->flip)
+        ok = ok && add_str(o, "flip", c->flip == 'v' ? "v" : "h");
     ok = ok && cJSON_AddItemToObject(o, "params", param_list(c->params, c->nparams));
     if (c->type) {
         cJSON *st = cJSON_CreateArray();
@@ -363,6 +367,16 @@ static void read_item(reader *r, hl_def_system *s, const cJSON *e, const char *p
         bad = 1;
     else if (hx)
         hl_def_set_xy(c, x, y);
+    double rot = 0.0;
+    const char *flip = str_of(e, "flip", &bad);
+    if ((num_of(e, "rotate", &rot, &bad) || flip) &&
+        (rot != floor(rot) || fabs(rot) > 360.0 ||
+         hl_def_set_orient(c, (int)rot, flip && flip[0] && !flip[1] ? flip[0] : flip ? -1 : 0) !=
+             HL_OK)) {
+        problem(r, HL_ERR_PARSE, name,
+                "item '%s': rotate is 0, 90, 180 or 270 and flip 'h' or 'v'", name);
+        return;
+    }
     const cJSON *params = arr_of(e, "params", &bad), *starts = arr_of(e, "starts", &bad);
     if (bad) {
         problem(r, HL_ERR_PARSE, name, "a member of item '%s' has the wrong kind of value",

@@ -424,7 +424,7 @@ typedef struct attr_def {
     int required;
 } attr_def;
 
-#define MAX_ATTRS 6
+#define MAX_ATTRS 8
 
 /* Attribute values of one element, in the order of its attr_def table (NULL if absent). */
 typedef struct attrs {
@@ -800,7 +800,37 @@ static void read_param(const walk *w, hl_def_comp *c, const xmlNode *n)
 }
 
 static const attr_def A_COMPONENT[] = {
-    {"type", 1}, {"name", 1}, {"x", 0}, {"y", 0}, {NULL, 0}};
+    {"type", 1}, {"name", 1}, {"x", 0}, {"y", 0}, {"rotate", 0}, {"flip", 0}, {NULL, 0}};
+
+/* rotate= and flip= of an item (either may be NULL): set on c when both are right. */
+static void read_orient(const walk *w, const xmlNode *el, const char *rot, const char *flip,
+                        hl_def_comp *c)
+{
+    int r = 0, f = 0, ok = 1;
+    if (rot) {
+        if (!strcmp(rot, "0") || !strcmp(rot, "90") || !strcmp(rot, "180") ||
+            !strcmp(rot, "270")) {
+            r = atoi(rot);
+        } else {
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), "rotate",
+                       "attribute 'rotate' of <%s> is 0, 90, 180 or 270 (degrees clockwise), "
+                       "got '%.60s'", nm(el), rot);
+            ok = 0;
+        }
+    }
+    if (flip) {
+        if (!strcmp(flip, "h") || !strcmp(flip, "v")) {
+            f = flip[0];
+        } else {
+            rd_err_var(w->r, HL_ERR_PARSE, w->file, nl_xml_line(el), "flip",
+                       "attribute 'flip' of <%s> is 'h' (mirrored left-right) or 'v' "
+                       "(top-bottom), got '%.60s'", nm(el), flip);
+            ok = 0;
+        }
+    }
+    if (ok && c)
+        (void)hl_def_set_orient(c, r, f);
+}
 
 static void read_component(const walk *w, hl_def_system *s, const xmlNode *el)
 {
@@ -822,6 +852,7 @@ static void read_component(const walk *w, hl_def_system *s, const xmlNode *el)
     }
     if (c && xy == 1)
         hl_def_set_xy(c, x, y);
+    read_orient(w, el, a.v[4], a.v[5], c);
     for (const xmlNode *n = el->children; n; n = n->next) {
         if (skip_non_element(w, el, n))
             continue;
@@ -1087,8 +1118,9 @@ static void read_subsystem_file(const walk *w, hl_def_comp *item, const char *fi
     free(path);
 }
 
-static const attr_def A_SUBSYSTEM[] = {{"name", 1}, {"file", 0}, {"x", 0},
-                                       {"y", 0},    {"step", 0}, {NULL, 0}};
+static const attr_def A_SUBSYSTEM[] = {{"name", 1},   {"file", 0}, {"x", 0},
+                                       {"y", 0},      {"step", 0}, {"rotate", 0},
+                                       {"flip", 0},   {NULL, 0}};
 
 static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
 {
@@ -1122,6 +1154,7 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
             hl_def_set_xy(item, x, y);
         item->sub->step = step;
     }
+    read_orient(w, el, a.v[5], a.v[6], item);
     if (file_ref) {
         static const char *const allowed[] = {"param", NULL};
         for (const xmlNode *n = el->children; n; n = n->next) {

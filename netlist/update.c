@@ -255,6 +255,20 @@ static void set_xy(upd *u, xmlNode *n, int has_xy, double x, double y)
     set_num(u, n, "y", y);
 }
 
+/* rotate= and flip= of an item element (absent when 0) */
+static void set_orient(upd *u, xmlNode *n, const hl_def_comp *c)
+{
+    xmlChar *cur = xmlGetNoNsProp(n, (const xmlChar *)"rotate");
+    int same = cur ? atoi((const char *)cur) == c->rotate : c->rotate == 0;
+    xmlFree(cur);
+    if (!same) {
+        char buf[8];
+        snprintf(buf, sizeof buf, "%d", c->rotate);
+        set_attr(u, n, "rotate", c->rotate ? buf : NULL);
+    }
+    set_attr(u, n, "flip", c->flip == 'v' ? "v" : c->flip == 'h' ? "h" : NULL);
+}
+
 /* A new leaf element <tag a0="v0" a1="v1" .../> (NULL-terminated name, value pairs). */
 static xmlNode *new_leaf(upd *u, xmlDocPtr doc, const char *tag, const char *const *av)
 {
@@ -521,6 +535,7 @@ static int update_item(upd *u, xmlNode *e, const hl_def_comp *c, int level)
             return 0;
         set_attr(u, e, "type", c->type);
         set_xy(u, e, c->has_xy, c->x, c->y);
+        set_orient(u, e, c);
         update_params(u, e, "param", c->params, c->nparams);
         update_starts(u, e, c);
         return 1;
@@ -545,6 +560,7 @@ static int update_item(upd *u, xmlNode *e, const hl_def_comp *c, int level)
     }
     xmlFree(file);
     set_xy(u, e, c->has_xy, c->x, c->y);
+    set_orient(u, e, c);
     if (sub->step > 0.0)
         set_num(u, e, "step", sub->step);
     else

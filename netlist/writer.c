@@ -248,6 +248,18 @@ static void write_xy(writer *w, int has_xy, double x, double y, const hl_loc *lo
     num_attr(w, "y", y, loc);
 }
 
+/* rotate= and flip= of an item, when it is not drawn as it comes */
+static void write_orient(writer *w, const hl_def_comp *c)
+{
+    if (c->rotate) {
+        char buf[8];
+        snprintf(buf, sizeof buf, "%d", c->rotate);
+        attr(w, "rotate", buf, &c->loc);
+    }
+    if (c->flip)
+        attr(w, "flip", c->flip == 'v' ? "v" : "h", &c->loc);
+}
+
 static void write_system_body(writer *w, const hl_def_system *s, int level);
 
 int nl_changed_since_read(const hl_def_system *s)
@@ -274,6 +286,7 @@ static void write_item(writer *w, const hl_def_comp *c, int level)
         if (by_ref)
             path_attr(w, "file", sub->source, sub->file_ref, &c->loc);
         write_xy(w, c->has_xy, c->x, c->y, &c->loc);
+        write_orient(w, c);
         if (sub->step > 0.0)
             num_attr(w, "step", sub->step, &c->loc);
         if (by_ref) {
@@ -302,6 +315,7 @@ static void write_item(writer *w, const hl_def_comp *c, int level)
     attr(w, "type", c->type, &c->loc);
     attr(w, "name", c->name, &c->loc);
     write_xy(w, c->has_xy, c->x, c->y, &c->loc);
+    write_orient(w, c);
     if (c->nparams == 0 && c->nstarts == 0) {
         puts_(w, "/>\n");
         return;

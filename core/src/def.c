@@ -405,6 +405,18 @@ hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const 
     return HL_OK;
 }
 
+hl_status hl_def_set_orient(hl_def_comp *c, int rotate, int flip)
+{
+    if ((rotate != 0 && rotate != 90 && rotate != 180 && rotate != 270) ||
+        (flip != 0 && flip != 'h' && flip != 'v'))
+        return HL_ERR_RANGE;
+    if (c->owner && (c->rotate != rotate || c->flip != flip))
+        c->owner->edited = 1;
+    c->rotate = rotate;
+    c->flip = flip;
+    return HL_OK;
+}
+
 void hl_def_set_xy(hl_def_comp *c, double x, double y)
 {
     if (c->owner)

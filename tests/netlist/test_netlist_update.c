@@ -6,8 +6,8 @@
  * original text with that one attribute value replaced, byte for byte. update_edits: in a
  * file with comments, a processing instruction, tab indentation, unusual attribute order
  * and a time with a unit, a moved block, a removed component (with its connection and log),
- * an added component, connection, system parameter and start value, and a removed
- * parameter: the file reads back as the edited model (dc_compare_models), every comment
+ * an added component, connection, system parameter and start value, a removed
+ * parameter and a turned block (rotate=): the file reads back as the edited model (dc_compare_models), every comment
  * and untouched line is still there, and the unit-spelled time is kept. update_fallback:
  * items reordered cannot be expressed element by element: the whole file is written by
  * the netlist writer instead (kept = 0), and reads as the model.
@@ -163,6 +163,7 @@ static void edit_many(cJSON *doc)
     /* the orifice moved */
     cJSON *o = doc_item(doc, "orifice");
     cJSON_ReplaceItemInObject(o, "x", cJSON_CreateNumber(120));
+    cJSON_AddNumberToObject(o, "rotate", 90);
     /* the gauge removed, with its connection and log */
     cJSON *items = cJSON_GetObjectItem(sys, "items");
     cJSON_DeleteItemFromArray(items, 3);
@@ -219,7 +220,8 @@ static int test_update_edits(void)
         "\n\n\t<!-- the circuit -->\n",
         "\t<component name=\"supply\" type=\"hydraulic.pressure_source\" y=\"10\" x=\"1.50\">\n"
         "\t\t<param value=\"p_s\" name=\"p\"/>\n\t</component>\n",
-        "\t<component type=\"hydraulic.laminar_orifice\" name=\"orifice\" x=\"120\" y=\"10\"/>\n",
+        "\t<component type=\"hydraulic.laminar_orifice\" name=\"orifice\" x=\"120\" y=\"10\" "
+        "rotate=\"90\"/>\n",
         "\t<connect from=\"orifice.P2\" to=\"chamber.P1\"/> <!-- into the chamber -->\n",
         "\t<component type=\"hydraulic.pressure_sensor\" name=\"gauge_2\" x=\"250\" y=\"0\"/>\n",
         "\t<connect from=\"gauge_2.P1\" to=\"chamber.P2\"/>\n",

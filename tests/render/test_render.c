@@ -12,6 +12,8 @@
 #include <hoplite/render.h>
 #include "testkit.h"
 
+#include <cjson/cJSON.h>
+
 typedef struct fixture {
     hl_diag *d;
     hl_registry *reg;
@@ -270,7 +272,129 @@ static int test_subsystem_inside(void)
     return 0;
 }
 
+/* The layout document's block `name` (cJSON, in root). */
+static cJSON *layout_block(cJSON *root, const char *name)
+{
+    cJSON *b;
+    cJSON_ArrayForEach(b, cJSON_GetObjectItem(root, "blocks"))
+        if (strcmp(cJSON_GetObjectItem(b, "name")->valuestring, name) == 0)
+            return b;
+    return NULL;
+}
+
+static cJSON *layout_of(const hl_model *m, hl_diag *d)
+{
+    hl_render_opts o;
+    memset(&o, 0, sizeof o);
+    o.all_ports = 1;
+    char *text = NULL;
+    if (hl_render_layout_json(m, &o, &text, NULL, d) != HL_OK)
+        return NULL;
+    cJSON *j = cJSON_Parse(text);
+    free(text);
+    return j;
+}
+
+/* rotate= and flip= (docs/netlist.md): the valve (ports on top and bottom) turned a
+ * quarter clockwise, the cylinder mirrored: every port moves as the turn or the mirror
+ * moves its offset from the centre, and its side with it; the box of the turned one is
+ * the upright one's turned; the symbol is drawn otherwise (its SVG differs) and the
+ * diagram still has ink in every box with no overlap. The attributes read from and write
+ * to the netlist. */
+static int test_rotate_flip(void)
+{
+    fixture f;
+    ENSURE(load(&f, "circuit.xml") == 0);
+    cJSON *up = layout_of(f.m, f.d);
+    ENSURE(up != NULL);
+    hl_def_system *root = hl_model_root(f.m);
+    hl_def_comp *valve = NULL, *cyl = NULL;
+    for (size_t i = 0; i < root->ncomps; i++) {
+        if (!strcmp(root->comps[i]->name, "valve"))
+            valve = root->comps[i];
+        if (!strcmp(root->comps[i]->name, "cyl"))
+            cyl = root->comps[i];
+    }
+    ENSURE(valve && cyl);
+    ENSURE(hl_def_set_orient(valve, 45, 0) == HL_ERR_RANGE);
+    ENSURE(hl_def_set_orient(valve, 90, 0) == HL_OK);
+    ENSURE(hl_def_set_orient(cyl, 0, 'h') == HL_OK);
+    cJSON *turned = layout_of(f.m, f.d);
+    ENSURE(turned != NULL);
+    static const char *const sides90[][2] = {
+        {"left", "top"}, {"top", "right"}, {"right", "bottom"}, {"bottom", "left"}};
+    static const char *const sidesh[][2] = {
+        {"left", "right"}, {"right", "left"}, {"top", "top"}, {"bottom", "bottom"}};
+    for (int k = 0; k < 2; k++) {
+        const char *name = k == 0 ? "valve" : "cyl";
+        cJSON *a = layout_block(up, name), *b = layout_block(turned, name);
+        ENSURE(a && b);
+        double aw = cJSON_GetObjectItem(a, "w")->valuedouble,
+               ah = cJSON_GetObjectItem(a, "h")->valuedouble;
+        double bw = cJSON_GetObjectItem(b, "w")->valuedouble,
+               bh = cJSON_GetObjectItem(b, "h")->valuedouble;
+        ENSURE(k == 0 ? (bw == ah && bh == aw) : (bw == aw && bh == ah));
+        ENSURE(strcmp(cJSON_GetObjectItem(a, "svg")->valuestring,
+                      cJSON_GetObjectItem(b, "svg")->valuestring) != 0);
+        cJSON *pa = cJSON_GetObjectItem(a, "ports"), *pb = cJSON_GetObjectItem(b, "ports");
+        ENSURE(cJSON_GetArraySize(pa) == cJSON_GetArraySize(pb) && cJSON_GetArraySize(pa) > 1);
+        for (int i = 0; i < cJSON_GetArraySize(pa); i++) {
+            cJSON *p = cJSON_GetArrayItem(pa, i), *q = cJSON_GetArrayItem(pb, i);
+            double x = cJSON_GetObjectItem(p, "x")->valuedouble,
+                   y = cJSON_GetObjectItem(p, "y")->valuedouble;
+            double qx = cJSON_GetObjectItem(q, "x")->valuedouble,
+                   qy = cJSON_GetObjectItem(q, "y")->valuedouble;
+            /* a clockwise quarter turn on screen (y down): (x, y) -> (-y, x) */
+            ENSURE_NEAR(qx, k == 0 ? -y : -x, 1e-9);
+            ENSURE_NEAR(qy, k == 0 ? x : y, 1e-9);
+            const char *s0 = cJSON_GetObjectItem(p, "side")->valuestring;
+            const char *s1 = cJSON_GetObjectItem(q, "side")->valuestring;
+            for (int j = 0; j < 4; j++)
+                if (!strcmp(s0, (k == 0 ? sides90 : sidesh)[j][0]))
+                    ENSURE(!strcmp(s1, (k == 0 ? sides90 : sidesh)[j][1]));
+        }
+    }
+    ENSURE(cJSON_GetObjectItem(layout_block(turned, "valve"), "rotate")->valueint == 90);
+    ENSURE(!strcmp(cJSON_GetObjectItem(layout_block(turned, "cyl"), "flip")->valuestring, "h"));
+    cJSON_Delete(up);
+    cJSON_Delete(turned);
+    hl_render_opts o;
+    memset(&o, 0, sizeof o);
+    ENSURE_OK(hl_render_draw(f.m, &o, &f.c, &f.boxes, &f.n, f.d), f.d);
+    ENSURE(check_boxes(f.c, f.boxes, f.n, f.d) == 0);
+    /* the netlist carries them */
+    char *text = NULL;
+    ENSURE_OK(hl_netlist_write_memory(f.m, &text, NULL, f.d), f.d);
+    ENSURE(strstr(text, "name=\"valve\" x=\"320\" y=\"200\" rotate=\"90\"/>") != NULL);
+    ENSURE(strstr(text, "name=\"cyl\" x=\"460\" y=\"60\" flip=\"h\"/>") != NULL);
+    hl_model *back = NULL;
+    ENSURE_OK(hl_netlist_read_memory(f.reg, text, strlen(text), "turned.xml", NULL, f.d, &back),
+              f.d);
+    const hl_def_system *br = hl_model_root_c(back);
+    int seen = 0;
+    for (size_t i = 0; i < br->ncomps; i++) {
+        if (!strcmp(br->comps[i]->name, "valve"))
+            seen += br->comps[i]->rotate == 90 && br->comps[i]->flip == 0;
+        if (!strcmp(br->comps[i]->name, "cyl"))
+            seen += br->comps[i]->rotate == 0 && br->comps[i]->flip == 'h';
+    }
+    ENSURE(seen == 2);
+    hl_model_destroy(back);
+    free(text);
+    /* a wrong value is refused with the attribute named */
+    const char *bad = "<model><component type=\"hydraulic.tank\" name=\"t\" rotate=\"45\"/>"
+                      "</model>";
+    hl_diag *d2 = hl_diag_create();
+    ENSURE(hl_netlist_read_memory(f.reg, bad, strlen(bad), "bad.xml", NULL, d2, &back) ==
+           HL_ERR_PARSE);
+    ENSURE(tk_diag_has(d2, "'rotate'"));
+    hl_diag_destroy(d2);
+    unload(&f);
+    return 0;
+}
+
 static const tk_test tests[] = {
+    {"rotate_flip", test_rotate_flip},
     {"positions_from_hints", test_positions_from_hints},
     {"hmf_positions", test_hmf_positions},
     {"auto_layout_no_overlap", test_auto_layout_no_overlap},

@@ -417,6 +417,54 @@ cases.save_edit = async ({ page }) => {
   result({ saved: "step-response/model.xml" });
 };
 
+// R and F on a selected block: its ports move as render turns them (drawn by the server),
+// undo and redo bring them back and again, and the saved file carries rotate= and flip=.
+cases.rotate_flip = async ({ page }) => {
+  await open(page, "&open=step-response/model.xml");
+  await page.waitForFunction(() => document.body.dataset.opened === "step-response/model.xml");
+  // pin offsets from the block's centre (view units, from the page's own drawing)
+  const pins = () => page.evaluate(() => {
+    const g = document.querySelector('g.blk[data-name="orifice"]');
+    return [...g.querySelectorAll("circle.pin")].map((c) => [c.dataset.end,
+      +c.getAttribute("cx"), +c.getAttribute("cy")]);
+  });
+  const settled = async (want) => {
+    await idle(page);
+    await page.waitForFunction((w) => {
+      const g = document.querySelector('g.blk[data-name="orifice"]');
+      const c = g && g.querySelector('circle.pin[data-end="orifice.P1"]');
+      return c && Math.abs(+c.getAttribute("cx") - w[0]) < 0.01 && Math.abs(+c.getAttribute("cy") - w[1]) < 0.01;
+    }, want, { timeout: 10000 });
+  };
+  const up = await pins();
+  const p1 = up.find((p) => p[0] === "orifice.P1");
+  check(Math.abs(p1[1]) > 1 && Math.abs(p1[2]) < 0.01, "P1 of the upright orifice is on a side, level with the centre");
+  await select(page, "orifice");
+  await page.keyboard.press("r");
+  await settled([-p1[2], p1[1]]);
+  const turned = await pins();
+  for (const [n, x, y] of up) {
+    const t = turned.find((p) => p[0] === n);
+    check(Math.abs(t[1] + y) < 0.01 && Math.abs(t[2] - x) < 0.01, `R: ${n} turned a quarter clockwise`);
+  }
+  await page.keyboard.press("f");
+  await settled([-p1[2], -p1[1]]); // mirrored in the symbol's frame (x -> -x), then turned
+  check(true, "F mirrors the turned block");
+  await page.keyboard.press("Control+z");
+  await settled([-p1[2], p1[1]]);
+  await page.keyboard.press("Control+z");
+  await settled([p1[1], p1[2]]);
+  check(true, "undo twice: upright again");
+  await page.keyboard.press("Control+y");
+  await settled([-p1[2], p1[1]]);
+  check(true, "redo: turned again");
+  await page.screenshot({ path: path.join(ART, "rotate_flip.png") });
+  await page.fill("#savepath", "turned.xml");
+  await page.click("#save");
+  await page.waitForFunction(() => document.body.dataset.saved === "turned.xml");
+  result({ saved: "turned.xml" });
+};
+
 // Plots: variables, display units, zoom, cursor readout, runs overlaid.
 cases.plot = async ({ page }) => {
   await open(page, "&open=step-response/model.xml");

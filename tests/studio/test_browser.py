@@ -123,6 +123,11 @@ def main():
             if not (st2 == 200 and not j2["written"] and before == after):
                 raise AssertionError(f"saving the unchanged model changed it: {st2} {j2}")
             print("ok: saving the unchanged model leaves the file byte-identical")
+        if case == "rotate_flip":
+            text = open(os.path.join(d, results[0]["saved"])).read()
+            if 'name="orifice" x="240" y="100" rotate="90">' not in text:
+                raise AssertionError("the saved file does not carry the orifice's rotate=\"90\"")
+            print("ok: the saved file carries rotate=\"90\" on the orifice")
         if case == "save_edit":
             # the saved file is the original with Kc's one attribute value changed
             orig = open(os.path.join(SRC, "examples", "step-response", "model.xml")).read()

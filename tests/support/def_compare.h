@@ -96,6 +96,8 @@ static inline int dc_compare_comp(const char *path, const hl_def_comp *a,
         DC_STR(p, "var", a->starts[i].var, b->starts[i].var);
         DC_STR(p, "value", a->starts[i].value, b->starts[i].value);
     }
+    DC_N(path, "rotate", a->rotate, b->rotate);
+    DC_N(path, "flip", a->flip, b->flip);
     DC_N(path, "has_xy", a->has_xy, b->has_xy);
     if (a->has_xy) {
         DC_DBL(path, "x", a->x, b->x);

@@ -165,9 +165,32 @@ static dl_item *add_item(hl_draw *c, dl_kind kind, const double *xy, size_t npts
     it->first = c->npts;
     it->npts = npts;
     it->cls = c->cur_class;
-    memcpy(c->pts + 2 * c->npts, xy, 2 * npts * sizeof *xy);
+    double *p = c->pts + 2 * c->npts;
+    memcpy(p, xy, 2 * npts * sizeof *xy);
+    if (c->has_xf) {
+        const double *m = c->xf;
+        for (size_t i = 0; i < npts; i++) {
+            double x = p[2 * i], y = p[2 * i + 1];
+            p[2 * i] = m[0] * x + m[2] * y + m[4];
+            p[2 * i + 1] = m[1] * x + m[3] * y + m[5];
+        }
+        /* a rectangle stays one under quarter turns and mirrors: its two corners ordered
+         * again (the outputs take the first as the top left) */
+        if (kind == DL_RECT && npts == 2) {
+            double x0 = fmin(p[0], p[2]), x1 = fmax(p[0], p[2]);
+            double y0 = fmin(p[1], p[3]), y1 = fmax(p[1], p[3]);
+            p[0] = x0, p[1] = y0, p[2] = x1, p[3] = y1;
+        }
+    }
     c->npts += npts;
     return it;
+}
+
+void hl_draw_set_transform(hl_draw *c, const double m[6])
+{
+    c->has_xf = m != NULL;
+    if (m)
+        memcpy(c->xf, m, sizeof c->xf);
 }
 
 static hl_stroke stroke_or_none(const hl_stroke *s)

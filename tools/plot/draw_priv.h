@@ -35,6 +35,8 @@ struct hl_draw {
     char **classes;
     size_t nclasses;
     int cur_class;
+    int has_xf;    /* hl_draw_set_transform: points are mapped by xf as they are recorded */
+    double xf[6];
     int nomem; /* an allocation failed while recording */
     FT_Library ft;
     FT_Face face;

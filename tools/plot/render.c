@@ -45,7 +45,9 @@ typedef struct block {
     sym sym;
     rport *ports;
     size_t nports;
-    double w, h, cx, cy;
+    double w, h, cx, cy;     /* w, h: the box as drawn (turned with the symbol) */
+    double sw, sh;           /* the symbol's own width and height, before turning */
+    int rotate, flip;        /* hl_def_comp's: degrees clockwise; 0, 'h' or 'v' */
     int layer;
     double order;
     int from_hints;
@@ -295,6 +297,50 @@ static int collect_ports(const hl_registry *reg, const hl_def_system *s, block *
     return 1;
 }
 
+/* The block's orientation as the 2x2 part of an hl_draw transform (m0 m1 m2 m3): the
+ * mirror (flip 'h': x -> -x; 'v': y -> -y) first, then the clockwise quarter turns
+ * (screen y grows downwards, so a clockwise turn takes +x to +y). */
+static void orient_matrix(const block *b, double m[4])
+{
+    double fx = b->flip == 'h' ? -1.0 : 1.0, fy = b->flip == 'v' ? -1.0 : 1.0;
+    double co = b->rotate == 90 || b->rotate == 270 ? 0.0 : b->rotate == 180 ? -1.0 : 1.0;
+    double si = b->rotate == 90 ? 1.0 : b->rotate == 270 ? -1.0 : 0.0;
+    m[0] = co * fx;
+    m[1] = si * fx;
+    m[2] = -si * fy;
+    m[3] = co * fy;
+}
+
+static side side_of_dir(double dx, double dy)
+{
+    return dx < -0.5 ? S_LEFT : dx > 0.5 ? S_RIGHT : dy < -0.5 ? S_TOP : S_BOTTOM;
+}
+
+static void lead_dir(side sd, double *dx, double *dy);
+
+/* Turn the block's ports and box with its orientation (shape_block placed them upright). */
+static void orient_block(block *b)
+{
+    b->sw = b->w;
+    b->sh = b->h;
+    if (!b->rotate && !b->flip)
+        return;
+    double m[4];
+    orient_matrix(b, m);
+    for (size_t i = 0; i < b->nports; i++) {
+        rport *p = &b->ports[i];
+        double x = p->dx, y = p->dy, ux, uy;
+        p->dx = m[0] * x + m[2] * y;
+        p->dy = m[1] * x + m[3] * y;
+        lead_dir(p->sd, &ux, &uy);
+        p->sd = side_of_dir(m[0] * ux + m[2] * uy, m[1] * ux + m[3] * uy);
+    }
+    if (b->rotate == 90 || b->rotate == 270) {
+        b->w = b->sh;
+        b->h = b->sw;
+    }
+}
+
 /* Size the block and place its ports along its sides. */
 static void shape_block(hl_draw *c, block *b)
 {
@@ -368,6 +414,7 @@ static void shape_block(hl_draw *c, block *b)
             break;
         }
     }
+    orient_block(b);
 }
 
 /* Block index of a connection end, and the port in it; -1 when it names nothing drawn. */
@@ -785,7 +832,21 @@ static void draw_symbol(const layout *L, const block *b)
 static void draw_block(const layout *L, const block *b, int with_name)
 {
     hl_draw_set_class(L->c, "block");
-    draw_symbol(L, b);
+    if (b->rotate || b->flip) {
+        /* the upright symbol, turned about the block's centre as it is recorded */
+        block up = *b;
+        up.w = b->sw;
+        up.h = b->sh;
+        double m[6], px = X(L, b->cx), py = Y(L, b->cy);
+        orient_matrix(b, m);
+        m[4] = px - (m[0] * px + m[2] * py);
+        m[5] = py - (m[1] * px + m[3] * py);
+        hl_draw_set_transform(L->c, m);
+        draw_symbol(L, &up);
+        hl_draw_set_transform(L->c, NULL);
+    } else {
+        draw_symbol(L, b);
+    }
     hl_draw_set_class(L->c, "port");
     for (size_t i = 0; i < b->nports; i++) {
         const rport *p = &b->ports[i];
@@ -990,6 +1051,8 @@ static hl_status build_layout(const hl_model *m, const hl_render_opts *o, hl_dra
         b->sym = it->type ? symbol_of(it->type) : SYM_SUBSYS;
         b->cx = it->x;
         b->cy = it->y;
+        b->rotate = it->rotate;
+        b->flip = it->flip;
         all_xy &= it->has_xy;
         if (!collect_ports(reg, sys, b, o->all_ports))
             goto nomem;
@@ -1160,6 +1223,8 @@ static cJSON *block_json(hl_draw *c, const block *b, hl_diag *d)
              cJSON_AddNumberToObject(o, "x", b->cx) && cJSON_AddNumberToObject(o, "y", b->cy) &&
              cJSON_AddNumberToObject(o, "w", b->w) && cJSON_AddNumberToObject(o, "h", b->h) &&
              cJSON_AddBoolToObject(o, "from_hints", b->from_hints) &&
+             cJSON_AddNumberToObject(o, "rotate", b->rotate) &&
+             cJSON_AddStringToObject(o, "flip", b->flip == 'h' ? "h" : b->flip == 'v' ? "v" : "") &&
              cJSON_AddStringToObject(o, "svg", svg);
     free(svg);
     if (ok)

@@ -63,6 +63,9 @@ typedef struct hl_def_comp {
     size_t nstarts;
     int has_xy;
     double x, y;         /* layout hints */
+    int rotate;          /* drawing: degrees clockwise, 0, 90, 180 or 270 (netlist rotate=) */
+    int flip;            /* drawing: 0, 'h' mirrored left-right or 'v' top-bottom, before
+                            the rotation (netlist flip=) */
     hl_def_system *sub;  /* the subsystem, when this item is one */
     hl_loc loc;
     hl_def_system *owner; /* the system this item is in */
@@ -176,6 +179,9 @@ HL_API hl_status hl_def_set_param(hl_model *m, hl_def_comp *c, const char *name,
 HL_API hl_status hl_def_set_start(hl_model *m, hl_def_comp *c, const char *port, const char *var,
                                   const char *value, hl_where loc);
 HL_API void hl_def_set_xy(hl_def_comp *c, double x, double y);
+/* How the item is drawn: rotate 0/90/180/270 degrees clockwise, flip 0/'h'/'v' (mirrored
+ * before the rotation). HL_ERR_RANGE (nothing changed) for any other value. */
+HL_API hl_status hl_def_set_orient(hl_def_comp *c, int rotate, int flip);
 HL_API hl_status hl_def_add_port(hl_model *m, hl_def_system *s, const char *name, hl_where loc,
                                  hl_def_port **out);
 /* Connections and log requests are checked at init (names resolve then); their loc is what

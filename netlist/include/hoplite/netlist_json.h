@@ -10,7 +10,8 @@
  *   SYSTEM = {"name": "...", "params": [{"name", "value"}], "ports": [{"name"[, "x", "y"]}],
  *             "items": [ITEM], "connects": [{"from", "to"}][, "step": s]
  *             [, "file": "as written", "source": "resolved path", "edited": false]}
- *   ITEM   = {"name": "...", "type": "hydraulic.volume"[, "x": px, "y": px],
+ *   ITEM   = {"name": "...", "type": "hydraulic.volume"[, "x": px, "y": px]
+ *             [, "rotate": 90][, "flip": "h"],
  *             "params": [{"name", "value"}], "starts": [{"port", "var", "value"}]}
  *            or, for a subsystem, {"name", "system": SYSTEM[, "x", "y"], "params": [...]}
  * A subsystem read from a file keeps "file" and "source"; while "edited" is false the

@@ -174,6 +174,7 @@ function afterHistory() {
   st.selWire = -1;
   draw();
   showProps();
+  refreshBlocks();
 }
 
 // ----------------------------------------------------------------- layout ----
@@ -249,8 +250,10 @@ function round2(v) { return Math.round(v * 100) / 100; }
 // The symbol block of an item: its type's (all ports), or the layout's for a subsystem.
 function blockOf(kind, obj) {
   const b = layoutOf().blocks.get(kind + ":" + obj.name);
+  // a turned or mirrored block is drawn by the server (refreshBlocks), as render draws it
+  const turned = (bb) => (bb.rotate || 0) === (obj.rotate || 0) && (bb.flip || "") === (obj.flip || "");
   if (kind === "item" && obj.type) {
-    if (b && b.type === obj.type) return b;
+    if (b && b.type === obj.type && turned(b)) return b;
     const s = st.sym[obj.type];
     if (s) return s;
     return { w: 80, h: 56, svg: "", ports: [] };
@@ -749,7 +752,24 @@ function keydown(ev) {
     st.sel = new Set(curSys().items.map((i) => i.name));
     draw();
   } else if (k === "delete" || k === "backspace") deleteSel();
+  else if (k === "r" && !ev.ctrlKey && !ev.metaKey && !ev.altKey) orientSel("rotate");
+  else if (k === "f" && !ev.ctrlKey && !ev.metaKey && !ev.altKey) orientSel("flip");
   else if (k === "escape") { st.sel.clear(); st.selWire = -1; draw(); showProps(); }
+}
+
+// R turns the selected blocks a quarter clockwise, F mirrors them left-right (the netlist's
+// rotate= and flip=, docs/netlist.md); undo-able like every change.
+function orientSel(what) {
+  const items = curSys().items.filter((i) => st.sel.has(i.name));
+  if (!items.length) return;
+  change(() => {
+    for (const it of items) {
+      if (what === "rotate") it.rotate = ((it.rotate || 0) + 90) % 360;
+      else it.flip = it.flip ? "" : "h";
+      if (!it.rotate) delete it.rotate;
+      if (!it.flip) delete it.flip;
+    }
+  });
 }
 
 function deleteSel() {

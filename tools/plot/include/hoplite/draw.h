@@ -83,6 +83,11 @@ HL_API const char *hl_draw_font_path(const hl_draw *c);
 /* Tag the items drawn from now on (SVG class attribute, e.g. "trace", "axis"); NULL or ""
  * for none. For tests and style sheets; the raster output ignores it. */
 HL_API void hl_draw_set_class(hl_draw *c, const char *cls);
+/* Map the points of everything drawn from now on by x' = m0 x + m2 y + m4,
+ * y' = m1 x + m3 y + m5 (NULL: no mapping). Meant for quarter turns and mirrors (a rotated
+ * symbol): circles keep their radius, rectangles stay axis-aligned, text stays upright at
+ * its mapped anchor. */
+HL_API void hl_draw_set_transform(hl_draw *c, const double m[6]);
 
 /* A straight segment. */
 HL_API void hl_draw_line(hl_draw *c, double x0, double y0, double x1, double y1,
