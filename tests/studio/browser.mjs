@@ -483,11 +483,25 @@ cases.plot = async ({ page }) => {
   await page.mouse.move(box.x + box.width * 0.3, box.y + box.height / 2);
   const cur = await page.locator("#readout div").first().textContent();
   check(/^t = /.test(cur), "the cursor readout follows the pointer: " + cur);
-  const x1 = await page.evaluate(() => window.getComputedStyle ? document.querySelector("#chart path[data-var]").getAttribute("d").length : 0);
+  const range = () => page.evaluate(() => JSON.parse(document.getElementById("chart").dataset.range));
+  const r0 = await range();
   await page.mouse.wheel(0, -300);
-  await page.waitForTimeout(100);
-  const t0 = await page.locator("#readout div").first().textContent();
-  check(t0 !== cur || x1 > 0, "zoom by the wheel");
+  await page.waitForFunction((a) => JSON.parse(document.getElementById("chart").dataset.range)[1] < a, r0[1]);
+  const r1 = await range();
+  check(Math.abs((r1[1] - r1[0]) - 0.8 * (r0[1] - r0[0])) < 1e-9,
+    `the wheel zooms time: [${r0}] -> [${r1}]`);
+  // Shift+wheel zooms the values about the pointer's value
+  await page.keyboard.down("Shift");
+  await page.mouse.wheel(0, -300);
+  await page.keyboard.up("Shift");
+  await page.waitForFunction((a) => JSON.parse(document.getElementById("chart").dataset.range)[3] !== a, r1[3]);
+  const r2 = await range();
+  check(Math.abs((r2[3] - r2[2]) - 0.8 * (r1[3] - r1[2])) < 1e-9 * Math.abs(r1[3]) + 1e-12 &&
+    r2[0] === r1[0] && r2[1] === r1[1], `Shift+wheel zooms the values only: [${r1}] -> [${r2}]`);
+  await page.dblclick("#chart");
+  await page.waitForFunction((a) => { const r = JSON.parse(document.getElementById("chart").dataset.range);
+    return r[1] === a[1] && r[3] === a[3]; }, r0);
+  check(true, "a double click resets both axes");
   // a second run with another orifice, overlaid
   await page.click("#canvas", { position: { x: 5, y: 5 } });
   await page.waitForFunction(() => document.getElementById("props-title").textContent === "Model");

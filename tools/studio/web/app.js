@@ -37,6 +37,7 @@ const st = {
   plotVars: new Set(["gauge.out"]),
   units: {},          // SI unit -> chosen display unit
   xr: null,           // plot x range [t0, t1], null: all
+  yr: null,           // plot y range [y0, y1] in the display units, null: fit the data
   busy: false,
 };
 
@@ -1128,6 +1129,7 @@ function addRun(res) {
     st.plotVars = new Set(res.vars.slice(0, 1).map((v) => v.name));
   }
   st.xr = null;
+  st.yr = null;
   plotSide();
   plot();
 }
@@ -1171,7 +1173,7 @@ function plotSide() {
         s.appendChild(o);
       }
       s.value = unitChoice(v.unit)[0];
-      s.onchange = () => { st.units[v.unit] = s.value; plot(); };
+      s.onchange = () => { st.units[v.unit] = s.value; st.yr = null; plot(); };
       const l = document.createElement("label");
       l.textContent = v.unit + " in ";
       l.appendChild(s);
@@ -1239,9 +1241,11 @@ function plot() {
   if (!(y1 > y0)) { y0 -= 1; y1 += 1; }
   const pad = (y1 - y0) * 0.05;
   y0 -= pad; y1 += pad;
+  if (st.yr) { y0 = st.yr[0]; y1 = st.yr[1]; }
+  svg.dataset.range = JSON.stringify([t0, t1, y0, y1]);
   const X = (t) => L + (t - t0) / (t1 - t0) * (W - L - R);
   const Y = (v) => T + (1 - (v - y0) / (y1 - y0)) * (H - T - B);
-  st.plotMap = { X, Y, t0, t1, L, R, W, H, T, B };
+  st.plotMap = { X, Y, t0, t1, y0, y1, L, R, W, H, T, B };
   for (const v of niceTicks(y0, y1, 6)) {
     el("line", { x1: L, x2: W - R, y1: Y(v), y2: Y(v), stroke: "#eee" }, svg);
     const t = el("text", { x: L - 4, y: Y(v) + 4, "text-anchor": "end", "font-size": 11 }, svg);
@@ -1314,29 +1318,45 @@ function chartEvents() {
     readout(t);
   });
   svg.addEventListener("pointerleave", () => readout(null));
+  // The wheel zooms time about the pointer; with Shift, or over the y axis, it zooms the
+  // values about the pointer's value (Chrome turns a Shift+wheel into deltaX).
   svg.addEventListener("wheel", (ev) => {
     ev.preventDefault();
     const m = st.plotMap;
     if (!m) return;
     const r = svg.getBoundingClientRect();
     const x = (ev.clientX - r.left) * (m.W / r.width);
-    const t = m.t0 + (x - m.L) / (m.W - m.L - m.R) * (m.t1 - m.t0);
-    const f = ev.deltaY > 0 ? 1.25 : 0.8;
-    st.xr = [t - (t - m.t0) * f, t + (m.t1 - t) * f];
+    const delta = ev.deltaY || ev.deltaX;
+    const f = delta > 0 ? 1.25 : 0.8;
+    if (ev.shiftKey || x < m.L) {
+      const y = (ev.clientY - r.top) * (m.H / r.height);
+      const v = m.y0 + (1 - (y - m.T) / (m.H - m.T - m.B)) * (m.y1 - m.y0);
+      st.yr = [v - (v - m.y0) * f, v + (m.y1 - v) * f];
+    } else {
+      const t = m.t0 + (x - m.L) / (m.W - m.L - m.R) * (m.t1 - m.t0);
+      st.xr = [t - (t - m.t0) * f, t + (m.t1 - t) * f];
+    }
     plot();
   });
+  // Dragging pans time; with Shift it pans the values.
   svg.addEventListener("pointerdown", (ev) => {
     const m = st.plotMap;
     if (!m) return;
     const r = svg.getBoundingClientRect();
-    const x0 = ev.clientX, a = m.t0, b = m.t1;
+    const x0 = ev.clientX, y0 = ev.clientY, a = m.t0, b = m.t1, va = m.y0, vb = m.y1;
     const k = (b - a) / ((m.W - m.L - m.R) * r.width / m.W);
-    const move = (e) => { const dt = -(e.clientX - x0) * k; st.xr = [a + dt, b + dt]; plot(); };
+    const kv = (vb - va) / ((m.H - m.T - m.B) * r.height / m.H);
+    const shift = ev.shiftKey;
+    const move = (e) => {
+      if (shift) { const dv = (e.clientY - y0) * kv; st.yr = [va + dv, vb + dv]; }
+      else { const dt = -(e.clientX - x0) * k; st.xr = [a + dt, b + dt]; }
+      plot();
+    };
     const up = () => { document.removeEventListener("pointermove", move); document.removeEventListener("pointerup", up); };
     document.addEventListener("pointermove", move);
     document.addEventListener("pointerup", up);
   });
-  svg.addEventListener("dblclick", () => { st.xr = null; plot(); });
+  svg.addEventListener("dblclick", () => { st.xr = null; st.yr = null; plot(); });
 }
 
 function showTab(name) {
