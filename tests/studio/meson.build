@@ -7,7 +7,8 @@ studio_env.set('HOPLITE_SOURCE_ROOT', meson.project_source_root())
 studio_env.set('HOPLITE_BUILD_ROOT', meson.project_build_root())
 studio_env.set('HOPLITE_PUMP_LOGIC', pump_logic_plugin.full_path())
 studio_env.set('PYTHONDONTWRITEBYTECODE', '1')
-foreach t : ['token', 'origin', 'paths', 'size', 'runs', 'plugins', 'plugins_cli', 'data_files']
+foreach t : ['token', 'origin', 'paths', 'size', 'runs', 'plugins', 'plugins_cli', 'data_files',
+             'sweep_concurrent']
   test('studio/security_' + t, python3, args : [files('test_security.py'), t],
     env : studio_env, depends : [hoplite_exe, hoplite_studio_lib, pump_logic_plugin], suite : 'studio',
     timeout : 60)

@@ -15,6 +15,7 @@ import shutil
 import socket
 import sys
 import tempfile
+import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -228,6 +229,41 @@ def case_runs(s, d):
     expect(st == 200, "with one run stopped, a new one is accepted")
 
 
+def case_sweep_concurrent(s, d):
+    """A sweep does not hold up the other requests on the model: checks and layouts are
+    answered while its runs go on (before, every model request waited for the sweep)."""
+    doc = long_doc(s, 2000.0)  # 2e7 steps a run: seconds each
+    out = {}
+
+    def sweep():
+        out["t0"] = time.monotonic()
+        out["res"] = s.request("POST", "/api/sweep", body={
+            "model": doc, "param": "kc", "values": ["1e-11", "2e-11", "3e-11", "4e-11"],
+            "summary": "gauge.out"})
+        out["t1"] = time.monotonic()
+
+    th = threading.Thread(target=sweep)
+    th.start()
+    time.sleep(0.5)
+    answered = []
+    while th.is_alive():
+        t = time.monotonic()
+        st, j, _ = s.request("POST", "/api/check", body=model_doc(s))
+        if th.is_alive():
+            answered.append((time.monotonic() - t, st == 200 and j["ok"]))
+        time.sleep(0.1)
+    th.join()
+    st, j, _ = out["res"]
+    print(f"sweep: {st}, {out['t1'] - out['t0']:.2f} s; checks answered during it:",
+          [f"{a:.3f}" for a, _ in answered])
+    expect(st == 200 and j["ok"] and len(j["runs"]) == 4 and
+           all(r["state"] == "ok" for r in j["runs"]), "the sweep ran its four runs")
+    expect(len(answered) >= 3 and all(ok for _, ok in answered),
+           "checks were answered while the sweep went on")
+    med = sorted(a for a, _ in answered)[len(answered) // 2]
+    expect(med < 1.0, f"their median time is under 1 s ({med:.3f} s)")
+
+
 def case_plugins(s, d):
     plug = os.environ["HOPLITE_PUMP_LOGIC"]
     demo = os.path.join(SRC, "examples", "plugins", "pump-logic", "demo.xml")
@@ -283,7 +319,7 @@ def case_plugins_cli(s, d):
 
 CASES = {"token": case_token, "origin": case_origin, "paths": case_paths, "size": case_size,
          "runs": case_runs, "plugins": case_plugins, "plugins_cli": case_plugins_cli,
-         "data_files": case_data_files}
+         "data_files": case_data_files, "sweep_concurrent": case_sweep_concurrent}
 
 
 def main():

@@ -84,6 +84,38 @@ struct hl_studio {
     size_t nplugins;
 };
 
+/* ------------------------------------------------------------- fork gate ---- */
+
+/* A sweep's batch forks its workers while the studio's other requests go on. fork() copies
+ * only the forking thread: a child forked while another thread is inside libxml2 (its
+ * dictionary lock) could wait for that lock forever. Every request works on models under
+ * the studio's model lock, so the lock is taken around every fork of the process
+ * (pthread_atfork; released on both sides) and a fork waits for the library calls going
+ * on, and they wait only for the fork itself. The handlers run before the unit system's
+ * (registered later, they run first), in the order a request takes the two locks. One
+ * studio per process holds the gate. No thread may fork while holding the model lock. */
+static pthread_mutex_t *_Atomic fork_gate;
+static pthread_once_t fork_gate_once = PTHREAD_ONCE_INIT;
+
+static void gate_close(void)
+{
+    pthread_mutex_t *g = fork_gate;
+    if (g)
+        pthread_mutex_lock(g);
+}
+
+static void gate_open(void)
+{
+    pthread_mutex_t *g = fork_gate;
+    if (g)
+        pthread_mutex_unlock(g);
+}
+
+static void gate_install(void)
+{
+    pthread_atfork(gate_close, gate_open, gate_open);
+}
+
 /* ------------------------------------------------------------- responses ---- */
 
 typedef struct request {
@@ -922,12 +954,10 @@ static enum MHD_Result answer_sweep(hl_studio *s, struct MHD_Connection *c, cons
         bo.limits = s->limits;
         bo.plugins = s->plugins;
         bo.nplugins = s->nplugins;
-        /* the batch forks its workers: no other thread may be inside the library (the
-         * unit system's lock, libxml2) then, so models wait for the sweep to end */
-        pthread_mutex_lock(&s->lock);
+        /* without the model lock: the batch forks (its plan check, its workers), and each
+         * fork takes the lock itself (the fork gate, above), so other requests go on */
         st = hl_batch_open(&bo, &b, d);
         hl_status ex = st == HL_OK ? hl_batch_execute(b, d) : st;
-        pthread_mutex_unlock(&s->lock);
         if (st == HL_OK) {
             const hl_plan *pl = hl_batch_plan(b);
             cJSON *runs = cJSON_CreateArray();
@@ -1151,6 +1181,8 @@ hl_status hl_studio_start(const hl_studio_opts *o, hl_diag *d, hl_studio **out)
     pthread_mutex_init(&s->lock, NULL);
     pthread_mutex_init(&s->runs_lock, NULL);
     pthread_cond_init(&s->runs_cond, NULL);
+    pthread_once(&fork_gate_once, gate_install);
+    fork_gate = &s->lock;
     struct sockaddr_in addr;
     memset(&addr, 0, sizeof addr);
     addr.sin_family = AF_INET;
@@ -1214,6 +1246,8 @@ void hl_studio_stop(hl_studio *s)
         MHD_stop_daemon(s->mhd);
     for (int i = 0; i < KEEP_RUNS; i++)
         run_free(s->runs[i]);
+    if (fork_gate == &s->lock)
+        fork_gate = NULL;
     pthread_cond_destroy(&s->runs_cond);
     pthread_mutex_destroy(&s->runs_lock);
     pthread_mutex_destroy(&s->lock);
