@@ -465,6 +465,50 @@ cases.rotate_flip = async ({ page }) => {
   result({ saved: "turned.xml" });
 };
 
+// Select the orifice and the chamber, Ctrl+G: one subsystem block in their place, its
+// inside the two with their wire and boundary ports for the wires that left them; the
+// circuit checks and runs to the same gauge pressure; undo brings the two back, redo the
+// group; entered, it shows the two blocks; saved for the Python side to run.
+cases.group = async ({ page }) => {
+  await open(page, "&open=step-response/model.xml");
+  await page.waitForFunction(() => document.body.dataset.opened === "step-response/model.xml");
+  const names = () => page.evaluate(() => [...document.querySelectorAll("#blocks g.blk")].map((g) => g.dataset.name).sort().join(","));
+  const before = await names();
+  await select(page, "orifice");
+  const p = await centre(page, 'g.blk[data-name="chamber"] text.cname');
+  await page.keyboard.down("Shift");
+  await page.mouse.click(p.x, p.y);
+  await page.keyboard.up("Shift");
+  check(await page.locator("#blocks g.blk.sel").count() === 2, "orifice and chamber selected");
+  await page.keyboard.press("Control+g");
+  await idle(page);
+  check(await names() === "command,gauge,group,supply", "one block 'group' in their place: " + await names());
+  check(await wires(page) === 3, "three wires outside: command-supply, supply-group, gauge-group");
+  await page.click("#check");
+  await page.waitForFunction(() => /check: no problems/.test(document.getElementById("messages").textContent));
+  check(true, "the grouped circuit checks without problems");
+  await run(page);
+  const gauge = await page.locator('#readout .value[data-var="gauge.out"]').first().textContent();
+  check(/= 99\.6 bar$/.test(gauge.trim()), "it runs to the same final gauge pressure: " + gauge.trim());
+  await page.keyboard.press("Control+z");
+  await idle(page);
+  check(await names() === before, "undo: the two blocks back");
+  await page.keyboard.press("Control+y");
+  await idle(page);
+  check(await names() === "command,gauge,group,supply", "redo: grouped again");
+  const gp = await centre(page, 'g.blk[data-name="group"] rect.hit');
+  await page.mouse.dblclick(gp.x, gp.y);
+  await page.waitForFunction(() => document.getElementById("crumbs").textContent.includes("group"));
+  await idle(page);
+  check((await names()) === "chamber,orifice,orifice_P1,orifice_P2", "inside: the two blocks and two boundary ports: " + await names());
+  check(await wires(page) === 3, "inside: orifice-chamber and the two boundary wires");
+  await page.screenshot({ path: path.join(ART, "group.png") });
+  await page.fill("#savepath", "grouped.xml");
+  await page.click("#save");
+  await page.waitForFunction(() => document.body.dataset.saved === "grouped.xml");
+  result({ saved: "grouped.xml" });
+};
+
 // Plots: variables, display units, zoom, cursor readout, runs overlaid.
 cases.plot = async ({ page }) => {
   await open(page, "&open=step-response/model.xml");

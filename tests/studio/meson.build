@@ -14,7 +14,7 @@ foreach t : ['token', 'origin', 'paths', 'size', 'runs', 'plugins', 'plugins_cli
     timeout : 60)
 endforeach
 foreach t : ['build_step', 'open_models', 'qq_refused', 'wrong_unit', 'lss_open',
-             'responsive', 'editing', 'plot', 'sweep', 'save_edit', 'rotate_flip']
+             'responsive', 'editing', 'plot', 'sweep', 'save_edit', 'rotate_flip', 'group']
   test('studio/browser_' + t, python3, args : [files('test_browser.py'), t],
     env : studio_env, depends : [hoplite_exe, hoplite_studio_lib, pump_logic_plugin], suite : 'studio',
     timeout : 300)

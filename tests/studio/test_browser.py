@@ -85,6 +85,11 @@ def results_hash(model, cwd):
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
 
 
+def gauge_of(results):
+    """The logged gauge.out series of a results document."""
+    return results["variables"]["gauge.out"]["values"]
+
+
 def main():
     case = sys.argv[1]
     nm = node_modules()
@@ -123,6 +128,26 @@ def main():
             if not (st2 == 200 and not j2["written"] and before == after):
                 raise AssertionError(f"saving the unchanged model changed it: {st2} {j2}")
             print("ok: saving the unchanged model leaves the file byte-identical")
+        if case == "group":
+            # the grouped model runs as the example does: the same final gauge pressure
+            def final_gauge(model):
+                out = os.path.join(d, os.path.basename(model) + ".final.json")
+                r2 = subprocess.run([EXE, "run", model, "-o", out], capture_output=True,
+                                    text=True, cwd=d)
+                if r2.returncode != 0:
+                    raise AssertionError(f"hoplite run {model}: {r2.stderr}")
+                res = json.load(open(out))
+                return res
+            saved = os.path.join(d, results[0]["saved"])
+            print(open(saved).read())
+            a = final_gauge(saved)
+            b = final_gauge(os.path.join(SRC, "examples", "step-response", "model.xml"))
+            ga, gb = gauge_of(a), gauge_of(b)
+            print("final gauge.out: grouped", ga[-1], "example", gb[-1])
+            if ga != gb:
+                raise AssertionError("the grouped model's gauge differs from the example's")
+            print("ok: hoplite run of the grouped file gives the example's gauge series, "
+                  "sample for sample")
         if case == "rotate_flip":
             text = open(os.path.join(d, results[0]["saved"])).read()
             if 'name="orifice" x="240" y="100" rotate="90">' not in text:

@@ -753,6 +753,7 @@ function keydown(ev) {
     st.sel = new Set(curSys().items.map((i) => i.name));
     draw();
   } else if (k === "delete" || k === "backspace") deleteSel();
+  else if ((ev.ctrlKey || ev.metaKey) && k === "g") { ev.preventDefault(); groupSel(); }
   else if (k === "r" && !ev.ctrlKey && !ev.metaKey && !ev.altKey) orientSel("rotate");
   else if (k === "f" && !ev.ctrlKey && !ev.metaKey && !ev.altKey) orientSel("flip");
   else if (k === "escape") { st.sel.clear(); st.selWire = -1; draw(); showProps(); }
@@ -771,6 +772,66 @@ function orientSel(what) {
       if (!it.flip) delete it.flip;
     }
   });
+}
+
+// Ctrl+G (or "Group"): the selected blocks become an inline subsystem of the shown system
+// (the netlist's <subsystem>, docs/netlist.md), in their place. Connections between them
+// go inside; each end inside joined to something outside becomes a boundary port of the
+// subsystem (one per inner end, named comp_port), wired inside to that end and outside to
+// what it was joined to, so the circuit's nodes stay the same. Logged variables of the
+// moved blocks get the subsystem's name in front. Undo-able like every change.
+function groupSel() {
+  const sys = curSys();
+  const moved = sys.items.filter((i) => st.sel.has(i.name));
+  if (!moved.length) return;
+  const inside = new Set(moved.map((i) => i.name));
+  const compOf = (e) => { const k = e.lastIndexOf("."); return k < 0 ? null : e.slice(0, k); };
+  const isIn = (e) => inside.has(compOf(e));
+  change(() => {
+    const name = uniqueName("group", takenNames());
+    const sub = { name, params: [], ports: [], items: moved, connects: [] };
+    const portOf = new Map(); // inner end -> boundary port name
+    const boundary = (end) => {
+      if (!portOf.has(end)) {
+        const taken = new Set(moved.map((i) => i.name).concat(sub.ports.map((p) => p.name)));
+        const pn = uniqueName(end.replace(".", "_"), taken);
+        portOf.set(end, pn);
+        sub.ports.push({ name: pn });
+        sub.connects.push({ from: end, to: pn });
+      }
+      return name + "." + portOf.get(end);
+    };
+    const outside = [];
+    for (const c of sys.connects) {
+      const a = isIn(c.from), b = isIn(c.to);
+      if (a && b) sub.connects.push(c);
+      else if (a) outside.push({ from: boundary(c.from), to: c.to });
+      else if (b) outside.push({ from: c.from, to: boundary(c.to) });
+      else outside.push(c);
+    }
+    // inside, the blocks keep where they were drawn; the boundary ports go to their left,
+    // one under the other; the subsystem's block goes where they were (their mean)
+    const lay = layoutOf();
+    const at = moved.map((i) => posOf("item", i));
+    moved.forEach((i, k) => { i.x = round2(at[k].x / lay.scale); i.y = round2(at[k].y / lay.scale); });
+    const x0 = Math.min(...moved.map((i) => i.x)) - 80, y0 = Math.min(...moved.map((i) => i.y));
+    sub.ports.forEach((p, k) => { p.x = x0; p.y = round2(y0 + 40 * k); });
+    const cx = at.reduce((s, p) => s + p.x, 0) / at.length, cy = at.reduce((s, p) => s + p.y, 0) / at.length;
+    const item = { name, system: sub, params: [] };
+    sys.items = sys.items.filter((i) => !inside.has(i.name));
+    sys.items.push(item);
+    sys.connects = outside;
+    item._placed = true;
+    setPos("item", item, cx, cy);
+    delete item._placed;
+    const prefix = st.sys.length ? st.sys.join(".") + "." : "";
+    st.doc.logs = st.doc.logs.map((v) => {
+      const rest = v.startsWith(prefix) ? v.slice(prefix.length) : null;
+      return rest !== null && inside.has(rest.split(".")[0]) ? prefix + name + "." + rest : v;
+    });
+    st.sel = new Set([name]);
+  });
+  status("grouped into " + [...st.sel][0]);
 }
 
 function deleteSel() {
@@ -1380,6 +1441,7 @@ async function start() {
   c.addEventListener("wheel", canvasWheel, { passive: false });
   document.addEventListener("keydown", keydown);
   $("undo").onclick = undo;
+  $("group").onclick = groupSel;
   $("redo").onclick = redo;
   $("check").onclick = async () => {
     const r = await validate();
