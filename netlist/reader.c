@@ -61,7 +61,7 @@ hl_netlist_limits hl_netlist_limits_default(void)
 
 /* A zero (or negative) field of the caller's limits takes the default, so that a struct
  * filled before a field was added keeps working. */
-static hl_netlist_limits effective_limits(const hl_netlist_limits *in)
+hl_netlist_limits nl_effective_limits(const hl_netlist_limits *in)
 {
     hl_limits l;
     memset(&l, 0, sizeof l);
@@ -1461,7 +1461,7 @@ static int reader_init(reader *r, const hl_registry *reg, const hl_netlist_limit
     memset(r, 0, sizeof *r);
     r->reg = reg;
     r->d = d;
-    r->lim = effective_limits(limits);
+    r->lim = nl_effective_limits(limits);
     r->first = HL_OK;
     r->c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
     return r->c_locale != (locale_t)0;

@@ -757,23 +757,13 @@ static char *plain_text(const hl_model *m, size_t *len)
     return t;
 }
 
-/* The limits with a zero field meaning its default (as the reader takes them). */
-static hl_netlist_limits effective(const hl_netlist_limits *in)
-{
-    hl_limits l;
-    memset(&l, 0, sizeof l);
-    if (in)
-        l.netlist = *in;
-    return hl_limits_effective(&l).netlist;
-}
-
 /* The in-place text, or NULL (*st HL_OK) when the whole file must be written instead. */
 static char *edit_in_place(upd *u, const char *old, size_t oldlen, size_t *len,
                            const hl_netlist_limits *limits)
 {
     nl_xml_guard g;
     memset(&g, 0, sizeof g);
-    hl_netlist_limits lim = effective(limits);
+    hl_netlist_limits lim = nl_effective_limits(limits);
     xmlParserCtxtPtr ctxt = nl_xml_context(&g);
     if (!ctxt)
         return NULL;
@@ -827,7 +817,7 @@ hl_status hl_netlist_write_over(const hl_model *m, const char *path,
     if (!m || !path || !*path)
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
                              "hl_netlist_write_over needs a model and a path");
-    hl_netlist_limits lim = effective(limits);
+    hl_netlist_limits lim = nl_effective_limits(limits);
     char *old = NULL;
     size_t oldlen = 0;
     hl_file_error fe;

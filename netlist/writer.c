@@ -426,6 +426,18 @@ static hl_status render(writer *w, const hl_model *m)
     return w->first;
 }
 
+/* A writer for the file out_path (NULL: memory); 0 when out of memory. */
+static int writer_init(writer *w, hl_diag *d, const char *out_path)
+{
+    memset(w, 0, sizeof *w);
+    w->d = d;
+    w->first = HL_OK;
+    w->out_path = out_path;
+    if (out_path && !(w->out_dir = nl_path_dir(out_path)))
+        return 0;
+    return 1;
+}
+
 hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl_diag *d)
 {
     if (out)
@@ -436,9 +448,7 @@ hl_status hl_netlist_write_memory(const hl_model *m, char **out, size_t *len, hl
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
                              "hl_netlist_write_memory needs a model and an output pointer");
     writer w;
-    memset(&w, 0, sizeof w);
-    w.d = d;
-    w.first = HL_OK;
+    writer_init(&w, d, NULL);
     hl_status s = render(&w, m);
     if (s != HL_OK) {
         free(w.buf);
@@ -456,12 +466,7 @@ hl_status hl_netlist_write(const hl_model *m, const char *path, hl_diag *d)
         return hl_diag_error(d, HL_ERR_USAGE, hl_where_none(),
                              "hl_netlist_write needs a model and a path");
     writer w;
-    memset(&w, 0, sizeof w);
-    w.d = d;
-    w.first = HL_OK;
-    w.out_path = path;
-    w.out_dir = nl_path_dir(path);
-    if (!w.out_dir)
+    if (!writer_init(&w, d, path))
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_file(path, 0), "out of memory");
     hl_status s = render(&w, m);
     if (s != HL_OK) {
@@ -483,13 +488,9 @@ hl_status nl_item_text(const hl_def_comp *c, int level, const char *out_path, hl
 {
     *out = NULL;
     writer w;
-    memset(&w, 0, sizeof w);
-    w.d = d;
-    w.first = HL_OK;
-    w.out_path = out_path;
-    w.out_dir = nl_path_dir(out_path);
+    int ok = writer_init(&w, d, out_path);
     w.c_locale = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
-    if (!w.out_dir || !w.c_locale) {
+    if (!ok || !w.c_locale) {
         free(w.out_dir);
         if (w.c_locale)
             freelocale(w.c_locale);
@@ -549,10 +550,7 @@ int nl_xml_text_ok(const char *v)
 char *nl_output_path(const char *out_path, const char *stored, const char *as_written)
 {
     writer w;
-    memset(&w, 0, sizeof w);
-    w.out_path = out_path;
-    w.out_dir = nl_path_dir(out_path);
-    if (!w.out_dir)
+    if (!writer_init(&w, NULL, out_path))
         return NULL;
     char *p = path_for_output(&w, stored, as_written);
     free(w.out_dir);

@@ -26,6 +26,9 @@ int nl_xml_text_ok(const char *v);
  * as_written (may be NULL) when it reaches the same file; malloc'd, NULL out of memory. */
 char *nl_output_path(const char *out_path, const char *stored, const char *as_written);
 
+/* The limits as the reader applies them: a zero field is its default; reader.c. */
+hl_netlist_limits nl_effective_limits(const hl_netlist_limits *in);
+
 /* Read buf as the netlist file `path` (relative references resolved from its folder, as
  * hl_netlist_read would read the same bytes there); reader.c. */
 hl_status nl_read_memory_as(const hl_registry *reg, const char *buf, size_t len,
