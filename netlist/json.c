@@ -145,6 +145,18 @@ hl_status hl_model_to_json(const hl_model *m, char **out, size_t *len, hl_diag *
         ok = cJSON_AddItemToArray(logs, cJSON_CreateString(hl_model_logdef(m, i)->var));
     for (size_t i = 0; ok && i < hl_model_nplugins(m); i++)
         ok = cJSON_AddItemToArray(plugins, cJSON_CreateString(hl_model_plugin(m, i)->path));
+    /* display units (<display>): only when there are some, so that a model without them
+     * writes the document it always did */
+    cJSON *displays = ok && hl_model_ndisplaydefs(m) ? cJSON_AddArrayToObject(root, "displays")
+                                                     : NULL;
+    for (size_t i = 0; displays && ok && i < hl_model_ndisplaydefs(m); i++) {
+        const hl_def_display *e = hl_model_displaydef(m, i);
+        cJSON *o = cJSON_CreateObject();
+        ok = o && cJSON_AddItemToArray(displays, o) && add_str(o, "var", e->var) &&
+             add_str(o, "unit", e->unit);
+    }
+    if (ok && hl_model_ndisplaydefs(m) && !displays)
+        ok = 0;
     if (!ok) {
         if (!root) {
             cJSON_Delete(sim);
@@ -510,6 +522,7 @@ hl_status hl_model_from_json(const hl_registry *reg, const char *text, size_t le
     const cJSON *sys = cJSON_GetObjectItemCaseSensitive(root, "system");
     const cJSON *sim = cJSON_GetObjectItemCaseSensitive(root, "simulation");
     const cJSON *logs = arr_of(root, "logs", &bad), *plugins = arr_of(root, "plugins", &bad);
+    const cJSON *displays = arr_of(root, "displays", &bad);
     if (bad || !fmt || strcmp(fmt, "hoplite-model") != 0 || !cJSON_IsObject(sys) ||
         (sim && !cJSON_IsObject(sim))) {
         cJSON_Delete(root);
@@ -557,6 +570,19 @@ hl_status hl_model_from_json(const hl_registry *reg, const char *text, size_t le
             continue;
         }
         hl_status s2 = hl_def_add_log(m, e->valuestring, w);
+        if (s2 != HL_OK && r.first == HL_OK)
+            r.first = s2;
+    }
+    cJSON_ArrayForEach(e, displays)
+    {
+        const cJSON *dv = cJSON_GetObjectItemCaseSensitive(e, "var");
+        const cJSON *du = cJSON_GetObjectItemCaseSensitive(e, "unit");
+        if (!cJSON_IsString(dv) || !cJSON_IsString(du)) {
+            problem(&r, HL_ERR_PARSE, NULL,
+                    "a display entry must be {\"var\": NAME, \"unit\": UNIT}%s", "");
+            continue;
+        }
+        hl_status s2 = hl_def_add_display(m, dv->valuestring, du->valuestring, w);
         if (s2 != HL_OK && r.first == HL_OK)
             r.first = s2;
     }

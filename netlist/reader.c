@@ -557,7 +557,7 @@ static void no_children(const walk *w, const xmlNode *el)
 static const char *const all_elements[] = {"model",     "simulation", "parameters", "parameter",
                                            "plugin",    "component",  "param",      "start",
                                            "subsystem", "port",       "connect",    "log",
-                                           NULL};
+                                           "display",   NULL};
 
 static int is_known_element(const char *name)
 {
@@ -1182,7 +1182,8 @@ static void read_subsystem(const walk *w, hl_def_system *s, const xmlNode *el)
 
 static const attr_def A_PORT[] = {{"name", 1}, {"x", 0}, {"y", 0}, {NULL, 0}};
 static const attr_def A_CONNECT[] = {{"from", 1}, {"to", 1}, {NULL, 0}};
-static const attr_def A_LOG[] = {{"var", 1}, {NULL, 0}};
+static const attr_def A_LOG[] = {{"var", 1}, {"unit", 0}, {NULL, 0}};
+static const attr_def A_DISPLAY[] = {{"var", 1}, {"unit", 1}, {NULL, 0}};
 static const attr_def A_PLUGIN[] = {{"path", 1}, {NULL, 0}};
 
 static void read_port(const walk *w, hl_def_system *s, const xmlNode *el)
@@ -1287,7 +1288,8 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
 {
     static const char *const model_allowed[] = {"simulation", "parameters", "plugin",
                                                 "port",       "component",  "subsystem",
-                                                "connect",    "log",        NULL};
+                                                "connect",    "log",        "display",
+                                                NULL};
     static const char *const inline_allowed[] = {"parameters", "param",   "port", "component",
                                                  "subsystem",  "connect", NULL};
     const char *const *allowed = kind == SYS_INLINE ? inline_allowed : model_allowed;
@@ -1346,16 +1348,29 @@ static void read_system(const walk *w, hl_def_system *s, const xmlNode *el, sys_
             attrs a;
             int ok = get_attrs(w, n, A_LOG, &a);
             no_children(w, n);
-            /* A subsystem file's log requests are ignored: the model decides what to log. */
-            if (ok && kind == SYS_ROOT && s)
+            /* A subsystem file's log requests are ignored: the model decides what to log.
+             * unit="...": a display unit for this variable, as <display> gives. */
+            if (ok && kind == SYS_ROOT && s) {
                 note(r, hl_def_add_log(r->m, a.v[0], where_of(w, n)));
+                if (a.v[1])
+                    note(r, hl_def_add_display(r->m, a.v[0], a.v[1], where_of(w, n)));
+            }
+            attrs_free(&a);
+        } else if (kind != SYS_INLINE && strcmp(name, "display") == 0) {
+            attrs a;
+            int ok = get_attrs(w, n, A_DISPLAY, &a);
+            no_children(w, n);
+            /* like <log>: the top model decides how its variables are shown */
+            if (ok && kind == SYS_ROOT && s)
+                note(r, hl_def_add_display(r->m, a.v[0], a.v[1], where_of(w, n)));
             attrs_free(&a);
         } else if (kind != SYS_INLINE && strcmp(name, "plugin") == 0) {
             continue; /* read before the loop */
         } else {
             const char *why = NULL;
             if (kind == SYS_INLINE && (strcmp(name, "simulation") == 0 ||
-                                       strcmp(name, "log") == 0 || strcmp(name, "plugin") == 0))
+                                       strcmp(name, "log") == 0 || strcmp(name, "plugin") == 0 ||
+                                       strcmp(name, "display") == 0))
                 why = "it belongs to the top <model> (or a subsystem file's <model>)";
             else if (strcmp(name, "param") == 0)
                 why = "<param> sets a value on a <component> or a <subsystem>; model "

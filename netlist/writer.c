@@ -404,6 +404,14 @@ static void write_model(writer *w, const hl_model *m)
         attr(w, "var", l->var, &l->loc);
         puts_(w, "/>\n");
     }
+    for (size_t i = 0; i < hl_model_ndisplaydefs(m); i++) {
+        const hl_def_display *e = hl_model_displaydef(m, i);
+        indent(w, 1);
+        puts_(w, "<display");
+        attr(w, "var", e->var, &e->loc);
+        attr(w, "unit", e->unit, &e->loc);
+        puts_(w, "/>\n");
+    }
     puts_(w, "</model>\n");
 }
 

@@ -351,6 +351,8 @@ void hl_compile_free(hl_model *m)
     m->nparams = m->capparams = 0;
     free(m->log_ptr);
     free(m->log_var);
+    free(m->log_display);
+    m->log_display = NULL;
     hl_buffer_free(m->log_time, m->log_bytes);
     m->log_bytes = 0;
     free(m->log_rows);

@@ -523,6 +523,46 @@ hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc)
     return HL_OK;
 }
 
+hl_status hl_def_add_display(hl_model *m, const char *var, const char *unit, hl_where loc)
+{
+    hl_status st = check_state(m, loc);
+    if (st != HL_OK)
+        return st;
+    if (!var || !*var || !unit || !*unit)
+        return hl_diag_error(m->diag, HL_ERR_PARSE, loc,
+                             "a display unit needs a variable name and a unit");
+    if (!hl_grow(&m->displays, &m->capdisplays, m->ndisplays, sizeof *m->displays))
+        return HL_ERR_NOMEM;
+    hl_def_display *e = &m->displays[m->ndisplays];
+    e->var = hl_strdup(var);
+    e->unit = hl_strdup(unit);
+    int loc_ok = hl_loc_set(&e->loc, loc);
+    if (!e->var || !e->unit || !loc_ok) {
+        free(e->var);
+        free(e->unit);
+        free(e->loc.file);
+        return HL_ERR_NOMEM;
+    }
+    m->ndisplays++;
+    return HL_OK;
+}
+
+size_t hl_model_ndisplaydefs(const hl_model *m) { return m->ndisplays; }
+const hl_def_display *hl_model_displaydef(const hl_model *m, size_t i)
+{
+    return i < m->ndisplays ? &m->displays[i] : NULL;
+}
+
+int hl_display_key_match(const char *key, size_t keylen, const char *name)
+{
+    size_t n = strlen(name);
+    if (n == keylen && strncmp(key, name, keylen) == 0)
+        return 2;
+    const char *last = strrchr(name, '.');
+    last = last ? last + 1 : name;
+    return strlen(last) == keylen && strncmp(key, last, keylen) == 0 ? 1 : 0;
+}
+
 size_t hl_model_nlogdefs(const hl_model *m) { return m->nlogs; }
 const hl_def_log *hl_model_logdef(const hl_model *m, size_t i)
 {

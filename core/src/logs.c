@@ -157,6 +157,106 @@ static hl_status log_requests(compile_ctx *cc, size_t *idx, size_t *nlog)
     return st;
 }
 
+/* The last dotted part of a variable's name ("cyl.P1.p" -> "p"). */
+static const char *last_part(const char *name)
+{
+    const char *dot = strrchr(name, '.');
+    return dot ? dot + 1 : name;
+}
+
+/* Whether a value of SI unit `si` can be shown in `unit` (the model's unit system). */
+static int shows_in(const hl_units *u, const char *si, const char *unit)
+{
+    if (strcmp(si, HL_UNIT_ANY) == 0)
+        return 1;
+    hl_dim *dim = NULL;
+    double x;
+    int ok = hl_units_parse(u, si, &dim) == HL_OK &&
+             hl_units_from_si(u, dim, 1.0, unit, &x) == HL_OK;
+    hl_dim_free(dim);
+    return ok;
+}
+
+/* The <display> rules (docs/netlist.md): each variable takes the last rule for its full
+ * name, else the last for its last part (hl_display_key_match). Every rule must name a
+ * variable of the model (logged or not: --log may change what is logged) and show it in a
+ * unit of its dimension; the display unit of each logged variable into m->log_display.
+ * One map look-up per variable and name part: no search over the rules. */
+static hl_status display_units(compile_ctx *cc)
+{
+    hl_model *m = cc->m;
+    if (!m->ndisplays)
+        return HL_OK;
+    hl_map rules = {0};
+    size_t *chosen = hl_calloc(m->nvars ? m->nvars : 1, sizeof *chosen);
+    unsigned char *hit = hl_calloc(m->ndisplays, 1); /* 1: names a variable, 2: reported */
+    const char **checked = hl_calloc(m->ndisplays, sizeof *checked); /* SI unit seen fine */
+    m->log_display = hl_calloc(m->nlog ? m->nlog : 1, sizeof *m->log_display);
+    hl_status st = chosen && hit && checked && m->log_display ? HL_OK : HL_ERR_NOMEM;
+    for (size_t r = 0; r < m->ndisplays && st == HL_OK; r++) {
+        const hl_def_display *e = &m->displays[r];
+        if (!hl_units_valid(cc->u, e->unit)) {
+            hl_where w = hl_loc_where(&e->loc);
+            w.variable = e->var;
+            cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNIT, w,
+                                      "display unit of '%s': '%s' is not a unit", e->var,
+                                      e->unit));
+        }
+        if (hl_map_put(&rules, e->var, r) < 0)
+            st = HL_ERR_NOMEM;
+    }
+    for (size_t v = 0; v < m->nvars && st == HL_OK; v++) {
+        size_t rf = SIZE_MAX, rl = SIZE_MAX, r;
+        if (hl_map_get(&rules, m->vars[v].name, &r))
+            hit[rf = r] |= 1;
+        if (hl_map_get(&rules, last_part(m->vars[v].name), &r))
+            hit[rl = r] |= 1;
+        r = rf != SIZE_MAX ? rf : rl;
+        chosen[v] = r;
+        if (r == SIZE_MAX || checked[r] == m->vars[v].unit)
+            continue;
+        const hl_def_display *e = &m->displays[r];
+        if ((hit[r] & 2) || !hl_units_valid(cc->u, e->unit)) {
+            chosen[v] = SIZE_MAX; /* reported: above, or at its first variable */
+            continue;
+        }
+        if (!shows_in(cc->u, m->vars[v].unit, e->unit)) {
+            hl_where w = hl_loc_where(&e->loc);
+            w.variable = e->var;
+            cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNIT, w,
+                                      "display unit '%s' of '%s' cannot show %s, whose unit "
+                                      "is %s (another dimension)",
+                                      e->unit, e->var, m->vars[v].name,
+                                      *m->vars[v].unit ? m->vars[v].unit : "1"));
+            chosen[v] = SIZE_MAX;
+            hit[r] |= 2; /* once per rule, not once per variable it names */
+            continue;
+        }
+        checked[r] = m->vars[v].unit;
+    }
+    for (size_t r = 0; r < m->ndisplays && st == HL_OK; r++) {
+        size_t k;
+        const hl_def_display *e = &m->displays[r];
+        if (hl_map_get(&rules, e->var, &k) && hit[k])
+            continue;
+        hl_where w = hl_loc_where(&e->loc);
+        w.variable = e->var;
+        cc_note(cc, hl_diag_error(m->diag, HL_ERR_UNKNOWN_NAME, w,
+                                  "display unit of '%s': no variable is named '%s' or ends in "
+                                  "'.%s'",
+                                  e->var, e->var, e->var));
+    }
+    for (size_t i = 0; i < m->nlog && st == HL_OK; i++) {
+        size_t r = chosen[m->log_var[i]];
+        m->log_display[i] = r == SIZE_MAX ? NULL : m->displays[r].unit;
+    }
+    hl_map_free(&rules);
+    free(chosen);
+    free(hit);
+    free(checked);
+    return st;
+}
+
 hl_status hl_stage_logs(compile_ctx *cc)
 {
     hl_model *m = cc->m;
@@ -233,5 +333,5 @@ hl_status hl_stage_logs(compile_ctx *cc)
      * 8 bytes a sample, 800 MB for a streamed run of 10^8 samples */
     m->log_t0 = log_start;
     m->log_every = slots > 1 ? (st->stop - log_start) / (double)(slots - 1) : 0.0;
-    return HL_OK;
+    return display_units(cc);
 }

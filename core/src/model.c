@@ -62,6 +62,12 @@ void hl_model_destroy(hl_model *m)
         free(m->plugins[i].loc.file);
     }
     free(m->plugins);
+    for (size_t i = 0; i < m->ndisplays; i++) {
+        free(m->displays[i].var);
+        free(m->displays[i].unit);
+        free(m->displays[i].loc.file);
+    }
+    free(m->displays);
     hl_map_free(&m->defnames);
     if (m->fail_lock_ok)
         pthread_mutex_destroy(&m->fail_lock);

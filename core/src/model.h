@@ -130,6 +130,8 @@ struct hl_model {
     size_t nlogs, caplogs;
     hl_def_plugin *plugins;
     size_t nplugins, capplugins;
+    hl_def_display *displays;
+    size_t ndisplays, capdisplays;
     hl_map defnames; /* "<system ptr>/<name>" of every definition item, for duplicates */
 
     /* compiled */
@@ -154,6 +156,8 @@ struct hl_model {
     size_t nlog;
     double **log_ptr;
     size_t *log_var;       /* index into vars */
+    const char **log_display; /* [nlog] display unit by the <display> rules (into displays),
+                                 or NULL */
     double *log_time;      /* [nslots], then log_values in the same buffer (hl_buffer_alloc,
                               log_bytes bytes) */
     double *log_values;    /* [nlog * nslots], variable-major: what the results API returns */

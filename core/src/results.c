@@ -29,6 +29,11 @@ const char *hl_results_unit(const hl_model *m, size_t i)
     return i < m->nlog ? m->vars[m->log_var[i]].unit : NULL;
 }
 
+const char *hl_results_display_unit(const hl_model *m, size_t i)
+{
+    return i < m->nlog && m->log_display ? m->log_display[i] : NULL;
+}
+
 const double *hl_results_values(const hl_model *m, size_t i)
 {
     return i < m->nlog && m->log_values ? m->log_values + i * m->nslots : NULL;

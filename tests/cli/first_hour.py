@@ -8,6 +8,7 @@ small model of tests/cli/models/ and checks the exit code, the messages and the 
 """
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -462,6 +463,80 @@ def case_display_units():
     has(p.stderr, "--unit p=mm: cannot show pline.P1[1].p (Pa) in 'mm'")
     p = run("run", CRANE, "--unit", "zz=bar", code=2)
     has(p.stderr, "--unit zz=bar: no logged variable is named 'zz' or ends in '.zz'")
+
+
+def crane_with(extra):
+    """The crane circuit with `extra` lines after its first <log> (and that <log> given
+    unit="mm"), written to TMP."""
+    with open(CRANE) as f:
+        text = f.read()
+    log = '<log var="load.P2.x"/>'
+    if log not in text:
+        sys.exit(f"{CRANE}: no {log}")
+    text = text.replace(log, '<log var="load.P2.x" unit="mm"/>\n  ' + "\n  ".join(extra), 1)
+    path = os.path.join(TMP, "crane_display.xml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path, text[:text.index(log[:-2])].count("\n") + 1
+
+
+def svg_texts(path):
+    with open(path) as f:
+        return re.findall(r"<text[^>]*>([^<]*)</text>", f.read())
+
+
+def case_netlist_display_units():
+    # <log unit="..."> and <display var unit>: run's summary, the JSON results and plot show
+    # them; --unit overrides them; wrong rules are errors at their line.
+    model, line = crane_with(['<display var="p" unit="bar"/>', '<display var="q" unit="L/min"/>'])
+    p = run("run", model, code=0)
+    rows = {l.split()[0]: l.split() for l in p.stdout.splitlines() if l.split()}
+    if rows["load.P2.x"][1] != "mm" or abs(float(rows["load.P2.x"][4]) - 255.5797) > 0.01:
+        sys.exit(f"load.P2.x in mm from the netlist: {rows['load.P2.x']}")
+    if rows["pump.P2.q"][1] != "L/min" or abs(float(rows["pump.P2.q"][4]) - 14.85232) > 1e-3:
+        sys.exit(f"pump.P2.q in L/min from the netlist: {rows['pump.P2.q']}")
+    if rows["cyl.P1[1].p"][1] != "bar" or rows["valve.xv"][1] != "m":
+        sys.exit(f"bar from <display var='p'>, SI without a rule: {rows}")
+    # the command line wins: a last part over the netlist's full name, a full name over a part
+    p = run("run", model, "--unit", "x=m", "--unit", "cyl.P1[1].p=MPa", code=0)
+    rows = {l.split()[0]: l.split() for l in p.stdout.splitlines() if l.split()}
+    if rows["load.P2.x"][1] != "m" or abs(float(rows["load.P2.x"][4]) - 0.2555797) > 1e-5:
+        sys.exit(f"--unit x=m over the netlist's mm: {rows['load.P2.x']}")
+    if rows["cyl.P1[1].p"][1] != "MPa" or rows["pline.P1[1].p"][1] != "bar":
+        sys.exit(f"--unit cyl.P1[1].p=MPa: {rows}")
+    # carried into the JSON results (values stay SI), and plot uses it
+    out = os.path.join(TMP, "d.json")
+    run("run", model, "-o", out, code=0)
+    v = results(out)["variables"]
+    if v["load.P2.x"].get("display_unit") != "mm" or v["load.P2.x"]["unit"] != "m" or \
+            "display_unit" in v["valve.xv"] or max(v["load.P2.x"]["values"]) > 1:
+        sys.exit(f"display units in the results: {v['load.P2.x']['unit']} "
+                 f"{v['load.P2.x'].get('display_unit')} {v['valve.xv'].keys()}")
+    fig = os.path.join(TMP, "d.svg")
+    run("plot", out, "-o", fig, code=0)
+    t = svg_texts(fig)
+    if not any(x.endswith("[mm]") for x in t) or not any(x.endswith("[bar]") for x in t) or \
+            not any(x.endswith("[L/min]") for x in t) or any(x.endswith("[Pa]") for x in t):
+        sys.exit(f"default panels in the display units: {[x for x in t if '[' in x]}")
+    run("plot", out, "--panel", "load.P2.x", "--panel", "pline.P1[1].p,valve.xv", "-o", fig, code=0)
+    labels = [x for x in svg_texts(fig) if x.endswith("]") and x != "time [s]"]
+    if labels != ["load.P2.x [mm]", "pline.P1[1].p, valve.xv [Pa]"]:
+        sys.exit(f"a panel takes its first variable's display unit when all can show it: {labels}")
+    run("plot", out, "--panel", "load.P2.x", "--unit", "m", "-o", fig, code=0)
+    if "load.P2.x [m]" not in svg_texts(fig):
+        sys.exit(f"plot --unit over the display unit: {svg_texts(fig)}")
+    # wrong rules: each once, at its line, before anything runs
+    model, line = crane_with(['<display var="p" unit="mm"/>', '<display var="zz" unit="bar"/>',
+                              '<display var="q" unit="furlong-ish"/>'])
+    p = run("check", model, code=3)
+    name = os.path.basename(model)
+    has(p.stderr, f"{name}:{line + 1}: 'p': error: display unit 'mm' of 'p' cannot show ",
+        "whose unit is Pa (another dimension)",
+        f"{name}:{line + 2}: 'zz': error: display unit of 'zz': no variable is named 'zz' or "
+        "ends in '.zz'",
+        f"{name}:{line + 3}: 'q': error: display unit of 'q': 'furlong-ish' is not a unit")
+    if p.stderr.count("display unit 'mm'") != 1:
+        sys.exit(f"one message per rule:\n{p.stderr}")
 
 
 def case_plugin_search():

@@ -168,6 +168,12 @@ static inline int dc_compare_models(hl_model *a, hl_model *b)
     DC_N("model", "nlogs", hl_model_nlogdefs(a), hl_model_nlogdefs(b));
     for (size_t i = 0; i < hl_model_nlogdefs(a); i++)
         DC_STR("logs", "var", hl_model_logdef(a, i)->var, hl_model_logdef(b, i)->var);
+    DC_N("model", "ndisplays", hl_model_ndisplaydefs(a), hl_model_ndisplaydefs(b));
+    for (size_t i = 0; i < hl_model_ndisplaydefs(a); i++) {
+        DC_STR("displays", "var", hl_model_displaydef(a, i)->var, hl_model_displaydef(b, i)->var);
+        DC_STR("displays", "unit", hl_model_displaydef(a, i)->unit,
+               hl_model_displaydef(b, i)->unit);
+    }
     return dc_compare_systems("root", hl_model_root_c(a), hl_model_root_c(b));
 }
 

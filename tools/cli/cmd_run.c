@@ -94,7 +94,7 @@ static const hl_cli_opt run_opts[] = {
      "display unit of the summary: KEY is a variable's full name\n"
      "(cyl.P1[1].p) or its last part (p, q, x, v, F, out), e.g.\n"
      "--unit p=bar --unit q=L/min --unit x=mm; repeatable, a full\n"
-     "name wins over a last part",
+     "name wins over a last part; overrides the netlist's <display>",
      F(units), HL_NOFIELD, 0, 0, 0, NULL, NULL, hl_cli_check_assign, NULL},
     {"--gauge", NULL, HL_OPT_FLAG, NULL,
      "show hydraulic pressures (.p) in the summary as gauge\n"
@@ -187,22 +187,29 @@ static int name_width(const hl_model *m, size_t rows)
     return (int)(w > 200 ? 200 : w);
 }
 
-/* The display unit of variable `name` by the --unit rules: a rule for the
- * full name wins over one for its last dotted part; NULL: show SI. */
-static const char *display_unit(const run_args *a, const char *name)
+/* The display unit of variable `name` by the --unit rules (hl_display_key_match: a full
+ * name wins over a last part, a later rule over an earlier one); NULL: none. */
+static const char *cli_unit(const run_args *a, const char *name)
 {
-    const char *last = strrchr(name, '.');
-    last = last ? last + 1 : name;
-    const char *by_last = NULL;
+    const char *best = NULL;
+    int kind = 0;
     for (size_t k = 0; k < a->units.n; k++) {
         const char *r = a->units.v[k], *eq = strchr(r, '=');
-        size_t n = (size_t)(eq - r);
-        if (strlen(name) == n && strncmp(r, name, n) == 0)
-            return eq + 1;
-        if (strlen(last) == n && strncmp(r, last, n) == 0)
-            by_last = eq + 1;
+        int h = hl_display_key_match(r, (size_t)(eq - r), name);
+        if (h && h >= kind) {
+            best = eq + 1;
+            kind = h;
+        }
     }
-    return by_last;
+    return best;
+}
+
+/* The unit logged variable i is shown in: the command line's, else the netlist's
+ * (<display>), else NULL (SI). */
+static const char *display_unit(const run_args *a, const hl_model *m, size_t i)
+{
+    const char *u = cli_unit(a, hl_results_name(m, i));
+    return u ? u : hl_results_display_unit(m, i);
 }
 
 /* Gauge pressures are relative to 1 bar, the default tank pressure (hydraulic.tank p). */
@@ -216,7 +223,7 @@ static int check_units(const run_args *a, const hl_model *m, hl_registry *reg)
         const char *r = a->units.v[k], *eq = strchr(r, '=');
         size_t hits = 0;
         for (size_t i = 0; i < hl_results_nvars(m); i++) {
-            const char *name = hl_results_name(m, i), *u = display_unit(a, name);
+            const char *name = hl_results_name(m, i), *u = cli_unit(a, name);
             if (u != eq + 1)
                 continue;
             hits++;
@@ -265,7 +272,7 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
         size_t len = strlen(name);
         int gauge = a->gauge && strcmp(unit, "Pa") == 0 && len > 2 &&
                     strcmp(name + len - 2, ".p") == 0;
-        const char *du = display_unit(a, name);
+        const char *du = display_unit(a, m, i);
         for (int k = 0; k < 3 && (gauge || du); k++) {
             double si = v[k] - (gauge ? GAUGE_REF_PA : 0.0);
             if (!du || hl_registry_convert(reg, si, unit, du, &v[k]) != HL_OK)

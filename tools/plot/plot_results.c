@@ -132,6 +132,31 @@ static const char *legend_label(plot_job *j, const char *var, const hl_dataset *
     return s;
 }
 
+/* The display unit of variable idx of ds from its netlist (JSON "display_unit"), or NULL. */
+static const char *file_display_unit(const hl_dataset *ds, long idx)
+{
+    return idx >= 0 && ds->display_units ? ds->display_units[idx] : NULL;
+}
+
+/* A panel without --unit is shown in the netlist's display unit of its first variable
+ * that has one (first file), when every variable of the panel can be shown in it; else
+ * each in its file's unit, as before. */
+static const char *panel_display_unit(const plot_job *j, const hl_registry *reg,
+                                      const panel_req *pr)
+{
+    const hl_dataset *ds = j->files[0];
+    const char *du = NULL;
+    for (size_t v = 0; v < pr->nvars && !du; v++)
+        du = file_display_unit(ds, hl_dataset_find(ds, pr->vars[v]));
+    for (size_t v = 0; du && v < pr->nvars; v++) {
+        long idx = hl_dataset_find(ds, pr->vars[v]);
+        double x;
+        if (idx >= 0 && hl_registry_convert(reg, 1.0, ds->units[idx], du, &x) != HL_OK)
+            du = NULL;
+    }
+    return du;
+}
+
 /* Build one time-series panel. */
 static hl_status build_panel(plot_job *j, const hl_registry *reg, const panel_req *pr,
                              hl_plot_panel *out, hl_diag *d)
@@ -142,6 +167,8 @@ static hl_status build_panel(plot_job *j, const hl_registry *reg, const panel_re
         return hl_diag_error(d, HL_ERR_NOMEM, hl_where_none(), "out of memory");
     size_t ns = 0;
     const char *unit = pr->unit ? pr->unit : j->all_unit;
+    if (!unit)
+        unit = panel_display_unit(j, reg, pr);
     const char *shown_unit = NULL;
     int color = 0;
     for (size_t v = 0; v < pr->nvars; v++) {
@@ -240,18 +267,23 @@ static hl_status build_xy(plot_job *j, const hl_registry *reg, hl_plot_spec *spe
         if (s == HL_OK)
             s = find_var(ds, yn, &iy, d);
         double ax, bx, ay, by;
+        /* no --xunit / --unit: the first file's display units (<display>), if any */
+        if (s == HL_OK && !ux) {
+            ux = j->xunit ? j->xunit : file_display_unit(ds, ix);
+            uy = j->all_unit ? j->all_unit : file_display_unit(ds, iy);
+        }
         if (s == HL_OK)
-            s = unit_map(reg, ds->units[ix], j->xunit, "the X variable", &ax, &bx, d);
+            s = unit_map(reg, ds->units[ix], ux, "the X variable", &ax, &bx, d);
         if (s == HL_OK)
-            s = unit_map(reg, ds->units[iy], j->all_unit, "the Y variable", &ay, &by, d);
+            s = unit_map(reg, ds->units[iy], uy, "the Y variable", &ay, &by, d);
         if (s != HL_OK)
             return s;
         sux = ds->units[ix];
         suy = ds->units[iy];
-        if (!ux) {
-            ux = j->xunit ? j->xunit : ds->units[ix];
-            uy = j->all_unit ? j->all_unit : ds->units[iy];
-        }
+        if (!ux)
+            ux = ds->units[ix];
+        if (!uy)
+            uy = ds->units[iy];
         hl_plot_series *se = &ser[ns++];
         se->label = j->nfiles > 1 ? base_name(ds->source) : NULL;
         se->x = converted(j, ds->values[ix], ds->n, ax, bx);
@@ -298,13 +330,15 @@ static int default_panels(plot_job *j)
     const hl_dataset *ds = j->files[0];
     const char *units[MAX_PANELS];
     for (size_t i = 0; i < ds->nvars; i++) {
+        /* a panel per unit shown: the display unit (<display>), else the SI one */
+        const char *du = file_display_unit(ds, (long)i), *shown = du ? du : ds->units[i];
         size_t p = 0;
-        while (p < j->npanels && strcmp(units[p], ds->units[i]) != 0)
+        while (p < j->npanels && strcmp(units[p], shown) != 0)
             p++;
         if (p == j->npanels) {
             if (j->npanels == MAX_PANELS)
                 continue; /* more units than panels: the rest is left out */
-            units[j->npanels++] = ds->units[i];
+            units[j->npanels++] = shown;
         }
         if (j->panels[p].nvars < MAX_VARS)
             j->panels[p].vars[j->panels[p].nvars++] = ds->names[i];

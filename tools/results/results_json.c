@@ -183,6 +183,12 @@ static void write_variables(jw *w, const hl_model *m, size_t ns)
         jw_str(w, hl_results_name(m, i));
         hl_wb_str(&w->b, ":{\"unit\":");
         jw_str(w, hl_results_unit(m, i));
+        /* the netlist's display unit (<display>), for plot; only when there is one */
+        const char *du = hl_results_display_unit(m, i);
+        if (du) {
+            hl_wb_str(&w->b, ",\"display_unit\":");
+            jw_str(w, du);
+        }
         hl_wb_str(&w->b, ",\"values\":");
         write_array(w, hl_results_values(m, i), ns);
         hl_wb_char(&w->b, '}');

@@ -30,7 +30,9 @@ void hl_dataset_free(hl_dataset *ds)
         free(ds->names ? ds->names[i] : NULL);
         free(ds->units ? ds->units[i] : NULL);
         free(ds->values ? ds->values[i] : NULL);
+        free(ds->display_units ? ds->display_units[i] : NULL);
     }
+    free(ds->display_units);
     free(ds->names);
     free(ds->units);
     free(ds->values);
@@ -180,6 +182,16 @@ static hl_status read_json(const char *path, const char *buf, size_t len, hl_dat
         const cJSON *vals = cJSON_GetObjectItemCaseSensitive(v, "values");
         ds->names[i] = hl_strdup(v->string ? v->string : "");
         ds->units[i] = hl_strdup(cJSON_IsString(unit) ? unit->valuestring : "");
+        const cJSON *du = cJSON_GetObjectItemCaseSensitive(v, "display_unit");
+        if (cJSON_IsString(du) && *du->valuestring) {
+            if (!ds->display_units)
+                ds->display_units = calloc(ds->nvars, sizeof *ds->display_units);
+            if (!ds->display_units ||
+                !(ds->display_units[i] = hl_strdup(du->valuestring))) {
+                s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
+                goto done;
+            }
+        }
         if (!ds->names[i] || !ds->units[i]) {
             s = hl_diag_error(d, HL_ERR_NOMEM, w, "out of memory");
             goto done;

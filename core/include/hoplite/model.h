@@ -107,6 +107,15 @@ typedef struct hl_def_log {
     hl_loc loc;
 } hl_def_log;
 
+/* A display unit (docs/netlist.md, <display>): variables whose full name is `var`, or whose
+ * last dotted part is `var` ("p", "x", "out"), are shown in `unit` by run's summary and by
+ * plot, and written with it to the JSON results ("display_unit"). Values stay SI. */
+typedef struct hl_def_display {
+    char *var;  /* a full variable name or a last part */
+    char *unit; /* a unit string of the model's unit system (UDUNITS-2) */
+    hl_loc loc;
+} hl_def_display;
+
 typedef struct hl_def_plugin {
     char *path; /* resolved by the reader: relative to the current directory, or absolute;
                    open it as it is */
@@ -190,6 +199,17 @@ HL_API hl_status hl_def_add_connect(hl_model *m, hl_def_system *s, const char *f
                                 hl_where loc);
 HL_API hl_status hl_def_add_log(hl_model *m, const char *var, hl_where loc);
 HL_API hl_status hl_def_add_plugin(hl_model *m, const char *path, hl_where loc);
+/* A display unit rule; checked at init against the model's variables (a name that matches
+ * none, or a unit of another dimension, is an error at loc). */
+HL_API hl_status hl_def_add_display(hl_model *m, const char *var, const char *unit,
+                                    hl_where loc);
+HL_API size_t hl_model_ndisplaydefs(const hl_model *m);
+HL_API const hl_def_display *hl_model_displaydef(const hl_model *m, size_t i);
+/* Which rule of KEY=UNIT kind names variable `name`: 2 when key is the full name, 1 when it
+ * is the name's last dotted part, 0 when neither. One rule for the netlist's <display>,
+ * run's --unit and plot: a full name wins over a last part, and of two rules of one kind
+ * the later wins. keylen: the key's length (it may be the front of "KEY=UNIT"). */
+HL_API int hl_display_key_match(const char *key, size_t keylen, const char *name);
 
 HL_API size_t hl_model_nlogdefs(const hl_model *m);
 HL_API const hl_def_log *hl_model_logdef(const hl_model *m, size_t i);
@@ -294,6 +314,8 @@ HL_API const double *hl_results_time(const hl_model *m);
 HL_API size_t hl_results_nvars(const hl_model *m);
 HL_API const char *hl_results_name(const hl_model *m, size_t i); /* full name "valve.PA.p" */
 HL_API const char *hl_results_unit(const hl_model *m, size_t i); /* SI unit, "" for none */
+/* The display unit of logged variable i by the model's <display> rules, or NULL (SI). */
+HL_API const char *hl_results_display_unit(const hl_model *m, size_t i);
 HL_API const double *hl_results_values(const hl_model *m, size_t i); /* nsamples values */
 /* Index of a logged variable by full name, or -1. */
 HL_API long hl_results_find(const hl_model *m, const char *name);

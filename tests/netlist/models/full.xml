@@ -44,4 +44,6 @@
   <log var="vol.P1.p"/>
   <log var="meter.bar.out"/>
   <log var="load.lvol.P1.p"/>
+  <display var="p" unit="bar"/>
+  <display var="load.lvol.P1.p" unit="MPa"/>
 </model>

@@ -28,6 +28,9 @@ typedef struct hl_dataset {
                         "complete=" of its comment line, MAT hoplite.complete; 1 when the
                         file does not say (measured data) */
     char *run_id;    /* the run's id (hl_run_id_make) when the file has one, else NULL */
+    char **display_units; /* [nvars] the netlist's display unit of each variable (JSON
+                             "display_unit"), NULL each when none; NULL for files without
+                             any (CSV, MAT, measured data) */
 } hl_dataset;
 
 /* Read a results file: a MAT-file (version 5 or 7.3) when it starts with MATLAB's header
