@@ -81,12 +81,12 @@ static const hl_param_def params[] = {
                 NULL},
     [PAR_FC] = {"fc", "N", 10.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
                 "dry friction (+/-); only with dry_friction = 1, Hopsan ignores it", NULL},
-    [PAR_BFC] = {"bfc", "1", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
+    [PAR_BFC] = {"bfc", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
                  "numerical friction factor (slope bfc*mL/dt below fc); only with dry_friction = 1",
                  NULL},
     [PAR_XMIN] = {"xmin", "m", 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "lower stroke limit", NULL},
     [PAR_XMAX] = {"xmax", "m", 0.5, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, "upper stroke limit", NULL},
-    [PAR_DRY] = {"dry_friction", "1", 0.0, 0.0, 1.0, 0,
+    [PAR_DRY] = {"dry_friction", "", 0.0, 0.0, 1.0, 0,
                  "1: apply fc (hoplite extension); 0: as Hopsan, fc and bfc have no effect", NULL},
 };
 _Static_assert(HL_COUNT(params) == PAR_DRY + 1, "params[]: one row per parameter index");
