@@ -521,15 +521,88 @@ int hl_dim_is_one(const hl_units *u, const hl_dim *a)
     return one;
 }
 
+/* hoplite's unit spelling (docs/netlist.md, "Units"), one in everything it prints: symbols
+ * of UDUNITS-2, a product with '*', integer powers with '^', at most one '/' with a
+ * product after it in parentheses: "m^3/(s*Pa)", "N*s/m", "1/s". A dimension the built-in
+ * library's tables name is spelled as they do (pressure "Pa", not "m-1.kg.s-2"); the
+ * first of this list that matches wins (1/s rather than Hz or rad/s). */
+static const char *const preferred[] = {
+    "Pa",   "m^3/s", "m^3/(s*Pa)", "N",      "N*s/m",  "N/m", "Pa*s", "Pa*s/m^3",
+    "Pa*s^2/m^3", "kg*m^2", "kg/m^3", "m/s", "m/s^2", "m^2", "m^3", "1/s",
+};
+
+/* UDUNITS' ASCII form of an SI-coherent unit ("m3.s-1", "m-1.kg.s-2") in the spelling
+ * above ("m^3/s", "kg/(m*s^2)"); 0 when it is not a plain product of powers (left as it
+ * is then). */
+static int restyle(const char *in, char *buf, size_t n)
+{
+    char num[256] = "", den[256] = "";
+    size_t nn = 0, nd = 0;
+    const char *p = in;
+    while (*p) {
+        const char *sym = p;
+        while ((*p >= 'a' && *p <= 'z') || (*p >= 'A' && *p <= 'Z') || *p == '_')
+            p++;
+        size_t len = (size_t)(p - sym);
+        long e = 1;
+        if (*p == '-' || (*p >= '0' && *p <= '9')) {
+            char *end;
+            e = strtol(p, &end, 10);
+            p = end;
+        }
+        if (!len || e == 0 || (*p && *p != '.') || len > 32)
+            return 0;
+        if (*p == '.')
+            p++;
+        char f[48];
+        long a = e < 0 ? -e : e;
+        if (a == 1)
+            snprintf(f, sizeof f, "%.*s", (int)len, sym);
+        else
+            snprintf(f, sizeof f, "%.*s^%ld", (int)len, sym, a);
+        char *side = e > 0 ? num : den;
+        size_t *cnt = e > 0 ? &nn : &nd;
+        size_t used = strlen(side);
+        if (used + strlen(f) + 2 >= sizeof num)
+            return 0;
+        snprintf(side + used, sizeof num - used, "%s%s", *cnt ? "*" : "", f);
+        ++*cnt;
+    }
+    if (!nn && !nd)
+        return 0;
+    if (!nd)
+        snprintf(buf, n, "%s", num);
+    else if (nd == 1)
+        snprintf(buf, n, "%s/%s", nn ? num : "1", den);
+    else
+        snprintf(buf, n, "%s/(%s)", nn ? num : "1", den);
+    return 1;
+}
+
 void hl_dim_format(const hl_units *u, const hl_dim *a, char *buf, size_t n)
 {
-    (void)u;
     if (a->wild) {
         snprintf(buf, n, "a plain number");
         return;
     }
     lock();
-    if (ut_format(a->u, buf, n, UT_ASCII) < 0)
+    if (ut_are_convertible(a->u, u->one)) {
+        unlock();
+        snprintf(buf, n, "1");
+        return;
+    }
+    for (size_t i = 0; i < sizeof preferred / sizeof preferred[0]; i++) {
+        const unit_entry *e = cached((hl_units *)u, preferred[i]);
+        if (e && ut_compare(a->u, e->si) == 0) {
+            unlock();
+            snprintf(buf, n, "%s", preferred[i]);
+            return;
+        }
+    }
+    char raw[256];
+    if (ut_format(a->u, raw, sizeof raw, UT_ASCII) < 0)
         snprintf(buf, n, "?");
+    else if (!restyle(raw, buf, n))
+        snprintf(buf, n, "%s", raw);
     unlock();
 }

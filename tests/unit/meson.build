@@ -47,7 +47,7 @@ endforeach
 test_units = executable('test_units', 'test_units.c',
   include_directories : [testkit_inc], dependencies : [netlist_dep, components_dep],
   c_args : ['-DIMPORT_DIR="@0@"'.format(meson.project_source_root() / 'tests/import/models')])
-foreach t : ['units_known', 'units_lazy']
+foreach t : ['units_known', 'units_lazy', 'units_style']
   test('kernel/' + t, test_units, args : [t], suite : 'kernel')
 endforeach
 

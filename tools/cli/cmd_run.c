@@ -278,7 +278,7 @@ static void print_summary(FILE *f, const hl_model *m, const char *path,
             if (!du || hl_registry_convert(reg, si, unit, du, &v[k]) != HL_OK)
                 v[k] = si; /* check_units() made sure it converts */
         }
-        snprintf(shown, sizeof shown, "%s%s", du ? du : (*unit ? unit : "-"),
+        snprintf(shown, sizeof shown, "%s%s", du ? du : (*unit ? unit : "1"),
                  gauge ? " (g)" : "");
         fprintf(f, "%-*s  %-10s %15.7g %15.7g %15.7g\n", w, name, shown, v[0], v[1], v[2]);
     }
