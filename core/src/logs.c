@@ -75,12 +75,145 @@ static hl_status endpoint_vars(hl_model *m, const element *el, int dom, const ch
     return st;
 }
 
+/* ------------------------------------------------------------- signal units ---- */
+/* A signal port declared HL_UNIT_ANY carries a unit found here (docs/netlist.md, "Signal
+ * units"): a source's output (signal.constant, step, sine, ...) the unit its any-dimension
+ * parameters were given in ("20 mm": m); a pass-through block's output (signal.gain) the
+ * unit of its any-dimension inputs when they agree and its own any-dimension parameters
+ * (k) are dimensionless; an input the unit of the output that writes it. Anything else,
+ * and a loop of such blocks, is unitless (""). */
+
+/* The declared unit of port p of c (a virtual input: its parameter's). */
+static const char *declared_unit(const hl_comp *c, int p)
+{
+    const char *u = p < c->type->nports ? c->type->ports[p].unit
+                                        : c->type->params[c->priv->input_param[p]].unit;
+    return u ? u : "";
+}
+
+static int carries(const hl_comp *c, int p)
+{
+    return port_domain(c, p) == HL_DOMAIN_SIGNAL && strcmp(declared_unit(c, p), HL_UNIT_ANY) == 0;
+}
+
+typedef struct sig_units {
+    const compile_ctx *cc;
+    const char **unit;     /* [ncomps] the unit of the component's carrying outputs */
+    unsigned char *state;  /* [ncomps] 0 not yet, 1 being resolved, 2 done */
+} sig_units;
+
+/* The writer of the signal input element e: its component, and its port's unit when that
+ * is declared (not carried); NULL when nothing writes it. */
+static hl_comp *writer_of(const conn_ctx *x, size_t e, const char **fixed)
+{
+    size_t w = x->ta[uf_find(x->el, e)].out_el;
+    *fixed = NULL;
+    if (w == SIZE_MAX || x->el[w].kind != EL_COMP)
+        return NULL;
+    if (!carries(x->el[w].comp, x->el[w].port))
+        *fixed = declared_unit(x->el[w].comp, x->el[w].port);
+    return x->el[w].comp;
+}
+
+/* The unit of the carrying outputs of c, with its writers' first (an explicit stack, not
+ * recursion: a chain of gains is as long as the model makes it). */
+static hl_status resolve_units(sig_units *su, hl_comp *c0, hl_comp ***stack, size_t *cap)
+{
+    conn_ctx *x = su->cc->x;
+    size_t n = 0;
+    if (!hl_grow(stack, cap, n, sizeof **stack))
+        return HL_ERR_NOMEM;
+    (*stack)[n++] = c0;
+    while (n) {
+        hl_comp *c = (*stack)[n - 1];
+        size_t ci = c->priv->index;
+        if (su->state[ci] == 2) {
+            n--;
+            continue;
+        }
+        if (c->priv->sub) { /* a subsystem item: its ports are boundaries, not signals */
+            su->unit[ci] = "";
+            su->state[ci] = 2;
+            n--;
+            continue;
+        }
+        su->state[ci] = 1;
+        /* the units of its carrying inputs: a writer not resolved yet goes first */
+        const char *in = NULL;
+        int pass = 0, agree = 1, pending = 0, par_dim = c->priv->par_mixed || c->priv->par_unit;
+        const char *par = c->priv->par_mixed ? NULL : c->priv->par_unit;
+        for (int p = 0; p < c->priv->nports_all && !pending; p++) {
+            if (!carries(c, p) || port_dir(c, p) != HL_DIR_IN)
+                continue;
+            int virt = p >= c->type->nports;
+            pass |= !virt;
+            size_t e = x->port_el[ci][p];
+            if (e == SIZE_MAX || !c->port_count[p])
+                continue;
+            const char *fixed, *u = "";
+            hl_comp *w = writer_of(x, e, &fixed);
+            if (fixed) {
+                u = fixed;
+            } else if (w && su->state[w->priv->index] == 0) {
+                if (!hl_grow(stack, cap, n, sizeof **stack))
+                    return HL_ERR_NOMEM;
+                (*stack)[n++] = w;
+                pending = 1;
+                continue;
+            } else if (w && su->state[w->priv->index] == 2) {
+                u = su->unit[w->priv->index];
+            } /* else being resolved: a loop, unitless */
+            if (virt) {
+                /* a connected any-dimension parameter counts as that parameter */
+                if (*u && !par_dim)
+                    par = u, par_dim = 1;
+                else if (*u && (!par || strcmp(par, u) != 0))
+                    par = NULL;
+            } else if (!in) {
+                in = u;
+            } else if (strcmp(in, u) != 0) {
+                agree = 0;
+            }
+        }
+        if (pending)
+            continue;
+        const char *out;
+        if (pass)
+            out = !par_dim && agree && in ? in : "";
+        else
+            out = par ? par : "";
+        su->unit[ci] = out;
+        su->state[ci] = 2;
+        n--;
+    }
+    return HL_OK;
+}
+
+/* The unit of signal element el of c, a carrying port: its own (output) or its writer's. */
+static const char *carried_unit(sig_units *su, const hl_comp *c, size_t e)
+{
+    const element *el = &su->cc->x->el[e];
+    if (port_dir(c, el->port) == HL_DIR_OUT)
+        return su->unit[c->priv->index];
+    const char *fixed;
+    hl_comp *w = writer_of(su->cc->x, e, &fixed);
+    return fixed ? fixed : w ? su->unit[w->priv->index] : "";
+}
+
 hl_status hl_stage_vars(compile_ctx *cc)
 {
     hl_model *m = cc->m;
     conn_ctx *x = cc->x;
     name_buf nb = {NULL, 0};
-    hl_status st = HL_OK;
+    sig_units su = {cc, hl_calloc(m->ncomps ? m->ncomps : 1, sizeof *su.unit),
+                    hl_calloc(m->ncomps ? m->ncomps : 1, 1)};
+    hl_comp **stack = NULL;
+    size_t capstack = 0;
+    hl_status st = su.unit && su.state ? HL_OK : HL_ERR_NOMEM;
+    for (size_t i = 0; i < m->ncomps && st == HL_OK; i++)
+        if (!su.state[i])
+            st = resolve_units(&su, m->comps[i], &stack, &capstack);
+    free(stack);
     for (size_t e = 0; e < x->n && st == HL_OK; e++) {
         element *el = &x->el[e];
         if (el->kind == EL_COMP) {
@@ -92,9 +225,8 @@ hl_status hl_stage_vars(compile_ctx *cc)
                 int out = port_dir(c, el->port) == HL_DIR_OUT;
                 if (!out && !c->port_count[el->port])
                     continue; /* an unconnected input is not a model variable */
-                unit = el->port < c->type->nports
-                           ? c->type->ports[el->port].unit
-                           : c->type->params[c->priv->input_param[el->port]].unit;
+                unit = carries(c, el->port) ? carried_unit(&su, c, e)
+                                            : declared_unit(c, el->port);
                 deflog = out;
             } else {
                 deflog = (port_flags(c, el->port) & HL_PORT_READ) == 0;
@@ -108,6 +240,8 @@ hl_status hl_stage_vars(compile_ctx *cc)
         }
     }
     free(nb.s);
+    free(su.unit);
+    free(su.state);
     /* the table is in a stable, readable order: components in load order, ports in table
      * order (elements were created that way, multi-port connections last) */
     return st;

@@ -50,6 +50,10 @@ struct hl_comp_priv {
     int inited;           /* init() was called (so finish() is due) */
     int constant;         /* init() declared its outputs constant: not stepped */
     size_t index;         /* position in model->comps */
+    /* the SI unit its any-dimension (HL_UNIT_ANY) parameters were given in ("m" for
+     * y = "20 mm"), NULL when none had a dimension; par_mixed: they disagreed */
+    const char *par_unit;
+    int par_mixed;
 };
 
 /* A compiled system: the model or one subsystem instance. */

@@ -174,8 +174,11 @@ static hl_status add_param_entry(hl_model *m, char *name, double v, const char *
     return name ? HL_OK : HL_ERR_NOMEM;
 }
 
-hl_status hl_params_eval(compile_ctx *cc, hl_scope *sc, const char *text, const char *unit,
-                         hl_where w, double *out)
+/* hl_params_eval; and, for a value of any dimension (HL_UNIT_ANY), its SI unit as hoplite
+ * spells it into carried[n] ("m" for "20 mm"; "" for a plain or dimensionless number). */
+static hl_status eval_carried(compile_ctx *cc, hl_scope *sc, const char *text,
+                              const char *unit, hl_where w, double *out, char *carried,
+                              size_t n)
 {
     lookup_ctx lc = {cc, sc};
     hl_dim *dim = NULL;
@@ -184,6 +187,11 @@ hl_status hl_params_eval(compile_ctx *cc, hl_scope *sc, const char *text, const 
     if (s != HL_OK)
         return cc_note(cc, s);
     s = hl_units_from_si(cc->u, dim, v, unit, out);
+    if (carried && n) {
+        carried[0] = '\0';
+        if (s == HL_OK && !hl_dim_is_one(cc->u, dim))
+            hl_dim_format(cc->u, dim, carried, n);
+    }
     if (s != HL_OK) {
         char got[128];
         hl_dim_format(cc->u, dim, got, sizeof got);
@@ -210,6 +218,12 @@ hl_status hl_params_eval(compile_ctx *cc, hl_scope *sc, const char *text, const 
     }
     hl_dim_free(dim);
     return s;
+}
+
+hl_status hl_params_eval(compile_ctx *cc, hl_scope *sc, const char *text, const char *unit,
+                         hl_where w, double *out)
+{
+    return eval_carried(cc, sc, text, unit, w, out, NULL, 0);
 }
 
 static hl_status comp_params(compile_ctx *cc, hl_comp *c)
@@ -244,8 +258,18 @@ static hl_status comp_params(compile_ctx *cc, hl_comp *c)
             hl_where w = hl_loc_where(&set->loc);
             w.component = c->name;
             w.variable = pd->name;
-            if (hl_params_eval(cc, sc, set->value, pd->unit, w, &v) != HL_OK)
+            char carried[128];
+            if (eval_carried(cc, sc, set->value, pd->unit, w, &v, carried, sizeof carried) !=
+                HL_OK)
                 continue;
+            /* the unit a source's values carry to its output (logs.c, signal units): the
+             * one dimension of its any-dimension parameters, "" when they disagree */
+            if (strcmp(pd->unit, HL_UNIT_ANY) == 0 && carried[0] && !c->priv->par_mixed) {
+                if (!c->priv->par_unit)
+                    c->priv->par_unit = hl_strpool_cat3(&m->names, carried, "", "");
+                else if (strcmp(c->priv->par_unit, carried) != 0)
+                    c->priv->par_mixed = 1;
+            }
             if (!(v >= pd->min && v <= pd->max)) {
                 hl_diag_error(m->diag, HL_ERR_RANGE, w,
                               "%s = %g %s is outside its range [%g, %g] %s", pd->name, v,

@@ -60,6 +60,7 @@ static int test_units_known(void)
         }
         for (int k = 0; k < t->nports; k++)
             if (t->ports[k].domain == HL_DOMAIN_SIGNAL && t->ports[k].unit &&
+                strcmp(t->ports[k].unit, HL_UNIT_ANY) != 0 &&
                 !hl_units_known(t->ports[k].unit)) {
                 fprintf(stderr, "%s.%s: unit '%s' is not in units_known.c\n", t->name,
                         t->ports[k].name, t->ports[k].unit);

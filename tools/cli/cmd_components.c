@@ -275,8 +275,9 @@ static int describe_text(const hl_registry *reg, const hl_type *ty)
         table_free(&t);
     }
     if (ty->nparams > 0)
-        fputs("  (units are SI; '1' means dimensionless; values in a netlist may carry any\n"
-              "   unit of the same dimension, e.g. \"210 bar\", \"1.4 L\")\n",
+        fputs("  (units are SI; '1' means dimensionless, '*' any unit (a signal port's: the\n"
+              "   unit its source carries, docs/netlist.md); values in a netlist may carry\n"
+              "   any unit of the same dimension, e.g. \"210 bar\", \"1.4 L\")\n",
               f);
     if (has_input)
         fputs("  (input: the parameter is also a signal input port of the same name; when\n"
