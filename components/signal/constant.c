@@ -21,7 +21,7 @@ enum { OUT };
 enum { PAR_Y };
 
 static const hl_port_def ports[] = {
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "the constant value y"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY, "the constant value y"},
 };
 _Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 
@@ -45,7 +45,7 @@ static hl_status constant_step(hl_comp *c, double t)
 }
 
 static const hl_port_def input_ports[] = {
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "",
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY,
              "y, or the value an embedding program set (hl_model_variable_set)"},
 };
 _Static_assert(HL_COUNT(input_ports) == OUT + 1, "input_ports[]: one row per port index");

@@ -15,8 +15,8 @@ enum { IN, OUT };
 enum { PAR_K };
 
 static const hl_port_def ports[] = {
-    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, "", "input"},
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "k * in"},
+    [IN] = {"in", HL_DOMAIN_SIGNAL, HL_DIR_IN, 0, HL_UNIT_ANY, "input"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY, "k * in"},
 };
 _Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 

@@ -19,7 +19,7 @@ enum { OUT };
 enum { PAR_Y0, PAR_YA, PAR_TSTART, PAR_TEND };
 
 static const hl_port_def ports[] = {
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "pulse output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY, "pulse output"},
 };
 _Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 

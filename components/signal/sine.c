@@ -24,7 +24,7 @@ enum { OUT };
 enum { PAR_F, PAR_YA, PAR_YOFFSET, PAR_TSTART };
 
 static const hl_port_def ports[] = {
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "sine wave output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY, "sine wave output"},
 };
 _Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 

@@ -23,7 +23,7 @@ enum { OUT };
 enum { PAR_TSTART, PAR_TEND, PAR_Y0, PAR_YA };
 
 static const hl_port_def ports[] = {
-    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, "", "soft step output"},
+    [OUT] = {"out", HL_DOMAIN_SIGNAL, HL_DIR_OUT, 0, HL_UNIT_ANY, "soft step output"},
 };
 _Static_assert(HL_COUNT(ports) == OUT + 1, "ports[]: one row per port index");
 

@@ -539,6 +539,58 @@ def case_netlist_display_units():
         sys.exit(f"one message per rule:\n{p.stderr}")
 
 
+SIGNALS = """<model name="sig">
+  <simulation stop="0.01" step="1e-3"/>
+  <component type="signal.step" name="cmd"><param name="y_A" value="20 mm"/><param name="t_step" value="0"/></component>
+  <component type="signal.gain" name="g"><param name="k" value="2"/></component>
+  <component type="signal.gain" name="gk"><param name="k" value="2 s"/></component>
+  <component type="signal.gain" name="g2"/>
+  <component type="signal.constant" name="c"><param name="y" value="3 bar"/></component>
+  <component type="signal.constant" name="plain"/>
+  <component type="signal.step" name="mixed"><param name="y_0" value="1 mm"/><param name="y_A" value="1 bar"/></component>
+  <component type="signal.sine" name="s"><param name="y_A" value="1 N"/></component>
+  <component type="signal.add" name="sum"/>
+  <connect from="cmd.out" to="g.in"/>
+  <connect from="g.out" to="gk.in"/>
+  <connect from="g.out" to="g2.in"/>
+  <connect from="cmd.out" to="sum.in1"/>
+  <connect from="g.out" to="sum.in2"/>
+  %s
+</model>
+"""
+
+
+def case_signal_units():
+    # a source carries the unit of its parameters, a gain passes it on when k is
+    # dimensionless; --unit and <display> then work on signals
+    model = os.path.join(TMP, "sig.xml")
+    with open(model, "w") as f:
+        f.write(SIGNALS % '<display var="g2.out" unit="mm"/>')
+    p = run("run", model, "--unit", "cmd.out=mm", "--unit", "c.out=bar", code=0)
+    rows = {l.split()[0]: l.split() for l in p.stdout.splitlines() if l.split()}
+    want = {"cmd.out": ("mm", 20), "g.out": ("m", 0.04), "g2.out": ("mm", 40),
+            "gk.out": ("1", 0.08), "c.out": ("bar", 3), "plain.out": ("1", 1),
+            "mixed.out": ("1", 0.001), "sum.out": ("1", 0.06)}
+    for name, (unit, value) in want.items():
+        r = rows.get(name)
+        if not r or r[1] != unit or abs(float(r[2]) - value) > 1e-9 * max(1, value):
+            sys.exit(f"{name}: expected {value} {unit}, got {r}")
+    if rows["s.out"][1] != "N":
+        sys.exit(f"sine of amplitude 1 N: {rows['s.out']}")
+    out = os.path.join(TMP, "sig.json")
+    run("run", model, "-o", out, code=0)
+    v = results(out)["variables"]
+    units = {k: v[k]["unit"] for k in ("cmd.out", "g.out", "gk.out", "plain.out", "c.out")}
+    if units != {"cmd.out": "m", "g.out": "m", "gk.out": "", "plain.out": "", "c.out": "Pa"}:
+        sys.exit(f"units in the results: {units}")
+    fig = os.path.join(TMP, "sig.svg")
+    run("plot", out, "--panel", "cmd.out,g.out", "--unit", "mm", "-o", fig, code=0)
+    if "cmd.out, g.out [mm]" not in svg_texts(fig):
+        sys.exit(f"plot --unit mm of signals: {svg_texts(fig)}")
+    p = run("run", model, "--unit", "gk.out=mm", code=2)
+    has(p.stderr, "cannot show gk.out (1) in 'mm'")
+
+
 def case_plugin_search():
     # A netlist's <plugin> not where it names: found beside the netlist, in
     # HOPLITE_PLUGIN_PATH, in the installed folder or the build tree, in that order

@@ -87,7 +87,7 @@ test('cli_api_same_diagnostics', test_api_diag, args : ['same_diagnostics'], env
 foreach t : ['step_check', 'watch', 'strict', 'tank_three', 'tank_many', 'progress_pty', 'check_step', 'readme_main', 'gravity', 'help_limits',
              'time_units', 'run_says_written', 'completion', 'man_page', 'installed',
              'ports_inputs', 'gauge_unit', 'unit_defined', 'multiport_names', 'crane_lift',
-             'readme_tour_out', 'tutorial', 'display_units', 'netlist_display_units', 'plugin_search', 'long_run']
+             'readme_tour_out', 'tutorial', 'display_units', 'netlist_display_units', 'signal_units', 'plugin_search', 'long_run']
   test('cli_first_hour_' + t, python3,
     args : [files('first_hour.py'), hoplite_exe.full_path(), meson.project_source_root(), t],
     env : {'HOPLITE_BUILD_DIR' : meson.project_build_root()},
