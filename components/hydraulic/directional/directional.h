@@ -16,6 +16,25 @@
 /* pi; M_PI is not part of ISO C. */
 #define DV_PI 3.14159265358979323846
 
+/* Parameter rows the spool valves share (valve_22.c, valve_32.c, valve_42.c, Hopsan's
+ * Hydraulic22Valve, Hydraulic32DirectionalValve, Hydraulic42DirectionalValve), for tables
+ * whose enum names these indices PAR_IN, PAR_CQ, PAR_RHO, PAR_D (then the opening
+ * fractions, the valve's own) and PAR_XVMAX, PAR_OMEGA, PAR_DELTA, PAR_PROP. */
+#define DV_ROWS_COMMAND(in_text)                                                              \
+    [PAR_IN] = {"in", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT, in_text, NULL},   \
+    [PAR_CQ] = {"C_q", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow coefficient", NULL},      \
+    [PAR_RHO] = {"rho", "kg/m^3", 890.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},  \
+    [PAR_D] = {"d", "m", 0.01, 0.0, HUGE_VAL, HL_PAR_INPUT, "spool diameter", NULL}
+#define DV_ROWS_SPOOL(prop_default, prop_text)                                                \
+    [PAR_XVMAX] = {"x_vmax", "m", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT,                       \
+                   "maximum spool displacement", NULL},                                      \
+    [PAR_OMEGA] = {"omega_h", "rad/s", 100.0, 1e-9, HUGE_VAL, 0, "spool resonance frequency", \
+                   NULL},                                                                    \
+    [PAR_DELTA] = {"delta_h", "", 1.0, 0.0, HUGE_VAL, 0, "spool damping factor", NULL},       \
+    [PAR_PROP] = {"proportional", "", (prop_default), 0.0, 1.0, HL_PAR_INTEGER, prop_text, NULL}
+/* The text of PAR_PROP of the 3/2 and 4/2 valves (on/off by default, as Hopsan's) */
+#define DV_PROP_ONOFF_TEXT "0 on/off (Hopsan), 1 proportional: in is the spool position"
+
 /* sqrt(2/rho)*pi*d*f*Cq: the coefficient that, times the opening (m), gives Ks of a spool
  * edge, q = Ks*sqrt(dp) [m^3/(s*Pa^0.5)] (Hopsan Hydraulic43Valve: Kc = Cq*f*pi*d*x*sqrt(2/rho)). */
 static inline double dv_edge_ks(double cq, double f, double d, double rho, double x_open)

@@ -36,20 +36,11 @@ static const hl_port_def ports[] = {
 _Static_assert(HL_COUNT(ports) == XV + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    [PAR_IN] = {"in", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-                "command: spool position in m (proportional) or open if > 0.5 (on/off)", NULL},
-    [PAR_CQ] = {"C_q", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow coefficient", NULL},
-    [PAR_RHO] = {"rho", "kg/m^3", 890.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
-    [PAR_D] = {"d", "m", 0.01, 0.0, HUGE_VAL, HL_PAR_INPUT, "spool diameter", NULL},
+    DV_ROWS_COMMAND("command: spool position in m (proportional) or open if > 0.5 (on/off)"),
     [PAR_F] = {"f", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
                "fraction of the spool circumference opening", NULL},
-    [PAR_XVMAX] = {"x_vmax", "m", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT, "maximum spool displacement",
-                   NULL},
-    [PAR_OMEGA] = {"omega_h", "rad/s", 100.0, 1e-9, HUGE_VAL, 0, "spool resonance frequency", NULL},
-    [PAR_DELTA] = {"delta_h", "", 1.0, 0.0, HUGE_VAL, 0, "spool damping factor", NULL},
-    [PAR_PROP] =
-        {"proportional", "", 1.0, 0.0, 1.0, HL_PAR_INTEGER,
-         "1 proportional (Hopsan Hydraulic22Valve), 0 on/off (Hydraulic22DirectionalValve)", NULL},
+    DV_ROWS_SPOOL(1.0, "1 proportional (Hopsan Hydraulic22Valve), 0 on/off "
+                       "(Hydraulic22DirectionalValve)"),
 };
 _Static_assert(HL_COUNT(params) == PAR_PROP + 1, "params[]: one row per parameter index");
 

@@ -36,19 +36,10 @@ static const hl_port_def ports[] = {
 _Static_assert(HL_COUNT(ports) == XV + 1, "ports[]: one row per port index");
 
 static const hl_param_def params[] = {
-    [PAR_IN] = {"in", HL_UNIT_ANY, 0.0, -HUGE_VAL, HUGE_VAL, HL_PAR_INPUT,
-                "command: switched if > 0.5 (on/off) or spool position in m (proportional)", NULL},
-    [PAR_CQ] = {"C_q", "", 0.67, 0.0, HUGE_VAL, HL_PAR_INPUT, "flow coefficient", NULL},
-    [PAR_RHO] = {"rho", "kg/m^3", 890.0, 1e-6, HUGE_VAL, HL_PAR_INPUT, "oil density", NULL},
-    [PAR_D] = {"d", "m", 0.01, 0.0, HUGE_VAL, HL_PAR_INPUT, "spool diameter", NULL},
+    DV_ROWS_COMMAND("command: switched if > 0.5 (on/off) or spool position in m (proportional)"),
     [PAR_F] = {"f", "", 1.0, 0.0, HUGE_VAL, HL_PAR_INPUT,
                "fraction of the spool circumference opening", NULL},
-    [PAR_XVMAX] = {"x_vmax", "m", 0.01, 1e-12, HUGE_VAL, HL_PAR_INPUT, "maximum spool displacement",
-                   NULL},
-    [PAR_OMEGA] = {"omega_h", "rad/s", 100.0, 1e-9, HUGE_VAL, 0, "spool resonance frequency", NULL},
-    [PAR_DELTA] = {"delta_h", "", 1.0, 0.0, HUGE_VAL, 0, "spool damping factor", NULL},
-    [PAR_PROP] = {"proportional", "", 0.0, 0.0, 1.0, HL_PAR_INTEGER,
-                  "0 on/off (Hopsan), 1 proportional: in is the spool position", NULL},
+    DV_ROWS_SPOOL(0.0, DV_PROP_ONOFF_TEXT),
 };
 _Static_assert(HL_COUNT(params) == PAR_PROP + 1, "params[]: one row per parameter index");
 

@@ -22,6 +22,7 @@
 #include <math.h>
 
 #include <hoplite/component.h>
+#include <hoplite/tlm.h>
 
 #include "pump_tlm.h"
 #include "pumps_types.h"
@@ -82,15 +83,7 @@ static hl_status fixed_pump_step(hl_comp *c, double t)
     double q1 = -q2;
     double p1 = c1 + zc1 * q1;
     double p2 = c2 + zc2 * q2;
-    if (p1 < 0.0 || p2 < 0.0) {
-        if (p1 < 0.0) {
-            c1 = 0.0;
-            zc1 = 0.0;
-        }
-        if (p2 < 0.0) {
-            c2 = 0.0;
-            zc2 = 0.0;
-        }
+    if (hl_hyd_vacuum(p1, p2, &c1, &zc1, &c2, &zc2)) {
         q2 = (qg + clp * (c1 - c2)) / ((zc1 + zc2) * clp + 1.0);
         p1 = c1 + zc1 * q1; /* Hopsan: the first q1 */
         p2 = c2 + zc2 * q2;

@@ -130,15 +130,7 @@ static inline void vlv_smooth_restriction(double ks, double p_tr, double *n1, do
     double q2 = vlv_smooth_flow(ks, p_tr, c1, c2, zc1 + zc2);
     double p1 = c1 - zc1 * q2;
     double p2 = c2 + zc2 * q2;
-    if (p1 < 0.0 || p2 < 0.0) {
-        if (p1 < 0.0) {
-            c1 = 0.0;
-            zc1 = 0.0;
-        }
-        if (p2 < 0.0) {
-            c2 = 0.0;
-            zc2 = 0.0;
-        }
+    if (hl_hyd_vacuum(p1, p2, &c1, &zc1, &c2, &zc2)) {
         q2 = vlv_smooth_flow(ks, p_tr, c1, c2, zc1 + zc2);
         p1 = c1 - zc1 * q2;
         p2 = c2 + zc2 * q2;

@@ -87,6 +87,24 @@ static inline double hl_hyd_turbulent_flow(double ks, double c1, double c2, doub
 /* A flow law of a restriction: q2 from coefficient k, the wave variables and Zc1 + Zc2. */
 typedef double (*hl_hyd_flow_law)(double k, double c1, double c2, double zc_sum);
 
+/* The first half of the cavitation guard (TLM_NOTES "Common discretisations"): after a
+ * solve gave the port pressures p1 and p2, a port whose pressure came out negative sees
+ * vacuum, its wave variable c and impedance Zc taken as 0. Returns nonzero when one did:
+ * the caller then solves again with the new c, Zc and clamps the pressures at >= 0. */
+static inline int hl_hyd_vacuum(double p1, double p2, double *c1, double *zc1, double *c2,
+                                double *zc2)
+{
+    if (p1 < 0.0) {
+        *c1 = 0.0;
+        *zc1 = 0.0;
+    }
+    if (p2 < 0.0) {
+        *c2 = 0.0;
+        *zc2 = 0.0;
+    }
+    return p1 < 0.0 || p2 < 0.0;
+}
+
 /* Solve a two-port restriction between hydraulic nodes n1 (P1) and n2 (P2) and write q and
  * p at both: q2 = law(k, ...), q1 = -q2, p = c + Zc*q (node.h).
  * Cavitation guard (Hopsan HydraulicLaminarOrifice / HydraulicTurbulentOrifice; TLM_NOTES
@@ -100,15 +118,7 @@ static inline void hl_hyd_restriction(hl_hyd_flow_law law, double k, double *n1,
     double q2 = law(k, c1, c2, zc1 + zc2);
     double p1 = c1 - zc1 * q2;
     double p2 = c2 + zc2 * q2;
-    if (p1 < 0.0 || p2 < 0.0) {
-        if (p1 < 0.0) {
-            c1 = 0.0;
-            zc1 = 0.0;
-        }
-        if (p2 < 0.0) {
-            c2 = 0.0;
-            zc2 = 0.0;
-        }
+    if (hl_hyd_vacuum(p1, p2, &c1, &zc1, &c2, &zc2)) {
         q2 = law(k, c1, c2, zc1 + zc2);
         p1 = c1 - zc1 * q2;
         p2 = c2 + zc2 * q2;
